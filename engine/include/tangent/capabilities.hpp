@@ -1,0 +1,96 @@
+#pragma once
+// What the GL driver can do, as one plain struct. Probed once (tangent/platform.hpp) and kept as
+// the *supported* set; a CapabilityMask turns it into the *active* set the engine may use. Nothing
+// else in Tangent parses extension strings.
+#include <tangent/result.hpp>
+
+#include <array>
+#include <compare>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace tangent {
+
+struct GlVersion {
+    int major = 0;
+    int minor = 0;
+    auto operator<=>(const GlVersion&) const = default;
+    std::string str() const;  // "4.5"
+};
+
+// Parses the leading "major.minor" of a GL_VERSION string such as "4.5 (Compatibility Profile) Mesa
+// 22.3.6", "1.2 Mesa 22.3.6" or "2.1 NVIDIA 390.25". OpenGL ES strings ("OpenGL ES 3.2 ...") and
+// garbage give nullopt: the tiers need desktop GL.
+std::optional<GlVersion> parse_gl_version(std::string_view version_string);
+// Parses GL_SHADING_LANGUAGE_VERSION ("4.50", "1.20 NVIDIA via Cg compiler") into 4.50 -> {4, 50}.
+std::optional<GlVersion> parse_glsl_version(std::string_view glsl_string);
+// Strict "X.Y" as written by a user (flags, environment): digits, one dot, digits, nothing else.
+std::optional<GlVersion> parse_version_value(std::string_view text);
+
+// A set of extension names, matched as whole tokens: GL_ARB_texture_cube_map never matches
+// GL_ARB_texture_cube_map_array.
+class ExtensionSet {
+  public:
+    ExtensionSet() = default;
+    // Splits a space-separated GL_EXTENSIONS string (any run of whitespace separates names).
+    static ExtensionSet from_string(std::string_view extensions);
+    static ExtensionSet from_list(std::vector<std::string> names);
+
+    bool has(std::string_view name) const;
+    void remove(std::string_view name);
+    const std::vector<std::string>& names() const { return names_; }  // sorted, unique
+    std::size_t size() const { return names_.size(); }
+
+  private:
+    std::vector<std::string> names_;
+};
+
+// The features the tiers are built from.
+enum class Feature : std::uint8_t {
+    Multitexture,       // GL_ARB_multitexture, core in 1.3
+    TextureCubeMap,     // GL_ARB_texture_cube_map, core in 1.3
+    TextureEnvCombine,  // GL_ARB_texture_env_combine, core in 1.3
+    TextureEnvDot3,     // GL_ARB_texture_env_dot3, core in 1.3
+    Glsl,  // GL 2.0, or GL_ARB_shader_objects + GL_ARB_vertex_shader + GL_ARB_fragment_shader
+};
+inline constexpr std::size_t kFeatureCount = 5;
+std::string_view feature_name(Feature f);  // "multitexture", ...
+// The extension names that provide a feature (the ARB trio for Glsl).
+const std::vector<std::string_view>& feature_extensions(Feature f);
+// The GL version in which the feature became core.
+GlVersion feature_core_version(Feature f);
+
+struct Capabilities {
+    std::string vendor;
+    std::string renderer;
+    std::string version_string;       // GL_VERSION as reported
+    std::string glsl_version_string;  // GL_SHADING_LANGUAGE_VERSION, empty without GLSL
+    GlVersion gl_version;             // {0,0} when the string did not parse
+    GlVersion glsl_version;           // {0,0} without GLSL
+    ExtensionSet extensions;
+    int max_texture_units =
+        1;  // fixed-function units (GL_MAX_TEXTURE_UNITS); 1 without multitexture
+
+    // Derived by compute_features(); a feature is present when its extension is listed or it is
+    // core in gl_version, and not removed by a mask. `why_missing` says why an absent feature is
+    // absent.
+    std::array<bool, kFeatureCount> features{};
+    std::array<std::string, kFeatureCount> why_missing{};
+
+    bool has(Feature f) const { return features[static_cast<std::size_t>(f)]; }
+    const std::string& missing_reason(Feature f) const {
+        return why_missing[static_cast<std::size_t>(f)];
+    }
+};
+
+// Builds a Capabilities from the raw driver strings and integer limits, as the probe reads them.
+Capabilities capabilities_from_strings(std::string vendor, std::string renderer,
+                                       std::string version_string, std::string glsl_version_string,
+                                       const ExtensionSet& extensions, int max_texture_units);
+// Recomputes `features`/`why_missing` from gl_version and extensions.
+void compute_features(Capabilities& caps);
+
+}  // namespace tangent

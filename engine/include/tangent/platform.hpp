@@ -1,0 +1,86 @@
+#pragma once
+// GL contexts for hosts that do not bring their own (tools, tests, the demo), and the capability
+// probe. A host that owns its window and context only needs probe_capabilities(). No GL, EGL or
+// GLFW header leaks from here.
+#include <tangent/capabilities.hpp>
+#include <tangent/image.hpp>
+#include <tangent/result.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace tangent {
+
+struct HeadlessDesc {
+    int width = 256;
+    int height = 256;
+    bool debug = true;  // ask for a debug context so KHR_debug reports errors
+};
+
+// An offscreen desktop-GL compatibility context through EGL (Mesa's surfaceless platform, a pbuffer
+// as the default framebuffer). Current on the creating thread after create().
+class HeadlessContext {
+  public:
+    static Result<std::unique_ptr<HeadlessContext>> create(const HeadlessDesc& desc = {});
+    ~HeadlessContext();
+    HeadlessContext(const HeadlessContext&) = delete;
+    HeadlessContext& operator=(const HeadlessContext&) = delete;
+
+    void make_current();
+    int width() const;
+    int height() const;
+    // The default framebuffer as RGBA8, top row first. Waits for rendering to finish.
+    Image8 read_pixels() const;
+
+  private:
+    struct Impl;
+    explicit HeadlessContext(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+struct WindowDesc {
+    int width = 1280;
+    int height = 720;
+    std::string title = "Tangent";
+    bool visible = true;
+    bool vsync = false;
+};
+
+// A GLFW window with a compatibility-profile context, current after create().
+class Window {
+  public:
+    static Result<std::unique_ptr<Window>> create(const WindowDesc& desc = {});
+    ~Window();
+    Window(const Window&) = delete;
+    Window& operator=(const Window&) = delete;
+
+    bool should_close() const;
+    void request_close();
+    void swap_buffers();
+    void poll_events();
+    int framebuffer_width() const;
+    int framebuffer_height() const;
+    Image8 read_pixels() const;   // back buffer, before swap_buffers()
+    void* native_handle() const;  // the GLFWwindow*, for the ImGui backend
+
+  private:
+    struct Impl;
+    explicit Window(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+// True when a window can be opened (an X display is reachable).
+bool display_available();
+
+// Reads the current context's strings and limits once into a Capabilities (the supported set).
+// Uses glGetStringi on GL >= 3.0, GL_EXTENSIONS before. Precondition: a context is current.
+Capabilities probe_capabilities();
+
+// Routes KHR_debug messages (where the extension is listed in `caps`) into the queue that
+// drain_gl_errors() empties; without KHR_debug only glGetError is used.
+void enable_gl_debug_output(const Capabilities& caps);
+// Every GL error since the last call: high-severity/error KHR_debug messages and glGetError codes.
+std::vector<std::string> drain_gl_errors();
+
+}  // namespace tangent

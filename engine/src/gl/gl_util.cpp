@@ -1,0 +1,134 @@
+// The capability probe, GL error reporting and framebuffer read-back.
+#include <tangent/platform.hpp>
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <mutex>
+
+namespace tangent {
+namespace {
+
+std::string gl_string(GLenum name) {
+    const GLubyte* s = glGetString(name);
+    return s ? reinterpret_cast<const char*>(s) : "";
+}
+
+std::mutex g_debug_mutex;
+std::vector<std::string> g_debug_messages;
+
+void GLAPIENTRY on_debug_message(GLenum /*source*/, GLenum type, GLuint id, GLenum severity,
+                                 GLsizei length, const GLchar* message, const void* /*user*/) {
+    if (type != GL_DEBUG_TYPE_ERROR && severity != GL_DEBUG_SEVERITY_HIGH) {
+        return;  // performance hints and notifications are not errors
+    }
+    std::lock_guard lock(g_debug_mutex);
+    if (g_debug_messages.size() < 256) {
+        g_debug_messages.push_back("KHR_debug " + std::to_string(id) + ": " +
+                                   std::string(message, static_cast<std::size_t>(length)));
+    }
+}
+
+const char* gl_error_name(GLenum e) {
+    switch (e) {
+        case GL_INVALID_ENUM:
+            return "GL_INVALID_ENUM";
+        case GL_INVALID_VALUE:
+            return "GL_INVALID_VALUE";
+        case GL_INVALID_OPERATION:
+            return "GL_INVALID_OPERATION";
+        case GL_STACK_OVERFLOW:
+            return "GL_STACK_OVERFLOW";
+        case GL_STACK_UNDERFLOW:
+            return "GL_STACK_UNDERFLOW";
+        case GL_OUT_OF_MEMORY:
+            return "GL_OUT_OF_MEMORY";
+        case GL_INVALID_FRAMEBUFFER_OPERATION:
+            return "GL_INVALID_FRAMEBUFFER_OPERATION";
+        default:
+            return "GL error";
+    }
+}
+
+}  // namespace
+
+Capabilities probe_capabilities() {
+    const std::string version = gl_string(GL_VERSION);
+    const GlVersion v = parse_gl_version(version).value_or(GlVersion{});
+    ExtensionSet extensions;
+    if (v >= GlVersion{3, 0}) {
+        GLint n = 0;
+        glGetIntegerv(GL_NUM_EXTENSIONS, &n);
+        std::vector<std::string> names;
+        names.reserve(static_cast<std::size_t>(n));
+        for (GLint i = 0; i < n; ++i) {
+            const GLubyte* s = glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i));
+            if (s) {
+                names.emplace_back(reinterpret_cast<const char*>(s));
+            }
+        }
+        extensions = ExtensionSet::from_list(std::move(names));
+    } else {
+        extensions = ExtensionSet::from_string(gl_string(GL_EXTENSIONS));
+    }
+    // GL_SHADING_LANGUAGE_VERSION is an invalid enum before GL 2.0 without the ARB language ext.
+    std::string glsl;
+    if (v >= GlVersion{2, 0} || extensions.has("GL_ARB_shading_language_100")) {
+        glsl = gl_string(GL_SHADING_LANGUAGE_VERSION);
+    }
+    GLint units = 1;
+    if (v >= GlVersion{1, 3} || extensions.has("GL_ARB_multitexture")) {
+        glGetIntegerv(GL_MAX_TEXTURE_UNITS, &units);
+    }
+    return capabilities_from_strings(gl_string(GL_VENDOR), gl_string(GL_RENDERER), version, glsl,
+                                     extensions, units);
+}
+
+void enable_gl_debug_output(const Capabilities& caps) {
+    if (!caps.extensions.has("GL_KHR_debug")) {
+        return;
+    }
+    glEnable(GL_DEBUG_OUTPUT);
+    glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
+    glDebugMessageCallback(on_debug_message, nullptr);
+}
+
+std::vector<std::string> drain_gl_errors() {
+    std::vector<std::string> out;
+    {
+        std::lock_guard lock(g_debug_mutex);
+        out.swap(g_debug_messages);
+    }
+    for (int i = 0; i < 32; ++i) {  // bounded: a lost context can return errors forever
+        const GLenum e = glGetError();
+        if (e == GL_NO_ERROR) {
+            break;
+        }
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%s (0x%04x)", gl_error_name(e), e);
+        out.emplace_back(buf);
+    }
+    return out;
+}
+
+Image8 read_framebuffer_rgba8(int width, int height) {
+    Image8 img;
+    img.width = width;
+    img.height = height;
+    img.channels = 4;
+    img.pixels.resize(std::size_t(width) * height * 4);
+    glFinish();
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    std::vector<std::uint8_t> rows(img.pixels.size());
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+    // GL's origin is bottom-left; images are stored top row first.
+    const std::size_t stride = std::size_t(width) * 4;
+    for (int y = 0; y < height; ++y) {
+        std::copy_n(rows.data() + std::size_t(height - 1 - y) * stride, stride,
+                    img.pixels.data() + std::size_t(y) * stride);
+    }
+    return img;
+}
+
+}  // namespace tangent

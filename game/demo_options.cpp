@@ -1,0 +1,152 @@
+#include "demo_options.hpp"
+
+#include <charconv>
+
+namespace demo {
+namespace {
+
+bool parse_int(std::string_view s, int& out) {
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return !s.empty() && ec == std::errc{} && p == s.data() + s.size();
+}
+
+bool ends_with(std::string_view s, std::string_view suffix) {
+    return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
+}
+
+}  // namespace
+
+const char* usage() {
+    return "usage: tangent-demo [flags]\n"
+           "  --headless              render offscreen (EGL) even when a display exists\n"
+           "  --frames N              exit after N frames (headless default 120; windowed: until "
+           "closed)\n"
+           "  --size WxH              framebuffer size (default 1280x720)\n"
+           "  --scene PATH            a .gltf or .glb scene instead of the three spheres\n"
+           "  --technique T           auto|perpixel|dot3|gouraud: the best tier allowed\n"
+           "  --disable-ext A,B       pretend the driver lacks these GL extensions\n"
+           "  --max-gl-version X.Y    pretend the driver is at most GL X.Y\n"
+           "  --max-texture-units N   pretend the driver has at most N texture units\n"
+           "  --no-diffuse            do not draw the diffuse passes\n"
+           "  --no-specular           do not draw the specular passes\n"
+           "  --screenshot PATH.png   write the last frame\n"
+           "  --report PATH.json      write GL info, capabilities, tiers, frame times, stats\n"
+           "  --help                  this text\n"
+           "Environment: TANGENT_DISABLE_EXTENSIONS, TANGENT_MAX_GL_VERSION,\n"
+           "TANGENT_MAX_TEXTURE_UNITS, TANGENT_TECHNIQUE (flags win over them).\n"
+           "Exit codes: 0 success, 2 bad flags, 1 any other error.\n";
+}
+
+tangent::Result<Options> parse_options(const std::vector<std::string>& args) {
+    Options o;
+    tangent::CapabilityMask& m = o.mask;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        std::string flag = args[i];
+        std::optional<std::string> inline_value;
+        if (auto eq = flag.find('='); flag.rfind("--", 0) == 0 && eq != std::string::npos) {
+            inline_value = flag.substr(eq + 1);
+            flag = flag.substr(0, eq);
+        }
+        auto value = [&]() -> tangent::Result<std::string> {
+            if (inline_value) {
+                return *inline_value;
+            }
+            if (i + 1 >= args.size()) {
+                return tangent::Error{flag + ": missing value"};
+            }
+            return args[++i];
+        };
+        auto no_value = [&]() -> tangent::Status {
+            if (inline_value) {
+                return tangent::Error{flag + ": takes no value (got '" + *inline_value + "')"};
+            }
+            return tangent::Ok{};
+        };
+        if (flag == "--headless" || flag == "--no-diffuse" || flag == "--no-specular" ||
+            flag == "--help" || flag == "-h") {
+            if (auto s = no_value(); !s) {
+                return tangent::Error{s.error()};
+            }
+            if (flag == "--headless") {
+                o.headless = true;
+            } else if (flag == "--no-diffuse") {
+                o.diffuse = false;
+            } else if (flag == "--no-specular") {
+                o.specular = false;
+            } else {
+                o.help = true;
+            }
+            continue;
+        }
+        if (flag != "--frames" && flag != "--size" && flag != "--scene" && flag != "--technique" &&
+            flag != "--disable-ext" && flag != "--max-gl-version" &&
+            flag != "--max-texture-units" && flag != "--screenshot" && flag != "--report") {
+            return tangent::Error{"unknown flag '" + args[i] + "' (see --help)"};
+        }
+        auto v = value();
+        if (!v) {
+            return tangent::Error{v.error()};
+        }
+        const std::string& s = *v;
+        if (flag == "--frames") {
+            int n = 0;
+            if (!parse_int(s, n) || n < 1) {
+                return tangent::Error{"--frames: '" + s + "' is not a positive frame count"};
+            }
+            o.frames = n;
+        } else if (flag == "--size") {
+            const auto x = s.find('x');
+            int w = 0, h = 0;
+            if (x == std::string::npos || !parse_int(std::string_view(s).substr(0, x), w) ||
+                !parse_int(std::string_view(s).substr(x + 1), h) || w < 1 || h < 1 || w > 16384 ||
+                h > 16384) {
+                return tangent::Error{"--size: '" + s +
+                                      "' is not WIDTHxHEIGHT with each side in 1..16384"};
+            }
+            o.width = w;
+            o.height = h;
+        } else if (flag == "--scene") {
+            if (!ends_with(s, ".gltf") && !ends_with(s, ".glb")) {
+                return tangent::Error{"--scene: '" + s + "' is not a .gltf or .glb file"};
+            }
+            o.scene = s;
+        } else if (flag == "--technique") {
+            auto t = tangent::parse_technique(s, "--technique");
+            if (!t) {
+                return tangent::Error{t.error()};
+            }
+            m.technique = *t;
+        } else if (flag == "--disable-ext") {
+            auto list = tangent::parse_extension_list(s, "--disable-ext");
+            if (!list) {
+                return tangent::Error{list.error()};
+            }
+            m.disabled_extensions.insert(m.disabled_extensions.end(), list->begin(), list->end());
+        } else if (flag == "--max-gl-version") {
+            auto ver = tangent::parse_max_gl_version(s, "--max-gl-version");
+            if (!ver) {
+                return tangent::Error{ver.error()};
+            }
+            m.max_gl_version = *ver;
+        } else if (flag == "--max-texture-units") {
+            auto n = tangent::parse_max_texture_units(s, "--max-texture-units");
+            if (!n) {
+                return tangent::Error{n.error()};
+            }
+            m.max_texture_units = *n;
+        } else if (flag == "--screenshot") {
+            if (s.empty()) {
+                return tangent::Error{"--screenshot: empty path"};
+            }
+            o.screenshot = s;
+        } else if (flag == "--report") {
+            if (s.empty()) {
+                return tangent::Error{"--report: empty path"};
+            }
+            o.report = s;
+        }
+    }
+    return o;
+}
+
+}  // namespace demo

@@ -1,0 +1,33 @@
+#pragma once
+// tangent-demo's command line (DESIGN §9 — outside scripts rely on these flags).
+#include <tangent/mask.hpp>
+#include <tangent/result.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace demo {
+
+struct Options {
+    bool headless = false;      // forced by --headless, or chosen when no display exists
+    std::optional<int> frames;  // --frames N; headless default 120, windowed: until closed
+    int width = 1280;           // --size WxH
+    int height = 720;
+    std::string scene;  // --scene PATH.gltf|glb; empty = built-in three spheres
+    tangent::CapabilityMask
+        mask;                // --technique, --disable-ext, --max-gl-version, --max-texture-units
+    bool diffuse = true;     // --no-diffuse
+    bool specular = true;    // --no-specular
+    std::string screenshot;  // --screenshot PATH.png
+    std::string report;      // --report PATH.json
+    bool help = false;
+};
+
+// Parses argv[1..]; errors name the flag and the bad value. Flags may be given as "--flag value" or
+// "--flag=value".
+tangent::Result<Options> parse_options(const std::vector<std::string>& args);
+
+const char* usage();
+
+}  // namespace demo

@@ -1,0 +1,57 @@
+include(GoogleTest)
+
+# Unit tests: pure CPU, no GL context ("FooTest").
+add_executable(tangent-unit-tests
+    unit/capabilities_test.cpp
+    unit/mask_test.cpp
+    unit/tier_test.cpp
+    unit/demo_options_test.cpp
+    unit/mesh_test.cpp
+)
+target_link_libraries(tangent-unit-tests PRIVATE Tangent::engine tangent_demo_options
+                                                 GTest::gtest_main tangent_warnings)
+target_include_directories(tangent-unit-tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+gtest_discover_tests(tangent-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+if(NOT TANGENT_SANITIZE)
+    # GL tests: a headless EGL context on Mesa llvmpipe ("FooGLTest"). Never skipped: a missing
+    # context is a failure.
+    add_executable(tangent-gl-tests
+        gl/probe_gl_test.cpp
+        gl/preview_gl_test.cpp
+        gl/demo_gl_test.cpp
+    )
+    target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main PkgConfig::EPOXY
+                                                   nlohmann_json::nlohmann_json tangent_warnings)
+    target_compile_definitions(tangent-gl-tests PRIVATE
+        TANGENT_BIN_DIR="${TANGENT_BIN_DIR}" TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(tangent-gl-tests tangent-glinfo tangent-demo)
+    gtest_discover_tests(tangent-gl-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
+
+    # Window tests need an X server: ctest runs them inside xvfb-run.
+    add_executable(tangent-window-tests gl/window_gl_test.cpp)
+    target_link_libraries(tangent-window-tests PRIVATE Tangent::engine GTest::gtest_main
+                                                       tangent_warnings)
+    target_compile_definitions(tangent-window-tests PRIVATE TANGENT_BIN_DIR="${TANGENT_BIN_DIR}")
+    add_dependencies(tangent-window-tests tangent-demo)
+    find_program(XVFB_RUN xvfb-run REQUIRED)
+    add_test(NAME WindowGLTest COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+                                       $<TARGET_FILE:tangent-window-tests>)
+    set_tests_properties(WindowGLTest PROPERTIES LABELS gl TIMEOUT 120)
+
+    # Packaging: install into a scratch prefix, build a consumer with find_package(Tangent), run it.
+    add_test(NAME PackageConsumerGLTest
+             COMMAND ${CMAKE_COMMAND}
+                     -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+                     -DGENERATOR=${CMAKE_GENERATOR}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+    set_tests_properties(PackageConsumerGLTest PROPERTIES LABELS gl TIMEOUT 600)
+endif()
+
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+    add_test(NAME FormatTest COMMAND ${PROJECT_SOURCE_DIR}/tools/check-format)
+    set_tests_properties(FormatTest PROPERTIES LABELS unit)
+endif()

@@ -1,0 +1,110 @@
+#include "subprocess.hpp"
+
+#include <tangent/image.hpp>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kClean =
+    "-u TANGENT_DISABLE_EXTENSIONS -u TANGENT_MAX_GL_VERSION -u TANGENT_MAX_TEXTURE_UNITS "
+    "-u TANGENT_TECHNIQUE -u MESA_GL_VERSION_OVERRIDE -u MESA_EXTENSION_OVERRIDE ";
+
+fs::path scratch(const char* name) {
+    fs::path p = fs::temp_directory_path() / ("tangent-demo-test-" + std::to_string(getpid()));
+    fs::create_directories(p);
+    return p / name;
+}
+}  // namespace
+
+TEST(DemoGLTest, HeadlessRunWritesReportAndScreenshot) {
+    const fs::path png = scratch("shot.png"), json = scratch("report.json");
+    const auto r = testutil::run(kClean, testutil::bin("tangent-demo") +
+                                             " --headless --frames 5 --size 320x180 --screenshot " +
+                                             png.string() + " --report " + json.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("material 'bump_specular': perpixel: best tier available"),
+              std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("frame_ms median"), std::string::npos);
+
+    std::ifstream in(json);
+    const auto j = nlohmann::json::parse(in);
+    for (const char* key : {"gl", "capabilities", "materials", "frame_ms", "fps", "stats"}) {
+        EXPECT_TRUE(j.contains(key)) << key;
+    }
+    EXPECT_FALSE(j["gl"]["renderer"].get<std::string>().empty());
+    EXPECT_TRUE(j["capabilities"]["supported"].is_object());
+    EXPECT_TRUE(j["capabilities"]["active"].is_object());
+    ASSERT_EQ(j["materials"].size(), 3u);
+    EXPECT_EQ(j["frames"], 5);
+    EXPECT_GT(j["frame_ms"]["median"].get<double>(), 0.0);
+    EXPECT_GE(j["frame_ms"]["p95"].get<double>(), j["frame_ms"]["median"].get<double>());
+    EXPECT_TRUE(j["gl_errors"].empty());
+    for (const char* key : {"passes", "vertices_updated", "pairs_recomputed", "pairs_reused"}) {
+        EXPECT_TRUE(j["stats"].contains(key)) << key;
+    }
+
+    auto img = tangent::load_image8(png.string());
+    ASSERT_TRUE(img) << img.error();
+    EXPECT_EQ(img->width, 320);
+    EXPECT_EQ(img->height, 180);
+    int bright = 0;
+    for (int y = 0; y < img->height; ++y) {
+        for (int x = 0; x < img->width; ++x) {
+            bright += img->at(x, y)[0] > 60 ? 1 : 0;
+        }
+    }
+    EXPECT_GT(bright, 320 * 180 / 20) << "screenshot looks blank";
+}
+
+TEST(DemoGLTest, TechniqueAndMaskFlagsReachTheReport) {
+    const fs::path json = scratch("masked.json");
+    const auto r = testutil::run(
+        kClean, testutil::bin("tangent-demo") +
+                    " --headless --frames 2 --size 64x64 --max-gl-version 1.2 --disable-ext "
+                    "GL_ARB_texture_env_dot3,GL_ARB_shader_objects --report " +
+                    json.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(json);
+    const auto j = nlohmann::json::parse(in);
+    for (const auto& m : j["materials"]) {
+        EXPECT_EQ(m["technique"], "gouraud") << m.dump();
+        EXPECT_NE(m["reason"].get<std::string>().find("GL_ARB_texture_env_dot3"),
+                  std::string::npos);
+    }
+    EXPECT_TRUE(j["capabilities"]["supported"]["features"]["texture_env_dot3"].get<bool>());
+    EXPECT_FALSE(j["capabilities"]["active"]["features"]["texture_env_dot3"].get<bool>());
+}
+
+TEST(DemoGLTest, BadFlagsAndVariablesExitWithCode2) {
+    const std::string demo = testutil::bin("tangent-demo");
+    const auto f = testutil::run(kClean, demo + " --technique phong", true);
+    EXPECT_EQ(f.exit_code, 2);
+    EXPECT_NE(f.output.find("--technique"), std::string::npos) << f.output;
+    const auto e = testutil::run(kClean + "TANGENT_MAX_GL_VERSION=abc", demo + " --headless", true);
+    EXPECT_EQ(e.exit_code, 2);
+    EXPECT_NE(e.output.find("TANGENT_MAX_GL_VERSION"), std::string::npos) << e.output;
+    const auto h = testutil::run(kClean, demo + " --help");
+    EXPECT_EQ(h.exit_code, 0);
+    for (const char* flag : {"--headless", "--frames", "--size", "--scene", "--technique",
+                             "--disable-ext", "--max-gl-version", "--max-texture-units",
+                             "--no-diffuse", "--no-specular", "--screenshot", "--report"}) {
+        EXPECT_NE(h.output.find(flag), std::string::npos) << flag;
+    }
+}
+
+TEST(DemoGLTest, UnwritableScreenshotIsAnErrorNamingThePath) {
+    const auto r = testutil::run(kClean,
+                                 testutil::bin("tangent-demo") +
+                                     " --headless --frames 1 --size 32x32 --screenshot "
+                                     "/nonexistent-dir/x.png",
+                                 true);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.output.find("/nonexistent-dir/x.png"), std::string::npos) << r.output;
+}

@@ -1,0 +1,115 @@
+#include <tangent/capabilities.hpp>
+
+#include <gtest/gtest.h>
+
+using tangent::Capabilities;
+using tangent::ExtensionSet;
+using tangent::Feature;
+using tangent::GlVersion;
+
+TEST(CapabilitiesTest, ParsesRealVersionStrings) {
+    EXPECT_EQ(tangent::parse_gl_version("4.5 (Compatibility Profile) Mesa 22.3.6"),
+              (GlVersion{4, 5}));
+    EXPECT_EQ(tangent::parse_gl_version("1.2 Mesa 22.3.6"), (GlVersion{1, 2}));
+    EXPECT_EQ(tangent::parse_gl_version("2.1 NVIDIA 390.25"), (GlVersion{2, 1}));
+    EXPECT_EQ(tangent::parse_gl_version("1.4.0 - Build 8.14.10.1930"), (GlVersion{1, 4}));
+    EXPECT_EQ(tangent::parse_gl_version("3.3.0-NVIDIA"), (GlVersion{3, 3}));
+    EXPECT_EQ(tangent::parse_gl_version("10.12"), (GlVersion{10, 12}));
+}
+
+TEST(CapabilitiesTest, RejectsGarbageAndEsVersionStrings) {
+    EXPECT_FALSE(tangent::parse_gl_version(""));
+    EXPECT_FALSE(tangent::parse_gl_version("abc"));
+    EXPECT_FALSE(tangent::parse_gl_version("4"));
+    EXPECT_FALSE(tangent::parse_gl_version("4."));
+    EXPECT_FALSE(tangent::parse_gl_version(".5"));
+    EXPECT_FALSE(tangent::parse_gl_version("4.5x"));
+    EXPECT_FALSE(tangent::parse_gl_version("99999999999999.1"));
+    EXPECT_FALSE(tangent::parse_gl_version("OpenGL ES 3.2 Mesa 22.3.6"));
+}
+
+TEST(CapabilitiesTest, ParsesGlslVersions) {
+    EXPECT_EQ(tangent::parse_glsl_version("4.50"), (GlVersion{4, 50}));
+    EXPECT_EQ(tangent::parse_glsl_version("1.20 NVIDIA via Cg compiler"), (GlVersion{1, 20}));
+    EXPECT_FALSE(tangent::parse_glsl_version("OpenGL ES GLSL ES 3.20"));
+    EXPECT_FALSE(tangent::parse_glsl_version(""));
+}
+
+TEST(CapabilitiesTest, StrictVersionValueRejectsTrailingText) {
+    EXPECT_EQ(tangent::parse_version_value("1.2"), (GlVersion{1, 2}));
+    EXPECT_FALSE(tangent::parse_version_value("1.2 "));
+    EXPECT_FALSE(tangent::parse_version_value("1.2.3"));
+    EXPECT_FALSE(tangent::parse_version_value("-1.2"));
+    EXPECT_FALSE(tangent::parse_version_value("abc"));
+}
+
+TEST(CapabilitiesTest, ExtensionMatchingIsWholeToken) {
+    const ExtensionSet only_array =
+        ExtensionSet::from_string("GL_ARB_texture_cube_map_array GL_EXT_foo");
+    EXPECT_FALSE(only_array.has("GL_ARB_texture_cube_map"));
+    EXPECT_TRUE(only_array.has("GL_ARB_texture_cube_map_array"));
+    // A prefix of a listed name and a listed name's suffix are not matches either.
+    const ExtensionSet set = ExtensionSet::from_string("XGL_ARB_multitexture GL_ARB_multitextur");
+    EXPECT_FALSE(set.has("GL_ARB_multitexture"));
+}
+
+TEST(CapabilitiesTest, ExtensionAtStartAndEndOfString) {
+    const ExtensionSet set = ExtensionSet::from_string(
+        "GL_ARB_multitexture GL_EXT_bgra\tGL_EXT_abgr\n  GL_ARB_texture_env_dot3");
+    EXPECT_TRUE(set.has("GL_ARB_multitexture"));
+    EXPECT_TRUE(set.has("GL_ARB_texture_env_dot3"));
+    EXPECT_TRUE(set.has("GL_EXT_abgr"));
+    EXPECT_EQ(set.size(), 4u);
+    EXPECT_EQ(ExtensionSet::from_string("   ").size(), 0u);
+    EXPECT_EQ(ExtensionSet::from_string("GL_A GL_A").size(), 1u);
+}
+
+TEST(CapabilitiesTest, FeaturesFromCoreVersion) {
+    const Capabilities c =
+        tangent::capabilities_from_strings("v", "r", "1.3 Mesa", "", ExtensionSet{}, 4);
+    EXPECT_TRUE(c.has(Feature::Multitexture));
+    EXPECT_TRUE(c.has(Feature::TextureCubeMap));
+    EXPECT_TRUE(c.has(Feature::TextureEnvCombine));
+    EXPECT_TRUE(c.has(Feature::TextureEnvDot3));
+    EXPECT_FALSE(c.has(Feature::Glsl));
+    EXPECT_EQ(c.max_texture_units, 4);
+    EXPECT_NE(c.missing_reason(Feature::Glsl).find("GL_ARB_shader_objects"), std::string::npos);
+}
+
+TEST(CapabilitiesTest, FeaturesFromExtensionsOnOldVersion) {
+    const Capabilities c = tangent::capabilities_from_strings(
+        "v", "r", "1.2 Mesa 22.3.6", "",
+        ExtensionSet::from_string("GL_ARB_multitexture GL_ARB_texture_cube_map "
+                                  "GL_ARB_texture_env_combine"),
+        8);
+    EXPECT_TRUE(c.has(Feature::Multitexture));
+    EXPECT_TRUE(c.has(Feature::TextureCubeMap));
+    EXPECT_TRUE(c.has(Feature::TextureEnvCombine));
+    EXPECT_FALSE(c.has(Feature::TextureEnvDot3));
+    EXPECT_EQ(c.missing_reason(Feature::TextureEnvDot3),
+              "missing GL_ARB_texture_env_dot3 (GL 1.2 < 1.3)");
+}
+
+TEST(CapabilitiesTest, GlslNeedsTheWholeArbTrioBefore20) {
+    const auto two = tangent::capabilities_from_strings(
+        "v", "r", "1.5", "1.10",
+        ExtensionSet::from_string("GL_ARB_shader_objects GL_ARB_vertex_shader"), 2);
+    EXPECT_FALSE(two.has(Feature::Glsl));
+    EXPECT_EQ(two.glsl_version, (GlVersion{}));  // no GLSL means no GLSL version either
+    const auto three = tangent::capabilities_from_strings(
+        "v", "r", "1.5", "1.10",
+        ExtensionSet::from_string(
+            "GL_ARB_shader_objects GL_ARB_vertex_shader GL_ARB_fragment_shader"),
+        2);
+    EXPECT_TRUE(three.has(Feature::Glsl));
+    EXPECT_EQ(three.glsl_version, (GlVersion{1, 10}));
+}
+
+TEST(CapabilitiesTest, GarbageVersionGivesOnlyGl11Features) {
+    const auto c = tangent::capabilities_from_strings("v", "r", "garbage", "", ExtensionSet{}, 16);
+    EXPECT_EQ(c.gl_version, (GlVersion{}));
+    for (std::size_t i = 0; i < tangent::kFeatureCount; ++i) {
+        EXPECT_FALSE(c.has(static_cast<Feature>(i)));
+    }
+    EXPECT_EQ(c.max_texture_units, 1);  // no multitexture, one unit whatever the driver said
+}

@@ -1,0 +1,67 @@
+#include "demo_options.hpp"
+
+#include <gtest/gtest.h>
+
+namespace {
+tangent::Result<demo::Options> parse(std::vector<std::string> args) {
+    return demo::parse_options(args);
+}
+}  // namespace
+
+TEST(DemoOptionsTest, DefaultsMatchTheContract) {
+    auto o = parse({});
+    ASSERT_TRUE(o);
+    EXPECT_FALSE(o->headless);
+    EXPECT_FALSE(o->frames.has_value());
+    EXPECT_EQ(o->width, 1280);
+    EXPECT_EQ(o->height, 720);
+    EXPECT_TRUE(o->diffuse);
+    EXPECT_TRUE(o->specular);
+    EXPECT_TRUE(o->mask.empty());
+}
+
+TEST(DemoOptionsTest, EveryFlagParses) {
+    auto o = parse({"--headless", "--frames", "7", "--size=640x360", "--scene", "a/b.glb",
+                    "--technique", "dot3", "--disable-ext", "GL_ARB_texture_env_dot3,GL_EXT_x",
+                    "--max-gl-version", "1.3", "--max-texture-units=2", "--no-diffuse",
+                    "--no-specular", "--screenshot", "s.png", "--report", "r.json"});
+    ASSERT_TRUE(o) << o.error();
+    EXPECT_TRUE(o->headless);
+    EXPECT_EQ(o->frames, 7);
+    EXPECT_EQ(o->width, 640);
+    EXPECT_EQ(o->height, 360);
+    EXPECT_EQ(o->scene, "a/b.glb");
+    EXPECT_EQ(o->mask.technique, tangent::Tier::Dot3);
+    EXPECT_EQ(o->mask.disabled_extensions.size(), 2u);
+    EXPECT_EQ(o->mask.max_gl_version, (tangent::GlVersion{1, 3}));
+    EXPECT_EQ(o->mask.max_texture_units, 2);
+    EXPECT_FALSE(o->diffuse);
+    EXPECT_FALSE(o->specular);
+    EXPECT_EQ(o->screenshot, "s.png");
+    EXPECT_EQ(o->report, "r.json");
+}
+
+TEST(DemoOptionsTest, BadFlagsNameTheFlag) {
+    const std::vector<std::vector<std::string>> bad = {
+        {"--frames", "0"},
+        {"--frames", "-1"},
+        {"--frames"},
+        {"--size", "1280"},
+        {"--size", "0x10"},
+        {"--size", "12x34x5"},
+        {"--technique", "phong"},
+        {"--max-gl-version", "x"},
+        {"--max-texture-units", "-3"},
+        {"--disable-ext", "dot3"},
+        {"--scene", "a.obj"},
+        {"--headless=yes"},
+        {"--bogus"},
+        {"--screenshot="},
+    };
+    for (const auto& args : bad) {
+        auto o = parse(args);
+        ASSERT_FALSE(o) << args[0];
+        const std::string flag = args[0].substr(0, args[0].find('='));
+        EXPECT_NE(o.error().find(flag), std::string::npos) << o.error();
+    }
+}

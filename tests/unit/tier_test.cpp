@@ -1,0 +1,136 @@
+#include <tangent/mask.hpp>
+#include <tangent/tier.hpp>
+
+#include <gtest/gtest.h>
+
+using tangent::Capabilities;
+using tangent::CapabilityMask;
+using tangent::ExtensionSet;
+using tangent::MaterialNeeds;
+using tangent::Tier;
+
+namespace {
+
+const char* kAll =
+    "GL_ARB_multitexture GL_ARB_texture_cube_map GL_ARB_texture_env_combine "
+    "GL_ARB_texture_env_dot3 GL_ARB_shader_objects GL_ARB_vertex_shader GL_ARB_fragment_shader";
+
+Capabilities caps(const char* version, const char* exts, int units) {
+    return tangent::capabilities_from_strings("v", "r", version, "",
+                                              ExtensionSet::from_string(exts), units);
+}
+
+const MaterialNeeds kBumpSpec{true, true, true, true};
+
+}  // namespace
+
+TEST(TierChoiceTest, ParsesTechniqueNames) {
+    EXPECT_EQ(*tangent::parse_technique("perpixel", "x"), Tier::PerPixel);
+    EXPECT_EQ(*tangent::parse_technique("dot3", "x"), Tier::Dot3);
+    EXPECT_EQ(*tangent::parse_technique("gouraud", "x"), Tier::Gouraud);
+    EXPECT_FALSE(tangent::parse_technique("auto", "x")->has_value());
+    auto bad = tangent::parse_technique("DOT3", "--technique");
+    ASSERT_FALSE(bad);
+    EXPECT_EQ(bad.error(),
+              "--technique: unknown technique 'DOT3' (expected auto, perpixel, dot3 or gouraud)");
+}
+
+TEST(TierChoiceTest, FullDriverGetsPerPixel) {
+    const auto c = tangent::choose_tier(caps("4.5", kAll, 8), std::nullopt, kBumpSpec);
+    EXPECT_EQ(c.tier, Tier::PerPixel);
+    EXPECT_EQ(c.reason, "perpixel: best tier available");
+}
+
+TEST(TierChoiceTest, Gl13WithoutShadersGetsDot3ByCoreVersion) {
+    const auto c = tangent::choose_tier(caps("1.3", "", 2), std::nullopt, kBumpSpec);
+    EXPECT_EQ(c.tier, Tier::Dot3);
+    EXPECT_EQ(c.reason.rfind("perpixel unavailable (no GLSL: missing GL_ARB_shader_objects", 0), 0u)
+        << c.reason;
+    EXPECT_NE(c.reason.find("-> dot3"), std::string::npos);
+}
+
+TEST(TierChoiceTest, MissingDot3FallsToGouraudAndSaysWhy) {
+    const auto c = tangent::choose_tier(
+        caps("1.2", "GL_ARB_multitexture GL_ARB_texture_cube_map GL_ARB_texture_env_combine", 4),
+        std::nullopt, kBumpSpec);
+    EXPECT_EQ(c.tier, Tier::Gouraud);
+    EXPECT_NE(c.reason.find("dot3 unavailable (missing GL_ARB_texture_env_dot3 (GL 1.2 < 1.3)) -> "
+                            "gouraud"),
+              std::string::npos)
+        << c.reason;
+    EXPECT_EQ(
+        tangent::describe_choice("brick", c).rfind("material 'brick': perpixel unavailable", 0),
+        0u);
+}
+
+TEST(TierChoiceTest, ForcedTierCapsButNeverRaises) {
+    const Capabilities full = caps("4.5", kAll, 8);
+    EXPECT_EQ(tangent::choose_tier(full, Tier::Dot3, kBumpSpec).tier, Tier::Dot3);
+    EXPECT_EQ(tangent::choose_tier(full, Tier::Dot3, kBumpSpec).reason, "dot3: forced by mask");
+    EXPECT_EQ(tangent::choose_tier(full, Tier::Gouraud, kBumpSpec).tier, Tier::Gouraud);
+    const Capabilities old = caps("1.1", "", 1);
+    const auto c = tangent::choose_tier(old, Tier::PerPixel, kBumpSpec);
+    EXPECT_EQ(c.tier, Tier::Gouraud);
+    EXPECT_EQ(c.reason.rfind("forced perpixel: perpixel unavailable", 0), 0u) << c.reason;
+}
+
+TEST(TierChoiceTest, OneTextureUnitRulesOutDot3) {
+    CapabilityMask m;
+    m.max_texture_units = 1;
+    const Capabilities a = tangent::apply_mask(caps("1.3", "", 4), m);
+    const auto c = tangent::choose_tier(a, std::nullopt, kBumpSpec);
+    EXPECT_EQ(c.tier, Tier::Gouraud);
+    EXPECT_NE(c.reason.find("dot3 unavailable (needs 2 texture units, 1 active)"),
+              std::string::npos)
+        << c.reason;
+}
+
+TEST(TierChoiceTest, PerPixelUnitNeedsFollowTheMaterial) {
+    CapabilityMask m;
+    m.max_texture_units = 1;
+    const Capabilities a = tangent::apply_mask(caps("2.1", "", 8), m);
+    // Normal map + diffuse texture need two units.
+    EXPECT_EQ(tangent::choose_tier(a, std::nullopt, kBumpSpec).tier, Tier::Gouraud);
+    // A textured material without bump needs one.
+    EXPECT_EQ(tangent::choose_tier(a, std::nullopt, {true, false, false, true}).tier,
+              Tier::PerPixel);
+}
+
+// The whole matrix: every combination of the five features' extensions on a 1.2 driver, each unit
+// count, each forced tier. The choice must be the best tier whose requirements all hold.
+TEST(TierChoiceTest, MatrixMatchesRequirements) {
+    const char* names[] = {"GL_ARB_multitexture", "GL_ARB_texture_cube_map",
+                           "GL_ARB_texture_env_combine", "GL_ARB_texture_env_dot3",
+                           "GL_ARB_shader_objects GL_ARB_vertex_shader GL_ARB_fragment_shader"};
+    int checked = 0;
+    for (int bits = 0; bits < 32; ++bits) {
+        std::string exts;
+        for (int i = 0; i < 5; ++i) {
+            if (bits & (1 << i)) {
+                exts += std::string(names[i]) + " ";
+            }
+        }
+        for (int units : {1, 2, 4}) {
+            const Capabilities c = caps("1.2", exts.c_str(), units);
+            const int eff_units = (bits & 1) ? units : 1;
+            const bool dot3_ok = (bits & 15) == 15 && eff_units >= 2;
+            const bool pp_ok = (bits & 16) && eff_units >= 2;  // bump + diffuse texture
+            for (std::optional<Tier> forced :
+                 {std::optional<Tier>{}, std::optional<Tier>{Tier::PerPixel},
+                  std::optional<Tier>{Tier::Dot3}, std::optional<Tier>{Tier::Gouraud}}) {
+                const Tier cap = forced.value_or(Tier::PerPixel);
+                Tier want = Tier::Gouraud;
+                if (cap >= Tier::PerPixel && pp_ok) {
+                    want = Tier::PerPixel;
+                } else if (cap >= Tier::Dot3 && dot3_ok) {
+                    want = Tier::Dot3;
+                }
+                const auto got = tangent::choose_tier(c, forced, kBumpSpec);
+                EXPECT_EQ(got.tier, want) << "exts=" << exts << " units=" << units;
+                EXPECT_FALSE(got.reason.empty());
+                ++checked;
+            }
+        }
+    }
+    EXPECT_EQ(checked, 32 * 3 * 4);
+}
