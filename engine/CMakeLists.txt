@@ -6,7 +6,11 @@ add_library(tangent_engine STATIC
     src/core/tier.cpp
     src/gl/gl_util.cpp
     src/gl/headless_context.cpp
+    src/core/light_vectors.cpp
+    src/core/light_vectors_kernel.cpp
+    src/core/lighting.cpp
     src/core/mesh_shapes.cpp
+    src/core/tangent_frames.cpp
     src/gl/preview.cpp
     src/gl/window.cpp
     src/io/image_io.cpp
@@ -38,3 +42,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/TangentConfigVersio
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/TangentConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/TangentConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Tangent)
+
+# The light-vector kernel's hot loop (and nothing else) is built with -ffast-math: see the file's
+# header for why and what it assumes. Linking does not use it, so no FTZ/DAZ start-up code is added.
+set_source_files_properties(src/core/light_vectors_kernel.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")

@@ -1,2 +1,5 @@
 add_executable(tangent-glinfo glinfo.cpp)
 target_link_libraries(tangent-glinfo PRIVATE Tangent::engine nlohmann_json::nlohmann_json tangent_warnings)
+
+add_executable(tangent-bench bench.cpp)
+target_link_libraries(tangent-bench PRIVATE Tangent::engine benchmark::benchmark tangent_warnings)

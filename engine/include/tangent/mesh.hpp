@@ -7,8 +7,13 @@
 
 namespace tangent {
 
-// Attributes are separate arrays (one per attribute), the layout the light-vector kernel streams.
-// tangents[i].w is the glTF handedness: bitangent = cross(normal, tangent.xyz) * w, w = +1 or -1.
+// Attributes are separate arrays (one per attribute); the light-vector kernel streams a
+// structure-of-arrays copy of them (tangent/light_vectors.hpp).
+//
+// Conventions (glTF 2.0): UV (0,0) is the image's top-left texel, u to the right, v downwards.
+// tangents[i].xyz = T = dP/du (projected perpendicular to N, unit); tangents[i].w = ±1 and the
+// bitangent is B = cross(N, T) * w, which points along -dP/dv: towards the image's top, the axis an
+// OpenGL-convention (green-up) normal map's green channel measures.
 struct Mesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;

@@ -1,0 +1,88 @@
+#include <tangent/lighting.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace tangent {
+namespace {
+
+bool finite3(glm::dvec3 v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// Unit vector or zero; never NaN. Scales first so huge and tiny inputs do not over/underflow.
+glm::dvec3 unit_or_zero(glm::dvec3 v) {
+    if (!finite3(v)) {
+        return glm::dvec3(0.0);
+    }
+    const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    if (!(m > 0.0)) {
+        return glm::dvec3(0.0);
+    }
+    const glm::dvec3 s = v / m;
+    return s / glm::length(s);
+}
+
+}  // namespace
+
+double sanitize_shininess(double m) {
+    if (!(m > 0.0)) {
+        return 0.0;  // NaN, negative, zero
+    }
+    return std::min(m, kMaxShininess);
+}
+
+glm::dvec3 half_vector(glm::dvec3 to_light, glm::dvec3 to_eye) {
+    const glm::dvec3 l = unit_or_zero(to_light), v = unit_or_zero(to_eye);
+    if (l == glm::dvec3(0.0) || v == glm::dvec3(0.0)) {
+        return glm::dvec3(0.0);
+    }
+    const glm::dvec3 h = l + v;
+    // |l + v| is 2 cos(angle/2): below 1e-12 the direction is rounding noise.
+    if (glm::length(h) < 1e-12) {
+        return glm::dvec3(0.0);
+    }
+    return unit_or_zero(h);
+}
+
+LightingTerms blinn_phong(glm::dvec3 n, glm::dvec3 ng, glm::dvec3 to_light, glm::dvec3 to_eye,
+                          double shininess) {
+    LightingTerms out;
+    const glm::dvec3 l = unit_or_zero(to_light);
+    glm::dvec3 g = unit_or_zero(ng);
+    glm::dvec3 s = unit_or_zero(n);
+    if (s == glm::dvec3(0.0)) {
+        s = g;
+    }
+    if (l == glm::dvec3(0.0) || s == glm::dvec3(0.0)) {
+        return out;
+    }
+    if (g != glm::dvec3(0.0) && glm::dot(g, l) <= 0.0) {
+        return out;  // the geometric surface faces away: self-shadowed
+    }
+    const double ndl = glm::dot(s, l);
+    if (!(ndl > 0.0)) {
+        return out;
+    }
+    out.diffuse = std::min(ndl, 1.0);
+    const glm::dvec3 h = half_vector(to_light, to_eye);
+    if (h == glm::dvec3(0.0)) {
+        return out;
+    }
+    const double ndh = std::clamp(glm::dot(s, h), 0.0, 1.0);
+    if (!(ndh > 0.0)) {
+        return out;  // 0^m = 0, including m = 0
+    }
+    const double m = sanitize_shininess(shininess);
+    out.specular = m == 0.0 ? 1.0 : std::pow(ndh, m);
+    out.specular = std::clamp(out.specular, 0.0, 1.0);
+    return out;
+}
+
+glm::dvec3 perturbed_normal(glm::dvec3 pu, glm::dvec3 pv, double bu, double bv) {
+    const glm::dvec3 big_n = glm::cross(pu, pv);
+    const glm::dvec3 n = unit_or_zero(big_n);
+    return big_n + bu * glm::cross(pu, n) + bv * glm::cross(n, pv);
+}
+
+}  // namespace tangent
