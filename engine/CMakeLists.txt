@@ -11,10 +11,13 @@ add_library(tangent_engine STATIC
     src/core/lighting.cpp
     src/core/mesh_shapes.cpp
     src/core/tangent_frames.cpp
+    src/core/texture_math.cpp
+    src/core/transform.cpp
     src/gl/preview.cpp
     src/gl/window.cpp
     src/io/image_io.cpp
     src/io/report.cpp
+    src/io/texture_io.cpp
 )
 add_library(Tangent::engine ALIAS tangent_engine)
 set_target_properties(tangent_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME tangent

@@ -7,8 +7,14 @@ add_executable(tangent-unit-tests
     unit/tier_test.cpp
     unit/demo_options_test.cpp
     unit/mesh_test.cpp
+    unit/tangent_frames_test.cpp
+    unit/lighting_test.cpp
+    unit/light_vectors_test.cpp
+    unit/texture_math_test.cpp
+    unit/transform_test.cpp
+    unit/property_test.cpp
 )
-target_link_libraries(tangent-unit-tests PRIVATE Tangent::engine tangent_demo_options
+target_link_libraries(tangent-unit-tests PRIVATE Tangent::engine tangent_demo_options PkgConfig::OIIO
                                                  GTest::gtest_main tangent_warnings)
 target_include_directories(tangent-unit-tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 gtest_discover_tests(tangent-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

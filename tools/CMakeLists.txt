@@ -3,3 +3,8 @@ target_link_libraries(tangent-glinfo PRIVATE Tangent::engine nlohmann_json::nloh
 
 add_executable(tangent-bench bench.cpp)
 target_link_libraries(tangent-bench PRIVATE Tangent::engine benchmark::benchmark tangent_warnings)
+
+add_executable(tangent-normalmap normalmap.cpp)
+target_link_libraries(tangent-normalmap PRIVATE Tangent::engine tangent_warnings)
+add_executable(tangent-cubemap cubemap.cpp)
+target_link_libraries(tangent-cubemap PRIVATE Tangent::engine tangent_warnings)

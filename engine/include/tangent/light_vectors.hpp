@@ -92,7 +92,9 @@ class WorkerPool {
     bool stop_ = false;
 };
 
-// compute_light_vectors split into about equal vertex counts over `pool`; identical results.
+// compute_light_vectors split into about equal vertex counts over `pool`. L is bit-identical to the
+// serial call; H agrees to within the kernel tolerance (a vertex may move between the vectorized
+// body and the scalar remainder, which compute 1/|v| differently in the last bits).
 void compute_light_vectors_parallel(WorkerPool& pool, const LightingStreams& s,
                                     const LightVectorRequest& request,
                                     std::span<const VertexRange> ranges, float* out_l,

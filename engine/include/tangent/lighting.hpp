@@ -21,6 +21,9 @@ inline constexpr double kMaxShininess = 1e30;
 // Clamps an exponent per the conventions above.
 double sanitize_shininess(double m);
 
+// max(N.H, 0)^m under the conventions above (N.H clamped to [0, 1], 0^m = 0 for every m).
+double specular_power(double n_dot_h, double shininess);
+
 struct LightingTerms {
     double diffuse = 0.0;   // max(N.L, 0), to be multiplied by diffuse material x light colour
     double specular = 0.0;  // max(N.H, 0)^m, to be multiplied by specular material x light colour
@@ -35,8 +38,10 @@ LightingTerms blinn_phong(glm::dvec3 n, glm::dvec3 ng, glm::dvec3 to_light, glm:
 glm::dvec3 half_vector(glm::dvec3 to_light, glm::dvec3 to_eye);
 
 // Paper eq. 2: the normal of P + b n for a parametric surface with partial derivatives pu, pv and
-// bump derivatives bu, bv: N' = N + bu (Pu x n) + bv (n x Pv), N = Pu x Pv, n = N / |N|. Not
-// normalized.
+// bump derivatives bu, bv, N = Pu x Pv, n = N / |N|. Expanding (Pu + bu n) x (Pv + bv n) gives
+// N' = N + bu (n x Pv) + bv (Pu x n); the paper prints the subscripts the other way round
+// (bu (Pu x n) + bv (n x Pv)), which tilts the normal the wrong way. We implement the expansion; a
+// test checks it against the exact normal of the displaced surface. Not normalized.
 glm::dvec3 perturbed_normal(glm::dvec3 pu, glm::dvec3 pv, double bu, double bv);
 
 // A double-sided material seen from behind shades with the reversed normals.

@@ -25,11 +25,20 @@ struct Mesh {
     std::size_t triangle_count() const { return indices.size() / 3; }
 };
 
-// UV sphere centred at the origin. `segments` around the equator (>= 3), `rings` pole to pole (>=
-// 2). u runs with longitude (0 at +X, increasing towards -Z ... so that T = dP/du points east), v
-// from the north pole (v = 0) to the south pole (v = 1). Normals and tangents are analytic; the
-// seam column is duplicated so UVs stay continuous, and pole vertices get a tangent along their
-// column's longitude.
+// UV sphere centred at the origin: P(u,v) = r (sinθ cosφ, cosθ, -sinθ sinφ) with φ = 2πu, θ = πv,
+// so v = 0 is the north pole (+Y, the image's top row) and T = dP/du points east. `segments` around
+// the equator (>= 3), `rings` pole to pole (>= 2). Normals and tangents are analytic (w = +1); the
+// seam column is duplicated so UVs stay continuous; pole vertices take their column's tangent.
 Mesh make_uv_sphere(float radius, int segments, int rings);
+
+// Torus around +Y: major radius R, minor radius r; u along the major circle, v around the tube.
+Mesh make_torus(float major_radius, float minor_radius, int segments, int sides);
+
+// Square in the XY plane facing +Z, side `size`, `divisions` quads per side (>= 1). u = +X, v = -Y.
+Mesh make_plane(float size, int divisions);
+
+// Axis-aligned cube of side `size`: 24 vertices (4 per face, flat normals), each face's UVs span
+// [0,1]^2 upright when the face is viewed from outside with +Y (or -Z for the top/bottom) up.
+Mesh make_cube(float size);
 
 }  // namespace tangent

@@ -32,6 +32,15 @@ double sanitize_shininess(double m) {
     return std::min(m, kMaxShininess);
 }
 
+double specular_power(double n_dot_h, double shininess) {
+    const double ndh = std::isnan(n_dot_h) ? 0.0 : std::clamp(n_dot_h, 0.0, 1.0);
+    if (!(ndh > 0.0)) {
+        return 0.0;  // 0^m = 0, including m = 0
+    }
+    const double m = sanitize_shininess(shininess);
+    return m == 0.0 ? 1.0 : std::clamp(std::pow(ndh, m), 0.0, 1.0);
+}
+
 glm::dvec3 half_vector(glm::dvec3 to_light, glm::dvec3 to_eye) {
     const glm::dvec3 l = unit_or_zero(to_light), v = unit_or_zero(to_eye);
     if (l == glm::dvec3(0.0) || v == glm::dvec3(0.0)) {
@@ -69,20 +78,14 @@ LightingTerms blinn_phong(glm::dvec3 n, glm::dvec3 ng, glm::dvec3 to_light, glm:
     if (h == glm::dvec3(0.0)) {
         return out;
     }
-    const double ndh = std::clamp(glm::dot(s, h), 0.0, 1.0);
-    if (!(ndh > 0.0)) {
-        return out;  // 0^m = 0, including m = 0
-    }
-    const double m = sanitize_shininess(shininess);
-    out.specular = m == 0.0 ? 1.0 : std::pow(ndh, m);
-    out.specular = std::clamp(out.specular, 0.0, 1.0);
+    out.specular = specular_power(glm::dot(s, h), shininess);
     return out;
 }
 
 glm::dvec3 perturbed_normal(glm::dvec3 pu, glm::dvec3 pv, double bu, double bv) {
     const glm::dvec3 big_n = glm::cross(pu, pv);
     const glm::dvec3 n = unit_or_zero(big_n);
-    return big_n + bu * glm::cross(pu, n) + bv * glm::cross(n, pv);
+    return big_n + bu * glm::cross(n, pv) + bv * glm::cross(pu, n);
 }
 
 }  // namespace tangent

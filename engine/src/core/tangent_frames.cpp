@@ -34,6 +34,22 @@ glm::vec3 safe_normal(glm::vec3 n) {
     return glm::vec3(d / len);
 }
 
+// t made perpendicular to n and unit, or false when t is (numerically) parallel to n. Two
+// Gram-Schmidt passes: when t is almost along n the first leaves a residue of about
+// |t| (1 - |n|^2) along n, far above float rounding of the result.
+bool perpendicular_unit(glm::vec3 n, glm::dvec3 t, double min_rel, glm::vec3& out) {
+    const glm::dvec3 nd = glm::normalize(dvec(n));
+    const double tlen = glm::length(t);
+    glm::dvec3 tp = t - nd * glm::dot(nd, t);
+    tp -= nd * glm::dot(nd, tp);
+    const double len = glm::length(tp);
+    if (!(len > min_rel * tlen) || !(len > 0.0) || !std::isfinite(len)) {
+        return false;
+    }
+    out = glm::vec3(tp / len);
+    return true;
+}
+
 struct Corner {
     std::uint32_t triangle;
     std::uint8_t slot;   // 0..2 inside the triangle
@@ -156,14 +172,13 @@ TangentReport generate_tangents(Mesh& m) {
         }
         const glm::vec3 n = m.normals[v];
         auto finish = [&](int g) {
-            glm::dvec3 t = sum[g] - dvec(n) * glm::dot(dvec(n), sum[g]);
-            const double len = glm::length(t);
-            if (!(len > 1e-12) || !std::isfinite(len)) {
+            glm::vec3 t;
+            if (!(glm::length(sum[g]) > 1e-12) || !perpendicular_unit(n, sum[g], 1e-9, t)) {
                 // Opposing contributions cancelled, or nothing usable: any frame around N.
                 ++rep.fallback_frames;
-                return glm::vec4(any_perpendicular(n), g == 0 ? 1.0f : -1.0f);
+                t = any_perpendicular(n);
             }
-            return glm::vec4(glm::vec3(t / len), g == 0 ? 1.0f : -1.0f);
+            return glm::vec4(t, g == 0 ? 1.0f : -1.0f);
         };
         if (count[0] == 0 && count[1] == 0) {
             tangents[v] = glm::vec4(any_perpendicular(n), 1.0f);
@@ -276,20 +291,10 @@ std::size_t sanitize_frames(Mesh& m) {
         const float w = sanitize_handedness(t.w);
         fixed |= w != t.w;
         const glm::vec3 txyz(t);
-        glm::dvec3 tp(0.0);
-        double len = 0.0;
-        if (finite3(txyz)) {
-            const glm::dvec3 td = dvec(txyz), nd = dvec(n);
-            tp = td - nd * glm::dot(nd, td);
-            len = glm::length(tp);
-            // Parallel to N (or zero): the projection keeps almost nothing of the input.
-            if (!(len > 1e-6 * glm::length(td))) {
-                len = 0.0;
-            }
-        }
-        if (len > 0.0 && std::isfinite(len)) {
-            const glm::vec3 unit(tp / len);
-            fixed |= glm::length(unit - glm::normalize(txyz)) > 1e-3f;
+        glm::vec3 unit;
+        // Parallel to N (or zero): the projection keeps almost nothing of the input.
+        if (finite3(txyz) && perpendicular_unit(n, dvec(txyz), 1e-6, unit)) {
+            fixed |= glm::length(glm::dvec3(unit) - glm::normalize(dvec(txyz))) > 1e-3;
             t = glm::vec4(unit, w);
         } else {
             t = glm::vec4(any_perpendicular(n), w);

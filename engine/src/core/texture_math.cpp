@@ -1,0 +1,235 @@
+#include <tangent/texture_math.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace tangent {
+namespace {
+
+int wrap_or_clamp(int i, int n, EdgeMode edge) {
+    if (edge == EdgeMode::Clamp) {
+        return std::clamp(i, 0, n - 1);
+    }
+    const int m = i % n;
+    return m < 0 ? m + n : m;
+}
+
+glm::vec3 unit_or_flat(glm::dvec3 v) {
+    const double len = glm::length(v);
+    if (!(len > 1e-12) || !std::isfinite(len)) {
+        return {0.0f, 0.0f, 1.0f};
+    }
+    return glm::vec3(v / len);
+}
+
+}  // namespace
+
+NormalField height_to_normals(const HeightField& h, const NormalMapDesc& d) {
+    NormalField out;
+    out.width = h.width;
+    out.height = h.height;
+    if (h.width < 1 || h.height < 1 || h.values.size() != std::size_t(h.width) * h.height) {
+        out.width = out.height = 0;
+        return out;
+    }
+    out.normals.resize(h.values.size());
+    auto H = [&](int x, int y) -> double {
+        return h.at(wrap_or_clamp(x, h.width, d.edge), wrap_or_clamp(y, h.height, d.edge));
+    };
+    for (int y = 0; y < h.height; ++y) {
+        for (int x = 0; x < h.width; ++x) {
+            double dx = 0.0, drow = 0.0;  // d height / d x (right), d height / d row (down)
+            if (d.kernel == HeightKernel::Central) {
+                dx = (H(x + 1, y) - H(x - 1, y)) * 0.5;
+                drow = (H(x, y + 1) - H(x, y - 1)) * 0.5;
+            } else {
+                dx = ((H(x + 1, y - 1) + 2.0 * H(x + 1, y) + H(x + 1, y + 1)) -
+                      (H(x - 1, y - 1) + 2.0 * H(x - 1, y) + H(x - 1, y + 1))) /
+                     8.0;
+                drow = ((H(x - 1, y + 1) + 2.0 * H(x, y + 1) + H(x + 1, y + 1)) -
+                        (H(x - 1, y - 1) + 2.0 * H(x, y - 1) + H(x + 1, y - 1))) /
+                       8.0;
+            }
+            const double dup = -drow;  // image up is decreasing row
+            const double s = d.strength;
+            double ny = -s * dup;
+            if (d.green == GreenAxis::Down) {
+                ny = -ny;
+            }
+            out.normals[std::size_t(y) * h.width + x] = unit_or_flat({-s * dx, ny, 1.0});
+        }
+    }
+    return out;
+}
+
+std::uint8_t encode_snorm8(float v, SnormCentre centre) {
+    if (!std::isfinite(v)) {
+        v = 0.0f;
+    }
+    v = std::clamp(v, -1.0f, 1.0f);
+    if (centre == SnormCentre::Centre128) {
+        return std::uint8_t(128 + int(std::lround(127.0f * v)));
+    }
+    return std::uint8_t(std::clamp(int(std::lround(127.5f * v + 127.5f)), 0, 255));
+}
+
+float decode_snorm8(std::uint8_t c, SnormCentre centre) {
+    if (centre == SnormCentre::Centre128) {
+        return std::max(-1.0f, (float(c) - 128.0f) / 127.0f);
+    }
+    return (float(c) - 127.5f) / 127.5f;
+}
+
+Image8 encode_normal_map(const NormalField& f, SnormCentre centre) {
+    Image8 img;
+    img.width = f.width;
+    img.height = f.height;
+    img.channels = 3;
+    img.pixels.resize(std::size_t(f.width) * f.height * 3);
+    for (std::size_t i = 0; i < f.normals.size(); ++i) {
+        for (int c = 0; c < 3; ++c) {
+            img.pixels[3 * i + c] = encode_snorm8(f.normals[i][c], centre);
+        }
+    }
+    return img;
+}
+
+NormalField decode_normal_map(const Image8& img, float scale, SnormCentre centre) {
+    NormalField f;
+    if (img.channels < 3) {
+        return f;
+    }
+    f.width = img.width;
+    f.height = img.height;
+    f.normals.resize(std::size_t(img.width) * img.height);
+    const double s = std::isfinite(scale) ? scale : 1.0;
+    for (std::size_t i = 0; i < f.normals.size(); ++i) {
+        const std::uint8_t* p = img.pixels.data() + i * img.channels;
+        const glm::dvec3 v(decode_snorm8(p[0], centre) * s, decode_snorm8(p[1], centre) * s,
+                           decode_snorm8(p[2], centre));
+        f.normals[i] = unit_or_flat(v);
+    }
+    return f;
+}
+
+std::vector<NormalField> normal_mip_chain(const NormalField& level0, bool keep_length) {
+    std::vector<NormalField> chain{level0};
+    while (chain.back().width > 1 || chain.back().height > 1) {
+        const NormalField& src = chain.back();
+        NormalField dst;
+        dst.width = std::max(1, src.width / 2);
+        dst.height = std::max(1, src.height / 2);
+        dst.normals.resize(std::size_t(dst.width) * dst.height);
+        for (int y = 0; y < dst.height; ++y) {
+            for (int x = 0; x < dst.width; ++x) {
+                glm::dvec3 sum(0.0);
+                for (int dy = 0; dy < 2; ++dy) {
+                    for (int dx = 0; dx < 2; ++dx) {
+                        const int sx = std::min(2 * x + dx, src.width - 1);
+                        const int sy = std::min(2 * y + dy, src.height - 1);
+                        sum += glm::dvec3(src.at(sx, sy));
+                    }
+                }
+                const glm::dvec3 avg = sum * 0.25;
+                const double len = glm::length(avg);
+                glm::vec3 n = unit_or_flat(avg);
+                if (keep_length && len > 1e-12) {
+                    n *= float(std::min(len, 1.0));
+                }
+                dst.normals[std::size_t(y) * dst.width + x] = n;
+            }
+        }
+        chain.push_back(std::move(dst));
+    }
+    return chain;
+}
+
+CubeCoord cube_coord(glm::dvec3 d) {
+    const double ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
+    CubeCoord c;
+    double sc = 0.0, tc = 0.0, ma = 1.0;
+    if (ax >= ay && ax >= az) {
+        ma = ax;
+        c.face = d.x >= 0.0 ? 0 : 1;
+        sc = d.x >= 0.0 ? -d.z : d.z;
+        tc = -d.y;
+    } else if (ay >= az) {
+        ma = ay;
+        c.face = d.y >= 0.0 ? 2 : 3;
+        sc = d.x;
+        tc = d.y >= 0.0 ? d.z : -d.z;
+    } else {
+        ma = az;
+        c.face = d.z >= 0.0 ? 4 : 5;
+        sc = d.z >= 0.0 ? d.x : -d.x;
+        tc = -d.y;
+    }
+    if (!(ma > 0.0) || !std::isfinite(ma)) {
+        return {0, 0.5, 0.5};
+    }
+    c.s = std::clamp((sc / ma + 1.0) * 0.5, 0.0, 1.0);
+    c.t = std::clamp((tc / ma + 1.0) * 0.5, 0.0, 1.0);
+    return c;
+}
+
+glm::dvec3 cube_texel_direction(int face, int i, int j, int size) {
+    const double sc = 2.0 * (i + 0.5) / size - 1.0;
+    const double tc = 2.0 * (j + 0.5) / size - 1.0;
+    switch (face) {
+        case 0:
+            return {1.0, -tc, -sc};
+        case 1:
+            return {-1.0, -tc, sc};
+        case 2:
+            return {sc, 1.0, tc};
+        case 3:
+            return {sc, -1.0, -tc};
+        case 4:
+            return {sc, -tc, 1.0};
+        default:
+            return {-sc, -tc, -1.0};
+    }
+}
+
+CubeMap make_normalization_cubemap(int size, SnormCentre centre) {
+    CubeMap cube;
+    cube.size = std::max(1, size);
+    for (int f = 0; f < 6; ++f) {
+        Image8& img = cube.faces[f];
+        img.width = img.height = cube.size;
+        img.channels = 3;
+        img.pixels.resize(std::size_t(cube.size) * cube.size * 3);
+        for (int j = 0; j < cube.size; ++j) {
+            for (int i = 0; i < cube.size; ++i) {
+                const glm::dvec3 n = glm::normalize(cube_texel_direction(f, i, j, cube.size));
+                std::uint8_t* p = img.at(i, j);
+                for (int c = 0; c < 3; ++c) {
+                    p[c] = encode_snorm8(float(n[c]), centre);
+                }
+            }
+        }
+    }
+    return cube;
+}
+
+glm::vec3 sample_cubemap_nearest(const CubeMap& cube, glm::dvec3 direction, SnormCentre centre) {
+    const CubeCoord c = cube_coord(direction);
+    const int i = std::clamp(int(c.s * cube.size), 0, cube.size - 1);
+    const int j = std::clamp(int(c.t * cube.size), 0, cube.size - 1);
+    const std::uint8_t* p = cube.faces[c.face].at(i, j);
+    return {decode_snorm8(p[0], centre), decode_snorm8(p[1], centre), decode_snorm8(p[2], centre)};
+}
+
+float dot3_combine(const std::uint8_t a[3], const std::uint8_t b[3]) {
+    // Exact in integers: 4 sum((a - 127.5)(b - 127.5)) / 255^2 = sum((2a - 255)(2b - 255)) / 255^2.
+    int sum = 0;
+    for (int c = 0; c < 3; ++c) {
+        sum += (2 * int(a[c]) - 255) * (2 * int(b[c]) - 255);
+    }
+    if (sum <= 0) {
+        return 0.0f;
+    }
+    return std::min(1.0f, float(sum) / (255.0f * 255.0f));
+}
+
+}  // namespace tangent

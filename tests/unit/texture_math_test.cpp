@@ -1,0 +1,262 @@
+#include <tangent/texture_io.hpp>
+#include <tangent/texture_math.hpp>
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+using tangent::SnormCentre;
+
+namespace {
+
+double angle_deg(glm::dvec3 a, glm::dvec3 b) {
+    return glm::degrees(
+        std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0)));
+}
+
+tangent::HeightField field(int w, int h, auto fn) {
+    tangent::HeightField f;
+    f.width = w;
+    f.height = h;
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            f.values.push_back(float(fn(x, y)));
+        }
+    }
+    return f;
+}
+
+}  // namespace
+
+TEST(TextureMathTest, Centre128EncodingDecodesFlatExactly) {
+    EXPECT_EQ(tangent::encode_snorm8(0.0f, SnormCentre::Centre128), 128);
+    EXPECT_EQ(tangent::encode_snorm8(1.0f, SnormCentre::Centre128), 255);
+    EXPECT_EQ(tangent::encode_snorm8(-1.0f, SnormCentre::Centre128), 1);
+    EXPECT_EQ(tangent::decode_snorm8(128, SnormCentre::Centre128), 0.0f);
+    EXPECT_EQ(tangent::decode_snorm8(255, SnormCentre::Centre128), 1.0f);
+    EXPECT_EQ(tangent::decode_snorm8(0, SnormCentre::Centre128), -1.0f);  // clamped
+    for (int c = 1; c < 256; ++c) {  // every code survives a round trip
+        const float v = tangent::decode_snorm8(std::uint8_t(c), SnormCentre::Centre128);
+        EXPECT_EQ(tangent::encode_snorm8(v, SnormCentre::Centre128), c);
+    }
+    tangent::NormalField flat{4, 4, std::vector<glm::vec3>(16, glm::vec3(0, 0, 1))};
+    const tangent::Image8 img = tangent::encode_normal_map(flat);
+    EXPECT_EQ(img.at(2, 2)[0], 128);
+    EXPECT_EQ(img.at(2, 2)[1], 128);
+    EXPECT_EQ(img.at(2, 2)[2], 255);
+    const tangent::NormalField back = tangent::decode_normal_map(img);
+    EXPECT_EQ(back.at(1, 3), glm::vec3(0, 0, 1));
+}
+
+TEST(TextureMathTest, Centre127_5EncodingIsTheDot3HardwareDecode) {
+    for (int i = 0; i <= 2000; ++i) {
+        const float v = -1.0f + i * 0.001f;
+        const std::uint8_t c = tangent::encode_snorm8(v, SnormCentre::Centre127_5);
+        EXPECT_LE(std::abs(tangent::decode_snorm8(c, SnormCentre::Centre127_5) - v),
+                  0.5f / 127.5f + 1e-6f);
+        EXPECT_NEAR(tangent::decode_snorm8(c, SnormCentre::Centre127_5), 2.0 * c / 255.0 - 1.0,
+                    1e-7);
+    }
+    // 0 is not representable: the nearest codes read as +-0.0039.
+    EXPECT_NEAR(
+        std::abs(tangent::decode_snorm8(tangent::encode_snorm8(0.0f, SnormCentre::Centre127_5),
+                                        SnormCentre::Centre127_5)),
+        0.5f / 127.5f, 1e-6f);
+}
+
+TEST(TextureMathTest, FlatHeightGivesExactlyFlatNormals) {
+    for (auto kernel : {tangent::HeightKernel::Central, tangent::HeightKernel::Sobel}) {
+        for (auto edge : {tangent::EdgeMode::Wrap, tangent::EdgeMode::Clamp}) {
+            const auto n = tangent::height_to_normals(field(7, 5, [](int, int) { return 0.37; }),
+                                                      {3.0f, edge, kernel, tangent::GreenAxis::Up});
+            for (const glm::vec3& v : n.normals) {
+                EXPECT_EQ(v, glm::vec3(0, 0, 1));
+            }
+        }
+    }
+}
+
+TEST(TextureMathTest, RampSlopesFollowTheConventions) {
+    // Height rises to the right by 0.1 per texel and towards the image top by 0.05 per row.
+    const auto h = field(16, 16, [](int x, int y) { return 0.1 * x - 0.05 * y; });
+    for (auto kernel : {tangent::HeightKernel::Central, tangent::HeightKernel::Sobel}) {
+        const auto up = tangent::height_to_normals(
+            h, {2.0f, tangent::EdgeMode::Clamp, kernel, tangent::GreenAxis::Up});
+        const glm::vec3 want = glm::normalize(glm::vec3(-0.2f, -0.1f, 1.0f));
+        EXPECT_NEAR(glm::distance(up.at(8, 8), want), 0.0f, 1e-6f);  // faces left and down
+        const auto down = tangent::height_to_normals(
+            h, {2.0f, tangent::EdgeMode::Clamp, kernel, tangent::GreenAxis::Down});
+        EXPECT_NEAR(down.at(8, 8).y, -up.at(8, 8).y, 1e-7f);
+        EXPECT_EQ(down.at(8, 8).x, up.at(8, 8).x);
+        // Clamped edges use one-sided halves: the slope halves at the border, never flips.
+        EXPECT_LT(up.at(0, 8).x, 0.0f);
+        EXPECT_GT(up.at(0, 8).x, up.at(8, 8).x);
+    }
+}
+
+TEST(TextureMathTest, WrapEdgesTileSeamlessly) {
+    auto tileable = [](int x, int y) {
+        return 0.5 + 0.3 * std::sin(2 * 3.14159265358979 * x / 16.0) *
+                         std::cos(2 * 3.14159265358979 * y / 8.0);
+    };
+    const auto single = tangent::height_to_normals(field(16, 8, tileable), {});
+    const auto tiled = tangent::height_to_normals(field(32, 16, tileable), {});
+    for (int y = 0; y < 16; ++y) {
+        for (int x = 0; x < 32; ++x) {
+            EXPECT_NEAR(glm::distance(tiled.at(x, y), single.at(x % 16, y % 8)), 0.0f, 1e-6f);
+        }
+    }
+    const auto clamped =
+        tangent::height_to_normals(field(16, 8, tileable), {1.0f, tangent::EdgeMode::Clamp});
+    EXPECT_GT(glm::distance(clamped.at(0, 3), single.at(0, 3)), 1e-3f);
+}
+
+TEST(TextureMathTest, SixteenBitHeightKeepsItsPrecision) {
+    const auto dir =
+        std::filesystem::temp_directory_path() / ("tangent-h16-" + std::to_string(getpid()));
+    std::filesystem::create_directories(dir);
+    const int w = 64, h = 4;
+    std::vector<std::uint16_t> px(w * h);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            px[y * w + x] = std::uint16_t(30000 + 3 * x);  // far below one 8-bit step per texel
+        }
+    }
+    auto write = [&](const std::string& path, OIIO::TypeDesc type) {
+        auto out = OIIO::ImageOutput::create(path);
+        ASSERT_TRUE(out);
+        OIIO::ImageSpec spec(w, h, 1, type);
+        ASSERT_TRUE(out->open(path, spec));
+        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT16, px.data()));
+        out->close();
+    };
+    write((dir / "h16.png").string(), OIIO::TypeDesc::UINT16);
+    write((dir / "h8.png").string(), OIIO::TypeDesc::UINT8);
+    auto h16 = tangent::load_height_map((dir / "h16.png").string());
+    auto h8 = tangent::load_height_map((dir / "h8.png").string());
+    ASSERT_TRUE(h16) << h16.error();
+    ASSERT_TRUE(h8) << h8.error();
+    const tangent::NormalMapDesc d{1000.0f, tangent::EdgeMode::Clamp,
+                                   tangent::HeightKernel::Central};
+    const auto n16 = tangent::height_to_normals(*h16, d);
+    const auto n8 = tangent::height_to_normals(*h8, d);
+    const float want = -1000.0f * 3.0f / 65535.0f;
+    int flat8 = 0;
+    for (int x = 1; x < w - 1; ++x) {
+        const glm::vec3 n = n16.at(x, 2);
+        EXPECT_NEAR(n.x / n.z, want, 1e-4f) << x;  // every texel sees the same slope
+        flat8 += n8.at(x, 2).x == 0.0f ? 1 : 0;
+    }
+    EXPECT_GT(flat8, w / 2) << "8 bits would lose the slope at most texels";
+    std::filesystem::remove_all(dir);
+}
+
+TEST(TextureMathTest, NormalTextureScaleZeroAndHuge) {
+    tangent::NormalField f{
+        2, 1, {glm::normalize(glm::vec3(0.5f, -0.3f, 0.8f)), glm::vec3(0, 0, 1)}};
+    const tangent::Image8 img = tangent::encode_normal_map(f);
+    const auto zero = tangent::decode_normal_map(img, 0.0f);
+    EXPECT_EQ(zero.at(0, 0), glm::vec3(0, 0, 1));
+    const auto huge = tangent::decode_normal_map(img, 1e6f);
+    EXPECT_NEAR(glm::length(huge.at(0, 0)), 1.0f, 1e-6f);
+    EXPECT_NEAR(huge.at(0, 0).z, 0.0f, 1e-5f);     // tilted all the way into the plane
+    EXPECT_EQ(huge.at(1, 0), glm::vec3(0, 0, 1));  // flat stays flat at any scale
+    tangent::Image8 bad = img;
+    bad.at(0, 0)[0] = bad.at(0, 0)[1] = bad.at(0, 0)[2] = 128;  // decodes to zero length
+    EXPECT_EQ(tangent::decode_normal_map(bad).at(0, 0), glm::vec3(0, 0, 1));
+}
+
+TEST(TextureMathTest, MipChainRenormalizesAndFallsBackToFlat) {
+    tangent::NormalField f;
+    f.width = 4;
+    f.height = 2;
+    const glm::vec3 a = glm::normalize(glm::vec3(1, 0, 1)), b = glm::normalize(glm::vec3(-1, 0, 1));
+    f.normals = {a, b, a, glm::vec3(1, 0, 0), a, b, a, glm::vec3(-1, 0, 0)};
+    const auto chain = tangent::normal_mip_chain(f);
+    ASSERT_EQ(chain.size(), 3u);  // 4x2, 2x1, 1x1
+    EXPECT_EQ(chain[1].width, 2);
+    EXPECT_EQ(chain[1].height, 1);
+    EXPECT_EQ(chain[2].width, 1);
+    EXPECT_NEAR(glm::distance(chain[1].at(0, 0), glm::vec3(0, 0, 1)), 0.0f, 1e-6f);
+    for (const auto& level : chain) {
+        for (const glm::vec3& n : level.normals) {
+            EXPECT_NEAR(glm::length(n), 1.0f, 1e-6f);
+        }
+    }
+    // Opposite normals cancel: flat, not NaN.
+    tangent::NormalField opp{2, 1, {glm::vec3(1, 0, 0), glm::vec3(-1, 0, 0)}};
+    EXPECT_EQ(tangent::normal_mip_chain(opp)[1].at(0, 0), glm::vec3(0, 0, 1));
+    const auto kept = tangent::normal_mip_chain(f, true);
+    EXPECT_NEAR(glm::length(kept[1].at(0, 0)), std::sqrt(0.5f), 1e-6f);
+}
+
+TEST(TextureMathTest, CubeCoordsInvertTexelDirections) {
+    const int n = 16;
+    for (int f = 0; f < 6; ++f) {
+        for (int j = 0; j < n; ++j) {
+            for (int i = 0; i < n; ++i) {
+                const auto c = tangent::cube_coord(tangent::cube_texel_direction(f, i, j, n));
+                EXPECT_EQ(c.face, f);
+                EXPECT_EQ(int(c.s * n), i);
+                EXPECT_EQ(int(c.t * n), j);
+            }
+        }
+    }
+}
+
+TEST(TextureMathTest, NormalizationCubeMapEdgesAndCornersAreUnitAndAccurate) {
+    const auto cube = tangent::make_normalization_cubemap(128);
+    std::vector<glm::dvec3> dirs = {{1, 1, 0}, {-1, 1, 0}, {0, -1, 1}, {1, 0, -1}};
+    for (int sx : {-1, 1}) {
+        for (int sy : {-1, 1}) {
+            for (int sz : {-1, 1}) {
+                dirs.emplace_back(sx, sy, sz);
+            }
+        }
+    }
+    std::mt19937 rng(11);
+    std::normal_distribution<double> g;
+    for (int k = 0; k < 2000; ++k) {
+        dirs.emplace_back(g(rng), g(rng), g(rng));
+    }
+    for (const glm::dvec3& d : dirs) {
+        const glm::vec3 s = tangent::sample_cubemap_nearest(cube, d);
+        EXPECT_NEAR(glm::length(s), 1.0f, 0.01f) << d.x << "," << d.y << "," << d.z;
+        EXPECT_LT(angle_deg(glm::dvec3(s), d), 1.0);
+        for (double k : {1e-3, 7.0, 1e6}) {
+            EXPECT_EQ(tangent::sample_cubemap_nearest(cube, d * k), s);
+        }
+    }
+    // Accuracy grows with the face size.
+    const auto small = tangent::make_normalization_cubemap(8);
+    double err_small = 0, err_big = 0;
+    for (const glm::dvec3& d : dirs) {
+        err_small += angle_deg(glm::dvec3(tangent::sample_cubemap_nearest(small, d)), d);
+        err_big += angle_deg(glm::dvec3(tangent::sample_cubemap_nearest(cube, d)), d);
+    }
+    EXPECT_LT(err_big, err_small / 4);
+}
+
+TEST(TextureMathTest, Dot3OfOppositeVectorsIsExactlyZero) {
+    std::mt19937 rng(5);
+    std::normal_distribution<float> g;
+    for (int k = 0; k < 10000; ++k) {
+        const glm::vec3 v = glm::normalize(glm::vec3(g(rng), g(rng), g(rng)));
+        std::uint8_t a[3], b[3];
+        for (int c = 0; c < 3; ++c) {
+            a[c] = tangent::encode_snorm8(v[c], SnormCentre::Centre127_5);
+            b[c] = tangent::encode_snorm8(-v[c], SnormCentre::Centre127_5);
+        }
+        EXPECT_EQ(tangent::dot3_combine(a, b), 0.0f);
+        EXPECT_NEAR(tangent::dot3_combine(a, a), 1.0f, 0.02f);
+    }
+}
+
+TEST(TextureMathTest, BadHeightFilesAreErrorsNamingThePath) {
+    auto r = tangent::load_height_map("/nonexistent/height.png");
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().find("/nonexistent/height.png"), std::string::npos);
+}
