@@ -128,7 +128,7 @@ TEST(LightVectorsTest, UnnormalizedLInterpolatesExactlyAcrossABigQuadUnderAClose
 }
 
 TEST(LightVectorsTest, ParallelSplitGivesIdenticalResults) {
-    const auto s = sphere_streams(400);  // 80k vertices: above the split threshold
+    const auto s = sphere_streams(800);  // 321k vertices: above the split threshold
     const VertexRange ranges[] = {{0, 1000}, {1500, std::uint32_t(s.count)}};
     LightVectorRequest r;
     r.light = {1, 2, 3};

@@ -153,7 +153,9 @@ void compute_light_vectors_parallel(WorkerPool& pool, const LightingStreams& s,
         total += r.end > r.begin ? r.end - r.begin : 0;
     }
     const std::size_t parts = pool.size();
-    if (parts <= 1 || total < 16384) {
+    // Below ~256k vertices waking the pool costs more than the second core saves (tangent-bench:
+    // at 100k vertices two threads ran at 0.95x one thread, at 1M at 2.1x).
+    if (parts <= 1 || total < 262144) {
         compute_light_vectors(s, request, ranges, out_l, out_h);
         return;
     }
