@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tangent/tangent_frames.hpp>
+
 #include <glm/gtc/epsilon.hpp>
 
 TEST(MeshTest, UvSphereHasUnitOrthogonalFramesOnTheSurface) {
@@ -31,5 +33,27 @@ TEST(MeshTest, UvSphereTrianglesFaceOutward) {
         const glm::vec3 c = m.positions[m.indices[3 * t + 2]];
         const glm::vec3 n = glm::cross(b - a, c - a);
         EXPECT_GT(glm::dot(n, (a + b + c) / 3.0f), 0.0f) << "triangle " << t;
+    }
+}
+
+TEST(MeshTest, ShippedFramesAgreeWithGeneratedOnes) {
+    // The analytic frames of every shape must be what MikkTSpace-style generation finds (away from
+    // UV seams, where generation sees one side only; the cube's faces have no seam inside them).
+    const tangent::Mesh shapes[] = {tangent::make_torus(2.0f, 0.6f, 48, 24),
+                                    tangent::make_plane(3.0f, 4), tangent::make_cube(2.0f)};
+    for (const tangent::Mesh& m : shapes) {
+        tangent::Mesh g = m;
+        g.tangents.clear();
+        tangent::generate_tangents(g);
+        ASSERT_EQ(g.vertex_count(), m.vertex_count());
+        const bool cube = m.vertex_count() == 24;
+        for (std::size_t i = 0; i < m.vertex_count(); ++i) {
+            const glm::vec2 uv = m.uvs[i];
+            if (!cube && (uv.x == 0.0f || uv.x == 1.0f || uv.y == 0.0f || uv.y == 1.0f)) {
+                continue;
+            }
+            EXPECT_EQ(g.tangents[i].w, m.tangents[i].w) << i;
+            EXPECT_GT(glm::dot(glm::vec3(g.tangents[i]), glm::vec3(m.tangents[i])), 0.999f) << i;
+        }
     }
 }

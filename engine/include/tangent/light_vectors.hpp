@@ -15,7 +15,6 @@
 
 #include <condition_variable>
 #include <cstdint>
-#include <functional>
 #include <mutex>
 #include <span>
 #include <thread>
@@ -78,15 +77,23 @@ class WorkerPool {
     WorkerPool(const WorkerPool&) = delete;
     WorkerPool& operator=(const WorkerPool&) = delete;
     unsigned size() const { return unsigned(workers_.size()) + 1; }  // workers + the caller
-    // Calls task(i) for i in [0, count) across the pool (the caller takes part).
-    void run(std::size_t count, const std::function<void(std::size_t)>& task);
+    // Calls task(i) for i in [0, count) across the pool (the caller takes part). The task is passed
+    // by reference, never copied or type-erased onto the heap.
+    template <class F>
+    void run(std::size_t count, F& task) {
+        run_raw(
+            count, [](void* f, std::size_t i) { (*static_cast<F*>(f))(i); }, &task);
+    }
 
   private:
+    using RawTask = void (*)(void*, std::size_t);
+    void run_raw(std::size_t count, RawTask fn, void* ctx);
     void worker_loop();
     std::vector<std::thread> workers_;
     std::mutex mutex_;
     std::condition_variable wake_, done_;
-    const std::function<void(std::size_t)>* task_ = nullptr;
+    RawTask fn_ = nullptr;
+    void* ctx_ = nullptr;
     std::size_t count_ = 0, next_ = 0, finished_ = 0;
     std::uint64_t generation_ = 0;
     bool stop_ = false;

@@ -110,9 +110,10 @@ void WorkerPool::worker_loop() {
         seen = generation_;
         while (next_ < count_) {
             const std::size_t i = next_++;
-            const auto* task = task_;
+            const RawTask fn = fn_;
+            void* ctx = ctx_;
             lock.unlock();
-            (*task)(i);
+            fn(ctx, i);
             lock.lock();
             if (++finished_ == count_) {
                 done_.notify_all();
@@ -121,12 +122,13 @@ void WorkerPool::worker_loop() {
     }
 }
 
-void WorkerPool::run(std::size_t count, const std::function<void(std::size_t)>& task) {
+void WorkerPool::run_raw(std::size_t count, RawTask fn, void* ctx) {
     if (count == 0) {
         return;
     }
     std::unique_lock lock(mutex_);
-    task_ = &task;
+    fn_ = fn;
+    ctx_ = ctx;
     count_ = count;
     next_ = 0;
     finished_ = 0;
@@ -135,12 +137,13 @@ void WorkerPool::run(std::size_t count, const std::function<void(std::size_t)>& 
     while (next_ < count_) {
         const std::size_t i = next_++;
         lock.unlock();
-        task(i);
+        fn(ctx, i);
         lock.lock();
         ++finished_;
     }
     done_.wait(lock, [&] { return finished_ == count_; });
-    task_ = nullptr;
+    fn_ = nullptr;
+    ctx_ = nullptr;
     count_ = 0;
 }
 
@@ -162,7 +165,7 @@ void compute_light_vectors_parallel(WorkerPool& pool, const LightingStreams& s,
     // Each task walks the ranges and keeps its share [lo, hi) of the referenced vertices, cut at
     // 64-vertex boundaries so tasks never write the same cache line.
     const std::size_t share = ((total + parts - 1) / parts + 63) & ~std::size_t(63);
-    pool.run(parts, [&](std::size_t part) {
+    auto task = [&](std::size_t part) {
         const std::size_t lo = part * share, hi = std::min(total, lo + share);
         std::size_t seen = 0;
         for (const VertexRange& r : ranges) {
@@ -175,7 +178,8 @@ void compute_light_vectors_parallel(WorkerPool& pool, const LightingStreams& s,
             }
             seen += n;
         }
-    });
+    };
+    pool.run(parts, task);
 }
 
 }  // namespace tangent
