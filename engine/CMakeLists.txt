@@ -12,8 +12,13 @@ add_library(tangent_engine STATIC
     src/core/mesh_shapes.cpp
     src/core/tangent_frames.cpp
     src/core/texture_math.cpp
+    src/core/three_spheres.cpp
+    src/core/material.cpp
     src/core/transform.cpp
     src/gl/preview.cpp
+    src/gl/renderer.cpp
+    src/gl/tiers.cpp
+    src/gl/three_spheres_draw.cpp
     src/gl/window.cpp
     src/io/image_io.cpp
     src/io/report.cpp

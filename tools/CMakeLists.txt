@@ -8,3 +8,6 @@ add_executable(tangent-normalmap normalmap.cpp)
 target_link_libraries(tangent-normalmap PRIVATE Tangent::engine tangent_warnings)
 add_executable(tangent-cubemap cubemap.cpp)
 target_link_libraries(tangent-cubemap PRIVATE Tangent::engine tangent_warnings)
+
+add_executable(tangent-shots shots.cpp)
+target_link_libraries(tangent-shots PRIVATE Tangent::engine nlohmann_json::nlohmann_json tangent_warnings)

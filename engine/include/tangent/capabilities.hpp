@@ -71,8 +71,11 @@ struct Capabilities {
     GlVersion gl_version;             // {0,0} when the string did not parse
     GlVersion glsl_version;           // {0,0} without GLSL
     ExtensionSet extensions;
-    int max_texture_units =
-        1;  // fixed-function units (GL_MAX_TEXTURE_UNITS); 1 without multitexture
+    // Fixed-function texture units (GL_MAX_TEXTURE_UNITS); 1 without multitexture.
+    int max_texture_units = 1;
+    // Destination alpha bits of the framebuffer the probe saw (GL_ALPHA_BITS). The dot3 tier keeps
+    // N.L and (N.H)^m there between passes.
+    int alpha_bits = 8;
 
     // Derived by compute_features(); a feature is present when its extension is listed or it is
     // core in gl_version, and not removed by a mask. `why_missing` says why an absent feature is

@@ -29,4 +29,19 @@ Status save_image(const Image8& image, const std::string& path);
 // Reads any format OpenImageIO knows, converted to 8 bits per channel.
 Result<Image8> load_image8(const std::string& path);
 
+// Mip chain of a colour image down to 1x1 (OpenImageIO's box-filtered resize); element 0 is a copy.
+std::vector<Image8> color_mip_chain(const Image8& level0);
+
+// Error of `test` against `reference` inside [x0, x1) x [y0, y1) (whole image when the rectangle is
+// empty), through OpenImageIO's ImageBufAlgo::compare, in units of full scale (0..1).
+struct ImageErrors {
+    double rmse = 0.0;
+    double psnr_db = 0.0;
+    double max_abs = 0.0;
+    double mean_abs = 0.0;
+    double share_over = 0.0;  // share of pixels with a channel off by more than `threshold`
+};
+ImageErrors compare_images(const Image8& test, const Image8& reference, double threshold = 0.1,
+                           int x0 = 0, int y0 = 0, int x1 = 0, int y1 = 0);
+
 }  // namespace tangent

@@ -30,7 +30,8 @@ class HeadlessContext {
     void make_current();
     int width() const;
     int height() const;
-    // The default framebuffer as RGBA8, top row first. Waits for rendering to finish.
+    // The default framebuffer as RGBA8, top row first, alpha forced to 255 (the dot3 tier uses
+    // destination alpha as scratch). Waits for rendering to finish.
     Image8 read_pixels() const;
 
   private:

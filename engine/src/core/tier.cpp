@@ -49,6 +49,9 @@ std::string tier_unavailable_reason(Tier tier, const Capabilities& active,
                 missing = "needs 2 texture units, " + std::to_string(active.max_texture_units) +
                           " active";
             }
+            if (missing.empty() && active.alpha_bits < 1) {
+                missing = "no destination alpha in the framebuffer";
+            }
             return missing;
         }
         case Tier::PerPixel: {

@@ -81,8 +81,12 @@ Capabilities probe_capabilities() {
     if (v >= GlVersion{1, 3} || extensions.has("GL_ARB_multitexture")) {
         glGetIntegerv(GL_MAX_TEXTURE_UNITS, &units);
     }
-    return capabilities_from_strings(gl_string(GL_VENDOR), gl_string(GL_RENDERER), version, glsl,
-                                     extensions, units);
+    Capabilities caps = capabilities_from_strings(gl_string(GL_VENDOR), gl_string(GL_RENDERER),
+                                                  version, glsl, extensions, units);
+    GLint alpha = 0;
+    glGetIntegerv(GL_ALPHA_BITS, &alpha);
+    caps.alpha_bits = alpha;
+    return caps;
 }
 
 void enable_gl_debug_output(const Capabilities& caps) {
@@ -127,6 +131,10 @@ Image8 read_framebuffer_rgba8(int width, int height) {
     for (int y = 0; y < height; ++y) {
         std::copy_n(rows.data() + std::size_t(height - 1 - y) * stride, stride,
                     img.pixels.data() + std::size_t(y) * stride);
+    }
+    // Destination alpha is the dot3 tier's scratch (N.L, (N.H)^m): pictures are opaque.
+    for (std::size_t i = 3; i < img.pixels.size(); i += 4) {
+        img.pixels[i] = 255;
     }
     return img;
 }

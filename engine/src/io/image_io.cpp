@@ -1,7 +1,10 @@
 #include <tangent/image.hpp>
 
 #include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
+
+#include <algorithm>
 
 namespace tangent {
 
@@ -39,6 +42,57 @@ Result<Image8> load_image8(const std::string& path) {
         return Error{path + ": cannot decode image: " + in->geterror()};
     }
     return img;
+}
+
+namespace {
+OIIO::ImageBuf wrap(const Image8& img) {
+    OIIO::ImageSpec spec(img.width, img.height, img.channels, OIIO::TypeDesc::UINT8);
+    OIIO::ImageBuf buf(spec);
+    buf.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, img.pixels.data());
+    return buf;
+}
+}  // namespace
+
+std::vector<Image8> color_mip_chain(const Image8& level0) {
+    std::vector<Image8> chain{level0};
+    while (chain.back().width > 1 || chain.back().height > 1) {
+        const Image8& src = chain.back();
+        const int w = std::max(1, src.width / 2), h = std::max(1, src.height / 2);
+        OIIO::ImageBuf in = wrap(src);
+        OIIO::ImageBuf out = OIIO::ImageBufAlgo::resize(
+            in, "box", 0.0f, OIIO::ROI(0, w, 0, h, 0, 1, 0, src.channels));
+        Image8 next;
+        next.width = w;
+        next.height = h;
+        next.channels = src.channels;
+        next.pixels.resize(std::size_t(w) * h * src.channels);
+        out.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, src.channels), OIIO::TypeDesc::UINT8,
+                       next.pixels.data());
+        chain.push_back(std::move(next));
+    }
+    return chain;
+}
+
+ImageErrors compare_images(const Image8& test, const Image8& reference, double threshold, int x0,
+                           int y0, int x1, int y1) {
+    ImageErrors e;
+    if (test.width != reference.width || test.height != reference.height) {
+        e.rmse = e.max_abs = e.mean_abs = e.share_over = 1.0;
+        return e;
+    }
+    const int channels = std::min({test.channels, reference.channels, 3});
+    OIIO::ROI roi = (x1 > x0 && y1 > y0)
+                        ? OIIO::ROI(x0, x1, y0, y1, 0, 1, 0, channels)
+                        : OIIO::ROI(0, test.width, 0, test.height, 0, 1, 0, channels);
+    const OIIO::ImageBuf a = wrap(test), b = wrap(reference);
+    const auto r = OIIO::ImageBufAlgo::compare(a, b, float(threshold), float(threshold), roi);
+    e.rmse = r.rms_error;
+    e.psnr_db = r.PSNR;
+    e.max_abs = r.maxerror;
+    e.mean_abs = r.meanerror;
+    const double pixels = double(roi.width()) * roi.height();
+    e.share_over = pixels > 0 ? double(r.nfail) / pixels : 0.0;
+    return e;
 }
 
 }  // namespace tangent

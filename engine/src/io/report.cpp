@@ -12,6 +12,7 @@ std::string capabilities_json(const Capabilities& caps, bool with_extensions) {
     j["gl_version"] = caps.gl_version.str();
     j["glsl_version"] = caps.has(Feature::Glsl) ? caps.glsl_version.str() : "";
     j["max_texture_units"] = caps.max_texture_units;
+    j["alpha_bits"] = caps.alpha_bits;
     nlohmann::json features = nlohmann::json::object();
     nlohmann::json missing = nlohmann::json::object();
     for (std::size_t i = 0; i < kFeatureCount; ++i) {

@@ -1,0 +1,139 @@
+#pragma once
+// The renderer: meshes and materials in, frames out, each material drawn by the tier the
+// capability mask allows (perpixel, dot3 or gouraud). The host owns the context; create the
+// renderer while it is current and use it only on that thread.
+//
+// Tier choice happens when a material is added or changed and whenever the mask changes; the reason
+// for each choice is logged once (take_log()). Changing the mask releases what tiers no longer in
+// use held (the normalization cube map, shader programs).
+#include <tangent/capabilities.hpp>
+#include <tangent/light_vectors.hpp>
+#include <tangent/mask.hpp>
+#include <tangent/material.hpp>
+#include <tangent/mesh.hpp>
+#include <tangent/result.hpp>
+#include <tangent/tier.hpp>
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace tangent {
+
+// Handles index the renderer's tables; `generation` detects stale handles.
+struct MeshHandle {
+    std::uint32_t index = UINT32_MAX;
+    std::uint32_t generation = 0;
+};
+struct MaterialHandle {
+    std::uint32_t index = UINT32_MAX;
+    std::uint32_t generation = 0;
+};
+
+struct LightDesc {
+    LightKind kind = LightKind::Point;
+    glm::dvec3 position{0.0, 0.0, 10.0};  // world space (point lights)
+    glm::dvec3 direction{0.0, 0.0, 1.0};  // towards the light (directional lights)
+    glm::vec3 color{1.0f, 1.0f, 1.0f};
+    float intensity = 1.0f;
+};
+
+struct CameraDesc {
+    glm::dmat4 view{1.0};
+    glm::dmat4 projection{1.0};
+};
+
+struct DrawItem {
+    MeshHandle mesh;
+    MaterialHandle material;
+    glm::dmat4 world{1.0};
+    // Stable identity across frames for reusing per-vertex light vectors; 0 = the item's index.
+    std::uint64_t id = 0;
+};
+
+struct FrameDesc {
+    int width = 0;
+    int height = 0;
+    CameraDesc camera;
+    std::span<const LightDesc> lights;
+    std::span<const DrawItem> items;
+    bool diffuse = true;  // global pass toggles
+    bool specular = true;
+    glm::vec3 clear_color{0.08f, 0.08f, 0.1f};
+};
+
+// Cumulative count of GL calls made per feature (proof that a removed feature is never called).
+struct FeatureCalls {
+    std::array<std::uint64_t, kFeatureCount> calls{};
+    std::uint64_t of(Feature f) const { return calls[static_cast<std::size_t>(f)]; }
+};
+
+struct FrameStats {
+    int passes = 0;
+    std::array<int, 3> passes_per_tier{};  // indexed by Tier
+    std::size_t vertices_updated = 0;      // per-vertex light vectors written this frame
+    std::size_t pairs_recomputed = 0;      // (item, light) pairs whose vectors were recomputed
+    std::size_t pairs_reused = 0;          // ... kept from the previous frame
+    double cpu_ms = 0.0;
+    FeatureCalls feature_calls;
+};
+
+struct RendererDesc {
+    CapabilityMask mask;
+    int cube_map_size = 128;      // normalization cube map face size (dot3)
+    int max_specular_passes = 8;  // dot3: alpha passes allowed for the exponent
+};
+
+// How the dot3 tier approximates m on this driver: (N.H)^(2^squarings * passes).
+struct Dot3Exponent {
+    int squarings = 0;  // combiner stages squaring (N.H), one per spare texture unit
+    int passes = 1;     // alpha-multiply passes
+    double effective() const { return double(1 << squarings) * passes; }
+};
+Dot3Exponent dot3_exponent(double shininess, int texture_units, int max_passes);
+
+class Renderer {
+  public:
+    static Result<std::unique_ptr<Renderer>> create(const Capabilities& supported,
+                                                    const RendererDesc& desc = {});
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    // Takes a mesh; missing normals are generated (flat), missing or unusable tangents generated
+    // (MikkTSpace semantics), imported frames sanitized.
+    MeshHandle add_mesh(Mesh mesh);
+    MaterialHandle add_material(MaterialDesc material);
+    // Replaces a material (live tweaking); re-picks its tier. An invalid handle is an error.
+    Status update_material(MaterialHandle h, MaterialDesc material);
+    const MaterialDesc* material(MaterialHandle h) const;
+    // Forces one material's tier cap (nullopt: follow the mask).
+    Status force_material_tier(MaterialHandle h, std::optional<Tier> tier);
+    const TierChoice* material_tier(MaterialHandle h) const;
+    std::size_t material_count() const;
+    MaterialHandle material_at(std::size_t i) const;
+
+    void set_mask(const CapabilityMask& mask);
+    const CapabilityMask& mask() const;
+    const Capabilities& supported() const;
+    const Capabilities& active() const;
+
+    const FrameStats& render(const FrameDesc& frame);
+    const FrameStats& last_stats() const;
+    // Tier choices, warnings; each line once.
+    std::vector<std::string> take_log();
+
+    struct Impl;
+
+  private:
+    explicit Renderer(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tangent

@@ -1,0 +1,89 @@
+#include <tangent/material.hpp>
+
+#include <cmath>
+
+namespace tangent {
+namespace {
+
+bool finite3(glm::vec3 v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+bool usable(const std::shared_ptr<const Image8>& img) {
+    return img && img->width > 0 && img->height > 0 && img->channels >= 3 && img->channels <= 4 &&
+           img->pixels.size() == std::size_t(img->width) * img->height * img->channels;
+}
+
+}  // namespace
+
+MaterialNeeds material_needs(const MaterialDesc& m) {
+    MaterialNeeds n;
+    n.diffuse = m.diffuse_enabled;
+    n.specular =
+        m.specular_enabled && (m.specular.x > 0.0f || m.specular.y > 0.0f || m.specular.z > 0.0f);
+    n.bump = m.normal_map != nullptr;
+    n.diffuse_texture = m.diffuse_texture != nullptr;
+    return n;
+}
+
+std::shared_ptr<const Image8> missing_texture_checker() {
+    static const std::shared_ptr<const Image8> img = [] {
+        auto i = std::make_shared<Image8>();
+        i->width = i->height = 8;
+        i->channels = 3;
+        for (int y = 0; y < 8; ++y) {
+            for (int x = 0; x < 8; ++x) {
+                const bool on = ((x / 2) + (y / 2)) % 2 == 0;
+                i->pixels.insert(i->pixels.end(),
+                                 {std::uint8_t(on ? 255 : 0), 0, std::uint8_t(on ? 255 : 0)});
+            }
+        }
+        return i;
+    }();
+    return img;
+}
+
+std::shared_ptr<const Image8> flat_normal_map() {
+    static const std::shared_ptr<const Image8> img = [] {
+        auto i = std::make_shared<Image8>();
+        i->width = i->height = 1;
+        i->channels = 3;
+        i->pixels = {128, 128, 255};
+        return i;
+    }();
+    return img;
+}
+
+std::vector<std::string> sanitize_material(MaterialDesc& m) {
+    std::vector<std::string> w;
+    const std::string who = "material '" + m.name + "': ";
+    if (m.diffuse_texture && !usable(m.diffuse_texture)) {
+        w.push_back(who + "diffuse texture unusable, using the missing-texture checker");
+        m.diffuse_texture = missing_texture_checker();
+    }
+    if (m.normal_map && !usable(m.normal_map)) {
+        w.push_back(who + "normal map unusable, using a flat one");
+        m.normal_map = flat_normal_map();
+    }
+    if (!finite3(m.diffuse)) {
+        w.push_back(who + "diffuse colour not finite, using magenta");
+        m.diffuse = {1.0f, 0.0f, 1.0f};
+    }
+    if (!finite3(m.specular)) {
+        w.push_back(who + "specular colour not finite, using black");
+        m.specular = {0.0f, 0.0f, 0.0f};
+    }
+    m.diffuse = glm::max(m.diffuse, glm::vec3(0.0f));
+    m.specular = glm::max(m.specular, glm::vec3(0.0f));
+    if (!(m.shininess >= 0.0f)) {
+        w.push_back(who + "shininess " + std::to_string(m.shininess) + " invalid, using 0");
+        m.shininess = 0.0f;
+    }
+    if (!std::isfinite(m.normal_scale)) {
+        w.push_back(who + "normal scale not finite, using 1");
+        m.normal_scale = 1.0f;
+    }
+    return w;
+}
+
+}  // namespace tangent

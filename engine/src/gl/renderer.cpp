@@ -1,0 +1,464 @@
+// Renderer management: meshes, materials, tier choice, the capability mask, resources, the frame.
+#include "renderer_impl.hpp"
+
+#include <tangent/tangent_frames.hpp>
+#include <tangent/texture_math.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace tangent {
+
+Dot3Exponent dot3_exponent(double shininess, int texture_units, int max_passes) {
+    Dot3Exponent e;
+    const double m = std::max(1.0, std::min(shininess, 1e6));
+    const int max_squarings = std::max(0, texture_units - 2);
+    e.squarings = std::clamp(int(std::lround(std::log2(m))), 0, max_squarings);
+    e.passes =
+        std::clamp(int(std::lround(m / double(1 << e.squarings))), 1, std::max(1, max_passes));
+    return e;
+}
+
+void Renderer::Impl::note(const std::string& line) {
+    if (logged.insert(line).second) {
+        log.push_back(line);
+    }
+}
+
+void Renderer::Impl::choose(MaterialEntry& m, std::string_view name) {
+    std::optional<Tier> cap = m.forced ? m.forced : mask.technique;
+    if (m.perpixel_failed && (!cap || *cap > Tier::Dot3)) {
+        cap = Tier::Dot3;
+    }
+    m.choice = choose_tier(active, cap, material_needs(m.desc));
+    if (m.perpixel_failed) {
+        m.choice.reason = "perpixel shader failed to build; " + m.choice.reason;
+    }
+    note(describe_choice(name, m.choice));
+}
+
+void Renderer::Impl::release_unused() {
+    bool any_dot3 = false, any_perpixel = false;
+    for (MaterialEntry& m : materials) {
+        any_dot3 |= m.choice.tier == Tier::Dot3;
+        any_perpixel |= m.choice.tier == Tier::PerPixel;
+        if (m.choice.tier == Tier::Gouraud && m.normal_tex) {
+            glDeleteTextures(1, &m.normal_tex);
+            m.normal_tex = 0;
+        }
+    }
+    if (!any_dot3) {
+        for (GLuint* t : {&cube_map, &white_tex, &flat_normal}) {
+            if (*t) {
+                glDeleteTextures(1, t);
+                *t = 0;
+            }
+        }
+    }
+    if (!any_perpixel && !programs.empty()) {
+        for (auto& [key, prog] : programs) {
+            glsl_delete(prog, true);
+        }
+        programs.clear();
+    }
+}
+
+void Renderer::Impl::active_texture(int unit) {
+    count(Feature::Multitexture);
+    glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+}
+
+void Renderer::Impl::client_active_texture(int unit) {
+    count(Feature::Multitexture);
+    glClientActiveTexture(GLenum(GL_TEXTURE0 + unit));
+}
+
+namespace {
+
+void upload_levels(const std::vector<Image8>& levels) {
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    for (std::size_t i = 0; i < levels.size(); ++i) {
+        const Image8& l = levels[i];
+        const GLenum fmt = l.channels == 4 ? GL_RGBA : GL_RGB;
+        glTexImage2D(GL_TEXTURE_2D, GLint(i), l.channels == 4 ? GL_RGBA8 : GL_RGB8, l.width,
+                     l.height, 0, fmt, GL_UNSIGNED_BYTE, l.pixels.data());
+    }
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                    levels.size() > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+}
+
+Image8 rgb_only(const Image8& img) {
+    if (img.channels == 3) {
+        return img;
+    }
+    Image8 out;
+    out.width = img.width;
+    out.height = img.height;
+    out.channels = 3;
+    out.pixels.resize(std::size_t(img.width) * img.height * 3);
+    for (std::size_t i = 0; i < std::size_t(img.width) * img.height; ++i) {
+        for (int c = 0; c < 3; ++c) {
+            out.pixels[3 * i + c] = img.pixels[i * img.channels + std::min(c, img.channels - 1)];
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+GLuint Renderer::Impl::upload_color_texture(const Image8& img) {
+    GLuint t = 0;
+    glGenTextures(1, &t);
+    glBindTexture(GL_TEXTURE_2D, t);
+    upload_levels(color_mip_chain(img));
+    return t;
+}
+
+GLuint Renderer::Impl::upload_normal_map(const Image8& img) {
+    // Mips of a normal map are renormalized averages, not averaged texels (texture_math.hpp).
+    const auto chain = normal_mip_chain(decode_normal_map(rgb_only(img), 1.0f));
+    std::vector<Image8> levels;
+    for (const NormalField& f : chain) {
+        levels.push_back(encode_normal_map(f));
+    }
+    GLuint t = 0;
+    glGenTextures(1, &t);
+    glBindTexture(GL_TEXTURE_2D, t);
+    upload_levels(levels);
+    return t;
+}
+
+GLuint Renderer::Impl::ensure_cube_map() {
+    if (cube_map) {
+        return cube_map;
+    }
+    const CubeMap cube = make_normalization_cubemap(desc.cube_map_size, SnormCentre::Centre127_5);
+    glGenTextures(1, &cube_map);
+    count(Feature::TextureCubeMap);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, cube_map);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    for (int f = 0; f < 6; ++f) {
+        count(Feature::TextureCubeMap);
+        glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_RGB8, cube.size, cube.size,
+                     0, GL_RGB, GL_UNSIGNED_BYTE, cube.faces[f].pixels.data());
+    }
+    // CLAMP_TO_EDGE is core in 1.2; before it, GL_CLAMP with linear filtering would blend in the
+    // border colour at face edges.
+    const bool edge_clamp = active.gl_version >= GlVersion{1, 2} ||
+                            active.extensions.has("GL_EXT_texture_edge_clamp") ||
+                            active.extensions.has("GL_SGIS_texture_edge_clamp");
+    const GLint wrap = edge_clamp ? GL_CLAMP_TO_EDGE : GL_CLAMP;
+    count(Feature::TextureCubeMap);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, wrap);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, wrap);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_R, wrap);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
+    return cube_map;
+}
+
+GLuint Renderer::Impl::ensure_white() {
+    if (!white_tex) {
+        Image8 w;
+        w.width = w.height = 1;
+        w.channels = 3;
+        w.pixels = {255, 255, 255};
+        white_tex = upload_color_texture(w);
+    }
+    return white_tex;
+}
+
+GLuint Renderer::Impl::ensure_flat_normal() {
+    if (!flat_normal) {
+        flat_normal = upload_normal_map(*flat_normal_map());
+    }
+    return flat_normal;
+}
+
+ItemCache& Renderer::Impl::item_cache(const DrawItem& item, std::size_t index,
+                                      const ObjectFrame& of) {
+    const std::uint64_t id = item.id != 0 ? item.id : (std::uint64_t(1) << 63) | index;
+    ItemCache& c = items[id];
+    const MeshEntry& me = meshes[item.mesh.index];
+    double stretch_change = 0.0;
+    for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+            stretch_change = std::max(stretch_change, std::abs(c.stretch[a][b] - of.stretch[a][b]));
+        }
+    }
+    if (c.mesh_index != item.mesh.index || c.mesh_generation != me.generation ||
+        c.uniform != of.uniform || stretch_change > 1e-9 || c.streams.count == 0) {
+        c.mesh_index = item.mesh.index;
+        c.mesh_generation = me.generation;
+        c.uniform = of.uniform;
+        c.stretch = of.stretch;
+        c.baked = of.uniform ? Mesh{} : bake_stretch(me.mesh, of.stretch);
+        c.streams = make_lighting_streams(of.uniform ? me.mesh : c.baked);
+        c.pairs.clear();
+    }
+    c.last_frame = frame;
+    return c;
+}
+
+Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Renderer::~Renderer() {
+    for (MaterialEntry& m : impl_->materials) {
+        for (GLuint* t : {&m.diffuse_tex, &m.normal_tex}) {
+            if (*t) {
+                glDeleteTextures(1, t);
+            }
+        }
+    }
+    for (GLuint* t : {&impl_->cube_map, &impl_->white_tex, &impl_->flat_normal}) {
+        if (*t) {
+            glDeleteTextures(1, t);
+        }
+    }
+    for (auto& [key, prog] : impl_->programs) {
+        impl_->glsl_delete(prog, true);
+    }
+}
+
+Result<std::unique_ptr<Renderer>> Renderer::create(const Capabilities& supported,
+                                                   const RendererDesc& desc) {
+    if (desc.cube_map_size < 1 || desc.cube_map_size > 4096) {
+        return Error{"renderer: cube_map_size " + std::to_string(desc.cube_map_size) +
+                     " out of range 1..4096"};
+    }
+    auto impl = std::make_unique<Impl>();
+    impl->supported = supported;
+    impl->desc = desc;
+    impl->mask = desc.mask;
+    impl->active = apply_mask(supported, desc.mask);
+    return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
+}
+
+MeshHandle Renderer::add_mesh(Mesh mesh) {
+    const std::size_t n = mesh.positions.size();
+    if (mesh.normals.size() != n) {
+        generate_flat_normals(mesh);
+    }
+    if (mesh.tangents.size() != mesh.positions.size()) {
+        generate_tangents(mesh);
+    }
+    sanitize_frames(mesh);
+    MeshEntry e;
+    e.referenced = referenced_ranges(mesh.indices, mesh.positions.size());
+    // Out-of-range indices are dropped here, never handed to GL.
+    std::vector<std::uint32_t> good;
+    good.reserve(mesh.indices.size());
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        if (mesh.indices[t] < mesh.positions.size() &&
+            mesh.indices[t + 1] < mesh.positions.size() &&
+            mesh.indices[t + 2] < mesh.positions.size()) {
+            good.insert(good.end(), mesh.indices.begin() + std::ptrdiff_t(t),
+                        mesh.indices.begin() + std::ptrdiff_t(t) + 3);
+        }
+    }
+    if (good.size() != mesh.indices.size()) {
+        impl_->note("mesh " + std::to_string(impl_->meshes.size()) + ": dropped " +
+                    std::to_string((mesh.indices.size() - good.size()) / 3) +
+                    " triangle(s) with out-of-range indices");
+        mesh.indices = std::move(good);
+    }
+    e.mesh = std::move(mesh);
+    impl_->meshes.push_back(std::move(e));
+    return {std::uint32_t(impl_->meshes.size() - 1), 1};
+}
+
+MaterialHandle Renderer::add_material(MaterialDesc material) {
+    for (const std::string& w : sanitize_material(material)) {
+        impl_->note(w);
+    }
+    MaterialEntry e;
+    e.desc = std::move(material);
+    impl_->choose(e, e.desc.name);
+    impl_->materials.push_back(std::move(e));
+    return {std::uint32_t(impl_->materials.size() - 1), 1};
+}
+
+namespace {
+template <class Table, class Handle>
+auto* lookup(Table& t, Handle h) {
+    return h.index < t.size() && t[h.index].generation == h.generation ? &t[h.index] : nullptr;
+}
+}  // namespace
+
+Status Renderer::update_material(MaterialHandle h, MaterialDesc material) {
+    MaterialEntry* e = lookup(impl_->materials, h);
+    if (!e) {
+        return Error{"update_material: stale or invalid material handle " +
+                     std::to_string(h.index)};
+    }
+    for (const std::string& w : sanitize_material(material)) {
+        impl_->note(w);
+    }
+    if (material.diffuse_texture != e->desc.diffuse_texture && e->diffuse_tex) {
+        glDeleteTextures(1, &e->diffuse_tex);
+        e->diffuse_tex = 0;
+    }
+    if (material.normal_map != e->desc.normal_map && e->normal_tex) {
+        glDeleteTextures(1, &e->normal_tex);
+        e->normal_tex = 0;
+    }
+    e->desc = std::move(material);
+    impl_->choose(*e, e->desc.name);
+    impl_->release_unused();
+    return Ok{};
+}
+
+const MaterialDesc* Renderer::material(MaterialHandle h) const {
+    const MaterialEntry* e = lookup(impl_->materials, h);
+    return e ? &e->desc : nullptr;
+}
+
+Status Renderer::force_material_tier(MaterialHandle h, std::optional<Tier> tier) {
+    MaterialEntry* e = lookup(impl_->materials, h);
+    if (!e) {
+        return Error{"force_material_tier: stale or invalid material handle " +
+                     std::to_string(h.index)};
+    }
+    e->forced = tier;
+    impl_->choose(*e, e->desc.name);
+    impl_->release_unused();
+    return Ok{};
+}
+
+const TierChoice* Renderer::material_tier(MaterialHandle h) const {
+    const MaterialEntry* e = lookup(impl_->materials, h);
+    return e ? &e->choice : nullptr;
+}
+
+std::size_t Renderer::material_count() const {
+    return impl_->materials.size();
+}
+
+MaterialHandle Renderer::material_at(std::size_t i) const {
+    return i < impl_->materials.size()
+               ? MaterialHandle{std::uint32_t(i), impl_->materials[i].generation}
+               : MaterialHandle{};
+}
+
+void Renderer::set_mask(const CapabilityMask& mask) {
+    impl_->mask = mask;
+    impl_->active = apply_mask(impl_->supported, mask);
+    for (MaterialEntry& m : impl_->materials) {
+        impl_->choose(m, m.desc.name);
+    }
+    impl_->release_unused();
+    impl_->items.clear();  // vectors of tiers that may no longer run
+}
+
+const CapabilityMask& Renderer::mask() const {
+    return impl_->mask;
+}
+const Capabilities& Renderer::supported() const {
+    return impl_->supported;
+}
+const Capabilities& Renderer::active() const {
+    return impl_->active;
+}
+const FrameStats& Renderer::last_stats() const {
+    return impl_->stats;
+}
+
+std::vector<std::string> Renderer::take_log() {
+    std::vector<std::string> out;
+    out.swap(impl_->log);
+    return out;
+}
+
+const FrameStats& Renderer::render(const FrameDesc& f) {
+    Impl& s = *impl_;
+    const auto t0 = std::chrono::steady_clock::now();
+    const FeatureCalls calls = s.stats.feature_calls;
+    s.stats = FrameStats{};
+    s.stats.feature_calls = calls;
+    ++s.frame;
+
+    glViewport(0, 0, f.width, f.height);
+    glClearColor(f.clear_color.x, f.clear_color.y, f.clear_color.z, 1.0f);
+    glDepthMask(GL_TRUE);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.projection)));
+    glMatrixMode(GL_MODELVIEW);
+    const glm::dvec3 eye_world = glm::dvec3(glm::inverse(f.camera.view)[3]);
+
+    for (std::size_t i = 0; i < f.items.size(); ++i) {
+        const DrawItem& item = f.items[i];
+        MeshEntry* me = lookup(s.meshes, item.mesh);
+        MaterialEntry* mat = lookup(s.materials, item.material);
+        if (!me || !mat) {
+            s.note("draw item " + std::to_string(i) +
+                   ": stale or invalid mesh/material handle, skipped");
+            continue;
+        }
+        const ObjectFrame of = decompose_world(item.world);
+        if (of.singular) {
+            continue;  // zero volume: nothing to light or see
+        }
+        const bool diffuse = f.diffuse && mat->desc.diffuse_enabled;
+        const bool specular = f.specular && material_needs(mat->desc).specular;
+        if (!diffuse && !specular) {
+            continue;  // both passes off: nothing drawn, nothing computed
+        }
+        ItemCache& cache = s.item_cache(item, i, of);
+        const Mesh& mesh = of.uniform ? me->mesh : cache.baked;
+        // Baked positions map to world by [s R | t]; for a uniform scale that is the world matrix.
+        glm::dmat4 model = item.world;
+        if (!of.uniform) {
+            model = glm::dmat4(glm::dmat3(of.rotation) * of.scale);
+            model[3] = glm::dvec4(of.translation, 1.0);
+        }
+        glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.view * model)));
+        glFrontFace(of.mirrored ? GL_CW : GL_CCW);
+        if (mat->desc.double_sided) {
+            glDisable(GL_CULL_FACE);
+        } else {
+            glEnable(GL_CULL_FACE);
+            glCullFace(GL_BACK);
+        }
+        glEnableClientState(GL_VERTEX_ARRAY);
+        glVertexPointer(3, GL_FLOAT, 0, mesh.positions.data());
+        int passes = 0;
+        const Tier tier = mat->choice.tier;
+        if (tier == Tier::PerPixel) {
+            passes = s.draw_perpixel(mesh, *mat, of, f, eye_world, diffuse, specular);
+            if (mat->perpixel_failed) {  // its shader did not build: this frame and on, dot3 or
+                                         // lower
+                s.choose(*mat, mat->desc.name);
+            }
+        }
+        if (mat->choice.tier == Tier::Dot3) {
+            passes = s.draw_dot3(mesh, *mat, cache, of, f, eye_world, diffuse, specular);
+        } else if (mat->choice.tier == Tier::Gouraud) {
+            passes = s.draw_gouraud(mesh, *mat, f, f.camera.view * model, diffuse, specular);
+        }
+        glDisableClientState(GL_VERTEX_ARRAY);
+        s.stats.passes += passes;
+        s.stats.passes_per_tier[static_cast<std::size_t>(mat->choice.tier)] += passes;
+    }
+    glFrontFace(GL_CCW);
+    // Forget items not drawn for a while.
+    for (auto it = s.items.begin(); it != s.items.end();) {
+        it = s.frame - it->second.last_frame > 120 ? s.items.erase(it) : std::next(it);
+    }
+    s.stats.cpu_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return s.stats;
+}
+
+}  // namespace tangent

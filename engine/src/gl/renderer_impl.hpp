@@ -1,0 +1,110 @@
+#pragma once
+// Internals of tangent::Renderer shared by its translation units (engine/src/gl only).
+#include <tangent/renderer.hpp>
+#include <tangent/transform.hpp>
+
+#include <epoxy/gl.h>
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace tangent {
+
+struct MeshEntry {
+    Mesh mesh;
+    std::vector<VertexRange> referenced;  // vertices the triangles use
+    std::uint32_t generation = 1;
+};
+
+struct MaterialEntry {
+    MaterialDesc desc;
+    std::optional<Tier> forced;
+    TierChoice choice;
+    std::uint32_t generation = 1;
+    GLuint diffuse_tex = 0;
+    GLuint normal_tex = 0;
+    bool perpixel_failed = false;  // its shader did not build: capped at dot3
+};
+
+// Per (item, light): last frame's tangent-space vectors and what they were computed from.
+struct PairCache {
+    bool valid = false;
+    bool has_h = false;
+    glm::dvec3 light{0.0};
+    glm::dvec3 eye{0.0};
+    std::vector<float> l, h;
+};
+
+// Per draw item: its mesh in baked space (when the world matrix stretches it) and pair caches.
+struct ItemCache {
+    std::uint32_t mesh_index = UINT32_MAX;
+    std::uint32_t mesh_generation = 0;
+    glm::dmat3 stretch{1.0};
+    bool uniform = true;
+    Mesh baked;               // used when !uniform
+    LightingStreams streams;  // of the mesh actually drawn
+    std::vector<PairCache> pairs;
+    std::uint64_t last_frame = 0;
+};
+
+struct Renderer::Impl {
+    Capabilities supported;
+    Capabilities active;
+    CapabilityMask mask;
+    RendererDesc desc;
+    std::vector<MeshEntry> meshes;
+    std::vector<MaterialEntry> materials;
+    std::map<std::uint64_t, ItemCache> items;
+    std::vector<std::string> log;
+    std::set<std::string> logged;
+    FrameStats stats;
+    std::uint64_t frame = 0;
+
+    // Shared GL objects, created on first use by the tier that needs them.
+    GLuint cube_map = 0;                  // dot3
+    GLuint white_tex = 0;                 // dot3 spare units
+    GLuint flat_normal = 0;               // dot3 materials without a normal map
+    std::map<unsigned, GLuint> programs;  // perpixel variants by feature key
+    std::set<unsigned> failed_programs;
+
+    // Scratch, reused every frame.
+    std::vector<float> colors;
+
+    void note(const std::string& line);  // logs a line once
+    void choose(MaterialEntry& m, std::string_view name);
+    void release_unused();
+    ItemCache& item_cache(const DrawItem& item, std::size_t index, const ObjectFrame& frame);
+
+    // Counted GL entry points: every call that needs a feature goes through one of these.
+    void count(Feature f) { ++stats.feature_calls.calls[static_cast<std::size_t>(f)]; }
+    void active_texture(int unit);
+    void client_active_texture(int unit);
+
+    // GLSL entry points: core names on GL >= 2.0, the ARB shader-object trio's before it (their
+    // functions are not aliases of the core ones). Each call is counted.
+    bool glsl_core() const { return active.gl_version >= GlVersion{2, 0}; }
+    GLuint glsl_create_shader(GLenum type);
+    void glsl_delete(GLuint object, bool program);
+    void glsl_use(GLuint program);
+    GLint glsl_uniform(GLuint program, const char* name);
+
+    GLuint upload_color_texture(const Image8& img);
+    GLuint upload_normal_map(const Image8& img);
+    GLuint ensure_cube_map();
+    GLuint ensure_white();
+    GLuint ensure_flat_normal();
+    GLuint ensure_program(unsigned key, std::string& error);
+
+    // The tiers. Each draws one item with everything set up by render() (matrices, arrays bound to
+    // `mesh`); they return the passes drawn.
+    int draw_gouraud(const Mesh& mesh, MaterialEntry& m, const FrameDesc& f, const glm::dmat4& view,
+                     bool diffuse, bool specular);
+    int draw_dot3(const Mesh& mesh, MaterialEntry& m, ItemCache& cache, const ObjectFrame& of,
+                  const FrameDesc& f, glm::dvec3 eye_world, bool diffuse, bool specular);
+    int draw_perpixel(const Mesh& mesh, MaterialEntry& m, const ObjectFrame& of, const FrameDesc& f,
+                      glm::dvec3 eye_world, bool diffuse, bool specular);
+};
+
+}  // namespace tangent
