@@ -15,7 +15,6 @@ add_library(tangent_engine STATIC
     src/core/three_spheres.cpp
     src/core/material.cpp
     src/core/transform.cpp
-    src/gl/preview.cpp
     src/gl/renderer.cpp
     src/gl/tiers.cpp
     src/gl/three_spheres_draw.cpp

@@ -1,13 +1,12 @@
-// tangent-demo: the paper's three spheres (fig. 5), windowed or headless. DESIGN §9 holds the flag
-// contract. Until the material tiers land, every sphere is drawn by the fixed-function preview and
-// the report says so ("rendered_with"); the tier each material *would* get is chosen for real.
+// tangent-demo: the paper's three spheres (fig. 5) under an orbiting point light, windowed or
+// headless, every material drawn by the best tier the (masked) driver allows. DESIGN §9 holds the
+// flag contract.
 #include "demo_options.hpp"
 
 #include <tangent/mask.hpp>
 #include <tangent/platform.hpp>
-#include <tangent/preview.hpp>
 #include <tangent/report.hpp>
-#include <tangent/tier.hpp>
+#include <tangent/three_spheres_draw.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -20,18 +19,6 @@
 #include <memory>
 
 namespace {
-
-struct DemoMaterial {
-    const char* name;
-    tangent::MaterialNeeds needs;
-};
-
-// Fig. 5: diffuse texture only; + bump; + bump and specular.
-constexpr DemoMaterial kMaterials[] = {
-    {"plain", {true, false, false, true}},
-    {"bump", {true, false, true, true}},
-    {"bump_specular", {true, true, true, true}},
-};
 
 double percentile(std::vector<double> v, double p) {
     if (v.empty()) {
@@ -65,26 +52,32 @@ int run(const demo::Options& opt) {
     }
     const tangent::Capabilities supported = tangent::probe_capabilities();
     tangent::enable_gl_debug_output(supported);
-    const tangent::Capabilities active = tangent::apply_mask(supported, opt.mask);
-
-    nlohmann::json materials = nlohmann::json::array();
-    for (const DemoMaterial& m : kMaterials) {
-        const tangent::TierChoice choice =
-            tangent::choose_tier(active, opt.mask.technique, m.needs);
-        if (headless) {
-            std::cout << tangent::describe_choice(m.name, choice) << "\n";
-        }
-        // Until the tiers land the preview draws one pass per sphere (its specular folds into it).
-        materials.push_back({{"name", m.name},
-                             {"technique", tangent::tier_name(choice.tier)},
-                             {"reason", choice.reason},
-                             {"rendered_with", "gouraud-preview"},
-                             {"passes", (opt.diffuse || opt.specular) ? 1 : 0}});
+    tangent::RendererDesc rd;
+    rd.mask = opt.mask;
+    auto created = tangent::Renderer::create(supported, rd);
+    if (!created) {
+        std::cerr << "tangent-demo: " << created.error() << "\n";
+        return 1;
     }
+    tangent::Renderer& renderer = **created;
+    const tangent::ThreeSphereScene scene = tangent::make_three_sphere_scene();
+    tangent::ThreeSphereDraw draw = tangent::add_three_spheres(renderer, scene);
+    auto print_log = [&] {
+        for (const std::string& line : renderer.take_log()) {
+            if (headless) {
+                std::cout << line << "\n";
+            } else {
+                std::cerr << line << "\n";
+            }
+        }
+    };
+    print_log();
 
     const int frames = opt.frames.value_or(headless ? 120 : 0);  // 0: until the window closes
+    const glm::dvec3 l0 = scene.light_position;
+    const double orbit_radius = std::hypot(l0.x, l0.z), orbit_start = std::atan2(l0.x, l0.z);
     std::vector<double> frame_ms;
-    tangent::PreviewStats stats;
+    tangent::FrameStats stats;
     std::vector<std::string> gl_errors;
     tangent::Image8 last;
     const auto t0 = std::chrono::steady_clock::now();
@@ -94,15 +87,17 @@ int run(const demo::Options& opt) {
         }
         const auto start = std::chrono::steady_clock::now();
         const double t = std::chrono::duration<double>(start - t0).count();
-        tangent::PreviewDesc desc;
-        desc.width = window ? window->framebuffer_width() : opt.width;
-        desc.height = window ? window->framebuffer_height() : opt.height;
         // The point light orbits the spheres; headless runs use the frame index so images repeat.
-        const double angle = headless ? f * 0.05 : t * 0.8;
-        desc.light_position = {float(4.0 * std::sin(angle)), 2.0f, float(4.0 * std::cos(angle))};
-        desc.draw_diffuse = opt.diffuse;
-        desc.draw_specular = opt.specular;
-        stats = tangent::draw_three_spheres_preview(desc);
+        const double angle = orbit_start + (headless ? f * 0.05 : t * 0.8);
+        draw.lights[0].position = {orbit_radius * std::sin(angle), l0.y,
+                                   orbit_radius * std::cos(angle)};
+        const int w = window ? window->framebuffer_width() : opt.width;
+        const int h = window ? window->framebuffer_height() : opt.height;
+        tangent::FrameDesc frame = tangent::three_sphere_frame(scene, draw, w, h);
+        frame.diffuse = opt.diffuse;
+        frame.specular = opt.specular;
+        stats = renderer.render(frame);
+        print_log();
         // Without a frame count the last frame is unknown until the window closes, so a windowed
         // --screenshot then reads back every frame (a cost paid only when asked for).
         const bool last_frame = frames == 0 || f == frames - 1;
@@ -113,8 +108,7 @@ int run(const demo::Options& opt) {
             window->swap_buffers();
             window->poll_events();
         } else {
-            tangent::Image8 sync = offscreen->read_pixels();  // waits, as a swap would
-            (void)sync;
+            offscreen->finish();
         }
         for (std::string& e : tangent::drain_gl_errors()) {
             gl_errors.push_back("frame " + std::to_string(f) + ": " + e);
@@ -144,18 +138,33 @@ int run(const demo::Options& opt) {
                    {"version", supported.version_string}};
         r["capabilities"] = {
             {"supported", nlohmann::json::parse(tangent::capabilities_json(supported))},
-            {"active", nlohmann::json::parse(tangent::capabilities_json(active))}};
+            {"active", nlohmann::json::parse(tangent::capabilities_json(renderer.active()))}};
+        nlohmann::json materials = nlohmann::json::array();
+        for (std::size_t i = 0; i < draw.items.size(); ++i) {
+            const tangent::MaterialHandle mh = draw.items[i].material;
+            const tangent::TierChoice* c = renderer.material_tier(mh);
+            materials.push_back(
+                {{"name", renderer.material(mh)->name},
+                 {"technique", tangent::tier_name(c->tier)},
+                 {"reason", c->reason},
+                 {"passes", i < stats.item_passes.size() ? stats.item_passes[i] : 0}});
+        }
         r["materials"] = materials;
         r["frame_ms"] = {{"median", median}, {"p95", p95}};
         r["fps"] = median > 0.0 ? 1000.0 / median : 0.0;
         r["frames"] = frame_ms.size();
         r["size"] = {{"width", opt.width}, {"height", opt.height}};
         r["headless"] = headless;
-        r["stats"] = {{"passes", stats.draw_calls},
-                      {"vertices_updated", 0},  // the preview computes no per-vertex vectors
-                      {"pairs_recomputed", 0},
-                      {"pairs_reused", 0},
-                      {"vertices_drawn", stats.vertices}};
+        r["stats"] = {{"passes", stats.passes},
+                      {"passes_per_tier",
+                       {{"gouraud", stats.passes_per_tier[0]},
+                        {"dot3", stats.passes_per_tier[1]},
+                        {"perpixel", stats.passes_per_tier[2]}}},
+                      {"vertices_updated", stats.vertices_updated},
+                      {"half_vectors_updated", stats.half_vectors_updated},
+                      {"pairs_recomputed", stats.pairs_recomputed},
+                      {"pairs_reused", stats.pairs_reused},
+                      {"cpu_ms", stats.cpu_ms}};
         r["gl_errors"] = gl_errors;
         std::ofstream out(opt.report);
         out << r.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";

@@ -24,19 +24,20 @@ if(NOT TANGENT_SANITIZE)
     # context is a failure.
     add_executable(tangent-gl-tests
         gl/probe_gl_test.cpp
-        gl/preview_gl_test.cpp
         gl/demo_gl_test.cpp
+        gl/renderer_gl_test.cpp
+        gl/fallback_matrix_gl_test.cpp
     )
     target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main PkgConfig::EPOXY
                                                    nlohmann_json::nlohmann_json tangent_warnings)
     target_compile_definitions(tangent-gl-tests PRIVATE
         TANGENT_BIN_DIR="${TANGENT_BIN_DIR}" TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    add_dependencies(tangent-gl-tests tangent-glinfo tangent-demo)
+    add_dependencies(tangent-gl-tests tangent-glinfo tangent-demo tangent-shots)
     gtest_discover_tests(tangent-gl-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
 
     # Window tests need an X server: ctest runs them inside xvfb-run.
     add_executable(tangent-window-tests gl/window_gl_test.cpp)
-    target_link_libraries(tangent-window-tests PRIVATE Tangent::engine GTest::gtest_main
+    target_link_libraries(tangent-window-tests PRIVATE Tangent::engine GTest::gtest_main PkgConfig::EPOXY nlohmann_json::nlohmann_json
                                                        tangent_warnings)
     target_compile_definitions(tangent-window-tests PRIVATE TANGENT_BIN_DIR="${TANGENT_BIN_DIR}")
     add_dependencies(tangent-window-tests tangent-demo)

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <set>
 
 namespace {
@@ -102,11 +103,17 @@ int main(int argc, char** argv) {
     j["runs"] = nlohmann::json::array();
     std::set<std::string> seen;
     int rc = 0;
-    for (tangent::Tier cap :
-         {tangent::Tier::PerPixel, tangent::Tier::Dot3, tangent::Tier::Gouraud}) {
+    // First the automatic choice under the environment's mask, then each lower cap.
+    const std::optional<tangent::Tier> caps[] = {mask->technique, tangent::Tier::Dot3,
+                                                 tangent::Tier::Gouraud};
+    std::set<std::string> files;
+    for (std::optional<tangent::Tier> cap : caps) {
+        if (cap && mask->technique && *mask->technique < *cap) {
+            continue;  // above what the environment allows
+        }
         tangent::RendererDesc rd;
         rd.mask = *mask;
-        rd.mask.technique = mask->technique && *mask->technique < cap ? *mask->technique : cap;
+        rd.mask.technique = cap;
         rd.cube_map_size = cube;
         auto renderer = tangent::Renderer::create(supported, rd);
         if (!renderer) {
@@ -116,10 +123,10 @@ int main(int argc, char** argv) {
         tangent::Renderer& r = **renderer;
         const tangent::ThreeSphereDraw draw =
             tangent::add_three_spheres(r, scene, {segments, texture});
-        const std::string tier(tangent::tier_name(r.material_tier(draw.materials[0])->tier));
         const std::string key =
-            tier + "|" + std::string(tangent::tier_name(r.material_tier(draw.materials[1])->tier)) +
-            "|" + std::string(tangent::tier_name(r.material_tier(draw.materials[2])->tier));
+            std::string(tangent::tier_name(r.material_tier(draw.materials[0])->tier)) + "|" +
+            std::string(tangent::tier_name(r.material_tier(draw.materials[1])->tier)) + "|" +
+            std::string(tangent::tier_name(r.material_tier(draw.materials[2])->tier));
         if (!seen.insert(key).second) {
             continue;  // this cap gives the same choice as a higher one
         }
@@ -127,13 +134,18 @@ int main(int argc, char** argv) {
             r.render(tangent::three_sphere_frame(scene, draw, width, height));
         const tangent::Image8 img = (*ctx)->read_pixels();
         std::vector<std::string> errors = tangent::drain_gl_errors();
-        const std::string name = std::string(tangent::tier_name(rd.mask.technique.value_or(cap)));
+        // Images are named after the tier the bump-and-specular sphere got.
+        std::string name(tangent::tier_name(r.material_tier(draw.materials[2])->tier));
+        if (!files.insert(name).second) {
+            name += "-cap-" + (cap ? std::string(tangent::tier_name(*cap)) : std::string("auto"));
+            files.insert(name);
+        }
         if (auto s = tangent::save_image(img, out_dir + "/" + name + ".png"); !s) {
             std::cerr << "tangent-shots: " << s.error() << "\n";
             rc = 1;
         }
         nlohmann::json run;
-        run["cap"] = name;
+        run["cap"] = cap ? std::string(tangent::tier_name(*cap)) : std::string("auto");
         run["image"] = name + ".png";
         run["passes"] = stats.passes;
         run["gl_errors"] = errors;

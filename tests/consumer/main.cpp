@@ -1,6 +1,7 @@
-// Renders one frame headlessly through the installed package and checks it is not blank.
+// Renders one frame of the three-sphere scene headlessly through the installed package and checks
+// the bumped spheres are lit.
 #include <tangent/platform.hpp>
-#include <tangent/preview.hpp>
+#include <tangent/three_spheres_draw.hpp>
 
 #include <cstdio>
 
@@ -10,10 +11,14 @@ int main() {
         std::fprintf(stderr, "consumer: %s\n", ctx.error().c_str());
         return 1;
     }
-    tangent::PreviewDesc desc;
-    desc.width = 160;
-    desc.height = 90;
-    tangent::draw_three_spheres_preview(desc);
+    auto renderer = tangent::Renderer::create(tangent::probe_capabilities());
+    if (!renderer) {
+        std::fprintf(stderr, "consumer: %s\n", renderer.error().c_str());
+        return 1;
+    }
+    const tangent::ThreeSphereScene scene = tangent::make_three_sphere_scene();
+    const tangent::ThreeSphereDraw draw = tangent::add_three_spheres(**renderer, scene, {32, 128});
+    (*renderer)->render(tangent::three_sphere_frame(scene, draw, 160, 90));
     const tangent::Image8 img = (*ctx)->read_pixels();
     const std::uint8_t* bg = img.at(0, 0);
     int lit = 0;

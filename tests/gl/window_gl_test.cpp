@@ -5,6 +5,10 @@
 
 #include <epoxy/gl.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
 
 TEST(WindowGLTest, OpensAWindowWithAFullCompatibilityContext) {
     ASSERT_TRUE(tangent::display_available()) << "no DISPLAY: run under xvfb-run";
@@ -28,9 +32,24 @@ TEST(WindowGLTest, OpensAWindowWithAFullCompatibilityContext) {
 }
 
 TEST(WindowGLTest, DemoRunsWindowedForAFixedFrameCount) {
-    const auto r = testutil::run(
-        "-u TANGENT_TECHNIQUE", testutil::bin("tangent-demo") + " --frames 3 --size 320x180", true);
+    const std::string report = "/tmp/tangent-window-demo-" + std::to_string(getpid()) + ".json";
+    const std::string shot = "/tmp/tangent-window-demo-" + std::to_string(getpid()) + ".png";
+    const auto r =
+        testutil::run("-u TANGENT_TECHNIQUE",
+                      testutil::bin("tangent-demo") + " --frames 3 --size 320x180 --report " +
+                          report + " --screenshot " + shot,
+                      true);
     EXPECT_EQ(r.exit_code, 0) << r.output;
-    // Windowed runs print no per-material summary: that is the headless mode's output.
-    EXPECT_EQ(r.output.find("material 'plain'"), std::string::npos) << r.output;
+    // The frame-time summary line is the headless mode's output.
+    EXPECT_EQ(r.output.find("frame_ms median"), std::string::npos) << r.output;
+    std::ifstream in(report);
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_FALSE(j["headless"].get<bool>());
+    EXPECT_EQ(j["frames"], 3);
+    EXPECT_GT(j["stats"]["passes"].get<int>(), 0);
+    auto img = tangent::load_image8(shot);
+    ASSERT_TRUE(img) << img.error();
+    EXPECT_EQ(img->width, 320);
+    std::remove(report.c_str());
+    std::remove(shot.c_str());
 }

@@ -1,4 +1,5 @@
 #include <tangent/mask.hpp>
+#include <tangent/renderer.hpp>
 #include <tangent/tier.hpp>
 
 #include <gtest/gtest.h>
@@ -133,4 +134,18 @@ TEST(TierChoiceTest, MatrixMatchesRequirements) {
         }
     }
     EXPECT_EQ(checked, 32 * 3 * 4);
+}
+
+TEST(TierChoiceTest, Dot3ExponentUsesSpareUnitsThenPasses) {
+    auto e = [](double m, int units) { return tangent::dot3_exponent(m, units, 8); };
+    EXPECT_EQ(e(32, 8).squarings, 5);
+    EXPECT_EQ(e(32, 8).passes, 1);
+    EXPECT_EQ(e(32, 8).effective(), 32.0);
+    EXPECT_EQ(e(32, 4).squarings, 2);       // units 2 and 3 square
+    EXPECT_EQ(e(32, 4).effective(), 32.0);  // x 8 passes
+    EXPECT_EQ(e(32, 3).effective(), 16.0);  // 1 squaring x 8 passes: the pass cap binds
+    EXPECT_EQ(e(32, 2).effective(), 8.0);
+    EXPECT_EQ(e(0, 8).effective(), 1.0);  // m = 0 cannot be drawn as 1 everywhere: N.H^1
+    EXPECT_EQ(e(1e30, 8).effective(), 64.0 * 8.0);
+    EXPECT_EQ(e(5, 8).effective(), 4.0);  // 2^round(log2 5) = 4, 5 / 4 rounds to 1 pass
 }

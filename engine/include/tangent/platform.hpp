@@ -28,6 +28,8 @@ class HeadlessContext {
     HeadlessContext& operator=(const HeadlessContext&) = delete;
 
     void make_current();
+    // Waits for all submitted GL work (glFinish): what a swap would wait for, for frame timing.
+    void finish();
     int width() const;
     int height() const;
     // The default framebuffer as RGBA8, top row first, alpha forced to 255 (the dot3 tier uses

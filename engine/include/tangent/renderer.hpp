@@ -78,9 +78,11 @@ struct FrameStats {
     int passes = 0;
     std::array<int, 3> passes_per_tier{};  // indexed by Tier
     std::size_t vertices_updated = 0;      // per-vertex light vectors written this frame
+    std::size_t half_vectors_updated = 0;  // ... of which also wrote H (specular planned)
     std::size_t pairs_recomputed = 0;      // (item, light) pairs whose vectors were recomputed
     std::size_t pairs_reused = 0;          // ... kept from the previous frame
     double cpu_ms = 0.0;
+    std::vector<int> item_passes;  // passes drawn for each FrameDesc::items entry
     FeatureCalls feature_calls;
 };
 
@@ -125,6 +127,12 @@ class Renderer {
     const Capabilities& active() const;
 
     const FrameStats& render(const FrameDesc& frame);
+    // GL objects the renderer holds now (textures, shader programs), for leak checks.
+    struct GlObjects {
+        int textures = 0;
+        int programs = 0;
+    };
+    GlObjects live_gl_objects() const;
     const FrameStats& last_stats() const;
     // Tier choices, warnings; each line once.
     std::vector<std::string> take_log();

@@ -127,6 +127,10 @@ void HeadlessContext::make_current() {
     eglMakeCurrent(impl_->display, impl_->surface, impl_->surface, impl_->context);
 }
 
+void HeadlessContext::finish() {
+    glFinish();
+}
+
 int HeadlessContext::width() const {
     return impl_->width;
 }

@@ -358,6 +358,17 @@ void Renderer::set_mask(const CapabilityMask& mask) {
     impl_->items.clear();  // vectors of tiers that may no longer run
 }
 
+Renderer::GlObjects Renderer::live_gl_objects() const {
+    GlObjects o;
+    for (const MaterialEntry& m : impl_->materials) {
+        o.textures += (m.diffuse_tex ? 1 : 0) + (m.normal_tex ? 1 : 0);
+    }
+    o.textures +=
+        (impl_->cube_map ? 1 : 0) + (impl_->white_tex ? 1 : 0) + (impl_->flat_normal ? 1 : 0);
+    o.programs = int(impl_->programs.size());
+    return o;
+}
+
 const CapabilityMask& Renderer::mask() const {
     return impl_->mask;
 }
@@ -384,6 +395,7 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
     s.stats = FrameStats{};
     s.stats.feature_calls = calls;
     ++s.frame;
+    s.stats.item_passes.assign(f.items.size(), 0);
 
     glViewport(0, 0, f.width, f.height);
     glClearColor(f.clear_color.x, f.clear_color.y, f.clear_color.z, 1.0f);
@@ -449,6 +461,7 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
         }
         glDisableClientState(GL_VERTEX_ARRAY);
         s.stats.passes += passes;
+        s.stats.item_passes[i] = passes;
         s.stats.passes_per_tier[static_cast<std::size_t>(mat->choice.tier)] += passes;
     }
     glFrontFace(GL_CCW);

@@ -188,6 +188,7 @@ int Renderer::Impl::draw_dot3(const Mesh& mesh, MaterialEntry& m, ItemCache& cac
         ++stats.pairs_recomputed;
         for (const VertexRange& r : me.referenced) {
             stats.vertices_updated += r.end - r.begin;
+            stats.half_vectors_updated += specular ? r.end - r.begin : 0;
         }
     }
 

@@ -1,0 +1,294 @@
+#include "budgets.hpp"
+
+#include <tangent/platform.hpp>
+#include <tangent/three_spheres_draw.hpp>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <memory>
+
+using tangent::Tier;
+
+namespace {
+
+constexpr int kW = 320, kH = 180;
+
+struct Fixture {
+    std::unique_ptr<tangent::HeadlessContext> ctx;
+    tangent::Capabilities caps;
+    tangent::ThreeSphereScene scene = tangent::make_three_sphere_scene();
+    Fixture() {
+        auto c = tangent::HeadlessContext::create({kW, kH, true});
+        EXPECT_TRUE(c) << c.error();
+        if (c) {
+            ctx = std::move(c).value();
+        }
+        caps = tangent::probe_capabilities();
+        tangent::enable_gl_debug_output(caps);
+    }
+    std::unique_ptr<tangent::Renderer> renderer(tangent::CapabilityMask mask = {}) {
+        tangent::RendererDesc d;
+        d.mask = mask;
+        auto r = tangent::Renderer::create(caps, d);
+        EXPECT_TRUE(r) << r.error();
+        return std::move(r).value();
+    }
+};
+
+double sphere_error(const tangent::ThreeSphereScene& scene, const tangent::Image8& img,
+                    const tangent::Image8& ref, int i) {
+    const auto r = tangent::sphere_screen_rect(scene, i, img.width, img.height);
+    return tangent::compare_images(img, ref, 0.1, r.x0, r.y0, r.x1, r.y1).rmse;
+}
+
+}  // namespace
+
+TEST(RendererGLTest, EveryTierMeetsItsBudgetAndBumpedErrorsAreOrdered) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    const tangent::Image8 ref = tangent::render_reference(fx.scene, kW, kH);
+    double err[3][3] = {};  // [tier][sphere]
+    for (Tier t : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
+        tangent::CapabilityMask m;
+        m.technique = t;
+        auto r = fx.renderer(m);
+        const auto draw = tangent::add_three_spheres(*r, fx.scene);
+        for (auto h : draw.materials) {
+            ASSERT_EQ(r->material_tier(h)->tier, t);
+        }
+        r->render(tangent::three_sphere_frame(fx.scene, draw, kW, kH));
+        const tangent::Image8 img = fx.ctx->read_pixels();
+        EXPECT_TRUE(tangent::drain_gl_errors().empty()) << tangent::tier_name(t);
+        for (int i = 0; i < 3; ++i) {
+            err[int(t)][i] = sphere_error(fx.scene, img, ref, i);
+            EXPECT_LT(err[int(t)][i],
+                      budgets::for_material(std::string(tangent::tier_name(t)),
+                                            fx.scene.spheres[i].name, fx.caps.max_texture_units))
+                << tangent::tier_name(t) << " " << fx.scene.spheres[i].name;
+        }
+    }
+    for (int i : {1, 2}) {  // the bumped spheres
+        EXPECT_LT(err[int(Tier::PerPixel)][i], err[int(Tier::Dot3)][i]) << i;
+        EXPECT_LT(err[int(Tier::Dot3)][i], err[int(Tier::Gouraud)][i]) << i;
+    }
+}
+
+TEST(RendererGLTest, PassTogglesRemovePassesAndHalfVectorWork) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    tangent::CapabilityMask m;
+    m.technique = Tier::Dot3;
+    auto r = fx.renderer(m);
+    const auto draw = tangent::add_three_spheres(*r, fx.scene);
+    tangent::FrameDesc f = tangent::three_sphere_frame(fx.scene, draw, kW, kH);
+    const auto all = r->render(f);
+    // Per sphere one depth pass and one diffuse pass; the specular sphere adds N.H^m to alpha and
+    // its colour pass (8 units: m = 32 by squaring alone).
+    EXPECT_EQ(all.passes, 2 + 2 + 4);
+    EXPECT_GT(all.half_vectors_updated, 0u);
+    f.specular = false;
+    const auto no_spec = r->render(f);
+    EXPECT_EQ(no_spec.passes, 6);
+    EXPECT_EQ(no_spec.half_vectors_updated, 0u);
+    f.specular = true;
+    f.diffuse = false;
+    const auto no_diffuse = r->render(f);
+    EXPECT_EQ(no_diffuse.passes, 3);  // only the specular sphere: depth, alpha, colour
+    f.diffuse = true;
+    tangent::MaterialDesc d = *r->material(draw.materials[2]);
+    d.specular_enabled = false;  // per material
+    ASSERT_TRUE(r->update_material(draw.materials[2], d));
+    EXPECT_EQ(r->render(f).passes, 6);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}
+
+TEST(RendererGLTest, NoSpecularMatchesTheDiffuseOnlyReference) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    const tangent::Image8 ref = tangent::render_reference(fx.scene, kW, kH, true, false);
+    auto r = fx.renderer();
+    const auto draw = tangent::add_three_spheres(*r, fx.scene);
+    auto f = tangent::three_sphere_frame(fx.scene, draw, kW, kH);
+    f.specular = false;
+    r->render(f);
+    const tangent::Image8 img = fx.ctx->read_pixels();
+    EXPECT_LT(sphere_error(fx.scene, img, ref, 2), budgets::kPerPixel);
+}
+
+TEST(RendererGLTest, StaticSceneReusesLightVectorsAndAMovingLightRecomputes) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    tangent::CapabilityMask m;
+    m.technique = Tier::Dot3;
+    auto r = fx.renderer(m);
+    auto draw = tangent::add_three_spheres(*r, fx.scene);
+    const auto first = r->render(tangent::three_sphere_frame(fx.scene, draw, kW, kH));
+    EXPECT_EQ(first.pairs_recomputed, 3u);
+    EXPECT_GT(first.vertices_updated, 0u);
+    const auto second = r->render(tangent::three_sphere_frame(fx.scene, draw, kW, kH));
+    EXPECT_EQ(second.pairs_reused, 3u);
+    EXPECT_EQ(second.pairs_recomputed, 0u);
+    EXPECT_EQ(second.vertices_updated, 0u);
+    draw.lights[0].position += glm::dvec3(0.5, 0.0, 0.0);
+    const auto moved = r->render(tangent::three_sphere_frame(fx.scene, draw, kW, kH));
+    EXPECT_EQ(moved.pairs_recomputed, 3u);
+}
+
+TEST(RendererGLTest, MaskChangeRepicksEveryMaterialAndReleasesWhatTheOldTierHeld) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    auto r = fx.renderer();
+    const auto draw = tangent::add_three_spheres(*r, fx.scene);
+    const auto frame = tangent::three_sphere_frame(fx.scene, draw, kW, kH);
+    r->render(frame);
+    EXPECT_GT(r->live_gl_objects().programs, 0);
+    r->take_log();
+    tangent::CapabilityMask no_glsl;
+    no_glsl.disabled_extensions = {"GL_ARB_fragment_shader"};
+    r->set_mask(no_glsl);
+    for (auto h : draw.materials) {
+        EXPECT_EQ(r->material_tier(h)->tier, Tier::Dot3);
+    }
+    EXPECT_EQ(r->live_gl_objects().programs, 0);
+    const auto log = r->take_log();
+    ASSERT_EQ(log.size(), 3u);
+    EXPECT_NE(log[0].find("material 'plain': perpixel unavailable (no GLSL: GL_ARB_fragment_shader "
+                          "disabled by mask) -> dot3"),
+              std::string::npos)
+        << log[0];
+    const auto calls_before = r->last_stats().feature_calls.of(tangent::Feature::Glsl);
+    r->render(frame);
+    EXPECT_EQ(r->last_stats().feature_calls.of(tangent::Feature::Glsl),
+              calls_before);  // never called
+    const int with_cube = r->live_gl_objects().textures;
+    tangent::CapabilityMask no_dot3 = no_glsl;
+    no_dot3.disabled_extensions.push_back("GL_ARB_texture_env_dot3");
+    r->set_mask(no_dot3);
+    for (auto h : draw.materials) {
+        EXPECT_EQ(r->material_tier(h)->tier, Tier::Gouraud);
+    }
+    // The cube map, the spare-unit white texture, the flat normal map of the unbumped sphere and
+    // the two normal maps are gone; the three diffuse textures stay (gouraud uses them).
+    EXPECT_EQ(with_cube, 8);
+    EXPECT_EQ(r->live_gl_objects().textures, 3);
+    const auto dot3_before = r->last_stats().feature_calls.of(tangent::Feature::TextureEnvDot3);
+    r->render(frame);
+    EXPECT_EQ(r->last_stats().feature_calls.of(tangent::Feature::TextureEnvDot3), dot3_before);
+    r->set_mask({});  // and back up, live
+    for (auto h : draw.materials) {
+        EXPECT_EQ(r->material_tier(h)->tier, Tier::PerPixel);
+    }
+    r->render(frame);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}
+
+TEST(RendererGLTest, MirroredInstanceRendersAsTheMirrorImage) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    tangent::ThreeSphereScene scene = fx.scene;
+    for (Tier t : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
+        tangent::CapabilityMask m;
+        m.technique = t;
+        auto r = fx.renderer(m);
+        auto draw = tangent::add_three_spheres(*r, scene);
+        draw.items = {draw.items[2]};  // the bumped, specular sphere, centred
+        draw.items[0].world = glm::dmat4(1.0);
+        draw.lights[0].position = {3.0, 2.0, 5.0};
+        r->render(tangent::three_sphere_frame(scene, draw, kW, kH));
+        const tangent::Image8 a = fx.ctx->read_pixels();
+        draw.items[0].world = glm::scale(glm::dmat4(1.0), glm::dvec3(-1.0, 1.0, 1.0));
+        draw.lights[0].position = {-3.0, 2.0, 5.0};
+        r->render(tangent::three_sphere_frame(scene, draw, kW, kH));
+        const tangent::Image8 b = fx.ctx->read_pixels();
+        tangent::Image8 flipped = b;
+        for (int y = 0; y < kH; ++y) {
+            for (int x = 0; x < kW; ++x) {
+                std::copy_n(b.at(kW - 1 - x, y), 4, flipped.at(x, y));
+            }
+        }
+        const auto e = tangent::compare_images(flipped, a, 0.1);
+        EXPECT_LT(e.rmse, 0.004) << tangent::tier_name(t);
+        EXPECT_LT(e.share_over, 0.002) << tangent::tier_name(t);
+        EXPECT_TRUE(tangent::drain_gl_errors().empty());
+    }
+}
+
+TEST(RendererGLTest, GouraudClampsShininessAbove128AndSaysSo) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    tangent::CapabilityMask m;
+    m.technique = Tier::Gouraud;
+    auto r = fx.renderer(m);
+    tangent::ThreeSphereScene scene = fx.scene;
+    scene.spheres[2].shininess = 300.0;
+    const auto draw = tangent::add_three_spheres(*r, scene);
+    r->take_log();
+    r->render(tangent::three_sphere_frame(scene, draw, kW, kH));
+    const auto log = r->take_log();
+    ASSERT_EQ(log.size(), 1u);
+    EXPECT_EQ(log[0],
+              "material 'bump_specular': GL_SHININESS 300 clamped to 128 on the gouraud tier");
+    r->render(tangent::three_sphere_frame(scene, draw, kW, kH));
+    EXPECT_TRUE(r->take_log().empty());  // once
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}
+
+TEST(RendererGLTest, UnusableTexturesBecomeVisibleDefaultsWithAWarning) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    auto r = fx.renderer();
+    tangent::MaterialDesc d;
+    d.name = "broken";
+    d.diffuse = {1, 1, 1};
+    d.diffuse_texture = std::make_shared<tangent::Image8>();  // 0 x 0
+    auto bad_normal = std::make_shared<tangent::Image8>();
+    bad_normal->width = 4;  // inconsistent: no pixels
+    d.normal_map = bad_normal;
+    const auto h = r->add_material(d);
+    const auto log = r->take_log();
+    ASSERT_GE(log.size(), 3u);
+    EXPECT_EQ(log[0],
+              "material 'broken': diffuse texture unusable, using the missing-texture checker");
+    EXPECT_EQ(log[1], "material 'broken': normal map unusable, using a flat one");
+    const auto mesh = r->add_mesh(tangent::make_uv_sphere(1.0f, 32, 16));
+    tangent::DrawItem item{mesh, h, glm::dmat4(1.0), 1};
+    tangent::LightDesc light;
+    light.position = {0, 0, 10};
+    tangent::FrameDesc f;
+    f.width = kW;
+    f.height = kH;
+    f.camera.view = fx.scene.view();
+    f.camera.projection = fx.scene.projection(double(kW) / kH);
+    f.lights = std::span(&light, 1);
+    f.items = std::span(&item, 1);
+    r->render(f);
+    const tangent::Image8 img = fx.ctx->read_pixels();
+    int magenta = 0;
+    for (int y = 0; y < kH; ++y) {
+        for (int x = 0; x < kW; ++x) {
+            const auto* p = img.at(x, y);
+            magenta += (p[0] > 150 && p[1] < 40 && p[2] > 150) ? 1 : 0;
+        }
+    }
+    EXPECT_GT(magenta, 200);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}
+
+TEST(RendererGLTest, StaleHandlesAreErrorsNotCrashes) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    auto r = fx.renderer();
+    EXPECT_FALSE(r->update_material({99, 1}, {}));
+    EXPECT_FALSE(r->force_material_tier({0, 7}, Tier::Dot3));
+    EXPECT_EQ(r->material({5, 1}), nullptr);
+    tangent::DrawItem bogus{{42, 1}, {42, 1}, glm::dmat4(1.0), 0};
+    tangent::FrameDesc f;
+    f.width = kW;
+    f.height = kH;
+    f.items = std::span(&bogus, 1);
+    r->render(f);
+    const auto log = r->take_log();
+    ASSERT_EQ(log.size(), 1u);
+    EXPECT_NE(log[0].find("stale or invalid"), std::string::npos);
+}
