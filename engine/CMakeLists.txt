@@ -8,6 +8,7 @@ add_library(tangent_engine STATIC
     src/gl/headless_context.cpp
     src/core/light_vectors.cpp
     src/core/light_vectors_kernel.cpp
+    src/core/frame_prep.cpp
     src/core/lighting.cpp
     src/core/mesh_shapes.cpp
     src/core/tangent_frames.cpp

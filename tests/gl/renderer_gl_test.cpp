@@ -252,7 +252,10 @@ TEST(RendererGLTest, UnusableTexturesBecomeVisibleDefaultsWithAWarning) {
               "material 'broken': diffuse texture unusable, using the missing-texture checker");
     EXPECT_EQ(log[1], "material 'broken': normal map unusable, using a flat one");
     const auto mesh = r->add_mesh(tangent::make_uv_sphere(1.0f, 32, 16));
-    tangent::DrawItem item{mesh, h, glm::dmat4(1.0), 1};
+    tangent::DrawItem item;
+    item.mesh = mesh;
+    item.material = h;
+    item.id = 1;
     tangent::LightDesc light;
     light.position = {0, 0, 10};
     tangent::FrameDesc f;
@@ -282,7 +285,9 @@ TEST(RendererGLTest, StaleHandlesAreErrorsNotCrashes) {
     EXPECT_FALSE(r->update_material({99, 1}, {}));
     EXPECT_FALSE(r->force_material_tier({0, 7}, Tier::Dot3));
     EXPECT_EQ(r->material({5, 1}), nullptr);
-    tangent::DrawItem bogus{{42, 1}, {42, 1}, glm::dmat4(1.0), 0};
+    tangent::DrawItem bogus;
+    bogus.mesh = {42, 1};
+    bogus.material = {42, 1};
     tangent::FrameDesc f;
     f.width = kW;
     f.height = kH;

@@ -7,6 +7,8 @@
 // for each choice is logged once (take_log()). Changing the mask releases what tiers no longer in
 // use held (the normalization cube map, shader programs).
 #include <tangent/capabilities.hpp>
+#include <tangent/frame.hpp>
+#include <tangent/frame_prep.hpp>
 #include <tangent/light_vectors.hpp>
 #include <tangent/mask.hpp>
 #include <tangent/material.hpp>
@@ -25,48 +27,6 @@
 #include <vector>
 
 namespace tangent {
-
-// Handles index the renderer's tables; `generation` detects stale handles.
-struct MeshHandle {
-    std::uint32_t index = UINT32_MAX;
-    std::uint32_t generation = 0;
-};
-struct MaterialHandle {
-    std::uint32_t index = UINT32_MAX;
-    std::uint32_t generation = 0;
-};
-
-struct LightDesc {
-    LightKind kind = LightKind::Point;
-    glm::dvec3 position{0.0, 0.0, 10.0};  // world space (point lights)
-    glm::dvec3 direction{0.0, 0.0, 1.0};  // towards the light (directional lights)
-    glm::vec3 color{1.0f, 1.0f, 1.0f};
-    float intensity = 1.0f;
-};
-
-struct CameraDesc {
-    glm::dmat4 view{1.0};
-    glm::dmat4 projection{1.0};
-};
-
-struct DrawItem {
-    MeshHandle mesh;
-    MaterialHandle material;
-    glm::dmat4 world{1.0};
-    // Stable identity across frames for reusing per-vertex light vectors; 0 = the item's index.
-    std::uint64_t id = 0;
-};
-
-struct FrameDesc {
-    int width = 0;
-    int height = 0;
-    CameraDesc camera;
-    std::span<const LightDesc> lights;
-    std::span<const DrawItem> items;
-    bool diffuse = true;  // global pass toggles
-    bool specular = true;
-    glm::vec3 clear_color{0.08f, 0.08f, 0.1f};
-};
 
 // Cumulative count of GL calls made per feature (proof that a removed feature is never called).
 struct FeatureCalls {
@@ -111,6 +71,8 @@ class Renderer {
     // Takes a mesh; missing normals are generated (flat), missing or unusable tangents generated
     // (MikkTSpace semantics), imported frames sanitized.
     MeshHandle add_mesh(Mesh mesh);
+    // Shares a mesh prepared once (tangent/frame_prep.hpp), e.g. with a Scene.
+    MeshHandle add_mesh(std::shared_ptr<const PreparedMesh> mesh);
     MaterialHandle add_material(MaterialDesc material);
     // Replaces a material (live tweaking); re-picks its tier. An invalid handle is an error.
     Status update_material(MaterialHandle h, MaterialDesc material);

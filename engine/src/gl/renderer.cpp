@@ -1,7 +1,6 @@
 // Renderer management: meshes, materials, tier choice, the capability mask, resources, the frame.
 #include "renderer_impl.hpp"
 
-#include <tangent/tangent_frames.hpp>
 #include <tangent/texture_math.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -183,31 +182,6 @@ GLuint Renderer::Impl::ensure_flat_normal() {
     return flat_normal;
 }
 
-ItemCache& Renderer::Impl::item_cache(const DrawItem& item, std::size_t index,
-                                      const ObjectFrame& of) {
-    const std::uint64_t id = item.id != 0 ? item.id : (std::uint64_t(1) << 63) | index;
-    ItemCache& c = items[id];
-    const MeshEntry& me = meshes[item.mesh.index];
-    double stretch_change = 0.0;
-    for (int a = 0; a < 3; ++a) {
-        for (int b = 0; b < 3; ++b) {
-            stretch_change = std::max(stretch_change, std::abs(c.stretch[a][b] - of.stretch[a][b]));
-        }
-    }
-    if (c.mesh_index != item.mesh.index || c.mesh_generation != me.generation ||
-        c.uniform != of.uniform || stretch_change > 1e-9 || c.streams.count == 0) {
-        c.mesh_index = item.mesh.index;
-        c.mesh_generation = me.generation;
-        c.uniform = of.uniform;
-        c.stretch = of.stretch;
-        c.baked = of.uniform ? Mesh{} : bake_stretch(me.mesh, of.stretch);
-        c.streams = make_lighting_streams(of.uniform ? me.mesh : c.baked);
-        c.pairs.clear();
-    }
-    c.last_frame = frame;
-    return c;
-}
-
 Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 Renderer::~Renderer() {
@@ -243,34 +217,18 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Capabilities& supported
 }
 
 MeshHandle Renderer::add_mesh(Mesh mesh) {
-    const std::size_t n = mesh.positions.size();
-    if (mesh.normals.size() != n) {
-        generate_flat_normals(mesh);
+    return add_mesh(prepare_mesh(std::move(mesh), "mesh " + std::to_string(impl_->meshes.size())));
+}
+
+MeshHandle Renderer::add_mesh(std::shared_ptr<const PreparedMesh> mesh) {
+    if (!mesh) {
+        return {};
     }
-    if (mesh.tangents.size() != mesh.positions.size()) {
-        generate_tangents(mesh);
+    for (const std::string& w : mesh->warnings) {
+        impl_->note(w);
     }
-    sanitize_frames(mesh);
     MeshEntry e;
-    e.referenced = referenced_ranges(mesh.indices, mesh.positions.size());
-    // Out-of-range indices are dropped here, never handed to GL.
-    std::vector<std::uint32_t> good;
-    good.reserve(mesh.indices.size());
-    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-        if (mesh.indices[t] < mesh.positions.size() &&
-            mesh.indices[t + 1] < mesh.positions.size() &&
-            mesh.indices[t + 2] < mesh.positions.size()) {
-            good.insert(good.end(), mesh.indices.begin() + std::ptrdiff_t(t),
-                        mesh.indices.begin() + std::ptrdiff_t(t) + 3);
-        }
-    }
-    if (good.size() != mesh.indices.size()) {
-        impl_->note("mesh " + std::to_string(impl_->meshes.size()) + ": dropped " +
-                    std::to_string((mesh.indices.size() - good.size()) / 3) +
-                    " triangle(s) with out-of-range indices");
-        mesh.indices = std::move(good);
-    }
-    e.mesh = std::move(mesh);
+    e.data = std::move(mesh);
     impl_->meshes.push_back(std::move(e));
     return {std::uint32_t(impl_->meshes.size() - 1), 1};
 }
@@ -355,7 +313,7 @@ void Renderer::set_mask(const CapabilityMask& mask) {
         impl_->choose(m, m.desc.name);
     }
     impl_->release_unused();
-    impl_->items.clear();  // vectors of tiers that may no longer run
+    impl_->preparer.clear();  // vectors of tiers that may no longer run
 }
 
 Renderer::GlObjects Renderer::live_gl_objects() const {
@@ -409,34 +367,48 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
     glMatrixMode(GL_MODELVIEW);
     const glm::dvec3 eye_world = glm::dvec3(glm::inverse(f.camera.view)[3]);
 
+    // CPU half: object frames, baked meshes, light vectors where the tier needs them.
+    auto mesh_of = [&](MeshHandle h) -> const PreparedMesh* {
+        const MeshEntry* me = lookup(s.meshes, h);
+        return me ? me->data.get() : nullptr;
+    };
+    auto needs_of = [&](const DrawItem& item) {
+        ItemNeeds n;
+        const MaterialEntry* mat = lookup(s.materials, item.material);
+        if (!mat) {
+            n.draw = false;
+            return n;
+        }
+        const bool diffuse = f.diffuse && mat->desc.diffuse_enabled;
+        const bool specular = f.specular && material_needs(mat->desc).specular;
+        n.draw = diffuse || specular;  // both passes off: nothing drawn, nothing computed
+        n.light_vectors = n.draw && mat->choice.tier == Tier::Dot3;
+        n.half_vectors = n.light_vectors && specular;
+        return n;
+    };
+    PrepStats prep;
+    const std::vector<PreparedItem>& prepared = s.preparer.prepare(f, mesh_of, needs_of, prep);
+    s.stats.pairs_recomputed = prep.pairs_recomputed;
+    s.stats.pairs_reused = prep.pairs_reused;
+    s.stats.vertices_updated = prep.vertices_updated;
+    s.stats.half_vectors_updated = prep.half_vectors_updated;
+
     for (std::size_t i = 0; i < f.items.size(); ++i) {
         const DrawItem& item = f.items[i];
-        MeshEntry* me = lookup(s.meshes, item.mesh);
         MaterialEntry* mat = lookup(s.materials, item.material);
-        if (!me || !mat) {
+        if (!mesh_of(item.mesh) || !mat) {
             s.note("draw item " + std::to_string(i) +
                    ": stale or invalid mesh/material handle, skipped");
             continue;
         }
-        const ObjectFrame of = decompose_world(item.world);
-        if (of.singular) {
-            continue;  // zero volume: nothing to light or see
+        const PreparedItem& it = prepared[i];
+        if (!it.draw) {
+            continue;
         }
         const bool diffuse = f.diffuse && mat->desc.diffuse_enabled;
         const bool specular = f.specular && material_needs(mat->desc).specular;
-        if (!diffuse && !specular) {
-            continue;  // both passes off: nothing drawn, nothing computed
-        }
-        ItemCache& cache = s.item_cache(item, i, of);
-        const Mesh& mesh = of.uniform ? me->mesh : cache.baked;
-        // Baked positions map to world by [s R | t]; for a uniform scale that is the world matrix.
-        glm::dmat4 model = item.world;
-        if (!of.uniform) {
-            model = glm::dmat4(glm::dmat3(of.rotation) * of.scale);
-            model[3] = glm::dvec4(of.translation, 1.0);
-        }
-        glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.view * model)));
-        glFrontFace(of.mirrored ? GL_CW : GL_CCW);
+        glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.view * it.model)));
+        glFrontFace(it.frame.mirrored ? GL_CW : GL_CCW);
         if (mat->desc.double_sided) {
             glDisable(GL_CULL_FACE);
         } else {
@@ -444,20 +416,19 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
             glCullFace(GL_BACK);
         }
         glEnableClientState(GL_VERTEX_ARRAY);
-        glVertexPointer(3, GL_FLOAT, 0, mesh.positions.data());
+        glVertexPointer(3, GL_FLOAT, 0, it.mesh->positions.data());
         int passes = 0;
-        const Tier tier = mat->choice.tier;
-        if (tier == Tier::PerPixel) {
-            passes = s.draw_perpixel(mesh, *mat, of, f, eye_world, diffuse, specular);
-            if (mat->perpixel_failed) {  // its shader did not build: this frame and on, dot3 or
-                                         // lower
+        if (mat->choice.tier == Tier::PerPixel) {
+            passes = s.draw_perpixel(it, *mat, f, eye_world, diffuse, specular);
+            if (mat->perpixel_failed) {
+                // Its shader did not build: from the next frame on it is prepared for dot3 or
+                // lower.
                 s.choose(*mat, mat->desc.name);
             }
-        }
-        if (mat->choice.tier == Tier::Dot3) {
-            passes = s.draw_dot3(mesh, *mat, cache, of, f, eye_world, diffuse, specular);
-        } else if (mat->choice.tier == Tier::Gouraud) {
-            passes = s.draw_gouraud(mesh, *mat, f, f.camera.view * model, diffuse, specular);
+        } else if (mat->choice.tier == Tier::Dot3) {
+            passes = s.draw_dot3(it, *mat, f, diffuse, specular);
+        } else {
+            passes = s.draw_gouraud(it, *mat, f, diffuse, specular);
         }
         glDisableClientState(GL_VERTEX_ARRAY);
         s.stats.passes += passes;
@@ -465,10 +436,6 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
         s.stats.passes_per_tier[static_cast<std::size_t>(mat->choice.tier)] += passes;
     }
     glFrontFace(GL_CCW);
-    // Forget items not drawn for a while.
-    for (auto it = s.items.begin(); it != s.items.end();) {
-        it = s.frame - it->second.last_frame > 120 ? s.items.erase(it) : std::next(it);
-    }
     s.stats.cpu_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return s.stats;

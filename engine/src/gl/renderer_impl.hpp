@@ -1,5 +1,6 @@
 #pragma once
 // Internals of tangent::Renderer shared by its translation units (engine/src/gl only).
+#include <tangent/frame_prep.hpp>
 #include <tangent/renderer.hpp>
 #include <tangent/transform.hpp>
 
@@ -13,8 +14,7 @@
 namespace tangent {
 
 struct MeshEntry {
-    Mesh mesh;
-    std::vector<VertexRange> referenced;  // vertices the triangles use
+    std::shared_ptr<const PreparedMesh> data;
     std::uint32_t generation = 1;
 };
 
@@ -28,27 +28,6 @@ struct MaterialEntry {
     bool perpixel_failed = false;  // its shader did not build: capped at dot3
 };
 
-// Per (item, light): last frame's tangent-space vectors and what they were computed from.
-struct PairCache {
-    bool valid = false;
-    bool has_h = false;
-    glm::dvec3 light{0.0};
-    glm::dvec3 eye{0.0};
-    std::vector<float> l, h;
-};
-
-// Per draw item: its mesh in baked space (when the world matrix stretches it) and pair caches.
-struct ItemCache {
-    std::uint32_t mesh_index = UINT32_MAX;
-    std::uint32_t mesh_generation = 0;
-    glm::dmat3 stretch{1.0};
-    bool uniform = true;
-    Mesh baked;               // used when !uniform
-    LightingStreams streams;  // of the mesh actually drawn
-    std::vector<PairCache> pairs;
-    std::uint64_t last_frame = 0;
-};
-
 struct Renderer::Impl {
     Capabilities supported;
     Capabilities active;
@@ -56,7 +35,7 @@ struct Renderer::Impl {
     RendererDesc desc;
     std::vector<MeshEntry> meshes;
     std::vector<MaterialEntry> materials;
-    std::map<std::uint64_t, ItemCache> items;
+    FramePreparer preparer;
     std::vector<std::string> log;
     std::set<std::string> logged;
     FrameStats stats;
@@ -75,7 +54,6 @@ struct Renderer::Impl {
     void note(const std::string& line);  // logs a line once
     void choose(MaterialEntry& m, std::string_view name);
     void release_unused();
-    ItemCache& item_cache(const DrawItem& item, std::size_t index, const ObjectFrame& frame);
 
     // Counted GL entry points: every call that needs a feature goes through one of these.
     void count(Feature f) { ++stats.feature_calls.calls[static_cast<std::size_t>(f)]; }
@@ -99,11 +77,12 @@ struct Renderer::Impl {
 
     // The tiers. Each draws one item with everything set up by render() (matrices, arrays bound to
     // `mesh`); they return the passes drawn.
-    int draw_gouraud(const Mesh& mesh, MaterialEntry& m, const FrameDesc& f, const glm::dmat4& view,
-                     bool diffuse, bool specular);
-    int draw_dot3(const Mesh& mesh, MaterialEntry& m, ItemCache& cache, const ObjectFrame& of,
-                  const FrameDesc& f, glm::dvec3 eye_world, bool diffuse, bool specular);
-    int draw_perpixel(const Mesh& mesh, MaterialEntry& m, const ObjectFrame& of, const FrameDesc& f,
+    // `it` says what to draw (mesh, frame, the lights that reach it and, for dot3, their vectors).
+    int draw_gouraud(const PreparedItem& it, MaterialEntry& m, const FrameDesc& f, bool diffuse,
+                     bool specular);
+    int draw_dot3(const PreparedItem& it, MaterialEntry& m, const FrameDesc& f, bool diffuse,
+                  bool specular);
+    int draw_perpixel(const PreparedItem& it, MaterialEntry& m, const FrameDesc& f,
                       glm::dvec3 eye_world, bool diffuse, bool specular);
 };
 

@@ -23,9 +23,9 @@ glm::vec4 premul(glm::vec3 c, float k) {
 
 // ---- gouraud: GL 1.1 fixed-function per-vertex lighting ----------------------------------------
 
-int Renderer::Impl::draw_gouraud(const Mesh& mesh, MaterialEntry& m, const FrameDesc& f,
-                                 const glm::dmat4& modelview, bool diffuse, bool specular) {
-    (void)modelview;
+int Renderer::Impl::draw_gouraud(const PreparedItem& it, MaterialEntry& m, const FrameDesc& f,
+                                 bool diffuse, bool specular) {
+    const Mesh& mesh = *it.mesh;
     const MaterialDesc& d = m.desc;
     glEnable(GL_LIGHTING);
     glEnable(GL_NORMALIZE);  // the modelview may scale
@@ -41,9 +41,9 @@ int Renderer::Impl::draw_gouraud(const Mesh& mesh, MaterialEntry& m, const Frame
     // Light positions are given in eye space, computed in double.
     glPushMatrix();
     glLoadIdentity();
-    const int n = std::min<int>(int(f.lights.size()), kMaxLights);
-    if (int(f.lights.size()) > kMaxLights) {
-        note("gouraud: " + std::to_string(f.lights.size()) + " lights, only the first 8 are used");
+    const int n = std::min<int>(int(it.lights.size()), kMaxLights);
+    if (int(it.lights.size()) > kMaxLights) {
+        note("gouraud: " + std::to_string(it.lights.size()) + " lights, only the first 8 are used");
     }
     for (int i = 0; i < kMaxLights; ++i) {
         const GLenum light = GLenum(GL_LIGHT0 + i);
@@ -51,7 +51,7 @@ int Renderer::Impl::draw_gouraud(const Mesh& mesh, MaterialEntry& m, const Frame
             glDisable(light);
             continue;
         }
-        const LightDesc& l = f.lights[i];
+        const LightDesc& l = f.lights[it.lights[i]];
         glm::dvec4 pos = l.kind == LightKind::Point ? f.camera.view * glm::dvec4(l.position, 1.0)
                                                     : f.camera.view * glm::dvec4(l.direction, 0.0);
         const glm::vec4 p(pos);
@@ -147,50 +147,12 @@ void combine_alpha(Renderer::Impl& s, GLenum mode, GLenum src0, GLenum src1) {
 
 }  // namespace
 
-int Renderer::Impl::draw_dot3(const Mesh& mesh, MaterialEntry& m, ItemCache& cache,
-                              const ObjectFrame& of, const FrameDesc& f, glm::dvec3 eye_world,
+int Renderer::Impl::draw_dot3(const PreparedItem& it, MaterialEntry& m, const FrameDesc& f,
                               bool diffuse, bool specular) {
+    const Mesh& mesh = *it.mesh;
     const MaterialDesc& d = m.desc;
     const int units = active.max_texture_units;
     const std::size_t nv = mesh.positions.size();
-    const MeshEntry& me = meshes[cache.mesh_index];
-    const glm::dvec3 eye = world_point_to_baked(of, eye_world);
-    if (cache.pairs.size() != f.lights.size()) {
-        cache.pairs.assign(f.lights.size(), PairCache{});
-    }
-    // Tangent-space vectors for each (item, light) pair, reused while nothing they depend on moved.
-    for (std::size_t j = 0; j < f.lights.size(); ++j) {
-        const LightDesc& l = f.lights[j];
-        PairCache& p = cache.pairs[j];
-        const glm::dvec3 lb = l.kind == LightKind::Point
-                                  ? world_point_to_baked(of, l.position)
-                                  : world_direction_to_baked(of, l.direction);
-        const bool same = p.valid && p.light == lb && (!specular || (p.has_h && p.eye == eye));
-        if (same) {
-            ++stats.pairs_reused;
-            continue;
-        }
-        p.l.resize(3 * nv);
-        if (specular) {
-            p.h.resize(3 * nv);
-        }
-        LightVectorRequest req;
-        req.kind = l.kind;
-        req.light = glm::vec3(lb);
-        req.eye = glm::vec3(eye);
-        req.want_half = specular;
-        compute_light_vectors(cache.streams, req, me.referenced, p.l.data(),
-                              specular ? p.h.data() : nullptr);
-        p.valid = true;
-        p.has_h = specular;
-        p.light = lb;
-        p.eye = eye;
-        ++stats.pairs_recomputed;
-        for (const VertexRange& r : me.referenced) {
-            stats.vertices_updated += r.end - r.begin;
-            stats.half_vectors_updated += specular ? r.end - r.begin : 0;
-        }
-    }
 
     const GLuint normal =
         d.normal_map
@@ -241,7 +203,7 @@ int Renderer::Impl::draw_dot3(const Mesh& mesh, MaterialEntry& m, ItemCache& cac
                        mesh.indices.data());
     };
     // Per-vertex colour: `c` x light colour x self-shadow from the pair's L.
-    auto vertex_colors = [&](const PairCache& p, const LightDesc& l, glm::vec3 c) {
+    auto vertex_colors = [&](const PairVectors& p, const LightDesc& l, glm::vec3 c) {
         colors.resize(3 * nv);
         const glm::vec3 k = c * l.color * l.intensity;
         for (std::size_t v = 0; v < nv; ++v) {
@@ -276,9 +238,9 @@ int Renderer::Impl::draw_dot3(const Mesh& mesh, MaterialEntry& m, ItemCache& cac
              " squarings x " + std::to_string(ex.passes) + " passes on " + std::to_string(units) +
              " units)");
     }
-    for (std::size_t j = 0; j < f.lights.size(); ++j) {
-        const PairCache& p = cache.pairs[j];
-        const LightDesc& l = f.lights[j];
+    for (std::size_t k = 0; k < it.lights.size() && k < it.vectors.size(); ++k) {
+        const PairVectors& p = *it.vectors[k];
+        const LightDesc& l = f.lights[it.lights[k]];
         if (diffuse && units >= 4) {
             bind_2d(0, normal);
             combine_rgb(*this, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
@@ -587,9 +549,10 @@ GLuint Renderer::Impl::ensure_program(unsigned key, std::string& error) {
     return prog;
 }
 
-int Renderer::Impl::draw_perpixel(const Mesh& mesh, MaterialEntry& m, const ObjectFrame& of,
-                                  const FrameDesc& f, glm::dvec3 eye_world, bool diffuse,
-                                  bool specular) {
+int Renderer::Impl::draw_perpixel(const PreparedItem& it, MaterialEntry& m, const FrameDesc& f,
+                                  glm::dvec3 eye_world, bool diffuse, bool specular) {
+    const Mesh& mesh = *it.mesh;
+    const ObjectFrame& of = it.frame;
     const MaterialDesc& d = m.desc;
     const std::size_t nv = mesh.positions.size();
     const bool have_uvs = mesh.uvs.size() == nv;
@@ -628,14 +591,15 @@ int Renderer::Impl::draw_perpixel(const Mesh& mesh, MaterialEntry& m, const Obje
         count(Feature::Glsl);
         core ? glUniform4fv(l, n, v) : glUniform4fvARB(l, n, v);
     };
-    const int n = std::min<int>(int(f.lights.size()), kMaxLights);
-    if (int(f.lights.size()) > kMaxLights) {
-        note("perpixel: " + std::to_string(f.lights.size()) + " lights, only the first 8 are used");
+    const int n = std::min<int>(int(it.lights.size()), kMaxLights);
+    if (int(it.lights.size()) > kMaxLights) {
+        note("perpixel: " + std::to_string(it.lights.size()) +
+             " lights, only the first 8 are used");
     }
     glm::vec4 lights[kMaxLights];
     glm::vec3 colors_[kMaxLights];
     for (int i = 0; i < n; ++i) {
-        const LightDesc& l = f.lights[i];
+        const LightDesc& l = f.lights[it.lights[i]];
         lights[i] = l.kind == LightKind::Point
                         ? glm::vec4(glm::vec3(world_point_to_baked(of, l.position)), 1.0f)
                         : glm::vec4(glm::vec3(world_direction_to_baked(of, l.direction)), 0.0f);
