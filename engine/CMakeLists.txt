@@ -14,6 +14,7 @@ add_library(tangent_engine STATIC
     src/core/tangent_frames.cpp
     src/core/texture_math.cpp
     src/core/three_spheres.cpp
+    src/core/scene.cpp
     src/core/material.cpp
     src/core/transform.cpp
     src/gl/renderer.cpp

@@ -13,6 +13,7 @@ add_executable(tangent-unit-tests
     unit/texture_math_test.cpp
     unit/transform_test.cpp
     unit/property_test.cpp
+    unit/scene_test.cpp
 )
 target_link_libraries(tangent-unit-tests PRIVATE Tangent::engine tangent_demo_options PkgConfig::OIIO
                                                  GTest::gtest_main tangent_warnings)

@@ -1,7 +1,11 @@
 // tangent-bench: Google Benchmark for the CPU core. Ratios are what matter (this machine is noisy):
 // run all of them in one process, compare items_per_second (vertices per second) side by side.
+#include <tangent/frame_prep.hpp>
 #include <tangent/light_vectors.hpp>
 #include <tangent/mesh.hpp>
+#include <tangent/scene.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -126,8 +130,69 @@ void BM_StreamCopy(benchmark::State& state) {
     state.SetBytesProcessed(std::int64_t(state.iterations()) * std::int64_t(2 * bytes));
 }
 
+// One frame of the scene's CPU half: update() (dirty subtrees), frame() (culling, light reach) and
+// the FramePreparer (light vectors for dot3 items, L and H), with state.range(1) per mille of the
+// nodes moving each frame. Cost should follow what changed.
+void BM_SceneFrame(benchmark::State& state) {
+    const int n = int(state.range(0));
+    const int moving = int(std::int64_t(n) * state.range(1) / 1000);
+    tangent::Scene scene;
+    const auto mesh = tangent::prepare_mesh(tangent::make_uv_sphere(0.4f, 8, 4));
+    const tangent::NodeHandle cam = scene.create_node();
+    (void)scene.set_trs(cam, tangent::Trs{{0, 0, 800}, {1, 0, 0, 0}, {1, 1, 1}});
+    (void)scene.set_camera(cam, {1.0, 0.1, 5000.0});
+    const tangent::NodeHandle light = scene.create_node();
+    (void)scene.set_trs(light, tangent::Trs{{0, 0, 60}, {1, 0, 0, 0}, {1, 1, 1}});
+    (void)scene.set_light(light, {});
+    const int side = int(std::ceil(std::sqrt(double(n))));
+    std::vector<tangent::NodeHandle> nodes;
+    for (int i = 0; i < n; ++i) {
+        const tangent::NodeHandle h = scene.create_node();
+        (void)scene.set_matrix(
+            h, glm::translate(glm::dmat4(1.0),
+                              glm::dvec3(i % side - side / 2, i / side - side / 2, 0)));
+        (void)scene.set_mesh(h, mesh, {0, 1}, {0, 1});
+        nodes.push_back(h);
+    }
+    tangent::FramePreparer prep;
+    auto mesh_of = [&](tangent::MeshHandle) { return mesh.get(); };
+    auto needs = [](const tangent::DrawItem&) { return tangent::ItemNeeds{true, true, true}; };
+    {
+        // First frame outside the timing: it computes every pair once.
+        scene.update();
+        tangent::PrepStats first;
+        prep.prepare(scene.frame(1280, 720), mesh_of, needs, first);
+    }
+    std::size_t frame = 0, vertices = 0;
+    for (auto _ : state) {
+        ++frame;
+        for (int k = 0; k < moving; ++k) {
+            const int i = int((frame * 7919 + std::size_t(k) * 104729) % std::size_t(n));
+            (void)scene.set_matrix(
+                nodes[std::size_t(i)],
+                glm::translate(glm::dmat4(1.0), glm::dvec3(i % side - side / 2, i / side - side / 2,
+                                                           0.01 * double(frame % 10))));
+        }
+        scene.update();
+        tangent::PrepStats stats;
+        prep.prepare(scene.frame(1280, 720), mesh_of, needs, stats);
+        vertices += stats.vertices_updated;
+    }
+    state.SetItemsProcessed(std::int64_t(state.iterations()) * n);
+    state.counters["vertices_updated_per_frame"] =
+        double(vertices) / double(std::max<std::size_t>(frame, 1));
+}
+
 }  // namespace
 
+BENCHMARK(BM_SceneFrame)
+    ->Args({1000, 0})
+    ->Args({1000, 10})
+    ->Args({10000, 0})
+    ->Args({10000, 10})
+    ->Args({100000, 0})
+    ->Args({100000, 10})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LightVectorsNaive)->Arg(10000)->Arg(100000)->Arg(1000000);
 BENCHMARK(BM_LightVectors)->Arg(10000)->Arg(100000)->Arg(1000000);
 BENCHMARK(BM_StreamCopy)->Arg(10000)->Arg(100000)->Arg(1000000);

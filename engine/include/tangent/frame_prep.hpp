@@ -8,10 +8,13 @@
 #include <tangent/mesh.hpp>
 #include <tangent/transform.hpp>
 
+#include <array>
 #include <functional>
 #include <map>
 #include <memory>
+#include <span>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace tangent {
@@ -64,8 +67,8 @@ struct PreparedItem {
     const Mesh* mesh = nullptr;  // what to draw: baked when the world matrix stretches it
     ObjectFrame frame;
     glm::dmat4 model{1.0};  // mesh space -> world ([s R | t], or the world matrix when uniform)
-    std::vector<std::uint32_t> lights;        // indices into FrameDesc::lights
-    std::vector<const PairVectors*> vectors;  // per entry of `lights`, when light_vectors
+    std::span<const std::uint32_t> lights;        // indices into FrameDesc::lights
+    std::span<const PairVectors* const> vectors;  // per entry of `lights`, when light_vectors
 };
 
 class FramePreparer {
@@ -83,6 +86,9 @@ class FramePreparer {
 
   private:
     struct ItemState {
+        bool has_frame = false;
+        glm::dmat4 world{1.0};  // the frame below was decomposed from it
+        ObjectFrame frame;
         std::uint64_t mesh_id = 0;
         glm::dmat3 stretch{1.0};
         bool uniform = true;
@@ -92,8 +98,12 @@ class FramePreparer {
         std::map<std::uint64_t, PairVectors> pairs;  // by light id
         std::uint64_t last_frame = 0;
     };
-    std::map<std::uint64_t, ItemState> items_;
+    std::unordered_map<std::uint64_t, ItemState> items_;
     std::vector<PreparedItem> out_;
+    // Flat storage behind every item's spans: no allocation per item per frame.
+    std::vector<std::uint32_t> light_pool_;
+    std::vector<const PairVectors*> vector_pool_;
+    std::vector<std::array<std::size_t, 3>> spans_;  // per item: first light, count, first vector
     std::uint64_t frame_ = 0;
     std::uint64_t next_version_ = 1;
 };

@@ -58,6 +58,9 @@ const std::vector<PreparedItem>& FramePreparer::prepare(const FrameDesc& f,
                                                         PrepStats& stats) {
     ++frame_;
     out_.assign(f.items.size(), PreparedItem{});
+    light_pool_.clear();
+    vector_pool_.clear();
+    spans_.assign(f.items.size(), {0, 0, 0});
     const glm::dvec3 eye_world = glm::dvec3(glm::inverse(f.camera.view)[3]);
     for (std::size_t i = 0; i < f.items.size(); ++i) {
         const DrawItem& item = f.items[i];
@@ -67,25 +70,33 @@ const std::vector<PreparedItem>& FramePreparer::prepare(const FrameDesc& f,
         if (!pm || !need.draw) {
             continue;
         }
-        out.frame = decompose_world(item.world);
+        const std::uint64_t id = item.id != 0 ? item.id : (std::uint64_t(1) << 63) | i;
+        ItemState& st = items_[id];
+        st.last_frame = frame_;
+        // The polar decomposition is the costly part of a static item: redo it only on change.
+        if (!st.has_frame || st.world != item.world) {
+            st.frame = decompose_world(item.world);
+            st.world = item.world;
+            st.has_frame = true;
+        }
+        out.frame = st.frame;
         if (out.frame.singular) {
             continue;  // zero volume: nothing to light or see
         }
         out.draw = true;
+        const std::size_t first_light = light_pool_.size();
         if (item.all_lights) {
             for (std::uint32_t j = 0; j < f.lights.size(); ++j) {
-                out.lights.push_back(j);
+                light_pool_.push_back(j);
             }
         } else {
             for (std::uint32_t j : item.lights) {
                 if (j < f.lights.size()) {
-                    out.lights.push_back(j);
+                    light_pool_.push_back(j);
                 }
             }
         }
-        const std::uint64_t id = item.id != 0 ? item.id : (std::uint64_t(1) << 63) | i;
-        ItemState& st = items_[id];
-        st.last_frame = frame_;
+        spans_[i] = {first_light, light_pool_.size() - first_light, vector_pool_.size()};
         double stretch_change = 0.0;
         for (int a = 0; a < 3; ++a) {
             for (int b = 0; b < 3; ++b) {
@@ -114,7 +125,8 @@ const std::vector<PreparedItem>& FramePreparer::prepare(const FrameDesc& f,
         const LightingStreams& streams = out.frame.uniform ? pm->streams : st.streams;
         const glm::dvec3 eye = world_point_to_baked(out.frame, eye_world);
         const std::size_t nv = streams.count;
-        for (std::uint32_t j : out.lights) {
+        for (std::size_t k = first_light; k < light_pool_.size(); ++k) {
+            const std::uint32_t j = light_pool_[k];
             const LightDesc& l = f.lights[j];
             const std::uint64_t lid = l.id != 0 ? l.id : j + 1;
             PairVectors& p = st.pairs[lid];
@@ -148,8 +160,17 @@ const std::vector<PreparedItem>& FramePreparer::prepare(const FrameDesc& f,
                     stats.half_vectors_updated += need.half_vectors ? r.end - r.begin : 0;
                 }
             }
-            out.vectors.push_back(&p);
+            vector_pool_.push_back(&p);
         }
+    }
+    for (std::size_t i = 0; i < out_.size(); ++i) {
+        const auto [first, count, first_vector] = spans_[i];
+        out_[i].lights = std::span<const std::uint32_t>(light_pool_.data() + first, count);
+        const std::size_t nvec = out_[i].draw && first_vector < vector_pool_.size()
+                                     ? std::min(count, vector_pool_.size() - first_vector)
+                                     : 0;
+        out_[i].vectors =
+            std::span<const PairVectors* const>(vector_pool_.data() + first_vector, nvec);
     }
     for (auto it = items_.begin(); it != items_.end();) {
         ItemState& st = it->second;

@@ -1,0 +1,135 @@
+#pragma once
+// The scene graph: nodes with local transforms in a hierarchy, world transforms cached and
+// recomputed only for dirty subtrees, mesh instances, lights and a camera. Every frame it derives
+// what the scene calls for (DESIGN §4): the visible mesh nodes (frustum against world bounds), the
+// lights that reach each of them (range against bounds) - and nothing else. Pure CPU; the renderer
+// draws the FrameDesc it builds, a FramePreparer computes only the light vectors that frame needs.
+#include <tangent/frame.hpp>
+#include <tangent/frame_prep.hpp>
+#include <tangent/result.hpp>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tangent {
+
+// Index + generation: a destroyed node's handle is detected, never aliased to its successor.
+struct NodeHandle {
+    std::uint32_t index = UINT32_MAX;
+    std::uint32_t generation = 0;
+    bool operator==(const NodeHandle&) const = default;
+};
+
+struct Trs {
+    glm::dvec3 translation{0.0};
+    glm::dquat rotation{1.0, 0.0, 0.0, 0.0};  // w, x, y, z
+    glm::dvec3 scale{1.0};
+    glm::dmat4 matrix() const;
+};
+
+// A light on a node: point lights sit at the node's origin; directional lights shine along the
+// node's -Z (glTF KHR_lights_punctual), so the direction towards them is its +Z.
+struct SceneLight {
+    LightKind kind = LightKind::Point;
+    glm::vec3 color{1.0f, 1.0f, 1.0f};
+    float intensity = 1.0f;
+    double range = 0.0;  // point lights: reaches nothing beyond it; 0 = unlimited
+};
+
+// The camera looks along its node's -Z with +Y up (glTF).
+struct SceneCamera {
+    double fov_y = 0.6;  // radians
+    double znear = 0.1;
+    double zfar = 1000.0;
+};
+
+struct SceneStats {
+    std::size_t nodes = 0;
+    std::size_t worlds_updated = 0;  // world matrices recomputed by the last update()
+    std::size_t nodes_visible = 0;   // mesh nodes in the last frame()
+    std::size_t nodes_culled = 0;
+    std::size_t lights = 0;
+    std::size_t lights_used = 0;    // lights that reach at least one visible node
+    std::size_t pairs_planned = 0;  // (node, light) pairs in the frame
+    double cpu_ms = 0.0;            // update() + frame()
+};
+
+class Scene {
+  public:
+    NodeHandle create_node(NodeHandle parent = {}, std::string name = {});
+    // Destroys the node and its subtree.
+    Status destroy_node(NodeHandle node);
+    bool alive(NodeHandle node) const;
+    std::size_t node_count() const { return live_; }
+
+    Status set_trs(NodeHandle node, const Trs& trs);
+    Status set_matrix(NodeHandle node, const glm::dmat4& local);
+    Result<glm::dmat4> local(NodeHandle node) const;
+    // As of the last update().
+    Result<glm::dmat4> world(NodeHandle node) const;
+    Result<std::string> name(NodeHandle node) const;
+    std::vector<NodeHandle> children(NodeHandle node) const;
+    std::vector<NodeHandle> roots() const;
+
+    Status set_mesh(NodeHandle node, std::shared_ptr<const PreparedMesh> mesh, MeshHandle gpu_mesh,
+                    MaterialHandle material);
+    Status set_light(NodeHandle node, const SceneLight& light);
+    Status set_camera(NodeHandle node, const SceneCamera& camera);  // becomes the active camera
+    // A host camera (e.g. an orbit camera) used instead of the scene's; nullopt = the scene's.
+    void set_camera_override(std::optional<CameraDesc> camera) { camera_override_ = camera; }
+
+    // Recomputes world transforms of dirty subtrees only.
+    void update();
+    // The frame for a `width` x `height` view: visible mesh nodes, the lights that reach each, the
+    // camera. Spans point into the scene; valid until the next frame() or edit.
+    const FrameDesc& frame(int width, int height);
+    const SceneStats& stats() const { return stats_; }
+
+  private:
+    struct Node {
+        std::uint32_t generation = 1;
+        bool alive = false;
+        std::string name;
+        std::uint32_t parent = UINT32_MAX;
+        std::vector<std::uint32_t> children;
+        glm::dmat4 local{1.0};
+        glm::dmat4 world{1.0};
+        Aabb world_bounds;  // of the mesh under `world`, kept with it
+        bool dirty = true;
+        bool queued = false;  // in dirty_
+        std::shared_ptr<const PreparedMesh> mesh;
+        MeshHandle gpu_mesh;
+        MaterialHandle material;
+        std::optional<SceneLight> light;
+        std::optional<SceneCamera> camera;
+    };
+    Node* get(NodeHandle h);
+    const Node* get(NodeHandle h) const;
+    void mark_dirty(std::uint32_t i);
+    void update_subtree(std::uint32_t i, const glm::dmat4& parent_world);
+
+    std::vector<Node> nodes_;
+    std::vector<std::uint32_t> free_;
+    std::vector<std::uint32_t> dirty_;
+    std::size_t live_ = 0;
+    std::uint32_t camera_node_ = UINT32_MAX;
+    std::optional<CameraDesc> camera_override_;
+    double update_ms_ = 0.0;
+
+    // Frame storage.
+    std::vector<LightDesc> lights_;
+    std::vector<DrawItem> items_;
+    std::vector<std::uint32_t> item_lights_;
+    FrameDesc frame_;
+    SceneStats stats_;
+};
+
+// World-space bounds of `local` bounds under `world`.
+Aabb transform_bounds(const Aabb& local, const glm::dmat4& world);
+
+}  // namespace tangent

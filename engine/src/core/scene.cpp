@@ -1,0 +1,390 @@
+#include <tangent/scene.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+
+namespace tangent {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Frustum planes (a, b, c, d), inside where a x + b y + c z + d >= 0 (Gribb & Hartmann).
+std::array<glm::dvec4, 6> frustum_planes(const glm::dmat4& view_proj) {
+    const glm::dmat4 m = glm::transpose(view_proj);
+    return {m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1], m[3] + m[2], m[3] - m[2]};
+}
+
+bool outside(const std::array<glm::dvec4, 6>& planes, const Aabb& b) {
+    for (const glm::dvec4& p : planes) {
+        // The box corner furthest along the plane normal.
+        const glm::dvec3 v(p.x >= 0 ? b.max.x : b.min.x, p.y >= 0 ? b.max.y : b.min.y,
+                           p.z >= 0 ? b.max.z : b.min.z);
+        if (p.x * v.x + p.y * v.y + p.z * v.z + p.w < 0.0) {
+            return true;
+        }
+    }
+    return false;
+}
+
+double distance_to_box(glm::dvec3 p, const Aabb& b) {
+    const glm::dvec3 d = glm::max(glm::max(b.min - p, p - b.max), glm::dvec3(0.0));
+    return glm::length(d);
+}
+
+}  // namespace
+
+glm::dmat4 Trs::matrix() const {
+    return glm::translate(glm::dmat4(1.0), translation) * glm::mat4_cast(rotation) *
+           glm::scale(glm::dmat4(1.0), scale);
+}
+
+Aabb transform_bounds(const Aabb& b, const glm::dmat4& w) {
+    Aabb out;
+    if (!b.valid) {
+        return out;
+    }
+    for (int k = 0; k < 8; ++k) {
+        const glm::dvec3 c(k & 1 ? b.max.x : b.min.x, k & 2 ? b.max.y : b.min.y,
+                           k & 4 ? b.max.z : b.min.z);
+        const glm::dvec3 p = glm::dvec3(w * glm::dvec4(c, 1.0));
+        if (!out.valid) {
+            out = {p, p, true};
+        } else {
+            out.min = glm::min(out.min, p);
+            out.max = glm::max(out.max, p);
+        }
+    }
+    return out;
+}
+
+Scene::Node* Scene::get(NodeHandle h) {
+    return h.index < nodes_.size() && nodes_[h.index].alive &&
+                   nodes_[h.index].generation == h.generation
+               ? &nodes_[h.index]
+               : nullptr;
+}
+
+const Scene::Node* Scene::get(NodeHandle h) const {
+    return const_cast<Scene*>(this)->get(h);
+}
+
+bool Scene::alive(NodeHandle h) const {
+    return get(h) != nullptr;
+}
+
+NodeHandle Scene::create_node(NodeHandle parent, std::string name) {
+    std::uint32_t i;
+    if (!free_.empty()) {
+        i = free_.back();
+        free_.pop_back();
+    } else {
+        i = std::uint32_t(nodes_.size());
+        nodes_.emplace_back();
+        nodes_[i].generation = 0;
+    }
+    Node& n = nodes_[i];
+    const std::uint32_t gen = n.generation + 1;
+    n = Node{};
+    n.generation = gen;
+    n.alive = true;
+    n.name = std::move(name);
+    if (Node* p = get(parent)) {
+        n.parent = parent.index;
+        p->children.push_back(i);
+    }
+    ++live_;
+    mark_dirty(i);
+    return {i, gen};
+}
+
+Status Scene::destroy_node(NodeHandle h) {
+    Node* n = get(h);
+    if (!n) {
+        return Error{"destroy_node: stale or invalid node handle " + std::to_string(h.index)};
+    }
+    if (n->parent != UINT32_MAX) {
+        auto& siblings = nodes_[n->parent].children;
+        siblings.erase(std::remove(siblings.begin(), siblings.end(), h.index), siblings.end());
+    }
+    std::vector<std::uint32_t> stack{h.index};
+    while (!stack.empty()) {
+        const std::uint32_t i = stack.back();
+        stack.pop_back();
+        Node& d = nodes_[i];
+        stack.insert(stack.end(), d.children.begin(), d.children.end());
+        if (camera_node_ == i) {
+            camera_node_ = UINT32_MAX;
+        }
+        const std::uint32_t gen = d.generation;
+        d = Node{};
+        d.generation = gen;  // the next create_node bumps it
+        free_.push_back(i);
+        --live_;
+    }
+    return Ok{};
+}
+
+void Scene::mark_dirty(std::uint32_t i) {
+    nodes_[i].dirty = true;
+    if (!nodes_[i].queued) {
+        nodes_[i].queued = true;
+        dirty_.push_back(i);
+    }
+}
+
+Status Scene::set_trs(NodeHandle h, const Trs& trs) {
+    Node* n = get(h);
+    if (!n) {
+        return Error{"set_trs: stale or invalid node handle " + std::to_string(h.index)};
+    }
+    n->local = trs.matrix();
+    mark_dirty(h.index);
+    return Ok{};
+}
+
+Status Scene::set_matrix(NodeHandle h, const glm::dmat4& local) {
+    Node* n = get(h);
+    if (!n) {
+        return Error{"set_matrix: stale or invalid node handle " + std::to_string(h.index)};
+    }
+    n->local = local;
+    mark_dirty(h.index);
+    return Ok{};
+}
+
+Result<glm::dmat4> Scene::local(NodeHandle h) const {
+    const Node* n = get(h);
+    if (!n) {
+        return Error{"local: stale or invalid node handle " + std::to_string(h.index)};
+    }
+    return n->local;
+}
+
+Result<glm::dmat4> Scene::world(NodeHandle h) const {
+    const Node* n = get(h);
+    if (!n) {
+        return Error{"world: stale or invalid node handle " + std::to_string(h.index)};
+    }
+    return n->world;
+}
+
+Result<std::string> Scene::name(NodeHandle h) const {
+    const Node* n = get(h);
+    if (!n) {
+        return Error{"name: stale or invalid node handle " + std::to_string(h.index)};
+    }
+    return n->name;
+}
+
+std::vector<NodeHandle> Scene::children(NodeHandle h) const {
+    std::vector<NodeHandle> out;
+    if (const Node* n = get(h)) {
+        for (std::uint32_t c : n->children) {
+            out.push_back({c, nodes_[c].generation});
+        }
+    }
+    return out;
+}
+
+std::vector<NodeHandle> Scene::roots() const {
+    std::vector<NodeHandle> out;
+    for (std::uint32_t i = 0; i < nodes_.size(); ++i) {
+        if (nodes_[i].alive && nodes_[i].parent == UINT32_MAX) {
+            out.push_back({i, nodes_[i].generation});
+        }
+    }
+    return out;
+}
+
+Status Scene::set_mesh(NodeHandle h, std::shared_ptr<const PreparedMesh> mesh, MeshHandle gpu,
+                       MaterialHandle material) {
+    Node* n = get(h);
+    if (!n) {
+        return Error{"set_mesh: stale or invalid node handle " + std::to_string(h.index)};
+    }
+    n->mesh = std::move(mesh);
+    n->gpu_mesh = gpu;
+    n->material = material;
+    mark_dirty(h.index);  // its world bounds change
+    return Ok{};
+}
+
+Status Scene::set_light(NodeHandle h, const SceneLight& light) {
+    Node* n = get(h);
+    if (!n) {
+        return Error{"set_light: stale or invalid node handle " + std::to_string(h.index)};
+    }
+    n->light = light;
+    return Ok{};
+}
+
+Status Scene::set_camera(NodeHandle h, const SceneCamera& camera) {
+    Node* n = get(h);
+    if (!n) {
+        return Error{"set_camera: stale or invalid node handle " + std::to_string(h.index)};
+    }
+    n->camera = camera;
+    camera_node_ = h.index;
+    return Ok{};
+}
+
+void Scene::update_subtree(std::uint32_t root, const glm::dmat4& parent_world) {
+    std::vector<std::pair<std::uint32_t, glm::dmat4>> stack{{root, parent_world}};
+    while (!stack.empty()) {
+        auto [i, pw] = stack.back();
+        stack.pop_back();
+        Node& n = nodes_[i];
+        n.world = pw * n.local;
+        n.world_bounds = n.mesh ? transform_bounds(n.mesh->bounds, n.world) : Aabb{};
+        n.dirty = false;
+        ++stats_.worlds_updated;
+        for (std::uint32_t c : n.children) {
+            stack.emplace_back(c, n.world);
+        }
+    }
+}
+
+void Scene::update() {
+    const auto t0 = Clock::now();
+    stats_.worlds_updated = 0;
+    for (std::uint32_t i : dirty_) {
+        if (i < nodes_.size()) {
+            nodes_[i].queued = false;
+        }
+        if (i >= nodes_.size() || !nodes_[i].alive || !nodes_[i].dirty) {
+            continue;  // destroyed, or already done as part of a dirty ancestor's subtree
+        }
+        // Skip it when an ancestor is dirty too: that ancestor's subtree update covers it.
+        bool ancestor_dirty = false;
+        for (std::uint32_t p = nodes_[i].parent; p != UINT32_MAX; p = nodes_[p].parent) {
+            ancestor_dirty |= nodes_[p].dirty;
+        }
+        if (ancestor_dirty) {
+            continue;
+        }
+        const std::uint32_t p = nodes_[i].parent;
+        update_subtree(i, p == UINT32_MAX ? glm::dmat4(1.0) : nodes_[p].world);
+    }
+    dirty_.clear();
+    stats_.nodes = live_;
+    update_ms_ = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+const FrameDesc& Scene::frame(int width, int height) {
+    const auto t0 = Clock::now();
+    lights_.clear();
+    items_.clear();
+    item_lights_.clear();
+    CameraDesc cam;
+    const double aspect = double(width) / double(std::max(height, 1));
+    if (camera_override_) {
+        cam = *camera_override_;
+    } else if (camera_node_ != UINT32_MAX && nodes_[camera_node_].alive) {
+        const Node& c = nodes_[camera_node_];
+        cam.view = glm::inverse(c.world);
+        cam.projection = glm::perspective(c.camera->fov_y, aspect, c.camera->znear, c.camera->zfar);
+    } else {
+        cam.view = glm::lookAt(glm::dvec3(0, 0, 5), glm::dvec3(0.0), glm::dvec3(0, 1, 0));
+        cam.projection = glm::perspective(0.6, aspect, 0.1, 1000.0);
+    }
+    const auto planes = frustum_planes(cam.projection * cam.view);
+
+    // Candidate lights, then the visible mesh nodes and which lights reach each.
+    struct Candidate {
+        LightDesc desc;
+        double range;
+        bool used = false;
+    };
+    std::vector<Candidate> candidates;
+    std::vector<std::uint32_t> visible;
+    stats_.lights = 0;
+    stats_.nodes_culled = 0;
+    for (std::uint32_t i = 0; i < nodes_.size(); ++i) {
+        const Node& n = nodes_[i];
+        if (!n.alive) {
+            continue;
+        }
+        if (n.light) {
+            ++stats_.lights;
+            LightDesc d;
+            d.id = (std::uint64_t(n.generation) << 32) | i;
+            d.kind = n.light->kind;
+            d.color = n.light->color;
+            d.intensity = n.light->intensity;
+            d.position = glm::dvec3(n.world[3]);
+            const glm::dvec3 z = glm::dvec3(n.world[2]);
+            d.direction = glm::length(z) > 0.0 ? glm::normalize(z) : glm::dvec3(0, 0, 1);
+            if (n.light->intensity > 0.0f && glm::length(n.light->color) > 0.0f) {
+                candidates.push_back({d, n.light->range});
+            }
+        }
+        if (n.mesh && n.world_bounds.valid) {
+            if (outside(planes, n.world_bounds)) {
+                ++stats_.nodes_culled;
+            } else {
+                visible.push_back(i);
+            }
+        }
+    }
+    std::vector<std::vector<std::uint32_t>> reach(visible.size());
+    stats_.pairs_planned = 0;
+    for (std::size_t v = 0; v < visible.size(); ++v) {
+        const Node& n = nodes_[visible[v]];
+        const Aabb& wb = n.world_bounds;
+        for (std::uint32_t c = 0; c < candidates.size(); ++c) {
+            const Candidate& l = candidates[c];
+            const bool reaches = l.desc.kind == LightKind::Directional || l.range <= 0.0 ||
+                                 distance_to_box(l.desc.position, wb) <= l.range;
+            if (reaches) {
+                reach[v].push_back(c);
+                candidates[c].used = true;
+            }
+        }
+        stats_.pairs_planned += reach[v].size();
+    }
+    // Only lights that reach something go into the frame.
+    std::vector<std::uint32_t> remap(candidates.size(), UINT32_MAX);
+    for (std::uint32_t c = 0; c < candidates.size(); ++c) {
+        if (candidates[c].used) {
+            remap[c] = std::uint32_t(lights_.size());
+            lights_.push_back(candidates[c].desc);
+        }
+    }
+    std::vector<std::size_t> offsets;
+    for (std::size_t v = 0; v < visible.size(); ++v) {
+        offsets.push_back(item_lights_.size());
+        for (std::uint32_t c : reach[v]) {
+            item_lights_.push_back(remap[c]);
+        }
+    }
+    for (std::size_t v = 0; v < visible.size(); ++v) {
+        const Node& n = nodes_[visible[v]];
+        DrawItem item;
+        item.mesh = n.gpu_mesh;
+        item.material = n.material;
+        item.world = n.world;
+        item.id = (std::uint64_t(n.generation) << 32) | visible[v];
+        item.all_lights = false;
+        const std::size_t end = v + 1 < visible.size() ? offsets[v + 1] : item_lights_.size();
+        item.lights =
+            std::span<const std::uint32_t>(item_lights_.data() + offsets[v], end - offsets[v]);
+        items_.push_back(item);
+    }
+    stats_.nodes_visible = visible.size();
+    stats_.lights_used = lights_.size();
+    frame_ = FrameDesc{};
+    frame_.width = width;
+    frame_.height = height;
+    frame_.camera = cam;
+    frame_.lights = lights_;
+    frame_.items = items_;
+    stats_.cpu_ms =
+        update_ms_ + std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    return frame_;
+}
+
+}  // namespace tangent

@@ -1,0 +1,220 @@
+#include <tangent/frame_prep.hpp>
+#include <tangent/scene.hpp>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+
+using tangent::NodeHandle;
+using tangent::Scene;
+using tangent::Trs;
+
+namespace {
+
+glm::dmat4 translate(double x, double y, double z) {
+    return glm::translate(glm::dmat4(1.0), glm::dvec3(x, y, z));
+}
+
+// Every item takes the dot3 path with specular unless told otherwise: the tier that needs vectors.
+tangent::ItemNeeds dot3(bool specular = true) {
+    return {true, true, specular};
+}
+
+struct Prep {
+    tangent::FramePreparer prep;
+    std::shared_ptr<const tangent::PreparedMesh> mesh;
+    tangent::PrepStats run(const tangent::FrameDesc& f, bool specular = true) {
+        tangent::PrepStats s;
+        prep.prepare(
+            f, [&](tangent::MeshHandle) { return mesh.get(); },
+            [&](const tangent::DrawItem&) { return dot3(specular); }, s);
+        return s;
+    }
+};
+
+// A camera at +Z looking at the origin, a point light, and `n` small spheres on a grid in view.
+struct Grid {
+    Scene scene;
+    Prep prep;
+    std::vector<NodeHandle> nodes;
+    NodeHandle light;
+    explicit Grid(int n, double light_range = 0.0) {
+        prep.mesh = tangent::prepare_mesh(tangent::make_uv_sphere(0.4f, 8, 4));
+        const NodeHandle cam = scene.create_node({}, "camera");
+        EXPECT_TRUE(scene.set_trs(cam, Trs{{0, 0, 300}, {1, 0, 0, 0}, {1, 1, 1}}));
+        EXPECT_TRUE(scene.set_camera(cam, {0.8, 0.1, 1000.0}));
+        light = scene.create_node({}, "light");
+        EXPECT_TRUE(scene.set_trs(light, Trs{{0, 0, 50}, {1, 0, 0, 0}, {1, 1, 1}}));
+        EXPECT_TRUE(
+            scene.set_light(light, {tangent::LightKind::Point, {1, 1, 1}, 1.0f, light_range}));
+        const int side = int(std::ceil(std::sqrt(double(n))));
+        for (int i = 0; i < n; ++i) {
+            const NodeHandle h = scene.create_node();
+            EXPECT_TRUE(scene.set_matrix(
+                h, translate((i % side - side / 2) * 1.0, (i / side - side / 2) * 1.0, 0.0)));
+            EXPECT_TRUE(scene.set_mesh(h, prep.mesh, {0, 1}, {0, 1}));
+            nodes.push_back(h);
+        }
+    }
+};
+
+// Vertices the mesh's triangles use: what the kernel computes (a UV sphere leaves two unused).
+std::size_t referenced(const tangent::PreparedMesh& m) {
+    std::size_t n = 0;
+    for (const auto& r : m.referenced) {
+        n += r.end - r.begin;
+    }
+    return n;
+}
+
+}  // namespace
+
+TEST(SceneTest, WorldTransformsComposeDownTheHierarchy) {
+    Scene s;
+    const NodeHandle parent = s.create_node({}, "parent");
+    const NodeHandle child = s.create_node(parent, "child");
+    ASSERT_TRUE(s.set_matrix(parent, translate(10, 0, 0)));
+    ASSERT_TRUE(s.set_trs(
+        child, Trs{{0, 1, 0}, glm::angleAxis(glm::radians(90.0), glm::dvec3(0, 0, 1)), {2, 2, 2}}));
+    s.update();
+    const glm::dmat4 w = *s.world(child);
+    const glm::dvec3 p = glm::dvec3(w * glm::dvec4(1, 0, 0, 1));  // x -> rotated to y, scaled 2
+    EXPECT_NEAR(glm::distance(p, glm::dvec3(10, 3, 0)), 0.0, 1e-12);
+    ASSERT_TRUE(s.set_matrix(parent, translate(0, 0, 5)));
+    s.update();
+    EXPECT_NEAR(
+        glm::distance(glm::dvec3(*s.world(child) * glm::dvec4(0, 0, 0, 1)), glm::dvec3(0, 1, 5)),
+        0.0, 1e-12);
+    EXPECT_EQ(*s.name(child), "child");
+    EXPECT_EQ(s.children(parent).size(), 1u);
+    EXPECT_EQ(s.roots().size(), 1u);
+}
+
+TEST(SceneTest, OnlyDirtySubtreesAreRecomputed) {
+    Scene s;
+    std::vector<NodeHandle> roots;
+    for (int r = 0; r < 10; ++r) {
+        const NodeHandle root = s.create_node();
+        for (int c = 0; c < 9; ++c) {
+            s.create_node(root);
+        }
+        roots.push_back(root);
+    }
+    s.update();
+    EXPECT_EQ(s.stats().worlds_updated, 100u);
+    s.update();
+    EXPECT_EQ(s.stats().worlds_updated, 0u);  // nothing changed
+    ASSERT_TRUE(s.set_matrix(roots[3], translate(1, 2, 3)));
+    ASSERT_TRUE(
+        s.set_matrix(s.children(roots[3])[4], translate(0, 1, 0)));  // inside the same subtree
+    s.update();
+    EXPECT_EQ(s.stats().worlds_updated, 10u);  // the root and its 9 children, once each
+}
+
+TEST(SceneTest, StaleHandlesAreDetected) {
+    Scene s;
+    const NodeHandle a = s.create_node();
+    const NodeHandle b = s.create_node(a);
+    ASSERT_TRUE(s.destroy_node(a));  // and b with it
+    EXPECT_FALSE(s.alive(a));
+    EXPECT_FALSE(s.alive(b));
+    EXPECT_EQ(s.node_count(), 0u);
+    const NodeHandle c = s.create_node();  // reuses a slot with a new generation
+    EXPECT_TRUE(s.alive(c));
+    EXPECT_FALSE(s.alive(a));
+    const auto r = s.set_matrix(a, glm::dmat4(1.0));
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().find("stale or invalid node handle"), std::string::npos);
+    EXPECT_FALSE(s.world(b));
+    EXPECT_FALSE(s.destroy_node(b));
+}
+
+TEST(SceneTest, NodesOutsideTheFrustumAreCulled) {
+    Grid g(4);
+    ASSERT_TRUE(g.scene.set_matrix(g.nodes[0], translate(0, 0, 500)));   // behind the camera
+    ASSERT_TRUE(g.scene.set_matrix(g.nodes[1], translate(5000, 0, 0)));  // far to the side
+    g.scene.update();
+    const auto& f = g.scene.frame(320, 180);
+    EXPECT_EQ(f.items.size(), 2u);
+    EXPECT_EQ(g.scene.stats().nodes_culled, 2u);
+    EXPECT_EQ(g.scene.stats().nodes_visible, 2u);
+}
+
+TEST(SceneTest, AStaticSceneUpdatesNoVerticesAfterTheFirstFrame) {
+    Grid g(100);
+    g.scene.update();
+    const auto first = g.prep.run(g.scene.frame(320, 180));
+    EXPECT_EQ(first.pairs_recomputed, 100u);
+    EXPECT_EQ(first.vertices_updated, 100u * referenced(*g.prep.mesh));
+    for (int k = 0; k < 3; ++k) {
+        g.scene.update();
+        const auto again = g.prep.run(g.scene.frame(320, 180));
+        EXPECT_EQ(again.vertices_updated, 0u);
+        EXPECT_EQ(again.pairs_reused, 100u);
+        EXPECT_EQ(g.scene.stats().worlds_updated, 0u);
+    }
+}
+
+TEST(SceneTest, OneMovingNodeAmongTenThousandUpdatesOnlyItsVertices) {
+    Grid g(10000);
+    g.scene.update();
+    g.prep.run(g.scene.frame(320, 180));
+    ASSERT_TRUE(g.scene.set_matrix(g.nodes[1234], translate(0.25, 0.5, 1.0)));
+    g.scene.update();
+    EXPECT_EQ(g.scene.stats().worlds_updated, 1u);
+    const auto s = g.prep.run(g.scene.frame(320, 180));
+    EXPECT_EQ(s.pairs_recomputed, 1u);
+    EXPECT_EQ(s.pairs_reused, 9999u);
+    EXPECT_EQ(s.vertices_updated, referenced(*g.prep.mesh));
+}
+
+TEST(SceneTest, TurningSpecularOffDropsHalfVectorWorkToZero) {
+    Grid g(50);
+    g.scene.update();
+    const auto with = g.prep.run(g.scene.frame(320, 180), true);
+    EXPECT_GT(with.half_vectors_updated, 0u);
+    // The light moves, so L is recomputed; without specular no H is.
+    ASSERT_TRUE(g.scene.set_trs(g.light, Trs{{1, 0, 50}, {1, 0, 0, 0}, {1, 1, 1}}));
+    g.scene.update();
+    const auto without = g.prep.run(g.scene.frame(320, 180), false);
+    EXPECT_EQ(without.pairs_recomputed, 50u);
+    EXPECT_GT(without.vertices_updated, 0u);
+    EXPECT_EQ(without.half_vectors_updated, 0u);
+}
+
+TEST(SceneTest, ALightOutOfRangeCostsNothing) {
+    Grid g(20, /*light_range=*/10.0);  // the light is 50 units from the grid
+    g.scene.update();
+    const auto& f = g.scene.frame(320, 180);
+    EXPECT_EQ(f.lights.size(), 0u);
+    EXPECT_EQ(g.scene.stats().lights, 1u);
+    EXPECT_EQ(g.scene.stats().lights_used, 0u);
+    EXPECT_EQ(g.scene.stats().pairs_planned, 0u);
+    for (const auto& item : f.items) {
+        EXPECT_TRUE(item.lights.empty());
+    }
+    const auto s = g.prep.run(f);
+    EXPECT_EQ(s.pairs_recomputed + s.pairs_reused, 0u);
+    EXPECT_EQ(s.vertices_updated, 0u);
+    // In range again: it reaches them.
+    ASSERT_TRUE(g.scene.set_trs(g.light, Trs{{0, 0, 5}, {1, 0, 0, 0}, {1, 1, 1}}));
+    g.scene.update();
+    EXPECT_GT(g.scene.frame(320, 180).lights.size(), 0u);
+    EXPECT_GT(g.scene.stats().pairs_planned, 0u);
+}
+
+TEST(SceneTest, DirectionalLightsShineAlongTheNodesMinusZ) {
+    Scene s;
+    const NodeHandle l = s.create_node();
+    // Rotated 90° about +X its -Z points up (+Y): it shines upwards, so it lies towards -Y.
+    ASSERT_TRUE(s.set_trs(
+        l, Trs{{0, 0, 0}, glm::angleAxis(glm::radians(90.0), glm::dvec3(1, 0, 0)), {1, 1, 1}}));
+    ASSERT_TRUE(s.set_light(l, {tangent::LightKind::Directional, {1, 1, 1}, 1.0f, 0.0}));
+    const NodeHandle m = s.create_node();
+    ASSERT_TRUE(s.set_mesh(m, tangent::prepare_mesh(tangent::make_cube(1.0f)), {0, 1}, {0, 1}));
+    s.update();
+    const auto& f = s.frame(64, 64);
+    ASSERT_EQ(f.lights.size(), 1u);
+    EXPECT_NEAR(glm::distance(f.lights[0].direction, glm::dvec3(0, -1, 0)), 0.0, 1e-12);
+}
