@@ -24,6 +24,7 @@ add_library(tangent_engine STATIC
     src/io/image_io.cpp
     src/io/report.cpp
     src/io/texture_io.cpp
+    src/io/gltf.cpp
 )
 add_library(Tangent::engine ALIAS tangent_engine)
 set_target_properties(tangent_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME tangent

@@ -14,8 +14,10 @@ add_executable(tangent-unit-tests
     unit/transform_test.cpp
     unit/property_test.cpp
     unit/scene_test.cpp
+    unit/gltf_test.cpp
 )
 target_link_libraries(tangent-unit-tests PRIVATE Tangent::engine tangent_demo_options PkgConfig::OIIO
+                                                 TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
                                                  GTest::gtest_main tangent_warnings)
 target_include_directories(tangent-unit-tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 gtest_discover_tests(tangent-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

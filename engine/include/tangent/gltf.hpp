@@ -1,0 +1,64 @@
+#pragma once
+// glTF 2.0 scenes (.gltf with embedded or external buffers and images, or .glb) through tinygltf,
+// images decoded by OpenImageIO. Bad input is one clear error naming the file and the element;
+// what can be replaced by a visible default (a missing image) is, with a warning.
+//
+// Mapping to Blinn-Phong (tangent/material.hpp):
+//  - diffuse = baseColorFactor.rgb (x (1 - metallic) for metals), texture = baseColorTexture;
+//  - specular: KHR_materials_specular -> specularColorFactor x specularFactor; else
+//    KHR_materials_pbrSpecularGlossiness -> specularFactor; else mix(0.04, baseColor, metallic);
+//  - m from roughness r (or 1 - glossiness): m = 2 / r^4 - 2 (the Blinn-Phong exponent whose lobe
+//    matches a GGX alpha = r^2), clamped to [1, 10000];
+//  - normalTexture with its scale; textures are treated as linear (the engine has no sRGB path;
+//    normal maps are linear in glTF anyway).
+// Spec rules: no NORMAL -> flat normals, TANGENT ignored; no TANGENT -> generated (MikkTSpace
+// semantics); nodes with a negative determinant draw with reversed winding (the renderer).
+#include <tangent/frame_prep.hpp>
+#include <tangent/material.hpp>
+#include <tangent/result.hpp>
+#include <tangent/scene.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tangent {
+
+class Renderer;
+
+struct GltfPrimitive {
+    std::shared_ptr<const PreparedMesh> mesh;
+    int material = -1;  // index into GltfScene::materials; -1: the default material
+};
+
+struct GltfNode {
+    std::string name;
+    int parent = -1;
+    glm::dmat4 local{1.0};
+    std::vector<int> primitives;  // indices into GltfScene::primitives
+    std::optional<SceneLight> light;
+    std::optional<SceneCamera> camera;
+};
+
+struct GltfScene {
+    std::string path;
+    std::vector<GltfPrimitive> primitives;
+    std::vector<MaterialDesc> materials;
+    std::vector<GltfNode> nodes;
+    std::vector<std::string> warnings;
+};
+
+Result<GltfScene> load_gltf(const std::string& path);
+
+struct GltfInstance {
+    std::vector<NodeHandle> nodes;  // per GltfScene::nodes
+    std::vector<MaterialHandle> materials;
+    MaterialHandle default_material;
+    bool has_camera = false;
+    bool has_light = false;
+    Aabb bounds;  // world bounds of every mesh, after scene.update()
+};
+// Adds the scene's meshes and materials to `renderer` and its nodes to `scene` (updated).
+GltfInstance instantiate_gltf(const GltfScene& gltf, Renderer& renderer, Scene& scene);
+
+}  // namespace tangent

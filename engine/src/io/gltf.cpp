@@ -1,0 +1,640 @@
+#include <tangent/gltf.hpp>
+#include <tangent/renderer.hpp>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <tiny_gltf.h>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <set>
+
+namespace tangent {
+namespace {
+
+// Extensions whose absence changes nothing we draw wrongly; anything else listed in
+// extensionsRequired is refused.
+const std::set<std::string> kSupportedExtensions = {
+    "KHR_lights_punctual", "KHR_materials_specular", "KHR_materials_pbrSpecularGlossiness",
+    "KHR_materials_emissive_strength", "KHR_texture_transform"};
+
+bool load_image_with_oiio(tinygltf::Image* image, const int index, std::string* err,
+                          std::string* /*warn*/, int /*req_w*/, int /*req_h*/,
+                          const unsigned char* bytes, int size, void* /*user*/) {
+    OIIO::Filesystem::IOMemReader reader(const_cast<unsigned char*>(bytes), std::size_t(size));
+    const std::string hint = image->mimeType == "image/jpeg" ? "image.jpg" : "image.png";
+    auto in = OIIO::ImageInput::open(hint, nullptr, &reader);
+    if (!in) {
+        // The hint only orders the readers tried; try the other one explicitly.
+        OIIO::Filesystem::IOMemReader again(const_cast<unsigned char*>(bytes), std::size_t(size));
+        in = OIIO::ImageInput::open(hint == "image.png" ? "image.jpg" : "image.png", nullptr,
+                                    &again);
+    }
+    if (!in) {
+        if (err) {
+            *err += "image " + std::to_string(index) + ": cannot decode (" + OIIO::geterror() + ")";
+        }
+        return false;
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384 ||
+        spec.nchannels < 1) {
+        if (err) {
+            *err += "image " + std::to_string(index) + ": unsupported size " +
+                    std::to_string(spec.width) + "x" + std::to_string(spec.height);
+        }
+        return false;
+    }
+    const int channels = std::min(spec.nchannels, 4);
+    image->width = spec.width;
+    image->height = spec.height;
+    image->component = channels;
+    image->bits = 8;
+    image->pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+    image->image.resize(std::size_t(spec.width) * spec.height * channels);
+    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, image->image.data())) {
+        if (err) {
+            *err += "image " + std::to_string(index) + ": " + in->geterror();
+        }
+        return false;
+    }
+    return true;
+}
+
+class Reader {
+  public:
+    Reader(const tinygltf::Model& m, const std::string& path) : m_(m), path_(path) {}
+
+    // Elements of accessor `index` as floats, `want` components each (VEC2/VEC3/VEC4), checked
+    // against its buffer view and buffer.
+    Result<std::vector<float>> floats(int index, int want, const std::string& what) {
+        auto a = accessor(index, what);
+        if (!a) {
+            return Error{a.error()};
+        }
+        const tinygltf::Accessor& acc = *a.value();
+        const int comps = tinygltf::GetNumComponentsInType(std::uint32_t(acc.type));
+        if (comps != want) {
+            return Error{where(what, index) + ": expected " + std::to_string(want) +
+                         " components, found " + std::to_string(comps)};
+        }
+        const int csize = tinygltf::GetComponentSizeInBytes(std::uint32_t(acc.componentType));
+        if (csize <= 0 || (acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT &&
+                           acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+                           acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                           acc.componentType != TINYGLTF_COMPONENT_TYPE_BYTE &&
+                           acc.componentType != TINYGLTF_COMPONENT_TYPE_SHORT)) {
+            return Error{where(what, index) + ": unsupported component type " +
+                         std::to_string(acc.componentType)};
+        }
+        auto bytes = span_of(acc, index, what, std::size_t(comps) * std::size_t(csize));
+        if (!bytes) {
+            return Error{bytes.error()};
+        }
+        const auto [data, stride] = bytes.value();
+        std::vector<float> out(acc.count * std::size_t(comps));
+        for (std::size_t i = 0; i < acc.count; ++i) {
+            const unsigned char* e = data + i * stride;
+            for (int c = 0; c < comps; ++c) {
+                float v = 0.0f;
+                switch (acc.componentType) {
+                    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+                        std::memcpy(&v, e + c * 4, 4);
+                        break;
+                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+                        v = acc.normalized ? e[c] / 255.0f : float(e[c]);
+                        break;
+                    case TINYGLTF_COMPONENT_TYPE_BYTE:
+                        v = acc.normalized ? std::max(float(std::int8_t(e[c])) / 127.0f, -1.0f)
+                                           : float(std::int8_t(e[c]));
+                        break;
+                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+                        std::uint16_t u;
+                        std::memcpy(&u, e + c * 2, 2);
+                        v = acc.normalized ? u / 65535.0f : float(u);
+                        break;
+                    }
+                    default: {
+                        std::int16_t u;
+                        std::memcpy(&u, e + c * 2, 2);
+                        v = acc.normalized ? std::max(u / 32767.0f, -1.0f) : float(u);
+                        break;
+                    }
+                }
+                out[i * std::size_t(comps) + std::size_t(c)] = v;
+            }
+        }
+        return out;
+    }
+
+    Result<std::vector<std::uint32_t>> indices(int index, const std::string& what) {
+        auto a = accessor(index, what);
+        if (!a) {
+            return Error{a.error()};
+        }
+        const tinygltf::Accessor& acc = *a.value();
+        if (acc.type != TINYGLTF_TYPE_SCALAR) {
+            return Error{where(what, index) + ": indices must be SCALAR"};
+        }
+        const int csize = tinygltf::GetComponentSizeInBytes(std::uint32_t(acc.componentType));
+        if (acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+            acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+            acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+            return Error{where(what, index) + ": index component type " +
+                         std::to_string(acc.componentType) + " is not unsigned byte/short/int"};
+        }
+        auto bytes = span_of(acc, index, what, std::size_t(csize));
+        if (!bytes) {
+            return Error{bytes.error()};
+        }
+        const auto [data, stride] = bytes.value();
+        std::vector<std::uint32_t> out(acc.count);
+        for (std::size_t i = 0; i < acc.count; ++i) {
+            const unsigned char* e = data + i * stride;
+            if (csize == 1) {
+                out[i] = e[0];
+            } else if (csize == 2) {
+                std::uint16_t u;
+                std::memcpy(&u, e, 2);
+                out[i] = u;
+            } else {
+                std::memcpy(&out[i], e, 4);
+            }
+        }
+        return out;
+    }
+
+    std::string where(const std::string& what, int accessor_index) const {
+        return path_ + ": " + what + " (accessor " + std::to_string(accessor_index) + ")";
+    }
+
+  private:
+    Result<const tinygltf::Accessor*> accessor(int index, const std::string& what) {
+        if (index < 0 || std::size_t(index) >= m_.accessors.size()) {
+            return Error{path_ + ": " + what + ": accessor index " + std::to_string(index) +
+                         " out of range (" + std::to_string(m_.accessors.size()) + " accessors)"};
+        }
+        const tinygltf::Accessor& acc = m_.accessors[std::size_t(index)];
+        if (acc.sparse.isSparse) {
+            return Error{where(what, index) + ": sparse accessors are not supported"};
+        }
+        return &acc;
+    }
+
+    using Bytes = std::pair<const unsigned char*, std::size_t>;
+    Result<Bytes> span_of(const tinygltf::Accessor& acc, int index, const std::string& what,
+                          std::size_t elem) {
+        if (acc.bufferView < 0 || std::size_t(acc.bufferView) >= m_.bufferViews.size()) {
+            return Error{where(what, index) + ": buffer view " + std::to_string(acc.bufferView) +
+                         " out of range"};
+        }
+        const tinygltf::BufferView& bv = m_.bufferViews[std::size_t(acc.bufferView)];
+        if (bv.buffer < 0 || std::size_t(bv.buffer) >= m_.buffers.size()) {
+            return Error{where(what, index) + ": buffer " + std::to_string(bv.buffer) +
+                         " out of range"};
+        }
+        const tinygltf::Buffer& buf = m_.buffers[std::size_t(bv.buffer)];
+        const std::size_t stride = bv.byteStride ? bv.byteStride : elem;
+        if (stride < elem) {
+            return Error{where(what, index) + ": byte stride " + std::to_string(stride) +
+                         " smaller than an element"};
+        }
+        if (bv.byteOffset > buf.data.size() || bv.byteLength > buf.data.size() - bv.byteOffset) {
+            return Error{where(what, index) + ": buffer view " + std::to_string(acc.bufferView) +
+                         " exceeds buffer " + std::to_string(bv.buffer) + " (" +
+                         std::to_string(buf.data.size()) + " bytes)"};
+        }
+        if (acc.count > 0) {
+            const std::size_t need = acc.byteOffset + stride * (acc.count - 1) + elem;
+            if (acc.byteOffset > bv.byteLength || need > bv.byteLength || acc.count > (1u << 28)) {
+                return Error{where(what, index) + ": " + std::to_string(acc.count) +
+                             " elements need " + std::to_string(need) + " bytes, buffer view " +
+                             std::to_string(acc.bufferView) + " has " +
+                             std::to_string(bv.byteLength)};
+            }
+        }
+        return Bytes{buf.data.data() + bv.byteOffset + acc.byteOffset, stride};
+    }
+
+    const tinygltf::Model& m_;
+    const std::string& path_;
+};
+
+glm::dmat4 node_matrix(const tinygltf::Node& n) {
+    if (n.matrix.size() == 16) {
+        glm::dmat4 m;
+        std::copy(n.matrix.begin(), n.matrix.end(), glm::value_ptr(m));
+        return m;
+    }
+    Trs trs;
+    if (n.translation.size() == 3) {
+        trs.translation = {n.translation[0], n.translation[1], n.translation[2]};
+    }
+    if (n.rotation.size() == 4) {
+        trs.rotation =
+            glm::normalize(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]));
+    }
+    if (n.scale.size() == 3) {
+        trs.scale = {n.scale[0], n.scale[1], n.scale[2]};
+    }
+    return trs.matrix();
+}
+
+double roughness_to_shininess(double r) {
+    r = std::clamp(r, 0.0, 1.0);
+    const double r4 = r * r * r * r;
+    return r4 <= 2.0 / 10002.0 ? 10000.0 : std::clamp(2.0 / r4 - 2.0, 1.0, 10000.0);
+}
+
+std::shared_ptr<const Image8> texture_image(const tinygltf::Model& m, int texture,
+                                            const std::string& path, const std::string& what,
+                                            std::vector<std::string>& warnings, bool normal) {
+    if (texture < 0) {
+        return nullptr;
+    }
+    auto fallback = [&](const std::string& why) {
+        warnings.push_back(path + ": " + what + ": " + why + ", using " +
+                           (normal ? "a flat normal map" : "the missing-texture checker"));
+        return normal ? flat_normal_map() : missing_texture_checker();
+    };
+    if (std::size_t(texture) >= m.textures.size()) {
+        return fallback("texture " + std::to_string(texture) + " out of range");
+    }
+    const int source = m.textures[std::size_t(texture)].source;
+    if (source < 0 || std::size_t(source) >= m.images.size()) {
+        return fallback("texture " + std::to_string(texture) + " has no image");
+    }
+    const tinygltf::Image& img = m.images[std::size_t(source)];
+    if (img.image.empty() || img.width < 1 || img.height < 1 || img.component < 1 ||
+        img.bits != 8 || img.image.size() != std::size_t(img.width) * img.height * img.component) {
+        return fallback("image " + std::to_string(source) +
+                        (img.uri.empty() ? "" : " ('" + img.uri + "')") +
+                        " is missing or unreadable");
+    }
+    auto out = std::make_shared<Image8>();
+    out->width = img.width;
+    out->height = img.height;
+    out->channels = 3;
+    out->pixels.resize(std::size_t(img.width) * img.height * 3);
+    for (std::size_t i = 0; i < std::size_t(img.width) * img.height; ++i) {
+        for (int c = 0; c < 3; ++c) {
+            out->pixels[3 * i + std::size_t(c)] =
+                img.image[i * std::size_t(img.component) +
+                          std::size_t(std::min(c, img.component - 1))];
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+Result<GltfScene> load_gltf(const std::string& path) {
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(load_image_with_oiio, nullptr);
+    tinygltf::Model model;
+    std::string err, warn;
+    const bool glb = path.size() >= 4 && (path.substr(path.size() - 4) == ".glb" ||
+                                          path.substr(path.size() - 4) == ".GLB");
+    const bool ok = glb ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                        : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+    if (!ok) {
+        std::string e = err.empty() ? warn : err;
+        while (!e.empty() && (e.back() == '\n' || e.back() == ' ')) {
+            e.pop_back();
+        }
+        return Error{path + ": " + (e.empty() ? "not a readable glTF file" : e)};
+    }
+    GltfScene out;
+    out.path = path;
+    if (!warn.empty()) {
+        out.warnings.push_back(path + ": " + warn);
+    }
+    for (const std::string& ext : model.extensionsRequired) {
+        if (!kSupportedExtensions.count(ext)) {
+            return Error{path + ": requires the unsupported extension " + ext};
+        }
+    }
+    // Materials.
+    for (std::size_t i = 0; i < model.materials.size(); ++i) {
+        const tinygltf::Material& gm = model.materials[i];
+        const std::string what = "material " + std::to_string(i) + " '" + gm.name + "'";
+        MaterialDesc d;
+        d.name = gm.name.empty() ? "material " + std::to_string(i) : gm.name;
+        const auto& pbr = gm.pbrMetallicRoughness;
+        glm::dvec3 base(1.0);
+        if (pbr.baseColorFactor.size() >= 3) {
+            base = {pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]};
+        }
+        const double metallic = std::clamp(pbr.metallicFactor, 0.0, 1.0);
+        d.diffuse = glm::vec3(base * (1.0 - metallic));
+        d.specular = glm::vec3(glm::mix(glm::dvec3(0.04), base, metallic));
+        d.shininess = float(roughness_to_shininess(pbr.roughnessFactor));
+        d.diffuse_texture = texture_image(model, pbr.baseColorTexture.index, path,
+                                          what + " baseColorTexture", out.warnings, false);
+        if (auto it = gm.extensions.find("KHR_materials_specular"); it != gm.extensions.end()) {
+            double factor = 1.0;
+            glm::dvec3 color(1.0);
+            if (it->second.Has("specularFactor")) {
+                factor = it->second.Get("specularFactor").GetNumberAsDouble();
+            }
+            if (it->second.Has("specularColorFactor")) {
+                const auto& c = it->second.Get("specularColorFactor");
+                if (c.IsArray() && c.ArrayLen() == 3) {
+                    color = {c.Get(0).GetNumberAsDouble(), c.Get(1).GetNumberAsDouble(),
+                             c.Get(2).GetNumberAsDouble()};
+                }
+            }
+            d.specular = glm::vec3(color * factor);
+        } else if (auto sg = gm.extensions.find("KHR_materials_pbrSpecularGlossiness");
+                   sg != gm.extensions.end()) {
+            const tinygltf::Value& v = sg->second;
+            if (v.Has("diffuseFactor") && v.Get("diffuseFactor").IsArray() &&
+                v.Get("diffuseFactor").ArrayLen() >= 3) {
+                const auto& c = v.Get("diffuseFactor");
+                d.diffuse = glm::vec3(c.Get(0).GetNumberAsDouble(), c.Get(1).GetNumberAsDouble(),
+                                      c.Get(2).GetNumberAsDouble());
+            }
+            d.specular = glm::vec3(1.0f);
+            if (v.Has("specularFactor") && v.Get("specularFactor").IsArray() &&
+                v.Get("specularFactor").ArrayLen() == 3) {
+                const auto& c = v.Get("specularFactor");
+                d.specular = glm::vec3(c.Get(0).GetNumberAsDouble(), c.Get(1).GetNumberAsDouble(),
+                                       c.Get(2).GetNumberAsDouble());
+            }
+            const double gloss =
+                v.Has("glossinessFactor") ? v.Get("glossinessFactor").GetNumberAsDouble() : 1.0;
+            d.shininess = float(roughness_to_shininess(1.0 - gloss));
+        }
+        d.normal_map = texture_image(model, gm.normalTexture.index, path, what + " normalTexture",
+                                     out.warnings, true);
+        d.normal_scale = float(gm.normalTexture.scale);
+        d.double_sided = gm.doubleSided;
+        out.materials.push_back(d);
+    }
+    // Meshes: one PreparedMesh per primitive.
+    Reader reader(model, path);
+    std::vector<std::vector<int>> mesh_primitives(model.meshes.size());
+    for (std::size_t mi = 0; mi < model.meshes.size(); ++mi) {
+        const tinygltf::Mesh& gm = model.meshes[mi];
+        for (std::size_t pi = 0; pi < gm.primitives.size(); ++pi) {
+            const tinygltf::Primitive& p = gm.primitives[pi];
+            const std::string what =
+                "mesh " + std::to_string(mi) + " '" + gm.name + "' primitive " + std::to_string(pi);
+            if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) {
+                out.warnings.push_back(path + ": " + what + ": mode " + std::to_string(p.mode) +
+                                       " is not triangles, skipped");
+                continue;
+            }
+            auto attr = [&](const char* name) {
+                auto it = p.attributes.find(name);
+                return it == p.attributes.end() ? -1 : it->second;
+            };
+            if (attr("POSITION") < 0) {
+                return Error{path + ": " + what + ": no POSITION"};
+            }
+            auto pos = reader.floats(attr("POSITION"), 3, what + " POSITION");
+            if (!pos) {
+                return Error{pos.error()};
+            }
+            const std::size_t n = pos->size() / 3;
+            for (std::size_t k = 0; k < pos->size(); ++k) {
+                if (!std::isfinite((*pos)[k])) {
+                    return Error{reader.where(what + " POSITION", attr("POSITION")) + ": vertex " +
+                                 std::to_string(k / 3) + " is NaN or infinite"};
+                }
+            }
+            Mesh mesh;
+            for (std::size_t k = 0; k < n; ++k) {
+                mesh.positions.emplace_back((*pos)[3 * k], (*pos)[3 * k + 1], (*pos)[3 * k + 2]);
+            }
+            auto same_count = [&](const std::vector<float>& v, int comps,
+                                  const char* name) -> Status {
+                if (v.size() != n * std::size_t(comps)) {
+                    return Error{path + ": " + what + ": " + name + " has " +
+                                 std::to_string(v.size() / comps) + " elements, POSITION " +
+                                 std::to_string(n)};
+                }
+                return Ok{};
+            };
+            const bool has_normal = attr("NORMAL") >= 0;
+            if (has_normal) {
+                auto nrm = reader.floats(attr("NORMAL"), 3, what + " NORMAL");
+                if (!nrm) {
+                    return Error{nrm.error()};
+                }
+                if (auto s = same_count(*nrm, 3, "NORMAL"); !s) {
+                    return Error{s.error()};
+                }
+                for (std::size_t k = 0; k < n; ++k) {
+                    mesh.normals.emplace_back((*nrm)[3 * k], (*nrm)[3 * k + 1], (*nrm)[3 * k + 2]);
+                }
+            }
+            if (attr("TEXCOORD_0") >= 0) {
+                auto uv = reader.floats(attr("TEXCOORD_0"), 2, what + " TEXCOORD_0");
+                if (!uv) {
+                    return Error{uv.error()};
+                }
+                if (auto s = same_count(*uv, 2, "TEXCOORD_0"); !s) {
+                    return Error{s.error()};
+                }
+                for (std::size_t k = 0; k < n; ++k) {
+                    mesh.uvs.emplace_back((*uv)[2 * k], (*uv)[2 * k + 1]);
+                }
+            }
+            if (attr("TANGENT") >= 0) {
+                if (!has_normal) {
+                    out.warnings.push_back(path + ": " + what +
+                                           ": TANGENT without NORMAL ignored (flat normals made)");
+                } else {
+                    auto tan = reader.floats(attr("TANGENT"), 4, what + " TANGENT");
+                    if (!tan) {
+                        return Error{tan.error()};
+                    }
+                    if (auto s = same_count(*tan, 4, "TANGENT"); !s) {
+                        return Error{s.error()};
+                    }
+                    for (std::size_t k = 0; k < n; ++k) {
+                        mesh.tangents.emplace_back((*tan)[4 * k], (*tan)[4 * k + 1],
+                                                   (*tan)[4 * k + 2], (*tan)[4 * k + 3]);
+                    }
+                }
+            }
+            if (p.indices >= 0) {
+                auto idx = reader.indices(p.indices, what + " indices");
+                if (!idx) {
+                    return Error{idx.error()};
+                }
+                for (std::size_t k = 0; k < idx->size(); ++k) {
+                    if ((*idx)[k] >= n) {
+                        return Error{reader.where(what + " indices", p.indices) + ": index " +
+                                     std::to_string(k) + " is " + std::to_string((*idx)[k]) +
+                                     ", beyond " + std::to_string(n) + " vertices"};
+                    }
+                }
+                mesh.indices = std::move(idx).value();
+            } else {
+                for (std::uint32_t k = 0; k < n; ++k) {
+                    mesh.indices.push_back(k);
+                }
+            }
+            if (p.material >= int(model.materials.size())) {
+                return Error{path + ": " + what + ": material " + std::to_string(p.material) +
+                             " out of range"};
+            }
+            GltfPrimitive prim;
+            prim.material = p.material;
+            auto prepared = prepare_mesh(std::move(mesh), path + ": " + what);
+            for (const std::string& w : prepared->warnings) {
+                out.warnings.push_back(w);
+            }
+            prim.mesh = std::move(prepared);
+            mesh_primitives[mi].push_back(int(out.primitives.size()));
+            out.primitives.push_back(std::move(prim));
+        }
+    }
+    // KHR_lights_punctual lights.
+    std::vector<SceneLight> lights;
+    for (const tinygltf::Light& l : model.lights) {
+        SceneLight s;
+        s.kind = l.type == "directional" ? LightKind::Directional : LightKind::Point;
+        if (l.type == "spot") {
+            out.warnings.push_back(path + ": light '" + l.name +
+                                   "': spot lights are drawn as point lights");
+        }
+        if (l.color.size() == 3) {
+            s.color = glm::vec3(l.color[0], l.color[1], l.color[2]);
+        }
+        s.intensity = std::isfinite(l.intensity) && l.intensity >= 0 ? float(l.intensity) : 1.0f;
+        s.range = l.range > 0 ? l.range : 0.0;
+        lights.push_back(s);
+    }
+    // Nodes.
+    out.nodes.resize(model.nodes.size());
+    for (std::size_t i = 0; i < model.nodes.size(); ++i) {
+        const tinygltf::Node& n = model.nodes[i];
+        GltfNode& g = out.nodes[i];
+        g.name = n.name.empty() ? "node " + std::to_string(i) : n.name;
+        g.local = node_matrix(n);
+        for (int c : n.children) {
+            if (c < 0 || std::size_t(c) >= model.nodes.size() || std::size_t(c) == i) {
+                return Error{path + ": node " + std::to_string(i) + ": child " + std::to_string(c) +
+                             " out of range"};
+            }
+            if (out.nodes[std::size_t(c)].parent >= 0) {
+                return Error{path + ": node " + std::to_string(c) + " has two parents"};
+            }
+            out.nodes[std::size_t(c)].parent = int(i);
+        }
+        if (n.mesh >= 0) {
+            if (std::size_t(n.mesh) >= model.meshes.size()) {
+                return Error{path + ": node " + std::to_string(i) + ": mesh " +
+                             std::to_string(n.mesh) + " out of range"};
+            }
+            g.primitives = mesh_primitives[std::size_t(n.mesh)];
+        }
+        if (n.camera >= 0 && std::size_t(n.camera) < model.cameras.size()) {
+            const tinygltf::Camera& c = model.cameras[std::size_t(n.camera)];
+            if (c.type == "perspective") {
+                SceneCamera sc;
+                sc.fov_y = c.perspective.yfov > 0 ? c.perspective.yfov : 0.6;
+                sc.znear = c.perspective.znear > 0 ? c.perspective.znear : 0.1;
+                sc.zfar = c.perspective.zfar > sc.znear ? c.perspective.zfar : 1000.0;
+                g.camera = sc;
+            } else {
+                out.warnings.push_back(path + ": camera " + std::to_string(n.camera) +
+                                       ": orthographic cameras are ignored");
+            }
+        }
+        if (auto it = n.extensions.find("KHR_lights_punctual");
+            it != n.extensions.end() && it->second.Has("light")) {
+            const int li = it->second.Get("light").GetNumberAsInt();
+            if (li < 0 || std::size_t(li) >= lights.size()) {
+                return Error{path + ": node " + std::to_string(i) + ": light " +
+                             std::to_string(li) + " out of range"};
+            }
+            g.light = lights[std::size_t(li)];
+        }
+    }
+    // A cycle would make some node its own ancestor.
+    for (std::size_t i = 0; i < out.nodes.size(); ++i) {
+        std::size_t steps = 0;
+        for (int p = out.nodes[i].parent; p >= 0; p = out.nodes[std::size_t(p)].parent) {
+            if (++steps > out.nodes.size()) {
+                return Error{path + ": node " + std::to_string(i) + " is part of a cycle"};
+            }
+        }
+    }
+    return out;
+}
+
+GltfInstance instantiate_gltf(const GltfScene& g, Renderer& renderer, Scene& scene) {
+    GltfInstance inst;
+    for (const MaterialDesc& m : g.materials) {
+        inst.materials.push_back(renderer.add_material(m));
+    }
+    MaterialDesc def;
+    def.name = "default";
+    inst.default_material = renderer.add_material(def);
+    std::vector<MeshHandle> meshes;
+    for (const GltfPrimitive& p : g.primitives) {
+        meshes.push_back(renderer.add_mesh(p.mesh));
+    }
+    inst.nodes.resize(g.nodes.size());
+    // Parents first: walk until every node is created.
+    std::vector<bool> done(g.nodes.size(), false);
+    for (std::size_t pass = 0, made = 0; made < g.nodes.size() && pass <= g.nodes.size(); ++pass) {
+        for (std::size_t i = 0; i < g.nodes.size(); ++i) {
+            const GltfNode& n = g.nodes[i];
+            if (done[i] || (n.parent >= 0 && !done[std::size_t(n.parent)])) {
+                continue;
+            }
+            const NodeHandle parent =
+                n.parent >= 0 ? inst.nodes[std::size_t(n.parent)] : NodeHandle{};
+            const NodeHandle h = scene.create_node(parent, n.name);
+            (void)scene.set_matrix(h, n.local);
+            for (std::size_t k = 0; k < n.primitives.size(); ++k) {
+                const GltfPrimitive& p = g.primitives[std::size_t(n.primitives[k])];
+                // Each primitive is its own child node so one node can carry several materials.
+                const NodeHandle ph = n.primitives.size() == 1
+                                          ? h
+                                          : scene.create_node(h, n.name + "#" + std::to_string(k));
+                const MaterialHandle mat = p.material >= 0 ? inst.materials[std::size_t(p.material)]
+                                                           : inst.default_material;
+                (void)scene.set_mesh(ph, p.mesh, meshes[std::size_t(n.primitives[k])], mat);
+            }
+            if (n.light) {
+                (void)scene.set_light(h, *n.light);
+                inst.has_light = true;
+            }
+            if (n.camera && !inst.has_camera) {
+                (void)scene.set_camera(h, *n.camera);
+                inst.has_camera = true;
+            }
+            inst.nodes[i] = h;
+            done[i] = true;
+            ++made;
+        }
+    }
+    scene.update();
+    for (std::size_t i = 0; i < g.nodes.size(); ++i) {
+        for (int pi : g.nodes[i].primitives) {
+            const Aabb b = transform_bounds(g.primitives[std::size_t(pi)].mesh->bounds,
+                                            *scene.world(inst.nodes[i]));
+            if (!b.valid) {
+                continue;
+            }
+            if (!inst.bounds.valid) {
+                inst.bounds = b;
+            } else {
+                inst.bounds.min = glm::min(inst.bounds.min, b.min);
+                inst.bounds.max = glm::max(inst.bounds.max, b.max);
+            }
+        }
+    }
+    return inst;
+}
+
+}  // namespace tangent

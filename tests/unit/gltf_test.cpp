@@ -1,0 +1,178 @@
+#include "gltf_fixture.hpp"
+
+#include <tangent/gltf.hpp>
+
+#include <gtest/gtest.h>
+#include <tiny_gltf.h>
+
+#include <cmath>
+#include <limits>
+
+namespace fx = gltf_fixture;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Loads and expects an error containing every one of `parts`.
+void expect_error(const fs::path& path, std::initializer_list<const char*> parts) {
+    auto r = tangent::load_gltf(path.string());
+    ASSERT_FALSE(r) << path;
+    for (const char* p : parts) {
+        EXPECT_NE(r.error().find(p), std::string::npos) << "wanted '" << p << "' in: " << r.error();
+    }
+    EXPECT_EQ(r.error().rfind(path.string(), 0), 0u)
+        << "the message must name the file: " << r.error();
+}
+
+}  // namespace
+
+TEST(GltfTest, LoadsNodesMeshesMaterialsLightsAndCameras) {
+    const auto d = fx::dir("good");
+    auto g = tangent::load_gltf(fx::write(d, "scene").string());
+    ASSERT_TRUE(g) << g.error();
+    ASSERT_EQ(g->nodes.size(), 4u);
+    EXPECT_EQ(g->nodes[3].parent, 0);
+    EXPECT_EQ(g->nodes[3].name, "mirrored");
+    EXPECT_LT(glm::determinant(glm::dmat3(g->nodes[3].local)), 0.0);
+    ASSERT_TRUE(g->nodes[1].light);
+    EXPECT_EQ(g->nodes[1].light->kind, tangent::LightKind::Point);
+    EXPECT_FLOAT_EQ(g->nodes[1].light->intensity, 2.0f);
+    EXPECT_DOUBLE_EQ(g->nodes[1].light->range, 50.0);
+    ASSERT_TRUE(g->nodes[2].camera);
+    EXPECT_DOUBLE_EQ(g->nodes[2].camera->fov_y, 0.8);
+    ASSERT_EQ(g->materials.size(), 1u);
+    const tangent::MaterialDesc& m = g->materials[0];
+    EXPECT_EQ(m.name, "tile");
+    EXPECT_NEAR(m.diffuse.x, 0.8f, 1e-6f);
+    EXPECT_NEAR(m.specular.x, 0.04f, 1e-6f);  // dielectric
+    EXPECT_NEAR(m.shininess, 30.0f, 1e-3f);   // 2 / 0.5^4 - 2
+    EXPECT_FLOAT_EQ(m.normal_scale, 0.7f);
+    ASSERT_TRUE(m.normal_map);
+    EXPECT_EQ(m.normal_map->width, 4);
+    EXPECT_EQ(m.normal_map->at(1, 1)[2], 255);
+    ASSERT_EQ(g->primitives.size(), 1u);
+    // The mirrored right half splits its seam vertices: tangents were generated (no TANGENT).
+    const tangent::Mesh& mesh = g->primitives[0].mesh->mesh;
+    EXPECT_EQ(mesh.vertex_count(), 8u);
+    EXPECT_EQ(mesh.tangents.size(), 8u);
+    EXPECT_TRUE(g->warnings.empty()) << g->warnings[0];
+    fs::remove_all(d);
+}
+
+TEST(GltfTest, GlbWithEmbeddedBuffersLoadsTheSame) {
+    const auto d = fx::dir("glb");
+    const auto gltf = fx::write(d, "scene");
+    tinygltf::TinyGLTF io;
+    tinygltf::Model model;
+    std::string err, warn;
+    ASSERT_TRUE(io.LoadASCIIFromFile(&model, &err, &warn, gltf.string())) << err;
+    const auto glb = d / "scene.glb";
+    ASSERT_TRUE(io.WriteGltfSceneToFile(&model, glb.string(), true, true, false, true));
+    fs::remove(d / "scene.bin");  // the .glb must not need it
+    fs::remove(d / "normal.png");
+    auto g = tangent::load_gltf(glb.string());
+    ASSERT_TRUE(g) << g.error();
+    EXPECT_EQ(g->nodes.size(), 4u);
+    EXPECT_EQ(g->primitives[0].mesh->mesh.triangle_count(), 4u);
+    ASSERT_TRUE(g->materials[0].normal_map);
+    EXPECT_EQ(g->materials[0].normal_map->width, 4);
+    // Truncated: every cut is a clear error, never a crash.
+    std::ifstream in(glb, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    for (std::size_t cut :
+         {std::size_t(0), std::size_t(11), std::size_t(20), bytes.size() / 2, bytes.size() - 1}) {
+        const auto t = d / ("cut" + std::to_string(cut) + ".glb");
+        std::ofstream(t, std::ios::binary).write(bytes.data(), std::streamsize(cut));
+        auto r = tangent::load_gltf(t.string());
+        EXPECT_FALSE(r) << cut;
+        if (!r) {
+            EXPECT_EQ(r.error().rfind(t.string(), 0), 0u) << r.error();
+        }
+    }
+    fs::remove_all(d);
+}
+
+TEST(GltfTest, MissingImageBecomesAFlatNormalMapWithAWarning) {
+    const auto d = fx::dir("noimage");
+    auto g = tangent::load_gltf(fx::write(d, "scene", {}, {}, /*with_image=*/false).string());
+    ASSERT_TRUE(g) << g.error();
+    ASSERT_TRUE(g->materials[0].normal_map);
+    EXPECT_EQ(g->materials[0].normal_map->width, 1);  // flat default
+    bool warned = false;
+    for (const auto& w : g->warnings) {
+        warned |= w.find("normalTexture") != std::string::npos &&
+                  w.find("normal.png") != std::string::npos;
+    }
+    EXPECT_TRUE(warned);
+    fs::remove_all(d);
+}
+
+TEST(GltfTest, NoNormalsMeansFlatNormalsAndTangentsIgnored) {
+    const auto d = fx::dir("nonormal");
+    fx::Quad q;
+    auto path = fx::write(d, "scene", q, [](nlohmann::json& j) {
+        auto& attrs = j["meshes"][0]["primitives"][0]["attributes"];
+        attrs.erase("NORMAL");
+        attrs["TANGENT"] = 4;
+        j["accessors"].push_back(
+            {{"bufferView", 1}, {"componentType", 5126}, {"count", 4}, {"type", "VEC4"}});
+    });
+    auto g = tangent::load_gltf(path.string());
+    ASSERT_TRUE(g) << g.error();
+    const tangent::Mesh& m = g->primitives[0].mesh->mesh;
+    EXPECT_EQ(m.vertex_count(), m.indices.size());  // unwelded: flat normals
+    for (const glm::vec3& n : m.normals) {
+        EXPECT_NEAR(n.z, 1.0f, 1e-6f);
+    }
+    ASSERT_FALSE(g->warnings.empty());
+    EXPECT_NE(g->warnings[0].find("TANGENT without NORMAL ignored"), std::string::npos);
+    fs::remove_all(d);
+}
+
+TEST(GltfTest, BadInputIsOneClearErrorNamingTheElement) {
+    const auto d = fx::dir("bad");
+    expect_error(d / "absent.gltf", {"absent.gltf"});
+    {
+        std::ofstream(d / "garbage.gltf")
+            << "{ \"asset\": { \"version\": \"2.0\" }, \"nodes\": [ {";
+        expect_error(d / "garbage.gltf", {});
+    }
+    expect_error(
+        fx::write(d, "oob", {}, [](nlohmann::json& j) { j["accessors"][0]["count"] = 1000; }),
+        {"mesh 0 'quad' primitive 0 POSITION", "accessor 0", "1000 elements"});
+    fx::Quad big_index;
+    big_index.indices[4] = 77;
+    expect_error(fx::write(d, "index", big_index),
+                 {"indices", "index 4 is 77", "beyond 6 vertices"});
+    fx::Quad nan;
+    nan.positions[7] = std::numeric_limits<float>::quiet_NaN();
+    expect_error(fx::write(d, "nan", nan), {"POSITION", "vertex 2 is NaN or infinite"});
+    fx::Quad inf;
+    inf.positions[0] = std::numeric_limits<float>::infinity();
+    expect_error(fx::write(d, "inf", inf), {"vertex 0 is NaN or infinite"});
+    expect_error(fx::write(d, "ext", {},
+                           [](nlohmann::json& j) {
+                               j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+                               j["extensionsUsed"].push_back("KHR_draco_mesh_compression");
+                           }),
+                 {"requires the unsupported extension KHR_draco_mesh_compression"});
+    expect_error(fx::write(d, "badacc", {},
+                           [](nlohmann::json& j) {
+                               j["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = 42;
+                           }),
+                 {"NORMAL", "accessor index 42 out of range"});
+    expect_error(
+        fx::write(d, "badtype", {}, [](nlohmann::json& j) { j["accessors"][2]["type"] = "VEC3"; }),
+        {"TEXCOORD_0", "expected 2 components, found 3"});
+    expect_error(
+        fx::write(d, "badmat", {},
+                  [](nlohmann::json& j) { j["meshes"][0]["primitives"][0]["material"] = 9; }),
+        {"material 9 out of range"});
+    expect_error(
+        fx::write(d, "cycle", {}, [](nlohmann::json& j) { j["nodes"][3]["children"] = {0}; }),
+        {"node 0 is part of a cycle"});
+    expect_error(
+        fx::write(d, "twoparents", {}, [](nlohmann::json& j) { j["nodes"][1]["children"] = {3}; }),
+        {"node 3 has two parents"});
+    fs::remove_all(d);
+}
