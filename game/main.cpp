@@ -1,13 +1,15 @@
-// tangent-demo: the paper's three spheres (fig. 5) under an orbiting point light, windowed or
-// headless, every material drawn by the best tier the (masked) driver allows. DESIGN §9 holds the
-// flag contract.
+// tangent-demo: the paper's three spheres (fig. 5) under an orbiting point light, or any glTF
+// scene, windowed or headless, every material drawn by the best tier the (masked) driver allows.
+// DESIGN §9 holds the flag contract.
 #include "demo_options.hpp"
 
+#include <tangent/gltf.hpp>
 #include <tangent/mask.hpp>
 #include <tangent/platform.hpp>
 #include <tangent/report.hpp>
 #include <tangent/three_spheres_draw.hpp>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -31,7 +33,68 @@ double percentile(std::vector<double> v, double p) {
     return v[lo] + (v[hi] - v[lo]) * (pos - double(lo));
 }
 
-int run(const demo::Options& opt) {
+// What is drawn: the built-in scene straight from its description, or a glTF scene through the
+// scene graph, which culls and plans what each frame calls for.
+struct Content {
+    const tangent::GltfScene* gltf = nullptr;
+    tangent::ThreeSphereScene spheres = tangent::make_three_sphere_scene();
+    tangent::ThreeSphereDraw draw;
+    tangent::Scene graph;
+    tangent::GltfInstance instance;
+    tangent::NodeHandle demo_light;  // added when a glTF scene has no light
+    glm::dvec3 centre{0.0};
+    double radius = 1.0;
+
+    void load(tangent::Renderer& renderer, const demo::Options& opt) {
+        if (!gltf) {
+            draw = tangent::add_three_spheres(renderer, spheres);
+            return;
+        }
+        for (const std::string& w : gltf->warnings) {
+            std::cerr << "tangent-demo: " << w << "\n";
+        }
+        instance = tangent::instantiate_gltf(*gltf, renderer, graph);
+        if (instance.bounds.valid) {
+            centre = (instance.bounds.min + instance.bounds.max) * 0.5;
+            radius = std::max(1e-3, glm::length(instance.bounds.max - instance.bounds.min) * 0.5);
+        }
+        if (!instance.has_camera) {
+            tangent::CameraDesc cam;
+            cam.view = glm::lookAt(centre + glm::dvec3(0.0, radius * 0.3, radius * 3.0), centre,
+                                   glm::dvec3(0, 1, 0));
+            cam.projection = glm::perspective(0.6, double(opt.width) / opt.height, radius * 0.01,
+                                              radius * 100.0);
+            graph.set_camera_override(cam);
+        }
+        if (!instance.has_light) {
+            std::cerr << "tangent-demo: " << opt.scene
+                      << " has no lights; adding an orbiting point light\n";
+            demo_light = graph.create_node({}, "demo light");
+            (void)graph.set_light(demo_light, {});
+        }
+    }
+
+    tangent::FrameDesc frame(double angle, int w, int h) {
+        if (!gltf) {
+            const glm::dvec3 l0 = spheres.light_position;
+            const double r = std::hypot(l0.x, l0.z), a0 = std::atan2(l0.x, l0.z);
+            draw.lights[0].position = {r * std::sin(a0 + angle), l0.y, r * std::cos(a0 + angle)};
+            return tangent::three_sphere_frame(spheres, draw, w, h);
+        }
+        if (graph.alive(demo_light)) {
+            const double r = 2.0 * radius;
+            (void)graph.set_trs(
+                demo_light,
+                tangent::Trs{centre + glm::dvec3(r * std::sin(angle), radius, r * std::cos(angle)),
+                             {1, 0, 0, 0},
+                             {1, 1, 1}});
+        }
+        graph.update();
+        return graph.frame(w, h);
+    }
+};
+
+int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     const bool headless = opt.headless || !tangent::display_available();
     std::unique_ptr<tangent::HeadlessContext> offscreen;
     std::unique_ptr<tangent::Window> window;
@@ -60,24 +123,20 @@ int run(const demo::Options& opt) {
         return 1;
     }
     tangent::Renderer& renderer = **created;
-    const tangent::ThreeSphereScene scene = tangent::make_three_sphere_scene();
-    tangent::ThreeSphereDraw draw = tangent::add_three_spheres(renderer, scene);
+    Content content;
+    content.gltf = gltf;
+    content.load(renderer, opt);
     auto print_log = [&] {
         for (const std::string& line : renderer.take_log()) {
-            if (headless) {
-                std::cout << line << "\n";
-            } else {
-                std::cerr << line << "\n";
-            }
+            (headless ? std::cout : std::cerr) << line << "\n";
         }
     };
     print_log();
 
     const int frames = opt.frames.value_or(headless ? 120 : 0);  // 0: until the window closes
-    const glm::dvec3 l0 = scene.light_position;
-    const double orbit_radius = std::hypot(l0.x, l0.z), orbit_start = std::atan2(l0.x, l0.z);
     std::vector<double> frame_ms;
     tangent::FrameStats stats;
+    std::vector<tangent::MaterialHandle> last_items;
     std::vector<std::string> gl_errors;
     tangent::Image8 last;
     const auto t0 = std::chrono::steady_clock::now();
@@ -87,16 +146,18 @@ int run(const demo::Options& opt) {
         }
         const auto start = std::chrono::steady_clock::now();
         const double t = std::chrono::duration<double>(start - t0).count();
-        // The point light orbits the spheres; headless runs use the frame index so images repeat.
-        const double angle = orbit_start + (headless ? f * 0.05 : t * 0.8);
-        draw.lights[0].position = {orbit_radius * std::sin(angle), l0.y,
-                                   orbit_radius * std::cos(angle)};
+        // The light orbits; headless runs use the frame index so images repeat.
+        const double angle = headless ? f * 0.05 : t * 0.8;
         const int w = window ? window->framebuffer_width() : opt.width;
         const int h = window ? window->framebuffer_height() : opt.height;
-        tangent::FrameDesc frame = tangent::three_sphere_frame(scene, draw, w, h);
+        tangent::FrameDesc frame = content.frame(angle, w, h);
         frame.diffuse = opt.diffuse;
         frame.specular = opt.specular;
         stats = renderer.render(frame);
+        last_items.clear();
+        for (const tangent::DrawItem& item : frame.items) {
+            last_items.push_back(item.material);
+        }
         print_log();
         // Without a frame count the last frame is unknown until the window closes, so a windowed
         // --screenshot then reads back every frame (a cost paid only when asked for).
@@ -140,14 +201,17 @@ int run(const demo::Options& opt) {
             {"supported", nlohmann::json::parse(tangent::capabilities_json(supported))},
             {"active", nlohmann::json::parse(tangent::capabilities_json(renderer.active()))}};
         nlohmann::json materials = nlohmann::json::array();
-        for (std::size_t i = 0; i < draw.items.size(); ++i) {
-            const tangent::MaterialHandle mh = draw.items[i].material;
+        for (std::size_t i = 0; i < renderer.material_count(); ++i) {
+            const tangent::MaterialHandle mh = renderer.material_at(i);
             const tangent::TierChoice* c = renderer.material_tier(mh);
-            materials.push_back(
-                {{"name", renderer.material(mh)->name},
-                 {"technique", tangent::tier_name(c->tier)},
-                 {"reason", c->reason},
-                 {"passes", i < stats.item_passes.size() ? stats.item_passes[i] : 0}});
+            int passes = 0;  // over the last frame's items drawn with it
+            for (std::size_t k = 0; k < last_items.size() && k < stats.item_passes.size(); ++k) {
+                passes += last_items[k].index == mh.index ? stats.item_passes[k] : 0;
+            }
+            materials.push_back({{"name", renderer.material(mh)->name},
+                                 {"technique", tangent::tier_name(c->tier)},
+                                 {"reason", c->reason},
+                                 {"passes", passes}});
         }
         r["materials"] = materials;
         r["frame_ms"] = {{"median", median}, {"p95", p95}};
@@ -165,6 +229,16 @@ int run(const demo::Options& opt) {
                       {"pairs_recomputed", stats.pairs_recomputed},
                       {"pairs_reused", stats.pairs_reused},
                       {"cpu_ms", stats.cpu_ms}};
+        if (gltf) {
+            const tangent::SceneStats& ss = content.graph.stats();
+            r["scene"] = {{"path", opt.scene},
+                          {"nodes", ss.nodes},
+                          {"nodes_visible", ss.nodes_visible},
+                          {"nodes_culled", ss.nodes_culled},
+                          {"lights", ss.lights},
+                          {"lights_used", ss.lights_used},
+                          {"pairs_planned", ss.pairs_planned}};
+        }
         r["gl_errors"] = gl_errors;
         std::ofstream out(opt.report);
         out << r.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
@@ -201,15 +275,12 @@ int main(int argc, char** argv) {
     }
     opt.mask = tangent::merge_masks(*env, opt.mask);
     if (!opt.scene.empty()) {
-        std::ifstream probe(opt.scene, std::ios::binary);
-        if (!probe) {
-            std::cerr << "tangent-demo: --scene: cannot open '" << opt.scene << "'\n";
+        auto gltf = tangent::load_gltf(opt.scene);
+        if (!gltf) {
+            std::cerr << "tangent-demo: --scene: " << gltf.error() << "\n";
             return 1;
         }
-        std::cerr << "tangent-demo: --scene: glTF scenes are not loaded yet (the scene-graph and "
-                     "glTF work is still open); '"
-                  << opt.scene << "' was not rendered\n";
-        return 1;
+        return run(opt, &gltf.value());
     }
-    return run(opt);
+    return run(opt, nullptr);
 }

@@ -30,8 +30,9 @@ if(NOT TANGENT_SANITIZE)
         gl/demo_gl_test.cpp
         gl/renderer_gl_test.cpp
         gl/fallback_matrix_gl_test.cpp
+        gl/gltf_gl_test.cpp
     )
-    target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main PkgConfig::EPOXY
+    target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main PkgConfig::EPOXY PkgConfig::OIIO
                                                    nlohmann_json::nlohmann_json tangent_warnings)
     target_compile_definitions(tangent-gl-tests PRIVATE
         TANGENT_BIN_DIR="${TANGENT_BIN_DIR}" TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
