@@ -11,3 +11,6 @@ target_link_libraries(tangent-cubemap PRIVATE Tangent::engine tangent_warnings)
 
 add_executable(tangent-shots shots.cpp)
 target_link_libraries(tangent-shots PRIVATE Tangent::engine nlohmann_json::nlohmann_json tangent_warnings)
+
+add_executable(tangent-tangents tangents.cpp)
+target_link_libraries(tangent-tangents PRIVATE Tangent::engine tangent_warnings)

@@ -176,3 +176,79 @@ TEST(GltfTest, BadInputIsOneClearErrorNamingTheElement) {
         {"node 3 has two parents"});
     fs::remove_all(d);
 }
+
+TEST(GltfTest, WrittenTangentsSurviveAReloadAndSplitMirroredSeams) {
+    const auto d = fx::dir("tangents");
+    const auto in = fx::write(d, "scene");
+    fs::create_directories(d / "out");
+    const auto out = d / "out" / "with_tangents.gltf";
+    auto log = tangent::write_gltf_tangents(in.string(), out.string(), false);
+    ASSERT_TRUE(log) << log.error();
+    ASSERT_EQ(log->size(), 1u);
+    EXPECT_NE((*log)[0].find("2 vertices split"), std::string::npos) << (*log)[0];
+    EXPECT_TRUE(fs::exists(d / "out" / "normal.png"));  // the external image travels with it
+    // Reload: the file now carries TANGENT for 8 vertices, w = -1 on the mirrored half.
+    tinygltf::TinyGLTF io;
+    tinygltf::Model model;
+    std::string err, warn;
+    ASSERT_TRUE(io.LoadASCIIFromFile(&model, &err, &warn, out.string())) << err;
+    const auto& attrs = model.meshes[0].primitives[0].attributes;
+    ASSERT_TRUE(attrs.count("TANGENT"));
+    EXPECT_EQ(model.accessors[std::size_t(attrs.at("TANGENT"))].count, 8u);
+    EXPECT_EQ(model.accessors[std::size_t(attrs.at("POSITION"))].count, 8u);
+    auto g = tangent::load_gltf(out.string());
+    ASSERT_TRUE(g) << g.error();
+    const tangent::Mesh& m = g->primitives[0].mesh->mesh;
+    ASSERT_EQ(m.vertex_count(), 8u);  // loaded as given: no second split
+    int mirrored = 0;
+    for (const glm::vec4& t : m.tangents) {
+        mirrored += t.w < 0.0f ? 1 : 0;
+    }
+    EXPECT_EQ(mirrored, 4);
+    // Existing tangents are kept unless forced.
+    const auto again = d / "out" / "again.glb";
+    auto kept = tangent::write_gltf_tangents(out.string(), again.string(), false);
+    ASSERT_TRUE(kept);
+    EXPECT_NE((*kept)[0].find("has TANGENT, kept"), std::string::npos);
+    auto forced = tangent::write_gltf_tangents(out.string(), again.string(), true);
+    ASSERT_TRUE(forced);
+    EXPECT_NE((*forced)[0].find("tangents written"), std::string::npos);
+    EXPECT_TRUE(tangent::load_gltf(again.string()));
+    auto missing = tangent::write_gltf_tangents((d / "nope.gltf").string(), again.string(), false);
+    ASSERT_FALSE(missing);
+    EXPECT_NE(missing.error().find("nope.gltf"), std::string::npos);
+    fs::remove_all(d);
+}
+
+TEST(GltfTest, SpecularExtensionsAndMetalnessMapToBlinnPhong) {
+    const auto d = fx::dir("spec");
+    auto load = [&](const char* name, const std::function<void(nlohmann::json&)>& edit) {
+        auto g = tangent::load_gltf(fx::write(d, name, {}, edit).string());
+        EXPECT_TRUE(g) << g.error();
+        return g->materials.at(0);
+    };
+    const auto spec = load("khrspec", [](nlohmann::json& j) {
+        j["materials"][0]["extensions"] = {
+            {"KHR_materials_specular",
+             {{"specularFactor", 0.5}, {"specularColorFactor", {1.0, 0.5, 0.25}}}}};
+    });
+    EXPECT_NEAR(spec.specular.x, 0.5f, 1e-6f);
+    EXPECT_NEAR(spec.specular.z, 0.125f, 1e-6f);
+    const auto sg = load("specgloss", [](nlohmann::json& j) {
+        j["materials"][0]["extensions"] = {{"KHR_materials_pbrSpecularGlossiness",
+                                            {{"diffuseFactor", {0.2, 0.3, 0.4, 1.0}},
+                                             {"specularFactor", {0.9, 0.9, 0.9}},
+                                             {"glossinessFactor", 0.75}}}};
+    });
+    EXPECT_NEAR(sg.diffuse.y, 0.3f, 1e-6f);
+    EXPECT_NEAR(sg.specular.x, 0.9f, 1e-6f);
+    EXPECT_NEAR(sg.shininess, 2.0f / std::pow(0.25f, 4.0f) - 2.0f, 1e-2f);  // roughness 1 - 0.75
+    const auto metal = load("metal", [](nlohmann::json& j) {
+        j["materials"][0]["pbrMetallicRoughness"]["metallicFactor"] = 1.0;
+        j["materials"][0]["pbrMetallicRoughness"]["roughnessFactor"] = 0.0;
+    });
+    EXPECT_NEAR(metal.diffuse.x, 0.0f, 1e-6f);   // metals have no diffuse
+    EXPECT_NEAR(metal.specular.x, 0.8f, 1e-6f);  // tinted by the base colour
+    EXPECT_FLOAT_EQ(metal.shininess, 10000.0f);  // roughness 0: the clamp
+    fs::remove_all(d);
+}

@@ -58,6 +58,15 @@ struct GltfInstance {
     bool has_light = false;
     Aabb bounds;  // world bounds of every mesh, after scene.update()
 };
+// Writes `in` to `out` with MikkTSpace-style tangents (glTF convention) on every triangle
+// primitive that has NORMAL and TEXCOORD_0 and no TANGENT (all of them with `force`). Where
+// mirrored UV seams split vertices, every attribute of the primitive is rewritten for the new
+// vertex count. `out` ending in .glb writes a binary glTF, anything else a .gltf with embedded
+// buffers (external images are copied beside it). Returns one line per primitive saying what was
+// done.
+Result<std::vector<std::string>> write_gltf_tangents(const std::string& in, const std::string& out,
+                                                     bool force);
+
 // Adds the scene's meshes and materials to `renderer` and its nodes to `scene` (updated).
 GltfInstance instantiate_gltf(const GltfScene& gltf, Renderer& renderer, Scene& scene);
 

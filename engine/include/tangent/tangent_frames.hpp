@@ -7,6 +7,8 @@
 #include <glm/glm.hpp>
 
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 namespace tangent {
 
@@ -25,6 +27,9 @@ struct TangentReport {
     std::size_t split_vertices = 0;   // vertices duplicated at mirrored seams (opposite w)
     std::size_t fallback_frames = 0;  // vertex groups with no usable triangle: any_perpendicular
     std::size_t out_of_range_indices = 0;  // triangles skipped because an index was out of range
+    // For each vertex appended by a split, in order, the vertex it copies (to carry other
+    // attributes, e.g. when rewriting a glTF).
+    std::vector<std::uint32_t> split_sources;
 };
 
 // Generates tangents and handedness for `mesh` (needs positions, normals, uvs, indices; missing UVs

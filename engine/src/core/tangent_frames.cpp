@@ -216,6 +216,7 @@ TangentReport generate_tangents(Mesh& m) {
             m.indices[3 * t + slot] = nvtx;
         }
         ++rep.split_vertices;
+        rep.split_sources.push_back(s.vertex);
     }
     return rep;
 }

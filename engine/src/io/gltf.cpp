@@ -1,5 +1,6 @@
 #include <tangent/gltf.hpp>
 #include <tangent/renderer.hpp>
+#include <tangent/tangent_frames.hpp>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -10,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <map>
 #include <set>
 
 namespace tangent {
@@ -165,6 +168,32 @@ class Reader {
             }
         }
         return out;
+    }
+
+    // Raw element bytes of any accessor, packed (stride removed).
+    Result<std::pair<std::size_t, std::vector<unsigned char>>> raw(int index,
+                                                                   const std::string& what) {
+        auto a = accessor(index, what);
+        if (!a) {
+            return Error{a.error()};
+        }
+        const tinygltf::Accessor& acc = *a.value();
+        const int comps = tinygltf::GetNumComponentsInType(std::uint32_t(acc.type));
+        const int csize = tinygltf::GetComponentSizeInBytes(std::uint32_t(acc.componentType));
+        if (comps <= 0 || csize <= 0) {
+            return Error{where(what, index) + ": unknown type or component type"};
+        }
+        const std::size_t elem = std::size_t(comps) * std::size_t(csize);
+        auto bytes = span_of(acc, index, what, elem);
+        if (!bytes) {
+            return Error{bytes.error()};
+        }
+        const auto [data, stride] = bytes.value();
+        std::vector<unsigned char> out(acc.count * elem);
+        for (std::size_t i = 0; i < acc.count; ++i) {
+            std::memcpy(out.data() + i * elem, data + i * stride, elem);
+        }
+        return std::make_pair(elem, std::move(out));
     }
 
     std::string where(const std::string& what, int accessor_index) const {
@@ -568,6 +597,206 @@ Result<GltfScene> load_gltf(const std::string& path) {
         }
     }
     return out;
+}
+
+namespace {
+
+bool keep_image_bytes(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                      const unsigned char*, int, void*) {
+    return true;  // rewriting tangents never touches images: leave them as they are
+}
+
+bool keep_image_uri(const std::string*, const std::string*, const tinygltf::Image*, bool,
+                    std::string*, void*) {
+    return false;  // "not written": tinygltf keeps the original uri
+}
+
+// Appends `data` to buffer 0 as a new buffer view and accessor; returns the accessor index.
+int append_accessor(tinygltf::Model& m, const void* data, std::size_t bytes, int component,
+                    int type, std::size_t count, int target) {
+    if (m.buffers.empty()) {
+        m.buffers.emplace_back();
+    }
+    tinygltf::Buffer& buf = m.buffers[0];
+    while (buf.data.size() % 4) {
+        buf.data.push_back(0);
+    }
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = buf.data.size();
+    view.byteLength = bytes;
+    view.target = target;
+    const auto* p = static_cast<const unsigned char*>(data);
+    buf.data.insert(buf.data.end(), p, p + bytes);
+    m.bufferViews.push_back(view);
+    tinygltf::Accessor acc;
+    acc.bufferView = int(m.bufferViews.size() - 1);
+    acc.componentType = component;
+    acc.type = type;
+    acc.count = count;
+    m.accessors.push_back(acc);
+    return int(m.accessors.size() - 1);
+}
+
+}  // namespace
+
+Result<std::vector<std::string>> write_gltf_tangents(const std::string& in, const std::string& out,
+                                                     bool force) {
+    namespace fs = std::filesystem;
+    auto ends = [](const std::string& s, const char* e) {
+        const std::size_t n = std::strlen(e);
+        return s.size() >= n && s.compare(s.size() - n, n, e) == 0;
+    };
+    tinygltf::TinyGLTF io;
+    io.SetImageLoader(keep_image_bytes, nullptr);
+    io.SetImageWriter(keep_image_uri, nullptr);
+    tinygltf::Model model;
+    std::string err, warn;
+    const bool ok = ends(in, ".glb") ? io.LoadBinaryFromFile(&model, &err, &warn, in)
+                                     : io.LoadASCIIFromFile(&model, &err, &warn, in);
+    if (!ok) {
+        return Error{in + ": " + (err.empty() ? std::string("not a readable glTF file") : err)};
+    }
+    std::vector<std::string> log;
+    Reader reader(model, in);
+    for (std::size_t mi = 0; mi < model.meshes.size(); ++mi) {
+        for (std::size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
+            tinygltf::Primitive& p = model.meshes[mi].primitives[pi];
+            const std::string what =
+                "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi);
+            auto attr = [&](const char* name) {
+                auto it = p.attributes.find(name);
+                return it == p.attributes.end() ? -1 : it->second;
+            };
+            if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) {
+                log.push_back(what + ": not triangles, left as is");
+                continue;
+            }
+            if (attr("POSITION") < 0 || attr("NORMAL") < 0 || attr("TEXCOORD_0") < 0) {
+                log.push_back(what + ": needs POSITION, NORMAL and TEXCOORD_0, left as is");
+                continue;
+            }
+            if (attr("TANGENT") >= 0 && !force) {
+                log.push_back(what + ": has TANGENT, kept (use --force to regenerate)");
+                continue;
+            }
+            auto pos = reader.floats(attr("POSITION"), 3, what + " POSITION");
+            auto nrm = reader.floats(attr("NORMAL"), 3, what + " NORMAL");
+            auto uv = reader.floats(attr("TEXCOORD_0"), 2, what + " TEXCOORD_0");
+            for (const auto* r : {&pos, &nrm}) {
+                if (!*r) {
+                    return Error{r->error()};
+                }
+            }
+            if (!uv) {
+                return Error{uv.error()};
+            }
+            const std::size_t n = pos->size() / 3;
+            if (nrm->size() != 3 * n || uv->size() != 2 * n) {
+                return Error{in + ": " + what + ": attribute counts differ"};
+            }
+            Mesh mesh;
+            for (std::size_t k = 0; k < n; ++k) {
+                mesh.positions.emplace_back((*pos)[3 * k], (*pos)[3 * k + 1], (*pos)[3 * k + 2]);
+                mesh.normals.emplace_back((*nrm)[3 * k], (*nrm)[3 * k + 1], (*nrm)[3 * k + 2]);
+                mesh.uvs.emplace_back((*uv)[2 * k], (*uv)[2 * k + 1]);
+            }
+            if (p.indices >= 0) {
+                auto idx = reader.indices(p.indices, what + " indices");
+                if (!idx) {
+                    return Error{idx.error()};
+                }
+                for (std::uint32_t i : *idx) {
+                    if (i >= n) {
+                        return Error{reader.where(what + " indices", p.indices) + ": index " +
+                                     std::to_string(i) + " beyond " + std::to_string(n) +
+                                     " vertices"};
+                    }
+                }
+                mesh.indices = std::move(idx).value();
+            } else {
+                for (std::uint32_t k = 0; k < n; ++k) {
+                    mesh.indices.push_back(k);
+                }
+            }
+            const TangentReport rep = generate_tangents(mesh);
+            const std::size_t nn = mesh.positions.size();
+            // Every attribute, rewritten when vertices were split; TANGENT always new.
+            std::map<std::string, int> attributes;
+            for (const auto& [name, index] : p.attributes) {
+                if (name == "TANGENT") {
+                    continue;
+                }
+                if (rep.split_vertices == 0) {
+                    attributes[name] = index;
+                    continue;
+                }
+                auto raw = reader.raw(index, what + " " + name);
+                if (!raw) {
+                    return Error{raw.error()};
+                }
+                auto [elem, bytes] = std::move(raw).value();
+                if (bytes.size() != n * elem) {
+                    return Error{in + ": " + what + ": " + name + " count differs from POSITION"};
+                }
+                for (std::uint32_t src : rep.split_sources) {
+                    const std::size_t at = bytes.size();
+                    bytes.resize(at + elem);
+                    std::memcpy(bytes.data() + at, bytes.data() + std::size_t(src) * elem, elem);
+                }
+                const tinygltf::Accessor& old = model.accessors[std::size_t(index)];
+                const int a = append_accessor(model, bytes.data(), bytes.size(), old.componentType,
+                                              old.type, nn, TINYGLTF_TARGET_ARRAY_BUFFER);
+                model.accessors[std::size_t(a)].normalized = old.normalized;
+                if (name == "POSITION") {
+                    glm::dvec3 lo(1e300), hi(-1e300);
+                    for (const glm::vec3& v : mesh.positions) {
+                        lo = glm::min(lo, glm::dvec3(v));
+                        hi = glm::max(hi, glm::dvec3(v));
+                    }
+                    model.accessors[std::size_t(a)].minValues = {lo.x, lo.y, lo.z};
+                    model.accessors[std::size_t(a)].maxValues = {hi.x, hi.y, hi.z};
+                }
+                attributes[name] = a;
+            }
+            attributes["TANGENT"] =
+                append_accessor(model, mesh.tangents.data(), mesh.tangents.size() * 16,
+                                TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, nn,
+                                TINYGLTF_TARGET_ARRAY_BUFFER);
+            p.attributes = attributes;
+            if (rep.split_vertices > 0 || p.indices < 0) {
+                p.indices =
+                    append_accessor(model, mesh.indices.data(), mesh.indices.size() * 4,
+                                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                                    mesh.indices.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+            }
+            log.push_back(what + ": tangents written (" + std::to_string(rep.split_vertices) +
+                          " vertices split at mirrored seams, " +
+                          std::to_string(rep.fallback_frames) + " fallback frames)");
+        }
+    }
+    for (tinygltf::Buffer& b : model.buffers) {
+        b.uri.clear();  // embedded in the output
+    }
+    // External images stay external: copy them beside the output when it lives elsewhere.
+    const fs::path in_dir = fs::path(in).parent_path(), out_dir = fs::path(out).parent_path();
+    std::error_code ec;
+    for (const tinygltf::Image& img : model.images) {
+        if (!img.uri.empty() && img.uri.rfind("data:", 0) != 0 &&
+            !fs::equivalent(in_dir.empty() ? "." : in_dir, out_dir.empty() ? "." : out_dir, ec)) {
+            fs::create_directories((out_dir / img.uri).parent_path(), ec);
+            fs::copy_file(in_dir / img.uri, out_dir / img.uri, fs::copy_options::overwrite_existing,
+                          ec);
+            if (ec) {
+                log.push_back("image '" + img.uri + "' could not be copied beside " + out + ": " +
+                              ec.message());
+            }
+        }
+    }
+    if (!io.WriteGltfSceneToFile(&model, out, false, true, true, ends(out, ".glb"))) {
+        return Error{out + ": cannot write glTF"};
+    }
+    return log;
 }
 
 GltfInstance instantiate_gltf(const GltfScene& g, Renderer& renderer, Scene& scene) {
