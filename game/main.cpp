@@ -228,7 +228,8 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
                       {"half_vectors_updated", stats.half_vectors_updated},
                       {"pairs_recomputed", stats.pairs_recomputed},
                       {"pairs_reused", stats.pairs_reused},
-                      {"cpu_ms", stats.cpu_ms}};
+                      {"cpu_ms", stats.cpu_ms},
+                      {"cpu_update_ms", stats.cpu_update_ms}};
         if (gltf) {
             const tangent::SceneStats& ss = content.graph.stats();
             r["scene"] = {{"path", opt.scene},

@@ -31,12 +31,13 @@ if(NOT TANGENT_SANITIZE)
         gl/renderer_gl_test.cpp
         gl/fallback_matrix_gl_test.cpp
         gl/gltf_gl_test.cpp
+        gl/accuracy_gl_test.cpp
     )
     target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main PkgConfig::EPOXY PkgConfig::OIIO
                                                    nlohmann_json::nlohmann_json tangent_warnings)
     target_compile_definitions(tangent-gl-tests PRIVATE
         TANGENT_BIN_DIR="${TANGENT_BIN_DIR}" TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    add_dependencies(tangent-gl-tests tangent-glinfo tangent-demo tangent-shots)
+    add_dependencies(tangent-gl-tests tangent-glinfo tangent-demo tangent-shots tangent-accuracy)
     gtest_discover_tests(tangent-gl-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
 
     # Window tests need an X server: ctest runs them inside xvfb-run.

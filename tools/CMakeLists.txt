@@ -14,3 +14,6 @@ target_link_libraries(tangent-shots PRIVATE Tangent::engine nlohmann_json::nlohm
 
 add_executable(tangent-tangents tangents.cpp)
 target_link_libraries(tangent-tangents PRIVATE Tangent::engine tangent_warnings)
+
+add_executable(tangent-accuracy accuracy.cpp)
+target_link_libraries(tangent-accuracy PRIVATE Tangent::engine PkgConfig::OIIO tangent_warnings)

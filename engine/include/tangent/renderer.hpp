@@ -41,7 +41,8 @@ struct FrameStats {
     std::size_t half_vectors_updated = 0;  // ... of which also wrote H (specular planned)
     std::size_t pairs_recomputed = 0;      // (item, light) pairs whose vectors were recomputed
     std::size_t pairs_reused = 0;          // ... kept from the previous frame
-    double cpu_ms = 0.0;
+    double cpu_ms = 0.0;                   // all of render() on the CPU
+    double cpu_update_ms = 0.0;    // of which preparing the frame (light vectors, baked meshes)
     std::vector<int> item_passes;  // passes drawn for each FrameDesc::items entry
     FeatureCalls feature_calls;
 };

@@ -387,7 +387,11 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
         return n;
     };
     PrepStats prep;
+    const auto prep_start = std::chrono::steady_clock::now();
     const std::vector<PreparedItem>& prepared = s.preparer.prepare(f, mesh_of, needs_of, prep);
+    s.stats.cpu_update_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - prep_start)
+            .count();
     s.stats.pairs_recomputed = prep.pairs_recomputed;
     s.stats.pairs_reused = prep.pairs_reused;
     s.stats.vertices_updated = prep.vertices_updated;

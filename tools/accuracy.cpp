@@ -1,0 +1,488 @@
+// tangent-accuracy --out DIR [--size WxH] [--quick]
+// What accuracy costs in time: renders the three-sphere scene under every tier and a sweep of the
+// knobs that trade accuracy for time, measures each against the analytic reference (OpenImageIO's
+// compare) and times it (median of frames closed with glFinish, the light orbiting so per-vertex
+// vectors are recomputed as in a real frame). Writes DIR/results.csv (DESIGN §9 columns),
+// DIR/details.csv, DIR/report.md, DIR/accuracy_vs_time.png and DIR/heat_<tier>.png.
+#include <tangent/mask.hpp>
+#include <tangent/platform.hpp>
+#include <tangent/texture_math.hpp>
+#include <tangent/three_spheres_draw.hpp>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <vector>
+
+namespace {
+
+struct Config {
+    std::string tier;     // perpixel, dot3, gouraud
+    std::string knob;     // baseline, tessellation, normal_map_res, normal_map_bits, cube_map, ...
+    std::string variant;  // e.g. "segments=32"
+    int segments = 64;
+    int texture = 512;
+    int normal_bits = 8;
+    int cube = 128;
+    int units = 8;
+    int max_passes = 8;
+    bool diffuse = true;
+    bool specular = true;
+};
+
+struct Measured {
+    Config c;
+    tangent::ImageErrors err;
+    double frame_ms = 0.0;
+    double cpu_update_ms = 0.0;
+    double memory_kib = 0.0;
+    int passes = 0;
+    std::string chosen;
+    tangent::Image8 image;
+};
+
+double median(std::vector<double> v) {
+    if (v.empty()) {
+        return 0.0;
+    }
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+// Re-quantizes a 128-centred normal map to `bits` per channel (still stored in 8 bits).
+std::shared_ptr<const tangent::Image8> requantize(const tangent::Image8& img, int bits) {
+    auto out = std::make_shared<tangent::Image8>(img);
+    const float levels = float((1 << (bits - 1)) - 1);
+    for (std::uint8_t& c : out->pixels) {
+        const float v = tangent::decode_snorm8(c, tangent::SnormCentre::Centre128);
+        c = tangent::encode_snorm8(std::round(v * levels) / levels,
+                                   tangent::SnormCentre::Centre128);
+    }
+    return out;
+}
+
+// Textures + vertex data the configuration holds (bytes / 1024).
+double memory_kib(const Config& c, const std::string& tier) {
+    const double tex = double(c.texture) * (c.texture / 2) * 3 * 4.0 / 3.0;  // RGB8 with mips
+    const double verts = double(c.segments + 1) * (c.segments / 2 + 1);
+    const double tris = double(c.segments) * 2 * (c.segments / 2 - 1);
+    double bytes = 3 * tex + verts * 48 + tris * 12;  // 3 diffuse textures; position, N, UV, T
+    if (tier != "gouraud") {
+        bytes += 2 * tex;  // two normal maps
+    }
+    if (tier == "dot3") {
+        bytes += 6.0 * c.cube * c.cube * 3 + 3 * verts * (c.specular ? 24 : 12);  // cube, L (+H)
+    }
+    return bytes / 1024.0;
+}
+
+int usage_error(const std::string& m) {
+    std::cerr << "tangent-accuracy: " << m
+              << "\nusage: tangent-accuracy --out DIR [--size WxH] [--quick]\n";
+    return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string out;
+    int width = 640, height = 360;
+    bool quick = false;
+    bool size_given = false;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--help") {
+            std::cout << "usage: tangent-accuracy --out DIR [--size WxH] [--quick]\n";
+            return 0;
+        } else if (a == "--quick") {
+            quick = true;
+        } else if ((a == "--out" || a == "--size") && i + 1 < argc) {
+            const std::string v = argv[++i];
+            if (a == "--out") {
+                out = v;
+            } else {
+                const auto x = v.find('x');
+                auto num = [](std::string_view s, int& o) {
+                    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), o);
+                    return ec == std::errc{} && p == s.data() + s.size() && o >= 16 && o <= 4096;
+                };
+                if (x == std::string::npos || !num(std::string_view(v).substr(0, x), width) ||
+                    !num(std::string_view(v).substr(x + 1), height)) {
+                    return usage_error("--size: '" + v + "' is not WIDTHxHEIGHT (16..4096)");
+                }
+                size_given = true;
+            }
+        } else {
+            return usage_error("unknown or incomplete argument '" + a + "'");
+        }
+    }
+    if (out.empty()) {
+        return usage_error("--out DIR is required");
+    }
+    if (quick && !size_given) {
+        width = 320, height = 180;
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+    auto ctx = tangent::HeadlessContext::create({width, height, true});
+    if (!ctx) {
+        std::cerr << "tangent-accuracy: " << ctx.error() << "\n";
+        return 1;
+    }
+    const tangent::Capabilities caps = tangent::probe_capabilities();
+    tangent::enable_gl_debug_output(caps);
+    const tangent::ThreeSphereScene scene = tangent::make_three_sphere_scene();
+
+    // The sweep.
+    std::vector<Config> configs;
+    auto add = [&](Config c) { configs.push_back(c); };
+    for (const char* t : {"perpixel", "dot3", "gouraud"}) {
+        Config c;
+        c.tier = t;
+        c.knob = "baseline";
+        c.variant = "default";
+        add(c);
+        for (int s :
+             quick ? std::vector<int>{8, 32, 128} : std::vector<int>{8, 16, 32, 64, 128, 256}) {
+            Config v = c;
+            v.knob = "tessellation";
+            v.segments = s;
+            v.variant = "segments=" + std::to_string(s);
+            add(v);
+        }
+        if (std::string(t) != "gouraud") {
+            for (int r :
+                 quick ? std::vector<int>{64, 512} : std::vector<int>{64, 128, 256, 512, 1024}) {
+                Config v = c;
+                v.knob = "normal_map_res";
+                v.texture = r;
+                v.variant = "texture=" + std::to_string(r) + "x" + std::to_string(r / 2);
+                add(v);
+            }
+            for (int b : quick ? std::vector<int>{4, 8} : std::vector<int>{4, 5, 6, 8}) {
+                Config v = c;
+                v.knob = "normal_map_bits";
+                v.normal_bits = b;
+                v.variant = "bits=" + std::to_string(b);
+                add(v);
+            }
+        }
+        if (std::string(t) == "dot3") {
+            for (int n : quick ? std::vector<int>{8, 32, 128}
+                               : std::vector<int>{8, 16, 32, 64, 128, 256, 512}) {
+                Config v = c;
+                v.knob = "cube_map";
+                v.cube = n;
+                v.variant = "cube=" + std::to_string(n);
+                add(v);
+            }
+            for (int u : {2, 3, 4, 8}) {
+                Config v = c;
+                v.knob = "texture_units";
+                v.units = u;
+                v.variant = "units=" + std::to_string(u);
+                add(v);
+            }
+            for (int p : {1, 2, 4, 8}) {
+                Config v = c;
+                v.knob = "specular_passes";
+                v.units = 2;
+                v.max_passes = p;
+                v.variant = "units=2+passes=" + std::to_string(p);
+                add(v);
+            }
+        }
+        for (int k = 0; k < 2; ++k) {
+            Config v = c;
+            v.knob = "pass_toggles";
+            v.diffuse = k == 1;
+            v.specular = k == 0;
+            v.variant = k == 0 ? "no-diffuse" : "no-specular";
+            add(v);
+        }
+    }
+
+    std::map<std::pair<bool, bool>, tangent::Image8> references;
+    auto reference = [&](bool d, bool s) -> const tangent::Image8& {
+        auto key = std::make_pair(d, s);
+        if (!references.count(key)) {
+            references[key] = tangent::render_reference(scene, width, height, d, s);
+        }
+        return references[key];
+    };
+    const tangent::PixelRect r0 = tangent::sphere_screen_rect(scene, 0, width, height);
+    const tangent::PixelRect r2 = tangent::sphere_screen_rect(scene, 2, width, height);
+    const int timing_frames = quick ? 6 : 24;
+    std::vector<Measured> results;
+    int gl_errors = 0;
+    const auto t_start = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < configs.size(); ++i) {
+        const Config& c = configs[i];
+        std::fprintf(stderr, "\r[%3zu/%3zu] %-8s %-16s %-22s", i + 1, configs.size(),
+                     c.tier.c_str(), c.knob.c_str(), c.variant.c_str());
+        tangent::RendererDesc rd;
+        rd.mask.technique = *tangent::parse_technique(c.tier, "tier").value();
+        rd.mask.max_texture_units = c.units;
+        rd.cube_map_size = c.cube;
+        rd.max_specular_passes = c.max_passes;
+        auto created = tangent::Renderer::create(caps, rd);
+        if (!created) {
+            std::cerr << "\ntangent-accuracy: " << created.error() << "\n";
+            return 1;
+        }
+        tangent::Renderer& r = **created;
+        tangent::ThreeSphereDraw draw =
+            tangent::add_three_spheres(r, scene, {c.segments, c.texture});
+        if (c.normal_bits < 8) {
+            for (tangent::MaterialHandle h : draw.materials) {
+                tangent::MaterialDesc m = *r.material(h);
+                if (m.normal_map) {
+                    m.normal_map = requantize(*m.normal_map, c.normal_bits);
+                    (void)r.update_material(h, m);
+                }
+            }
+        }
+        Measured m;
+        m.c = c;
+        m.chosen = std::string(tangent::tier_name(r.material_tier(draw.materials[2])->tier));
+        // Timing: the light orbits a little each frame, so every frame recomputes its vectors.
+        std::vector<double> ms, upd;
+        const glm::dvec3 l0 = scene.light_position;
+        for (int f = 0; f < timing_frames; ++f) {
+            draw.lights[0].position =
+                l0 + glm::dvec3(0.3 * std::sin(f * 0.7), 0.0, 0.3 * std::cos(f * 0.7));
+            tangent::FrameDesc fd = tangent::three_sphere_frame(scene, draw, width, height);
+            fd.diffuse = c.diffuse;
+            fd.specular = c.specular;
+            const auto t0 = std::chrono::steady_clock::now();
+            const tangent::FrameStats& st = r.render(fd);
+            (*ctx)->finish();
+            ms.push_back(
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                    .count());
+            upd.push_back(st.cpu_update_ms);
+        }
+        // Error at the reference light position.
+        draw.lights[0].position = l0;
+        tangent::FrameDesc fd = tangent::three_sphere_frame(scene, draw, width, height);
+        fd.diffuse = c.diffuse;
+        fd.specular = c.specular;
+        m.passes = r.render(fd).passes;
+        m.image = (*ctx)->read_pixels();
+        gl_errors += int(tangent::drain_gl_errors().size());
+        m.err = tangent::compare_images(m.image, reference(c.diffuse, c.specular), 0.1, r0.x0,
+                                        std::min(r0.y0, r2.y0), r2.x1, std::max(r0.y1, r2.y1));
+        m.frame_ms = median(ms);
+        m.cpu_update_ms = median(upd);
+        m.memory_kib = memory_kib(c, m.chosen);
+        results.push_back(std::move(m));
+    }
+    const double total_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    std::fprintf(stderr, "\r%zu configurations in %.1f s%40s\n", configs.size(), total_s, "");
+
+    // results.csv: exactly the DESIGN §9 columns.
+    {
+        std::ofstream csv(out + "/results.csv");
+        csv << "scene,technique,variant,rmse,psnr_db,max_abs_err,frame_ms_median,cpu_update_ms\n";
+        for (const Measured& m : results) {
+            char line[512];
+            std::snprintf(line, sizeof line, "three_spheres,%s,%s:%s,%.6f,%.3f,%.6f,%.4f,%.4f\n",
+                          m.chosen.c_str(), m.c.knob.c_str(), m.c.variant.c_str(), m.err.rmse,
+                          m.err.psnr_db, m.err.max_abs, m.frame_ms, m.cpu_update_ms);
+            csv << line;
+        }
+        std::ofstream det(out + "/details.csv");
+        det << "technique,knob,variant,share_over_0.1,mean_abs_err,memory_kib,passes\n";
+        for (const Measured& m : results) {
+            det << m.chosen << "," << m.c.knob << "," << m.c.variant << "," << m.err.share_over
+                << "," << m.err.mean_abs << "," << m.memory_kib << "," << m.passes << "\n";
+        }
+    }
+
+    // Heat maps of the baseline of each tier: |error| x 16, inferno colour map.
+    for (const Measured& m : results) {
+        if (m.c.knob != "baseline") {
+            continue;
+        }
+        const tangent::Image8& ref = reference(true, true);
+        OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
+        OIIO::ImageBuf a(spec), b(spec);
+        a.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, m.image.pixels.data());
+        b.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, ref.pixels.data());
+        OIIO::ImageBuf diff =
+            OIIO::ImageBufAlgo::absdiff(a, b, OIIO::ROI(0, width, 0, height, 0, 1, 0, 3));
+        OIIO::ImageBuf lum = OIIO::ImageBufAlgo::channel_sum(diff, {1.0f / 3, 1.0f / 3, 1.0f / 3});
+        OIIO::ImageBuf scaled = OIIO::ImageBufAlgo::mul(lum, 16.0f);
+        OIIO::ImageBuf heat = OIIO::ImageBufAlgo::color_map(scaled, 0, "inferno");
+        heat.write(out + "/heat_" + m.chosen + ".png", OIIO::TypeDesc::UINT8);
+    }
+
+    // accuracy_vs_time.png: RMSE (y, log) against frame ms (x), one colour per tier, Pareto front.
+    {
+        const int pw = 800, ph = 500, margin = 50;
+        OIIO::ImageBuf plot(OIIO::ImageSpec(pw, ph, 3, OIIO::TypeDesc::UINT8));
+        const float white[3] = {1, 1, 1};
+        OIIO::ImageBufAlgo::fill(plot, white);
+        double xmax = 0, ymin = 1e9, ymax = 0;
+        for (const Measured& m : results) {
+            xmax = std::max(xmax, m.frame_ms);
+            ymin = std::min(ymin, std::max(m.err.rmse, 1e-4));
+            ymax = std::max(ymax, std::max(m.err.rmse, 1e-4));
+        }
+        auto px = [&](double ms) { return margin + int((pw - 2 * margin) * ms / (xmax * 1.05)); };
+        auto py = [&](double e) {
+            const double t = (std::log10(std::max(e, 1e-4)) - std::log10(ymin * 0.8)) /
+                             (std::log10(ymax * 1.25) - std::log10(ymin * 0.8));
+            return ph - margin - int((ph - 2 * margin) * t);
+        };
+        const float axis[3] = {0.2f, 0.2f, 0.2f};
+        OIIO::ImageBufAlgo::render_line(plot, margin, ph - margin, pw - margin, ph - margin, axis);
+        OIIO::ImageBufAlgo::render_line(plot, margin, margin, margin, ph - margin, axis);
+        const std::map<std::string, std::array<float, 3>> colours = {
+            {"perpixel", {0.1f, 0.4f, 0.9f}},
+            {"dot3", {0.9f, 0.5f, 0.1f}},
+            {"gouraud", {0.2f, 0.7f, 0.2f}}};
+        for (const Measured& m : results) {
+            const auto& col = colours.at(m.chosen);
+            const int x = px(m.frame_ms), y = py(m.err.rmse);
+            OIIO::ImageBufAlgo::render_box(plot, x - 3, y - 3, x + 3, y + 3, col, true);
+        }
+        // Pareto front: no other configuration is both faster and more accurate.
+        std::vector<const Measured*> front;
+        for (const Measured& m : results) {
+            bool dominated = false;
+            for (const Measured& o : results) {
+                dominated |= o.frame_ms <= m.frame_ms && o.err.rmse < m.err.rmse && &o != &m &&
+                             (o.frame_ms < m.frame_ms || o.err.rmse < m.err.rmse);
+            }
+            if (!dominated) {
+                front.push_back(&m);
+            }
+        }
+        std::sort(front.begin(), front.end(),
+                  [](auto* a, auto* b) { return a->frame_ms < b->frame_ms; });
+        const float black[3] = {0, 0, 0};
+        for (std::size_t k = 1; k < front.size(); ++k) {
+            OIIO::ImageBufAlgo::render_line(plot, px(front[k - 1]->frame_ms),
+                                            py(front[k - 1]->err.rmse), px(front[k]->frame_ms),
+                                            py(front[k]->err.rmse), black);
+        }
+        // Legend swatches (text needs a font OpenImageIO may not find; the report names them).
+        int ly = margin;
+        for (const auto& [name, col] : colours) {
+            OIIO::ImageBufAlgo::render_box(plot, pw - margin - 20, ly, pw - margin - 8, ly + 12,
+                                           col, true);
+            OIIO::ImageBufAlgo::render_text(plot, pw - margin - 110, ly + 11, name, 14, "", black);
+            ly += 20;
+        }
+        plot.write(out + "/accuracy_vs_time.png");
+    }
+
+    // report.md
+    {
+        std::ofstream md(out + "/report.md");
+        md << "# What accuracy costs in time\n\n";
+        md << "Three-sphere scene at " << width << "x" << height << " on `" << caps.renderer
+           << "` (" << caps.version_string
+           << "). Error: RMSE against the analytic reference over the spheres' rectangle, through "
+              "OpenImageIO's `ImageBufAlgo::compare`; time: median of "
+           << timing_frames << " frames closed with glFinish, the light moving each frame. "
+           << results.size() << " configurations, " << std::fixed;
+        md.precision(1);
+        md << total_s << " s" << (quick ? " (--quick)" : "") << ", " << gl_errors
+           << " GL errors.\n\n";
+        md << "Plot: `accuracy_vs_time.png` (x: frame ms, y: RMSE on a log scale; blue perpixel, "
+              "orange dot3, green "
+              "gouraud; black line: Pareto front). Heat maps (|error| x 16): `heat_perpixel.png`, "
+              "`heat_dot3.png`, "
+              "`heat_gouraud.png`.\n\n";
+        std::string knob;
+        md.precision(4);
+        for (const Measured& m : results) {
+            if (m.c.knob + m.c.tier != knob) {
+                knob = m.c.knob + m.c.tier;
+                md << "\n## " << m.c.tier << ": " << m.c.knob
+                   << "\n\n| variant | tier | RMSE | PSNR dB | max | share > 0.1 "
+                   << "| frame ms | CPU update ms | memory KiB | passes "
+                      "|\n|---|---|---|---|---|---|---|---|---|---|\n";
+            }
+            md << "| " << m.c.variant << " | " << m.chosen << " | " << m.err.rmse << " | "
+               << std::setprecision(1) << m.err.psnr_db << std::setprecision(4) << " | "
+               << m.err.max_abs << " | " << m.err.share_over << " | " << m.frame_ms << " | "
+               << m.cpu_update_ms << " | " << std::setprecision(0) << m.memory_kib
+               << std::setprecision(4) << " | " << m.passes << " |\n";
+        }
+        // Conclusions, computed: per tier and knob, RMSE saved per extra ms from its cheapest to
+        // its most accurate setting, and the setting after which it improves by less than 5%.
+        md << "\n## Conclusions\n\n";
+        std::map<std::string, std::vector<const Measured*>> sweeps;
+        for (const Measured& m : results) {
+            if (m.c.knob != "baseline" && m.c.knob != "pass_toggles") {
+                sweeps[m.c.tier + " " + m.c.knob].push_back(&m);
+            }
+        }
+        struct Buy {
+            std::string what;
+            double per_ms;
+        };
+        std::vector<Buy> buys;
+        std::vector<std::string> free_wins;  // more accurate at no measurable extra time
+        for (auto& [name, v] : sweeps) {
+            const Measured* worst = *std::max_element(
+                v.begin(), v.end(), [](auto* a, auto* b) { return a->err.rmse < b->err.rmse; });
+            const Measured* best = *std::min_element(
+                v.begin(), v.end(), [](auto* a, auto* b) { return a->err.rmse < b->err.rmse; });
+            const double dms = best->frame_ms - worst->frame_ms;
+            const double de = worst->err.rmse - best->err.rmse;
+            std::string stop = v.back()->c.variant;
+            for (std::size_t k = 1; k < v.size(); ++k) {
+                if (v[k - 1]->err.rmse - v[k]->err.rmse < 0.05 * v[k - 1]->err.rmse) {
+                    stop = v[k - 1]->c.variant;
+                    break;
+                }
+            }
+            md << "- " << name << ": RMSE " << worst->err.rmse << " (" << worst->c.variant
+               << ") -> " << best->err.rmse << " (" << best->c.variant << ") for " << std::showpos
+               << dms << std::noshowpos << " ms; stops improving (< 5% per step) at " << stop
+               << ".\n";
+            if (dms <= 0.05) {
+                free_wins.push_back(name + " (" + worst->c.variant + " -> " + best->c.variant +
+                                    ")");
+            } else {
+                buys.push_back(
+                    {name + " (" + worst->c.variant + " -> " + best->c.variant + ")", de / dms});
+            }
+        }
+        std::sort(buys.begin(), buys.end(),
+                  [](const Buy& a, const Buy& b) { return a.per_ms > b.per_ms; });
+        if (!buys.empty()) {
+            md << "\nMost accuracy per millisecond: " << buys.front().what << ", "
+               << buys.front().per_ms << " RMSE per ms; then";
+            for (std::size_t k = 1; k < buys.size() && k < 4; ++k) {
+                md << (k > 1 ? ";" : "") << " " << buys[k].what << " " << buys[k].per_ms;
+            }
+            md << ".\n";
+        }
+        if (!free_wins.empty()) {
+            md << "\nNo measurable time cost (within 0.05 ms, the timing noise here):";
+            for (const std::string& w : free_wins) {
+                md << " " << w << ";";
+            }
+            md << "\n";
+        }
+    }
+    std::cout << "tangent-accuracy: wrote " << out
+              << "/results.csv, report.md, accuracy_vs_time.png, heat_*.png\n";
+    return gl_errors == 0 ? 0 : 1;
+}
