@@ -11,9 +11,7 @@
 namespace fs = std::filesystem;
 
 namespace {
-const std::string kClean =
-    "-u TANGENT_DISABLE_EXTENSIONS -u TANGENT_MAX_GL_VERSION -u TANGENT_MAX_TEXTURE_UNITS "
-    "-u TANGENT_TECHNIQUE -u MESA_GL_VERSION_OVERRIDE -u MESA_EXTENSION_OVERRIDE ";
+const std::string& kClean = testutil::kCleanEnv;
 
 fs::path scratch(const char* name) {
     fs::path p = fs::temp_directory_path() / ("tangent-demo-test-" + std::to_string(getpid()));

@@ -13,9 +13,7 @@
 
 namespace {
 
-const std::string kClean =
-    "-u TANGENT_DISABLE_EXTENSIONS -u TANGENT_MAX_GL_VERSION -u TANGENT_MAX_TEXTURE_UNITS "
-    "-u TANGENT_TECHNIQUE -u MESA_GL_VERSION_OVERRIDE -u MESA_EXTENSION_OVERRIDE ";
+const std::string& kClean = testutil::kCleanEnv;
 
 struct Row {
     const char* name;

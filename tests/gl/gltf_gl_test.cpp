@@ -10,9 +10,7 @@
 namespace fx = gltf_fixture;
 
 namespace {
-const std::string kClean =
-    "-u TANGENT_DISABLE_EXTENSIONS -u TANGENT_MAX_GL_VERSION -u TANGENT_MAX_TEXTURE_UNITS "
-    "-u TANGENT_TECHNIQUE -u MESA_GL_VERSION_OVERRIDE -u MESA_EXTENSION_OVERRIDE ";
+const std::string& kClean = testutil::kCleanEnv;
 }
 
 TEST(GltfGLTest, TheDemoRendersAGltfSceneThroughEveryTier) {

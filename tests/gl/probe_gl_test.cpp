@@ -13,10 +13,7 @@ using tangent::GlVersion;
 
 namespace {
 
-// Clears every TANGENT_* and MESA_* override so the parent's environment cannot leak in.
-const std::string kClean =
-    "-u TANGENT_DISABLE_EXTENSIONS -u TANGENT_MAX_GL_VERSION -u TANGENT_MAX_TEXTURE_UNITS "
-    "-u TANGENT_TECHNIQUE -u MESA_GL_VERSION_OVERRIDE -u MESA_EXTENSION_OVERRIDE ";
+const std::string& kClean = testutil::kCleanEnv;
 
 nlohmann::json glinfo(const std::string& env) {
     const auto r = testutil::run(kClean + env, testutil::bin("tangent-glinfo"));

@@ -34,6 +34,12 @@ inline RunResult run(const std::string& env, const std::string& command,
     return r;
 }
 
+// An env(1) prefix that clears every TANGENT_* and MESA_* override, so the parent's environment
+// cannot leak into a child under test.
+inline const std::string kCleanEnv =
+    "-u TANGENT_DISABLE_EXTENSIONS -u TANGENT_MAX_GL_VERSION -u TANGENT_MAX_TEXTURE_UNITS "
+    "-u TANGENT_TECHNIQUE -u MESA_GL_VERSION_OVERRIDE -u MESA_EXTENSION_OVERRIDE ";
+
 inline std::string bin(const char* name) {
     return std::string(TANGENT_BIN_DIR) + "/" + name;
 }

@@ -5,6 +5,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -98,40 +99,42 @@ glm::dvec3 scene_tangent_normal(double amp, double u, double v) {
     return len > 0.0 && std::isfinite(len) ? ts / len : glm::dvec3(0, 0, 1);
 }
 
+namespace {
+
+// An RGB8 image whose texel (x, y) is `texel(u, v)` at its centre.
+template <class F>
+std::shared_ptr<const Image8> sample_rgb8(int width, int height, F texel) {
+    auto img = std::make_shared<Image8>();
+    img->width = width;
+    img->height = height;
+    img->channels = 3;
+    img->pixels.resize(std::size_t(width) * height * 3);
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            const std::array<std::uint8_t, 3> c = texel((x + 0.5) / width, (y + 0.5) / height);
+            std::copy(c.begin(), c.end(), img->at(x, y));
+        }
+    }
+    return img;
+}
+
+}  // namespace
+
 SceneTextures make_scene_textures(const SceneSphere& s, int width, int height) {
     SceneTextures t;
     if (s.textured) {
-        auto img = std::make_shared<Image8>();
-        img->width = width;
-        img->height = height;
-        img->channels = 3;
-        img->pixels.resize(std::size_t(width) * height * 3);
-        for (int y = 0; y < height; ++y) {
-            for (int x = 0; x < width; ++x) {
-                const std::uint8_t a = to8(scene_albedo((x + 0.5) / width, (y + 0.5) / height));
-                std::uint8_t* p = img->at(x, y);
-                p[0] = p[1] = p[2] = a;
-            }
-        }
-        t.albedo = img;
+        t.albedo = sample_rgb8(width, height, [](double u, double v) {
+            const std::uint8_t a = to8(scene_albedo(u, v));
+            return std::array<std::uint8_t, 3>{a, a, a};
+        });
     }
     if (s.bump_amplitude != 0.0) {
-        auto img = std::make_shared<Image8>();
-        img->width = width;
-        img->height = height;
-        img->channels = 3;
-        img->pixels.resize(std::size_t(width) * height * 3);
-        for (int y = 0; y < height; ++y) {
-            for (int x = 0; x < width; ++x) {
-                const glm::dvec3 n =
-                    scene_tangent_normal(s.bump_amplitude, (x + 0.5) / width, (y + 0.5) / height);
-                std::uint8_t* p = img->at(x, y);
-                for (int c = 0; c < 3; ++c) {
-                    p[c] = encode_snorm8(float(n[c]), SnormCentre::Centre128);
-                }
-            }
-        }
-        t.normal_map = img;
+        t.normal_map = sample_rgb8(width, height, [&](double u, double v) {
+            const glm::dvec3 n = scene_tangent_normal(s.bump_amplitude, u, v);
+            return std::array<std::uint8_t, 3>{encode_snorm8(float(n.x), SnormCentre::Centre128),
+                                               encode_snorm8(float(n.y), SnormCentre::Centre128),
+                                               encode_snorm8(float(n.z), SnormCentre::Centre128)};
+        });
     }
     return t;
 }
