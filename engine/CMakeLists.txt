@@ -9,6 +9,7 @@ add_library(tangent_engine STATIC
     src/core/light_vectors.cpp
     src/core/light_vectors_kernel.cpp
     src/core/frame_prep.cpp
+    src/core/frame_reference.cpp
     src/core/lighting.cpp
     src/core/mesh_shapes.cpp
     src/core/tangent_frames.cpp

@@ -59,12 +59,8 @@ struct Content {
             radius = std::max(1e-3, glm::length(instance.bounds.max - instance.bounds.min) * 0.5);
         }
         if (!instance.has_camera) {
-            tangent::CameraDesc cam;
-            cam.view = glm::lookAt(centre + glm::dvec3(0.0, radius * 0.3, radius * 3.0), centre,
-                                   glm::dvec3(0, 1, 0));
-            cam.projection = glm::perspective(0.6, double(opt.width) / opt.height, radius * 0.01,
-                                              radius * 100.0);
-            graph.set_camera_override(cam);
+            graph.set_camera_override(
+                tangent::frame_bounds(instance.bounds, double(opt.width) / opt.height));
         }
         if (!instance.has_light) {
             std::cerr << "tangent-demo: " << opt.scene

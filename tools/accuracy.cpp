@@ -1,9 +1,11 @@
-// tangent-accuracy --out DIR [--size WxH] [--quick]
+// tangent-accuracy --out DIR [--size WxH] [--quick] [--scene PATH.gltf|glb]
 // What accuracy costs in time: renders the three-sphere scene under every tier and a sweep of the
 // knobs that trade accuracy for time, measures each against the analytic reference (OpenImageIO's
 // compare) and times it (median of frames closed with glFinish, the light orbiting so per-vertex
 // vectors are recomputed as in a real frame). Writes DIR/results.csv (DESIGN §9 columns),
 // DIR/details.csv, DIR/report.md, DIR/accuracy_vs_time.png and DIR/heat_<tier>.png.
+#include <tangent/frame_reference.hpp>
+#include <tangent/gltf.hpp>
 #include <tangent/mask.hpp>
 #include <tangent/platform.hpp>
 #include <tangent/texture_math.hpp>
@@ -41,6 +43,7 @@ struct Config {
 };
 
 struct Measured {
+    std::string scene = "three_spheres";
     Config c;
     tangent::ImageErrors err;
     double frame_ms = 0.0;
@@ -87,28 +90,32 @@ double memory_kib(const Config& c, const std::string& tier) {
 }
 
 int usage_error(const std::string& m) {
-    std::cerr << "tangent-accuracy: " << m
-              << "\nusage: tangent-accuracy --out DIR [--size WxH] [--quick]\n";
+    std::cerr
+        << "tangent-accuracy: " << m
+        << "\nusage: tangent-accuracy --out DIR [--size WxH] [--quick] [--scene PATH.gltf|glb]\n";
     return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string out;
+    std::string out, scene_path;
     int width = 640, height = 360;
     bool quick = false;
     bool size_given = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--help") {
-            std::cout << "usage: tangent-accuracy --out DIR [--size WxH] [--quick]\n";
+            std::cout << "usage: tangent-accuracy --out DIR [--size WxH] [--quick] [--scene "
+                         "PATH.gltf|glb]\n";
             return 0;
         } else if (a == "--quick") {
             quick = true;
-        } else if ((a == "--out" || a == "--size") && i + 1 < argc) {
+        } else if ((a == "--out" || a == "--size" || a == "--scene") && i + 1 < argc) {
             const std::string v = argv[++i];
-            if (a == "--out") {
+            if (a == "--scene") {
+                scene_path = v;
+            } else if (a == "--out") {
                 out = v;
             } else {
                 const auto x = v.find('x');
@@ -287,6 +294,117 @@ int main(int argc, char** argv) {
         m.memory_kib = memory_kib(c, m.chosen);
         results.push_back(std::move(m));
     }
+    // A glTF scene against the per-pixel CPU evaluation of the same meshes.
+    if (!scene_path.empty()) {
+        auto gltf = tangent::load_gltf(scene_path);
+        if (!gltf) {
+            std::cerr << "\ntangent-accuracy: --scene: " << gltf.error() << "\n";
+            return 1;
+        }
+        const std::string stem = std::filesystem::path(scene_path).stem().string();
+        std::vector<Config> scene_configs;
+        for (const char* t : {"perpixel", "dot3", "gouraud"}) {
+            Config c;
+            c.tier = t;
+            c.knob = "baseline";
+            c.variant = "default";
+            scene_configs.push_back(c);
+            if (std::string(t) == "dot3") {
+                for (int n : {16, 512}) {
+                    Config v = c;
+                    v.knob = "cube_map";
+                    v.cube = n;
+                    v.variant = "cube=" + std::to_string(n);
+                    scene_configs.push_back(v);
+                }
+                Config v = c;
+                v.knob = "texture_units";
+                v.units = 2;
+                v.variant = "units=2";
+                scene_configs.push_back(v);
+            }
+        }
+        for (const Config& c : scene_configs) {
+            std::fprintf(stderr, "\r[%s] %-8s %-16s %-22s", stem.c_str(), c.tier.c_str(),
+                         c.knob.c_str(), c.variant.c_str());
+            tangent::RendererDesc rd;
+            rd.mask.technique = *tangent::parse_technique(c.tier, "tier").value();
+            rd.mask.max_texture_units = c.units;
+            rd.cube_map_size = c.cube;
+            auto created = tangent::Renderer::create(caps, rd);
+            if (!created) {
+                std::cerr << "\ntangent-accuracy: " << created.error() << "\n";
+                return 1;
+            }
+            tangent::Renderer& r = **created;
+            tangent::Scene graph;
+            const tangent::GltfInstance inst = tangent::instantiate_gltf(*gltf, r, graph);
+            if (!inst.has_camera) {
+                graph.set_camera_override(
+                    tangent::frame_bounds(inst.bounds, double(width) / height));
+            }
+            tangent::NodeHandle light;
+            if (!inst.has_light) {
+                light = graph.create_node({}, "accuracy light");
+                (void)graph.set_light(light, {});
+            }
+            const glm::dvec3 c0 =
+                inst.bounds.valid ? (inst.bounds.min + inst.bounds.max) * 0.5 : glm::dvec3(0.0);
+            const double rad =
+                inst.bounds.valid ? glm::length(inst.bounds.max - inst.bounds.min) : 2.0;
+            auto place_light = [&](double wobble) {
+                if (graph.alive(light)) {
+                    (void)graph.set_trs(light, tangent::Trs{c0 + glm::dvec3(rad * (0.6 + wobble),
+                                                                            rad * 0.8, rad * 1.5),
+                                                            {1, 0, 0, 0},
+                                                            {1, 1, 1}});
+                }
+                graph.update();
+            };
+            std::vector<double> ms, upd;
+            for (int f = 0; f < timing_frames; ++f) {
+                place_light(0.05 * std::sin(f * 0.7));
+                const auto t0 = std::chrono::steady_clock::now();
+                const tangent::FrameStats& st = r.render(graph.frame(width, height));
+                (*ctx)->finish();
+                ms.push_back(
+                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                        .count());
+                upd.push_back(st.cpu_update_ms);
+            }
+            place_light(0.0);
+            const tangent::FrameDesc& fd = graph.frame(width, height);
+            Measured m;
+            m.scene = stem;
+            m.c = c;
+            m.passes = r.render(fd).passes;
+            m.image = (*ctx)->read_pixels();
+            gl_errors += int(tangent::drain_gl_errors().size());
+            // instantiate_gltf adds the renderer's meshes in primitive order, from handle 0.
+            auto mesh_of = [&](tangent::MeshHandle h) -> const tangent::PreparedMesh* {
+                return h.index < gltf->primitives.size() ? gltf->primitives[h.index].mesh.get()
+                                                         : nullptr;
+            };
+            auto mat_of = [&](tangent::MaterialHandle h) { return r.material(h); };
+            auto ref = tangent::render_frame_reference(fd, mesh_of, mat_of);
+            if (!ref) {
+                std::cerr << "\ntangent-accuracy: " << ref.error() << "\n";
+                return 1;
+            }
+            m.err = tangent::compare_images(m.image, *ref, 0.1);
+            m.chosen =
+                fd.items.empty()
+                    ? c.tier
+                    : std::string(tangent::tier_name(r.material_tier(fd.items[0].material)->tier));
+            m.frame_ms = median(ms);
+            m.cpu_update_ms = median(upd);
+            if (c.knob == "baseline") {
+                (void)tangent::save_image(*ref, out + "/" + stem + "_reference.png");
+                (void)tangent::save_image(m.image, out + "/" + stem + "_" + c.tier + ".png");
+            }
+            results.push_back(std::move(m));
+        }
+    }
     const double total_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     std::fprintf(stderr, "\r%zu configurations in %.1f s%40s\n", configs.size(), total_s, "");
@@ -297,22 +415,23 @@ int main(int argc, char** argv) {
         csv << "scene,technique,variant,rmse,psnr_db,max_abs_err,frame_ms_median,cpu_update_ms\n";
         for (const Measured& m : results) {
             char line[512];
-            std::snprintf(line, sizeof line, "three_spheres,%s,%s:%s,%.6f,%.3f,%.6f,%.4f,%.4f\n",
-                          m.chosen.c_str(), m.c.knob.c_str(), m.c.variant.c_str(), m.err.rmse,
-                          m.err.psnr_db, m.err.max_abs, m.frame_ms, m.cpu_update_ms);
+            std::snprintf(line, sizeof line, "%s,%s,%s:%s,%.6f,%.3f,%.6f,%.4f,%.4f\n",
+                          m.scene.c_str(), m.chosen.c_str(), m.c.knob.c_str(), m.c.variant.c_str(),
+                          m.err.rmse, m.err.psnr_db, m.err.max_abs, m.frame_ms, m.cpu_update_ms);
             csv << line;
         }
         std::ofstream det(out + "/details.csv");
-        det << "technique,knob,variant,share_over_0.1,mean_abs_err,memory_kib,passes\n";
+        det << "scene,technique,knob,variant,share_over_0.1,mean_abs_err,memory_kib,passes\n";
         for (const Measured& m : results) {
-            det << m.chosen << "," << m.c.knob << "," << m.c.variant << "," << m.err.share_over
-                << "," << m.err.mean_abs << "," << m.memory_kib << "," << m.passes << "\n";
+            det << m.scene << "," << m.chosen << "," << m.c.knob << "," << m.c.variant << ","
+                << m.err.share_over << "," << m.err.mean_abs << "," << m.memory_kib << ","
+                << m.passes << "\n";
         }
     }
 
     // Heat maps of the baseline of each tier: |error| x 16, inferno colour map.
     for (const Measured& m : results) {
-        if (m.c.knob != "baseline") {
+        if (m.c.knob != "baseline" || m.scene != "three_spheres") {
             continue;
         }
         const tangent::Image8& ref = reference(true, true);
@@ -410,9 +529,10 @@ int main(int argc, char** argv) {
         std::string knob;
         md.precision(4);
         for (const Measured& m : results) {
-            if (m.c.knob + m.c.tier != knob) {
-                knob = m.c.knob + m.c.tier;
-                md << "\n## " << m.c.tier << ": " << m.c.knob
+            if (m.scene + m.c.knob + m.c.tier != knob) {
+                knob = m.scene + m.c.knob + m.c.tier;
+                md << "\n## " << (m.scene == "three_spheres" ? "" : m.scene + ", ") << m.c.tier
+                   << ": " << m.c.knob
                    << "\n\n| variant | tier | RMSE | PSNR dB | max | share > 0.1 "
                    << "| frame ms | CPU update ms | memory KiB | passes "
                       "|\n|---|---|---|---|---|---|---|---|---|---|\n";
@@ -428,7 +548,8 @@ int main(int argc, char** argv) {
         md << "\n## Conclusions\n\n";
         std::map<std::string, std::vector<const Measured*>> sweeps;
         for (const Measured& m : results) {
-            if (m.c.knob != "baseline" && m.c.knob != "pass_toggles") {
+            if (m.c.knob != "baseline" && m.c.knob != "pass_toggles" &&
+                m.scene == "three_spheres") {
                 sweeps[m.c.tier + " " + m.c.knob].push_back(&m);
             }
         }

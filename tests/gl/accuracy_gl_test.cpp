@@ -1,4 +1,5 @@
 // Smoke test of tangent-accuracy --quick: the CSV's shape and the orderings the sweep must show.
+#include "../unit/gltf_fixture.hpp"
 #include "subprocess.hpp"
 
 #include <gtest/gtest.h>
@@ -20,9 +21,11 @@ struct Row {
 TEST(AccuracyGLTest, QuickSweepHasTheContractColumnsAndTheExpectedOrderings) {
     const auto dir =
         std::filesystem::temp_directory_path() / ("tangent-accuracy-" + std::to_string(getpid()));
-    const auto r = testutil::run(
-        "-u TANGENT_TECHNIQUE -u TANGENT_MAX_TEXTURE_UNITS -u TANGENT_DISABLE_EXTENSIONS",
-        testutil::bin("tangent-accuracy") + " --out " + dir.string() + " --quick", true);
+    const auto gltf = gltf_fixture::write(gltf_fixture::dir("accuracy"), "quad");
+    const auto r = testutil::run(testutil::kCleanEnv,
+                                 testutil::bin("tangent-accuracy") + " --out " + dir.string() +
+                                     " --quick --scene " + gltf.string(),
+                                 true);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     for (const char* f : {"results.csv", "details.csv", "report.md", "accuracy_vs_time.png",
                           "heat_perpixel.png", "heat_dot3.png", "heat_gouraud.png"}) {
@@ -41,7 +44,7 @@ TEST(AccuracyGLTest, QuickSweepHasTheContractColumnsAndTheExpectedOrderings) {
             cells.push_back(c);
         }
         ASSERT_EQ(cells.size(), 8u) << line;
-        EXPECT_EQ(cells[0], "three_spheres");
+        EXPECT_TRUE(cells[0] == "three_spheres" || cells[0] == "quad") << cells[0];
         Row row{cells[1],
                 cells[2],
                 std::stod(cells[3]),
@@ -51,7 +54,8 @@ TEST(AccuracyGLTest, QuickSweepHasTheContractColumnsAndTheExpectedOrderings) {
                 std::stod(cells[7])};
         EXPECT_GE(row.rmse, 0.0);
         EXPECT_GT(row.ms, 0.0);
-        rows[row.technique + " " + row.variant] = row;
+        rows[(cells[0] == "three_spheres" ? "" : cells[0] + " ") + row.technique + " " +
+             row.variant] = row;
     }
     ASSERT_GE(rows.size(), 30u);
     // Finer tessellation lowers gouraud error.
@@ -66,5 +70,14 @@ TEST(AccuracyGLTest, QuickSweepHasTheContractColumnsAndTheExpectedOrderings) {
     // More spare units or passes approximate the exponent better.
     EXPECT_LT(rows.at("dot3 specular_passes:units=2+passes=8").rmse,
               rows.at("dot3 specular_passes:units=2+passes=1").rmse);
+    // The glTF scene against its per-pixel CPU evaluation: every tier measured, perpixel closest.
+    for (const char* t : {"perpixel", "dot3", "gouraud"}) {
+        EXPECT_TRUE(rows.count(std::string("quad ") + t + " baseline:default")) << t;
+    }
+    EXPECT_LT(rows.at("quad perpixel baseline:default").rmse, 0.01);
+    EXPECT_LE(rows.at("quad perpixel baseline:default").rmse,
+              rows.at("quad dot3 baseline:default").rmse);
+    EXPECT_TRUE(std::filesystem::exists(dir / "quad_reference.png"));
     std::filesystem::remove_all(dir);
+    std::filesystem::remove_all(gltf.parent_path());
 }

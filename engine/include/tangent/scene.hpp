@@ -129,6 +129,9 @@ class Scene {
     SceneStats stats_;
 };
 
+// A camera looking at `bounds` from +Z (a little above), far enough to see all of it.
+CameraDesc frame_bounds(const Aabb& bounds, double aspect);
+
 // World-space bounds of `local` bounds under `world`.
 Aabb transform_bounds(const Aabb& local, const glm::dmat4& world);
 

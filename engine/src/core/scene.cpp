@@ -42,6 +42,17 @@ glm::dmat4 Trs::matrix() const {
            glm::scale(glm::dmat4(1.0), scale);
 }
 
+CameraDesc frame_bounds(const Aabb& bounds, double aspect) {
+    const glm::dvec3 centre = bounds.valid ? (bounds.min + bounds.max) * 0.5 : glm::dvec3(0.0);
+    const double radius =
+        bounds.valid ? std::max(1e-3, glm::length(bounds.max - bounds.min) * 0.5) : 1.0;
+    CameraDesc cam;
+    cam.view = glm::lookAt(centre + glm::dvec3(0.0, radius * 0.3, radius * 3.0), centre,
+                           glm::dvec3(0, 1, 0));
+    cam.projection = glm::perspective(0.6, aspect, radius * 0.01, radius * 100.0);
+    return cam;
+}
+
 Aabb transform_bounds(const Aabb& b, const glm::dmat4& w) {
     Aabb out;
     if (!b.valid) {
