@@ -744,7 +744,9 @@ Result<std::vector<std::string>> write_gltf_tangents(const std::string& in, cons
                     bytes.resize(at + elem);
                     std::memcpy(bytes.data() + at, bytes.data() + std::size_t(src) * elem, elem);
                 }
-                const tinygltf::Accessor& old = model.accessors[std::size_t(index)];
+                // A copy: append_accessor grows model.accessors, which would leave a reference
+                // dangling (ASan found it).
+                const tinygltf::Accessor old = model.accessors[std::size_t(index)];
                 const int a = append_accessor(model, bytes.data(), bytes.size(), old.componentType,
                                               old.type, nn, TINYGLTF_TARGET_ARRAY_BUFFER);
                 model.accessors[std::size_t(a)].normalized = old.normalized;
