@@ -3,6 +3,8 @@
 #include <tangent/texture_math.hpp>
 #include <tangent/transform.hpp>
 
+#include "reference_common.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -104,15 +106,10 @@ Result<Image8> render_frame_reference(
     img.pixels.resize(std::size_t(f.width) * f.height * 4);
     const glm::dmat4 inv = glm::inverse(f.camera.projection * f.camera.view);
     const glm::dvec3 eye = glm::dvec3(glm::inverse(f.camera.view)[3]);
-    auto to8 = [](double v) { return std::uint8_t(std::clamp(std::lround(v * 255.0), 0L, 255L)); };
     for (int y = 0; y < f.height; ++y) {
         for (int x = 0; x < f.width; ++x) {
-            const double nx = 2.0 * (x + 0.5) / f.width - 1.0,
-                         ny = 1.0 - 2.0 * (y + 0.5) / f.height;
-            const glm::dvec4 a = inv * glm::dvec4(nx, ny, -1.0, 1.0),
-                             b = inv * glm::dvec4(nx, ny, 1.0, 1.0);
-            const glm::dvec3 o = glm::dvec3(a) / a.w;
-            const glm::dvec3 d = glm::normalize(glm::dvec3(b) / b.w - o);
+            const detail::Ray ray = detail::pixel_ray(inv, x, y, f.width, f.height);
+            const glm::dvec3 o = ray.origin, d = ray.direction;
             const glm::dvec3 inv_d(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
             double best = 1e300;
             const WorldMesh* hit = nullptr;
@@ -223,11 +220,7 @@ Result<Image8> render_frame_reference(
                     }
                 }
             }
-            std::uint8_t* px = img.at(x, y);
-            px[0] = to8(col.x);
-            px[1] = to8(col.y);
-            px[2] = to8(col.z);
-            px[3] = 255;
+            detail::store_rgb(img, x, y, col);
         }
     }
     return img;

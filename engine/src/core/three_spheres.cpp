@@ -2,6 +2,8 @@
 #include <tangent/texture_math.hpp>
 #include <tangent/three_spheres.hpp>
 
+#include "reference_common.hpp"
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
@@ -35,10 +37,6 @@ glm::dvec3 bumped_normal(double amp, double u, double v) {
     const SurfaceFrame f = sphere_frame(u, v);
     const BumpSample b = scene_bump(amp, u, v);
     return perturbed_normal(f.pu, -f.pv, b.bu, -b.bv);
-}
-
-std::uint8_t to8(double v) {
-    return std::uint8_t(std::clamp(std::lround(v * 255.0), 0L, 255L));
 }
 
 }  // namespace
@@ -124,7 +122,7 @@ SceneTextures make_scene_textures(const SceneSphere& s, int width, int height) {
     SceneTextures t;
     if (s.textured) {
         t.albedo = sample_rgb8(width, height, [](double u, double v) {
-            const std::uint8_t a = to8(scene_albedo(u, v));
+            const std::uint8_t a = detail::unorm8(scene_albedo(u, v));
             return std::array<std::uint8_t, 3>{a, a, a};
         });
     }
@@ -160,13 +158,8 @@ Image8 render_reference(const ThreeSphereScene& scene, int width, int height, bo
     const glm::dmat4 inv = glm::inverse(scene.projection(double(width) / height) * scene.view());
     for (int y = 0; y < height; ++y) {
         for (int x = 0; x < width; ++x) {
-            // Pixel centre, GL's window convention (row 0 of the image is the top).
-            const double ndc_x = 2.0 * (x + 0.5) / width - 1.0;
-            const double ndc_y = 1.0 - 2.0 * (y + 0.5) / height;
-            glm::dvec4 nearp = inv * glm::dvec4(ndc_x, ndc_y, -1.0, 1.0);
-            glm::dvec4 farp = inv * glm::dvec4(ndc_x, ndc_y, 1.0, 1.0);
-            const glm::dvec3 o = glm::dvec3(nearp) / nearp.w;
-            const glm::dvec3 d = glm::normalize(glm::dvec3(farp) / farp.w - o);
+            const detail::Ray ray = detail::pixel_ray(inv, x, y, width, height);
+            const glm::dvec3 o = ray.origin, d = ray.direction;
             double best = 1e300;
             int hit = -1;
             for (int i = 0; i < 3; ++i) {
@@ -211,11 +204,7 @@ Image8 render_reference(const ThreeSphereScene& scene, int width, int height, bo
                     col += lt.specular * s.specular * scene.light_color;
                 }
             }
-            std::uint8_t* px = img.at(x, y);
-            px[0] = to8(col.x);
-            px[1] = to8(col.y);
-            px[2] = to8(col.z);
-            px[3] = 255;
+            detail::store_rgb(img, x, y, col);
         }
     }
     return img;
