@@ -8,6 +8,16 @@
 #include <algorithm>
 #include <cmath>
 
+// Workaround "clang-template-clones": clang 14 cannot multiversion function templates, and the
+// fuzzing build (tools/fuzz, clang's libFuzzer) compiles this file; it gets the baseline build
+// only.
+#if defined(__clang__)
+#define TANGENT_KERNEL_CLONES
+#else
+#define TANGENT_KERNEL_CLONES \
+    __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+
 namespace tangent {
 
 namespace {
@@ -23,13 +33,15 @@ inline float inv_len_or_zero(float x, float y, float z) {
 // The hot loop. target_clones builds AVX-512, AVX2+FMA and baseline SSE2 versions, one picked at
 // load time for the CPU; all are vectorized across vertices (SoA loads, interleaved stores).
 template <bool kPoint, bool kHalf>
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void kernel(
-    std::size_t begin, std::size_t end, const float* __restrict px, const float* __restrict py,
-    const float* __restrict pz, const float* __restrict tx, const float* __restrict ty,
-    const float* __restrict tz, const float* __restrict bx, const float* __restrict by,
-    const float* __restrict bz, const float* __restrict nx, const float* __restrict ny,
-    const float* __restrict nz, float lx0, float ly0, float lz0, float ex, float ey, float ez,
-    float* __restrict out_l, float* __restrict out_h) {
+TANGENT_KERNEL_CLONES void kernel(std::size_t begin, std::size_t end, const float* __restrict px,
+                                  const float* __restrict py, const float* __restrict pz,
+                                  const float* __restrict tx, const float* __restrict ty,
+                                  const float* __restrict tz, const float* __restrict bx,
+                                  const float* __restrict by, const float* __restrict bz,
+                                  const float* __restrict nx, const float* __restrict ny,
+                                  const float* __restrict nz, float lx0, float ly0, float lz0,
+                                  float ex, float ey, float ez, float* __restrict out_l,
+                                  float* __restrict out_h) {
     for (std::size_t i = begin; i < end; ++i) {
         float lx = lx0, ly = ly0, lz = lz0;
         if constexpr (kPoint) {
