@@ -23,6 +23,9 @@ Dot3Exponent dot3_exponent(double shininess, int texture_units, int max_passes) 
 }
 
 void Renderer::Impl::note(const std::string& line) {
+    if (logged.size() >= kMaxLogged) {
+        logged.clear();
+    }
     if (logged.insert(line).second) {
         log.push_back(line);
     }

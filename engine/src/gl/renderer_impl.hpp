@@ -25,7 +25,8 @@ struct MaterialEntry {
     std::uint32_t generation = 1;
     GLuint diffuse_tex = 0;
     GLuint normal_tex = 0;
-    bool perpixel_failed = false;  // its shader did not build: capped at dot3
+    bool perpixel_failed = false;    // its shader did not build: capped at dot3
+    std::string last_exponent_note;  // the dot3 exponent line last logged for it
 };
 
 struct Renderer::Impl {
@@ -51,7 +52,10 @@ struct Renderer::Impl {
     // Scratch, reused every frame.
     std::vector<float> colors;
 
-    void note(const std::string& line);  // logs a line once
+    // Logs a line once. The set of lines already said is bounded (kMaxLogged): past it, it starts
+    // over, so a line may be said again after thousands of others.
+    void note(const std::string& line);
+    static constexpr std::size_t kMaxLogged = 4096;
     void choose(MaterialEntry& m, std::string_view name);
     void release_unused();
 

@@ -232,11 +232,17 @@ int Renderer::Impl::draw_dot3(const PreparedItem& it, MaterialEntry& m, const Fr
     const Dot3Exponent ex =
         dot3_exponent(sanitize_shininess(d.shininess), units, desc.max_specular_passes);
     if (specular) {
-        note("material '" + d.name + "': dot3 specular exponent " +
-             std::to_string(int(std::lround(d.shininess))) + " approximated as " +
-             std::to_string(int(ex.effective())) + " (" + std::to_string(ex.squarings) +
-             " squarings x " + std::to_string(ex.passes) + " passes on " + std::to_string(units) +
-             " units)");
+        // Said when it changes, per material (live tweaks would otherwise fill the once-only set).
+        std::string line = "material '" + d.name + "': dot3 specular exponent " +
+                           std::to_string(int(std::lround(d.shininess))) + " approximated as " +
+                           std::to_string(int(ex.effective())) + " (" +
+                           std::to_string(ex.squarings) + " squarings x " +
+                           std::to_string(ex.passes) + " passes on " + std::to_string(units) +
+                           " units)";
+        if (line != m.last_exponent_note) {
+            log.push_back(line);
+            m.last_exponent_note = std::move(line);
+        }
     }
     for (std::size_t k = 0; k < it.lights.size() && k < it.vectors.size(); ++k) {
         const PairVectors& p = *it.vectors[k];
