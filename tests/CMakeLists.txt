@@ -15,11 +15,13 @@ add_executable(tangent-unit-tests
     unit/property_test.cpp
     unit/scene_test.cpp
     unit/gltf_test.cpp
+    unit/bad_input_test.cpp
 )
 target_link_libraries(tangent-unit-tests PRIVATE Tangent::engine tangent_demo_options PkgConfig::OIIO
                                                  TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
                                                  GTest::gtest_main tangent_warnings)
 target_include_directories(tangent-unit-tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+target_compile_definitions(tangent-unit-tests PRIVATE TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(tangent-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 if(NOT TANGENT_SANITIZE)

@@ -303,6 +303,10 @@ std::shared_ptr<const Image8> texture_image(const tinygltf::Model& m, int textur
                         (img.uri.empty() ? "" : " ('" + img.uri + "')") +
                         " is missing or unreadable");
     }
+    if (normal && img.component < 3) {
+        return fallback("image " + std::to_string(source) + " has " +
+                        std::to_string(img.component) + " channel(s); a normal map needs 3");
+    }
     auto out = std::make_shared<Image8>();
     out->width = img.width;
     out->height = img.height;
