@@ -252,6 +252,77 @@ class Reader {
     const std::string& path_;
 };
 
+// POSITION (required), NORMAL and TEXCOORD_0 (where present, counts checked against POSITION) and
+// the triangle list (indices checked against the vertex count, or 0..n-1 without indices) of one
+// primitive. Shared by the importer and tangent-tangents so both refuse the same files.
+Result<Mesh> read_triangles(Reader& reader, const tinygltf::Primitive& p, const std::string& path,
+                            const std::string& what) {
+    auto attr = [&](const char* name) {
+        auto it = p.attributes.find(name);
+        return it == p.attributes.end() ? -1 : it->second;
+    };
+    if (attr("POSITION") < 0) {
+        return Error{path + ": " + what + ": no POSITION"};
+    }
+    auto pos = reader.floats(attr("POSITION"), 3, what + " POSITION");
+    if (!pos) {
+        return Error{pos.error()};
+    }
+    const std::size_t n = pos->size() / 3;
+    Mesh mesh;
+    for (std::size_t k = 0; k < n; ++k) {
+        mesh.positions.emplace_back((*pos)[3 * k], (*pos)[3 * k + 1], (*pos)[3 * k + 2]);
+    }
+    auto optional = [&](const char* name, int comps) -> Result<std::vector<float>> {
+        if (attr(name) < 0) {
+            return std::vector<float>{};
+        }
+        auto v = reader.floats(attr(name), comps, what + " " + name);
+        if (!v) {
+            return Error{v.error()};
+        }
+        if (v->size() != n * std::size_t(comps)) {
+            return Error{path + ": " + what + ": " + name + " has " +
+                         std::to_string(v->size() / std::size_t(comps)) + " elements, POSITION " +
+                         std::to_string(n)};
+        }
+        return v;
+    };
+    auto nrm = optional("NORMAL", 3);
+    if (!nrm) {
+        return Error{nrm.error()};
+    }
+    for (std::size_t k = 0; k < nrm->size() / 3; ++k) {
+        mesh.normals.emplace_back((*nrm)[3 * k], (*nrm)[3 * k + 1], (*nrm)[3 * k + 2]);
+    }
+    auto uv = optional("TEXCOORD_0", 2);
+    if (!uv) {
+        return Error{uv.error()};
+    }
+    for (std::size_t k = 0; k < uv->size() / 2; ++k) {
+        mesh.uvs.emplace_back((*uv)[2 * k], (*uv)[2 * k + 1]);
+    }
+    if (p.indices >= 0) {
+        auto idx = reader.indices(p.indices, what + " indices");
+        if (!idx) {
+            return Error{idx.error()};
+        }
+        for (std::size_t k = 0; k < idx->size(); ++k) {
+            if ((*idx)[k] >= n) {
+                return Error{reader.where(what + " indices", p.indices) + ": index " +
+                             std::to_string(k) + " is " + std::to_string((*idx)[k]) + ", beyond " +
+                             std::to_string(n) + " vertices"};
+            }
+        }
+        mesh.indices = std::move(idx).value();
+    } else {
+        for (std::uint32_t k = 0; k < n; ++k) {
+            mesh.indices.push_back(k);
+        }
+    }
+    return mesh;
+}
+
 glm::dmat4 node_matrix(const tinygltf::Node& n) {
     if (n.matrix.size() == 16) {
         glm::dmat4 m;
@@ -425,58 +496,20 @@ Result<GltfScene> load_gltf(const std::string& path) {
                 auto it = p.attributes.find(name);
                 return it == p.attributes.end() ? -1 : it->second;
             };
-            if (attr("POSITION") < 0) {
-                return Error{path + ": " + what + ": no POSITION"};
+            auto read = read_triangles(reader, p, path, what);
+            if (!read) {
+                return Error{read.error()};
             }
-            auto pos = reader.floats(attr("POSITION"), 3, what + " POSITION");
-            if (!pos) {
-                return Error{pos.error()};
-            }
-            const std::size_t n = pos->size() / 3;
-            for (std::size_t k = 0; k < pos->size(); ++k) {
-                if (!std::isfinite((*pos)[k])) {
-                    return Error{reader.where(what + " POSITION", attr("POSITION")) + ": vertex " +
-                                 std::to_string(k / 3) + " is NaN or infinite"};
-                }
-            }
-            Mesh mesh;
+            Mesh mesh = std::move(read).value();
+            const std::size_t n = mesh.vertex_count();
             for (std::size_t k = 0; k < n; ++k) {
-                mesh.positions.emplace_back((*pos)[3 * k], (*pos)[3 * k + 1], (*pos)[3 * k + 2]);
-            }
-            auto same_count = [&](const std::vector<float>& v, int comps,
-                                  const char* name) -> Status {
-                if (v.size() != n * std::size_t(comps)) {
-                    return Error{path + ": " + what + ": " + name + " has " +
-                                 std::to_string(v.size() / comps) + " elements, POSITION " +
-                                 std::to_string(n)};
-                }
-                return Ok{};
-            };
-            const bool has_normal = attr("NORMAL") >= 0;
-            if (has_normal) {
-                auto nrm = reader.floats(attr("NORMAL"), 3, what + " NORMAL");
-                if (!nrm) {
-                    return Error{nrm.error()};
-                }
-                if (auto s = same_count(*nrm, 3, "NORMAL"); !s) {
-                    return Error{s.error()};
-                }
-                for (std::size_t k = 0; k < n; ++k) {
-                    mesh.normals.emplace_back((*nrm)[3 * k], (*nrm)[3 * k + 1], (*nrm)[3 * k + 2]);
+                const glm::vec3 v = mesh.positions[k];
+                if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+                    return Error{reader.where(what + " POSITION", attr("POSITION")) + ": vertex " +
+                                 std::to_string(k) + " is NaN or infinite"};
                 }
             }
-            if (attr("TEXCOORD_0") >= 0) {
-                auto uv = reader.floats(attr("TEXCOORD_0"), 2, what + " TEXCOORD_0");
-                if (!uv) {
-                    return Error{uv.error()};
-                }
-                if (auto s = same_count(*uv, 2, "TEXCOORD_0"); !s) {
-                    return Error{s.error()};
-                }
-                for (std::size_t k = 0; k < n; ++k) {
-                    mesh.uvs.emplace_back((*uv)[2 * k], (*uv)[2 * k + 1]);
-                }
-            }
+            const bool has_normal = !mesh.normals.empty();
             if (attr("TANGENT") >= 0) {
                 if (!has_normal) {
                     out.warnings.push_back(path + ": " + what +
@@ -486,31 +519,15 @@ Result<GltfScene> load_gltf(const std::string& path) {
                     if (!tan) {
                         return Error{tan.error()};
                     }
-                    if (auto s = same_count(*tan, 4, "TANGENT"); !s) {
-                        return Error{s.error()};
+                    if (tan->size() != 4 * n) {
+                        return Error{path + ": " + what + ": TANGENT has " +
+                                     std::to_string(tan->size() / 4) + " elements, POSITION " +
+                                     std::to_string(n)};
                     }
                     for (std::size_t k = 0; k < n; ++k) {
                         mesh.tangents.emplace_back((*tan)[4 * k], (*tan)[4 * k + 1],
                                                    (*tan)[4 * k + 2], (*tan)[4 * k + 3]);
                     }
-                }
-            }
-            if (p.indices >= 0) {
-                auto idx = reader.indices(p.indices, what + " indices");
-                if (!idx) {
-                    return Error{idx.error()};
-                }
-                for (std::size_t k = 0; k < idx->size(); ++k) {
-                    if ((*idx)[k] >= n) {
-                        return Error{reader.where(what + " indices", p.indices) + ": index " +
-                                     std::to_string(k) + " is " + std::to_string((*idx)[k]) +
-                                     ", beyond " + std::to_string(n) + " vertices"};
-                    }
-                }
-                mesh.indices = std::move(idx).value();
-            } else {
-                for (std::uint32_t k = 0; k < n; ++k) {
-                    mesh.indices.push_back(k);
                 }
             }
             if (p.material >= int(model.materials.size())) {
@@ -684,45 +701,12 @@ Result<std::vector<std::string>> write_gltf_tangents(const std::string& in, cons
                 log.push_back(what + ": has TANGENT, kept (use --force to regenerate)");
                 continue;
             }
-            auto pos = reader.floats(attr("POSITION"), 3, what + " POSITION");
-            auto nrm = reader.floats(attr("NORMAL"), 3, what + " NORMAL");
-            auto uv = reader.floats(attr("TEXCOORD_0"), 2, what + " TEXCOORD_0");
-            for (const auto* r : {&pos, &nrm}) {
-                if (!*r) {
-                    return Error{r->error()};
-                }
+            auto read = read_triangles(reader, p, in, what);
+            if (!read) {
+                return Error{read.error()};
             }
-            if (!uv) {
-                return Error{uv.error()};
-            }
-            const std::size_t n = pos->size() / 3;
-            if (nrm->size() != 3 * n || uv->size() != 2 * n) {
-                return Error{in + ": " + what + ": attribute counts differ"};
-            }
-            Mesh mesh;
-            for (std::size_t k = 0; k < n; ++k) {
-                mesh.positions.emplace_back((*pos)[3 * k], (*pos)[3 * k + 1], (*pos)[3 * k + 2]);
-                mesh.normals.emplace_back((*nrm)[3 * k], (*nrm)[3 * k + 1], (*nrm)[3 * k + 2]);
-                mesh.uvs.emplace_back((*uv)[2 * k], (*uv)[2 * k + 1]);
-            }
-            if (p.indices >= 0) {
-                auto idx = reader.indices(p.indices, what + " indices");
-                if (!idx) {
-                    return Error{idx.error()};
-                }
-                for (std::uint32_t i : *idx) {
-                    if (i >= n) {
-                        return Error{reader.where(what + " indices", p.indices) + ": index " +
-                                     std::to_string(i) + " beyond " + std::to_string(n) +
-                                     " vertices"};
-                    }
-                }
-                mesh.indices = std::move(idx).value();
-            } else {
-                for (std::uint32_t k = 0; k < n; ++k) {
-                    mesh.indices.push_back(k);
-                }
-            }
+            Mesh mesh = std::move(read).value();
+            const std::size_t n = mesh.vertex_count();
             const TangentReport rep = generate_tangents(mesh);
             const std::size_t nn = mesh.positions.size();
             // Every attribute, rewritten when vertices were split; TANGENT always new.
