@@ -18,14 +18,19 @@ add_library(tangent_engine STATIC
     src/core/scene.cpp
     src/core/material.cpp
     src/core/transform.cpp
+    src/core/orbit_camera.cpp
     src/gl/renderer.cpp
     src/gl/tiers.cpp
     src/gl/three_spheres_draw.cpp
     src/gl/window.cpp
+    src/gl/imgui_gl.cpp
     src/io/image_io.cpp
     src/io/report.cpp
     src/io/texture_io.cpp
     src/io/gltf.cpp
+    src/io/material_file.cpp
+    src/io/material_library.cpp
+    src/ui/panel.cpp
 )
 add_library(Tangent::engine ALIAS tangent_engine)
 set_target_properties(tangent_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME tangent
@@ -38,7 +43,9 @@ target_link_libraries(tangent_engine
     PUBLIC glm::glm
     PRIVATE $<BUILD_INTERFACE:tangent_warnings>
             PkgConfig::OIIO TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
-            PkgConfig::EPOXY PkgConfig::IMGUI glfw Threads::Threads)
+            PkgConfig::EPOXY PkgConfig::IMGUI glfw Threads::Threads
+            # libimgui.a's OpenGL2 backend calls GL 1.1 through libGL (GLVND dispatch).
+            OpenGL::GL)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

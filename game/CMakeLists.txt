@@ -6,3 +6,5 @@ target_link_libraries(tangent_demo_options PUBLIC Tangent::engine PRIVATE tangen
 add_executable(tangent-demo main.cpp)
 target_link_libraries(tangent-demo PRIVATE tangent_demo_options Tangent::engine
                                            nlohmann_json::nlohmann_json tangent_warnings)
+# The shipped material files when the demo runs from outside the source tree.
+target_compile_definitions(tangent-demo PRIVATE TANGENT_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

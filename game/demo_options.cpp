@@ -31,6 +31,11 @@ const char* usage() {
            "  --no-specular           do not draw the specular passes\n"
            "  --screenshot PATH.png   write the last frame\n"
            "  --report PATH.json      write GL info, capabilities, tiers, frame times, stats\n"
+           "  --panel                 draw the ImGui panel headless too (windowed: on; F1 hides "
+           "it)\n"
+           "  --no-panel              no panel in a window either\n"
+           "  --materials DIR         material files (JSON) to load, watch and save (default:\n"
+           "                          SCENE_DIR/materials for --scene, else assets/materials)\n"
            "  --help                  this text\n"
            "Environment: TANGENT_DISABLE_EXTENSIONS, TANGENT_MAX_GL_VERSION,\n"
            "TANGENT_MAX_TEXTURE_UNITS, TANGENT_TECHNIQUE (flags win over them).\n"
@@ -63,7 +68,7 @@ tangent::Result<Options> parse_options(const std::vector<std::string>& args) {
             return tangent::Ok{};
         };
         if (flag == "--headless" || flag == "--no-diffuse" || flag == "--no-specular" ||
-            flag == "--help" || flag == "-h") {
+            flag == "--panel" || flag == "--no-panel" || flag == "--help" || flag == "-h") {
             if (auto s = no_value(); !s) {
                 return tangent::Error{s.error()};
             }
@@ -73,6 +78,8 @@ tangent::Result<Options> parse_options(const std::vector<std::string>& args) {
                 o.diffuse = false;
             } else if (flag == "--no-specular") {
                 o.specular = false;
+            } else if (flag == "--panel" || flag == "--no-panel") {
+                o.panel = flag == "--panel";
             } else {
                 o.help = true;
             }
@@ -80,7 +87,8 @@ tangent::Result<Options> parse_options(const std::vector<std::string>& args) {
         }
         if (flag != "--frames" && flag != "--size" && flag != "--scene" && flag != "--technique" &&
             flag != "--disable-ext" && flag != "--max-gl-version" &&
-            flag != "--max-texture-units" && flag != "--screenshot" && flag != "--report") {
+            flag != "--max-texture-units" && flag != "--screenshot" && flag != "--report" &&
+            flag != "--materials") {
             return tangent::Error{"unknown flag '" + args[i] + "' (see --help)"};
         }
         auto v = value();
@@ -144,6 +152,11 @@ tangent::Result<Options> parse_options(const std::vector<std::string>& args) {
                 return tangent::Error{"--report: empty path"};
             }
             o.report = s;
+        } else if (flag == "--materials") {
+            if (s.empty()) {
+                return tangent::Error{"--materials: empty path"};
+            }
+            o.materials = s;
         }
     }
     return o;

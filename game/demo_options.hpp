@@ -16,11 +16,13 @@ struct Options {
     int height = 720;
     std::string scene;  // --scene PATH.gltf|glb; empty = built-in three spheres
     tangent::CapabilityMask
-        mask;                // --technique, --disable-ext, --max-gl-version, --max-texture-units
-    bool diffuse = true;     // --no-diffuse
-    bool specular = true;    // --no-specular
-    std::string screenshot;  // --screenshot PATH.png
-    std::string report;      // --report PATH.json
+        mask;                   // --technique, --disable-ext, --max-gl-version, --max-texture-units
+    bool diffuse = true;        // --no-diffuse
+    bool specular = true;       // --no-specular
+    std::string screenshot;     // --screenshot PATH.png
+    std::string report;         // --report PATH.json
+    std::optional<bool> panel;  // --panel / --no-panel; default: on in a window, off headless
+    std::string materials;      // --materials DIR; empty = beside the scene / assets/materials
     bool help = false;
 };
 

@@ -5,6 +5,9 @@
 
 #include <tangent/gltf.hpp>
 #include <tangent/mask.hpp>
+#include <tangent/material_library.hpp>
+#include <tangent/orbit_camera.hpp>
+#include <tangent/panel.hpp>
 #include <tangent/platform.hpp>
 #include <tangent/report.hpp>
 #include <tangent/three_spheres_draw.hpp>
@@ -16,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -70,14 +74,69 @@ struct Content {
         }
     }
 
-    tangent::FrameDesc frame(double angle, int w, int h) {
+    // The camera the scene starts with (an orbit camera takes over once the user drags or zooms).
+    tangent::CameraDesc initial_camera(int w, int h) {
+        if (!gltf) {
+            return tangent::three_sphere_frame(spheres, draw, w, h).camera;
+        }
+        graph.update();
+        return graph.frame(w, h).camera;
+    }
+    double orbit_distance() const {
+        return gltf ? 3.0 * radius : glm::length(spheres.eye - spheres.target);
+    }
+
+    // The lights as the panel shows them.
+    std::vector<tangent::PanelLight> panel_lights() const {
+        std::vector<tangent::PanelLight> out;
+        if (!gltf) {
+            for (const tangent::LightDesc& l : draw.lights) {
+                out.push_back({"orbiting light", l.kind == tangent::LightKind::Point, l.position,
+                               l.color, l.intensity});
+            }
+            return out;
+        }
+        for (const tangent::NodeHandle n : graph.light_nodes()) {
+            const tangent::SceneLight l = *graph.light(n);
+            const glm::dmat4 w = *graph.world(n);
+            out.push_back({*graph.name(n), l.kind == tangent::LightKind::Point, glm::dvec3(w[3]),
+                           l.color, l.intensity});
+        }
+        return out;
+    }
+    // Applies the panel's light edits (colour, intensity, position: moves the light's node).
+    void set_lights(const std::vector<tangent::PanelLight>& edited) {
+        if (!gltf) {
+            for (std::size_t i = 0; i < edited.size() && i < draw.lights.size(); ++i) {
+                draw.lights[i].color = edited[i].color;
+                draw.lights[i].intensity = edited[i].intensity;
+                draw.lights[i].position = edited[i].position;
+            }
+            return;
+        }
+        const auto nodes = graph.light_nodes();
+        for (std::size_t i = 0; i < edited.size() && i < nodes.size(); ++i) {
+            tangent::SceneLight l = *graph.light(nodes[i]);
+            l.color = edited[i].color;
+            l.intensity = edited[i].intensity;
+            (void)graph.set_light(nodes[i], l);
+            // World = parent * local, so the local translation that puts it at `position` is
+            // parent^-1 * position, with parent = world * local^-1.
+            glm::dmat4 local = *graph.local(nodes[i]);
+            const glm::dmat4 parent = *graph.world(nodes[i]) * glm::inverse(local);
+            local[3] = glm::inverse(parent) * glm::dvec4(edited[i].position, 1.0);
+            (void)graph.set_matrix(nodes[i], local);
+        }
+        graph.update();
+    }
+
+    // Moves the orbiting light to `angle` (the built-in light, or the one the demo added).
+    void orbit_light(double angle) {
         if (!gltf) {
             const glm::dvec3 l0 = spheres.light_position;
             const double r = std::hypot(l0.x, l0.z), a0 = std::atan2(l0.x, l0.z);
             draw.lights[0].position = {r * std::sin(a0 + angle), l0.y, r * std::cos(a0 + angle)};
-            return tangent::three_sphere_frame(spheres, draw, w, h);
-        }
-        if (graph.alive(demo_light)) {
+        } else if (graph.alive(demo_light)) {
             const double r = 2.0 * radius;
             (void)graph.set_trs(
                 demo_light,
@@ -85,10 +144,39 @@ struct Content {
                              {1, 0, 0, 0},
                              {1, 1, 1}});
         }
+    }
+
+    tangent::FrameDesc frame(int w, int h, const std::optional<tangent::CameraDesc>& camera) {
+        if (!gltf) {
+            tangent::FrameDesc f = tangent::three_sphere_frame(spheres, draw, w, h);
+            if (camera) {
+                f.camera = *camera;
+            }
+            return f;
+        }
+        if (camera) {
+            graph.set_camera_override(camera);
+        }
         graph.update();
         return graph.frame(w, h);
     }
 };
+
+// Where the material files live: --materials, else beside a glTF scene, else the shipped
+// assets/materials (looked up from the working directory, then the source tree).
+std::filesystem::path materials_dir(const demo::Options& opt) {
+    if (!opt.materials.empty()) {
+        return opt.materials;
+    }
+    if (!opt.scene.empty()) {
+        return std::filesystem::path(opt.scene).parent_path() / "materials";
+    }
+    std::error_code ec;
+    if (std::filesystem::is_directory("assets/materials", ec)) {
+        return "assets/materials";
+    }
+    return std::filesystem::path(TANGENT_ASSETS_DIR) / "materials";
+}
 
 int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     const bool headless = opt.headless || !tangent::display_available();
@@ -122,9 +210,40 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     Content content;
     content.gltf = gltf;
     content.load(renderer, opt);
+
+    // Material files: applied now when they exist, watched while the demo runs, saved from the
+    // panel. A file that fails to load is reported and the scene's material stays.
+    tangent::MaterialLibrary library;
+    library.bind_all(renderer, materials_dir(opt));
+    for (const std::string& line : library.take_log()) {
+        std::cerr << "tangent-demo: " << line << "\n";
+    }
+
+    std::unique_ptr<tangent::Panel> panel;
+    const bool want_panel = opt.panel.value_or(!headless);
+    if (want_panel) {
+        tangent::PanelDesc pd;
+        pd.glfw_window = window ? window->native_handle() : nullptr;
+        auto p = tangent::Panel::create(pd);
+        if (!p) {
+            std::cerr << "tangent-demo: " << p.error() << "\n";
+            return 1;
+        }
+        panel = std::move(p).value();
+    }
+    tangent::PanelState ui;
+    ui.diffuse = opt.diffuse;
+    ui.specular = opt.specular;
+    ui.lights = content.panel_lights();
+
     auto print_log = [&] {
         for (const std::string& line : renderer.take_log()) {
             (headless ? std::cout : std::cerr) << line << "\n";
+        }
+        if (panel) {
+            for (const std::string& line : panel->take_log()) {
+                std::cerr << "tangent-demo: " << line << "\n";
+            }
         }
     };
     print_log();
@@ -135,24 +254,58 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     std::vector<tangent::MaterialHandle> last_items;
     std::vector<std::string> gl_errors;
     tangent::Image8 last;
-    const auto t0 = std::chrono::steady_clock::now();
+    // The orbit camera starts where the scene's camera is and takes over on the first drag/zoom.
+    tangent::OrbitCamera orbit = tangent::OrbitCamera::from_camera(
+        content.initial_camera(opt.width, opt.height), content.orbit_distance());
+    std::optional<tangent::CameraDesc> camera;
+    double angle = 0.0;
+    auto previous = std::chrono::steady_clock::now();
     for (int f = 0; frames == 0 || f < frames; ++f) {
         if (window && window->should_close()) {
             break;
         }
         const auto start = std::chrono::steady_clock::now();
-        const double t = std::chrono::duration<double>(start - t0).count();
-        // The light orbits; headless runs use the frame index so images repeat.
-        const double angle = headless ? f * 0.05 : t * 0.8;
+        const double dt = std::chrono::duration<double>(start - previous).count();
+        previous = start;
+        // The light orbits while "animate" is on; headless runs step per frame so images repeat.
+        if (ui.animate_lights && f > 0) {
+            angle += headless ? 0.05 : std::min(dt, 0.1) * 0.8;
+        }
+        if (ui.animate_lights) {
+            content.orbit_light(angle);
+        }
         const int w = window ? window->framebuffer_width() : opt.width;
         const int h = window ? window->framebuffer_height() : opt.height;
-        tangent::FrameDesc frame = content.frame(angle, w, h);
-        frame.diffuse = opt.diffuse;
-        frame.specular = opt.specular;
+        if (camera) {
+            camera = orbit.camera(double(w) / std::max(h, 1));
+        }
+        tangent::FrameDesc frame = content.frame(w, h, camera);
+        frame.diffuse = ui.diffuse;
+        frame.specular = ui.specular;
         stats = renderer.render(frame);
         last_items.clear();
         for (const tangent::DrawItem& item : frame.items) {
             last_items.push_back(item.material);
+        }
+        if (panel) {
+            if (ui.animate_lights) {
+                ui.lights = content.panel_lights();
+            }
+            panel->frame(renderer, ui, frame, stats, frame_ms.empty() ? 0.0 : frame_ms.back(),
+                         &library);
+            if (ui.lights_edited) {
+                content.set_lights(ui.lights);
+            }
+            const tangent::ViewInput in = panel->view_input();
+            if (in.drag != glm::dvec2(0.0) || in.wheel != 0.0) {
+                orbit.rotate(in.drag.x, in.drag.y, h);
+                orbit.zoom(in.wheel);
+                camera = orbit.camera(double(w) / std::max(h, 1));
+            }
+        } else {
+            for (const std::string& line : library.poll(renderer)) {
+                std::cerr << "tangent-demo: " << line << "\n";
+            }
         }
         print_log();
         // Without a frame count the last frame is unknown until the window closes, so a windowed
@@ -178,6 +331,12 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     const double median = percentile(frame_ms, 0.5);
     const double p95 = percentile(frame_ms, 0.95);
     if (headless) {
+        for (std::size_t i = 0; i < renderer.material_count(); ++i) {
+            const tangent::MaterialHandle mh = renderer.material_at(i);
+            std::printf("material %-16s %-8s %s\n", renderer.material(mh)->name.c_str(),
+                        std::string(tangent::tier_name(renderer.material_tier(mh)->tier)).c_str(),
+                        renderer.material_tier(mh)->reason.c_str());
+        }
         std::printf("frames %zu  frame_ms median %.3f  p95 %.3f  (%s)\n", frame_ms.size(), median,
                     p95, supported.renderer.c_str());
     }
@@ -225,6 +384,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
                       {"pairs_recomputed", stats.pairs_recomputed},
                       {"pairs_reused", stats.pairs_reused},
                       {"cpu_ms", stats.cpu_ms},
+                      {"gpu_ms", stats.gpu_ms},
                       {"cpu_update_ms", stats.cpu_update_ms}};
         if (gltf) {
             const tangent::SceneStats& ss = content.graph.stats();

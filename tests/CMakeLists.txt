@@ -16,6 +16,8 @@ add_executable(tangent-unit-tests
     unit/scene_test.cpp
     unit/gltf_test.cpp
     unit/bad_input_test.cpp
+    unit/material_file_test.cpp
+    unit/orbit_camera_test.cpp
 )
 target_link_libraries(tangent-unit-tests PRIVATE Tangent::engine tangent_demo_options PkgConfig::OIIO
                                                  TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json

@@ -11,6 +11,7 @@
 #include <tangent/result.hpp>
 
 #include <functional>
+#include <optional>
 
 namespace tangent {
 
@@ -24,5 +25,16 @@ Result<Image8> render_frame_reference(
     const FrameDesc& frame, const std::function<const PreparedMesh*(MeshHandle)>& meshes,
     const std::function<const MaterialDesc*(MaterialHandle)>& materials,
     const FrameReferenceDesc& desc = {});
+
+// What is under pixel (x, y) (top-left origin) of `frame`: the nearest item hit by the pixel's ray,
+// with the same culling as the reference. For picking materials in the view.
+struct PickResult {
+    std::size_t item = 0;  // index in frame.items
+    MaterialHandle material;
+    double distance = 0.0;  // along the ray, from the near plane
+};
+std::optional<PickResult> pick_item(
+    const FrameDesc& frame, const std::function<const PreparedMesh*(MeshHandle)>& meshes,
+    const std::function<const MaterialDesc*(MaterialHandle)>& materials, double x, double y);
 
 }  // namespace tangent

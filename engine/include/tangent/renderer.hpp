@@ -42,7 +42,10 @@ struct FrameStats {
     std::size_t pairs_recomputed = 0;      // (item, light) pairs whose vectors were recomputed
     std::size_t pairs_reused = 0;          // ... kept from the previous frame
     double cpu_ms = 0.0;                   // all of render() on the CPU
-    double cpu_update_ms = 0.0;    // of which preparing the frame (light vectors, baked meshes)
+    double cpu_update_ms = 0.0;  // of which preparing the frame (light vectors, baked meshes)
+    // GPU time of a recent frame (GL timer queries, read back without waiting, so 1-3 frames old);
+    // -1 where the driver has no timer queries (GL < 3.3 without GL_ARB_timer_query).
+    double gpu_ms = -1.0;
     std::vector<int> item_passes;  // passes drawn for each FrameDesc::items entry
     FeatureCalls feature_calls;
 };
@@ -51,6 +54,7 @@ struct RendererDesc {
     CapabilityMask mask;
     int cube_map_size = 128;      // normalization cube map face size (dot3)
     int max_specular_passes = 8;  // dot3: alpha passes allowed for the exponent
+    bool gpu_timing = true;  // FrameStats::gpu_ms through timer queries where the driver has them
 };
 
 // How the dot3 tier approximates m on this driver: (N.H)^(2^squarings * passes).
@@ -74,6 +78,8 @@ class Renderer {
     MeshHandle add_mesh(Mesh mesh);
     // Shares a mesh prepared once (tangent/frame_prep.hpp), e.g. with a Scene.
     MeshHandle add_mesh(std::shared_ptr<const PreparedMesh> mesh);
+    // The mesh as drawn (for picking and CPU references); nullptr for a stale handle.
+    const PreparedMesh* mesh(MeshHandle h) const;
     MaterialHandle add_material(MaterialDesc material);
     // Replaces a material (live tweaking); re-picks its tier. An invalid handle is an error.
     Status update_material(MaterialHandle h, MaterialDesc material);
@@ -81,6 +87,8 @@ class Renderer {
     // Forces one material's tier cap (nullopt: follow the mask).
     Status force_material_tier(MaterialHandle h, std::optional<Tier> tier);
     const TierChoice* material_tier(MaterialHandle h) const;
+    // The forced tier cap of a material (nullopt: follows the mask).
+    std::optional<Tier> material_forced_tier(MaterialHandle h) const;
     std::size_t material_count() const;
     MaterialHandle material_at(std::size_t i) const;
 

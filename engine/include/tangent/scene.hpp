@@ -79,6 +79,9 @@ class Scene {
     Status set_mesh(NodeHandle node, std::shared_ptr<const PreparedMesh> mesh, MeshHandle gpu_mesh,
                     MaterialHandle material);
     Status set_light(NodeHandle node, const SceneLight& light);
+    // The node's light; nullopt without one (or for a stale handle).
+    std::optional<SceneLight> light(NodeHandle node) const;
+    std::vector<NodeHandle> light_nodes() const;  // live nodes with a light, in index order
     Status set_camera(NodeHandle node, const SceneCamera& camera);  // becomes the active camera
     // A host camera (e.g. an orbit camera) used instead of the scene's; nullopt = the scene's.
     void set_camera_override(std::optional<CameraDesc> camera) { camera_override_ = camera; }

@@ -19,6 +19,7 @@ struct WorldMesh {
     std::vector<std::uint32_t> lights;
     bool mirrored = false;
     glm::dvec3 lo{1e300}, hi{-1e300};
+    std::size_t item = 0;  // index in FrameDesc::items
 };
 
 // Bilinear sample with GL_REPEAT and texel centres at (i + 0.5) / w, channels 0..2 in [0, 1].
@@ -53,15 +54,19 @@ bool ray_box(glm::dvec3 o, glm::dvec3 inv_d, glm::dvec3 lo, glm::dvec3 hi, doubl
     }
     return true;
 }
+struct Hit {
+    const WorldMesh* mesh = nullptr;
+    std::size_t item = 0;
+    std::uint32_t tri = 0;
+    double b1 = 0, b2 = 0;
+    double dist = 1e300;
+};
 
-}  // namespace
-
-Result<Image8> render_frame_reference(
+// The world-space copy of every item the lookups know.
+std::vector<WorldMesh> build_world(
     const FrameDesc& f, const std::function<const PreparedMesh*(MeshHandle)>& meshes,
-    const std::function<const MaterialDesc*(MaterialHandle)>& materials,
-    const FrameReferenceDesc& desc) {
+    const std::function<const MaterialDesc*(MaterialHandle)>& materials, double& triangles) {
     std::vector<WorldMesh> world;
-    double triangles = 0;
     for (const DrawItem& item : f.items) {
         const PreparedMesh* pm = meshes(item.mesh);
         const MaterialDesc* md = materials(item.material);
@@ -69,6 +74,7 @@ Result<Image8> render_frame_reference(
             continue;
         }
         WorldMesh w;
+        w.item = std::size_t(&item - f.items.data());
         w.mesh = &pm->mesh;
         w.material = md;
         const glm::dmat3 a(item.world);
@@ -94,6 +100,60 @@ Result<Image8> render_frame_reference(
         triangles += double(pm->mesh.triangle_count());
         world.push_back(std::move(w));
     }
+    return world;
+}
+
+// The nearest front-facing (or double-sided) triangle along the ray.
+Hit closest_hit(const std::vector<WorldMesh>& world, glm::dvec3 o, glm::dvec3 d) {
+    const glm::dvec3 inv_d(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
+    Hit h;
+    for (const WorldMesh& w : world) {
+        if (!ray_box(o, inv_d, w.lo, w.hi, h.dist)) {
+            continue;
+        }
+        const auto& idx = w.mesh->indices;
+        for (std::uint32_t t = 0; t + 2 < idx.size(); t += 3) {
+            const glm::dvec3 &p0 = w.p[idx[t]], &p1 = w.p[idx[t + 1]], &p2 = w.p[idx[t + 2]];
+            const glm::dvec3 e1 = p1 - p0, e2 = p2 - p0;
+            const glm::dvec3 pv = glm::cross(d, e2);
+            const double det = glm::dot(e1, pv);
+            if (std::abs(det) < 1e-300) {
+                continue;
+            }
+            // Back faces (as GL winds them, mirrored items reversed) are culled unless the
+            // material is double-sided.
+            const bool front = w.mirrored ? det < 0.0 : det > 0.0;
+            if (!front && !w.material->double_sided) {
+                continue;
+            }
+            const double id = 1.0 / det;
+            const glm::dvec3 tv = o - p0;
+            const double b1 = glm::dot(tv, pv) * id;
+            if (b1 < 0.0 || b1 > 1.0) {
+                continue;
+            }
+            const glm::dvec3 qv = glm::cross(tv, e1);
+            const double b2 = glm::dot(d, qv) * id;
+            if (b2 < 0.0 || b1 + b2 > 1.0) {
+                continue;
+            }
+            const double dist = glm::dot(e2, qv) * id;
+            if (dist > 1e-9 && dist < h.dist) {
+                h = {&w, w.item, t, b1, b2, dist};
+            }
+        }
+    }
+    return h;
+}
+
+}  // namespace
+
+Result<Image8> render_frame_reference(
+    const FrameDesc& f, const std::function<const PreparedMesh*(MeshHandle)>& meshes,
+    const std::function<const MaterialDesc*(MaterialHandle)>& materials,
+    const FrameReferenceDesc& desc) {
+    double triangles = 0;
+    const std::vector<WorldMesh> world = build_world(f, meshes, materials, triangles);
     if (double(f.width) * f.height * triangles > desc.max_work) {
         return Error{"frame reference: " + std::to_string(long(triangles)) + " triangles at " +
                      std::to_string(f.width) + "x" + std::to_string(f.height) +
@@ -110,52 +170,10 @@ Result<Image8> render_frame_reference(
         for (int x = 0; x < f.width; ++x) {
             const detail::Ray ray = detail::pixel_ray(inv, x, y, f.width, f.height);
             const glm::dvec3 o = ray.origin, d = ray.direction;
-            const glm::dvec3 inv_d(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
-            double best = 1e300;
-            const WorldMesh* hit = nullptr;
-            std::uint32_t tri = 0;
-            double hb1 = 0, hb2 = 0;
-            for (const WorldMesh& w : world) {
-                if (!ray_box(o, inv_d, w.lo, w.hi, best)) {
-                    continue;
-                }
-                const auto& idx = w.mesh->indices;
-                for (std::uint32_t t = 0; t + 2 < idx.size(); t += 3) {
-                    const glm::dvec3 &p0 = w.p[idx[t]], &p1 = w.p[idx[t + 1]],
-                                     &p2 = w.p[idx[t + 2]];
-                    const glm::dvec3 e1 = p1 - p0, e2 = p2 - p0;
-                    const glm::dvec3 pv = glm::cross(d, e2);
-                    const double det = glm::dot(e1, pv);
-                    if (std::abs(det) < 1e-300) {
-                        continue;
-                    }
-                    // Back faces (as GL winds them, mirrored items reversed) are culled unless
-                    // the material is double-sided.
-                    const bool front = w.mirrored ? det < 0.0 : det > 0.0;
-                    if (!front && !w.material->double_sided) {
-                        continue;
-                    }
-                    const double id = 1.0 / det;
-                    const glm::dvec3 tv = o - p0;
-                    const double b1 = glm::dot(tv, pv) * id;
-                    if (b1 < 0.0 || b1 > 1.0) {
-                        continue;
-                    }
-                    const glm::dvec3 qv = glm::cross(tv, e1);
-                    const double b2 = glm::dot(d, qv) * id;
-                    if (b2 < 0.0 || b1 + b2 > 1.0) {
-                        continue;
-                    }
-                    const double dist = glm::dot(e2, qv) * id;
-                    if (dist > 1e-9 && dist < best) {
-                        best = dist;
-                        hit = &w;
-                        tri = t;
-                        hb1 = b1;
-                        hb2 = b2;
-                    }
-                }
-            }
+            const Hit found = closest_hit(world, o, d);
+            const WorldMesh* hit = found.mesh;
+            const std::uint32_t tri = found.tri;
+            const double hb1 = found.b1, hb2 = found.b2, best = found.dist;
             glm::dvec3 col(f.clear_color);
             if (hit) {
                 const auto& idx = hit->mesh->indices;
@@ -224,6 +242,23 @@ Result<Image8> render_frame_reference(
         }
     }
     return img;
+}
+
+std::optional<PickResult> pick_item(
+    const FrameDesc& f, const std::function<const PreparedMesh*(MeshHandle)>& meshes,
+    const std::function<const MaterialDesc*(MaterialHandle)>& materials, double x, double y) {
+    if (f.width <= 0 || f.height <= 0 || x < 0.0 || y < 0.0 || x >= f.width || y >= f.height) {
+        return std::nullopt;
+    }
+    double triangles = 0;
+    const std::vector<WorldMesh> world = build_world(f, meshes, materials, triangles);
+    const detail::Ray ray = detail::pixel_ray(glm::inverse(f.camera.projection * f.camera.view),
+                                              int(x), int(y), f.width, f.height);
+    const Hit h = closest_hit(world, ray.origin, ray.direction);
+    if (!h.mesh) {
+        return std::nullopt;
+    }
+    return PickResult{h.item, f.items[h.item].material, h.dist};
 }
 
 }  // namespace tangent

@@ -233,6 +233,21 @@ Status Scene::set_light(NodeHandle h, const SceneLight& light) {
     return Ok{};
 }
 
+std::optional<SceneLight> Scene::light(NodeHandle h) const {
+    const Node* n = get(h);
+    return n ? n->light : std::nullopt;
+}
+
+std::vector<NodeHandle> Scene::light_nodes() const {
+    std::vector<NodeHandle> out;
+    for (std::uint32_t i = 0; i < nodes_.size(); ++i) {
+        if (nodes_[i].alive && nodes_[i].light) {
+            out.push_back({i, nodes_[i].generation});
+        }
+    }
+    return out;
+}
+
 Status Scene::set_camera(NodeHandle h, const SceneCamera& camera) {
     Node* n = get(h);
     if (!n) {

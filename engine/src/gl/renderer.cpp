@@ -203,6 +203,50 @@ Renderer::~Renderer() {
     for (auto& [key, prog] : impl_->programs) {
         impl_->glsl_delete(prog, true);
     }
+    if (impl_->gpu_timing) {
+        glDeleteQueries(GLsizei(impl_->timer_queries.size()), impl_->timer_queries.data());
+    }
+}
+
+void Renderer::Impl::begin_gpu_timer() {
+    if (!gpu_timing) {
+        return;
+    }
+    // Collect whatever finished (oldest first); never wait for the GPU.
+    for (std::size_t k = 1; k <= timer_queries.size(); ++k) {
+        const std::size_t q = (timer_next + k) % timer_queries.size();
+        if (!timer_pending[q]) {
+            continue;
+        }
+        GLint available = 0;
+        glGetQueryObjectiv(timer_queries[q], GL_QUERY_RESULT_AVAILABLE, &available);
+        if (!available) {
+            break;
+        }
+        GLuint64 ns = 0;
+        glGetQueryObjectui64v(timer_queries[q], GL_QUERY_RESULT, &ns);
+        last_gpu_ms = double(ns) * 1e-6;
+        timer_pending[q] = false;
+    }
+    if (timer_pending[timer_next]) {
+        // The ring is full of unfinished queries: skip timing this frame rather than stall.
+        return;
+    }
+    glBeginQuery(GL_TIME_ELAPSED, timer_queries[timer_next]);
+    timer_pending[timer_next] = true;
+}
+
+void Renderer::Impl::end_gpu_timer() {
+    if (!gpu_timing || !timer_pending[timer_next]) {
+        return;
+    }
+    GLint current = 0;
+    glGetQueryiv(GL_TIME_ELAPSED, GL_CURRENT_QUERY, &current);
+    if (GLuint(current) != timer_queries[timer_next]) {
+        return;  // this frame was skipped
+    }
+    glEndQuery(GL_TIME_ELAPSED);
+    timer_next = (timer_next + 1) % timer_queries.size();
 }
 
 Result<std::unique_ptr<Renderer>> Renderer::create(const Capabilities& supported,
@@ -216,6 +260,14 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Capabilities& supported
     impl->desc = desc;
     impl->mask = desc.mask;
     impl->active = apply_mask(supported, desc.mask);
+    // Timer queries are the host's measuring tool, not a rendering feature: they follow what the
+    // driver supports, whatever the mask.
+    impl->gpu_timing = desc.gpu_timing && (supported.gl_version >= GlVersion{3, 3} ||
+                                           (supported.gl_version >= GlVersion{1, 5} &&
+                                            supported.extensions.has("GL_ARB_timer_query")));
+    if (impl->gpu_timing) {
+        glGenQueries(GLsizei(impl->timer_queries.size()), impl->timer_queries.data());
+    }
     return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }
 
@@ -294,6 +346,16 @@ Status Renderer::force_material_tier(MaterialHandle h, std::optional<Tier> tier)
     return Ok{};
 }
 
+std::optional<Tier> Renderer::material_forced_tier(MaterialHandle h) const {
+    const MaterialEntry* e = lookup(impl_->materials, h);
+    return e ? e->forced : std::nullopt;
+}
+
+const PreparedMesh* Renderer::mesh(MeshHandle h) const {
+    const MeshEntry* e = lookup(impl_->meshes, h);
+    return e ? e->data.get() : nullptr;
+}
+
 const TierChoice* Renderer::material_tier(MaterialHandle h) const {
     const MaterialEntry* e = lookup(impl_->materials, h);
     return e ? &e->choice : nullptr;
@@ -358,6 +420,7 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
     ++s.frame;
     s.stats.item_passes.assign(f.items.size(), 0);
 
+    s.begin_gpu_timer();
     glViewport(0, 0, f.width, f.height);
     glClearColor(f.clear_color.x, f.clear_color.y, f.clear_color.z, 1.0f);
     glDepthMask(GL_TRUE);
@@ -443,6 +506,8 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
         s.stats.passes_per_tier[static_cast<std::size_t>(mat->choice.tier)] += passes;
     }
     glFrontFace(GL_CCW);
+    s.end_gpu_timer();
+    s.stats.gpu_ms = s.last_gpu_ms;
     s.stats.cpu_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return s.stats;

@@ -6,6 +6,7 @@
 
 #include <epoxy/gl.h>
 
+#include <array>
 #include <map>
 #include <set>
 #include <string>
@@ -48,6 +49,15 @@ struct Renderer::Impl {
     GLuint flat_normal = 0;               // dot3 materials without a normal map
     std::map<unsigned, GLuint> programs;  // perpixel variants by feature key
     std::set<unsigned> failed_programs;
+
+    // GPU timing: a ring of GL_TIME_ELAPSED queries read back only when available (no stall).
+    bool gpu_timing = false;
+    std::array<GLuint, 4> timer_queries{};
+    std::array<bool, 4> timer_pending{};
+    std::size_t timer_next = 0;
+    double last_gpu_ms = -1.0;
+    void begin_gpu_timer();
+    void end_gpu_timer();
 
     // Scratch, reused every frame.
     std::vector<float> colors;

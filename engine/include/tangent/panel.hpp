@@ -1,0 +1,114 @@
+#pragma once
+// The live panel (Dear ImGui, drawn with its OpenGL2 backend, so it runs on every tier down to
+// GL 1.1): pass toggles, materials (pick, edit, force a tier, save, hot reload), capabilities
+// (remove extensions, cap the GL version or texture units: live fallback), lights, and stats.
+//
+// The host owns the window and the context. Windowed hosts hand the GLFW window over and ImGui's
+// GLFW backend reads the input; headless hosts (tests, scripted runs) feed PanelInput each frame.
+// No ImGui header leaks from here.
+#include <tangent/frame.hpp>
+#include <tangent/material_library.hpp>
+#include <tangent/renderer.hpp>
+#include <tangent/result.hpp>
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace tangent {
+
+struct PanelLight {
+    std::string name;
+    bool point = true;
+    glm::dvec3 position{0.0};  // point lights, world space
+    glm::vec3 color{1.0f};
+    float intensity = 1.0f;
+};
+
+// What the host and the panel share. The panel edits it in place during frame(); the host reads
+// it back for its next FrameDesc.
+struct PanelState {
+    bool visible = true;  // F1 toggles it in a window
+    bool diffuse = true;  // global pass toggles (FrameDesc::diffuse / specular)
+    bool specular = true;
+    bool animate_lights = true;
+    std::vector<PanelLight> lights;
+    bool lights_edited = false;  // set by the panel when it changed `lights`
+    std::size_t selected = 0;    // index of the material being edited (Renderer::material_at)
+};
+
+// Input for a host without the GLFW backend, in framebuffer pixels (top-left origin).
+struct PanelInput {
+    glm::dvec2 mouse{-1.0, -1.0};
+    std::array<bool, 3> buttons{};  // left, right, middle
+    double wheel = 0.0;             // steps this frame, positive away from the user
+    std::string text;               // characters typed this frame
+    bool enter = false;
+    bool backspace = false;
+    bool ctrl = false;
+    bool key_a = false;  // with ctrl: select all
+};
+
+// What the pointer did in the view (not over the panel) this frame, for the host's camera.
+struct ViewInput {
+    glm::dvec2 drag{0.0};  // left-button drag, pixels
+    double wheel = 0.0;
+    bool clicked = false;  // pressed and released without moving
+    glm::dvec2 click{0.0};
+};
+
+struct PanelDesc {
+    void* glfw_window = nullptr;  // Window::native_handle(); null: headless (feed())
+    int plot_frames = 240;        // frame-time history length
+};
+
+struct WidgetRect {
+    glm::dvec2 min{0.0};
+    glm::dvec2 max{0.0};
+    glm::dvec2 centre() const { return (min + max) * 0.5; }
+};
+
+class Panel {
+  public:
+    // Needs the host's GL context current.
+    static Result<std::unique_ptr<Panel>> create(const PanelDesc& desc = {});
+    ~Panel();
+    Panel(const Panel&) = delete;
+    Panel& operator=(const Panel&) = delete;
+
+    // Headless input for the next frame().
+    void feed(const PanelInput& input);
+
+    // Once per frame, after Renderer::render and before the swap or read-back: polls the material
+    // files, builds and draws the panel (when visible), applies its edits to `renderer`, `state`
+    // and `files`, and picks the material under a click in the view. `drawn` is the frame just
+    // rendered (for picking); `files` may be null (no Save, no reload).
+    void frame(Renderer& renderer, PanelState& state, const FrameDesc& drawn,
+               const FrameStats& stats, double frame_ms, MaterialLibrary* files);
+
+    ViewInput view_input() const;
+    bool wants_mouse() const;
+    bool wants_keyboard() const;
+    // Where a widget was drawn last frame, by its id (e.g. "pass.specular", "cap.dot3",
+    // "material.save"); nullopt when it was not drawn or was clipped. For tests and scripted
+    // input.
+    std::optional<WidgetRect> widget(std::string_view id) const;
+    std::vector<std::string> widget_ids() const;
+    // Lines the panel said (mask changes, saves, reloads, errors); each taken once.
+    std::vector<std::string> take_log();
+    // The error shown for the selected material's file, "" when none.
+    const std::string& shown_error() const;
+
+    struct Impl;
+
+  private:
+    explicit Panel(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tangent

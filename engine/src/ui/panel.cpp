@@ -1,0 +1,630 @@
+// The live panel (tangent/panel.hpp): widgets only; drawing is in src/gl/imgui_gl.cpp.
+#include <tangent/frame_reference.hpp>
+#include <tangent/panel.hpp>
+
+#include "gl/imgui_gl.hpp"
+
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+namespace tangent {
+
+namespace {
+
+constexpr const char* kTechniques[] = {"auto", "gouraud", "dot3", "perpixel"};
+constexpr const char* kVersions[] = {"no cap", "1.1", "1.2", "1.3", "1.4", "1.5",
+                                     "2.0",    "2.1", "3.0", "3.3", "4.5"};
+// Headless key slots in io.KeysDown (a GLFW host uses GLFW's key codes instead).
+enum HeadlessKey { kKeyEnter = 1, kKeyBackspace, kKeyA };
+
+int technique_index(std::optional<Tier> t) {
+    return t ? 1 + int(*t) : 0;
+}
+std::optional<Tier> technique_at(int i) {
+    return i <= 0 ? std::nullopt : std::optional<Tier>(Tier(i - 1));
+}
+
+std::string mask_text(const CapabilityMask& m) {
+    std::string s;
+    for (const std::string& e : m.disabled_extensions) {
+        s.append(s.empty() ? "" : ", ").append("-").append(e);
+    }
+    if (m.max_gl_version) {
+        s.append(s.empty() ? "" : ", ").append("GL <= ").append(m.max_gl_version->str());
+    }
+    if (m.max_texture_units) {
+        s.append(s.empty() ? "" : ", ")
+            .append("units <= ")
+            .append(std::to_string(*m.max_texture_units));
+    }
+    if (m.technique) {
+        s.append(s.empty() ? "" : ", ").append("technique ").append(tier_name(*m.technique));
+    }
+    return s.empty() ? std::string("none") : s;
+}
+
+}  // namespace
+
+struct Panel::Impl {
+    ImGuiContext* ctx = nullptr;
+    GLFWwindow* window = nullptr;
+    bool gl_ready = false;
+    bool glfw_ready = false;
+    PanelDesc desc;
+    PanelInput input;
+    ViewInput view;
+    bool press_in_view = false;
+    bool moved = false;
+    glm::dvec2 press{0.0}, last{0.0};
+    std::map<std::string, WidgetRect, std::less<>> rects;
+    std::vector<std::string> log;
+    std::vector<float> history;
+    std::size_t history_next = 0;
+    std::chrono::steady_clock::time_point last_frame{};
+    std::map<std::uint32_t, std::string> diffuse_path, normal_path;  // text fields by material
+    std::string shown_error;
+    std::string status;
+    glm::dvec2 scale{1.0};  // framebuffer pixels per ImGui unit
+
+    void remember(const std::string& id) {
+        if (!ImGui::IsItemVisible()) {
+            return;
+        }
+        const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+        rects[id] = {glm::dvec2(a.x, a.y) * scale, glm::dvec2(b.x, b.y) * scale};
+    }
+    void say(std::string line) {
+        status = line;
+        log.push_back(std::move(line));
+    }
+
+    void update_view_input(const ImGuiIO& io);
+    void passes(PanelState& state);
+    void materials(Renderer& r, PanelState& state, MaterialLibrary* files);
+    void textures(Renderer& r, MaterialHandle h, MaterialDesc& m, MaterialLibrary* files,
+                  bool& changed);
+    void capabilities(Renderer& r);
+    void lights(PanelState& state);
+    void stats(Renderer& r, const FrameStats& s, double frame_ms);
+};
+
+Result<std::unique_ptr<Panel>> Panel::create(const PanelDesc& desc) {
+    auto impl = std::make_unique<Impl>();
+    impl->desc = desc;
+    impl->window = static_cast<GLFWwindow*>(desc.glfw_window);
+    IMGUI_CHECKVERSION();
+    ImGuiContext* previous = ImGui::GetCurrentContext();
+    impl->ctx = ImGui::CreateContext();
+    ImGui::SetCurrentContext(impl->ctx);
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;  // no imgui.ini next to the user's files
+    io.LogFilename = nullptr;
+    ImGui::StyleColorsDark();
+    ImGui::GetStyle().WindowRounding = 4.0f;
+    if (impl->window) {
+        impl->glfw_ready = ImGui_ImplGlfw_InitForOpenGL(impl->window, true);
+        if (!impl->glfw_ready) {
+            ImGui::DestroyContext(impl->ctx);
+            ImGui::SetCurrentContext(previous);
+            return Error{"panel: the ImGui GLFW backend did not start"};
+        }
+    } else {
+        io.KeyMap[ImGuiKey_Enter] = kKeyEnter;
+        io.KeyMap[ImGuiKey_Backspace] = kKeyBackspace;
+        io.KeyMap[ImGuiKey_A] = kKeyA;
+    }
+    impl->gl_ready = detail::imgui_gl_init();
+    if (!impl->gl_ready) {
+        if (impl->glfw_ready) {
+            ImGui_ImplGlfw_Shutdown();
+        }
+        ImGui::DestroyContext(impl->ctx);
+        ImGui::SetCurrentContext(previous);
+        return Error{"panel: the ImGui OpenGL2 backend did not start"};
+    }
+    impl->history.assign(std::size_t(std::max(desc.plot_frames, 2)), 0.0f);
+    return std::unique_ptr<Panel>(new Panel(std::move(impl)));
+}
+
+Panel::Panel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Panel::~Panel() {
+    ImGui::SetCurrentContext(impl_->ctx);
+    detail::imgui_gl_shutdown();
+    if (impl_->glfw_ready) {
+        ImGui_ImplGlfw_Shutdown();
+    }
+    ImGui::DestroyContext(impl_->ctx);
+}
+
+void Panel::feed(const PanelInput& input) {
+    const double wheel = impl_->input.wheel + input.wheel;
+    const std::string text = impl_->input.text + input.text;
+    impl_->input = input;
+    impl_->input.wheel = wheel;
+    impl_->input.text = text;
+}
+
+void Panel::Impl::update_view_input(const ImGuiIO& io) {
+    view = {};
+    const glm::dvec2 pos = glm::dvec2(io.MousePos.x, io.MousePos.y) * scale;
+    const bool over_ui = io.WantCaptureMouse;
+    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !over_ui) {
+        press_in_view = true;
+        moved = false;
+        press = last = pos;
+    }
+    if (press_in_view && io.MouseDown[0]) {
+        view.drag = pos - last;
+        last = pos;
+        moved = moved || glm::length(pos - press) > 3.0;
+    }
+    if (press_in_view && ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
+        press_in_view = false;
+        if (!moved) {
+            view.clicked = true;
+            view.click = pos;
+        }
+    }
+    if (!over_ui) {
+        view.wheel = io.MouseWheel;
+    }
+}
+
+void Panel::frame(Renderer& renderer, PanelState& state, const FrameDesc& drawn,
+                  const FrameStats& stats, double frame_ms, MaterialLibrary* files) {
+    Impl& s = *impl_;
+    ImGui::SetCurrentContext(s.ctx);
+    if (files) {
+        for (std::string& line : files->poll(renderer)) {
+            s.say(std::move(line));
+        }
+    }
+    s.history[s.history_next] = float(frame_ms);
+    s.history_next = (s.history_next + 1) % s.history.size();
+
+    ImGuiIO& io = ImGui::GetIO();
+    detail::imgui_gl_new_frame();
+    const auto now = std::chrono::steady_clock::now();
+    if (s.window) {
+        ImGui_ImplGlfw_NewFrame();
+    } else {
+        io.DisplaySize = ImVec2(float(std::max(drawn.width, 1)), float(std::max(drawn.height, 1)));
+        io.DisplayFramebufferScale = ImVec2(1.0f, 1.0f);
+        const double dt = s.last_frame == std::chrono::steady_clock::time_point{}
+                              ? 1.0 / 60.0
+                              : std::chrono::duration<double>(now - s.last_frame).count();
+        io.DeltaTime = float(std::clamp(dt, 1e-4, 0.5));
+        io.MousePos = s.input.mouse.x < 0.0
+                          ? ImVec2(-FLT_MAX, -FLT_MAX)
+                          : ImVec2(float(s.input.mouse.x), float(s.input.mouse.y));
+        for (int b = 0; b < 3; ++b) {
+            io.MouseDown[b] = s.input.buttons[std::size_t(b)];
+        }
+        io.MouseWheel = float(s.input.wheel);
+        io.KeyCtrl = s.input.ctrl;
+        io.KeysDown[kKeyEnter] = s.input.enter;
+        io.KeysDown[kKeyBackspace] = s.input.backspace;
+        io.KeysDown[kKeyA] = s.input.key_a;
+        for (char c : s.input.text) {
+            io.AddInputCharacter(static_cast<unsigned char>(c));
+        }
+        // Wheel and typed text are events; keys are held until fed again.
+        s.input.wheel = 0.0;
+        s.input.text.clear();
+    }
+    s.last_frame = now;
+    s.scale = glm::dvec2(io.DisplayFramebufferScale.x, io.DisplayFramebufferScale.y);
+    ImGui::NewFrame();
+    s.rects.clear();
+    s.update_view_input(io);
+    if (s.window && ImGui::IsKeyPressed(GLFW_KEY_F1, false)) {
+        state.visible = !state.visible;
+    }
+    if (s.view.clicked) {
+        const auto hit = pick_item(
+            drawn, [&](MeshHandle h) { return renderer.mesh(h); },
+            [&](MaterialHandle h) { return renderer.material(h); }, s.view.click.x, s.view.click.y);
+        if (hit && hit->material.index < renderer.material_count()) {
+            state.selected = hit->material.index;
+            s.say("picked material '" + renderer.material(hit->material)->name + "'");
+        }
+    }
+    state.lights_edited = false;
+    if (state.visible) {
+        const float fb_h = float(std::max(drawn.height, 1)) / float(s.scale.y);
+        ImGui::SetNextWindowPos(ImVec2(10.0f, 10.0f), ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowSize(ImVec2(380.0f, std::min(fb_h - 20.0f, 560.0f)),
+                                 ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowBgAlpha(0.82f);
+        ImGui::Begin("Tangent");
+        const double fps = frame_ms > 0.0 ? 1000.0 / frame_ms : 0.0;
+        char gpu[32] = "n/a";
+        if (stats.gpu_ms >= 0.0) {
+            std::snprintf(gpu, sizeof gpu, "%.2f ms", stats.gpu_ms);
+        }
+        ImGui::Text("%.0f fps  %.2f ms  cpu %.2f ms  gpu %s", fps, frame_ms, stats.cpu_ms, gpu);
+        s.passes(state);
+        if (ImGui::BeginTabBar("tabs")) {
+            const bool mat = ImGui::BeginTabItem("Materials");
+            s.remember("tab.materials");
+            if (mat) {
+                s.materials(renderer, state, files);
+                ImGui::EndTabItem();
+            }
+            const bool caps = ImGui::BeginTabItem("Capabilities");
+            s.remember("tab.capabilities");
+            if (caps) {
+                s.capabilities(renderer);
+                ImGui::EndTabItem();
+            }
+            const bool li = ImGui::BeginTabItem("Lights");
+            s.remember("tab.lights");
+            if (li) {
+                s.lights(state);
+                ImGui::EndTabItem();
+            }
+            const bool st = ImGui::BeginTabItem("Stats");
+            s.remember("tab.stats");
+            if (st) {
+                s.stats(renderer, stats, frame_ms);
+                ImGui::EndTabItem();
+            }
+            ImGui::EndTabBar();
+        }
+        if (!s.status.empty()) {
+            ImGui::Separator();
+            ImGui::TextWrapped("%s", s.status.c_str());
+        }
+        ImGui::End();
+    }
+    ImGui::Render();
+    detail::imgui_gl_render(ImGui::GetDrawData(), drawn.width, drawn.height);
+}
+
+void Panel::Impl::passes(PanelState& state) {
+    ImGui::TextUnformatted("Passes");
+    ImGui::SameLine();
+    ImGui::Checkbox("Diffuse##global", &state.diffuse);
+    remember("pass.diffuse");
+    ImGui::SameLine();
+    ImGui::Checkbox("Specular##global", &state.specular);
+    remember("pass.specular");
+}
+
+void Panel::Impl::materials(Renderer& r, PanelState& state, MaterialLibrary* files) {
+    const std::size_t count = r.material_count();
+    if (count == 0) {
+        ImGui::TextUnformatted("No materials.");
+        return;
+    }
+    state.selected = std::min(state.selected, count - 1);
+    const MaterialHandle h = r.material_at(state.selected);
+    const MaterialDesc* current = r.material(h);
+    const TierChoice* choice = r.material_tier(h);
+    if (!current || !choice) {
+        return;
+    }
+    if (ImGui::BeginCombo("Material", current->name.c_str())) {
+        for (std::size_t i = 0; i < count; ++i) {
+            const MaterialDesc* m = r.material(r.material_at(i));
+            const TierChoice* c = r.material_tier(r.material_at(i));
+            const std::string label =
+                m->name + "  [" + std::string(tier_name(c->tier)) + "]##m" + std::to_string(i);
+            if (ImGui::Selectable(label.c_str(), i == state.selected)) {
+                state.selected = i;
+            }
+            remember("material.item." + std::to_string(i));
+        }
+        ImGui::EndCombo();
+    }
+    remember("material.pick");
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("or click a surface in the view");
+    }
+    ImGui::Text("Tier: %s", std::string(tier_name(choice->tier)).c_str());
+    ImGui::TextWrapped("%s", choice->reason.c_str());
+    int forced = technique_index(r.material_forced_tier(h));
+    if (ImGui::Combo("Force tier", &forced, kTechniques, IM_ARRAYSIZE(kTechniques))) {
+        (void)r.force_material_tier(h, technique_at(forced));
+        say("material '" + current->name + "': tier forced to " + kTechniques[forced] + " -> " +
+            std::string(tier_name(r.material_tier(h)->tier)));
+    }
+    remember("material.force");
+
+    MaterialDesc m = *current;
+    bool changed = false;
+    changed |= ImGui::Checkbox("Diffuse pass", &m.diffuse_enabled);
+    remember("material.diffuse_pass");
+    ImGui::SameLine();
+    changed |= ImGui::Checkbox("Specular pass", &m.specular_enabled);
+    remember("material.specular_pass");
+    ImGui::SameLine();
+    changed |= ImGui::Checkbox("Double sided", &m.double_sided);
+    remember("material.double_sided");
+    changed |= ImGui::ColorEdit3("Diffuse", &m.diffuse.x, ImGuiColorEditFlags_Float);
+    remember("material.diffuse");
+    changed |= ImGui::ColorEdit3("Specular", &m.specular.x, ImGuiColorEditFlags_Float);
+    remember("material.specular");
+    changed |= ImGui::SliderFloat("Exponent", &m.shininess, 0.0f, 1024.0f, "%.1f",
+                                  ImGuiSliderFlags_Logarithmic);
+    remember("material.exponent");
+    changed |= ImGui::SliderFloat("Normal strength", &m.normal_scale, 0.0f, 4.0f, "%.2f");
+    remember("material.normal_scale");
+    if (choice->tier == Tier::Dot3 && material_needs(m).specular) {
+        const Dot3Exponent e = dot3_exponent(m.shininess, r.active().max_texture_units, 8);
+        ImGui::TextDisabled("dot3 draws m = %.0f as (N.H)^%.0f", double(m.shininess),
+                            e.effective());
+    }
+    textures(r, h, m, files, changed);
+    if (changed) {
+        m.shininess = std::max(0.0f, m.shininess);
+        (void)r.update_material(h, m);
+    }
+
+    ImGui::Separator();
+    shown_error.clear();
+    if (!files) {
+        ImGui::TextDisabled("No material files (Save disabled).");
+        return;
+    }
+    const MaterialBinding* b = files->binding(h);
+    if (!b) {
+        ImGui::TextDisabled("This material has no file.");
+        return;
+    }
+    ImGui::TextWrapped("File: %s%s", b->path.c_str(), b->exists ? "" : " (not yet written)");
+    if (ImGui::Button("Save")) {
+        auto st = files->save(r, h);
+        say(st ? "saved " + b->path : st.error());
+    }
+    remember("material.save");
+    ImGui::SameLine();
+    if (ImGui::Button("Save all")) {
+        auto st = files->save_all(r);
+        say(st ? std::string("saved every material file") : st.error());
+    }
+    remember("material.save_all");
+    ImGui::SameLine();
+    ImGui::TextDisabled("edits on disk apply within 1 s");
+    if (!b->error.empty()) {
+        shown_error = b->error;
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.4f, 0.35f, 1.0f));
+        ImGui::TextWrapped("%s", b->error.c_str());
+        ImGui::PopStyleColor();
+        remember("material.error");
+    }
+    for (const std::string& w : b->warnings) {
+        ImGui::TextWrapped("warning: %s", w.c_str());
+    }
+}
+
+void Panel::Impl::textures(Renderer& r, MaterialHandle h, MaterialDesc& m, MaterialLibrary* files,
+                           bool& changed) {
+    const MaterialBinding* b = files ? files->binding(h) : nullptr;
+    struct Slot {
+        const char* label;
+        const char* id;
+        bool normal;
+        std::map<std::uint32_t, std::string>* buffers;
+        std::shared_ptr<const Image8>* texture;
+    };
+    const Slot slots[] = {
+        {"Diffuse texture", "diffuse_texture", false, &diffuse_path, &m.diffuse_texture},
+        {"Normal map", "normal_map", true, &normal_path, &m.normal_map}};
+    for (const Slot& slot : slots) {
+        ImGui::PushID(slot.id);
+        auto [it, inserted] = slot.buffers->try_emplace(h.index);
+        if (inserted && b) {
+            const std::string& known = slot.normal ? b->normal_map : b->diffuse_texture;
+            if (!known.empty()) {
+                it->second = (std::filesystem::path(b->path).parent_path() / known).string();
+            }
+        }
+        const std::shared_ptr<const Image8>& tex = *slot.texture;
+        const std::string what =
+            tex ? std::to_string(tex->width) + "x" + std::to_string(tex->height) : "none";
+        ImGui::Text("%s: %s", slot.label, what.c_str());
+        ImGui::SetNextItemWidth(200.0f);
+        const bool enter =
+            ImGui::InputText("##path", &it->second, ImGuiInputTextFlags_EnterReturnsTrue);
+        remember(std::string("material.") + slot.id + ".path");
+        ImGui::SameLine();
+        const bool load = ImGui::Button("Load");
+        remember(std::string("material.") + slot.id + ".load");
+        ImGui::SameLine();
+        if (ImGui::Button("Clear")) {
+            *slot.texture = nullptr;
+            changed = true;
+        }
+        remember(std::string("material.") + slot.id + ".clear");
+        if ((enter || load) && !it->second.empty()) {
+            auto img = load_image8(it->second);
+            if (!img) {
+                say(img.error() + " (material unchanged)");
+            } else if (img->channels < 3) {
+                say(it->second + ": " + std::to_string(img->channels) +
+                    " channel(s); a texture needs RGB (material unchanged)");
+            } else {
+                *slot.texture = std::make_shared<const Image8>(std::move(img).value());
+                if (files) {
+                    files->set_texture_path(h, slot.normal, it->second);
+                }
+                say("material '" + m.name + "': " + slot.label + " from " + it->second);
+                changed = true;
+            }
+        }
+        ImGui::PopID();
+    }
+    (void)r;
+}
+
+void Panel::Impl::capabilities(Renderer& r) {
+    const Capabilities& sup = r.supported();
+    const Capabilities& act = r.active();
+    ImGui::TextWrapped("%s - GL %s, %d texture units", sup.renderer.c_str(),
+                       sup.version_string.c_str(), sup.max_texture_units);
+    CapabilityMask mask = r.mask();
+    bool changed = false;
+    ImGui::TextDisabled("feature: supported / active; tick to remove it (live fallback)");
+    for (std::size_t i = 0; i < kFeatureCount; ++i) {
+        const Feature f = Feature(i);
+        const auto& exts = feature_extensions(f);
+        bool removed = std::any_of(exts.begin(), exts.end(), [&](std::string_view e) {
+            return std::find(mask.disabled_extensions.begin(), mask.disabled_extensions.end(), e) !=
+                   mask.disabled_extensions.end();
+        });
+        const std::string label = "Remove " + std::string(exts.front());
+        if (ImGui::Checkbox(label.c_str(), &removed)) {
+            changed = true;
+            auto& d = mask.disabled_extensions;
+            if (removed) {
+                d.emplace_back(exts.front());
+            } else {
+                d.erase(std::remove_if(d.begin(), d.end(),
+                                       [&](const std::string& e) {
+                                           return std::find(exts.begin(), exts.end(), e) !=
+                                                  exts.end();
+                                       }),
+                        d.end());
+            }
+        }
+        remember("cap." + std::string(feature_name(f)));
+        ImGui::SameLine();
+        ImGui::TextColored(
+            act.has(f) ? ImVec4(0.5f, 0.9f, 0.5f, 1.0f) : ImVec4(0.9f, 0.5f, 0.4f, 1.0f), "%s / %s",
+            sup.has(f) ? "yes" : "no", act.has(f) ? "active" : "off");
+    }
+    int version = 0;
+    if (mask.max_gl_version) {
+        for (int k = 1; k < IM_ARRAYSIZE(kVersions); ++k) {
+            if (kVersions[k] == mask.max_gl_version->str()) {
+                version = k;
+            }
+        }
+    }
+    if (ImGui::Combo("Max GL version", &version, kVersions, IM_ARRAYSIZE(kVersions))) {
+        changed = true;
+        mask.max_gl_version = version == 0 ? std::nullopt : parse_version_value(kVersions[version]);
+    }
+    remember("cap.max_gl");
+    int units = mask.max_texture_units.value_or(0);
+    if (ImGui::SliderInt("Max texture units", &units, 0, std::max(1, sup.max_texture_units),
+                         units == 0 ? "no cap" : "%d")) {
+        changed = true;
+        mask.max_texture_units = units <= 0 ? std::nullopt : std::optional<int>(units);
+    }
+    remember("cap.units");
+    int technique = technique_index(mask.technique);
+    if (ImGui::Combo("Technique", &technique, kTechniques, IM_ARRAYSIZE(kTechniques))) {
+        changed = true;
+        mask.technique = technique_at(technique);
+    }
+    remember("cap.technique");
+    if (ImGui::Button("No mask")) {
+        changed = !mask.empty();
+        mask = {};
+    }
+    remember("cap.reset");
+    if (changed) {
+        r.set_mask(mask);
+        say("mask: " + mask_text(mask) + " (every material re-picked)");
+    }
+    ImGui::Separator();
+    for (std::size_t i = 0; i < r.material_count(); ++i) {
+        const MaterialHandle h = r.material_at(i);
+        ImGui::TextWrapped("%s: %s", r.material(h)->name.c_str(),
+                           r.material_tier(h)->reason.c_str());
+    }
+}
+
+void Panel::Impl::lights(PanelState& state) {
+    ImGui::Checkbox("Animate", &state.animate_lights);
+    remember("light.animate");
+    for (std::size_t i = 0; i < state.lights.size(); ++i) {
+        PanelLight& l = state.lights[i];
+        ImGui::PushID(int(i));
+        ImGui::Separator();
+        ImGui::Text("%s (%s)", l.name.c_str(), l.point ? "point" : "directional");
+        bool edited = false;
+        if (l.point) {
+            edited |= ImGui::DragScalarN("Position", ImGuiDataType_Double, &l.position.x, 3, 0.05f);
+            remember("light." + std::to_string(i) + ".position");
+        }
+        edited |= ImGui::ColorEdit3("Colour", &l.color.x, ImGuiColorEditFlags_Float);
+        remember("light." + std::to_string(i) + ".color");
+        edited |= ImGui::SliderFloat("Intensity", &l.intensity, 0.0f, 4.0f, "%.2f");
+        remember("light." + std::to_string(i) + ".intensity");
+        state.lights_edited |= edited;
+        ImGui::PopID();
+    }
+}
+
+void Panel::Impl::stats(Renderer& r, const FrameStats& s, double frame_ms) {
+    ImGui::Text("frame %.2f ms (%.0f fps)", frame_ms, frame_ms > 0.0 ? 1000.0 / frame_ms : 0.0);
+    ImGui::Text("CPU: render %.3f ms, of which light vectors %.3f ms", s.cpu_ms, s.cpu_update_ms);
+    if (s.gpu_ms >= 0.0) {
+        ImGui::Text("GPU: %.3f ms (timer query)", s.gpu_ms);
+    } else {
+        ImGui::TextDisabled("GPU: no timer queries on this driver");
+    }
+    ImGui::Text("passes %d: gouraud %d, dot3 %d, perpixel %d", s.passes, s.passes_per_tier[0],
+                s.passes_per_tier[1], s.passes_per_tier[2]);
+    ImGui::Text("vertices updated %zu (with H %zu)", s.vertices_updated, s.half_vectors_updated);
+    ImGui::Text("pairs recomputed %zu, reused %zu", s.pairs_recomputed, s.pairs_reused);
+    const Renderer::GlObjects o = r.live_gl_objects();
+    ImGui::Text("GL objects: %d textures, %d programs", o.textures, o.programs);
+    float top = 1.0f;
+    for (float v : history) {
+        top = std::max(top, v);
+    }
+    char overlay[64];
+    std::snprintf(overlay, sizeof overlay, "frame ms (max %.1f)", double(top));
+    ImGui::PlotLines("##frametimes", history.data(), int(history.size()), int(history_next),
+                     overlay, 0.0f, top * 1.1f, ImVec2(-1.0f, 90.0f));
+    remember("stats.plot");
+}
+
+ViewInput Panel::view_input() const {
+    return impl_->view;
+}
+bool Panel::wants_mouse() const {
+    ImGui::SetCurrentContext(impl_->ctx);
+    return ImGui::GetIO().WantCaptureMouse;
+}
+bool Panel::wants_keyboard() const {
+    ImGui::SetCurrentContext(impl_->ctx);
+    return ImGui::GetIO().WantCaptureKeyboard;
+}
+std::optional<WidgetRect> Panel::widget(std::string_view id) const {
+    const auto it = impl_->rects.find(id);
+    if (it == impl_->rects.end()) {
+        return std::nullopt;
+    }
+    return it->second;
+}
+std::vector<std::string> Panel::widget_ids() const {
+    std::vector<std::string> ids;
+    for (const auto& [id, r] : impl_->rects) {
+        ids.push_back(id);
+    }
+    return ids;
+}
+std::vector<std::string> Panel::take_log() {
+    std::vector<std::string> out;
+    out.swap(impl_->log);
+    return out;
+}
+const std::string& Panel::shown_error() const {
+    return impl_->shown_error;
+}
+
+}  // namespace tangent
