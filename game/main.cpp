@@ -45,7 +45,8 @@ struct Content {
     tangent::ThreeSphereDraw draw;
     tangent::Scene graph;
     tangent::GltfInstance instance;
-    tangent::NodeHandle demo_light;  // added when a glTF scene has no light
+    tangent::NodeHandle demo_light;                   // added when a glTF scene has no light
+    std::optional<tangent::CameraDesc> scene_camera;  // the override a camera-less glTF gets
     glm::dvec3 centre{0.0};
     double radius = 1.0;
 
@@ -63,8 +64,8 @@ struct Content {
             radius = std::max(1e-3, glm::length(instance.bounds.max - instance.bounds.min) * 0.5);
         }
         if (!instance.has_camera) {
-            graph.set_camera_override(
-                tangent::frame_bounds(instance.bounds, double(opt.width) / opt.height));
+            scene_camera = tangent::frame_bounds(instance.bounds, double(opt.width) / opt.height);
+            graph.set_camera_override(scene_camera);
         }
         if (!instance.has_light) {
             std::cerr << "tangent-demo: " << opt.scene
@@ -154,9 +155,7 @@ struct Content {
             }
             return f;
         }
-        if (camera) {
-            graph.set_camera_override(camera);
-        }
+        graph.set_camera_override(camera ? camera : scene_camera);
         graph.update();
         return graph.frame(w, h);
     }
@@ -176,6 +175,15 @@ std::filesystem::path materials_dir(const demo::Options& opt) {
         return "assets/materials";
     }
     return std::filesystem::path(TANGENT_ASSETS_DIR) / "materials";
+}
+
+// Pixels on the left that the open panel covers (at most 60% of the view).
+double panel_inset(const tangent::Panel* panel, const tangent::PanelState& ui, int width) {
+    if (!panel || !ui.visible) {
+        return 0.0;
+    }
+    const auto r = panel->widget("window");
+    return r ? std::clamp(r->max.x + 10.0, 0.0, 0.6 * width) : 0.0;
 }
 
 int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
@@ -257,7 +265,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     // The orbit camera starts where the scene's camera is and takes over on the first drag/zoom.
     tangent::OrbitCamera orbit = tangent::OrbitCamera::from_camera(
         content.initial_camera(opt.width, opt.height), content.orbit_distance());
-    std::optional<tangent::CameraDesc> camera;
+    bool orbiting = false;  // the user has dragged or zoomed
     double angle = 0.0;
     auto previous = std::chrono::steady_clock::now();
     for (int f = 0; frames == 0 || f < frames; ++f) {
@@ -276,10 +284,24 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
         }
         const int w = window ? window->framebuffer_width() : opt.width;
         const int h = window ? window->framebuffer_height() : opt.height;
-        if (camera) {
-            camera = orbit.camera(double(w) / std::max(h, 1));
+        const double aspect = double(w) / std::max(h, 1);
+        std::optional<tangent::CameraDesc> view;
+        if (orbiting) {
+            view = orbit.camera(aspect);
         }
-        tangent::FrameDesc frame = content.frame(w, h, camera);
+        // With the panel open the scene is drawn into the part of the view beside it: an
+        // off-centre projection, so picking and culling see the same camera.
+        const double inset = panel_inset(panel.get(), ui, w);
+        if (inset > 0.0) {
+            if (!view) {
+                view = orbit.camera(aspect);
+            }
+            const double k = (double(w) - inset) / double(w);
+            view->projection = glm::translate(glm::dmat4(1.0), glm::dvec3(inset / w, 0.0, 0.0)) *
+                               glm::scale(glm::dmat4(1.0), glm::dvec3(k, k, 1.0)) *
+                               view->projection;
+        }
+        tangent::FrameDesc frame = content.frame(w, h, view);
         frame.diffuse = ui.diffuse;
         frame.specular = ui.specular;
         stats = renderer.render(frame);
@@ -300,7 +322,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
             if (in.drag != glm::dvec2(0.0) || in.wheel != 0.0) {
                 orbit.rotate(in.drag.x, in.drag.y, h);
                 orbit.zoom(in.wheel);
-                camera = orbit.camera(double(w) / std::max(h, 1));
+                orbiting = true;
             }
         } else {
             for (const std::string& line : library.poll(renderer)) {
@@ -374,6 +396,14 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
         r["frames"] = frame_ms.size();
         r["size"] = {{"width", opt.width}, {"height", opt.height}};
         r["headless"] = headless;
+        r["panel"] = panel != nullptr;
+        nlohmann::json files = nlohmann::json::array();
+        for (std::size_t i = 0; i < library.watcher().size(); ++i) {
+            const tangent::MaterialBinding& b = library.watcher().at(i);
+            files.push_back({{"path", b.path}, {"loaded", b.from_file}, {"error", b.error}});
+        }
+        r["material_files"] = files;
+        r["material_reloads"] = library.watcher().reloads();
         r["stats"] = {{"passes", stats.passes},
                       {"passes_per_tier",
                        {{"gouraud", stats.passes_per_tier[0]},

@@ -37,6 +37,7 @@ if(NOT TANGENT_SANITIZE)
         gl/gltf_gl_test.cpp
         gl/accuracy_gl_test.cpp
         gl/soak_gl_test.cpp
+        gl/panel_gl_test.cpp
     )
     target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main PkgConfig::EPOXY PkgConfig::OIIO
                                                    nlohmann_json::nlohmann_json tangent_warnings)

@@ -1,12 +1,14 @@
 #include "subprocess.hpp"
 
 #include <tangent/image.hpp>
+#include <tangent/three_spheres.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 namespace fs = std::filesystem;
 
@@ -59,6 +61,66 @@ TEST(DemoGLTest, HeadlessRunWritesReportAndScreenshot) {
         }
     }
     EXPECT_GT(bright, 320 * 180 / 20) << "screenshot looks blank";
+
+    // One summary line per material: name, tier, reason.
+    for (const char* name : {"plain", "bump", "bump_specular"}) {
+        EXPECT_NE(r.output.find("material " + std::string(name) + " "), std::string::npos)
+            << r.output;
+    }
+    // The bumped spheres differ from the plain one: the same-sized block around each centre.
+    const auto scene = tangent::make_three_sphere_scene();
+    auto block = [&](int i) {
+        const auto rect = tangent::sphere_screen_rect(scene, i, img->width, img->height);
+        const int cx = (rect.x0 + rect.x1) / 2, cy = (rect.y0 + rect.y1) / 2, half = 20;
+        tangent::Image8 b;
+        b.width = b.height = 2 * half;
+        b.channels = img->channels;
+        for (int y = cy - half; y < cy + half; ++y) {
+            for (int x = cx - half; x < cx + half; ++x) {
+                const std::uint8_t* p = img->at(x, y);
+                b.pixels.insert(b.pixels.end(), p, p + img->channels);
+            }
+        }
+        return b;
+    };
+    const tangent::Image8 plain = block(0), bump = block(1), spec = block(2);
+    EXPECT_GT(tangent::compare_images(bump, plain).rmse, 0.02) << "bump looks like plain";
+    EXPECT_GT(tangent::compare_images(spec, plain).rmse, 0.02) << "bump+spec looks like plain";
+    EXPECT_GT(tangent::compare_images(spec, bump).rmse, 0.005) << "specular adds nothing";
+}
+
+TEST(DemoGLTest, MaterialFilesApplyAndABrokenOneKeepsTheScenesMaterial) {
+    const fs::path dir = scratch("materials");
+    fs::create_directories(dir);
+    std::ofstream(dir / "bump.json") << R"({"tangent_material": 1, "technique": "gouraud"})";
+    std::ofstream(dir / "plain.json") << "{\n  \"shininess\": 32,\n  \"diffuse\": [1, 0 0]\n}\n";
+    const fs::path json = scratch("materials.json");
+    const auto r = testutil::run(kClean,
+                                 testutil::bin("tangent-demo") +
+                                     " --headless --frames 3 --size 160x90 --materials " +
+                                     dir.string() + " --report " + json.string(),
+                                 true);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find((dir / "plain.json").string() + ":3:20: "), std::string::npos)
+        << r.output;
+    std::ifstream in(json);
+    const auto j = nlohmann::json::parse(in);
+    std::map<std::string, std::string> tier;
+    for (const auto& m : j["materials"]) {
+        tier[m["name"]] = m["technique"];
+    }
+    EXPECT_EQ(tier["bump"], "gouraud");
+    EXPECT_EQ(tier["plain"], "perpixel");
+    EXPECT_EQ(tier["bump_specular"], "perpixel");
+    ASSERT_EQ(j["material_files"].size(), 3u);
+    int loaded = 0, failed = 0;
+    for (const auto& f : j["material_files"]) {
+        loaded += f["loaded"].get<bool>();
+        failed += !f["error"].get<std::string>().empty();
+    }
+    EXPECT_EQ(loaded, 1);
+    EXPECT_EQ(failed, 1);
+    fs::remove_all(dir);
 }
 
 TEST(DemoGLTest, TechniqueAndMaskFlagsReachTheReport) {

@@ -53,3 +53,39 @@ TEST(WindowGLTest, DemoRunsWindowedForAFixedFrameCount) {
     std::remove(report.c_str());
     std::remove(shot.c_str());
 }
+
+TEST(WindowGLTest, TheWindowedDemoDrawsThePanelBesideTheScene) {
+    const std::string base = "/tmp/tangent-window-panel-" + std::to_string(getpid());
+    auto run = [&](const std::string& flag) {
+        const auto r =
+            testutil::run("-u TANGENT_TECHNIQUE",
+                          testutil::bin("tangent-demo") + " --frames 4 --size 640x360 --report " +
+                              base + flag + ".json --screenshot " + base + flag + ".png " + flag,
+                          true);
+        EXPECT_EQ(r.exit_code, 0) << r.output;
+        std::ifstream in(base + flag + ".json");
+        const auto j = nlohmann::json::parse(in);
+        EXPECT_EQ(j["panel"].get<bool>(), flag == "--panel");
+        EXPECT_TRUE(j["gl_errors"].empty()) << j["gl_errors"].dump();
+        auto img = tangent::load_image8(base + flag + ".png");
+        EXPECT_TRUE(img) << img.error();
+        return img ? img.value() : tangent::Image8{};
+    };
+    const tangent::Image8 with = run("--panel");
+    const tangent::Image8 without = run("--no-panel");
+    ASSERT_EQ(with.width, 640);
+    ASSERT_EQ(without.width, 640);
+    // The panel sits top left (10, 10): its title bar is there in one image and not the other.
+    int differ = 0;
+    for (int y = 12; y < 30; ++y) {
+        for (int x = 12; x < 300; ++x) {
+            const std::uint8_t *a = with.at(x, y), *b = without.at(x, y);
+            differ += std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]) > 30;
+        }
+    }
+    EXPECT_GT(differ, 18 * 288 / 2) << "no panel where the window should be";
+    for (const char* flag : {"--panel", "--no-panel"}) {
+        std::remove((base + flag + ".json").c_str());
+        std::remove((base + flag + ".png").c_str());
+    }
+}

@@ -94,9 +94,9 @@ class Panel {
     ViewInput view_input() const;
     bool wants_mouse() const;
     bool wants_keyboard() const;
-    // Where a widget was drawn last frame, by its id (e.g. "pass.specular", "cap.dot3",
-    // "material.save"); nullopt when it was not drawn or was clipped. For tests and scripted
-    // input.
+    // Where a widget was drawn last frame, by its id (e.g. "pass.specular",
+    // "cap.texture_env_dot3", "material.save"; "window" is the panel itself); nullopt when it was
+    // not drawn or was clipped. For tests, scripted input and hosts that keep the view beside it.
     std::optional<WidgetRect> widget(std::string_view id) const;
     std::vector<std::string> widget_ids() const;
     // Lines the panel said (mask changes, saves, reloads, errors); each taken once.

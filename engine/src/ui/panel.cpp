@@ -74,11 +74,15 @@ struct Panel::Impl {
     std::string status;
     glm::dvec2 scale{1.0};  // framebuffer pixels per ImGui unit
 
-    void remember(const std::string& id) {
-        if (!ImGui::IsItemVisible()) {
+    // Tab items sit outside the clip rect of the content they open, so they skip the check.
+    void remember(const std::string& id, bool only_visible = true) {
+        if (only_visible && !ImGui::IsItemVisible()) {
             return;
         }
         const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+        if (!(b.x > a.x && b.y > a.y)) {
+            return;  // not laid out yet
+        }
         rects[id] = {glm::dvec2(a.x, a.y) * scale, glm::dvec2(b.x, b.y) * scale};
     }
     void say(std::string line) {
@@ -242,10 +246,15 @@ void Panel::frame(Renderer& renderer, PanelState& state, const FrameDesc& drawn,
     if (state.visible) {
         const float fb_h = float(std::max(drawn.height, 1)) / float(s.scale.y);
         ImGui::SetNextWindowPos(ImVec2(10.0f, 10.0f), ImGuiCond_FirstUseEver);
-        ImGui::SetNextWindowSize(ImVec2(380.0f, std::min(fb_h - 20.0f, 560.0f)),
+        ImGui::SetNextWindowSize(ImVec2(380.0f, std::min(fb_h - 20.0f, 470.0f)),
                                  ImGuiCond_FirstUseEver);
         ImGui::SetNextWindowBgAlpha(0.82f);
         ImGui::Begin("Tangent");
+        {
+            const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+            s.rects["window"] = {glm::dvec2(pos.x, pos.y) * s.scale,
+                                 glm::dvec2(pos.x + size.x, pos.y + size.y) * s.scale};
+        }
         const double fps = frame_ms > 0.0 ? 1000.0 / frame_ms : 0.0;
         char gpu[32] = "n/a";
         if (stats.gpu_ms >= 0.0) {
@@ -255,25 +264,25 @@ void Panel::frame(Renderer& renderer, PanelState& state, const FrameDesc& drawn,
         s.passes(state);
         if (ImGui::BeginTabBar("tabs")) {
             const bool mat = ImGui::BeginTabItem("Materials");
-            s.remember("tab.materials");
+            s.remember("tab.materials", false);
             if (mat) {
                 s.materials(renderer, state, files);
                 ImGui::EndTabItem();
             }
             const bool caps = ImGui::BeginTabItem("Capabilities");
-            s.remember("tab.capabilities");
+            s.remember("tab.capabilities", false);
             if (caps) {
                 s.capabilities(renderer);
                 ImGui::EndTabItem();
             }
             const bool li = ImGui::BeginTabItem("Lights");
-            s.remember("tab.lights");
+            s.remember("tab.lights", false);
             if (li) {
                 s.lights(state);
                 ImGui::EndTabItem();
             }
             const bool st = ImGui::BeginTabItem("Stats");
-            s.remember("tab.stats");
+            s.remember("tab.stats", false);
             if (st) {
                 s.stats(renderer, stats, frame_ms);
                 ImGui::EndTabItem();

@@ -1,0 +1,330 @@
+// The panel driven headlessly through ImGui's input (synthetic mouse and keyboard on an offscreen
+// context), checked by what the renderer then does: the frame plan, tiers, feature calls, files.
+#include <tangent/material_library.hpp>
+#include <tangent/panel.hpp>
+#include <tangent/platform.hpp>
+#include <tangent/three_spheres_draw.hpp>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+namespace fs = std::filesystem;
+using namespace tangent;
+
+namespace {
+
+constexpr int kW = 1024, kH = 640;
+
+struct Harness {
+    std::unique_ptr<HeadlessContext> ctx;
+    std::unique_ptr<Renderer> renderer;
+    std::unique_ptr<Panel> panel;
+    ThreeSphereScene scene = make_three_sphere_scene();
+    ThreeSphereDraw draw;
+    PanelState state;
+    FrameDesc frame;
+    FrameStats stats;
+    MaterialLibrary* files = nullptr;
+    std::vector<std::string> errors;
+    bool move_light = false;  // every frame, so light vectors are recomputed, never reused
+
+    explicit Harness(CapabilityMask mask = {}) {
+        auto c = HeadlessContext::create({kW, kH, true});
+        EXPECT_TRUE(c) << c.error();
+        if (!c) {
+            return;
+        }
+        ctx = std::move(c).value();
+        const Capabilities caps = probe_capabilities();
+        enable_gl_debug_output(caps);
+        RendererDesc d;
+        d.mask = mask;
+        auto r = Renderer::create(caps, d);
+        EXPECT_TRUE(r) << r.error();
+        renderer = std::move(r).value();
+        ThreeSphereDrawDesc dd;
+        dd.segments = 32;
+        dd.texture_width = 128;
+        draw = add_three_spheres(*renderer, scene, dd);
+        auto p = Panel::create({});
+        EXPECT_TRUE(p) << p.error();
+        panel = std::move(p).value();
+        // ImGui lays a new window out over its first frames (tab bars a frame later).
+        step();
+        step();
+    }
+
+    // One frame: render with the panel's toggles, then the panel with `input`.
+    void step(const PanelInput& input = {}) {
+        if (move_light) {
+            draw.lights[0].position.x += 0.01;
+        }
+        frame = three_sphere_frame(scene, draw, kW, kH);
+        frame.diffuse = state.diffuse;
+        frame.specular = state.specular;
+        stats = renderer->render(frame);
+        panel->feed(input);
+        panel->frame(*renderer, state, frame, stats, 16.0, files);
+        ctx->finish();
+        for (std::string& e : drain_gl_errors()) {
+            errors.push_back(std::move(e));
+        }
+    }
+    // Moves the pointer over a widget, presses and releases the left button: three frames.
+    bool click(const std::string& id) {
+        step();  // lays the panel out so the widget has a rect
+        const auto rect = panel->widget(id);
+        if (!rect) {
+            ADD_FAILURE() << "no widget '" << id << "'";
+            return false;
+        }
+        click_at(rect->centre());
+        return true;
+    }
+    void click_at(glm::dvec2 at) {
+        PanelInput in;
+        in.mouse = at;
+        step(in);
+        in.buttons[0] = true;
+        step(in);
+        in.buttons[0] = false;
+        step(in);
+    }
+    void type(const std::string& text) {
+        PanelInput in;
+        in.mouse = {-1, -1};
+        in.text = text;
+        step(in);
+        in.text.clear();
+        in.enter = true;
+        step(in);
+        in.enter = false;
+        step(in);
+    }
+};
+
+CapabilityMask dot3_mask() {
+    CapabilityMask m;
+    m.technique = Tier::Dot3;
+    return m;
+}
+
+fs::path scratch(const std::string& name) {
+    const fs::path d =
+        fs::temp_directory_path() / ("tangent-panel-" + name + "-" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+}  // namespace
+
+TEST(PanelGLTest, DrawsEverySectionWithoutGlErrors) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    for (const char* tab : {"tab.capabilities", "tab.lights", "tab.stats", "tab.materials"}) {
+        ASSERT_TRUE(h.click(tab));
+    }
+    h.step();
+    for (const char* id : {"pass.diffuse", "pass.specular", "material.pick", "material.force",
+                           "material.exponent", "material.diffuse", "material.normal_scale"}) {
+        EXPECT_TRUE(h.panel->widget(id)) << id;
+    }
+    EXPECT_TRUE(h.errors.empty()) << h.errors.front();
+    // The panel draws over the frame: its pixels are not the clear colour.
+    const Image8 img = h.ctx->read_pixels();
+    const auto r = *h.panel->widget("pass.specular");
+    const std::uint8_t* p = img.at(int(r.min.x) + 3, int(r.centre().y));
+    const int clear = 3 * 20 + 26;  // FrameDesc's clear colour (0.08, 0.08, 0.1)
+    EXPECT_GT(std::abs(int(p[0]) + p[1] + p[2] - clear), 60)
+        << "no panel drawn at the specular checkbox";
+}
+
+TEST(PanelGLTest, SpecularToggleRemovesTheSpecularPassesFromTheNextFrame) {
+    Harness h(dot3_mask());
+    ASSERT_TRUE(h.panel);
+    h.move_light = true;
+    h.step();
+    const int with_specular = h.stats.item_passes[2];
+    EXPECT_GT(h.stats.half_vectors_updated, 0u);
+    ASSERT_TRUE(h.click("pass.specular"));
+    EXPECT_FALSE(h.state.specular);
+    h.step();
+    EXPECT_FALSE(h.frame.specular);
+    EXPECT_LT(h.stats.item_passes[2], with_specular);
+    EXPECT_EQ(h.stats.item_passes[1], h.stats.item_passes[2])
+        << "bump_specular now draws like bump";
+    EXPECT_GT(h.stats.vertices_updated, 0u);
+    EXPECT_EQ(h.stats.half_vectors_updated, 0u) << "H computed for a pass that is not drawn";
+    ASSERT_TRUE(h.click("pass.specular"));
+    h.step();
+    EXPECT_EQ(h.stats.item_passes[2], with_specular);
+}
+
+TEST(PanelGLTest, RemovingDot3MovesDot3MaterialsToTheirFallback) {
+    Harness h(dot3_mask());
+    ASSERT_TRUE(h.panel);
+    for (auto m : h.draw.materials) {
+        ASSERT_EQ(h.renderer->material_tier(m)->tier, Tier::Dot3);
+    }
+    ASSERT_TRUE(h.click("tab.capabilities"));
+    ASSERT_TRUE(h.click("cap.texture_env_dot3"));
+    const auto& d = h.renderer->mask().disabled_extensions;
+    EXPECT_NE(std::find(d.begin(), d.end(), "GL_ARB_texture_env_dot3"), d.end());
+    for (auto m : h.draw.materials) {
+        EXPECT_EQ(h.renderer->material_tier(m)->tier, Tier::Gouraud);
+        EXPECT_NE(h.renderer->material_tier(m)->reason.find("GL_ARB_texture_env_dot3"),
+                  std::string::npos)
+            << h.renderer->material_tier(m)->reason;
+    }
+    const auto before = h.renderer->last_stats().feature_calls.of(Feature::TextureEnvDot3);
+    for (int i = 0; i < 3; ++i) {
+        h.step();
+    }
+    EXPECT_EQ(h.renderer->last_stats().feature_calls.of(Feature::TextureEnvDot3), before)
+        << "dot3 called after the panel removed it";
+    EXPECT_EQ(h.stats.passes_per_tier[1], 0);
+    // Unticking brings dot3 back.
+    ASSERT_TRUE(h.click("cap.texture_env_dot3"));
+    EXPECT_EQ(h.renderer->material_tier(h.draw.materials[2])->tier, Tier::Dot3);
+    EXPECT_TRUE(h.errors.empty()) << h.errors.front();
+}
+
+TEST(PanelGLTest, TextureUnitAndVersionCapsApplyLive) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    ASSERT_TRUE(h.click("tab.capabilities"));
+    // The slider at its left edge is "no cap"; dragging to the right caps the units.
+    h.step();
+    const auto units = *h.panel->widget("cap.units");
+    PanelInput in;
+    in.mouse = {units.min.x + 2, units.centre().y};
+    h.step(in);
+    in.buttons[0] = true;
+    h.step(in);
+    in.mouse.x = units.min.x + (units.max.x - units.min.x) * 0.25;
+    h.step(in);
+    in.buttons[0] = false;
+    h.step(in);
+    ASSERT_TRUE(h.renderer->mask().max_texture_units.has_value());
+    EXPECT_EQ(h.renderer->active().max_texture_units, *h.renderer->mask().max_texture_units);
+}
+
+TEST(PanelGLTest, ClickingASphereSelectsItsMaterial) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    h.step();
+    // The right sphere's centre on screen.
+    const glm::dvec4 c = h.frame.camera.projection * h.frame.camera.view *
+                         glm::dvec4(h.scene.spheres[2].centre, 1.0);
+    const glm::dvec2 at((c.x / c.w * 0.5 + 0.5) * kW, (0.5 - c.y / c.w * 0.5) * kH);
+    h.click_at(at);
+    EXPECT_EQ(h.state.selected, 2u);
+    // A drag does not pick, and it reports the motion for the camera.
+    PanelInput in;
+    in.mouse = at;
+    h.state.selected = 0;
+    h.step(in);
+    in.buttons[0] = true;
+    h.step(in);
+    in.mouse.x -= 40.0;
+    h.step(in);
+    EXPECT_DOUBLE_EQ(h.panel->view_input().drag.x, -40.0);
+    in.buttons[0] = false;
+    h.step(in);
+    EXPECT_EQ(h.state.selected, 0u);
+    EXPECT_FALSE(h.panel->view_input().clicked);
+}
+
+TEST(PanelGLTest, MaterialEditsReachTheRenderer) {
+    Harness h(dot3_mask());
+    ASSERT_TRUE(h.panel);
+    h.state.selected = 2;
+    ASSERT_TRUE(h.click("material.specular_pass"));
+    const MaterialDesc* m = h.renderer->material(h.draw.materials[2]);
+    EXPECT_FALSE(m->specular_enabled);
+    h.step();
+    EXPECT_EQ(h.stats.item_passes[2], h.stats.item_passes[1]);
+
+    // Force the tier through the combo: open it, pick "gouraud".
+    ASSERT_TRUE(h.click("material.force"));
+    h.step();
+    PanelInput in;
+    const auto combo = *h.panel->widget("material.force");
+    // The popup lists auto, gouraud, dot3, perpixel below the combo, one line each.
+    const double line = combo.max.y - combo.min.y;
+    in.mouse = {combo.min.x + 20, combo.max.y + line * 1.5 + 4};
+    h.step(in);
+    in.buttons[0] = true;
+    h.step(in);
+    in.buttons[0] = false;
+    h.step(in);
+    EXPECT_EQ(h.renderer->material_forced_tier(h.draw.materials[2]), Tier::Gouraud);
+    EXPECT_EQ(h.renderer->material_tier(h.draw.materials[2])->tier, Tier::Gouraud);
+}
+
+TEST(PanelGLTest, ABadTexturePathIsReportedAndChangesNothing) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    h.state.selected = 1;
+    const auto before = h.renderer->material(h.draw.materials[1])->normal_map;
+    ASSERT_TRUE(h.click("material.normal_map.path"));
+    h.type("/nonexistent/normal.png");
+    const auto log = h.panel->take_log();
+    bool said = false;
+    for (const std::string& l : log) {
+        said = said || (l.find("/nonexistent/normal.png") != std::string::npos &&
+                        l.find("unchanged") != std::string::npos);
+    }
+    EXPECT_TRUE(said) << (log.empty() ? std::string("(no log)") : log.back());
+    EXPECT_EQ(h.renderer->material(h.draw.materials[1])->normal_map, before);
+}
+
+TEST(PanelGLTest, SaveWritesTheFileAndEditsOnDiskReloadWithinASecond) {
+    const fs::path dir = scratch("reload");
+    Harness h(dot3_mask());
+    ASSERT_TRUE(h.panel);
+    MaterialLibrary lib;
+    lib.bind_all(*h.renderer, dir);
+    h.files = &lib;
+    h.state.selected = 2;
+    const fs::path file = dir / "bump_specular.json";
+    EXPECT_FALSE(fs::exists(file));
+    ASSERT_TRUE(h.click("material.save"));
+    ASSERT_TRUE(fs::exists(file));
+    auto saved = read_material_file(file.string());
+    ASSERT_TRUE(saved) << saved.error();
+    EXPECT_FLOAT_EQ(*saved->shininess, 32.0f);
+
+    // A valid edit on disk is applied within a second.
+    { std::ofstream(file, std::ios::trunc) << R"({"shininess": 8, "specular": [0, 0.5, 0]})"; }
+    fs::last_write_time(file, fs::last_write_time(file) + std::chrono::seconds(1));
+    const auto t0 = std::chrono::steady_clock::now();
+    double waited = 0.0;
+    while (h.renderer->material(h.draw.materials[2])->shininess != 8.0f && waited < 3.0) {
+        h.step();
+        waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    EXPECT_EQ(h.renderer->material(h.draw.materials[2])->shininess, 8.0f);
+    EXPECT_EQ(h.renderer->material(h.draw.materials[2])->specular, glm::vec3(0, 0.5f, 0));
+    EXPECT_LT(waited, 1.0) << "reload took " << waited << " s";
+
+    // Garbage: the previous material stays and the panel shows file:line:column.
+    { std::ofstream(file, std::ios::trunc) << "{\n  \"shininess\": 64,\n  \"specular\": [1, 1\n"; }
+    fs::last_write_time(file, fs::last_write_time(file) + std::chrono::seconds(2));
+    const auto t1 = std::chrono::steady_clock::now();
+    while (h.panel->shown_error().empty() &&
+           std::chrono::steady_clock::now() - t1 < std::chrono::seconds(3)) {
+        h.step();
+    }
+    EXPECT_EQ(h.panel->shown_error().rfind(file.string() + ":4:1: ", 0), 0u)
+        << h.panel->shown_error();
+    EXPECT_EQ(h.renderer->material(h.draw.materials[2])->shininess, 8.0f);
+    EXPECT_TRUE(h.panel->widget("material.error")) << "error not drawn";
+    EXPECT_TRUE(h.errors.empty()) << h.errors.front();
+    fs::remove_all(dir);
+}
