@@ -34,6 +34,7 @@ const char* usage() {
            "  --panel                 draw the ImGui panel headless too (windowed: on; F1 hides "
            "it)\n"
            "  --no-panel              no panel in a window either\n"
+           "  --select NAME           the material the panel opens on (default: the first)\n"
            "  --materials DIR         material files (JSON) to load, watch and save (default:\n"
            "                          SCENE_DIR/materials for --scene, else assets/materials)\n"
            "  --help                  this text\n"
@@ -88,7 +89,7 @@ tangent::Result<Options> parse_options(const std::vector<std::string>& args) {
         if (flag != "--frames" && flag != "--size" && flag != "--scene" && flag != "--technique" &&
             flag != "--disable-ext" && flag != "--max-gl-version" &&
             flag != "--max-texture-units" && flag != "--screenshot" && flag != "--report" &&
-            flag != "--materials") {
+            flag != "--materials" && flag != "--select") {
             return tangent::Error{"unknown flag '" + args[i] + "' (see --help)"};
         }
         auto v = value();
@@ -152,6 +153,8 @@ tangent::Result<Options> parse_options(const std::vector<std::string>& args) {
                 return tangent::Error{"--report: empty path"};
             }
             o.report = s;
+        } else if (flag == "--select") {
+            o.select = s;
         } else if (flag == "--materials") {
             if (s.empty()) {
                 return tangent::Error{"--materials: empty path"};

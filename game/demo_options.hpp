@@ -23,6 +23,7 @@ struct Options {
     std::string report;         // --report PATH.json
     std::optional<bool> panel;  // --panel / --no-panel; default: on in a window, off headless
     std::string materials;      // --materials DIR; empty = beside the scene / assets/materials
+    std::string select;         // --select NAME: the material the panel opens on
     bool help = false;
 };
 

@@ -21,10 +21,29 @@ TEST(DemoOptionsTest, DefaultsMatchTheContract) {
 }
 
 TEST(DemoOptionsTest, EveryFlagParses) {
-    auto o = parse({"--headless", "--frames", "7", "--size=640x360", "--scene", "a/b.glb",
-                    "--technique", "dot3", "--disable-ext", "GL_ARB_texture_env_dot3,GL_EXT_x",
-                    "--max-gl-version", "1.3", "--max-texture-units=2", "--no-diffuse",
-                    "--no-specular", "--screenshot", "s.png", "--report", "r.json"});
+    auto o = parse({"--headless",
+                    "--frames",
+                    "7",
+                    "--size=640x360",
+                    "--scene",
+                    "a/b.glb",
+                    "--technique",
+                    "dot3",
+                    "--disable-ext",
+                    "GL_ARB_texture_env_dot3,GL_EXT_x",
+                    "--max-gl-version",
+                    "1.3",
+                    "--max-texture-units=2",
+                    "--no-diffuse",
+                    "--no-specular",
+                    "--screenshot",
+                    "s.png",
+                    "--report",
+                    "r.json",
+                    "--panel",
+                    "--materials",
+                    "m/dir",
+                    "--select=bump"});
     ASSERT_TRUE(o) << o.error();
     EXPECT_TRUE(o->headless);
     EXPECT_EQ(o->frames, 7);
@@ -39,6 +58,15 @@ TEST(DemoOptionsTest, EveryFlagParses) {
     EXPECT_FALSE(o->specular);
     EXPECT_EQ(o->screenshot, "s.png");
     EXPECT_EQ(o->report, "r.json");
+    EXPECT_EQ(o->panel, true);
+    EXPECT_EQ(o->materials, "m/dir");
+    EXPECT_EQ(o->select, "bump");
+    auto off = parse({"--no-panel"});
+    ASSERT_TRUE(off);
+    EXPECT_EQ(off->panel, false);
+    EXPECT_FALSE(parse({})->panel.has_value());
+    EXPECT_FALSE(parse({"--materials", ""}));
+    EXPECT_FALSE(parse({"--panel=yes"}));
 }
 
 TEST(DemoOptionsTest, BadFlagsNameTheFlag) {
