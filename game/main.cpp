@@ -271,6 +271,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
 
     const int frames = opt.frames.value_or(headless ? 120 : 0);  // 0: until the window closes
     std::vector<double> frame_ms;
+    std::vector<double> panel_ms;  // CPU time of the panel (widgets, file polling, draw calls)
     tangent::FrameStats stats;
     std::vector<tangent::MaterialHandle> last_items;
     std::vector<std::string> gl_errors;
@@ -340,8 +341,12 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
                     }
                 }
             }
+            const auto panel_start = std::chrono::steady_clock::now();
             panel->frame(renderer, ui, frame, stats, frame_ms.empty() ? 0.0 : frame_ms.back(),
                          &library);
+            panel_ms.push_back(std::chrono::duration<double, std::milli>(
+                                   std::chrono::steady_clock::now() - panel_start)
+                                   .count());
             if (ui.lights_edited) {
                 content.set_lights(ui.lights);
             }
@@ -424,6 +429,10 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
         r["size"] = {{"width", opt.width}, {"height", opt.height}};
         r["headless"] = headless;
         r["panel"] = panel != nullptr;
+        if (panel) {
+            r["panel_ms"] = {{"median", percentile(panel_ms, 0.5)},
+                             {"p95", percentile(panel_ms, 0.95)}};
+        }
         nlohmann::json files = nlohmann::json::array();
         for (std::size_t i = 0; i < library.watcher().size(); ++i) {
             const tangent::MaterialBinding& b = library.watcher().at(i);
