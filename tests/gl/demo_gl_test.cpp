@@ -168,3 +168,46 @@ TEST(DemoGLTest, UnwritableScreenshotIsAnErrorNamingThePath) {
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_NE(r.output.find("/nonexistent-dir/x.png"), std::string::npos) << r.output;
 }
+
+// The panel draws through ImGui's OpenGL2 backend (GL 1.1 calls only), so it runs on every tier:
+// on Mesa's emulated GL 1.2 without dot3 and under our own GL 1.1 mask, with no GL error.
+TEST(DemoGLTest, ThePanelRunsOnTheOldestDrivers) {
+    struct Row {
+        std::string env;
+        std::string flags;
+        std::string tier;
+    };
+    const Row rows[] = {
+        {"MESA_GL_VERSION_OVERRIDE=1.2 MESA_EXTENSION_OVERRIDE=-GL_ARB_texture_env_dot3", "",
+         "gouraud"},
+        // A version cap alone keeps what the driver still lists (README, masks), so a GL 1.1
+        // driver also loses the ARB names.
+        {"",
+         " --max-gl-version 1.1 --disable-ext GL_ARB_multitexture,GL_ARB_texture_cube_map,"
+         "GL_ARB_texture_env_combine,GL_ARB_texture_env_dot3,GL_ARB_shader_objects",
+         "gouraud"},
+        {"", " --disable-ext GL_ARB_shader_objects --max-texture-units 2", "dot3"},
+    };
+    for (const Row& row : rows) {
+        const fs::path json = scratch("old-driver.json"), png = scratch("old-driver.png");
+        const auto r = testutil::run(kClean + row.env,
+                                     testutil::bin("tangent-demo") +
+                                         " --headless --panel --frames 4 --size 640x360 --report " +
+                                         json.string() + " --screenshot " + png.string() +
+                                         row.flags);
+        ASSERT_EQ(r.exit_code, 0) << row.env << row.flags << "\n" << r.output;
+        std::ifstream in(json);
+        const auto j = nlohmann::json::parse(in);
+        EXPECT_TRUE(j["panel"].get<bool>());
+        EXPECT_TRUE(j["gl_errors"].empty()) << row.env << row.flags << j["gl_errors"].dump();
+        for (const auto& m : j["materials"]) {
+            EXPECT_EQ(m["technique"], row.tier) << row.env << row.flags;
+        }
+        // The panel's title bar is drawn (it is not the clear colour).
+        auto img = tangent::load_image8(png.string());
+        ASSERT_TRUE(img) << img.error();
+        const std::uint8_t* p = img->at(100, 18);
+        EXPECT_GT(std::abs(int(p[0]) + p[1] + p[2] - (3 * 20 + 26)), 60)
+            << row.env << row.flags << ": no panel";
+    }
+}
