@@ -1,21 +1,15 @@
-// libFuzzer target: the glTF importer on arbitrary bytes (as .gltf when they start like JSON, else
-// as .glb). Any outcome is fine but a crash, a sanitizer report or a hang.
+// libFuzzer target: the glTF importer on arbitrary bytes, straight from memory
+// (load_gltf_from_memory: .glb when they start with "glTF", else JSON). Any outcome is fine but a
+// crash, a sanitizer report or a hang. External URIs resolve against a directory that does not
+// exist, so no input reads the file system.
 #include <tangent/gltf.hpp>
 
-#include <unistd.h>
 #include <cstdint>
-#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    const bool json = size > 0 && (data[0] == '{' || data[0] == ' ' || data[0] == '\n');
-    const std::string path =
-        "/tmp/tangent-fuzz-" + std::to_string(getpid()) + (json ? ".gltf" : ".glb");
-    if (FILE* f = std::fopen(path.c_str(), "wb")) {
-        std::fwrite(data, 1, size, f);
-        std::fclose(f);
-    }
-    auto r = tangent::load_gltf(path);
+    auto r = tangent::load_gltf_from_memory({data, size}, "fuzz.gltf", "/nonexistent-tangent-fuzz");
     if (r) {
         // Exercise what a loaded scene feeds: prepared meshes are walked by every consumer.
         std::size_t n = 0;
@@ -23,7 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             n += p.mesh->mesh.vertex_count();
         }
         (void)n;
+    } else if (r.error().rfind("fuzz.gltf: ", 0) != 0) {
+        std::abort();  // every error names its input
     }
-    std::remove(path.c_str());
     return 0;
 }

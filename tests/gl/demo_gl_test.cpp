@@ -190,11 +190,10 @@ TEST(DemoGLTest, ThePanelRunsOnTheOldestDrivers) {
     };
     for (const Row& row : rows) {
         const fs::path json = scratch("old-driver.json"), png = scratch("old-driver.png");
-        const auto r = testutil::run(kClean + row.env,
-                                     testutil::bin("tangent-demo") +
-                                         " --headless --panel --frames 4 --size 640x360 --report " +
-                                         json.string() + " --screenshot " + png.string() +
-                                         row.flags);
+        const auto r = testutil::run(
+            kClean + row.env, testutil::bin("tangent-demo") +
+                                  " --headless --panel --frames 4 --size 640x360 --report " +
+                                  json.string() + " --screenshot " + png.string() + row.flags);
         ASSERT_EQ(r.exit_code, 0) << row.env << row.flags << "\n" << r.output;
         std::ifstream in(json);
         const auto j = nlohmann::json::parse(in);

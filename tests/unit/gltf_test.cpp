@@ -3,7 +3,10 @@
 #include <tangent/gltf.hpp>
 
 #include <gtest/gtest.h>
+
 #include <tiny_gltf.h>
+#include <fstream>
+#include <iterator>
 
 #include <cmath>
 #include <limits>
@@ -251,4 +254,32 @@ TEST(GltfTest, SpecularExtensionsAndMetalnessMapToBlinnPhong) {
     EXPECT_NEAR(metal.specular.x, 0.8f, 1e-6f);  // tinted by the base colour
     EXPECT_FLOAT_EQ(metal.shininess, 10000.0f);  // roughness 0: the clamp
     fs::remove_all(d);
+}
+
+TEST(GltfTest, LoadingFromMemoryMatchesLoadingTheFile) {
+    const std::string dir = std::string(TANGENT_SOURCE_DIR) + "/assets/scenes/mirrored_quads";
+    std::ifstream in(dir + "/scene.gltf", std::ios::binary);
+    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                          std::istreambuf_iterator<char>());
+    ASSERT_FALSE(bytes.empty());
+    auto file = tangent::load_gltf(dir + "/scene.gltf");
+    auto mem = tangent::load_gltf_from_memory(bytes, "pack:scene.gltf", dir);
+    ASSERT_TRUE(file) << file.error();
+    ASSERT_TRUE(mem) << mem.error();
+    EXPECT_EQ(mem->path, "pack:scene.gltf");
+    ASSERT_EQ(mem->nodes.size(), file->nodes.size());
+    ASSERT_EQ(mem->primitives.size(), file->primitives.size());
+    for (std::size_t i = 0; i < mem->primitives.size(); ++i) {
+        EXPECT_EQ(mem->primitives[i].mesh->mesh.positions,
+                  file->primitives[i].mesh->mesh.positions);
+        EXPECT_EQ(mem->primitives[i].mesh->mesh.indices, file->primitives[i].mesh->mesh.indices);
+    }
+    ASSERT_EQ(mem->materials.size(), file->materials.size());
+    ASSERT_TRUE(mem->materials[0].normal_map);  // the external PNG resolved against base_dir
+    EXPECT_EQ(mem->materials[0].normal_map->pixels, file->materials[0].normal_map->pixels);
+
+    const std::vector<std::uint8_t> junk = {'g', 'l', 'T', 'F', 2, 0};
+    auto bad = tangent::load_gltf_from_memory(junk, "pack:broken.glb");
+    ASSERT_FALSE(bad);
+    EXPECT_EQ(bad.error().rfind("pack:broken.glb: ", 0), 0u) << bad.error();
 }

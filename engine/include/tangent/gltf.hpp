@@ -19,6 +19,7 @@
 #include <tangent/scene.hpp>
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,11 @@ struct GltfScene {
 };
 
 Result<GltfScene> load_gltf(const std::string& path);
+// The same from bytes in memory (an asset pack, a download): a .glb when they start with "glTF",
+// else glTF JSON. `name` names the input in errors; external buffers and images resolve against
+// `base_dir`.
+Result<GltfScene> load_gltf_from_memory(std::span<const std::uint8_t> bytes,
+                                        const std::string& name, const std::string& base_dir = ".");
 
 struct GltfInstance {
     std::vector<NodeHandle> nodes;  // per GltfScene::nodes

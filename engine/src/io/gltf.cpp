@@ -395,6 +395,11 @@ std::shared_ptr<const Image8> texture_image(const tinygltf::Model& m, int textur
 
 }  // namespace
 
+namespace {
+Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool ok,
+                          const std::string& err, const std::string& warn);
+}  // namespace
+
 Result<GltfScene> load_gltf(const std::string& path) {
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(load_image_with_oiio, nullptr);
@@ -404,6 +409,32 @@ Result<GltfScene> load_gltf(const std::string& path) {
                                           path.substr(path.size() - 4) == ".GLB");
     const bool ok = glb ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
                         : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+    return convert(path, model, ok, err, warn);
+}
+
+Result<GltfScene> load_gltf_from_memory(std::span<const std::uint8_t> bytes,
+                                        const std::string& name, const std::string& base_dir) {
+    if (bytes.size() > std::size_t(UINT32_MAX)) {
+        return Error{name + ": larger than 4 GiB"};
+    }
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(load_image_with_oiio, nullptr);
+    tinygltf::Model model;
+    std::string err, warn;
+    // A .glb starts with the magic "glTF"; anything else is read as JSON.
+    const bool glb = bytes.size() >= 4 && bytes[0] == 'g' && bytes[1] == 'l' && bytes[2] == 'T' &&
+                     bytes[3] == 'F';
+    const bool ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+                                                      unsigned(bytes.size()), base_dir)
+                        : loader.LoadASCIIFromString(&model, &err, &warn,
+                                                     reinterpret_cast<const char*>(bytes.data()),
+                                                     unsigned(bytes.size()), base_dir);
+    return convert(name, model, ok, err, warn);
+}
+
+namespace {
+Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool ok,
+                          const std::string& err, const std::string& warn) {
     if (!ok) {
         std::string e = err.empty() ? warn : err;
         while (!e.empty() && (e.back() == '\n' || e.back() == ' ')) {
@@ -619,6 +650,7 @@ Result<GltfScene> load_gltf(const std::string& path) {
     }
     return out;
 }
+}  // namespace
 
 namespace {
 
