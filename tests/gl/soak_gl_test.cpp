@@ -36,8 +36,8 @@ std::size_t resident_bytes() {
 // RSS after glibc has handed its free pages back (malloc_trim): memory the process holds, not the
 // allocator's cache. Workaround `glibc-heap-fragmentation`: in about 2 of 5 runs the free-but-kept
 // heap (mallinfo2().fordblks) grows ~0.2 MiB per 1,000 frames while the heap in use stays flat, so
-// untrimmed RSS drifts +1.5% over 20,000 frames; which runs do depends on thread timing (llvmpipe's
-// rasterizer threads free into the same arenas). Both figures are printed.
+// untrimmed RSS drifts +1.5% over 20,000 frames; which runs do varies from run to run with the same
+// inputs (thread timing is the likely cause, not verified). Both figures are printed.
 std::size_t trimmed_resident_bytes() {
     malloc_trim(0);
     return resident_bytes();
