@@ -283,7 +283,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     double angle = 0.0;
     auto previous = std::chrono::steady_clock::now();
     for (int f = 0; frames == 0 || f < frames; ++f) {
-        if (window && window->should_close()) {
+        if (window && (window->should_close() || ui.quit)) {
             break;
         }
         const auto start = std::chrono::steady_clock::now();
@@ -429,6 +429,9 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
         r["size"] = {{"width", opt.width}, {"height", opt.height}};
         r["headless"] = headless;
         r["panel"] = panel != nullptr;
+        const glm::dvec3 eye = orbit.eye();
+        r["camera"] = {
+            {"orbited", orbiting}, {"eye", {eye.x, eye.y, eye.z}}, {"distance", orbit.distance}};
         if (panel) {
             r["panel_ms"] = {{"median", percentile(panel_ms, 0.5)},
                              {"p95", percentile(panel_ms, 0.95)}};

@@ -89,3 +89,38 @@ TEST(WindowGLTest, TheWindowedDemoDrawsThePanelBesideTheScene) {
         std::remove((base + flag + ".png").c_str());
     }
 }
+
+// Real X input (xdotool through Xvfb) into the windowed demo: GLFW's callbacks feed ImGui's GLFW
+// backend, the panel hands view drags and the wheel to the orbit camera, Escape quits.
+TEST(WindowGLTest, DragWheelAndEscapeReachTheOrbitCamera) {
+    const std::string report = "/tmp/tangent-window-input-" + std::to_string(getpid()) + ".json";
+    // The view beside the panel starts at x = 400 at this size; input goes well right of it.
+    const std::string script =
+        "sh -c '" + testutil::bin("tangent-demo") + " --size 800x450 --frames 20000 --report " +
+        report +
+        " & pid=$!; "
+        "wid=$(timeout 20 xdotool search --sync --name \"Tangent\" | head -n 1); "
+        "sleep 1; "
+        "xdotool mousemove --window $wid 650 200; sleep 0.3; "
+        "xdotool mousedown 1; sleep 0.3; "
+        "xdotool mousemove_relative -- 60 0; sleep 0.3; "
+        "xdotool mousemove_relative -- 60 20; sleep 0.3; "
+        "xdotool mouseup 1; sleep 0.3; "
+        "xdotool click 4; sleep 0.2; xdotool click 4; sleep 0.3; "
+        "xdotool key --window $wid Escape; "
+        "wait $pid'";
+    const auto r = testutil::run("-u TANGENT_TECHNIQUE", script, true);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(report);
+    ASSERT_TRUE(in) << "no report: the demo did not end through Escape\n" << r.output;
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_TRUE(j["camera"]["orbited"].get<bool>()) << j["camera"].dump();
+    // The built-in camera sits at (0, 0, 9) looking at the origin: a rightward drag turns the
+    // eye off the +Z axis, two wheel steps bring it to 9 * 0.81.
+    const auto eye = j["camera"]["eye"];
+    EXPECT_GT(std::abs(eye[0].get<double>()), 0.5) << eye.dump();
+    EXPECT_NEAR(j["camera"]["distance"].get<double>(), 9.0 * 0.9 * 0.9, 1e-6) << j["camera"].dump();
+    EXPECT_LT(j["frames"].get<int>(), 20000) << "Escape did not end the run";
+    EXPECT_TRUE(j["gl_errors"].empty());
+    std::remove(report.c_str());
+}

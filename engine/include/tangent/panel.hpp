@@ -40,6 +40,7 @@ struct PanelState {
     std::vector<PanelLight> lights;
     bool lights_edited = false;  // set by the panel when it changed `lights`
     std::size_t selected = 0;    // index of the material being edited (Renderer::material_at)
+    bool quit = false;           // set when Escape is pressed in the window outside a text field
 };
 
 // Input for a host without the GLFW backend, in framebuffer pixels (top-left origin).

@@ -233,6 +233,9 @@ void Panel::frame(Renderer& renderer, PanelState& state, const FrameDesc& drawn,
     if (s.window && ImGui::IsKeyPressed(GLFW_KEY_F1, false)) {
         state.visible = !state.visible;
     }
+    if (s.window && !io.WantCaptureKeyboard && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
+        state.quit = true;
+    }
     if (s.view.clicked) {
         const auto hit = pick_item(
             drawn, [&](MeshHandle h) { return renderer.mesh(h); },
