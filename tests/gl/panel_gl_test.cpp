@@ -194,6 +194,29 @@ TEST(PanelGLTest, RemovingDot3MovesDot3MaterialsToTheirFallback) {
     EXPECT_TRUE(h.errors.empty()) << h.errors.front();
 }
 
+TEST(PanelGLTest, PresetsEmulateOldDriversInOneClick) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    ASSERT_TRUE(h.click("tab.capabilities"));
+    ASSERT_TRUE(h.click("cap.preset.gl11"));
+    EXPECT_EQ(h.renderer->active().gl_version, (GlVersion{1, 1}));
+    for (std::size_t i = 0; i < kFeatureCount; ++i) {
+        EXPECT_FALSE(h.renderer->active().has(Feature(i))) << feature_name(Feature(i));
+    }
+    for (auto m : h.draw.materials) {
+        EXPECT_EQ(h.renderer->material_tier(m)->tier, Tier::Gouraud);
+    }
+    ASSERT_TRUE(h.click("cap.preset.gl13"));
+    EXPECT_EQ(h.renderer->material_tier(h.draw.materials[2])->tier, Tier::Dot3);
+    ASSERT_TRUE(h.click("cap.preset.units2"));
+    EXPECT_EQ(h.renderer->active().max_texture_units, 2);
+    EXPECT_EQ(h.renderer->material_tier(h.draw.materials[2])->tier, Tier::Dot3);
+    ASSERT_TRUE(h.click("cap.reset"));
+    EXPECT_EQ(h.renderer->material_tier(h.draw.materials[2])->tier, Tier::PerPixel);
+    h.step();
+    EXPECT_TRUE(h.errors.empty()) << h.errors.front();
+}
+
 TEST(PanelGLTest, TextureUnitAndVersionCapsApplyLive) {
     Harness h;
     ASSERT_TRUE(h.panel);

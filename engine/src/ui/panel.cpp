@@ -546,6 +546,39 @@ void Panel::Impl::capabilities(Renderer& r) {
         mask = {};
     }
     remember("cap.reset");
+    // One click to an old driver, as the fallback matrix has them (a version cap alone keeps what
+    // the driver still lists, so the presets also remove the ARB names).
+    ImGui::SameLine();
+    ImGui::TextUnformatted("Emulate:");
+    struct Preset {
+        const char* label;
+        const char* id;
+        CapabilityMask mask;
+    };
+    auto no_arb = [] {
+        std::vector<std::string> all;
+        for (std::size_t i = 0; i < kFeatureCount; ++i) {
+            all.emplace_back(feature_extensions(Feature(i)).front());
+        }
+        return all;
+    };
+    const Preset presets[] = {
+        {"GL 1.1", "cap.preset.gl11", {no_arb(), GlVersion{1, 1}, std::nullopt, std::nullopt}},
+        {"1.3, no GLSL",
+         "cap.preset.gl13",
+         {{"GL_ARB_shader_objects"}, GlVersion{1, 3}, std::nullopt, std::nullopt}},
+        {"2 units",
+         "cap.preset.units2",
+         {{"GL_ARB_shader_objects"}, std::nullopt, 2, std::nullopt}},
+    };
+    for (const Preset& p : presets) {
+        ImGui::SameLine();
+        if (ImGui::SmallButton(p.label)) {
+            mask = p.mask;
+            changed = true;
+        }
+        remember(p.id);
+    }
     if (changed) {
         r.set_mask(mask);
         say("mask: " + mask_text(mask) + " (every material re-picked)");
