@@ -326,20 +326,6 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
         if (panel) {
             if (ui.animate_lights) {
                 ui.lights = content.panel_lights();
-                if (!opt.select.empty()) {
-                    bool found = false;
-                    for (std::size_t i = 0; i < renderer.material_count(); ++i) {
-                        if (renderer.material(renderer.material_at(i))->name == opt.select) {
-                            ui.selected = i;
-                            found = true;
-                        }
-                    }
-                    if (!found) {
-                        std::cerr << "tangent-demo: --select: no material named '" << opt.select
-                                  << "'\n";
-                        return 2;
-                    }
-                }
             }
             const auto panel_start = std::chrono::steady_clock::now();
             panel->frame(renderer, ui, frame, stats, frame_ms.empty() ? 0.0 : frame_ms.back(),
