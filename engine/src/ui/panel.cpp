@@ -4,8 +4,6 @@
 
 #include "gl/imgui_gl.hpp"
 
-#include <GLFW/glfw3.h>
-#include <backends/imgui_impl_glfw.h>
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
@@ -55,7 +53,7 @@ std::string mask_text(const CapabilityMask& m) {
 
 struct Panel::Impl {
     ImGuiContext* ctx = nullptr;
-    GLFWwindow* window = nullptr;
+    void* window = nullptr;  // the host's GLFWwindow; null when headless
     bool gl_ready = false;
     bool glfw_ready = false;
     PanelDesc desc;
@@ -103,7 +101,7 @@ struct Panel::Impl {
 Result<std::unique_ptr<Panel>> Panel::create(const PanelDesc& desc) {
     auto impl = std::make_unique<Impl>();
     impl->desc = desc;
-    impl->window = static_cast<GLFWwindow*>(desc.glfw_window);
+    impl->window = desc.glfw_window;
     IMGUI_CHECKVERSION();
     ImGuiContext* previous = ImGui::GetCurrentContext();
     impl->ctx = ImGui::CreateContext();
@@ -114,7 +112,7 @@ Result<std::unique_ptr<Panel>> Panel::create(const PanelDesc& desc) {
     ImGui::StyleColorsDark();
     ImGui::GetStyle().WindowRounding = 4.0f;
     if (impl->window) {
-        impl->glfw_ready = ImGui_ImplGlfw_InitForOpenGL(impl->window, true);
+        impl->glfw_ready = detail::imgui_glfw_init(impl->window);
         if (!impl->glfw_ready) {
             ImGui::DestroyContext(impl->ctx);
             ImGui::SetCurrentContext(previous);
@@ -128,7 +126,7 @@ Result<std::unique_ptr<Panel>> Panel::create(const PanelDesc& desc) {
     impl->gl_ready = detail::imgui_gl_init();
     if (!impl->gl_ready) {
         if (impl->glfw_ready) {
-            ImGui_ImplGlfw_Shutdown();
+            detail::imgui_glfw_shutdown();
         }
         ImGui::DestroyContext(impl->ctx);
         ImGui::SetCurrentContext(previous);
@@ -144,7 +142,7 @@ Panel::~Panel() {
     ImGui::SetCurrentContext(impl_->ctx);
     detail::imgui_gl_shutdown();
     if (impl_->glfw_ready) {
-        ImGui_ImplGlfw_Shutdown();
+        detail::imgui_glfw_shutdown();
     }
     ImGui::DestroyContext(impl_->ctx);
 }
@@ -199,7 +197,7 @@ void Panel::frame(Renderer& renderer, PanelState& state, const FrameDesc& drawn,
     detail::imgui_gl_new_frame();
     const auto now = std::chrono::steady_clock::now();
     if (s.window) {
-        ImGui_ImplGlfw_NewFrame();
+        detail::imgui_glfw_new_frame();
     } else {
         io.DisplaySize = ImVec2(float(std::max(drawn.width, 1)), float(std::max(drawn.height, 1)));
         io.DisplayFramebufferScale = ImVec2(1.0f, 1.0f);
@@ -230,10 +228,10 @@ void Panel::frame(Renderer& renderer, PanelState& state, const FrameDesc& drawn,
     ImGui::NewFrame();
     s.rects.clear();
     s.update_view_input(io);
-    if (s.window && ImGui::IsKeyPressed(GLFW_KEY_F1, false)) {
+    if (s.window && ImGui::IsKeyPressed(detail::kGlfwKeyF1, false)) {
         state.visible = !state.visible;
     }
-    if (s.window && !io.WantCaptureKeyboard && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
+    if (s.window && !io.WantCaptureKeyboard && ImGui::IsKeyPressed(detail::kGlfwKeyEscape, false)) {
         state.quit = true;
     }
     if (s.view.clicked) {
