@@ -14,6 +14,7 @@
 #include <map>
 #include <sstream>
 #include <system_error>
+#include <type_traits>
 
 namespace tangent {
 namespace {
@@ -281,36 +282,30 @@ std::string material_file_json(const MaterialFile& f) {
     nlohmann::ordered_json j;
     j["tangent_material"] = kMaterialFileVersion;
     j["name"] = f.name;
-    auto rgb = [](glm::vec3 c) {
-        return nlohmann::ordered_json::array({tidy(c.x), tidy(c.y), tidy(c.z)});
+    // Each present key, colours as [r, g, b], floats in their shortest form.
+    auto put = [&j](const char* key, const auto& value) {
+        if (!value) {
+            return;
+        }
+        using T = std::decay_t<decltype(*value)>;
+        if constexpr (std::is_same_v<T, glm::vec3>) {
+            j[key] =
+                nlohmann::ordered_json::array({tidy(value->x), tidy(value->y), tidy(value->z)});
+        } else if constexpr (std::is_same_v<T, float>) {
+            j[key] = tidy(*value);
+        } else {
+            j[key] = *value;
+        }
     };
-    if (f.diffuse) {
-        j["diffuse"] = rgb(*f.diffuse);
-    }
-    if (f.diffuse_texture) {
-        j["diffuse_texture"] = *f.diffuse_texture;
-    }
-    if (f.specular) {
-        j["specular"] = rgb(*f.specular);
-    }
-    if (f.shininess) {
-        j["shininess"] = tidy(*f.shininess);
-    }
-    if (f.normal_map) {
-        j["normal_map"] = *f.normal_map;
-    }
-    if (f.normal_scale) {
-        j["normal_scale"] = tidy(*f.normal_scale);
-    }
-    if (f.double_sided) {
-        j["double_sided"] = *f.double_sided;
-    }
-    if (f.diffuse_pass) {
-        j["diffuse_pass"] = *f.diffuse_pass;
-    }
-    if (f.specular_pass) {
-        j["specular_pass"] = *f.specular_pass;
-    }
+    put("diffuse", f.diffuse);
+    put("diffuse_texture", f.diffuse_texture);
+    put("specular", f.specular);
+    put("shininess", f.shininess);
+    put("normal_map", f.normal_map);
+    put("normal_scale", f.normal_scale);
+    put("double_sided", f.double_sided);
+    put("diffuse_pass", f.diffuse_pass);
+    put("specular_pass", f.specular_pass);
     if (f.has_technique) {
         j["technique"] = f.technique ? std::string(tier_name(*f.technique)) : "auto";
     }
