@@ -91,8 +91,7 @@ struct Panel::Impl {
     void update_view_input(const ImGuiIO& io);
     void passes(PanelState& state);
     void materials(Renderer& r, PanelState& state, MaterialLibrary* files);
-    void textures(Renderer& r, MaterialHandle h, MaterialDesc& m, MaterialLibrary* files,
-                  bool& changed);
+    void textures(MaterialHandle h, MaterialDesc& m, MaterialLibrary* files, bool& changed);
     void capabilities(Renderer& r);
     void lights(PanelState& state);
     void stats(Renderer& r, const FrameStats& s, double frame_ms);
@@ -374,7 +373,7 @@ void Panel::Impl::materials(Renderer& r, PanelState& state, MaterialLibrary* fil
         ImGui::TextDisabled("dot3 draws m = %.0f as (N.H)^%.0f", double(m.shininess),
                             e.effective());
     }
-    textures(r, h, m, files, changed);
+    textures(h, m, files, changed);
     if (changed) {
         m.shininess = std::max(0.0f, m.shininess);
         (void)r.update_material(h, m);
@@ -417,7 +416,7 @@ void Panel::Impl::materials(Renderer& r, PanelState& state, MaterialLibrary* fil
     }
 }
 
-void Panel::Impl::textures(Renderer& r, MaterialHandle h, MaterialDesc& m, MaterialLibrary* files,
+void Panel::Impl::textures(MaterialHandle h, MaterialDesc& m, MaterialLibrary* files,
                            bool& changed) {
     const MaterialBinding* b = files ? files->binding(h) : nullptr;
     struct Slot {
@@ -474,7 +473,6 @@ void Panel::Impl::textures(Renderer& r, MaterialHandle h, MaterialDesc& m, Mater
         }
         ImGui::PopID();
     }
-    (void)r;
 }
 
 void Panel::Impl::capabilities(Renderer& r) {
