@@ -12,6 +12,8 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 # Debian 12 (tools/test's first step).
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+# libimgui.a holds the GLFW and OpenGL2 backends: whatever links it needs GLFW and libGL after it.
+set_property(TARGET PkgConfig::IMGUI APPEND PROPERTY INTERFACE_LINK_LIBRARIES glfw OpenGL::GL)
 find_package(Threads REQUIRED)
 if(TANGENT_BUILD_TESTS)
     find_package(GTest REQUIRED)

@@ -1,11 +1,34 @@
-# Tangent::engine — the library a game links. Public headers in include/tangent (GLM is the only
-# third-party header they use); everything else stays private.
-add_library(tangent_engine STATIC
+# Tangent's libraries (docs/architecture.md). Each links only what it uses, so a game that wants the
+# renderer alone does not find or link ImGui, GLFW, OpenImageIO or tinygltf:
+#   Tangent::core    pure CPU (GLM): capabilities, masks, tier choice, meshes, frames, kernels, scene
+#   Tangent::gl      core + libepoxy/EGL: probe, headless contexts, the renderer and its tiers
+#   Tangent::io      core + tinygltf + OpenImageIO + nlohmann-json: files in, CPU data out
+#   Tangent::window  gl + GLFW: a window for hosts that do not bring one
+#   Tangent::ui      gl + io + window + Dear ImGui: the live panel
+#   Tangent::scenes  core + gl: the paper's three-sphere scene (sample content, not engine API)
+#   Tangent::engine  the umbrella: all of the above plus the scene assembly (glTF into renderer)
+# Public headers are in include/tangent (GLM is the only third-party header they use); the
+# three-sphere scene's in scenes/include.
+include(GNUInstallDirs)
+
+function(tangent_library name export_name)
+    add_library(${name} STATIC ${ARGN})
+    add_library(Tangent::${export_name} ALIAS ${name})
+    set_target_properties(${name} PROPERTIES EXPORT_NAME ${export_name}
+                                             OUTPUT_NAME tangent_${export_name}
+                                             POSITION_INDEPENDENT_CODE ON)
+    target_compile_features(${name} PUBLIC cxx_std_20)
+    target_include_directories(${name}
+        PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    target_link_libraries(${name} PRIVATE $<BUILD_INTERFACE:tangent_warnings>)
+endfunction()
+
+tangent_library(tangent_core core
     src/core/capabilities.cpp
     src/core/mask.cpp
     src/core/tier.cpp
-    src/gl/gl_util.cpp
-    src/gl/headless_context.cpp
     src/core/light_vectors.cpp
     src/core/light_vectors_kernel.cpp
     src/core/frame_prep.cpp
@@ -14,44 +37,67 @@ add_library(tangent_engine STATIC
     src/core/mesh_shapes.cpp
     src/core/tangent_frames.cpp
     src/core/texture_math.cpp
-    src/core/three_spheres.cpp
     src/core/scene.cpp
     src/core/material.cpp
     src/core/transform.cpp
     src/core/orbit_camera.cpp
+)
+target_link_libraries(tangent_core PUBLIC glm::glm PRIVATE Threads::Threads)
+
+tangent_library(tangent_gl gl
+    src/gl/gl_util.cpp
+    src/gl/headless_context.cpp
     src/gl/renderer.cpp
     src/gl/tiers.cpp
-    src/gl/three_spheres_draw.cpp
-    src/gl/window.cpp
-    src/gl/imgui_gl.cpp
+)
+target_link_libraries(tangent_gl PUBLIC tangent_core PRIVATE PkgConfig::EPOXY)
+
+tangent_library(tangent_io io
     src/io/image_io.cpp
     src/io/report.cpp
     src/io/texture_io.cpp
     src/io/gltf.cpp
     src/io/material_file.cpp
     src/io/material_library.cpp
-    src/ui/panel.cpp
 )
-add_library(Tangent::engine ALIAS tangent_engine)
-set_target_properties(tangent_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME tangent
-                                                POSITION_INDEPENDENT_CODE ON)
-target_compile_features(tangent_engine PUBLIC cxx_std_20)
-target_include_directories(tangent_engine
-    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
-    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(tangent_engine
-    PUBLIC glm::glm
-    PRIVATE $<BUILD_INTERFACE:tangent_warnings>
-            PkgConfig::OIIO TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
-            PkgConfig::EPOXY PkgConfig::IMGUI glfw Threads::Threads
-            # libimgui.a's OpenGL2 backend calls GL 1.1 through libGL (GLVND dispatch).
-            OpenGL::GL)
+target_link_libraries(tangent_io PUBLIC tangent_core
+    PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 
-include(GNUInstallDirs)
+tangent_library(tangent_window window src/gl/window.cpp)
+target_link_libraries(tangent_window PUBLIC tangent_gl PRIVATE PkgConfig::EPOXY glfw)
+
+tangent_library(tangent_ui ui src/ui/panel.cpp src/gl/imgui_gl.cpp)
+target_link_libraries(tangent_ui PUBLIC tangent_gl tangent_io
+    # libimgui.a's OpenGL2 backend calls GL 1.1 through libGL (GLVND dispatch).
+    PRIVATE PkgConfig::EPOXY PkgConfig::IMGUI)
+
+tangent_library(tangent_scenes scenes scenes/three_spheres.cpp scenes/three_spheres_draw.cpp)
+target_include_directories(tangent_scenes
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/scenes/include>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/core)
+target_link_libraries(tangent_scenes PUBLIC tangent_gl)
+
+tangent_library(tangent_engine engine src/assembly/scene_assembly.cpp)
+set_target_properties(tangent_engine PROPERTIES OUTPUT_NAME tangent)
+# ui before window: libimgui.a's GLFW backend must come before libglfw on the link line.
+target_link_libraries(tangent_engine PUBLIC tangent_ui tangent_window tangent_scenes tangent_io
+                                            tangent_gl tangent_core)
+
+# The light-vector kernel's hot loop (and nothing else) is built with -ffast-math: see the file's
+# header for why and what it assumes. Linking does not use it, so no FTZ/DAZ start-up code is added.
+set_source_files_properties(src/core/light_vectors_kernel.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
+
+# Installed package: one export set per component, so find_package(Tangent COMPONENTS core gl)
+# loads (and finds the dependencies of) only those (cmake/TangentConfig.cmake.in).
 include(CMakePackageConfigHelpers)
-install(TARGETS tangent_engine EXPORT TangentTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/tangent DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT TangentTargets NAMESPACE Tangent:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Tangent)
+foreach(component core gl io window ui scenes engine)
+    install(TARGETS tangent_${component} EXPORT Tangent_${component}
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    install(EXPORT Tangent_${component} NAMESPACE Tangent:: FILE Tangent_${component}.cmake
+            DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Tangent)
+endforeach()
+install(DIRECTORY include/tangent scenes/include/tangent DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/TangentConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/TangentConfig.cmake
     INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Tangent)
@@ -60,7 +106,3 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/TangentConfigVersio
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/TangentConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/TangentConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Tangent)
-
-# The light-vector kernel's hot loop (and nothing else) is built with -ffast-math: see the file's
-# header for why and what it assumes. Linking does not use it, so no FTZ/DAZ start-up code is added.
-set_source_files_properties(src/core/light_vectors_kernel.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")

@@ -38,6 +38,7 @@ if(NOT TANGENT_SANITIZE)
         gl/accuracy_gl_test.cpp
         gl/soak_gl_test.cpp
         gl/panel_gl_test.cpp
+        gl/lifetime_gl_test.cpp
     )
     target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main PkgConfig::EPOXY PkgConfig::OIIO
                                                    nlohmann_json::nlohmann_json tangent_warnings)
@@ -61,7 +62,7 @@ if(NOT TANGENT_SANITIZE)
     add_test(NAME PackageConsumerGLTest
              COMMAND ${CMAKE_COMMAND}
                      -DBUILD_DIR=${CMAKE_BINARY_DIR}
-                     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
                      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
                      -DGENERATOR=${CMAKE_GENERATOR}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)

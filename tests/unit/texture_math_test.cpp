@@ -1,6 +1,8 @@
 #include <tangent/texture_io.hpp>
 #include <tangent/texture_math.hpp>
 
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
@@ -259,4 +261,45 @@ TEST(TextureMathTest, BadHeightFilesAreErrorsNamingThePath) {
     auto r = tangent::load_height_map("/nonexistent/height.png");
     ASSERT_FALSE(r);
     EXPECT_NE(r.error().find("/nonexistent/height.png"), std::string::npos);
+}
+
+// The core's colour mip chain (the renderer's, which must not link an image library) against
+// OpenImageIO's box-filtered resize, the oracle: equal within one code on power-of-two sizes, and
+// every level of an odd-sized image averages all of its texels (the mean colour is kept).
+TEST(ColorMipChainTest, MatchesOpenImageIOBoxResizeAndKeepsTheMean) {
+    std::mt19937 rng(7);
+    tangent::Image8 img;
+    img.width = 32;
+    img.height = 16;
+    img.channels = 3;
+    img.pixels.resize(std::size_t(img.width) * img.height * 3);
+    for (std::uint8_t& p : img.pixels) {
+        p = std::uint8_t(rng() & 255);
+    }
+    const std::vector<tangent::Image8> chain = tangent::color_mip_chain(img);
+    ASSERT_EQ(chain.size(), 6u);  // 32x16 ... 1x1
+    EXPECT_EQ(chain.back().width, 1);
+    EXPECT_EQ(chain.back().height, 1);
+    for (std::size_t i = 1; i < chain.size(); ++i) {
+        const tangent::Image8& prev = chain[i - 1];
+        const int w = chain[i].width, h = chain[i].height;
+        OIIO::ImageBuf in(OIIO::ImageSpec(prev.width, prev.height, 3, OIIO::TypeDesc::UINT8));
+        in.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, prev.pixels.data());
+        const OIIO::ImageBuf out =
+            OIIO::ImageBufAlgo::resize(in, "box", 0.0f, OIIO::ROI(0, w, 0, h, 0, 1, 0, 3));
+        std::vector<std::uint8_t> expect(std::size_t(w) * h * 3);
+        out.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 3), OIIO::TypeDesc::UINT8, expect.data());
+        for (std::size_t k = 0; k < expect.size(); ++k) {
+            ASSERT_LE(std::abs(int(expect[k]) - int(chain[i].pixels[k])), 1) << "level " << i;
+        }
+    }
+    tangent::Image8 odd;
+    odd.width = 5;
+    odd.height = 3;
+    odd.channels = 1;
+    odd.pixels = {0, 0, 0, 0, 250, 0, 0, 0, 0, 250, 0, 0, 0, 0, 250};
+    const std::vector<tangent::Image8> oc = tangent::color_mip_chain(odd);
+    ASSERT_EQ(oc.size(), 3u);                 // 5x3, 2x1, 1x1
+    EXPECT_EQ(oc[1].pixels[1], 250 * 3 / 9);  // the last texel covers 3x3 texels, none dropped
+    EXPECT_EQ(oc[2].pixels[0], (oc[1].pixels[0] + oc[1].pixels[1] + 1) / 2);
 }

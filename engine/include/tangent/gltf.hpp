@@ -25,8 +25,6 @@
 
 namespace tangent {
 
-class Renderer;
-
 struct GltfPrimitive {
     std::shared_ptr<const PreparedMesh> mesh;
     int material = -1;  // index into GltfScene::materials; -1: the default material
@@ -56,14 +54,6 @@ Result<GltfScene> load_gltf(const std::string& path);
 Result<GltfScene> load_gltf_from_memory(std::span<const std::uint8_t> bytes,
                                         const std::string& name, const std::string& base_dir = ".");
 
-struct GltfInstance {
-    std::vector<NodeHandle> nodes;  // per GltfScene::nodes
-    std::vector<MaterialHandle> materials;
-    MaterialHandle default_material;
-    bool has_camera = false;
-    bool has_light = false;
-    Aabb bounds;  // world bounds of every mesh, after scene.update()
-};
 // Writes `in` to `out` with MikkTSpace-style tangents (glTF convention) on every triangle
 // primitive that has NORMAL and TEXCOORD_0 and no TANGENT (all of them with `force`). Where
 // mirrored UV seams split vertices, every attribute of the primitive is rewritten for the new
@@ -73,7 +63,8 @@ struct GltfInstance {
 Result<std::vector<std::string>> write_gltf_tangents(const std::string& in, const std::string& out,
                                                      bool force);
 
-// Adds the scene's meshes and materials to `renderer` and its nodes to `scene` (updated).
-GltfInstance instantiate_gltf(const GltfScene& gltf, Renderer& renderer, Scene& scene);
-
 }  // namespace tangent
+
+// instantiate_gltf and GltfInstance moved to the scene assembly (Tangent::engine), above io and gl;
+// included here so existing code keeps compiling.
+#include <tangent/scene_assembly.hpp>

@@ -29,7 +29,10 @@ Status save_image(const Image8& image, const std::string& path);
 // Reads any format OpenImageIO knows, converted to 8 bits per channel.
 Result<Image8> load_image8(const std::string& path);
 
-// Mip chain of a colour image down to 1x1 (OpenImageIO's box-filtered resize); element 0 is a copy.
+// Mip chain of a colour image down to 1x1, each level the 2x2 box average of the one above
+// (rounded; an odd last row or column is averaged into its neighbour's texel); element 0 is a copy.
+// Pure CPU (core), so the renderer needs no image library; ColorMipChainTest holds it to
+// OpenImageIO's box resize.
 std::vector<Image8> color_mip_chain(const Image8& level0);
 
 // Error of `test` against `reference` inside [x0, x1) x [y0, y1) (whole image when the rectangle is

@@ -80,7 +80,15 @@ class Renderer {
     MeshHandle add_mesh(std::shared_ptr<const PreparedMesh> mesh);
     // The mesh as drawn (for picking and CPU references); nullptr for a stale handle.
     const PreparedMesh* mesh(MeshHandle h) const;
+    // Removes a mesh: its slot's generation is bumped, so the handle (and every copy of it) is
+    // stale from now on; its data is released at once. A stale or invalid handle is an error.
+    Status remove_mesh(MeshHandle h);
     MaterialHandle add_material(MaterialDesc material);
+    // Removes a material and releases its textures at once (and whatever a tier held only for it,
+    // such as the cube map or shader programs). A material is in use while an item of the last
+    // frame drew it with a mesh that is still alive: removing it then is an error naming the item
+    // (remove the mesh, or render a frame without it, first). Removing twice is an error.
+    Status remove_material(MaterialHandle h);
     // Replaces a material (live tweaking); re-picks its tier. An invalid handle is an error.
     Status update_material(MaterialHandle h, MaterialDesc material);
     const MaterialDesc* material(MaterialHandle h) const;
@@ -89,8 +97,10 @@ class Renderer {
     const TierChoice* material_tier(MaterialHandle h) const;
     // The forced tier cap of a material (nullopt: follows the mask).
     std::optional<Tier> material_forced_tier(MaterialHandle h) const;
+    // Live materials, in the order they were added (removals close the gaps).
     std::size_t material_count() const;
     MaterialHandle material_at(std::size_t i) const;
+    std::size_t mesh_count() const;  // live meshes
 
     void set_mask(const CapabilityMask& mask);
     const CapabilityMask& mask() const;

@@ -78,10 +78,19 @@ class Scene {
 
     Status set_mesh(NodeHandle node, std::shared_ptr<const PreparedMesh> mesh, MeshHandle gpu_mesh,
                     MaterialHandle material);
+    // Removes the node's mesh (the renderer's mesh and material stay: Renderer::remove_* frees
+    // them). An error when the handle is stale or the node has no mesh.
+    Status clear_mesh(NodeHandle node);
     Status set_light(NodeHandle node, const SceneLight& light);
+    // Removes the node's light; an error when the handle is stale or the node has none.
+    Status clear_light(NodeHandle node);
     // The node's light; nullopt without one (or for a stale handle).
     std::optional<SceneLight> light(NodeHandle node) const;
-    std::vector<NodeHandle> light_nodes() const;  // live nodes with a light, in index order
+    // Live nodes with a light, in index order; kept as lights are set and cleared (no scan).
+    std::vector<NodeHandle> light_nodes() const;
+    // Moves the node so its world origin lands on `position` (its parent's world as of the last
+    // update()): how a host places a light or an object in world space under any parent.
+    Status set_world_position(NodeHandle node, const glm::dvec3& position);
     Status set_camera(NodeHandle node, const SceneCamera& camera);  // becomes the active camera
     // A host camera (e.g. an orbit camera) used instead of the scene's; nullopt = the scene's.
     void set_camera_override(std::optional<CameraDesc> camera) { camera_override_ = camera; }
@@ -118,6 +127,7 @@ class Scene {
 
     std::vector<Node> nodes_;
     std::vector<std::uint32_t> free_;
+    std::vector<std::uint32_t> light_list_;  // sorted indices of the nodes with a light
     std::vector<std::uint32_t> dirty_;
     std::size_t live_ = 0;
     std::uint32_t camera_node_ = UINT32_MAX;

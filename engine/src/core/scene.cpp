@@ -130,6 +130,9 @@ Status Scene::destroy_node(NodeHandle h) {
         if (camera_node_ == i) {
             camera_node_ = UINT32_MAX;
         }
+        if (d.light) {
+            light_list_.erase(std::lower_bound(light_list_.begin(), light_list_.end(), i));
+        }
         const std::uint32_t gen = d.generation;
         d = Node{};
         d.generation = gen;  // the next create_node bumps it
@@ -229,8 +232,51 @@ Status Scene::set_light(NodeHandle h, const SceneLight& light) {
     if (!n) {
         return Error{"set_light: stale or invalid node handle " + std::to_string(h.index)};
     }
+    if (!n->light) {
+        light_list_.insert(std::lower_bound(light_list_.begin(), light_list_.end(), h.index),
+                           h.index);
+    }
     n->light = light;
     return Ok{};
+}
+
+Status Scene::clear_light(NodeHandle h) {
+    Node* n = get(h);
+    if (!n) {
+        return Error{"clear_light: stale or invalid node handle " + std::to_string(h.index)};
+    }
+    if (!n->light) {
+        return Error{"clear_light: node '" + n->name + "' has no light"};
+    }
+    n->light.reset();
+    light_list_.erase(std::lower_bound(light_list_.begin(), light_list_.end(), h.index));
+    return Ok{};
+}
+
+Status Scene::clear_mesh(NodeHandle h) {
+    Node* n = get(h);
+    if (!n) {
+        return Error{"clear_mesh: stale or invalid node handle " + std::to_string(h.index)};
+    }
+    if (!n->mesh) {
+        return Error{"clear_mesh: node '" + n->name + "' has no mesh"};
+    }
+    n->mesh.reset();
+    n->gpu_mesh = {};
+    n->material = {};
+    mark_dirty(h.index);
+    return Ok{};
+}
+
+Status Scene::set_world_position(NodeHandle h, const glm::dvec3& position) {
+    Node* n = get(h);
+    if (!n) {
+        return Error{"set_world_position: stale or invalid node handle " + std::to_string(h.index)};
+    }
+    const glm::dmat4 parent = n->parent != UINT32_MAX ? nodes_[n->parent].world : glm::dmat4(1.0);
+    glm::dmat4 local = n->local;
+    local[3] = glm::inverse(parent) * glm::dvec4(position, 1.0);
+    return set_matrix(h, local);
 }
 
 std::optional<SceneLight> Scene::light(NodeHandle h) const {
@@ -240,10 +286,9 @@ std::optional<SceneLight> Scene::light(NodeHandle h) const {
 
 std::vector<NodeHandle> Scene::light_nodes() const {
     std::vector<NodeHandle> out;
-    for (std::uint32_t i = 0; i < nodes_.size(); ++i) {
-        if (nodes_[i].alive && nodes_[i].light) {
-            out.push_back({i, nodes_[i].generation});
-        }
+    out.reserve(light_list_.size());
+    for (const std::uint32_t i : light_list_) {
+        out.push_back({i, nodes_[i].generation});
     }
     return out;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace tangent {
 namespace {
@@ -230,6 +231,53 @@ float dot3_combine(const std::uint8_t a[3], const std::uint8_t b[3]) {
         return 0.0f;
     }
     return std::min(1.0f, float(sum) / (255.0f * 255.0f));
+}
+
+namespace {
+
+// One box-filtered level: output texel (x, y) averages the source texels that fall in it, 2x2 for
+// even sizes, 3 wide (or tall) for the last texel of an odd size, so no source texel is dropped.
+Image8 box_half(const Image8& src) {
+    Image8 out;
+    out.width = std::max(1, src.width / 2);
+    out.height = std::max(1, src.height / 2);
+    out.channels = src.channels;
+    out.pixels.resize(std::size_t(out.width) * out.height * out.channels);
+    auto span = [](int o, int out_size, int src_size) {
+        const int x0 = std::min(2 * o, src_size - 1);
+        const int x1 = o == out_size - 1 ? src_size : std::min(2 * o + 2, src_size);
+        return std::pair<int, int>{x0, std::max(x1, x0 + 1)};
+    };
+    for (int y = 0; y < out.height; ++y) {
+        const auto [y0, y1] = span(y, out.height, src.height);
+        for (int x = 0; x < out.width; ++x) {
+            const auto [x0, x1] = span(x, out.width, src.width);
+            const int n = (x1 - x0) * (y1 - y0);
+            for (int c = 0; c < src.channels; ++c) {
+                int sum = 0;
+                for (int sy = y0; sy < y1; ++sy) {
+                    for (int sx = x0; sx < x1; ++sx) {
+                        sum += src.at(sx, sy)[c];
+                    }
+                }
+                out.at(x, y)[c] = std::uint8_t((sum + n / 2) / n);
+            }
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+std::vector<Image8> color_mip_chain(const Image8& level0) {
+    std::vector<Image8> chain{level0};
+    if (level0.width < 1 || level0.height < 1 || level0.channels < 1) {
+        return chain;
+    }
+    while (chain.back().width > 1 || chain.back().height > 1) {
+        chain.push_back(box_half(chain.back()));
+    }
+    return chain;
 }
 
 }  // namespace tangent

@@ -46,6 +46,9 @@ void Renderer::Impl::choose(MaterialEntry& m, std::string_view name) {
 void Renderer::Impl::release_unused() {
     bool any_dot3 = false, any_perpixel = false;
     for (MaterialEntry& m : materials) {
+        if (!m.alive) {
+            continue;
+        }
         any_dot3 |= m.choice.tier == Tier::Dot3;
         any_perpixel |= m.choice.tier == Tier::PerPixel;
         if (m.choice.tier == Tier::Gouraud && m.normal_tex) {
@@ -189,11 +192,7 @@ Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 Renderer::~Renderer() {
     for (MaterialEntry& m : impl_->materials) {
-        for (GLuint* t : {&m.diffuse_tex, &m.normal_tex}) {
-            if (*t) {
-                glDeleteTextures(1, t);
-            }
-        }
+        impl_->release_textures(m);
     }
     for (GLuint* t : {&impl_->cube_map, &impl_->white_tex, &impl_->flat_normal}) {
         if (*t) {
@@ -275,6 +274,32 @@ MeshHandle Renderer::add_mesh(Mesh mesh) {
     return add_mesh(prepare_mesh(std::move(mesh), "mesh " + std::to_string(impl_->meshes.size())));
 }
 
+namespace {
+
+// Puts `entry` in a free slot (its generation already bumped by the removal) or a new one.
+template <class Entry>
+std::uint32_t place(std::vector<Entry>& table, std::vector<std::uint32_t>& free, Entry entry) {
+    entry.alive = true;
+    if (free.empty()) {
+        table.push_back(std::move(entry));
+        return std::uint32_t(table.size() - 1);
+    }
+    const std::uint32_t i = free.back();
+    free.pop_back();
+    entry.generation = table[i].generation;
+    table[i] = std::move(entry);
+    return i;
+}
+
+template <class Table, class Handle>
+auto* lookup(Table& t, Handle h) {
+    return h.index < t.size() && t[h.index].alive && t[h.index].generation == h.generation
+               ? &t[h.index]
+               : nullptr;
+}
+
+}  // namespace
+
 MeshHandle Renderer::add_mesh(std::shared_ptr<const PreparedMesh> mesh) {
     if (!mesh) {
         return {};
@@ -284,8 +309,23 @@ MeshHandle Renderer::add_mesh(std::shared_ptr<const PreparedMesh> mesh) {
     }
     MeshEntry e;
     e.data = std::move(mesh);
-    impl_->meshes.push_back(std::move(e));
-    return {std::uint32_t(impl_->meshes.size() - 1), 1};
+    const std::uint32_t i = place(impl_->meshes, impl_->free_meshes, std::move(e));
+    ++impl_->live_meshes;
+    return {i, impl_->meshes[i].generation};
+}
+
+Status Renderer::remove_mesh(MeshHandle h) {
+    MeshEntry* e = lookup(impl_->meshes, h);
+    if (!e) {
+        return Error{"remove_mesh: stale or invalid mesh handle " + std::to_string(h.index) +
+                     " (generation " + std::to_string(h.generation) + ")"};
+    }
+    e->data.reset();
+    e->alive = false;
+    ++e->generation;
+    impl_->free_meshes.push_back(h.index);
+    --impl_->live_meshes;
+    return Ok{};
 }
 
 MaterialHandle Renderer::add_material(MaterialDesc material) {
@@ -295,16 +335,45 @@ MaterialHandle Renderer::add_material(MaterialDesc material) {
     MaterialEntry e;
     e.desc = std::move(material);
     impl_->choose(e, e.desc.name);
-    impl_->materials.push_back(std::move(e));
-    return {std::uint32_t(impl_->materials.size() - 1), 1};
+    const std::uint32_t i = place(impl_->materials, impl_->free_materials, std::move(e));
+    impl_->live_materials.push_back(i);
+    return {i, impl_->materials[i].generation};
 }
 
-namespace {
-template <class Table, class Handle>
-auto* lookup(Table& t, Handle h) {
-    return h.index < t.size() && t[h.index].generation == h.generation ? &t[h.index] : nullptr;
+void Renderer::Impl::release_textures(MaterialEntry& m) {
+    for (GLuint* t : {&m.diffuse_tex, &m.normal_tex}) {
+        if (*t) {
+            glDeleteTextures(1, t);
+            *t = 0;
+        }
+    }
 }
-}  // namespace
+
+Status Renderer::remove_material(MaterialHandle h) {
+    Impl& s = *impl_;
+    MaterialEntry* e = lookup(s.materials, h);
+    if (!e) {
+        return Error{"remove_material: stale or invalid material handle " +
+                     std::to_string(h.index) + " (generation " + std::to_string(h.generation) +
+                     ")"};
+    }
+    for (std::size_t i = 0; i < s.last_items.size(); ++i) {
+        const auto& [mesh, mat] = s.last_items[i];
+        if (mat.index == h.index && mat.generation == h.generation && lookup(s.meshes, mesh)) {
+            return Error{"remove_material: material '" + e->desc.name +
+                         "' is still used by draw item " + std::to_string(i) +
+                         " of the last frame (remove its mesh or stop drawing it first)"};
+        }
+    }
+    s.release_textures(*e);
+    const std::uint32_t generation = e->generation + 1;
+    *e = MaterialEntry{};
+    e->generation = generation;
+    s.free_materials.push_back(h.index);
+    s.live_materials.erase(std::find(s.live_materials.begin(), s.live_materials.end(), h.index));
+    s.release_unused();
+    return Ok{};
+}
 
 Status Renderer::update_material(MaterialHandle h, MaterialDesc material) {
     MaterialEntry* e = lookup(impl_->materials, h);
@@ -362,20 +431,28 @@ const TierChoice* Renderer::material_tier(MaterialHandle h) const {
 }
 
 std::size_t Renderer::material_count() const {
-    return impl_->materials.size();
+    return impl_->live_materials.size();
 }
 
 MaterialHandle Renderer::material_at(std::size_t i) const {
-    return i < impl_->materials.size()
-               ? MaterialHandle{std::uint32_t(i), impl_->materials[i].generation}
-               : MaterialHandle{};
+    if (i >= impl_->live_materials.size()) {
+        return {};
+    }
+    const std::uint32_t slot = impl_->live_materials[i];
+    return {slot, impl_->materials[slot].generation};
+}
+
+std::size_t Renderer::mesh_count() const {
+    return impl_->live_meshes;
 }
 
 void Renderer::set_mask(const CapabilityMask& mask) {
     impl_->mask = mask;
     impl_->active = apply_mask(impl_->supported, mask);
     for (MaterialEntry& m : impl_->materials) {
-        impl_->choose(m, m.desc.name);
+        if (m.alive) {
+            impl_->choose(m, m.desc.name);
+        }
     }
     impl_->release_unused();
     impl_->preparer.clear();  // vectors of tiers that may no longer run
@@ -419,6 +496,10 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
     s.stats.feature_calls = calls;
     ++s.frame;
     s.stats.item_passes.assign(f.items.size(), 0);
+    s.last_items.clear();
+    for (const DrawItem& item : f.items) {
+        s.last_items.emplace_back(item.mesh, item.material);
+    }
 
     s.begin_gpu_timer();
     glViewport(0, 0, f.width, f.height);

@@ -14,9 +14,11 @@
 
 namespace tangent {
 
+// Slots are reused after removal; a removal bumps the slot's generation, so old handles go stale.
 struct MeshEntry {
     std::shared_ptr<const PreparedMesh> data;
     std::uint32_t generation = 1;
+    bool alive = false;
 };
 
 struct MaterialEntry {
@@ -24,6 +26,7 @@ struct MaterialEntry {
     std::optional<Tier> forced;
     TierChoice choice;
     std::uint32_t generation = 1;
+    bool alive = false;
     GLuint diffuse_tex = 0;
     GLuint normal_tex = 0;
     bool perpixel_failed = false;    // its shader did not build: capped at dot3
@@ -37,6 +40,11 @@ struct Renderer::Impl {
     RendererDesc desc;
     std::vector<MeshEntry> meshes;
     std::vector<MaterialEntry> materials;
+    std::vector<std::uint32_t> free_meshes, free_materials;  // slots to reuse
+    std::vector<std::uint32_t> live_materials;               // slot indices, in order of adding
+    std::size_t live_meshes = 0;
+    // The last frame's (mesh, material) pairs: what "in use" means for remove_material.
+    std::vector<std::pair<MeshHandle, MaterialHandle>> last_items;
     FramePreparer preparer;
     std::vector<std::string> log;
     std::set<std::string> logged;
@@ -68,6 +76,7 @@ struct Renderer::Impl {
     static constexpr std::size_t kMaxLogged = 4096;
     void choose(MaterialEntry& m, std::string_view name);
     void release_unused();
+    void release_textures(MaterialEntry& m);
 
     // Counted GL entry points: every call that needs a feature goes through one of these.
     void count(Feature f) { ++stats.feature_calls.calls[static_cast<std::size_t>(f)]; }

@@ -53,26 +53,6 @@ OIIO::ImageBuf wrap(const Image8& img) {
 }
 }  // namespace
 
-std::vector<Image8> color_mip_chain(const Image8& level0) {
-    std::vector<Image8> chain{level0};
-    while (chain.back().width > 1 || chain.back().height > 1) {
-        const Image8& src = chain.back();
-        const int w = std::max(1, src.width / 2), h = std::max(1, src.height / 2);
-        OIIO::ImageBuf in = wrap(src);
-        OIIO::ImageBuf out = OIIO::ImageBufAlgo::resize(
-            in, "box", 0.0f, OIIO::ROI(0, w, 0, h, 0, 1, 0, src.channels));
-        Image8 next;
-        next.width = w;
-        next.height = h;
-        next.channels = src.channels;
-        next.pixels.resize(std::size_t(w) * h * src.channels);
-        out.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, src.channels), OIIO::TypeDesc::UINT8,
-                       next.pixels.data());
-        chain.push_back(std::move(next));
-    }
-    return chain;
-}
-
 ImageErrors compare_images(const Image8& test, const Image8& reference, double threshold, int x0,
                            int y0, int x1, int y1) {
     ImageErrors e;

@@ -1,0 +1,34 @@
+#pragma once
+// Scene assembly, above io and gl (part of Tangent::engine, not of Tangent::io): a loaded glTF's
+// meshes and materials go into a Renderer, its nodes into a Scene. io returns CPU data only and
+// never includes the renderer; this is the one place the two meet.
+#include <tangent/frame.hpp>
+#include <tangent/frame_prep.hpp>
+#include <tangent/scene.hpp>
+
+#include <vector>
+
+namespace tangent {
+
+class Renderer;
+struct GltfScene;
+
+struct GltfInstance {
+    std::vector<NodeHandle> nodes;  // per GltfScene::nodes
+    std::vector<MaterialHandle> materials;
+    MaterialHandle default_material;
+    std::vector<MeshHandle> meshes;  // per GltfScene::primitives
+    bool has_camera = false;
+    bool has_light = false;
+    Aabb bounds;  // world bounds of every mesh, after scene.update()
+};
+// Adds the scene's meshes and materials to `renderer` and its nodes to `scene` (updated).
+GltfInstance instantiate_gltf(const GltfScene& gltf, Renderer& renderer, Scene& scene);
+
+// The level change: destroys the instance's nodes, then removes its meshes and materials from the
+// renderer (GL objects released at once), leaving `instance` empty. Handles already stale (a node
+// the host destroyed itself) are skipped; the first other error is returned after the rest are
+// removed.
+Status remove_gltf(GltfInstance& instance, Renderer& renderer, Scene& scene);
+
+}  // namespace tangent

@@ -1,0 +1,104 @@
+// Scene assembly: CPU data from io (a GltfScene) into the renderer (gl) and the scene graph (core).
+// It lives above both, in the umbrella library, so io never includes the renderer.
+#include <tangent/gltf.hpp>
+#include <tangent/renderer.hpp>
+#include <tangent/scene_assembly.hpp>
+
+namespace tangent {
+
+GltfInstance instantiate_gltf(const GltfScene& g, Renderer& renderer, Scene& scene) {
+    GltfInstance inst;
+    for (const MaterialDesc& m : g.materials) {
+        inst.materials.push_back(renderer.add_material(m));
+    }
+    MaterialDesc def;
+    def.name = "default";
+    inst.default_material = renderer.add_material(def);
+    std::vector<MeshHandle>& meshes = inst.meshes;
+    for (const GltfPrimitive& p : g.primitives) {
+        meshes.push_back(renderer.add_mesh(p.mesh));
+    }
+    inst.nodes.resize(g.nodes.size());
+    // Parents first: walk until every node is created.
+    std::vector<bool> done(g.nodes.size(), false);
+    for (std::size_t pass = 0, made = 0; made < g.nodes.size() && pass <= g.nodes.size(); ++pass) {
+        for (std::size_t i = 0; i < g.nodes.size(); ++i) {
+            const GltfNode& n = g.nodes[i];
+            if (done[i] || (n.parent >= 0 && !done[std::size_t(n.parent)])) {
+                continue;
+            }
+            const NodeHandle parent =
+                n.parent >= 0 ? inst.nodes[std::size_t(n.parent)] : NodeHandle{};
+            const NodeHandle h = scene.create_node(parent, n.name);
+            (void)scene.set_matrix(h, n.local);
+            for (std::size_t k = 0; k < n.primitives.size(); ++k) {
+                const GltfPrimitive& p = g.primitives[std::size_t(n.primitives[k])];
+                // Each primitive is its own child node so one node can carry several materials.
+                const NodeHandle ph = n.primitives.size() == 1
+                                          ? h
+                                          : scene.create_node(h, n.name + "#" + std::to_string(k));
+                const MaterialHandle mat = p.material >= 0 ? inst.materials[std::size_t(p.material)]
+                                                           : inst.default_material;
+                (void)scene.set_mesh(ph, p.mesh, meshes[std::size_t(n.primitives[k])], mat);
+            }
+            if (n.light) {
+                (void)scene.set_light(h, *n.light);
+                inst.has_light = true;
+            }
+            if (n.camera && !inst.has_camera) {
+                (void)scene.set_camera(h, *n.camera);
+                inst.has_camera = true;
+            }
+            inst.nodes[i] = h;
+            done[i] = true;
+            ++made;
+        }
+    }
+    scene.update();
+    for (std::size_t i = 0; i < g.nodes.size(); ++i) {
+        for (int pi : g.nodes[i].primitives) {
+            const Aabb b = transform_bounds(g.primitives[std::size_t(pi)].mesh->bounds,
+                                            *scene.world(inst.nodes[i]));
+            if (!b.valid) {
+                continue;
+            }
+            if (!inst.bounds.valid) {
+                inst.bounds = b;
+            } else {
+                inst.bounds.min = glm::min(inst.bounds.min, b.min);
+                inst.bounds.max = glm::max(inst.bounds.max, b.max);
+            }
+        }
+    }
+    return inst;
+}
+
+Status remove_gltf(GltfInstance& inst, Renderer& renderer, Scene& scene) {
+    for (const NodeHandle n : inst.nodes) {
+        if (scene.alive(n)) {
+            (void)scene.destroy_node(n);  // a subtree may already be gone with its parent
+        }
+    }
+    Status first = Ok{};
+    auto keep_first = [&](Status s) {
+        if (!s && first) {
+            first = std::move(s);
+        }
+    };
+    // Meshes first: a material is in use only while a live mesh draws it.
+    for (const MeshHandle m : inst.meshes) {
+        if (renderer.mesh(m)) {
+            keep_first(renderer.remove_mesh(m));
+        }
+    }
+    inst.materials.push_back(inst.default_material);
+    for (const MaterialHandle m : inst.materials) {
+        if (renderer.material(m)) {
+            keep_first(renderer.remove_material(m));
+        }
+    }
+    inst = GltfInstance{};
+    return first;
+}
+
+}  // namespace tangent

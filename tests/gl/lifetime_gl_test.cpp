@@ -1,0 +1,259 @@
+// What can be added can be removed: renderer meshes and materials, scene nodes, meshes and lights,
+// and a whole glTF level. Removal bumps generations (stale handles are errors, never aliases), GL
+// objects go at once (live_gl_objects), and add/remove cycles and level streaming leave resident
+// memory flat (within 1%, measured after malloc_trim as in the soak test) with no GL error.
+#include <tangent/gltf.hpp>
+#include <tangent/platform.hpp>
+#include <tangent/renderer.hpp>
+#include <tangent/scene.hpp>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <malloc.h>
+#include <unistd.h>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+namespace {
+
+std::size_t trimmed_resident_bytes() {
+    malloc_trim(0);
+    std::ifstream statm("/proc/self/statm");
+    std::size_t pages = 0, resident = 0;
+    statm >> pages >> resident;
+    return resident * std::size_t(sysconf(_SC_PAGESIZE));
+}
+
+struct Gl {
+    std::unique_ptr<tangent::HeadlessContext> ctx;
+    tangent::Capabilities caps;
+    explicit Gl(int size = 64) {
+        auto c = tangent::HeadlessContext::create({size, size, true});
+        EXPECT_TRUE(c) << c.error();
+        if (c) {
+            ctx = std::move(c).value();
+        }
+        caps = tangent::probe_capabilities();
+        tangent::enable_gl_debug_output(caps);
+    }
+    std::unique_ptr<tangent::Renderer> renderer(tangent::CapabilityMask mask = {}, int cube = 128) {
+        tangent::RendererDesc d;
+        d.mask = mask;
+        d.cube_map_size = cube;
+        d.gpu_timing = false;
+        auto r = tangent::Renderer::create(caps, d);
+        EXPECT_TRUE(r) << r.error();
+        return std::move(r).value();
+    }
+};
+
+std::shared_ptr<const tangent::Image8> texture(int size, std::uint8_t seed) {
+    auto img = std::make_shared<tangent::Image8>();
+    img->width = img->height = size;
+    img->channels = 3;
+    img->pixels.resize(std::size_t(size) * size * 3);
+    for (std::size_t i = 0; i < img->pixels.size(); ++i) {
+        img->pixels[i] = std::uint8_t(i * 7 + seed);
+    }
+    return img;
+}
+
+tangent::MaterialDesc bumped(const std::string& name) {
+    tangent::MaterialDesc m;
+    m.name = name;
+    m.diffuse_texture = texture(16, 3);
+    m.normal_map = tangent::flat_normal_map();
+    m.specular = {0.5f, 0.5f, 0.5f};
+    return m;
+}
+
+tangent::FrameDesc frame_of(std::span<const tangent::DrawItem> items,
+                            std::span<const tangent::LightDesc> lights, int size) {
+    tangent::FrameDesc f;
+    f.width = f.height = size;
+    f.camera.view = glm::lookAt(glm::dvec3(0, 0, 4), glm::dvec3(0), glm::dvec3(0, 1, 0));
+    f.camera.projection = glm::perspective(0.8, 1.0, 0.1, 100.0);
+    f.items = items;
+    f.lights = lights;
+    return f;
+}
+
+tangent::DrawItem item_of(tangent::MeshHandle mesh, tangent::MaterialHandle material) {
+    tangent::DrawItem item;
+    item.mesh = mesh;
+    item.material = material;
+    return item;
+}
+
+bool same(const tangent::Renderer::GlObjects& a, const tangent::Renderer::GlObjects& b) {
+    return a.textures == b.textures && a.programs == b.programs;
+}
+
+}  // namespace
+
+TEST(LifetimeGLTest, RemovedHandlesGoStaleAndTheirGlObjectsGoAtOnce) {
+    Gl gl;
+    ASSERT_TRUE(gl.ctx);
+    tangent::CapabilityMask dot3;
+    dot3.technique = tangent::Tier::Dot3;
+    auto r = gl.renderer(dot3);
+    const auto baseline = r->live_gl_objects();
+    const tangent::MeshHandle mesh = r->add_mesh(tangent::make_uv_sphere(1.0f, 16, 8));
+    const tangent::MaterialHandle mat = r->add_material(bumped("brick"));
+    const tangent::DrawItem item = item_of(mesh, mat);
+    const tangent::LightDesc light;
+    r->render(frame_of({&item, 1}, {&light, 1}, 64));
+    EXPECT_GT(r->live_gl_objects().textures, baseline.textures);  // maps, cube map, white
+
+    const tangent::Status in_use = r->remove_material(mat);
+    ASSERT_FALSE(in_use);
+    EXPECT_NE(in_use.error().find("'brick' is still used by draw item 0"), std::string::npos)
+        << in_use.error();
+    ASSERT_TRUE(r->remove_mesh(mesh));
+    EXPECT_FALSE(r->remove_mesh(mesh));  // twice
+    EXPECT_EQ(r->mesh(mesh), nullptr);
+    EXPECT_EQ(r->mesh_count(), 0u);
+    ASSERT_TRUE(r->remove_material(mat));  // its only item's mesh is gone
+    const tangent::Status twice = r->remove_material(mat);
+    ASSERT_FALSE(twice);
+    EXPECT_NE(twice.error().find("stale or invalid material handle"), std::string::npos);
+    EXPECT_TRUE(same(r->live_gl_objects(), baseline));  // at once, before any further frame
+    EXPECT_EQ(r->material(mat), nullptr);
+    EXPECT_EQ(r->material_tier(mat), nullptr);
+    EXPECT_FALSE(r->update_material(mat, bumped("again")));
+    EXPECT_FALSE(r->force_material_tier(mat, tangent::Tier::Gouraud));
+    EXPECT_EQ(r->material_count(), 0u);
+
+    // The slots are reused with a new generation: the old handles never alias the new ones.
+    const tangent::MeshHandle mesh2 = r->add_mesh(tangent::make_uv_sphere(1.0f, 8, 4));
+    const tangent::MaterialHandle mat2 = r->add_material(bumped("stone"));
+    EXPECT_EQ(mesh2.index, mesh.index);
+    EXPECT_NE(mesh2.generation, mesh.generation);
+    EXPECT_EQ(mat2.index, mat.index);
+    EXPECT_NE(mat2.generation, mat.generation);
+    EXPECT_EQ(r->material(mat), nullptr);
+    ASSERT_NE(r->material(mat2), nullptr);
+    EXPECT_EQ(r->material(mat2)->name, "stone");
+    ASSERT_EQ(r->material_count(), 1u);
+    EXPECT_EQ(r->material_at(0).generation, mat2.generation);
+    (void)r->take_log();
+    r->render(frame_of({&item, 1}, {&light, 1}, 64));  // the old item: skipped, said once
+    const auto log = r->take_log();
+    ASSERT_EQ(log.size(), 1u);
+    EXPECT_NE(log[0].find("stale or invalid"), std::string::npos);
+    EXPECT_EQ(r->last_stats().passes, 0);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}
+
+TEST(LifetimeGLTest, SceneRemovesNodesMeshesAndLightsAndKeepsItsLightList) {
+    tangent::Scene scene;
+    const tangent::NodeHandle a = scene.create_node({}, "a");
+    const tangent::NodeHandle b = scene.create_node(a, "b");
+    const tangent::NodeHandle c = scene.create_node({}, "c");
+    ASSERT_TRUE(scene.set_light(b, {}));
+    ASSERT_TRUE(scene.set_light(c, {}));
+    ASSERT_EQ(scene.light_nodes().size(), 2u);
+    EXPECT_EQ(scene.light_nodes()[0], b);
+    EXPECT_FALSE(scene.clear_mesh(b));  // it has none
+    ASSERT_TRUE(scene.clear_light(c));
+    EXPECT_FALSE(scene.clear_light(c));  // twice
+    ASSERT_EQ(scene.light_nodes().size(), 1u);
+    ASSERT_TRUE(scene.set_matrix(a, glm::translate(glm::dmat4(1.0), glm::dvec3(5, 0, 0))));
+    scene.update();
+    ASSERT_TRUE(scene.set_world_position(b, {1.0, 2.0, 3.0}));
+    scene.update();
+    EXPECT_NEAR(glm::distance(glm::dvec3((*scene.world(b))[3]), glm::dvec3(1, 2, 3)), 0.0, 1e-12);
+    ASSERT_TRUE(scene.destroy_node(a));  // takes b and its light with it
+    EXPECT_TRUE(scene.light_nodes().empty());
+    EXPECT_FALSE(scene.alive(b));
+    EXPECT_FALSE(scene.set_world_position(b, {0, 0, 0}));
+    const tangent::NodeHandle d = scene.create_node({}, "d");  // reuses a freed slot
+    EXPECT_FALSE(scene.alive(a));
+    EXPECT_FALSE(scene.alive(b));
+    EXPECT_TRUE(scene.alive(d));
+    EXPECT_EQ(scene.node_count(), 2u);
+}
+
+// 10,000 cycles of add mesh + textured, bumped material, one frame, remove: GL objects back at the
+// baseline after each, resident memory flat between cycle 1,000 and the end.
+TEST(LifetimeGLTest, TenThousandAddRemoveCyclesLeaveGlObjectsAndMemoryFlat) {
+    Gl gl(32);
+    ASSERT_TRUE(gl.ctx);
+    tangent::CapabilityMask dot3;
+    dot3.technique = tangent::Tier::Dot3;
+    auto r = gl.renderer(dot3, 16);  // the cube map is made and freed every cycle
+    const auto baseline = r->live_gl_objects();
+    const tangent::LightDesc light;
+    std::size_t rss_warm = 0, bad_objects = 0, gl_errors = 0;
+    constexpr int kCycles = 10000;
+    for (int i = 0; i < kCycles; ++i) {
+        const tangent::MeshHandle mesh = r->add_mesh(tangent::make_uv_sphere(1.0f, 8, 4));
+        const tangent::MaterialHandle mat = r->add_material(bumped(std::to_string(i % 7)));
+        const tangent::DrawItem item = item_of(mesh, mat);
+        r->render(frame_of({&item, 1}, {&light, 1}, 32));
+        ASSERT_TRUE(r->remove_mesh(mesh));
+        ASSERT_TRUE(r->remove_material(mat));
+        bad_objects += same(r->live_gl_objects(), baseline) ? 0 : 1;
+        if (i % 100 == 99) {
+            gl.ctx->finish();
+            gl_errors += tangent::drain_gl_errors().size();
+            (void)r->take_log();
+        }
+        if (i == 999) {
+            rss_warm = trimmed_resident_bytes();
+        }
+    }
+    const std::size_t rss_end = trimmed_resident_bytes();
+    const double growth = (double(rss_end) - double(rss_warm)) / double(rss_warm);
+    std::printf("add/remove: %d cycles, RSS %.1f -> %.1f MiB (%+.2f%%)\n", kCycles,
+                rss_warm / 1048576.0, rss_end / 1048576.0, growth * 100.0);
+    EXPECT_EQ(bad_objects, 0u);
+    EXPECT_EQ(gl_errors, 0u);
+    EXPECT_EQ(r->mesh_count(), 0u);
+    EXPECT_EQ(r->material_count(), 0u);
+    EXPECT_LT(std::abs(growth), 0.01);
+}
+
+// A level change, 200 times: load a glTF, draw 50 frames through the scene graph, remove all of it.
+TEST(LifetimeGLTest, LevelStreamingLeavesGlObjectsAndMemoryFlat) {
+    Gl gl(64);
+    ASSERT_TRUE(gl.ctx);
+    auto r = gl.renderer();
+    const auto baseline = r->live_gl_objects();
+    const std::string path =
+        std::string(TANGENT_SOURCE_DIR) + "/assets/scenes/mirrored_quads/scene.gltf";
+    tangent::Scene scene;
+    std::size_t rss_warm = 0, bad_objects = 0, gl_errors = 0, frames = 0;
+    constexpr int kLevels = 200;
+    for (int level = 0; level < kLevels; ++level) {
+        auto gltf = tangent::load_gltf(path);
+        ASSERT_TRUE(gltf) << gltf.error();
+        tangent::GltfInstance inst = tangent::instantiate_gltf(*gltf, *r, scene);
+        ASSERT_FALSE(inst.meshes.empty());
+        for (int k = 0; k < 50; ++k, ++frames) {
+            scene.update();
+            r->render(scene.frame(64, 64));
+        }
+        EXPECT_GT(r->last_stats().passes, 0);
+        gl.ctx->finish();
+        ASSERT_TRUE(tangent::remove_gltf(inst, *r, scene));
+        bad_objects += same(r->live_gl_objects(), baseline) ? 0 : 1;
+        gl_errors += tangent::drain_gl_errors().size();
+        EXPECT_EQ(scene.node_count(), 0u);
+        EXPECT_EQ(r->material_count(), 0u);
+        EXPECT_EQ(r->mesh_count(), 0u);
+        (void)r->take_log();
+        if (level == 19) {
+            rss_warm = trimmed_resident_bytes();
+        }
+    }
+    const std::size_t rss_end = trimmed_resident_bytes();
+    const double growth = (double(rss_end) - double(rss_warm)) / double(rss_warm);
+    std::printf("level streaming: %d levels, %zu frames, RSS %.1f -> %.1f MiB (%+.2f%%)\n", kLevels,
+                frames, rss_warm / 1048576.0, rss_end / 1048576.0, growth * 100.0);
+    EXPECT_EQ(bad_objects, 0u);
+    EXPECT_EQ(gl_errors, 0u);
+    EXPECT_LT(std::abs(growth), 0.01);
+}
