@@ -48,7 +48,11 @@ tangent_library(tangent_gl gl
     src/gl/gl_util.cpp
     src/gl/headless_context.cpp
     src/gl/renderer.cpp
-    src/gl/tiers.cpp
+    src/gl/tier_context.cpp
+    src/gl/gl_state.cpp
+    src/gl/gouraud.cpp
+    src/gl/dot3.cpp
+    src/gl/perpixel.cpp
 )
 target_link_libraries(tangent_gl PUBLIC tangent_core PRIVATE PkgConfig::EPOXY)
 

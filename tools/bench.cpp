@@ -4,6 +4,7 @@
 #include <tangent/light_vectors.hpp>
 #include <tangent/mesh.hpp>
 #include <tangent/scene.hpp>
+#include <tangent/worker_pool.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -155,13 +156,18 @@ void BM_SceneFrame(benchmark::State& state) {
         nodes.push_back(h);
     }
     tangent::FramePreparer prep;
-    auto mesh_of = [&](tangent::MeshHandle) { return mesh.get(); };
-    auto needs = [](const tangent::DrawItem&) { return tangent::ItemNeeds{true, true, true}; };
+    // The plan the renderer hands the preparer: every item a dot3 item with specular.
+    std::vector<tangent::PlannedItem> plan;
+    auto planned = [&](const tangent::FrameDesc& f) -> std::span<const tangent::PlannedItem> {
+        plan.assign(f.items.size(), {mesh.get(), tangent::ItemNeeds{true, true, true}});
+        return plan;
+    };
     {
         // First frame outside the timing: it computes every pair once.
         scene.update();
         tangent::PrepStats first;
-        prep.prepare(scene.frame(1280, 720), mesh_of, needs, first);
+        const tangent::FrameDesc& f = scene.frame(1280, 720);
+        prep.prepare(f, planned(f), first);
     }
     std::size_t frame = 0, vertices = 0;
     for (auto _ : state) {
@@ -175,7 +181,8 @@ void BM_SceneFrame(benchmark::State& state) {
         }
         scene.update();
         tangent::PrepStats stats;
-        prep.prepare(scene.frame(1280, 720), mesh_of, needs, stats);
+        const tangent::FrameDesc& f = scene.frame(1280, 720);
+        prep.prepare(f, planned(f), stats);
         vertices += stats.vertices_updated;
     }
     state.SetItemsProcessed(std::int64_t(state.iterations()) * n);

@@ -12,9 +12,11 @@
 
 #include <malloc.h>
 #include <unistd.h>
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <vector>
 
 namespace {
 
@@ -25,6 +27,37 @@ std::size_t trimmed_resident_bytes() {
     statm >> pages >> resident;
     return resident * std::size_t(sysconf(_SC_PAGESIZE));
 }
+
+// Memory over a run, sampled in a window after warm-up and in one at the end, compared by the
+// windows' medians. One sample per end is not enough on llvmpipe: with the heap in use flat to a
+// few KB (mallinfo2), trimmed RSS wanders +-0.8% around a flat line from sample to sample
+// (measured over 40,000 add/remove cycles, no trend), so two single samples can differ by 1.4%.
+// The heap in use is printed, not asserted: llvmpipe's caches share it and sometimes grow by one
+// step of about 1 MiB in the first few thousand cycles (seen once in 4 runs), then stay flat.
+struct MemoryTrend {
+    std::vector<double> warm_rss, end_rss, warm_heap, end_heap;
+    void sample(bool end) {
+        const double rss = double(trimmed_resident_bytes());
+        const double heap = double(mallinfo2().uordblks);
+        (end ? end_rss : warm_rss).push_back(rss);
+        (end ? end_heap : warm_heap).push_back(heap);
+    }
+    static double median(std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.empty() ? 0.0 : v[v.size() / 2];
+    }
+    static double growth(const std::vector<double>& a, const std::vector<double>& b) {
+        return (median(b) - median(a)) / median(a);
+    }
+    double rss_growth() const { return growth(warm_rss, end_rss); }
+    double heap_growth() const { return growth(warm_heap, end_heap); }
+    void print(const char* what) const {
+        std::printf("%s: RSS %.1f -> %.1f MiB (%+.2f%%), heap in use %.1f -> %.1f MiB (%+.2f%%)\n",
+                    what, median(warm_rss) / 1048576.0, median(end_rss) / 1048576.0,
+                    rss_growth() * 100.0, median(warm_heap) / 1048576.0,
+                    median(end_heap) / 1048576.0, heap_growth() * 100.0);
+    }
+};
 
 struct Gl {
     std::unique_ptr<tangent::HeadlessContext> ctx;
@@ -186,7 +219,8 @@ TEST(LifetimeGLTest, TenThousandAddRemoveCyclesLeaveGlObjectsAndMemoryFlat) {
     auto r = gl.renderer(dot3, 16);  // the cube map is made and freed every cycle
     const auto baseline = r->live_gl_objects();
     const tangent::LightDesc light;
-    std::size_t rss_warm = 0, bad_objects = 0, gl_errors = 0;
+    MemoryTrend memory;
+    std::size_t bad_objects = 0, gl_errors = 0;
     constexpr int kCycles = 10000;
     for (int i = 0; i < kCycles; ++i) {
         const tangent::MeshHandle mesh = r->add_mesh(tangent::make_uv_sphere(1.0f, 8, 4));
@@ -201,19 +235,16 @@ TEST(LifetimeGLTest, TenThousandAddRemoveCyclesLeaveGlObjectsAndMemoryFlat) {
             gl_errors += tangent::drain_gl_errors().size();
             (void)r->take_log();
         }
-        if (i == 999) {
-            rss_warm = trimmed_resident_bytes();
+        if (i % 100 == 99 && (i >= kCycles - 1000 || (i >= 2000 && i < 3000))) {
+            memory.sample(i >= kCycles - 1000);
         }
     }
-    const std::size_t rss_end = trimmed_resident_bytes();
-    const double growth = (double(rss_end) - double(rss_warm)) / double(rss_warm);
-    std::printf("add/remove: %d cycles, RSS %.1f -> %.1f MiB (%+.2f%%)\n", kCycles,
-                rss_warm / 1048576.0, rss_end / 1048576.0, growth * 100.0);
+    memory.print("add/remove, 10,000 cycles");
     EXPECT_EQ(bad_objects, 0u);
     EXPECT_EQ(gl_errors, 0u);
     EXPECT_EQ(r->mesh_count(), 0u);
     EXPECT_EQ(r->material_count(), 0u);
-    EXPECT_LT(std::abs(growth), 0.01);
+    EXPECT_LT(std::abs(memory.rss_growth()), 0.01);
 }
 
 // A level change, 200 times: load a glTF, draw 50 frames through the scene graph, remove all of it.
@@ -225,7 +256,8 @@ TEST(LifetimeGLTest, LevelStreamingLeavesGlObjectsAndMemoryFlat) {
     const std::string path =
         std::string(TANGENT_SOURCE_DIR) + "/assets/scenes/mirrored_quads/scene.gltf";
     tangent::Scene scene;
-    std::size_t rss_warm = 0, bad_objects = 0, gl_errors = 0, frames = 0;
+    MemoryTrend memory;
+    std::size_t bad_objects = 0, gl_errors = 0, frames = 0;
     constexpr int kLevels = 200;
     for (int level = 0; level < kLevels; ++level) {
         auto gltf = tangent::load_gltf(path);
@@ -245,15 +277,13 @@ TEST(LifetimeGLTest, LevelStreamingLeavesGlObjectsAndMemoryFlat) {
         EXPECT_EQ(r->material_count(), 0u);
         EXPECT_EQ(r->mesh_count(), 0u);
         (void)r->take_log();
-        if (level == 19) {
-            rss_warm = trimmed_resident_bytes();
+        if ((level >= 20 && level < 40) || level >= kLevels - 20) {
+            memory.sample(level >= kLevels - 20);
         }
     }
-    const std::size_t rss_end = trimmed_resident_bytes();
-    const double growth = (double(rss_end) - double(rss_warm)) / double(rss_warm);
-    std::printf("level streaming: %d levels, %zu frames, RSS %.1f -> %.1f MiB (%+.2f%%)\n", kLevels,
-                frames, rss_warm / 1048576.0, rss_end / 1048576.0, growth * 100.0);
+    std::printf("level streaming: %d levels, %zu frames\n", kLevels, frames);
+    memory.print("level streaming");
     EXPECT_EQ(bad_objects, 0u);
     EXPECT_EQ(gl_errors, 0u);
-    EXPECT_LT(std::abs(growth), 0.01);
+    EXPECT_LT(std::abs(memory.rss_growth()), 0.01);
 }

@@ -1,4 +1,5 @@
 #include <tangent/capabilities.hpp>
+#include <tangent/mask.hpp>
 
 #include <gtest/gtest.h>
 
@@ -112,4 +113,30 @@ TEST(CapabilitiesTest, GarbageVersionGivesOnlyGl11Features) {
         EXPECT_FALSE(c.has(static_cast<Feature>(i)));
     }
     EXPECT_EQ(c.max_texture_units, 1);  // no multitexture, one unit whatever the driver said
+}
+
+// A feature that any one of several extensions provides (edge clamp: EXT or SGIS), and the three
+// that used to be checked outside the table: edge clamp, separate specular, timer query.
+TEST(CapabilitiesTest, EdgeClampComesFromEitherNameAndEveryCheckIsInTheTable) {
+    const auto sgis = tangent::capabilities_from_strings(
+        "v", "r", "1.1", "", ExtensionSet::from_string("GL_SGIS_texture_edge_clamp"), 1);
+    EXPECT_TRUE(sgis.has(Feature::TextureEdgeClamp));
+    EXPECT_FALSE(sgis.has(Feature::SeparateSpecular));
+    EXPECT_EQ(sgis.missing_reason(Feature::SeparateSpecular),
+              "missing GL_EXT_separate_specular_color (GL 1.1 < 1.2)");
+    const auto none = tangent::capabilities_from_strings("v", "r", "1.1", "", ExtensionSet{}, 1);
+    EXPECT_EQ(none.missing_reason(Feature::TextureEdgeClamp),
+              "missing GL_EXT_texture_edge_clamp or GL_SGIS_texture_edge_clamp (GL 1.1 < 1.2)");
+    const auto gl32 =
+        tangent::capabilities_from_strings("v", "r", "3.2", "1.50", ExtensionSet{}, 8);
+    EXPECT_TRUE(gl32.has(Feature::TextureEdgeClamp));
+    EXPECT_TRUE(gl32.has(Feature::SeparateSpecular));
+    EXPECT_FALSE(gl32.has(Feature::TimerQuery));
+    const auto gl33 =
+        tangent::capabilities_from_strings("v", "r", "3.3", "3.30", ExtensionSet{}, 8);
+    EXPECT_TRUE(gl33.has(Feature::TimerQuery));
+    tangent::CapabilityMask mask;
+    mask.disabled_extensions = {"GL_SGIS_texture_edge_clamp"};  // either name removes it
+    EXPECT_FALSE(tangent::apply_mask(gl33, mask).has(Feature::TextureEdgeClamp));
+    EXPECT_FALSE(tangent::apply_mask(sgis, mask).has(Feature::TextureEdgeClamp));
 }

@@ -1,5 +1,6 @@
 #include <tangent/light_vectors.hpp>
 #include <tangent/mesh.hpp>
+#include <tangent/worker_pool.hpp>
 
 #include <gtest/gtest.h>
 

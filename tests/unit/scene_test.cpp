@@ -26,9 +26,8 @@ struct Prep {
     std::shared_ptr<const tangent::PreparedMesh> mesh;
     tangent::PrepStats run(const tangent::FrameDesc& f, bool specular = true) {
         tangent::PrepStats s;
-        prep.prepare(
-            f, [&](tangent::MeshHandle) { return mesh.get(); },
-            [&](const tangent::DrawItem&) { return dot3(specular); }, s);
+        const std::vector<tangent::PlannedItem> plan(f.items.size(), {mesh.get(), dot3(specular)});
+        prep.prepare(f, plan, s);
         return s;
     }
 };

@@ -55,11 +55,16 @@ enum class Feature : std::uint8_t {
     TextureEnvCombine,  // GL_ARB_texture_env_combine, core in 1.3
     TextureEnvDot3,     // GL_ARB_texture_env_dot3, core in 1.3
     Glsl,  // GL 2.0, or GL_ARB_shader_objects + GL_ARB_vertex_shader + GL_ARB_fragment_shader
+    TextureEdgeClamp,  // GL_EXT_texture_edge_clamp or GL_SGIS_texture_edge_clamp, core in 1.2
+    SeparateSpecular,  // GL_EXT_separate_specular_color, core in 1.2
+    TimerQuery,        // GL_ARB_timer_query, core in 3.3 (the renderer's GPU timing)
 };
-inline constexpr std::size_t kFeatureCount = 5;
+inline constexpr std::size_t kFeatureCount = 8;
 std::string_view feature_name(Feature f);  // "multitexture", ...
-// The extension names that provide a feature (the ARB trio for Glsl).
+// The extension names that provide a feature: all of them (the ARB trio for Glsl), or any one
+// where feature_any_extension() (edge clamp's EXT and SGIS names). The first is the canonical one.
 const std::vector<std::string_view>& feature_extensions(Feature f);
+bool feature_any_extension(Feature f);
 // The GL version in which the feature became core.
 GlVersion feature_core_version(Feature f);
 

@@ -9,12 +9,9 @@
 #include <tangent/transform.hpp>
 
 #include <array>
-#include <functional>
-#include <map>
 #include <memory>
 #include <span>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 namespace tangent {
@@ -62,6 +59,13 @@ struct ItemNeeds {
     bool half_vectors = false;   // ... with a specular pass
 };
 
+// What the renderer (or any host) tells the preparer about one frame item, as data: the mesh it
+// draws (null: a stale handle, nothing prepared) and what its tier needs.
+struct PlannedItem {
+    const PreparedMesh* mesh = nullptr;
+    ItemNeeds needs;
+};
+
 struct PreparedItem {
     bool draw = false;
     const Mesh* mesh = nullptr;  // what to draw: baked when the world matrix stretches it
@@ -73,39 +77,38 @@ struct PreparedItem {
 
 class FramePreparer {
   public:
-    using MeshLookup = std::function<const PreparedMesh*(MeshHandle)>;
-    using NeedsLookup = std::function<ItemNeeds(const DrawItem&)>;
+    FramePreparer();
+    ~FramePreparer();
+    FramePreparer(FramePreparer&&) noexcept;
+    FramePreparer& operator=(FramePreparer&&) noexcept;
 
-    // One PreparedItem per frame.items entry. Items and pairs not seen for `keep_frames` frames
-    // are forgotten.
-    const std::vector<PreparedItem>& prepare(const FrameDesc& frame, const MeshLookup& meshes,
-                                             const NeedsLookup& needs, PrepStats& stats);
+    // One PreparedItem per frame.items entry; `plan` has one entry per item too (shorter: the rest
+    // are not drawn). Items and pairs not seen for `keep_frames` frames are forgotten.
+    const std::vector<PreparedItem>& prepare(const FrameDesc& frame,
+                                             std::span<const PlannedItem> plan, PrepStats& stats);
+
+    // The earlier form, with lookups called per item; builds the plan and calls the one above.
+    template <class MeshLookup, class NeedsLookup>
+    [[deprecated(
+        "build a std::span<const PlannedItem> and call prepare(frame, plan, stats)")]] const std::
+        vector<PreparedItem>&
+        prepare(const FrameDesc& frame, const MeshLookup& meshes, const NeedsLookup& needs,
+                PrepStats& stats) {
+        std::vector<PlannedItem> plan;
+        plan.reserve(frame.items.size());
+        for (const DrawItem& item : frame.items) {
+            plan.push_back({meshes(item.mesh), needs(item)});
+        }
+        return prepare(frame, plan, stats);
+    }
+
     void clear();
     std::size_t cached_pairs() const;
     int keep_frames = 120;
 
   private:
-    struct ItemState {
-        bool has_frame = false;
-        glm::dmat4 world{1.0};  // the frame below was decomposed from it
-        ObjectFrame frame;
-        std::uint64_t mesh_id = 0;
-        glm::dmat3 stretch{1.0};
-        bool uniform = true;
-        Mesh baked;
-        LightingStreams streams;
-        std::uint64_t streams_version = 0;
-        std::map<std::uint64_t, PairVectors> pairs;  // by light id
-        std::uint64_t last_frame = 0;
-    };
-    std::unordered_map<std::uint64_t, ItemState> items_;
-    std::vector<PreparedItem> out_;
-    // Flat storage behind every item's spans: no allocation per item per frame.
-    std::vector<std::uint32_t> light_pool_;
-    std::vector<const PairVectors*> vector_pool_;
-    std::vector<std::array<std::size_t, 3>> spans_;  // per item: first light, count, first vector
-    std::uint64_t frame_ = 0;
-    std::uint64_t next_version_ = 1;
+    struct State;  // per-item caches and the flat span storage, in src/core/frame_prep.cpp
+    std::unique_ptr<State> state_;
 };
 
 }  // namespace tangent

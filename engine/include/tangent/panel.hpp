@@ -105,9 +105,8 @@ class Panel {
     // The error shown for the selected material's file, "" when none.
     const std::string& shown_error() const;
 
-    struct Impl;
-
   private:
+    struct Impl;  // engine/src/ui/panel.cpp
     explicit Panel(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
 };

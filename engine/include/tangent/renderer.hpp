@@ -7,6 +7,7 @@
 // for each choice is logged once (take_log()). Changing the mask releases what tiers no longer in
 // use held (the normalization cube map, shader programs).
 #include <tangent/capabilities.hpp>
+#include <tangent/debug.hpp>
 #include <tangent/frame.hpp>
 #include <tangent/frame_prep.hpp>
 #include <tangent/light_vectors.hpp>
@@ -27,12 +28,6 @@
 #include <vector>
 
 namespace tangent {
-
-// Cumulative count of GL calls made per feature (proof that a removed feature is never called).
-struct FeatureCalls {
-    std::array<std::uint64_t, kFeatureCount> calls{};
-    std::uint64_t of(Feature f) const { return calls[static_cast<std::size_t>(f)]; }
-};
 
 struct FrameStats {
     int passes = 0;
@@ -104,6 +99,7 @@ class Renderer {
 
     void set_mask(const CapabilityMask& mask);
     const CapabilityMask& mask() const;
+    const RendererDesc& desc() const;  // as created (its mask: mask())
     const Capabilities& supported() const;
     const Capabilities& active() const;
 
@@ -118,9 +114,8 @@ class Renderer {
     // Tier choices, warnings; each line once.
     std::vector<std::string> take_log();
 
-    struct Impl;
-
   private:
+    struct Impl;  // engine/src/gl/renderer_impl.hpp
     explicit Renderer(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
 };

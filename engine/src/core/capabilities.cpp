@@ -47,8 +47,9 @@ std::optional<GlVersion> leading_version(std::string_view s) {
 
 struct FeatureInfo {
     std::string_view name;
-    std::vector<std::string_view> extensions;  // all required (the GLSL trio), any alternative set
+    std::vector<std::string_view> extensions;  // all required (the GLSL trio) unless `any`
     GlVersion core;
+    bool any = false;  // any one of `extensions` provides it
 };
 
 const std::array<FeatureInfo, kFeatureCount>& feature_table() {
@@ -60,6 +61,12 @@ const std::array<FeatureInfo, kFeatureCount>& feature_table() {
         {"glsl",
          {"GL_ARB_shader_objects", "GL_ARB_vertex_shader", "GL_ARB_fragment_shader"},
          {2, 0}},
+        {"texture_edge_clamp",
+         {"GL_EXT_texture_edge_clamp", "GL_SGIS_texture_edge_clamp"},
+         {1, 2},
+         true},
+        {"separate_specular_color", {"GL_EXT_separate_specular_color"}, {1, 2}},
+        {"timer_query", {"GL_ARB_timer_query"}, {3, 3}},
     }};
     return table;
 }
@@ -145,6 +152,10 @@ const std::vector<std::string_view>& feature_extensions(Feature f) {
     return feature_table()[static_cast<std::size_t>(f)].extensions;
 }
 
+bool feature_any_extension(Feature f) {
+    return feature_table()[static_cast<std::size_t>(f)].any;
+}
+
 GlVersion feature_core_version(Feature f) {
     return feature_table()[static_cast<std::size_t>(f)].core;
 }
@@ -153,14 +164,18 @@ void compute_features(Capabilities& caps) {
     for (std::size_t i = 0; i < kFeatureCount; ++i) {
         const FeatureInfo& info = feature_table()[i];
         std::string missing;
+        bool listed_any = false;
         for (std::string_view ext : info.extensions) {
             if (!caps.extensions.has(ext)) {
-                missing += missing.empty() ? "" : ", ";
+                missing += missing.empty() ? "" : (info.any ? " or " : ", ");
                 missing += ext;
+            } else {
+                listed_any = true;
             }
         }
+        const bool listed = info.any ? listed_any : missing.empty();
         const bool core = caps.gl_version >= info.core;
-        caps.features[i] = core || missing.empty();
+        caps.features[i] = core || listed;
         caps.why_missing[i] = caps.features[i]
                                   ? std::string()
                                   : "missing " + missing + " (GL " + caps.gl_version.str() + " < " +

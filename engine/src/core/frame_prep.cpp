@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <map>
+#include <unordered_map>
 
 namespace tangent {
 
@@ -52,27 +54,175 @@ std::shared_ptr<const PreparedMesh> prepare_mesh(Mesh mesh, const std::string& n
     return p;
 }
 
-const std::vector<PreparedItem>& FramePreparer::prepare(const FrameDesc& f,
-                                                        const MeshLookup& meshes,
-                                                        const NeedsLookup& needs,
-                                                        PrepStats& stats) {
-    ++frame_;
-    out_.assign(f.items.size(), PreparedItem{});
-    light_pool_.clear();
-    vector_pool_.clear();
-    spans_.assign(f.items.size(), {0, 0, 0});
-    const glm::dvec3 eye_world = glm::dvec3(glm::inverse(f.camera.view)[3]);
-    for (std::size_t i = 0; i < f.items.size(); ++i) {
-        const DrawItem& item = f.items[i];
-        PreparedItem& out = out_[i];
-        const PreparedMesh* pm = meshes(item.mesh);
-        const ItemNeeds need = needs(item);
-        if (!pm || !need.draw) {
+// Per item: its object frame and baked mesh, and the pairs computed for it, kept across frames.
+struct ItemState {
+    bool has_frame = false;
+    glm::dmat4 world{1.0};  // the frame below was decomposed from it
+    ObjectFrame frame;
+    std::uint64_t mesh_id = 0;
+    glm::dmat3 stretch{1.0};
+    bool uniform = true;
+    Mesh baked;
+    LightingStreams streams;
+    std::uint64_t streams_version = 0;
+    std::map<std::uint64_t, PairVectors> pairs;  // by light id
+    std::uint64_t last_frame = 0;
+};
+
+struct FramePreparer::State {
+    std::unordered_map<std::uint64_t, ItemState> items;
+    std::vector<PreparedItem> out;
+    // Flat storage behind every item's spans: no allocation per item per frame.
+    std::vector<std::uint32_t> light_pool;
+    std::vector<const PairVectors*> vector_pool;
+    std::vector<std::array<std::size_t, 3>> spans;  // per item: first light, count, first vector
+    std::uint64_t frame = 0;
+    std::uint64_t next_version = 1;
+
+    void gather_lights(const FrameDesc& f, const DrawItem& item);
+    void update_shape(ItemState& st, const PreparedMesh& pm, PreparedItem& out);
+    void update_pairs(const FrameDesc& f, ItemState& st, const PreparedMesh& pm,
+                      const ItemNeeds& need, std::size_t first_light, const PreparedItem& out,
+                      glm::dvec3 eye_world, PrepStats& stats);
+    void link_spans();
+    void forget(int keep_frames);
+};
+
+FramePreparer::FramePreparer() : state_(std::make_unique<State>()) {}
+FramePreparer::~FramePreparer() = default;
+FramePreparer::FramePreparer(FramePreparer&&) noexcept = default;
+FramePreparer& FramePreparer::operator=(FramePreparer&&) noexcept = default;
+
+void FramePreparer::State::gather_lights(const FrameDesc& f, const DrawItem& item) {
+    if (item.all_lights) {
+        for (std::uint32_t j = 0; j < f.lights.size(); ++j) {
+            light_pool.push_back(j);
+        }
+        return;
+    }
+    for (std::uint32_t j : item.lights) {
+        if (j < f.lights.size()) {
+            light_pool.push_back(j);
+        }
+    }
+}
+
+// The baked mesh follows the world matrix's stretch; a uniform frame draws the shared mesh.
+void FramePreparer::State::update_shape(ItemState& st, const PreparedMesh& pm, PreparedItem& out) {
+    double stretch_change = 0.0;
+    for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+            stretch_change =
+                std::max(stretch_change, std::abs(st.stretch[a][b] - out.frame.stretch[a][b]));
+        }
+    }
+    if (st.mesh_id != pm.id || st.uniform != out.frame.uniform || stretch_change > 1e-9) {
+        st.mesh_id = pm.id;
+        st.uniform = out.frame.uniform;
+        st.stretch = out.frame.stretch;
+        st.baked = out.frame.uniform ? Mesh{} : bake_stretch(pm.mesh, out.frame.stretch);
+        st.streams = out.frame.uniform ? LightingStreams{} : make_lighting_streams(st.baked);
+        st.streams_version = next_version++;
+    }
+    out.mesh = out.frame.uniform ? &pm.mesh : &st.baked;
+    if (out.frame.uniform) {
+        out.model = st.world;
+    } else {
+        out.model = glm::dmat4(out.frame.rotation * out.frame.scale);
+        out.model[3] = glm::dvec4(out.frame.translation, 1.0);
+    }
+}
+
+// Each (item, light) pair: kept when nothing it depends on moved, recomputed otherwise.
+void FramePreparer::State::update_pairs(const FrameDesc& f, ItemState& st, const PreparedMesh& pm,
+                                        const ItemNeeds& need, std::size_t first_light,
+                                        const PreparedItem& out, glm::dvec3 eye_world,
+                                        PrepStats& stats) {
+    const LightingStreams& streams = out.frame.uniform ? pm.streams : st.streams;
+    const glm::dvec3 eye = world_point_to_baked(out.frame, eye_world);
+    for (std::size_t k = first_light; k < light_pool.size(); ++k) {
+        const std::uint32_t j = light_pool[k];
+        const LightDesc& l = f.lights[j];
+        PairVectors& p = st.pairs[l.id != 0 ? l.id : j + 1];
+        p.last_frame = frame;
+        vector_pool.push_back(&p);
+        const glm::dvec3 lb = l.kind == LightKind::Point
+                                  ? world_point_to_baked(out.frame, l.position)
+                                  : world_direction_to_baked(out.frame, l.direction);
+        if (p.streams_version == st.streams_version && !p.l.empty() && p.light == lb &&
+            (!need.half_vectors || (p.has_h && p.eye == eye))) {
+            ++stats.pairs_reused;
             continue;
         }
-        const std::uint64_t id = item.id != 0 ? item.id : (std::uint64_t(1) << 63) | i;
-        ItemState& st = items_[id];
-        st.last_frame = frame_;
+        p.l.resize(3 * streams.count);
+        if (need.half_vectors) {
+            p.h.resize(3 * streams.count);
+        }
+        LightVectorRequest req;
+        req.kind = l.kind;
+        req.light = glm::vec3(lb);
+        req.eye = glm::vec3(eye);
+        req.want_half = need.half_vectors;
+        compute_light_vectors(streams, req, pm.referenced, p.l.data(),
+                              need.half_vectors ? p.h.data() : nullptr);
+        p.has_h = need.half_vectors;
+        p.light = lb;
+        p.eye = eye;
+        p.streams_version = st.streams_version;
+        ++stats.pairs_recomputed;
+        for (const VertexRange& r : pm.referenced) {
+            stats.vertices_updated += r.end - r.begin;
+            stats.half_vectors_updated += need.half_vectors ? r.end - r.begin : 0;
+        }
+    }
+}
+
+void FramePreparer::State::link_spans() {
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const auto [first, count, first_vector] = spans[i];
+        out[i].lights = std::span<const std::uint32_t>(light_pool.data() + first, count);
+        const std::size_t nvec = out[i].draw && first_vector < vector_pool.size()
+                                     ? std::min(count, vector_pool.size() - first_vector)
+                                     : 0;
+        out[i].vectors =
+            std::span<const PairVectors* const>(vector_pool.data() + first_vector, nvec);
+    }
+}
+
+void FramePreparer::State::forget(int keep_frames) {
+    for (auto it = items.begin(); it != items.end();) {
+        ItemState& st = it->second;
+        if (frame - st.last_frame > std::uint64_t(keep_frames)) {
+            it = items.erase(it);
+            continue;
+        }
+        for (auto p = st.pairs.begin(); p != st.pairs.end();) {
+            p = frame - p->second.last_frame > std::uint64_t(keep_frames) ? st.pairs.erase(p)
+                                                                          : std::next(p);
+        }
+        ++it;
+    }
+}
+
+const std::vector<PreparedItem>& FramePreparer::prepare(const FrameDesc& f,
+                                                        std::span<const PlannedItem> plan,
+                                                        PrepStats& stats) {
+    State& s = *state_;
+    ++s.frame;
+    s.out.assign(f.items.size(), PreparedItem{});
+    s.light_pool.clear();
+    s.vector_pool.clear();
+    s.spans.assign(f.items.size(), {0, 0, 0});
+    const glm::dvec3 eye_world = glm::dvec3(glm::inverse(f.camera.view)[3]);
+    for (std::size_t i = 0; i < f.items.size() && i < plan.size(); ++i) {
+        const DrawItem& item = f.items[i];
+        const PreparedMesh* pm = plan[i].mesh;
+        if (!pm || !plan[i].needs.draw) {
+            continue;
+        }
+        PreparedItem& out = s.out[i];
+        ItemState& st = s.items[item.id != 0 ? item.id : (std::uint64_t(1) << 63) | i];
+        st.last_frame = s.frame;
         // The polar decomposition is the costly part of a static item: redo it only on change.
         if (!st.has_frame || st.world != item.world) {
             st.frame = decompose_world(item.world);
@@ -84,117 +234,27 @@ const std::vector<PreparedItem>& FramePreparer::prepare(const FrameDesc& f,
             continue;  // zero volume: nothing to light or see
         }
         out.draw = true;
-        const std::size_t first_light = light_pool_.size();
-        if (item.all_lights) {
-            for (std::uint32_t j = 0; j < f.lights.size(); ++j) {
-                light_pool_.push_back(j);
-            }
-        } else {
-            for (std::uint32_t j : item.lights) {
-                if (j < f.lights.size()) {
-                    light_pool_.push_back(j);
-                }
-            }
-        }
-        spans_[i] = {first_light, light_pool_.size() - first_light, vector_pool_.size()};
-        double stretch_change = 0.0;
-        for (int a = 0; a < 3; ++a) {
-            for (int b = 0; b < 3; ++b) {
-                stretch_change =
-                    std::max(stretch_change, std::abs(st.stretch[a][b] - out.frame.stretch[a][b]));
-            }
-        }
-        if (st.mesh_id != pm->id || st.uniform != out.frame.uniform || stretch_change > 1e-9) {
-            st.mesh_id = pm->id;
-            st.uniform = out.frame.uniform;
-            st.stretch = out.frame.stretch;
-            st.baked = out.frame.uniform ? Mesh{} : bake_stretch(pm->mesh, out.frame.stretch);
-            st.streams = out.frame.uniform ? LightingStreams{} : make_lighting_streams(st.baked);
-            st.streams_version = next_version_++;
-        }
-        out.mesh = out.frame.uniform ? &pm->mesh : &st.baked;
-        if (out.frame.uniform) {
-            out.model = item.world;
-        } else {
-            out.model = glm::dmat4(out.frame.rotation * out.frame.scale);
-            out.model[3] = glm::dvec4(out.frame.translation, 1.0);
-        }
-        if (!need.light_vectors) {
-            continue;  // perpixel and gouraud need nothing per vertex
-        }
-        const LightingStreams& streams = out.frame.uniform ? pm->streams : st.streams;
-        const glm::dvec3 eye = world_point_to_baked(out.frame, eye_world);
-        const std::size_t nv = streams.count;
-        for (std::size_t k = first_light; k < light_pool_.size(); ++k) {
-            const std::uint32_t j = light_pool_[k];
-            const LightDesc& l = f.lights[j];
-            const std::uint64_t lid = l.id != 0 ? l.id : j + 1;
-            PairVectors& p = st.pairs[lid];
-            p.last_frame = frame_;
-            const glm::dvec3 lb = l.kind == LightKind::Point
-                                      ? world_point_to_baked(out.frame, l.position)
-                                      : world_direction_to_baked(out.frame, l.direction);
-            const bool same = p.streams_version == st.streams_version && !p.l.empty() &&
-                              p.light == lb && (!need.half_vectors || (p.has_h && p.eye == eye));
-            if (same) {
-                ++stats.pairs_reused;
-            } else {
-                p.l.resize(3 * nv);
-                if (need.half_vectors) {
-                    p.h.resize(3 * nv);
-                }
-                LightVectorRequest req;
-                req.kind = l.kind;
-                req.light = glm::vec3(lb);
-                req.eye = glm::vec3(eye);
-                req.want_half = need.half_vectors;
-                compute_light_vectors(streams, req, pm->referenced, p.l.data(),
-                                      need.half_vectors ? p.h.data() : nullptr);
-                p.has_h = need.half_vectors;
-                p.light = lb;
-                p.eye = eye;
-                p.streams_version = st.streams_version;
-                ++stats.pairs_recomputed;
-                for (const VertexRange& r : pm->referenced) {
-                    stats.vertices_updated += r.end - r.begin;
-                    stats.half_vectors_updated += need.half_vectors ? r.end - r.begin : 0;
-                }
-            }
-            vector_pool_.push_back(&p);
+        const std::size_t first_light = s.light_pool.size();
+        s.gather_lights(f, item);
+        s.spans[i] = {first_light, s.light_pool.size() - first_light, s.vector_pool.size()};
+        s.update_shape(st, *pm, out);
+        if (plan[i].needs.light_vectors) {  // perpixel and gouraud need nothing per vertex
+            s.update_pairs(f, st, *pm, plan[i].needs, first_light, out, eye_world, stats);
         }
     }
-    for (std::size_t i = 0; i < out_.size(); ++i) {
-        const auto [first, count, first_vector] = spans_[i];
-        out_[i].lights = std::span<const std::uint32_t>(light_pool_.data() + first, count);
-        const std::size_t nvec = out_[i].draw && first_vector < vector_pool_.size()
-                                     ? std::min(count, vector_pool_.size() - first_vector)
-                                     : 0;
-        out_[i].vectors =
-            std::span<const PairVectors* const>(vector_pool_.data() + first_vector, nvec);
-    }
-    for (auto it = items_.begin(); it != items_.end();) {
-        ItemState& st = it->second;
-        if (frame_ - st.last_frame > std::uint64_t(keep_frames)) {
-            it = items_.erase(it);
-            continue;
-        }
-        for (auto p = st.pairs.begin(); p != st.pairs.end();) {
-            p = frame_ - p->second.last_frame > std::uint64_t(keep_frames) ? st.pairs.erase(p)
-                                                                           : std::next(p);
-        }
-        ++it;
-    }
-    return out_;
+    s.link_spans();
+    s.forget(keep_frames);
+    return s.out;
 }
 
 void FramePreparer::clear() {
-    items_.clear();
-    out_.clear();
+    state_->items.clear();
+    state_->out.clear();
 }
 
 std::size_t FramePreparer::cached_pairs() const {
     std::size_t n = 0;
-    for (const auto& [id, st] : items_) {
+    for (const auto& [id, st] : state_->items) {
         n += st.pairs.size();
     }
     return n;

@@ -1,4 +1,4 @@
-#include <tangent/light_vectors.hpp>
+#include <tangent/worker_pool.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,8 @@
 #pragma once
-// Internals of tangent::Renderer shared by its translation units (engine/src/gl only).
+// Internals of tangent::Renderer (engine/src/gl only): the handle tables, the tier modules, the
+// frame preparer, GPU timing.
+#include "tier_module.hpp"
+
 #include <tangent/frame_prep.hpp>
 #include <tangent/renderer.hpp>
 #include <tangent/transform.hpp>
@@ -7,8 +10,8 @@
 #include <epoxy/gl.h>
 
 #include <array>
-#include <map>
-#include <set>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,10 +30,28 @@ struct MaterialEntry {
     TierChoice choice;
     std::uint32_t generation = 1;
     bool alive = false;
-    GLuint diffuse_tex = 0;
-    GLuint normal_tex = 0;
-    bool perpixel_failed = false;    // its shader did not build: capped at dot3
-    std::string last_exponent_note;  // the dot3 exponent line last logged for it
+    MaterialGl gl;
+    // A tier that could not draw it (its shader did not build) and why: it is capped below that.
+    std::optional<Tier> failed_tier;
+    std::string failure;
+};
+
+// GL_TIME_ELAPSED queries in a ring, read back only when available (never a stall).
+class GpuTimer {
+  public:
+    void create();
+    void destroy();
+    bool enabled() const { return enabled_; }
+    void begin();
+    void end();
+    double last_ms() const { return last_ms_; }
+
+  private:
+    bool enabled_ = false;
+    std::array<GLuint, 4> queries_{};
+    std::array<bool, 4> pending_{};
+    std::size_t next_ = 0;
+    double last_ms_ = -1.0;
 };
 
 struct Renderer::Impl {
@@ -46,67 +67,21 @@ struct Renderer::Impl {
     // The last frame's (mesh, material) pairs: what "in use" means for remove_material.
     std::vector<std::pair<MeshHandle, MaterialHandle>> last_items;
     FramePreparer preparer;
-    std::vector<std::string> log;
-    std::set<std::string> logged;
     FrameStats stats;
     std::uint64_t frame = 0;
+    TierContext ctx;
+    std::array<std::unique_ptr<TierModule>, 3> tiers;  // indexed by Tier
+    GpuTimer timer;
+    std::vector<PlannedItem> plan_scratch;  // reused every frame
 
-    // Shared GL objects, created on first use by the tier that needs them.
-    GLuint cube_map = 0;                  // dot3
-    GLuint white_tex = 0;                 // dot3 spare units
-    GLuint flat_normal = 0;               // dot3 materials without a normal map
-    std::map<unsigned, GLuint> programs;  // perpixel variants by feature key
-    std::set<unsigned> failed_programs;
-
-    // GPU timing: a ring of GL_TIME_ELAPSED queries read back only when available (no stall).
-    bool gpu_timing = false;
-    std::array<GLuint, 4> timer_queries{};
-    std::array<bool, 4> timer_pending{};
-    std::size_t timer_next = 0;
-    double last_gpu_ms = -1.0;
-    void begin_gpu_timer();
-    void end_gpu_timer();
-
-    // Scratch, reused every frame.
-    std::vector<float> colors;
-
-    // Logs a line once. The set of lines already said is bounded (kMaxLogged): past it, it starts
-    // over, so a line may be said again after thousands of others.
-    void note(const std::string& line);
-    static constexpr std::size_t kMaxLogged = 4096;
-    void choose(MaterialEntry& m, std::string_view name);
+    TierModule& tier(Tier t) { return *tiers[static_cast<std::size_t>(t)]; }
+    void choose(MaterialEntry& m);
     void release_unused();
     void release_textures(MaterialEntry& m);
-
-    // Counted GL entry points: every call that needs a feature goes through one of these.
-    void count(Feature f) { ++stats.feature_calls.calls[static_cast<std::size_t>(f)]; }
-    void active_texture(int unit);
-    void client_active_texture(int unit);
-
-    // GLSL entry points: core names on GL >= 2.0, the ARB shader-object trio's before it (their
-    // functions are not aliases of the core ones). Each call is counted.
-    bool glsl_core() const { return active.gl_version >= GlVersion{2, 0}; }
-    GLuint glsl_create_shader(GLenum type);
-    void glsl_delete(GLuint object, bool program);
-    void glsl_use(GLuint program);
-    GLint glsl_uniform(GLuint program, const char* name);
-
-    GLuint upload_color_texture(const Image8& img);
-    GLuint upload_normal_map(const Image8& img);
-    GLuint ensure_cube_map();
-    GLuint ensure_white();
-    GLuint ensure_flat_normal();
-    GLuint ensure_program(unsigned key, std::string& error);
-
-    // The tiers. Each draws one item with everything set up by render() (matrices, arrays bound to
-    // `mesh`); they return the passes drawn.
-    // `it` says what to draw (mesh, frame, the lights that reach it and, for dot3, their vectors).
-    int draw_gouraud(const PreparedItem& it, MaterialEntry& m, const FrameDesc& f, bool diffuse,
-                     bool specular);
-    int draw_dot3(const PreparedItem& it, MaterialEntry& m, const FrameDesc& f, bool diffuse,
-                  bool specular);
-    int draw_perpixel(const PreparedItem& it, MaterialEntry& m, const FrameDesc& f,
-                      glm::dvec3 eye_world, bool diffuse, bool specular);
+    // What each item needs of the frame preparer, and its tier, as data (no callbacks).
+    void plan(const FrameDesc& f, std::vector<PlannedItem>& out);
+    void draw_item(const FrameDesc& f, std::size_t i, const PreparedItem& it, glm::dvec3 eye);
+    void begin_frame(const FrameDesc& f);
 };
 
 }  // namespace tangent

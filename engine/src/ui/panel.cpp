@@ -369,7 +369,8 @@ void Panel::Impl::materials(Renderer& r, PanelState& state, MaterialLibrary* fil
     changed |= ImGui::SliderFloat("Normal strength", &m.normal_scale, 0.0f, 4.0f, "%.2f");
     remember("material.normal_scale");
     if (choice->tier == Tier::Dot3 && material_needs(m).specular) {
-        const Dot3Exponent e = dot3_exponent(m.shininess, r.active().max_texture_units, 8);
+        const Dot3Exponent e =
+            dot3_exponent(m.shininess, r.active().max_texture_units, r.desc().max_specular_passes);
         ImGui::TextDisabled("dot3 draws m = %.0f as (N.H)^%.0f", double(m.shininess),
                             e.effective());
     }

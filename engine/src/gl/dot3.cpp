@@ -1,0 +1,341 @@
+// The dot3 tier: the paper's method.
+//
+// Per light, with N from the normal map on unit 0 and the normalization cube map on unit 1 fed the
+// CPU's tangent-space L (or H) as 3-component texture coordinates, GL_DOT3_RGB(A) gives N.L (N.H)
+// per pixel. Passes, after one that lays down depth and black:
+//  - diffuse, 4+ units (diffuse_one_pass): unit 2 the diffuse texture, unit 3 x the vertex colour
+//    (material diffuse x light colour x self-shadow), added with ONE, ONE;
+//  - diffuse, 2-3 units (diffuse_two_passes): N.L into destination alpha (DOT3_RGBA), then the
+//    textured, coloured surface added with DST_ALPHA, ONE;
+//  - specular (specular_passes): N.H into destination alpha, squared on each spare unit
+//    (MODULATE(PREVIOUS, PREVIOUS)), multiplied by itself in further alpha passes (ZERO,
+//    SRC_ALPHA), then the specular colour added with DST_ALPHA, ONE. The exponent becomes
+//    2^squarings x passes (dot3_exponent).
+// Self-shadowing: the vertex colour carries clamp(8 Lz / |L|, 0, 1), Lz being the tangent-space
+// (geometric-normal) component, so a bump never lights a surface that faces away from the light.
+#include "tier_module.hpp"
+
+#include <tangent/lighting.hpp>
+#include <tangent/texture_math.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace tangent {
+
+Dot3Exponent dot3_exponent(double shininess, int texture_units, int max_passes) {
+    Dot3Exponent e;
+    const double m = std::max(1.0, std::min(shininess, 1e6));
+    const int max_squarings = std::max(0, texture_units - 2);
+    e.squarings = std::clamp(int(std::lround(std::log2(m))), 0, max_squarings);
+    e.passes =
+        std::clamp(int(std::lround(m / double(1 << e.squarings))), 1, std::max(1, max_passes));
+    return e;
+}
+
+namespace {
+
+void combine_rgb(TierContext& ctx, GLenum mode, GLenum src0, GLenum src1, bool dot3 = false) {
+    ctx.count(Feature::TextureEnvCombine);
+    if (dot3) {
+        ctx.count(Feature::TextureEnvDot3);
+    }
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GLint(mode));
+    glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_RGB, GLint(src0));
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_RGB, GL_SRC_COLOR);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_RGB, GLint(src1));
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_RGB, GL_SRC_COLOR);
+    glTexEnvi(GL_TEXTURE_ENV, GL_RGB_SCALE, 1);
+}
+
+void combine_alpha(TierContext& ctx, GLenum mode, GLenum src0, GLenum src1) {
+    ctx.count(Feature::TextureEnvCombine);
+    glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_ALPHA, GLint(mode));
+    glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_ALPHA, GLint(src0));
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_ALPHA, GL_SRC_ALPHA);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_ALPHA, GLint(src1));
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_ALPHA, GL_SRC_ALPHA);
+    glTexEnvi(GL_TEXTURE_ENV, GL_ALPHA_SCALE, 1);
+}
+
+// The GL objects every dot3 material shares, made on first use.
+struct Dot3Shared {
+    GLuint cube_map = 0;     // normalization cube map
+    GLuint white = 0;        // spare units
+    GLuint flat_normal = 0;  // materials without a normal map
+};
+
+// One item's passes: the textures it binds, the arrays, the scratch vertex colours.
+class Dot3Passes {
+  public:
+    Dot3Passes(TierContext& ctx, const TierItem& t, const Dot3Shared& shared,
+               std::vector<float>& colors)
+        : ctx_(ctx), t_(t), mesh_(*t.item.mesh), shared_(shared), colors_(colors) {
+        const std::size_t nv = mesh_.positions.size();
+        have_uvs_ = mesh_.uvs.size() == nv;
+        normal_ =
+            t.desc.normal_map ? ctx.normal_texture(t.gl, *t.desc.normal_map) : shared.flat_normal;
+        albedo_ = t.desc.diffuse_texture && have_uvs_
+                      ? ctx.diffuse_texture(t.gl, *t.desc.diffuse_texture)
+                      : shared.white;
+    }
+
+    int depth_pass() {
+        ctx_.state.no_blend();
+        glColor4f(0.0f, 0.0f, 0.0f, 0.0f);
+        ctx_.state.depth(GL_LESS, true);
+        draw();
+        ctx_.state.depth(GL_EQUAL, false);
+        return 1;
+    }
+
+    int diffuse_one_pass(const PairVectors& p, const LightDesc& l) {
+        normal_dot(p.l.data(), GL_DOT3_RGB);
+        bind_2d(2, albedo_);
+        combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE);
+        bind_2d(3, shared_.white);
+        combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_PRIMARY_COLOR);
+        vertex_colors(p, l, t_.desc.diffuse);
+        ctx_.state.blend(GL_ONE, GL_ONE);
+        ctx_.state.color_mask(true, false);
+        draw();
+        glDisableClientState(GL_COLOR_ARRAY);
+        unbind(4);
+        return 1;
+    }
+
+    int diffuse_two_passes(const PairVectors& p, const LightDesc& l) {
+        normal_dot(p.l.data(), GL_DOT3_RGBA);
+        ctx_.state.no_blend();
+        ctx_.state.color_mask(false, true);
+        draw();
+        unbind(2);
+        bind_2d(0, albedo_);
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+        return 1 + add_colour(p, l, t_.desc.diffuse, 1);
+    }
+
+    int specular_passes(const PairVectors& p, const LightDesc& l, const Dot3Exponent& ex) {
+        const int used = 2 + ex.squarings;
+        normal_dot(p.h.data(), GL_DOT3_RGBA);
+        for (int u = 2; u < used; ++u) {
+            bind_2d(u, shared_.white);
+            combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_PREVIOUS);
+            combine_alpha(ctx_, GL_MODULATE, GL_PREVIOUS, GL_PREVIOUS);
+        }
+        ctx_.state.color_mask(false, true);
+        for (int k = 0; k < ex.passes; ++k) {
+            if (k == 0) {
+                ctx_.state.no_blend();
+            } else {
+                ctx_.state.blend(GL_ZERO, GL_SRC_ALPHA);  // dst.a *= (N.H)^(2^squarings)
+            }
+            draw();
+        }
+        unbind(used);
+        return ex.passes + add_colour(p, l, t_.desc.specular, 0);
+    }
+
+    void finish() {
+        ctx_.active_texture(0);
+        ctx_.client_active_texture(0);
+        glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
+    }
+
+  private:
+    // Units 0 and 1: the normal map, dotted with the cube map's unit `vectors`.
+    void normal_dot(const float* vectors, GLenum dot) {
+        bind_2d(0, normal_);
+        combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
+        bind_cube(1, vectors);
+        combine_rgb(ctx_, dot, GL_PREVIOUS, GL_TEXTURE, true);
+    }
+    // The coloured surface (textured on unit 0 when `units_bound`) added with DST_ALPHA, ONE.
+    int add_colour(const PairVectors& p, const LightDesc& l, glm::vec3 c, int units_bound) {
+        vertex_colors(p, l, c);
+        ctx_.state.blend(GL_DST_ALPHA, GL_ONE);
+        ctx_.state.color_mask(true, false);
+        draw();
+        glDisableClientState(GL_COLOR_ARRAY);
+        unbind(units_bound);
+        return 1;
+    }
+    void bind_2d(int u, GLuint tex) {
+        ctx_.active_texture(u);
+        glEnable(GL_TEXTURE_2D);
+        glBindTexture(GL_TEXTURE_2D, tex);
+        ctx_.client_active_texture(u);
+        if (have_uvs_) {
+            glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+            glTexCoordPointer(2, GL_FLOAT, 0, mesh_.uvs.data());
+        }
+    }
+    void bind_cube(int u, const float* vectors) {
+        ctx_.active_texture(u);
+        ctx_.count(Feature::TextureCubeMap);
+        glEnable(GL_TEXTURE_CUBE_MAP);
+        glBindTexture(GL_TEXTURE_CUBE_MAP, shared_.cube_map);
+        ctx_.client_active_texture(u);
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoordPointer(3, GL_FLOAT, 0, vectors);
+    }
+    void unbind(int used) {
+        for (int u = used - 1; u >= 0; --u) {
+            ctx_.active_texture(u);
+            glDisable(GL_TEXTURE_2D);
+            ctx_.count(Feature::TextureCubeMap);
+            glDisable(GL_TEXTURE_CUBE_MAP);
+            glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+            ctx_.client_active_texture(u);
+            glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+        }
+    }
+    void draw() {
+        glDrawElements(GL_TRIANGLES, GLsizei(mesh_.indices.size()), GL_UNSIGNED_INT,
+                       mesh_.indices.data());
+    }
+    // Per-vertex colour: `c` x light colour x self-shadow from the pair's L.
+    void vertex_colors(const PairVectors& p, const LightDesc& l, glm::vec3 c) {
+        const std::size_t nv = mesh_.positions.size();
+        colors_.resize(3 * nv);
+        const glm::vec3 k = c * l.color * l.intensity;
+        for (std::size_t v = 0; v < nv; ++v) {
+            const float x = p.l[3 * v], y = p.l[3 * v + 1], z = p.l[3 * v + 2];
+            const float len = std::sqrt(x * x + y * y + z * z);
+            const float ss = len > 0.0f ? std::clamp(8.0f * z / len, 0.0f, 1.0f) : 0.0f;
+            colors_[3 * v] = k.x * ss;
+            colors_[3 * v + 1] = k.y * ss;
+            colors_[3 * v + 2] = k.z * ss;
+        }
+        glEnableClientState(GL_COLOR_ARRAY);
+        glColorPointer(3, GL_FLOAT, 0, colors_.data());
+    }
+
+    TierContext& ctx_;
+    const TierItem& t_;
+    const Mesh& mesh_;
+    const Dot3Shared& shared_;
+    std::vector<float>& colors_;
+    bool have_uvs_ = false;
+    GLuint normal_ = 0, albedo_ = 0;
+};
+
+class Dot3Tier final : public TierModule {
+  public:
+    ItemNeeds needs(bool diffuse, bool specular) const override {
+        ItemNeeds n;
+        n.draw = diffuse || specular;
+        n.light_vectors = n.draw;
+        n.half_vectors = n.draw && specular;
+        return n;
+    }
+
+    TierDrawn draw(TierContext& ctx, const TierItem& t) override {
+        ensure_shared(ctx, !t.desc.normal_map);
+        const int units = ctx.active->max_texture_units;
+        const Dot3Exponent ex = dot3_exponent(sanitize_shininess(t.desc.shininess), units,
+                                              ctx.desc->max_specular_passes);
+        if (t.specular) {
+            exponent_note(ctx, t, ex, units);
+        }
+        Dot3Passes passes(ctx, t, shared_, colors_);
+        int n = passes.depth_pass();
+        for (std::size_t k = 0; k < t.item.lights.size() && k < t.item.vectors.size(); ++k) {
+            const PairVectors& p = *t.item.vectors[k];
+            const LightDesc& l = t.frame.lights[t.item.lights[k]];
+            if (t.diffuse) {
+                n += units >= 4 ? passes.diffuse_one_pass(p, l) : passes.diffuse_two_passes(p, l);
+            }
+            if (t.specular) {
+                n += passes.specular_passes(p, l, ex);
+            }
+        }
+        passes.finish();
+        return {n, {}};
+    }
+
+    Renderer::GlObjects held() const override {
+        Renderer::GlObjects o;
+        o.textures =
+            (shared_.cube_map ? 1 : 0) + (shared_.white ? 1 : 0) + (shared_.flat_normal ? 1 : 0);
+        return o;
+    }
+
+    void release(TierContext&) override {
+        for (GLuint* t : {&shared_.cube_map, &shared_.white, &shared_.flat_normal}) {
+            if (*t) {
+                glDeleteTextures(1, t);
+                *t = 0;
+            }
+        }
+    }
+
+    bool uses_normal_map() const override { return true; }
+
+  private:
+    // Said when it changes, per material (live tweaks would otherwise fill the once-only set).
+    static void exponent_note(TierContext& ctx, const TierItem& t, const Dot3Exponent& ex,
+                              int units) {
+        ctx.note_changed("material '" + t.desc.name + "': dot3 specular exponent " +
+                             std::to_string(int(std::lround(t.desc.shininess))) +
+                             " approximated as " + std::to_string(int(ex.effective())) + " (" +
+                             std::to_string(ex.squarings) + " squarings x " +
+                             std::to_string(ex.passes) + " passes on " + std::to_string(units) +
+                             " units)",
+                         t.gl.last_note);
+    }
+
+    void ensure_shared(TierContext& ctx, bool flat_normal) {
+        if (!shared_.white) {
+            Image8 w;
+            w.width = w.height = 1;
+            w.channels = 3;
+            w.pixels = {255, 255, 255};
+            shared_.white = ctx.upload_color_texture(w);
+        }
+        if (flat_normal && !shared_.flat_normal) {
+            shared_.flat_normal = ctx.upload_normal_map(*flat_normal_map());
+        }
+        if (!shared_.cube_map) {
+            shared_.cube_map = make_cube_map(ctx);
+        }
+    }
+
+    static GLuint make_cube_map(TierContext& ctx) {
+        const CubeMap cube =
+            make_normalization_cubemap(ctx.desc->cube_map_size, SnormCentre::Centre127_5);
+        GLuint id = 0;
+        glGenTextures(1, &id);
+        ctx.count(Feature::TextureCubeMap);
+        glBindTexture(GL_TEXTURE_CUBE_MAP, id);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        for (int f = 0; f < 6; ++f) {
+            ctx.count(Feature::TextureCubeMap);
+            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_RGB8, cube.size,
+                         cube.size, 0, GL_RGB, GL_UNSIGNED_BYTE, cube.faces[f].pixels.data());
+        }
+        // CLAMP_TO_EDGE is core in 1.2; before it, GL_CLAMP with linear filtering would blend in
+        // the border colour at face edges.
+        const GLint wrap = ctx.active->has(Feature::TextureEdgeClamp) ? GL_CLAMP_TO_EDGE : GL_CLAMP;
+        ctx.count(Feature::TextureCubeMap);
+        glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, wrap);
+        glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, wrap);
+        glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_R, wrap);
+        glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
+        return id;
+    }
+
+    Dot3Shared shared_;
+    std::vector<float> colors_;  // scratch, reused every pass
+};
+
+}  // namespace
+
+std::unique_ptr<TierModule> make_dot3_tier() {
+    return std::make_unique<Dot3Tier>();
+}
+
+}  // namespace tangent

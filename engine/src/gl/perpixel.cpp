@@ -1,0 +1,429 @@
+// The perpixel tier: eq. 3 per pixel in GLSL 1.10, on GL 2.0 or the ARB shader-object trio.
+// One program per variant of what a material and the passes use (kDiffuse ... kDoubleSided), built
+// on first use; a variant that fails to build is reported as the draw's failure, and the renderer
+// re-picks that material after the frame (never inside the draw loop).
+#include "tier_module.hpp"
+
+#include <tangent/lighting.hpp>
+#include <tangent/transform.hpp>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <map>
+
+namespace tangent {
+namespace {
+
+constexpr int kMaxLights = 8;
+constexpr GLuint kTangentAttribute = 6;
+
+// Shader variant bits: a program holds only the code its material and passes use.
+constexpr unsigned kDiffuse = 1, kSpecular = 2, kDiffuseTex = 4, kNormalMap = 8, kDoubleSided = 16;
+
+const char* kVertexShader = R"(
+attribute vec4 a_tangent;
+varying vec3 v_pos;
+varying vec3 v_n;
+varying vec3 v_t;
+varying float v_w;
+varying vec2 v_uv;
+void main() {
+    v_pos = gl_Vertex.xyz;
+    v_n = gl_Normal;
+    v_t = a_tangent.xyz;
+    v_w = a_tangent.w < 0.0 ? -1.0 : 1.0;
+    v_uv = gl_MultiTexCoord0.xy;
+    gl_Position = gl_ModelViewProjectionMatrix * gl_Vertex;
+}
+)";
+
+// Eq. 3 per pixel with the conventions of tangent/lighting.hpp, in the object's baked space.
+const char* kFragmentShader = R"(
+uniform int u_light_count;
+uniform vec4 u_light[8];       // xyz, w = 1 point / 0 direction towards the light
+uniform vec3 u_light_color[8];
+uniform vec3 u_eye;
+uniform vec3 u_diffuse;
+uniform vec3 u_specular;
+uniform float u_shininess;
+uniform float u_normal_scale;
+uniform sampler2D u_diffuse_tex;
+uniform sampler2D u_normal_tex;
+varying vec3 v_pos;
+varying vec3 v_n;
+varying vec3 v_t;
+varying float v_w;
+varying vec2 v_uv;
+void main() {
+    vec3 ng = normalize(v_n);
+    vec3 n = ng;
+#ifdef NORMAL_MAP
+    vec3 t = v_t - ng * dot(ng, v_t);
+    t = dot(t, t) > 0.0 ? normalize(t) : vec3(1.0, 0.0, 0.0);
+    vec3 b = cross(ng, t) * v_w;
+    vec3 c = texture2D(u_normal_tex, v_uv).xyz * 255.0;
+    vec3 tn = max((c - 128.0) / 127.0, -1.0);
+    tn.xy *= u_normal_scale;
+    float tl = length(tn);
+    tn = tl > 1e-6 ? tn / tl : vec3(0.0, 0.0, 1.0);
+    n = normalize(t * tn.x + b * tn.y + ng * tn.z);
+#endif
+#ifdef DOUBLE_SIDED
+    if (!gl_FrontFacing) {
+        n = -n;
+        ng = -ng;
+    }
+#endif
+    vec3 albedo = u_diffuse;
+#ifdef DIFFUSE_TEX
+    albedo *= texture2D(u_diffuse_tex, v_uv).rgb;
+#endif
+    vec3 v = u_eye - v_pos;
+    float vl = length(v);
+    vec3 col = vec3(0.0);
+    for (int i = 0; i < 8; ++i) {
+        if (i >= u_light_count) {
+            break;
+        }
+        vec3 l = u_light[i].w > 0.5 ? u_light[i].xyz - v_pos : u_light[i].xyz;
+        float ll = length(l);
+        if (ll <= 0.0) {
+            continue;
+        }
+        l /= ll;
+        if (dot(ng, l) <= 0.0) {
+            continue;
+        }
+        float ndl = dot(n, l);
+        if (ndl <= 0.0) {
+            continue;
+        }
+#ifdef DIFFUSE
+        col += min(ndl, 1.0) * albedo * u_light_color[i];
+#endif
+#ifdef SPECULAR
+        if (vl > 0.0) {
+            vec3 h = l + v / vl;
+            float hl = length(h);
+            if (hl > 1e-6) {
+                float ndh = clamp(dot(n, h / hl), 0.0, 1.0);
+                if (ndh > 0.0) {
+                    float s = u_shininess == 0.0 ? 1.0 : pow(ndh, u_shininess);
+                    col += s * u_specular * u_light_color[i];
+                }
+            }
+        }
+#endif
+    }
+    gl_FragColor = vec4(col, 1.0);
+}
+)";
+
+// The GLSL entry points, chosen once: core names on GL >= 2.0, the ARB shader-object trio's before
+// it (their functions are not aliases of the core ones). Compile and link status share their enum
+// values (GL_COMPILE_STATUS == GL_OBJECT_COMPILE_STATUS_ARB, GL_LINK_STATUS ==
+// GL_OBJECT_LINK_STATUS_ARB), and GLhandleARB is GLuint on this platform.
+struct GlslApi {
+    PFNGLCREATESHADERPROC create_shader;
+    PFNGLSHADERSOURCEPROC shader_source;
+    PFNGLCOMPILESHADERPROC compile_shader;
+    PFNGLGETSHADERIVPROC shader_iv;
+    PFNGLGETSHADERINFOLOGPROC shader_log;
+    PFNGLCREATEPROGRAMPROC create_program;
+    PFNGLATTACHSHADERPROC attach;
+    PFNGLBINDATTRIBLOCATIONPROC bind_attrib;
+    PFNGLLINKPROGRAMPROC link;
+    PFNGLGETPROGRAMIVPROC program_iv;
+    PFNGLGETPROGRAMINFOLOGPROC program_log;
+    PFNGLDELETESHADERPROC delete_shader;
+    PFNGLDELETEPROGRAMPROC delete_program;
+    PFNGLUSEPROGRAMPROC use;
+    PFNGLGETUNIFORMLOCATIONPROC uniform_location;
+    PFNGLUNIFORM1IPROC uniform1i;
+    PFNGLUNIFORM1FPROC uniform1f;
+    PFNGLUNIFORM3FVPROC uniform3fv;
+    PFNGLUNIFORM4FVPROC uniform4fv;
+    PFNGLENABLEVERTEXATTRIBARRAYPROC enable_attrib;
+    PFNGLDISABLEVERTEXATTRIBARRAYPROC disable_attrib;
+    PFNGLVERTEXATTRIBPOINTERPROC attrib_pointer;
+};
+
+GlslApi glsl_api(bool core) {
+    if (core) {
+        return {glCreateShader,
+                glShaderSource,
+                glCompileShader,
+                glGetShaderiv,
+                glGetShaderInfoLog,
+                glCreateProgram,
+                glAttachShader,
+                glBindAttribLocation,
+                glLinkProgram,
+                glGetProgramiv,
+                glGetProgramInfoLog,
+                glDeleteShader,
+                glDeleteProgram,
+                glUseProgram,
+                glGetUniformLocation,
+                glUniform1i,
+                glUniform1f,
+                glUniform3fv,
+                glUniform4fv,
+                glEnableVertexAttribArray,
+                glDisableVertexAttribArray,
+                glVertexAttribPointer};
+    }
+    // glShaderSourceARB takes `const GLcharARB**` where glShaderSource takes `const GLchar*
+    // const*`.
+    const PFNGLSHADERSOURCEPROC arb_source = [](GLuint sh, GLsizei n, const GLchar* const* text,
+                                                const GLint* length) {
+        glShaderSourceARB(sh, n, const_cast<const GLcharARB**>(text), length);
+    };
+    return {glCreateShaderObjectARB,
+            arb_source,
+            glCompileShaderARB,
+            glGetObjectParameterivARB,
+            glGetInfoLogARB,
+            glCreateProgramObjectARB,
+            glAttachObjectARB,
+            glBindAttribLocationARB,
+            glLinkProgramARB,
+            glGetObjectParameterivARB,
+            glGetInfoLogARB,
+            glDeleteObjectARB,
+            glDeleteObjectARB,
+            glUseProgramObjectARB,
+            glGetUniformLocationARB,
+            glUniform1iARB,
+            glUniform1fARB,
+            glUniform3fvARB,
+            glUniform4fvARB,
+            glEnableVertexAttribArrayARB,
+            glDisableVertexAttribArrayARB,
+            glVertexAttribPointerARB};
+}
+
+std::string variant_defines(unsigned key) {
+    std::string defines = "#version 110\n";
+    const std::pair<unsigned, const char*> bits[] = {{kDiffuse, "DIFFUSE"},
+                                                     {kSpecular, "SPECULAR"},
+                                                     {kDiffuseTex, "DIFFUSE_TEX"},
+                                                     {kNormalMap, "NORMAL_MAP"},
+                                                     {kDoubleSided, "DOUBLE_SIDED"}};
+    for (const auto& [bit, name] : bits) {
+        if (key & bit) {
+            defines += std::string("#define ") + name + "\n";
+        }
+    }
+    return defines;
+}
+
+class PerPixelTier final : public TierModule {
+  public:
+    explicit PerPixelTier(bool core) : gl_(glsl_api(core)) {}
+
+    ItemNeeds needs(bool diffuse, bool specular) const override {
+        ItemNeeds n;
+        n.draw = diffuse || specular;
+        return n;
+    }
+
+    TierDrawn draw(TierContext& ctx, const TierItem& t) override {
+        const Mesh& mesh = *t.item.mesh;
+        const bool have_uvs = mesh.uvs.size() == mesh.positions.size();
+        const bool tex = t.diffuse && t.desc.diffuse_texture && have_uvs;
+        const bool nmap = t.desc.normal_map && have_uvs;
+        const unsigned key = (t.diffuse ? kDiffuse : 0u) | (t.specular ? kSpecular : 0u) |
+                             (tex ? kDiffuseTex : 0u) | (nmap ? kNormalMap : 0u) |
+                             (t.desc.double_sided ? kDoubleSided : 0u);
+        std::string error;
+        const GLuint prog = program(ctx, key, error);
+        if (!prog) {
+            return {0, "perpixel shader failed (" + error + ")"};
+        }
+        ctx.count(Feature::Glsl);
+        gl_.use(prog);
+        set_uniforms(ctx, t, prog);
+        bind_textures(ctx, t, prog, tex, nmap);
+        draw_arrays(ctx, mesh, have_uvs);
+        ctx.count(Feature::Glsl);
+        gl_.use(0);
+        return {1, {}};
+    }
+
+    Renderer::GlObjects held() const override {
+        Renderer::GlObjects o;
+        o.programs = int(programs_.size());
+        return o;
+    }
+
+    void release(TierContext& ctx) override {
+        for (auto& [key, prog] : programs_) {
+            ctx.count(Feature::Glsl);
+            gl_.delete_program(prog);
+        }
+        programs_.clear();
+    }
+
+    bool uses_normal_map() const override { return true; }
+
+  private:
+    GLuint program(TierContext& ctx, unsigned key, std::string& error) {
+        if (auto it = programs_.find(key); it != programs_.end()) {
+            return it->second;
+        }
+        if (failed_.count(key)) {
+            error = "previously failed";
+            return 0;
+        }
+        const GLuint prog = build(ctx, variant_defines(key), error);
+        if (!prog) {
+            failed_.insert(key);
+            return 0;
+        }
+        programs_[key] = prog;
+        return prog;
+    }
+
+    GLuint compile(TierContext& ctx, GLenum type, const std::string& defines, const char* body,
+                   std::string& error) {
+        ctx.count(Feature::Glsl);
+        const GLuint sh = gl_.create_shader(type);
+        const char* parts[2] = {defines.c_str(), body};
+        GLint ok = 0;
+        gl_.shader_source(sh, 2, parts, nullptr);
+        gl_.compile_shader(sh);
+        gl_.shader_iv(sh, GL_COMPILE_STATUS, &ok);
+        if (!ok) {
+            char buf[2048] = {};
+            gl_.shader_log(sh, sizeof buf, nullptr, buf);
+            error =
+                std::string(type == GL_VERTEX_SHADER ? "vertex" : "fragment") + " shader: " + buf;
+            gl_.delete_shader(sh);
+            return 0;
+        }
+        return sh;
+    }
+
+    GLuint build(TierContext& ctx, const std::string& defines, std::string& error) {
+        const GLuint vs = compile(ctx, GL_VERTEX_SHADER, defines, kVertexShader, error);
+        const GLuint fs =
+            vs ? compile(ctx, GL_FRAGMENT_SHADER, defines, kFragmentShader, error) : 0;
+        GLuint prog = 0;
+        ctx.count(Feature::Glsl);
+        if (vs && fs) {
+            GLint ok = 0;
+            prog = gl_.create_program();
+            gl_.attach(prog, vs);
+            gl_.attach(prog, fs);
+            gl_.bind_attrib(prog, kTangentAttribute, "a_tangent");
+            gl_.link(prog);
+            gl_.program_iv(prog, GL_LINK_STATUS, &ok);
+            if (!ok) {
+                char buf[2048] = {};
+                gl_.program_log(prog, sizeof buf, nullptr, buf);
+                error = std::string("link: ") + buf;
+                gl_.delete_program(prog);
+                prog = 0;
+            }
+        }
+        for (const GLuint sh : {vs, fs}) {
+            if (sh) {
+                gl_.delete_shader(sh);
+            }
+        }
+        return prog;
+    }
+
+    void set_uniforms(TierContext& ctx, const TierItem& t, GLuint prog) {
+        auto loc = [&](const char* name) {
+            ctx.count(Feature::Glsl);
+            return gl_.uniform_location(prog, name);
+        };
+        const ObjectFrame& of = t.item.frame;
+        const auto& lights = t.item.lights;
+        const int n = std::min<int>(int(lights.size()), kMaxLights);
+        if (int(lights.size()) > kMaxLights) {
+            ctx.note("perpixel: " + std::to_string(lights.size()) +
+                     " lights, only the first 8 are used");
+        }
+        glm::vec4 pos[kMaxLights];
+        glm::vec3 colors[kMaxLights];
+        for (int i = 0; i < n; ++i) {
+            const LightDesc& l = t.frame.lights[lights[i]];
+            pos[i] = l.kind == LightKind::Point
+                         ? glm::vec4(glm::vec3(world_point_to_baked(of, l.position)), 1.0f)
+                         : glm::vec4(glm::vec3(world_direction_to_baked(of, l.direction)), 0.0f);
+            colors[i] = l.color * l.intensity;
+        }
+        gl_.uniform1i(loc("u_light_count"), n);
+        if (n > 0) {
+            gl_.uniform4fv(loc("u_light"), n, glm::value_ptr(pos[0]));
+            gl_.uniform3fv(loc("u_light_color"), n, glm::value_ptr(colors[0]));
+        }
+        const glm::vec3 eye(world_point_to_baked(of, t.eye_world));
+        gl_.uniform3fv(loc("u_eye"), 1, glm::value_ptr(eye));
+        gl_.uniform3fv(loc("u_diffuse"), 1, glm::value_ptr(t.desc.diffuse));
+        gl_.uniform3fv(loc("u_specular"), 1, glm::value_ptr(t.desc.specular));
+        gl_.uniform1f(loc("u_shininess"), float(sanitize_shininess(t.desc.shininess)));
+        gl_.uniform1f(loc("u_normal_scale"), t.desc.normal_scale);
+    }
+
+    void bind_textures(TierContext& ctx, const TierItem& t, GLuint prog, bool tex, bool nmap) {
+        // Upload first: an upload binds to the active unit and would replace a binding made
+        // before it.
+        const GLuint diffuse = tex ? ctx.diffuse_texture(t.gl, *t.desc.diffuse_texture) : 0;
+        const GLuint normal = nmap ? ctx.normal_texture(t.gl, *t.desc.normal_map) : 0;
+        int next_unit = 0;
+        if (tex) {
+            glBindTexture(GL_TEXTURE_2D, diffuse);
+            ctx.count(Feature::Glsl);
+            gl_.uniform1i(gl_.uniform_location(prog, "u_diffuse_tex"), 0);
+            next_unit = 1;
+        }
+        if (nmap) {
+            const int unit = next_unit;
+            if (unit > 0) {
+                ctx.active_texture(unit);
+            }
+            glBindTexture(GL_TEXTURE_2D, normal);
+            if (unit > 0) {
+                ctx.active_texture(0);
+            }
+            ctx.count(Feature::Glsl);
+            gl_.uniform1i(gl_.uniform_location(prog, "u_normal_tex"), unit);
+        }
+    }
+
+    void draw_arrays(TierContext& ctx, const Mesh& mesh, bool have_uvs) {
+        glEnableClientState(GL_NORMAL_ARRAY);
+        glNormalPointer(GL_FLOAT, 0, mesh.normals.data());
+        if (have_uvs) {
+            glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+            glTexCoordPointer(2, GL_FLOAT, 0, mesh.uvs.data());
+        }
+        ctx.count(Feature::Glsl);
+        gl_.enable_attrib(kTangentAttribute);
+        gl_.attrib_pointer(kTangentAttribute, 4, GL_FLOAT, GL_FALSE, 0, mesh.tangents.data());
+        glDrawElements(GL_TRIANGLES, GLsizei(mesh.indices.size()), GL_UNSIGNED_INT,
+                       mesh.indices.data());
+        gl_.disable_attrib(kTangentAttribute);
+        if (have_uvs) {
+            glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+        }
+        glDisableClientState(GL_NORMAL_ARRAY);
+    }
+
+    GlslApi gl_;
+    std::map<unsigned, GLuint> programs_;  // by variant key
+    std::set<unsigned> failed_;
+};
+
+}  // namespace
+
+std::unique_ptr<TierModule> make_perpixel_tier(const Capabilities& active) {
+    return std::make_unique<PerPixelTier>(active.gl_version >= GlVersion{2, 0});
+}
+
+}  // namespace tangent

@@ -1,0 +1,114 @@
+// What the renderer lends its tiers: counted entry points, the log, texture uploads.
+#include "tier_module.hpp"
+
+#include <tangent/texture_math.hpp>
+
+#include <algorithm>
+
+namespace tangent {
+
+void TierContext::active_texture(int unit) {
+    count(Feature::Multitexture);
+    glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+}
+
+void TierContext::client_active_texture(int unit) {
+    count(Feature::Multitexture);
+    glClientActiveTexture(GLenum(GL_TEXTURE0 + unit));
+}
+
+void TierContext::note(const std::string& line) {
+    if (logged_.size() >= kMaxLogged) {
+        logged_.clear();
+    }
+    if (logged_.insert(line).second) {
+        log_.push_back(line);
+    }
+}
+
+void TierContext::note_changed(const std::string& line, std::string& last) {
+    if (line != last) {
+        log_.push_back(line);
+        last = line;
+    }
+}
+
+std::vector<std::string> TierContext::take_log() {
+    std::vector<std::string> out;
+    out.swap(log_);
+    return out;
+}
+
+namespace {
+
+void upload_levels(const std::vector<Image8>& levels) {
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    for (std::size_t i = 0; i < levels.size(); ++i) {
+        const Image8& l = levels[i];
+        const GLenum fmt = l.channels == 4 ? GL_RGBA : GL_RGB;
+        glTexImage2D(GL_TEXTURE_2D, GLint(i), l.channels == 4 ? GL_RGBA8 : GL_RGB8, l.width,
+                     l.height, 0, fmt, GL_UNSIGNED_BYTE, l.pixels.data());
+    }
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                    levels.size() > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+}
+
+Image8 rgb_only(const Image8& img) {
+    if (img.channels == 3) {
+        return img;
+    }
+    Image8 out;
+    out.width = img.width;
+    out.height = img.height;
+    out.channels = 3;
+    out.pixels.resize(std::size_t(img.width) * img.height * 3);
+    for (std::size_t i = 0; i < std::size_t(img.width) * img.height; ++i) {
+        for (int c = 0; c < 3; ++c) {
+            out.pixels[3 * i + c] = img.pixels[i * img.channels + std::min(c, img.channels - 1)];
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+GLuint TierContext::upload_color_texture(const Image8& img) {
+    GLuint t = 0;
+    glGenTextures(1, &t);
+    glBindTexture(GL_TEXTURE_2D, t);
+    upload_levels(color_mip_chain(img));
+    return t;
+}
+
+GLuint TierContext::upload_normal_map(const Image8& img) {
+    // Mips of a normal map are renormalized averages, not averaged texels (texture_math.hpp).
+    const auto chain = normal_mip_chain(decode_normal_map(rgb_only(img), 1.0f));
+    std::vector<Image8> levels;
+    for (const NormalField& f : chain) {
+        levels.push_back(encode_normal_map(f));
+    }
+    GLuint t = 0;
+    glGenTextures(1, &t);
+    glBindTexture(GL_TEXTURE_2D, t);
+    upload_levels(levels);
+    return t;
+}
+
+GLuint TierContext::diffuse_texture(MaterialGl& m, const Image8& img) {
+    if (!m.diffuse_tex) {
+        m.diffuse_tex = upload_color_texture(img);
+    }
+    return m.diffuse_tex;
+}
+
+GLuint TierContext::normal_texture(MaterialGl& m, const Image8& img) {
+    if (!m.normal_tex) {
+        m.normal_tex = upload_normal_map(img);
+    }
+    return m.normal_tex;
+}
+
+}  // namespace tangent

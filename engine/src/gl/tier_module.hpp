@@ -1,0 +1,95 @@
+#pragma once
+// A tier is a module (DESIGN §3): one file each (gouraud.cpp, dot3.cpp, perpixel.cpp) behind this
+// interface. The renderer holds the three in an array indexed by Tier and never branches on a tier
+// elsewhere: what a tier needs the frame preparer to compute, how it draws an item, which GL
+// objects it holds and how it frees them, and what it reports (the dot3 exponent) all live in its
+// file. Adding a material feature touches each tier's file once.
+#include "gl_state.hpp"
+
+#include <tangent/frame_prep.hpp>
+#include <tangent/renderer.hpp>
+
+#include <epoxy/gl.h>
+
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace tangent {
+
+// GL objects of one material that every tier sampling its textures shares.
+struct MaterialGl {
+    GLuint diffuse_tex = 0;
+    GLuint normal_tex = 0;
+    std::string last_note;  // the tier's per-material line last said (the dot3 exponent)
+};
+
+// What the renderer lends the tiers: the active capabilities, its description, counted entry
+// points, the log, texture uploads and the GL state helper.
+class TierContext {
+  public:
+    const Capabilities* active = nullptr;
+    const RendererDesc* desc = nullptr;
+    FrameStats* stats = nullptr;
+    GlState state;
+
+    // Counted GL entry points: every call that needs a feature goes through one of these.
+    void count(Feature f) { ++stats->feature_calls.calls[static_cast<std::size_t>(f)]; }
+    void active_texture(int unit);
+    void client_active_texture(int unit);
+
+    // Says a line once. The set of lines said is bounded (kMaxLogged): past it, it starts over.
+    void note(const std::string& line);
+    // Says a line when it differs from `last` (per-material notes that change with live edits).
+    void note_changed(const std::string& line, std::string& last);
+    std::vector<std::string> take_log();
+
+    GLuint upload_color_texture(const Image8& img);
+    GLuint upload_normal_map(const Image8& img);
+    // The material's textures, uploaded on first use.
+    GLuint diffuse_texture(MaterialGl& m, const Image8& img);
+    GLuint normal_texture(MaterialGl& m, const Image8& img);
+
+  private:
+    static constexpr std::size_t kMaxLogged = 4096;
+    std::vector<std::string> log_;
+    std::set<std::string> logged_;
+};
+
+// One item as a tier draws it, after the renderer's set-up: modelview = view x model, projection,
+// GL_VERTEX_ARRAY bound to the mesh's positions, depth test on, culling as the material asks.
+struct TierItem {
+    const PreparedItem& item;
+    const MaterialDesc& desc;
+    MaterialGl& gl;
+    const FrameDesc& frame;
+    glm::dvec3 eye_world;
+    bool diffuse = true;  // passes enabled for this item (global and material toggles)
+    bool specular = true;
+};
+
+struct TierDrawn {
+    int passes = 0;
+    std::string failure;  // non-empty: the tier cannot draw this material (shader did not build)
+};
+
+class TierModule {
+  public:
+    virtual ~TierModule() = default;
+    // What the frame preparer computes for an item this tier draws with these passes.
+    virtual ItemNeeds needs(bool diffuse, bool specular) const = 0;
+    virtual TierDrawn draw(TierContext& ctx, const TierItem& item) = 0;
+    // GL objects the tier holds itself (not the materials' textures).
+    virtual Renderer::GlObjects held() const = 0;
+    // Frees them; called when no material uses the tier any more, and by ~Renderer.
+    virtual void release(TierContext& ctx) = 0;
+    // Whether the tier samples the material's normal map (else it is freed when the tier is its).
+    virtual bool uses_normal_map() const = 0;
+};
+
+std::unique_ptr<TierModule> make_gouraud_tier();
+std::unique_ptr<TierModule> make_dot3_tier();
+std::unique_ptr<TierModule> make_perpixel_tier(const Capabilities& active);
+
+}  // namespace tangent
