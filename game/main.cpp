@@ -1,19 +1,19 @@
 // tangent-demo: the paper's three spheres (fig. 5) under an orbiting point light, or any glTF
 // scene, windowed or headless, every material drawn by the best tier the (masked) driver allows.
-// DESIGN §9 holds the flag contract.
+// DESIGN §9 holds the flag contract. A host as a game would write one: it owns the context, the
+// scene graph and the panel, polls the material files in one place and applies the panel's edits
+// before each frame.
+#include "content.hpp"
 #include "demo_options.hpp"
 
-#include <tangent/gltf.hpp>
 #include <tangent/mask.hpp>
 #include <tangent/material_library.hpp>
 #include <tangent/orbit_camera.hpp>
 #include <tangent/panel.hpp>
 #include <tangent/platform.hpp>
 #include <tangent/report.hpp>
-#include <tangent/three_spheres_draw.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -26,6 +26,12 @@
 
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
 double percentile(std::vector<double> v, double p) {
     if (v.empty()) {
         return 0.0;
@@ -37,129 +43,9 @@ double percentile(std::vector<double> v, double p) {
     return v[lo] + (v[hi] - v[lo]) * (pos - double(lo));
 }
 
-// What is drawn: the built-in scene straight from its description, or a glTF scene through the
-// scene graph, which culls and plans what each frame calls for.
-struct Content {
-    const tangent::GltfScene* gltf = nullptr;
-    tangent::ThreeSphereScene spheres = tangent::make_three_sphere_scene();
-    tangent::ThreeSphereDraw draw;
-    tangent::Scene graph;
-    tangent::GltfInstance instance;
-    tangent::NodeHandle demo_light;                   // added when a glTF scene has no light
-    std::optional<tangent::CameraDesc> scene_camera;  // the override a camera-less glTF gets
-    glm::dvec3 centre{0.0};
-    double radius = 1.0;
-
-    void load(tangent::Renderer& renderer, const demo::Options& opt) {
-        if (!gltf) {
-            draw = tangent::add_three_spheres(renderer, spheres);
-            return;
-        }
-        for (const std::string& w : gltf->warnings) {
-            std::cerr << "tangent-demo: " << w << "\n";
-        }
-        instance = tangent::instantiate_gltf(*gltf, renderer, graph);
-        if (instance.bounds.valid) {
-            centre = (instance.bounds.min + instance.bounds.max) * 0.5;
-            radius = std::max(1e-3, glm::length(instance.bounds.max - instance.bounds.min) * 0.5);
-        }
-        if (!instance.has_camera) {
-            scene_camera = tangent::frame_bounds(instance.bounds, double(opt.width) / opt.height);
-            graph.set_camera_override(scene_camera);
-        }
-        if (!instance.has_light) {
-            std::cerr << "tangent-demo: " << opt.scene
-                      << " has no lights; adding an orbiting point light\n";
-            demo_light = graph.create_node({}, "demo light");
-            (void)graph.set_light(demo_light, {});
-        }
-    }
-
-    // The camera the scene starts with (an orbit camera takes over once the user drags or zooms).
-    tangent::CameraDesc initial_camera(int w, int h) {
-        if (!gltf) {
-            return tangent::three_sphere_frame(spheres, draw, w, h).camera;
-        }
-        graph.update();
-        return graph.frame(w, h).camera;
-    }
-    double orbit_distance() const {
-        return gltf ? 3.0 * radius : glm::length(spheres.eye - spheres.target);
-    }
-
-    // The lights as the panel shows them.
-    std::vector<tangent::PanelLight> panel_lights() const {
-        std::vector<tangent::PanelLight> out;
-        if (!gltf) {
-            for (const tangent::LightDesc& l : draw.lights) {
-                out.push_back({"orbiting light", l.kind == tangent::LightKind::Point, l.position,
-                               l.color, l.intensity});
-            }
-            return out;
-        }
-        for (const tangent::NodeHandle n : graph.light_nodes()) {
-            const tangent::SceneLight l = *graph.light(n);
-            const glm::dmat4 w = *graph.world(n);
-            out.push_back({*graph.name(n), l.kind == tangent::LightKind::Point, glm::dvec3(w[3]),
-                           l.color, l.intensity});
-        }
-        return out;
-    }
-    // Applies the panel's light edits (colour, intensity, position: moves the light's node).
-    void set_lights(const std::vector<tangent::PanelLight>& edited) {
-        if (!gltf) {
-            for (std::size_t i = 0; i < edited.size() && i < draw.lights.size(); ++i) {
-                draw.lights[i].color = edited[i].color;
-                draw.lights[i].intensity = edited[i].intensity;
-                draw.lights[i].position = edited[i].position;
-            }
-            return;
-        }
-        const auto nodes = graph.light_nodes();
-        for (std::size_t i = 0; i < edited.size() && i < nodes.size(); ++i) {
-            tangent::SceneLight l = *graph.light(nodes[i]);
-            l.color = edited[i].color;
-            l.intensity = edited[i].intensity;
-            (void)graph.set_light(nodes[i], l);
-            // World = parent * local, so the local translation that puts it at `position` is
-            // parent^-1 * position, with parent = world * local^-1.
-            glm::dmat4 local = *graph.local(nodes[i]);
-            const glm::dmat4 parent = *graph.world(nodes[i]) * glm::inverse(local);
-            local[3] = glm::inverse(parent) * glm::dvec4(edited[i].position, 1.0);
-            (void)graph.set_matrix(nodes[i], local);
-        }
-        graph.update();
-    }
-
-    // Moves the orbiting light to `angle` (the built-in light, or the one the demo added).
-    void orbit_light(double angle) {
-        if (!gltf) {
-            const glm::dvec3 l0 = spheres.light_position;
-            const double r = std::hypot(l0.x, l0.z), a0 = std::atan2(l0.x, l0.z);
-            draw.lights[0].position = {r * std::sin(a0 + angle), l0.y, r * std::cos(a0 + angle)};
-        } else if (graph.alive(demo_light)) {
-            const double r = 2.0 * radius;
-            (void)graph.set_trs(
-                demo_light,
-                tangent::Trs{centre + glm::dvec3(r * std::sin(angle), radius, r * std::cos(angle)),
-                             {1, 0, 0, 0},
-                             {1, 1, 1}});
-        }
-    }
-
-    tangent::FrameDesc frame(int w, int h, const std::optional<tangent::CameraDesc>& camera) {
-        if (!gltf) {
-            tangent::FrameDesc f = tangent::three_sphere_frame(spheres, draw, w, h);
-            if (camera) {
-                f.camera = *camera;
-            }
-            return f;
-        }
-        graph.set_camera_override(camera ? camera : scene_camera);
-        graph.update();
-        return graph.frame(w, h);
-    }
-};
+tangent::ReportTiming timing(const std::vector<double>& v) {
+    return {percentile(v, 0.5), percentile(v, 0.95)};
+}
 
 // Where the material files live: --materials, else beside a glTF scene, else the shipped
 // assets/materials (looked up from the working directory, then the source tree).
@@ -177,61 +63,316 @@ std::filesystem::path materials_dir(const demo::Options& opt) {
     return std::filesystem::path(TANGENT_ASSETS_DIR) / "materials";
 }
 
-// Pixels on the left that the open panel covers (at most 60% of the view).
-double panel_inset(const tangent::Panel* panel, const tangent::PanelState& ui, int width) {
-    if (!panel || !ui.visible) {
-        return 0.0;
+// The GL context the demo owns: a window when a display exists, else an offscreen one.
+struct Surface {
+    std::unique_ptr<tangent::HeadlessContext> offscreen;
+    std::unique_ptr<tangent::Window> window;
+
+    static tangent::Result<Surface> open(const demo::Options& opt, bool headless) {
+        Surface s;
+        if (headless) {
+            auto c = tangent::HeadlessContext::create({opt.width, opt.height, true});
+            if (!c) {
+                return tangent::Error{c.error()};
+            }
+            s.offscreen = std::move(c).value();
+        } else {
+            auto w =
+                tangent::Window::create({opt.width, opt.height, "Tangent — bump mapping demo"});
+            if (!w) {
+                return tangent::Error{w.error()};
+            }
+            s.window = std::move(w).value();
+        }
+        return s;
     }
-    const auto r = panel->widget("window");
-    return r ? std::clamp(r->max.x + 10.0, 0.0, 0.6 * width) : 0.0;
+    int width(const demo::Options& opt) const {
+        return window ? window->framebuffer_width() : opt.width;
+    }
+    int height(const demo::Options& opt) const {
+        return window ? window->framebuffer_height() : opt.height;
+    }
+    tangent::Image8 read() const {
+        return window ? window->read_pixels() : offscreen->read_pixels();
+    }
+    void present() {
+        if (window) {
+            window->swap_buffers();
+            window->poll_events();
+        } else {
+            offscreen->finish();
+        }
+    }
+};
+
+// The host's frame loop and what it measured.
+class Demo {
+  public:
+    Demo(const demo::Options& opt, bool headless, Surface& surface, tangent::Renderer& renderer,
+         demo::Content& content, tangent::MaterialLibrary& library, tangent::Panel* panel)
+        : opt_(opt),
+          headless_(headless),
+          surface_(surface),
+          renderer_(renderer),
+          content_(content),
+          library_(library),
+          panel_(panel),
+          orbit_(tangent::OrbitCamera::from_camera(content.initial_camera(opt.width, opt.height),
+                                                   content.orbit_distance())) {
+        ui_.diffuse = opt.diffuse;
+        ui_.specular = opt.specular;
+        ui_.lights = content.panel_lights();
+    }
+
+    // --select: the material the panel opens on. False when no material has that name.
+    bool select(const std::string& name) {
+        for (std::size_t i = 0; i < renderer_.material_count(); ++i) {
+            if (renderer_.material(renderer_.material_at(i))->name == name) {
+                ui_.selected = i;
+                return true;
+            }
+        }
+        return name.empty();
+    }
+
+    // Frames until `frames` are drawn (0: until the window closes).
+    void run(int frames) {
+        print_log();
+        for (int f = 0; frames == 0 || f < frames; ++f) {
+            if (surface_.window && (surface_.window->should_close() || ui_.quit)) {
+                break;
+            }
+            step(f, frames == 0 || f == frames - 1);
+        }
+    }
+
+    tangent::RunReport report(const tangent::Capabilities& supported) const;
+    void print_summary(const tangent::Capabilities& supported) const;
+    const tangent::Image8& last_image() const { return last_; }
+    const std::vector<std::string>& gl_errors() const { return gl_errors_; }
+
+  private:
+    void step(int f, bool last_frame);
+    std::optional<tangent::CameraDesc> view_camera(int w, int h);
+    void panel_frame(const tangent::FrameDesc& frame, int h);
+    void print_log();
+
+    const demo::Options& opt_;
+    bool headless_;
+    Surface& surface_;
+    tangent::Renderer& renderer_;
+    demo::Content& content_;
+    tangent::MaterialLibrary& library_;
+    tangent::Panel* panel_;
+    tangent::PanelState ui_;
+    tangent::OrbitCamera orbit_;  // starts on the scene's camera, takes over on the first drag
+    bool orbiting_ = false;       // the user has dragged or zoomed
+    double angle_ = 0.0;
+    Clock::time_point previous_ = Clock::now();
+    std::vector<double> frame_ms_, panel_ms_;
+    tangent::FrameStats stats_;
+    std::vector<tangent::MaterialHandle> last_items_;
+    std::vector<std::string> gl_errors_;
+    tangent::Image8 last_;
+};
+
+// With the panel open the scene is drawn into the part of the view beside it: an off-centre
+// projection (at most 60% of the view given to the panel), so picking and culling see the same
+// camera.
+std::optional<tangent::CameraDesc> Demo::view_camera(int w, int h) {
+    const double aspect = double(w) / std::max(h, 1);
+    std::optional<tangent::CameraDesc> view;
+    if (orbiting_) {
+        view = orbit_.camera(aspect);
+    }
+    const auto rect = panel_ && ui_.visible ? panel_->widget("window") : std::nullopt;
+    const double inset = rect ? std::clamp(rect->max.x + 10.0, 0.0, 0.6 * w) : 0.0;
+    if (inset > 0.0) {
+        if (!view) {
+            view = orbit_.camera(aspect);
+        }
+        const double k = (double(w) - inset) / double(w);
+        view->projection = glm::translate(glm::dmat4(1.0), glm::dvec3(inset / w, 0.0, 0.0)) *
+                           glm::scale(glm::dmat4(1.0), glm::dvec3(k, k, 1.0)) * view->projection;
+    }
+    return view;
+}
+
+void Demo::step(int f, bool last_frame) {
+    const auto start = Clock::now();
+    const double dt = std::chrono::duration<double>(start - previous_).count();
+    previous_ = start;
+    // The light orbits while "animate" is on; headless runs step per frame so images repeat.
+    if (ui_.animate_lights && f > 0) {
+        angle_ += headless_ ? 0.05 : std::min(dt, 0.1) * 0.8;
+    }
+    if (ui_.animate_lights) {
+        content_.orbit_light(angle_);
+    }
+    const int w = surface_.width(opt_), h = surface_.height(opt_);
+    tangent::FrameDesc frame = content_.frame(w, h, view_camera(w, h));
+    frame.diffuse = ui_.diffuse;
+    frame.specular = ui_.specular;
+    stats_ = renderer_.render(frame);
+    last_items_.clear();
+    for (const tangent::DrawItem& item : frame.items) {
+        last_items_.push_back(item.material);
+    }
+    for (const std::string& line : library_.poll(renderer_)) {  // the one place files are polled
+        std::cerr << "tangent-demo: " << line << "\n";
+    }
+    if (panel_) {
+        panel_frame(frame, h);
+    }
+    print_log();
+    // Without a frame count the last frame is unknown until the window closes, so a windowed
+    // --screenshot then reads back every frame (a cost paid only when asked for).
+    if (last_frame && !opt_.screenshot.empty()) {
+        last_ = surface_.read();
+    }
+    surface_.present();
+    for (std::string& e : tangent::drain_gl_errors()) {
+        gl_errors_.push_back("frame " + std::to_string(f) + ": " + e);
+    }
+    frame_ms_.push_back(ms_since(start));
+}
+
+// The panel draws over the frame; its edits are applied now, before the next frame.
+void Demo::panel_frame(const tangent::FrameDesc& frame, int h) {
+    if (ui_.animate_lights) {
+        ui_.lights = content_.panel_lights();
+    }
+    const auto start = Clock::now();
+    const tangent::PanelEdits edits = panel_->draw(
+        renderer_, ui_, frame, stats_, frame_ms_.empty() ? 0.0 : frame_ms_.back(), &library_);
+    panel_->note(tangent::apply_panel_edits(edits, renderer_, ui_, &library_));
+    panel_ms_.push_back(ms_since(start));
+    if (ui_.lights_edited) {
+        content_.set_lights(ui_.lights);
+    }
+    const tangent::ViewInput in = panel_->view_input();
+    if (in.drag != glm::dvec2(0.0) || in.wheel != 0.0) {
+        orbit_.rotate(in.drag.x, in.drag.y, h);
+        orbit_.zoom(in.wheel);
+        orbiting_ = true;
+    }
+}
+
+void Demo::print_log() {
+    for (const std::string& line : renderer_.take_log()) {
+        (headless_ ? std::cout : std::cerr) << line << "\n";
+    }
+    if (panel_) {
+        for (const std::string& line : panel_->take_log()) {
+            std::cerr << "tangent-demo: " << line << "\n";
+        }
+    }
+}
+
+void Demo::print_summary(const tangent::Capabilities& supported) const {
+    for (std::size_t i = 0; i < renderer_.material_count(); ++i) {
+        const tangent::MaterialHandle mh = renderer_.material_at(i);
+        std::printf("material %-16s %-8s %s\n", renderer_.material(mh)->name.c_str(),
+                    std::string(tangent::tier_name(renderer_.material_tier(mh)->tier)).c_str(),
+                    renderer_.material_tier(mh)->reason.c_str());
+    }
+    const tangent::ReportTiming t = timing(frame_ms_);
+    std::printf("frames %zu  frame_ms median %.3f  p95 %.3f  (%s)\n", frame_ms_.size(), t.median,
+                t.p95, supported.renderer.c_str());
+}
+
+tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
+    tangent::RunReport r;
+    r.supported = supported;
+    r.active = renderer_.active();
+    for (std::size_t i = 0; i < renderer_.material_count(); ++i) {
+        const tangent::MaterialHandle mh = renderer_.material_at(i);
+        tangent::ReportMaterial m{renderer_.material(mh)->name, renderer_.material_tier(mh)->tier,
+                                  renderer_.material_tier(mh)->reason, 0};
+        for (std::size_t k = 0; k < last_items_.size() && k < stats_.item_passes.size(); ++k) {
+            m.passes += last_items_[k].index == mh.index ? stats_.item_passes[k] : 0;
+        }
+        r.materials.push_back(std::move(m));
+    }
+    r.frame_ms = timing(frame_ms_);
+    r.frames = frame_ms_.size();
+    r.width = opt_.width;
+    r.height = opt_.height;
+    r.headless = headless_;
+    r.panel = panel_ != nullptr;
+    if (panel_) {
+        r.panel_ms = timing(panel_ms_);
+    }
+    r.camera = tangent::ReportCamera{orbiting_, orbit_.eye(), orbit_.distance};
+    for (std::size_t i = 0; i < library_.watcher().size(); ++i) {
+        const tangent::MaterialBinding& b = library_.watcher().at(i);
+        r.material_files.push_back({b.path, b.from_file, b.error});
+    }
+    r.material_reloads = library_.watcher().reloads();
+    r.stats = stats_;
+    if (!opt_.scene.empty()) {
+        r.scene_path = opt_.scene;
+        r.scene = content_.stats();
+    }
+    r.gl_errors = gl_errors_;
+    return r;
+}
+
+// The screenshot, the report and the GL errors: 1 when any of them failed.
+int write_outputs(const demo::Options& opt, const Demo& demo,
+                  const tangent::Capabilities& supported) {
+    int rc = 0;
+    if (!opt.screenshot.empty() && demo.last_image().width > 0) {
+        if (auto s = tangent::save_image(demo.last_image(), opt.screenshot); !s) {
+            std::cerr << "tangent-demo: --screenshot: " << s.error() << "\n";
+            rc = 1;
+        }
+    }
+    if (!opt.report.empty()) {
+        std::ofstream out(opt.report);
+        out << tangent::run_report_json(demo.report(supported));
+        if (!out) {
+            std::cerr << "tangent-demo: --report: cannot write '" << opt.report << "'\n";
+            rc = 1;
+        }
+    }
+    if (!demo.gl_errors().empty()) {
+        std::cerr << "tangent-demo: " << demo.gl_errors().size()
+                  << " GL error(s); first: " << demo.gl_errors().front() << "\n";
+        rc = 1;
+    }
+    return rc;
 }
 
 int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     const bool headless = opt.headless || !tangent::display_available();
-    std::unique_ptr<tangent::HeadlessContext> offscreen;
-    std::unique_ptr<tangent::Window> window;
-    if (headless) {
-        auto c = tangent::HeadlessContext::create({opt.width, opt.height, true});
-        if (!c) {
-            std::cerr << "tangent-demo: " << c.error() << "\n";
-            return 1;
-        }
-        offscreen = std::move(c).value();
-    } else {
-        auto w = tangent::Window::create({opt.width, opt.height, "Tangent — bump mapping demo"});
-        if (!w) {
-            std::cerr << "tangent-demo: " << w.error() << "\n";
-            return 1;
-        }
-        window = std::move(w).value();
+    auto surface = Surface::open(opt, headless);
+    if (!surface) {
+        std::cerr << "tangent-demo: " << surface.error() << "\n";
+        return 1;
     }
     const tangent::Capabilities supported = tangent::probe_capabilities();
     tangent::enable_gl_debug_output(supported);
     tangent::RendererDesc rd;
     rd.mask = opt.mask;
-    auto created = tangent::Renderer::create(supported, rd);
-    if (!created) {
-        std::cerr << "tangent-demo: " << created.error() << "\n";
+    auto renderer = tangent::Renderer::create(supported, rd);
+    if (!renderer) {
+        std::cerr << "tangent-demo: " << renderer.error() << "\n";
         return 1;
     }
-    tangent::Renderer& renderer = **created;
-    Content content;
-    content.gltf = gltf;
-    content.load(renderer, opt);
-
+    demo::Content content;
+    content.load(**renderer, opt, gltf);
     // Material files: applied now when they exist, watched while the demo runs, saved from the
     // panel. A file that fails to load is reported and the scene's material stays.
     tangent::MaterialLibrary library;
-    library.bind_all(renderer, materials_dir(opt));
+    library.bind_all(**renderer, materials_dir(opt));
     for (const std::string& line : library.take_log()) {
         std::cerr << "tangent-demo: " << line << "\n";
     }
-
     std::unique_ptr<tangent::Panel> panel;
-    const bool want_panel = opt.panel.value_or(!headless);
-    if (want_panel) {
+    if (opt.panel.value_or(!headless)) {
         tangent::PanelDesc pd;
-        pd.glfw_window = window ? window->native_handle() : nullptr;
+        pd.glfw_window = surface->window ? surface->window->native_handle() : nullptr;
         auto p = tangent::Panel::create(pd);
         if (!p) {
             std::cerr << "tangent-demo: " << p.error() << "\n";
@@ -239,232 +380,16 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
         }
         panel = std::move(p).value();
     }
-    tangent::PanelState ui;
-    ui.diffuse = opt.diffuse;
-    ui.specular = opt.specular;
-    ui.lights = content.panel_lights();
-    if (!opt.select.empty()) {
-        bool found = false;
-        for (std::size_t i = 0; i < renderer.material_count(); ++i) {
-            if (renderer.material(renderer.material_at(i))->name == opt.select) {
-                ui.selected = i;
-                found = true;
-            }
-        }
-        if (!found) {
-            std::cerr << "tangent-demo: --select: no material named '" << opt.select << "'\n";
-            return 2;
-        }
+    Demo demo(opt, headless, *surface, **renderer, content, library, panel.get());
+    if (!demo.select(opt.select)) {
+        std::cerr << "tangent-demo: --select: no material named '" << opt.select << "'\n";
+        return 2;
     }
-
-    auto print_log = [&] {
-        for (const std::string& line : renderer.take_log()) {
-            (headless ? std::cout : std::cerr) << line << "\n";
-        }
-        if (panel) {
-            for (const std::string& line : panel->take_log()) {
-                std::cerr << "tangent-demo: " << line << "\n";
-            }
-        }
-    };
-    print_log();
-
-    const int frames = opt.frames.value_or(headless ? 120 : 0);  // 0: until the window closes
-    std::vector<double> frame_ms;
-    std::vector<double> panel_ms;  // CPU time of the panel (widgets, file polling, draw calls)
-    tangent::FrameStats stats;
-    std::vector<tangent::MaterialHandle> last_items;
-    std::vector<std::string> gl_errors;
-    tangent::Image8 last;
-    // The orbit camera starts where the scene's camera is and takes over on the first drag/zoom.
-    tangent::OrbitCamera orbit = tangent::OrbitCamera::from_camera(
-        content.initial_camera(opt.width, opt.height), content.orbit_distance());
-    bool orbiting = false;  // the user has dragged or zoomed
-    double angle = 0.0;
-    auto previous = std::chrono::steady_clock::now();
-    for (int f = 0; frames == 0 || f < frames; ++f) {
-        if (window && (window->should_close() || ui.quit)) {
-            break;
-        }
-        const auto start = std::chrono::steady_clock::now();
-        const double dt = std::chrono::duration<double>(start - previous).count();
-        previous = start;
-        // The light orbits while "animate" is on; headless runs step per frame so images repeat.
-        if (ui.animate_lights && f > 0) {
-            angle += headless ? 0.05 : std::min(dt, 0.1) * 0.8;
-        }
-        if (ui.animate_lights) {
-            content.orbit_light(angle);
-        }
-        const int w = window ? window->framebuffer_width() : opt.width;
-        const int h = window ? window->framebuffer_height() : opt.height;
-        const double aspect = double(w) / std::max(h, 1);
-        std::optional<tangent::CameraDesc> view;
-        if (orbiting) {
-            view = orbit.camera(aspect);
-        }
-        // With the panel open the scene is drawn into the part of the view beside it: an
-        // off-centre projection, so picking and culling see the same camera.
-        const double inset = panel_inset(panel.get(), ui, w);
-        if (inset > 0.0) {
-            if (!view) {
-                view = orbit.camera(aspect);
-            }
-            const double k = (double(w) - inset) / double(w);
-            view->projection = glm::translate(glm::dmat4(1.0), glm::dvec3(inset / w, 0.0, 0.0)) *
-                               glm::scale(glm::dmat4(1.0), glm::dvec3(k, k, 1.0)) *
-                               view->projection;
-        }
-        tangent::FrameDesc frame = content.frame(w, h, view);
-        frame.diffuse = ui.diffuse;
-        frame.specular = ui.specular;
-        stats = renderer.render(frame);
-        last_items.clear();
-        for (const tangent::DrawItem& item : frame.items) {
-            last_items.push_back(item.material);
-        }
-        if (panel) {
-            if (ui.animate_lights) {
-                ui.lights = content.panel_lights();
-            }
-            const auto panel_start = std::chrono::steady_clock::now();
-            panel->frame(renderer, ui, frame, stats, frame_ms.empty() ? 0.0 : frame_ms.back(),
-                         &library);
-            panel_ms.push_back(std::chrono::duration<double, std::milli>(
-                                   std::chrono::steady_clock::now() - panel_start)
-                                   .count());
-            if (ui.lights_edited) {
-                content.set_lights(ui.lights);
-            }
-            const tangent::ViewInput in = panel->view_input();
-            if (in.drag != glm::dvec2(0.0) || in.wheel != 0.0) {
-                orbit.rotate(in.drag.x, in.drag.y, h);
-                orbit.zoom(in.wheel);
-                orbiting = true;
-            }
-        } else {
-            for (const std::string& line : library.poll(renderer)) {
-                std::cerr << "tangent-demo: " << line << "\n";
-            }
-        }
-        print_log();
-        // Without a frame count the last frame is unknown until the window closes, so a windowed
-        // --screenshot then reads back every frame (a cost paid only when asked for).
-        const bool last_frame = frames == 0 || f == frames - 1;
-        if (last_frame && !opt.screenshot.empty()) {
-            last = window ? window->read_pixels() : offscreen->read_pixels();
-        }
-        if (window) {
-            window->swap_buffers();
-            window->poll_events();
-        } else {
-            offscreen->finish();
-        }
-        for (std::string& e : tangent::drain_gl_errors()) {
-            gl_errors.push_back("frame " + std::to_string(f) + ": " + e);
-        }
-        frame_ms.push_back(
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                .count());
-    }
-
-    const double median = percentile(frame_ms, 0.5);
-    const double p95 = percentile(frame_ms, 0.95);
+    demo.run(opt.frames.value_or(headless ? 120 : 0));  // 0: until the window closes
     if (headless) {
-        for (std::size_t i = 0; i < renderer.material_count(); ++i) {
-            const tangent::MaterialHandle mh = renderer.material_at(i);
-            std::printf("material %-16s %-8s %s\n", renderer.material(mh)->name.c_str(),
-                        std::string(tangent::tier_name(renderer.material_tier(mh)->tier)).c_str(),
-                        renderer.material_tier(mh)->reason.c_str());
-        }
-        std::printf("frames %zu  frame_ms median %.3f  p95 %.3f  (%s)\n", frame_ms.size(), median,
-                    p95, supported.renderer.c_str());
+        demo.print_summary(supported);
     }
-    int rc = 0;
-    if (!opt.screenshot.empty() && last.width > 0) {
-        if (auto s = tangent::save_image(last, opt.screenshot); !s) {
-            std::cerr << "tangent-demo: --screenshot: " << s.error() << "\n";
-            rc = 1;
-        }
-    }
-    if (!opt.report.empty()) {
-        nlohmann::json r;
-        r["gl"] = {{"vendor", supported.vendor},
-                   {"renderer", supported.renderer},
-                   {"version", supported.version_string}};
-        r["capabilities"] = {
-            {"supported", nlohmann::json::parse(tangent::capabilities_json(supported))},
-            {"active", nlohmann::json::parse(tangent::capabilities_json(renderer.active()))}};
-        nlohmann::json materials = nlohmann::json::array();
-        for (std::size_t i = 0; i < renderer.material_count(); ++i) {
-            const tangent::MaterialHandle mh = renderer.material_at(i);
-            const tangent::TierChoice* c = renderer.material_tier(mh);
-            int passes = 0;  // over the last frame's items drawn with it
-            for (std::size_t k = 0; k < last_items.size() && k < stats.item_passes.size(); ++k) {
-                passes += last_items[k].index == mh.index ? stats.item_passes[k] : 0;
-            }
-            materials.push_back({{"name", renderer.material(mh)->name},
-                                 {"technique", tangent::tier_name(c->tier)},
-                                 {"reason", c->reason},
-                                 {"passes", passes}});
-        }
-        r["materials"] = materials;
-        r["frame_ms"] = {{"median", median}, {"p95", p95}};
-        r["fps"] = median > 0.0 ? 1000.0 / median : 0.0;
-        r["frames"] = frame_ms.size();
-        r["size"] = {{"width", opt.width}, {"height", opt.height}};
-        r["headless"] = headless;
-        r["panel"] = panel != nullptr;
-        const glm::dvec3 eye = orbit.eye();
-        r["camera"] = {
-            {"orbited", orbiting}, {"eye", {eye.x, eye.y, eye.z}}, {"distance", orbit.distance}};
-        if (panel) {
-            r["panel_ms"] = {{"median", percentile(panel_ms, 0.5)},
-                             {"p95", percentile(panel_ms, 0.95)}};
-        }
-        nlohmann::json files = nlohmann::json::array();
-        for (std::size_t i = 0; i < library.watcher().size(); ++i) {
-            const tangent::MaterialBinding& b = library.watcher().at(i);
-            files.push_back({{"path", b.path}, {"loaded", b.from_file}, {"error", b.error}});
-        }
-        r["material_files"] = files;
-        r["material_reloads"] = library.watcher().reloads();
-        r["stats"] = {{"passes", stats.passes},
-                      {"passes_per_tier",
-                       {{"gouraud", stats.passes_per_tier[0]},
-                        {"dot3", stats.passes_per_tier[1]},
-                        {"perpixel", stats.passes_per_tier[2]}}},
-                      {"vertices_updated", stats.vertices_updated},
-                      {"half_vectors_updated", stats.half_vectors_updated},
-                      {"pairs_recomputed", stats.pairs_recomputed},
-                      {"pairs_reused", stats.pairs_reused},
-                      {"cpu_ms", stats.cpu_ms},
-                      {"gpu_ms", stats.gpu_ms},
-                      {"cpu_update_ms", stats.cpu_update_ms}};
-        if (gltf) {
-            const tangent::SceneStats& ss = content.graph.stats();
-            r["scene"] = {{"path", opt.scene},
-                          {"nodes", ss.nodes},
-                          {"nodes_visible", ss.nodes_visible},
-                          {"nodes_culled", ss.nodes_culled},
-                          {"lights", ss.lights},
-                          {"lights_used", ss.lights_used},
-                          {"pairs_planned", ss.pairs_planned}};
-        }
-        r["gl_errors"] = gl_errors;
-        std::ofstream out(opt.report);
-        out << r.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-        if (!out) {
-            std::cerr << "tangent-demo: --report: cannot write '" << opt.report << "'\n";
-            rc = 1;
-        }
-    }
-    if (!gl_errors.empty()) {
-        std::cerr << "tangent-demo: " << gl_errors.size()
-                  << " GL error(s); first: " << gl_errors.front() << "\n";
-        rc = 1;
-    }
-    return rc;
+    return write_outputs(opt, demo, supported);
 }
 
 }  // namespace

@@ -68,7 +68,13 @@ struct Harness {
         frame.specular = state.specular;
         stats = renderer->render(frame);
         panel->feed(input);
-        panel->frame(*renderer, state, frame, stats, 16.0, files);
+        // As a host does: files polled in one place, the panel's edits applied before the next
+        // frame.
+        if (files) {
+            panel->note(files->poll(*renderer));
+        }
+        const PanelEdits edits = panel->draw(*renderer, state, frame, stats, 16.0, files);
+        panel->note(apply_panel_edits(edits, *renderer, state, files));
         ctx->finish();
         for (std::string& e : drain_gl_errors()) {
             errors.push_back(std::move(e));

@@ -137,7 +137,8 @@ TEST(SoakGLTest, TwentyThousandFramesWithTweaksMaskChangesAndReloadsStayFlat) {
         draw.lights[0].position = {4.0 * std::sin(f * 0.01), 3.0, 4.0 * std::cos(f * 0.01)};
         const tangent::FrameDesc frame = tangent::three_sphere_frame(scene, draw, 64, 64);
         const tangent::FrameStats& st = r.render(frame);
-        (*panel)->frame(r, ui, frame, st, 1.0, nullptr);
+        (*panel)->note(tangent::apply_panel_edits((*panel)->draw(r, ui, frame, st, 1.0, nullptr), r,
+                                                  ui, nullptr));
         (*panel)->take_log();
         (*ctx)->finish();  // a frame ends as a swap would end it; llvmpipe queues without it
         gl_errors += tangent::drain_gl_errors().size();

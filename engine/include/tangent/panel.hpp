@@ -30,8 +30,8 @@ struct PanelLight {
     float intensity = 1.0f;
 };
 
-// What the host and the panel share. The panel edits it in place during frame(); the host reads
-// it back for its next FrameDesc.
+// What the host and the panel share. The panel returns it edited in PanelEdits::state; the host
+// keeps it and reads it for its next FrameDesc.
 struct PanelState {
     bool visible = true;  // F1 toggles it in a window
     bool diffuse = true;  // global pass toggles (FrameDesc::diffuse / specular)
@@ -42,6 +42,28 @@ struct PanelState {
     std::size_t selected = 0;    // index of the material being edited (Renderer::material_at)
     bool quit = false;           // set when Escape is pressed in the window outside a text field
 };
+
+// What the panel's widgets changed in one frame, as a value for the host to apply.
+struct PanelEdits {
+    PanelState state;  // the shared state as edited: pass toggles, lights, selection, visibility
+    std::vector<std::pair<MaterialHandle, MaterialDesc>> materials;  // Renderer::update_material
+    std::vector<std::pair<MaterialHandle, std::optional<Tier>>> forced_tiers;
+    std::optional<CapabilityMask> mask;  // Renderer::set_mask
+    struct TexturePath {
+        MaterialHandle material;
+        bool normal_map = false;
+        std::string path;
+    };
+    std::vector<TexturePath> texture_paths;  // MaterialLibrary::set_texture_path (for Save)
+    std::vector<MaterialHandle> save;        // MaterialLibrary::save
+    bool save_all = false;
+    bool empty() const;  // no renderer or file edit (the state may still differ)
+};
+
+// Applies `edits` in order (state, mask, forced tiers, materials, texture paths, saves); returns
+// one line per change or failure worth saying. `files` may be null (file edits are dropped).
+std::vector<std::string> apply_panel_edits(const PanelEdits& edits, Renderer& renderer,
+                                           PanelState& state, MaterialLibrary* files);
 
 // Input for a host without the GLFW backend, in framebuffer pixels (top-left origin).
 struct PanelInput {
@@ -85,12 +107,21 @@ class Panel {
     // Headless input for the next frame().
     void feed(const PanelInput& input);
 
-    // Once per frame, after Renderer::render and before the swap or read-back: polls the material
-    // files, builds and draws the panel (when visible), applies its edits to `renderer`, `state`
-    // and `files`, and picks the material under a click in the view. `drawn` is the frame just
-    // rendered (for picking); `files` may be null (no Save, no reload).
-    void frame(Renderer& renderer, PanelState& state, const FrameDesc& drawn,
-               const FrameStats& stats, double frame_ms, MaterialLibrary* files);
+    // Once per frame, after Renderer::render and before the swap or read-back: builds and draws
+    // the panel (when visible) from what the renderer, `state` and `files` hold now, and returns
+    // what the user changed. Nothing is applied here: the host applies the edits before its next
+    // frame (apply_panel_edits), so data flows one way. `drawn` is the frame just rendered (for
+    // picking); `files` may be null (no Save).
+    PanelEdits draw(const Renderer& renderer, const PanelState& state, const FrameDesc& drawn,
+                    const FrameStats& stats, double frame_ms, const MaterialLibrary* files);
+    // The earlier form: polls `files`, draws, and applies the edits at once.
+    [[deprecated(
+        "call draw(), then apply_panel_edits() before the next frame; poll the files "
+        "in the host")]] void
+    frame(Renderer& renderer, PanelState& state, const FrameDesc& drawn, const FrameStats& stats,
+          double frame_ms, MaterialLibrary* files);
+    // Lines for the panel's status line and log (e.g. what apply_panel_edits or a reload said).
+    void note(std::vector<std::string> lines);
 
     ViewInput view_input() const;
     bool wants_mouse() const;

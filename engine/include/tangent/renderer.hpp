@@ -29,22 +29,6 @@
 
 namespace tangent {
 
-struct FrameStats {
-    int passes = 0;
-    std::array<int, 3> passes_per_tier{};  // indexed by Tier
-    std::size_t vertices_updated = 0;      // per-vertex light vectors written this frame
-    std::size_t half_vectors_updated = 0;  // ... of which also wrote H (specular planned)
-    std::size_t pairs_recomputed = 0;      // (item, light) pairs whose vectors were recomputed
-    std::size_t pairs_reused = 0;          // ... kept from the previous frame
-    double cpu_ms = 0.0;                   // all of render() on the CPU
-    double cpu_update_ms = 0.0;  // of which preparing the frame (light vectors, baked meshes)
-    // GPU time of a recent frame (GL timer queries, read back without waiting, so 1-3 frames old);
-    // -1 where the driver has no timer queries (GL < 3.3 without GL_ARB_timer_query).
-    double gpu_ms = -1.0;
-    std::vector<int> item_passes;  // passes drawn for each FrameDesc::items entry
-    FeatureCalls feature_calls;
-};
-
 struct RendererDesc {
     CapabilityMask mask;
     int cube_map_size = 128;      // normalization cube map face size (dot3)

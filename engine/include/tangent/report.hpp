@@ -1,8 +1,15 @@
 #pragma once
 // Machine-readable descriptions of engine state, as JSON text (so no JSON library header leaks).
 #include <tangent/capabilities.hpp>
+#include <tangent/frame.hpp>
+#include <tangent/scene.hpp>
+#include <tangent/tier.hpp>
 
+#include <glm/glm.hpp>
+
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace tangent {
 
@@ -10,5 +17,56 @@ namespace tangent {
 //  "max_texture_units": N, "features": {"multitexture": true, ...}, "missing": {"glsl": "..."},
 //  "extensions": [...]}. `with_extensions` = false leaves the (long) extension list out.
 std::string capabilities_json(const Capabilities& caps, bool with_extensions = true);
+
+struct ReportMaterial {
+    std::string name;
+    Tier technique = Tier::Gouraud;
+    std::string reason;
+    int passes = 0;  // over the last frame's items drawn with it
+};
+
+struct ReportTiming {
+    double median = 0.0;
+    double p95 = 0.0;
+};
+
+struct ReportCamera {
+    bool orbited = false;
+    glm::dvec3 eye{0.0};
+    double distance = 0.0;
+};
+
+struct ReportMaterialFile {
+    std::string path;
+    bool loaded = false;
+    std::string error;
+};
+
+// A run of frames as a host reports it (the demo's --report, DESIGN §9): filled from the structs
+// the engine already has, written by run_report_json.
+struct RunReport {
+    Capabilities supported;
+    Capabilities active;
+    std::vector<ReportMaterial> materials;
+    ReportTiming frame_ms;
+    std::size_t frames = 0;
+    int width = 0;
+    int height = 0;
+    bool headless = true;
+    bool panel = false;
+    std::optional<ReportTiming> panel_ms;
+    std::optional<ReportCamera> camera;
+    std::vector<ReportMaterialFile> material_files;
+    std::size_t material_reloads = 0;
+    FrameStats stats;  // the last frame's
+    std::optional<std::string> scene_path;
+    std::optional<SceneStats> scene;
+    std::vector<std::string> gl_errors;
+};
+// {"gl": {vendor, renderer, version}, "capabilities": {"supported": {...}, "active": {...}},
+//  "materials": [...], "frame_ms": {median, p95}, "fps", "frames", "size", "headless", "panel",
+//  "panel_ms", "camera", "material_files", "material_reloads", "stats": {...}, "scene",
+//  "gl_errors"}
+std::string run_report_json(const RunReport& report);
 
 }  // namespace tangent

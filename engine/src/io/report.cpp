@@ -4,7 +4,9 @@
 
 namespace tangent {
 
-std::string capabilities_json(const Capabilities& caps, bool with_extensions) {
+namespace {
+
+nlohmann::json capabilities_value(const Capabilities& caps, bool with_extensions) {
     nlohmann::json j;
     j["vendor"] = caps.vendor;
     j["renderer"] = caps.renderer;
@@ -28,8 +30,92 @@ std::string capabilities_json(const Capabilities& caps, bool with_extensions) {
     if (with_extensions) {
         j["extensions"] = caps.extensions.names();
     }
-    // Invalid UTF-8 in driver strings is replaced rather than thrown on.
+    return j;
+}
+
+nlohmann::json stats_value(const FrameStats& stats) {
+    return {{"passes", stats.passes},
+            {"passes_per_tier",
+             {{"gouraud", stats.passes_per_tier[0]},
+              {"dot3", stats.passes_per_tier[1]},
+              {"perpixel", stats.passes_per_tier[2]}}},
+            {"vertices_updated", stats.vertices_updated},
+            {"half_vectors_updated", stats.half_vectors_updated},
+            {"pairs_recomputed", stats.pairs_recomputed},
+            {"pairs_reused", stats.pairs_reused},
+            {"cpu_ms", stats.cpu_ms},
+            {"gpu_ms", stats.gpu_ms},
+            {"cpu_update_ms", stats.cpu_update_ms}};
+}
+
+nlohmann::json timing_value(const ReportTiming& t) {
+    return {{"median", t.median}, {"p95", t.p95}};
+}
+
+// Invalid UTF-8 in driver strings is replaced rather than thrown on.
+std::string dump(const nlohmann::json& j) {
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+void put_optional(nlohmann::json& r, const RunReport& in) {
+    if (in.panel_ms) {
+        r["panel_ms"] = timing_value(*in.panel_ms);
+    }
+    if (in.camera) {
+        const glm::dvec3 e = in.camera->eye;
+        r["camera"] = {{"orbited", in.camera->orbited},
+                       {"eye", {e.x, e.y, e.z}},
+                       {"distance", in.camera->distance}};
+    }
+    if (in.scene) {
+        const SceneStats& ss = *in.scene;
+        r["scene"] = {{"path", in.scene_path.value_or("")},
+                      {"nodes", ss.nodes},
+                      {"nodes_visible", ss.nodes_visible},
+                      {"nodes_culled", ss.nodes_culled},
+                      {"lights", ss.lights},
+                      {"lights_used", ss.lights_used},
+                      {"pairs_planned", ss.pairs_planned}};
+    }
+}
+
+}  // namespace
+
+std::string capabilities_json(const Capabilities& caps, bool with_extensions) {
+    return dump(capabilities_value(caps, with_extensions));
+}
+
+std::string run_report_json(const RunReport& in) {
+    nlohmann::json r;
+    r["gl"] = {{"vendor", in.supported.vendor},
+               {"renderer", in.supported.renderer},
+               {"version", in.supported.version_string}};
+    r["capabilities"] = {{"supported", capabilities_value(in.supported, true)},
+                         {"active", capabilities_value(in.active, true)}};
+    nlohmann::json materials = nlohmann::json::array();
+    for (const ReportMaterial& m : in.materials) {
+        materials.push_back({{"name", m.name},
+                             {"technique", tier_name(m.technique)},
+                             {"reason", m.reason},
+                             {"passes", m.passes}});
+    }
+    r["materials"] = materials;
+    r["frame_ms"] = timing_value(in.frame_ms);
+    r["fps"] = in.frame_ms.median > 0.0 ? 1000.0 / in.frame_ms.median : 0.0;
+    r["frames"] = in.frames;
+    r["size"] = {{"width", in.width}, {"height", in.height}};
+    r["headless"] = in.headless;
+    r["panel"] = in.panel;
+    nlohmann::json files = nlohmann::json::array();
+    for (const ReportMaterialFile& f : in.material_files) {
+        files.push_back({{"path", f.path}, {"loaded", f.loaded}, {"error", f.error}});
+    }
+    r["material_files"] = files;
+    r["material_reloads"] = in.material_reloads;
+    r["stats"] = stats_value(in.stats);
+    put_optional(r, in);
+    r["gl_errors"] = in.gl_errors;
+    return dump(r) + "\n";
 }
 
 }  // namespace tangent

@@ -90,11 +90,16 @@ struct Panel::Impl {
 
     void update_view_input(const ImGuiIO& io);
     void passes(PanelState& state);
-    void materials(Renderer& r, PanelState& state, MaterialLibrary* files);
-    void textures(MaterialHandle h, MaterialDesc& m, MaterialLibrary* files, bool& changed);
-    void capabilities(Renderer& r);
+    void materials(const Renderer& r, PanelEdits& edits, const MaterialLibrary* files);
+    void textures(MaterialHandle h, MaterialDesc& m, const MaterialLibrary* files,
+                  PanelEdits& edits, bool& changed);
+    void capabilities(const Renderer& r, PanelEdits& edits);
     void lights(PanelState& state);
-    void stats(Renderer& r, const FrameStats& s, double frame_ms);
+    void stats(const Renderer& r, const FrameStats& s, double frame_ms);
+    void pick(const Renderer& r, const FrameDesc& drawn, PanelState& state);
+    void feed_io(ImGuiIO& io, const FrameDesc& drawn);
+    void contents(const Renderer& r, const FrameStats& stats, double frame_ms,
+                  const MaterialLibrary* files, PanelEdits& edits);
 };
 
 Result<std::unique_ptr<Panel>> Panel::create(const PanelDesc& desc) {
@@ -180,123 +185,198 @@ void Panel::Impl::update_view_input(const ImGuiIO& io) {
     }
 }
 
-void Panel::frame(Renderer& renderer, PanelState& state, const FrameDesc& drawn,
-                  const FrameStats& stats, double frame_ms, MaterialLibrary* files) {
-    Impl& s = *impl_;
-    ImGui::SetCurrentContext(s.ctx);
-    if (files) {
-        for (std::string& line : files->poll(renderer)) {
-            s.say(std::move(line));
-        }
-    }
-    s.history[s.history_next] = float(frame_ms);
-    s.history_next = (s.history_next + 1) % s.history.size();
-
-    ImGuiIO& io = ImGui::GetIO();
-    detail::imgui_gl_new_frame();
+void Panel::Impl::feed_io(ImGuiIO& io, const FrameDesc& drawn) {
     const auto now = std::chrono::steady_clock::now();
-    if (s.window) {
+    if (window) {
         detail::imgui_glfw_new_frame();
     } else {
         io.DisplaySize = ImVec2(float(std::max(drawn.width, 1)), float(std::max(drawn.height, 1)));
         io.DisplayFramebufferScale = ImVec2(1.0f, 1.0f);
-        const double dt = s.last_frame == std::chrono::steady_clock::time_point{}
+        const double dt = last_frame == std::chrono::steady_clock::time_point{}
                               ? 1.0 / 60.0
-                              : std::chrono::duration<double>(now - s.last_frame).count();
+                              : std::chrono::duration<double>(now - last_frame).count();
         io.DeltaTime = float(std::clamp(dt, 1e-4, 0.5));
-        io.MousePos = s.input.mouse.x < 0.0
-                          ? ImVec2(-FLT_MAX, -FLT_MAX)
-                          : ImVec2(float(s.input.mouse.x), float(s.input.mouse.y));
+        io.MousePos = input.mouse.x < 0.0 ? ImVec2(-FLT_MAX, -FLT_MAX)
+                                          : ImVec2(float(input.mouse.x), float(input.mouse.y));
         for (int b = 0; b < 3; ++b) {
-            io.MouseDown[b] = s.input.buttons[std::size_t(b)];
+            io.MouseDown[b] = input.buttons[std::size_t(b)];
         }
-        io.MouseWheel = float(s.input.wheel);
-        io.KeyCtrl = s.input.ctrl;
-        io.KeysDown[kKeyEnter] = s.input.enter;
-        io.KeysDown[kKeyBackspace] = s.input.backspace;
-        io.KeysDown[kKeyA] = s.input.key_a;
-        for (char c : s.input.text) {
+        io.MouseWheel = float(input.wheel);
+        io.KeyCtrl = input.ctrl;
+        io.KeysDown[kKeyEnter] = input.enter;
+        io.KeysDown[kKeyBackspace] = input.backspace;
+        io.KeysDown[kKeyA] = input.key_a;
+        for (char c : input.text) {
             io.AddInputCharacter(static_cast<unsigned char>(c));
         }
         // Wheel and typed text are events; keys are held until fed again.
-        s.input.wheel = 0.0;
-        s.input.text.clear();
+        input.wheel = 0.0;
+        input.text.clear();
     }
-    s.last_frame = now;
-    s.scale = glm::dvec2(io.DisplayFramebufferScale.x, io.DisplayFramebufferScale.y);
+    last_frame = now;
+    scale = glm::dvec2(io.DisplayFramebufferScale.x, io.DisplayFramebufferScale.y);
+}
+
+void Panel::Impl::pick(const Renderer& r, const FrameDesc& drawn, PanelState& state) {
+    const auto hit = pick_item(
+        drawn, [&](MeshHandle h) { return r.mesh(h); },
+        [&](MaterialHandle h) { return r.material(h); }, view.click.x, view.click.y);
+    if (!hit) {
+        return;
+    }
+    for (std::size_t i = 0; i < r.material_count(); ++i) {
+        const MaterialHandle m = r.material_at(i);
+        if (m.index == hit->material.index && m.generation == hit->material.generation) {
+            state.selected = i;
+            say("picked material '" + r.material(m)->name + "'");
+        }
+    }
+}
+
+void Panel::Impl::contents(const Renderer& r, const FrameStats& st, double frame_ms,
+                           const MaterialLibrary* files, PanelEdits& edits) {
+    const double fps = frame_ms > 0.0 ? 1000.0 / frame_ms : 0.0;
+    char gpu[32] = "n/a";
+    if (st.gpu_ms >= 0.0) {
+        std::snprintf(gpu, sizeof gpu, "%.2f ms", st.gpu_ms);
+    }
+    ImGui::Text("%.0f fps  %.2f ms  cpu %.2f ms  gpu %s", fps, frame_ms, st.cpu_ms, gpu);
+    passes(edits.state);
+    if (ImGui::BeginTabBar("tabs")) {
+        const bool mat = ImGui::BeginTabItem("Materials");
+        remember("tab.materials", false);
+        if (mat) {
+            materials(r, edits, files);
+            ImGui::EndTabItem();
+        }
+        const bool caps = ImGui::BeginTabItem("Capabilities");
+        remember("tab.capabilities", false);
+        if (caps) {
+            capabilities(r, edits);
+            ImGui::EndTabItem();
+        }
+        const bool li = ImGui::BeginTabItem("Lights");
+        remember("tab.lights", false);
+        if (li) {
+            lights(edits.state);
+            ImGui::EndTabItem();
+        }
+        const bool sta = ImGui::BeginTabItem("Stats");
+        remember("tab.stats", false);
+        if (sta) {
+            stats(r, st, frame_ms);
+            ImGui::EndTabItem();
+        }
+        ImGui::EndTabBar();
+    }
+    if (!status.empty()) {
+        ImGui::Separator();
+        ImGui::TextWrapped("%s", status.c_str());
+    }
+}
+
+PanelEdits Panel::draw(const Renderer& renderer, const PanelState& state, const FrameDesc& drawn,
+                       const FrameStats& stats, double frame_ms, const MaterialLibrary* files) {
+    Impl& s = *impl_;
+    ImGui::SetCurrentContext(s.ctx);
+    PanelEdits edits;
+    edits.state = state;
+    edits.state.lights_edited = false;
+    s.history[s.history_next] = float(frame_ms);
+    s.history_next = (s.history_next + 1) % s.history.size();
+    ImGuiIO& io = ImGui::GetIO();
+    detail::imgui_gl_new_frame();
+    s.feed_io(io, drawn);
     ImGui::NewFrame();
     s.rects.clear();
     s.update_view_input(io);
     if (s.window && ImGui::IsKeyPressed(detail::kGlfwKeyF1, false)) {
-        state.visible = !state.visible;
+        edits.state.visible = !edits.state.visible;
     }
     if (s.window && !io.WantCaptureKeyboard && ImGui::IsKeyPressed(detail::kGlfwKeyEscape, false)) {
-        state.quit = true;
+        edits.state.quit = true;
     }
     if (s.view.clicked) {
-        const auto hit = pick_item(
-            drawn, [&](MeshHandle h) { return renderer.mesh(h); },
-            [&](MaterialHandle h) { return renderer.material(h); }, s.view.click.x, s.view.click.y);
-        if (hit && hit->material.index < renderer.material_count()) {
-            state.selected = hit->material.index;
-            s.say("picked material '" + renderer.material(hit->material)->name + "'");
-        }
+        s.pick(renderer, drawn, edits.state);
     }
-    state.lights_edited = false;
-    if (state.visible) {
+    if (edits.state.visible) {
         const float fb_h = float(std::max(drawn.height, 1)) / float(s.scale.y);
         ImGui::SetNextWindowPos(ImVec2(10.0f, 10.0f), ImGuiCond_FirstUseEver);
         ImGui::SetNextWindowSize(ImVec2(380.0f, std::min(fb_h - 20.0f, 470.0f)),
                                  ImGuiCond_FirstUseEver);
         ImGui::SetNextWindowBgAlpha(0.82f);
         ImGui::Begin("Tangent");
-        {
-            const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
-            s.rects["window"] = {glm::dvec2(pos.x, pos.y) * s.scale,
-                                 glm::dvec2(pos.x + size.x, pos.y + size.y) * s.scale};
-        }
-        const double fps = frame_ms > 0.0 ? 1000.0 / frame_ms : 0.0;
-        char gpu[32] = "n/a";
-        if (stats.gpu_ms >= 0.0) {
-            std::snprintf(gpu, sizeof gpu, "%.2f ms", stats.gpu_ms);
-        }
-        ImGui::Text("%.0f fps  %.2f ms  cpu %.2f ms  gpu %s", fps, frame_ms, stats.cpu_ms, gpu);
-        s.passes(state);
-        if (ImGui::BeginTabBar("tabs")) {
-            const bool mat = ImGui::BeginTabItem("Materials");
-            s.remember("tab.materials", false);
-            if (mat) {
-                s.materials(renderer, state, files);
-                ImGui::EndTabItem();
-            }
-            const bool caps = ImGui::BeginTabItem("Capabilities");
-            s.remember("tab.capabilities", false);
-            if (caps) {
-                s.capabilities(renderer);
-                ImGui::EndTabItem();
-            }
-            const bool li = ImGui::BeginTabItem("Lights");
-            s.remember("tab.lights", false);
-            if (li) {
-                s.lights(state);
-                ImGui::EndTabItem();
-            }
-            const bool st = ImGui::BeginTabItem("Stats");
-            s.remember("tab.stats", false);
-            if (st) {
-                s.stats(renderer, stats, frame_ms);
-                ImGui::EndTabItem();
-            }
-            ImGui::EndTabBar();
-        }
-        if (!s.status.empty()) {
-            ImGui::Separator();
-            ImGui::TextWrapped("%s", s.status.c_str());
-        }
+        const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+        s.rects["window"] = {glm::dvec2(pos.x, pos.y) * s.scale,
+                             glm::dvec2(pos.x + size.x, pos.y + size.y) * s.scale};
+        s.contents(renderer, stats, frame_ms, files, edits);
         ImGui::End();
     }
     ImGui::Render();
     detail::imgui_gl_render(ImGui::GetDrawData(), drawn.width, drawn.height);
+    return edits;
+}
+
+void Panel::frame(Renderer& renderer, PanelState& state, const FrameDesc& drawn,
+                  const FrameStats& stats, double frame_ms, MaterialLibrary* files) {
+    if (files) {
+        for (std::string& line : files->poll(renderer)) {
+            impl_->say(std::move(line));
+        }
+    }
+    const PanelEdits edits = draw(renderer, state, drawn, stats, frame_ms, files);
+    for (std::string& line : apply_panel_edits(edits, renderer, state, files)) {
+        impl_->say(std::move(line));
+    }
+}
+
+void Panel::note(std::vector<std::string> lines) {
+    for (std::string& line : lines) {
+        impl_->say(std::move(line));
+    }
+}
+
+bool PanelEdits::empty() const {
+    return materials.empty() && forced_tiers.empty() && !mask && texture_paths.empty() &&
+           save.empty() && !save_all;
+}
+
+std::vector<std::string> apply_panel_edits(const PanelEdits& edits, Renderer& renderer,
+                                           PanelState& state, MaterialLibrary* files) {
+    std::vector<std::string> said;
+    state = edits.state;
+    if (edits.mask) {
+        renderer.set_mask(*edits.mask);
+        said.push_back("mask: " + mask_text(*edits.mask) + " (every material re-picked)");
+    }
+    for (const auto& [h, tier] : edits.forced_tiers) {
+        if (renderer.force_material_tier(h, tier) && renderer.material(h)) {
+            said.push_back("material '" + renderer.material(h)->name + "': tier forced to " +
+                           std::string(tier ? tier_name(*tier) : "auto") + " -> " +
+                           std::string(tier_name(renderer.material_tier(h)->tier)));
+        }
+    }
+    for (const auto& [h, desc] : edits.materials) {
+        if (auto st = renderer.update_material(h, desc); !st) {
+            said.push_back(st.error());
+        }
+    }
+    if (!files) {
+        return said;
+    }
+    for (const PanelEdits::TexturePath& t : edits.texture_paths) {
+        files->set_texture_path(t.material, t.normal_map, t.path);
+    }
+    for (const MaterialHandle h : edits.save) {
+        const MaterialBinding* b = files->binding(h);
+        auto st = files->save(renderer, h);
+        said.push_back(st ? "saved " + (b ? b->path : std::string("material")) : st.error());
+    }
+    if (edits.save_all) {
+        auto st = files->save_all(renderer);
+        said.push_back(st ? std::string("saved every material file") : st.error());
+    }
+    return said;
 }
 
 void Panel::Impl::passes(PanelState& state) {
@@ -309,7 +389,8 @@ void Panel::Impl::passes(PanelState& state) {
     remember("pass.specular");
 }
 
-void Panel::Impl::materials(Renderer& r, PanelState& state, MaterialLibrary* files) {
+void Panel::Impl::materials(const Renderer& r, PanelEdits& edits, const MaterialLibrary* files) {
+    PanelState& state = edits.state;
     const std::size_t count = r.material_count();
     if (count == 0) {
         ImGui::TextUnformatted("No materials.");
@@ -343,9 +424,7 @@ void Panel::Impl::materials(Renderer& r, PanelState& state, MaterialLibrary* fil
     ImGui::TextWrapped("%s", choice->reason.c_str());
     int forced = technique_index(r.material_forced_tier(h));
     if (ImGui::Combo("Force tier", &forced, kTechniques, IM_ARRAYSIZE(kTechniques))) {
-        (void)r.force_material_tier(h, technique_at(forced));
-        say("material '" + current->name + "': tier forced to " + kTechniques[forced] + " -> " +
-            std::string(tier_name(r.material_tier(h)->tier)));
+        edits.forced_tiers.emplace_back(h, technique_at(forced));
     }
     remember("material.force");
 
@@ -374,10 +453,10 @@ void Panel::Impl::materials(Renderer& r, PanelState& state, MaterialLibrary* fil
         ImGui::TextDisabled("dot3 draws m = %.0f as (N.H)^%.0f", double(m.shininess),
                             e.effective());
     }
-    textures(h, m, files, changed);
+    textures(h, m, files, edits, changed);
     if (changed) {
         m.shininess = std::max(0.0f, m.shininess);
-        (void)r.update_material(h, m);
+        edits.materials.emplace_back(h, std::move(m));
     }
 
     ImGui::Separator();
@@ -393,14 +472,12 @@ void Panel::Impl::materials(Renderer& r, PanelState& state, MaterialLibrary* fil
     }
     ImGui::TextWrapped("File: %s%s", b->path.c_str(), b->exists ? "" : " (not yet written)");
     if (ImGui::Button("Save")) {
-        auto st = files->save(r, h);
-        say(st ? "saved " + b->path : st.error());
+        edits.save.push_back(h);
     }
     remember("material.save");
     ImGui::SameLine();
     if (ImGui::Button("Save all")) {
-        auto st = files->save_all(r);
-        say(st ? std::string("saved every material file") : st.error());
+        edits.save_all = true;
     }
     remember("material.save_all");
     ImGui::SameLine();
@@ -417,8 +494,8 @@ void Panel::Impl::materials(Renderer& r, PanelState& state, MaterialLibrary* fil
     }
 }
 
-void Panel::Impl::textures(MaterialHandle h, MaterialDesc& m, MaterialLibrary* files,
-                           bool& changed) {
+void Panel::Impl::textures(MaterialHandle h, MaterialDesc& m, const MaterialLibrary* files,
+                           PanelEdits& edits, bool& changed) {
     const MaterialBinding* b = files ? files->binding(h) : nullptr;
     struct Slot {
         const char* label;
@@ -466,7 +543,7 @@ void Panel::Impl::textures(MaterialHandle h, MaterialDesc& m, MaterialLibrary* f
             } else {
                 *slot.texture = std::make_shared<const Image8>(std::move(img).value());
                 if (files) {
-                    files->set_texture_path(h, slot.normal, it->second);
+                    edits.texture_paths.push_back({h, slot.normal, it->second});
                 }
                 say("material '" + m.name + "': " + slot.label + " from " + it->second);
                 changed = true;
@@ -476,7 +553,7 @@ void Panel::Impl::textures(MaterialHandle h, MaterialDesc& m, MaterialLibrary* f
     }
 }
 
-void Panel::Impl::capabilities(Renderer& r) {
+void Panel::Impl::capabilities(const Renderer& r, PanelEdits& edits) {
     const Capabilities& sup = r.supported();
     const Capabilities& act = r.active();
     ImGui::TextWrapped("%s - GL %s, %d texture units", sup.renderer.c_str(),
@@ -577,8 +654,7 @@ void Panel::Impl::capabilities(Renderer& r) {
         remember(p.id);
     }
     if (changed) {
-        r.set_mask(mask);
-        say("mask: " + mask_text(mask) + " (every material re-picked)");
+        edits.mask = mask;
     }
     ImGui::Separator();
     for (std::size_t i = 0; i < r.material_count(); ++i) {
@@ -610,7 +686,7 @@ void Panel::Impl::lights(PanelState& state) {
     }
 }
 
-void Panel::Impl::stats(Renderer& r, const FrameStats& s, double frame_ms) {
+void Panel::Impl::stats(const Renderer& r, const FrameStats& s, double frame_ms) {
     ImGui::Text("frame %.2f ms (%.0f fps)", frame_ms, frame_ms > 0.0 ? 1000.0 / frame_ms : 0.0);
     ImGui::Text("CPU: render %.3f ms, of which light vectors %.3f ms", s.cpu_ms, s.cpu_update_ms);
     if (s.gpu_ms >= 0.0) {

@@ -1,0 +1,89 @@
+#include "content.hpp"
+
+#include <tangent/three_spheres_draw.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+namespace demo {
+
+void Content::load(tangent::Renderer& renderer, const Options& opt,
+                   const tangent::GltfScene* gltf) {
+    if (!gltf) {
+        const tangent::ThreeSphereScene spheres = tangent::make_three_sphere_scene();
+        orbiting_ = tangent::add_three_spheres(renderer, graph_, spheres).light;
+        const glm::dvec3 l0 = spheres.light_position;
+        orbit_radius_ = std::hypot(l0.x, l0.z);
+        orbit_phase_ = std::atan2(l0.x, l0.z);
+        orbit_height_ = l0.y;
+        orbit_distance_ = glm::length(spheres.eye - spheres.target);
+        return;
+    }
+    for (const std::string& w : gltf->warnings) {
+        std::cerr << "tangent-demo: " << w << "\n";
+    }
+    const tangent::GltfInstance instance = tangent::instantiate_gltf(*gltf, renderer, graph_);
+    double radius = 1.0;
+    if (instance.bounds.valid) {
+        orbit_centre_ = (instance.bounds.min + instance.bounds.max) * 0.5;
+        radius = std::max(1e-3, glm::length(instance.bounds.max - instance.bounds.min) * 0.5);
+    }
+    orbit_distance_ = 3.0 * radius;
+    if (!instance.has_camera) {
+        scene_camera_ = tangent::frame_bounds(instance.bounds, double(opt.width) / opt.height);
+    }
+    if (!instance.has_light) {
+        std::cerr << "tangent-demo: " << opt.scene
+                  << " has no lights; adding an orbiting point light\n";
+        orbiting_ = graph_.create_node({}, "demo light");
+        (void)graph_.set_light(orbiting_, {});
+        orbit_radius_ = 2.0 * radius;
+        orbit_height_ = radius;
+    }
+}
+
+tangent::CameraDesc Content::initial_camera(int width, int height) {
+    return frame(width, height, std::nullopt).camera;
+}
+
+std::vector<tangent::PanelLight> Content::panel_lights() const {
+    std::vector<tangent::PanelLight> out;
+    for (const tangent::NodeHandle n : graph_.light_nodes()) {
+        const tangent::SceneLight l = *graph_.light(n);
+        out.push_back({*graph_.name(n), l.kind == tangent::LightKind::Point,
+                       glm::dvec3((*graph_.world(n))[3]), l.color, l.intensity});
+    }
+    return out;
+}
+
+void Content::set_lights(const std::vector<tangent::PanelLight>& edited) {
+    const auto nodes = graph_.light_nodes();
+    for (std::size_t i = 0; i < edited.size() && i < nodes.size(); ++i) {
+        tangent::SceneLight l = *graph_.light(nodes[i]);
+        l.color = edited[i].color;
+        l.intensity = edited[i].intensity;
+        (void)graph_.set_light(nodes[i], l);
+        (void)graph_.set_world_position(nodes[i], edited[i].position);
+    }
+    graph_.update();
+}
+
+void Content::orbit_light(double angle) {
+    if (!graph_.alive(orbiting_)) {
+        return;
+    }
+    const double a = orbit_phase_ + angle;
+    (void)graph_.set_world_position(
+        orbiting_, orbit_centre_ + glm::dvec3(orbit_radius_ * std::sin(a), orbit_height_,
+                                              orbit_radius_ * std::cos(a)));
+}
+
+const tangent::FrameDesc& Content::frame(int width, int height,
+                                         const std::optional<tangent::CameraDesc>& camera) {
+    graph_.set_camera_override(camera ? camera : scene_camera_);
+    graph_.update();
+    return graph_.frame(width, height);
+}
+
+}  // namespace demo
