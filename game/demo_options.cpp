@@ -45,9 +45,125 @@ const char* usage() {
            "Exit codes: 0 success, 2 bad flags, 1 any other error.\n";
 }
 
+namespace {
+
+// A flag without a value; false when `flag` is not one.
+bool set_switch(const std::string& flag, Options& o) {
+    if (flag == "--headless") {
+        o.headless = true;
+    } else if (flag == "--no-diffuse") {
+        o.diffuse = false;
+    } else if (flag == "--no-specular") {
+        o.specular = false;
+    } else if (flag == "--panel" || flag == "--no-panel") {
+        o.panel = flag == "--panel";
+    } else if (flag == "--help" || flag == "-h") {
+        o.help = true;
+    } else {
+        return false;
+    }
+    return true;
+}
+
+tangent::Status set_size(const std::string& s, Options& o) {
+    const auto x = s.find('x');
+    int w = 0, h = 0;
+    if (x == std::string::npos || !parse_int(std::string_view(s).substr(0, x), w) ||
+        !parse_int(std::string_view(s).substr(x + 1), h) || w < 1 || h < 1 || w > 16384 ||
+        h > 16384) {
+        return tangent::Error{"--size: '" + s + "' is not WIDTHxHEIGHT with each side in 1..16384"};
+    }
+    o.width = w;
+    o.height = h;
+    return tangent::Ok{};
+}
+
+// The capability-mask flags (DESIGN §5): --technique, --disable-ext, --max-gl-version,
+// --max-texture-units.
+tangent::Status set_mask_flag(const std::string& flag, const std::string& s,
+                              tangent::CapabilityMask& m) {
+    if (flag == "--technique") {
+        auto t = tangent::parse_technique(s, "--technique");
+        if (!t) {
+            return tangent::Error{t.error()};
+        }
+        m.technique = *t;
+    } else if (flag == "--disable-ext") {
+        auto list = tangent::parse_extension_list(s, "--disable-ext");
+        if (!list) {
+            return tangent::Error{list.error()};
+        }
+        m.disabled_extensions.insert(m.disabled_extensions.end(), list->begin(), list->end());
+    } else if (flag == "--max-gl-version") {
+        auto ver = tangent::parse_max_gl_version(s, "--max-gl-version");
+        if (!ver) {
+            return tangent::Error{ver.error()};
+        }
+        m.max_gl_version = *ver;
+    } else {
+        auto n = tangent::parse_max_texture_units(s, "--max-texture-units");
+        if (!n) {
+            return tangent::Error{n.error()};
+        }
+        m.max_texture_units = *n;
+    }
+    return tangent::Ok{};
+}
+
+// A path flag whose value must not be empty.
+tangent::Status set_path(const std::string& flag, const std::string& s, std::string& out) {
+    if (s.empty()) {
+        return tangent::Error{flag + ": empty path"};
+    }
+    out = s;
+    return tangent::Ok{};
+}
+
+// A flag with a value; an error naming the flag when the value is bad or the flag unknown.
+tangent::Status set_value(const std::string& flag, const std::string& s, Options& o) {
+    if (flag == "--frames") {
+        int n = 0;
+        if (!parse_int(s, n) || n < 1) {
+            return tangent::Error{"--frames: '" + s + "' is not a positive frame count"};
+        }
+        o.frames = n;
+    } else if (flag == "--size") {
+        return set_size(s, o);
+    } else if (flag == "--scene") {
+        if (!ends_with(s, ".gltf") && !ends_with(s, ".glb")) {
+            return tangent::Error{"--scene: '" + s + "' is not a .gltf or .glb file"};
+        }
+        o.scene = s;
+    } else if (flag == "--technique" || flag == "--disable-ext" || flag == "--max-gl-version" ||
+               flag == "--max-texture-units") {
+        return set_mask_flag(flag, s, o.mask);
+    } else if (flag == "--screenshot") {
+        return set_path(flag, s, o.screenshot);
+    } else if (flag == "--report") {
+        return set_path(flag, s, o.report);
+    } else if (flag == "--materials") {
+        return set_path(flag, s, o.materials);
+    } else {
+        o.select = s;  // --select
+    }
+    return tangent::Ok{};
+}
+
+bool takes_value(const std::string& flag) {
+    for (const char* f :
+         {"--frames", "--size", "--scene", "--technique", "--disable-ext", "--max-gl-version",
+          "--max-texture-units", "--screenshot", "--report", "--materials", "--select"}) {
+        if (flag == f) {
+            return true;
+        }
+    }
+    return false;
+}
+
+}  // namespace
+
 tangent::Result<Options> parse_options(const std::vector<std::string>& args) {
     Options o;
-    tangent::CapabilityMask& m = o.mask;
     for (std::size_t i = 0; i < args.size(); ++i) {
         std::string flag = args[i];
         std::optional<std::string> inline_value;
@@ -55,113 +171,22 @@ tangent::Result<Options> parse_options(const std::vector<std::string>& args) {
             inline_value = flag.substr(eq + 1);
             flag = flag.substr(0, eq);
         }
-        auto value = [&]() -> tangent::Result<std::string> {
-            if (inline_value) {
-                return *inline_value;
-            }
-            if (i + 1 >= args.size()) {
-                return tangent::Error{flag + ": missing value"};
-            }
-            return args[++i];
-        };
-        auto no_value = [&]() -> tangent::Status {
+        if (Options probe; set_switch(flag, probe)) {
             if (inline_value) {
                 return tangent::Error{flag + ": takes no value (got '" + *inline_value + "')"};
             }
-            return tangent::Ok{};
-        };
-        if (flag == "--headless" || flag == "--no-diffuse" || flag == "--no-specular" ||
-            flag == "--panel" || flag == "--no-panel" || flag == "--help" || flag == "-h") {
-            if (auto s = no_value(); !s) {
-                return tangent::Error{s.error()};
-            }
-            if (flag == "--headless") {
-                o.headless = true;
-            } else if (flag == "--no-diffuse") {
-                o.diffuse = false;
-            } else if (flag == "--no-specular") {
-                o.specular = false;
-            } else if (flag == "--panel" || flag == "--no-panel") {
-                o.panel = flag == "--panel";
-            } else {
-                o.help = true;
-            }
+            set_switch(flag, o);
             continue;
         }
-        if (flag != "--frames" && flag != "--size" && flag != "--scene" && flag != "--technique" &&
-            flag != "--disable-ext" && flag != "--max-gl-version" &&
-            flag != "--max-texture-units" && flag != "--screenshot" && flag != "--report" &&
-            flag != "--materials" && flag != "--select") {
+        if (!takes_value(flag)) {
             return tangent::Error{"unknown flag '" + args[i] + "' (see --help)"};
         }
-        auto v = value();
-        if (!v) {
-            return tangent::Error{v.error()};
+        if (!inline_value && i + 1 >= args.size()) {
+            return tangent::Error{flag + ": missing value"};
         }
-        const std::string& s = *v;
-        if (flag == "--frames") {
-            int n = 0;
-            if (!parse_int(s, n) || n < 1) {
-                return tangent::Error{"--frames: '" + s + "' is not a positive frame count"};
-            }
-            o.frames = n;
-        } else if (flag == "--size") {
-            const auto x = s.find('x');
-            int w = 0, h = 0;
-            if (x == std::string::npos || !parse_int(std::string_view(s).substr(0, x), w) ||
-                !parse_int(std::string_view(s).substr(x + 1), h) || w < 1 || h < 1 || w > 16384 ||
-                h > 16384) {
-                return tangent::Error{"--size: '" + s +
-                                      "' is not WIDTHxHEIGHT with each side in 1..16384"};
-            }
-            o.width = w;
-            o.height = h;
-        } else if (flag == "--scene") {
-            if (!ends_with(s, ".gltf") && !ends_with(s, ".glb")) {
-                return tangent::Error{"--scene: '" + s + "' is not a .gltf or .glb file"};
-            }
-            o.scene = s;
-        } else if (flag == "--technique") {
-            auto t = tangent::parse_technique(s, "--technique");
-            if (!t) {
-                return tangent::Error{t.error()};
-            }
-            m.technique = *t;
-        } else if (flag == "--disable-ext") {
-            auto list = tangent::parse_extension_list(s, "--disable-ext");
-            if (!list) {
-                return tangent::Error{list.error()};
-            }
-            m.disabled_extensions.insert(m.disabled_extensions.end(), list->begin(), list->end());
-        } else if (flag == "--max-gl-version") {
-            auto ver = tangent::parse_max_gl_version(s, "--max-gl-version");
-            if (!ver) {
-                return tangent::Error{ver.error()};
-            }
-            m.max_gl_version = *ver;
-        } else if (flag == "--max-texture-units") {
-            auto n = tangent::parse_max_texture_units(s, "--max-texture-units");
-            if (!n) {
-                return tangent::Error{n.error()};
-            }
-            m.max_texture_units = *n;
-        } else if (flag == "--screenshot") {
-            if (s.empty()) {
-                return tangent::Error{"--screenshot: empty path"};
-            }
-            o.screenshot = s;
-        } else if (flag == "--report") {
-            if (s.empty()) {
-                return tangent::Error{"--report: empty path"};
-            }
-            o.report = s;
-        } else if (flag == "--select") {
-            o.select = s;
-        } else if (flag == "--materials") {
-            if (s.empty()) {
-                return tangent::Error{"--materials: empty path"};
-            }
-            o.materials = s;
+        const std::string value = inline_value ? *inline_value : args[++i];
+        if (auto s = set_value(flag, value, o); !s) {
+            return tangent::Error{s.error()};
         }
     }
     return o;

@@ -69,6 +69,10 @@ if(NOT TANGENT_SANITIZE)
     set_tests_properties(PackageConsumerGLTest PROPERTIES LABELS gl TIMEOUT 600)
 endif()
 
+# No function in engine/, game/ or tools/ over 120 lines (DESIGN §3).
+add_test(NAME FunctionLengthTest COMMAND ${PROJECT_SOURCE_DIR}/tools/check-function-length 120)
+set_tests_properties(FunctionLengthTest PROPERTIES LABELS unit)
+
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
     add_test(NAME FormatTest COMMAND ${PROJECT_SOURCE_DIR}/tools/check-format)

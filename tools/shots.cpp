@@ -16,6 +16,7 @@
 #include <iostream>
 #include <optional>
 #include <set>
+#include <variant>
 
 namespace {
 
@@ -31,11 +32,37 @@ bool parse_int(const std::string& s, int& out, int lo, int hi) {
     return ec == std::errc{} && p == s.data() + s.size() && out >= lo && out <= hi;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Args {
     std::string out_dir;
     int width = 640, height = 360, segments = 64, texture = 512, cube = 128;
+};
+
+// One "--flag value" pair; an error message, or "" when it was fine.
+std::string parse_flag(const std::string& a, const std::string& v, Args& o) {
+    if (a == "--size") {
+        const auto x = v.find('x');
+        if (x == std::string::npos || !parse_int(v.substr(0, x), o.width, 16, 8192) ||
+            !parse_int(v.substr(x + 1), o.height, 16, 8192)) {
+            return "--size: '" + v + "' is not WIDTHxHEIGHT (16..8192)";
+        }
+    } else if (a == "--segments") {
+        if (!parse_int(v, o.segments, 3, 4096))
+            return "--segments: '" + v + "' not in 3..4096";
+    } else if (a == "--texture") {
+        if (!parse_int(v, o.texture, 2, 8192))
+            return "--texture: '" + v + "' not in 2..8192";
+    } else if (a == "--cube") {
+        if (!parse_int(v, o.cube, 1, 4096))
+            return "--cube: '" + v + "' not in 1..4096";
+    } else {
+        return "unknown flag '" + a + "'";
+    }
+    return {};
+}
+
+// The arguments, or the exit code when there is nothing to run (--help: 0, a bad flag: 2).
+std::variant<Args, int> parse_args(int argc, char** argv) {
+    Args o;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--help") {
@@ -44,139 +71,113 @@ int main(int argc, char** argv) {
             return 0;
         }
         if (a.rfind("--", 0) != 0) {
-            if (!out_dir.empty()) {
+            if (!o.out_dir.empty()) {
                 return usage_error("more than one OUTDIR");
             }
-            out_dir = a;
+            o.out_dir = a;
             continue;
         }
         if (i + 1 >= argc) {
             return usage_error(a + ": missing value");
         }
-        const std::string v = argv[++i];
-        if (a == "--size") {
-            const auto x = v.find('x');
-            if (x == std::string::npos || !parse_int(v.substr(0, x), width, 16, 8192) ||
-                !parse_int(v.substr(x + 1), height, 16, 8192)) {
-                return usage_error("--size: '" + v + "' is not WIDTHxHEIGHT (16..8192)");
-            }
-        } else if (a == "--segments") {
-            if (!parse_int(v, segments, 3, 4096))
-                return usage_error("--segments: '" + v + "' not in 3..4096");
-        } else if (a == "--texture") {
-            if (!parse_int(v, texture, 2, 8192))
-                return usage_error("--texture: '" + v + "' not in 2..8192");
-        } else if (a == "--cube") {
-            if (!parse_int(v, cube, 1, 4096))
-                return usage_error("--cube: '" + v + "' not in 1..4096");
-        } else {
-            return usage_error("unknown flag '" + a + "'");
+        if (const std::string e = parse_flag(a, argv[++i], o); !e.empty()) {
+            return usage_error(e);
         }
     }
-    if (out_dir.empty()) {
+    if (o.out_dir.empty()) {
         return usage_error("OUTDIR is required");
     }
-    auto mask = tangent::mask_from_environment();
-    if (!mask) {
-        std::cerr << "tangent-shots: " << mask.error() << "\n";
-        return 2;
-    }
-    std::error_code ec;
-    std::filesystem::create_directories(out_dir, ec);
-    auto ctx = tangent::HeadlessContext::create({width, height, true});
-    if (!ctx) {
-        std::cerr << "tangent-shots: " << ctx.error() << "\n";
-        return 1;
-    }
-    const tangent::Capabilities supported = tangent::probe_capabilities();
-    tangent::enable_gl_debug_output(supported);
-    const tangent::ThreeSphereScene scene = tangent::make_three_sphere_scene();
-    const tangent::Image8 reference = tangent::render_reference(scene, width, height);
-    if (auto s = tangent::save_image(reference, out_dir + "/reference.png"); !s) {
-        std::cerr << "tangent-shots: " << s.error() << "\n";
-        return 1;
-    }
-    nlohmann::json j;
-    j["supported"] = nlohmann::json::parse(tangent::capabilities_json(supported, false));
-    j["active"] = nlohmann::json::parse(
-        tangent::capabilities_json(tangent::apply_mask(supported, *mask), false));
-    j["runs"] = nlohmann::json::array();
-    std::set<std::string> seen;
+    return o;
+}
+
+struct Shots {
+    Args args;
+    tangent::CapabilityMask mask;
+    tangent::Capabilities supported;
+    tangent::HeadlessContext* ctx = nullptr;
+    tangent::ThreeSphereScene scene = tangent::make_three_sphere_scene();
+    tangent::Image8 reference;
+    std::set<std::string> seen;   // tier choices already shot
+    std::set<std::string> files;  // image names already used
     int rc = 0;
-    // First the automatic choice under the environment's mask, then each lower cap.
-    const std::optional<tangent::Tier> caps[] = {mask->technique, tangent::Tier::Dot3,
-                                                 tangent::Tier::Gouraud};
-    std::set<std::string> files;
-    for (std::optional<tangent::Tier> cap : caps) {
-        if (cap && mask->technique && *mask->technique < *cap) {
-            continue;  // above what the environment allows
-        }
-        tangent::RendererDesc rd;
-        rd.mask = *mask;
-        rd.mask.technique = cap;
-        rd.cube_map_size = cube;
-        auto renderer = tangent::Renderer::create(supported, rd);
-        if (!renderer) {
-            std::cerr << "tangent-shots: " << renderer.error() << "\n";
-            return 1;
-        }
-        tangent::Renderer& r = **renderer;
-        const tangent::ThreeSphereDraw draw =
-            tangent::add_three_spheres(r, scene, {segments, texture});
-        const std::string key =
-            std::string(tangent::tier_name(r.material_tier(draw.materials[0])->tier)) + "|" +
-            std::string(tangent::tier_name(r.material_tier(draw.materials[1])->tier)) + "|" +
-            std::string(tangent::tier_name(r.material_tier(draw.materials[2])->tier));
-        if (!seen.insert(key).second) {
-            continue;  // this cap gives the same choice as a higher one
-        }
-        const tangent::FrameStats stats =
-            r.render(tangent::three_sphere_frame(scene, draw, width, height));
-        const tangent::Image8 img = (*ctx)->read_pixels();
-        std::vector<std::string> errors = tangent::drain_gl_errors();
-        // Images are named after the tier the bump-and-specular sphere got.
-        std::string name(tangent::tier_name(r.material_tier(draw.materials[2])->tier));
-        if (!files.insert(name).second) {
-            name += "-cap-" + (cap ? std::string(tangent::tier_name(*cap)) : std::string("auto"));
-            files.insert(name);
-        }
-        if (auto s = tangent::save_image(img, out_dir + "/" + name + ".png"); !s) {
-            std::cerr << "tangent-shots: " << s.error() << "\n";
-            rc = 1;
-        }
-        nlohmann::json run;
-        run["cap"] = cap ? std::string(tangent::tier_name(*cap)) : std::string("auto");
-        run["image"] = name + ".png";
-        run["passes"] = stats.passes;
-        run["gl_errors"] = errors;
-        nlohmann::json calls;
-        for (std::size_t f = 0; f < tangent::kFeatureCount; ++f) {
-            calls[std::string(tangent::feature_name(tangent::Feature(f)))] =
-                stats.feature_calls.calls[f];
-        }
-        run["feature_calls"] = calls;
-        run["log"] = r.take_log();
-        for (int i = 0; i < 3; ++i) {
-            const tangent::PixelRect rect = tangent::sphere_screen_rect(scene, i, width, height);
-            const tangent::ImageErrors e =
-                tangent::compare_images(img, reference, 0.1, rect.x0, rect.y0, rect.x1, rect.y1);
-            const tangent::TierChoice* c = r.material_tier(draw.materials[i]);
-            run["materials"].push_back({{"name", scene.spheres[i].name},
-                                        {"technique", tangent::tier_name(c->tier)},
-                                        {"reason", c->reason},
-                                        {"rmse", e.rmse},
-                                        {"psnr_db", e.psnr_db},
-                                        {"max_abs_err", e.max_abs},
-                                        {"share_over_0.1", e.share_over}});
-        }
-        if (!errors.empty()) {
-            rc = 1;
-            std::cerr << "tangent-shots: GL error under cap " << name << ": " << errors.front()
-                      << "\n";
-        }
-        j["runs"].push_back(run);
+};
+
+nlohmann::json material_errors(const Shots& s, const tangent::Renderer& r,
+                               const tangent::ThreeSphereDraw& draw, const tangent::Image8& img) {
+    nlohmann::json out = nlohmann::json::array();
+    for (int i = 0; i < 3; ++i) {
+        const tangent::PixelRect rect =
+            tangent::sphere_screen_rect(s.scene, i, s.args.width, s.args.height);
+        const tangent::ImageErrors e =
+            tangent::compare_images(img, s.reference, 0.1, rect.x0, rect.y0, rect.x1, rect.y1);
+        const tangent::TierChoice* c = r.material_tier(draw.materials[i]);
+        out.push_back({{"name", s.scene.spheres[i].name},
+                       {"technique", tangent::tier_name(c->tier)},
+                       {"reason", c->reason},
+                       {"rmse", e.rmse},
+                       {"psnr_db", e.psnr_db},
+                       {"max_abs_err", e.max_abs},
+                       {"share_over_0.1", e.share_over}});
     }
-    std::ofstream(out_dir + "/shots.json") << j.dump(2) << "\n";
+    return out;
+}
+
+// One tier cap: its image and run record, or nothing when it gives a choice already shot.
+std::optional<nlohmann::json> shoot(Shots& s, std::optional<tangent::Tier> cap) {
+    tangent::RendererDesc rd;
+    rd.mask = s.mask;
+    rd.mask.technique = cap;
+    rd.cube_map_size = s.args.cube;
+    auto renderer = tangent::Renderer::create(s.supported, rd);
+    if (!renderer) {
+        std::cerr << "tangent-shots: " << renderer.error() << "\n";
+        s.rc = 1;
+        return std::nullopt;
+    }
+    tangent::Renderer& r = **renderer;
+    const tangent::ThreeSphereDraw draw =
+        tangent::add_three_spheres(r, s.scene, {s.args.segments, s.args.texture});
+    std::string key;
+    for (const tangent::MaterialHandle m : draw.materials) {
+        key += std::string(tangent::tier_name(r.material_tier(m)->tier)) + "|";
+    }
+    if (!s.seen.insert(key).second) {
+        return std::nullopt;  // this cap gives the same choice as a higher one
+    }
+    const tangent::FrameStats stats =
+        r.render(tangent::three_sphere_frame(s.scene, draw, s.args.width, s.args.height));
+    const tangent::Image8 img = s.ctx->read_pixels();
+    std::vector<std::string> errors = tangent::drain_gl_errors();
+    // Images are named after the tier the bump-and-specular sphere got.
+    const std::string cap_name = cap ? std::string(tangent::tier_name(*cap)) : "auto";
+    std::string name(tangent::tier_name(r.material_tier(draw.materials[2])->tier));
+    if (!s.files.insert(name).second) {
+        name += "-cap-" + cap_name;
+        s.files.insert(name);
+    }
+    if (auto st = tangent::save_image(img, s.args.out_dir + "/" + name + ".png"); !st) {
+        std::cerr << "tangent-shots: " << st.error() << "\n";
+        s.rc = 1;
+    }
+    if (!errors.empty()) {
+        s.rc = 1;
+        std::cerr << "tangent-shots: GL error under cap " << name << ": " << errors.front() << "\n";
+    }
+    nlohmann::json calls;
+    for (std::size_t f = 0; f < tangent::kFeatureCount; ++f) {
+        calls[std::string(tangent::feature_name(tangent::Feature(f)))] =
+            stats.feature_calls.calls[f];
+    }
+    return nlohmann::json{{"cap", cap_name},
+                          {"image", name + ".png"},
+                          {"passes", stats.passes},
+                          {"gl_errors", errors},
+                          {"feature_calls", calls},
+                          {"log", r.take_log()},
+                          {"materials", material_errors(s, r, draw, img)}};
+}
+
+void print_runs(const nlohmann::json& j) {
     for (const auto& run : j["runs"]) {
         std::cout << run["cap"].get<std::string>() << ":";
         for (const auto& m : run["materials"]) {
@@ -185,5 +186,54 @@ int main(int argc, char** argv) {
         }
         std::cout << "\n";
     }
-    return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    auto parsed = parse_args(argc, argv);
+    if (const int* rc = std::get_if<int>(&parsed)) {
+        return *rc;
+    }
+    Shots s;
+    s.args = std::get<Args>(parsed);
+    auto mask = tangent::mask_from_environment();
+    if (!mask) {
+        std::cerr << "tangent-shots: " << mask.error() << "\n";
+        return 2;
+    }
+    s.mask = *mask;
+    std::error_code ec;
+    std::filesystem::create_directories(s.args.out_dir, ec);
+    auto ctx = tangent::HeadlessContext::create({s.args.width, s.args.height, true});
+    if (!ctx) {
+        std::cerr << "tangent-shots: " << ctx.error() << "\n";
+        return 1;
+    }
+    s.ctx = ctx->get();
+    s.supported = tangent::probe_capabilities();
+    tangent::enable_gl_debug_output(s.supported);
+    s.reference = tangent::render_reference(s.scene, s.args.width, s.args.height);
+    if (auto st = tangent::save_image(s.reference, s.args.out_dir + "/reference.png"); !st) {
+        std::cerr << "tangent-shots: " << st.error() << "\n";
+        return 1;
+    }
+    nlohmann::json j;
+    j["supported"] = nlohmann::json::parse(tangent::capabilities_json(s.supported, false));
+    j["active"] = nlohmann::json::parse(
+        tangent::capabilities_json(tangent::apply_mask(s.supported, s.mask), false));
+    j["runs"] = nlohmann::json::array();
+    // First the automatic choice under the environment's mask, then each lower cap.
+    for (std::optional<tangent::Tier> cap : {s.mask.technique, std::optional(tangent::Tier::Dot3),
+                                             std::optional(tangent::Tier::Gouraud)}) {
+        if (cap && s.mask.technique && *s.mask.technique < *cap) {
+            continue;  // above what the environment allows
+        }
+        if (auto run = shoot(s, cap)) {
+            j["runs"].push_back(*run);
+        }
+    }
+    std::ofstream(s.args.out_dir + "/shots.json") << j.dump(2) << "\n";
+    print_runs(j);
+    return s.rc;
 }

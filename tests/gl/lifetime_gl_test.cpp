@@ -139,13 +139,15 @@ TEST(LifetimeGLTest, RemovedHandlesGoStaleAndTheirGlObjectsGoAtOnce) {
     const tangent::LightDesc light;
     r->render(frame_of({&item, 1}, {&light, 1}, 64));
     EXPECT_GT(r->live_gl_objects().textures, baseline.textures);  // maps, cube map, white
+    EXPECT_EQ(r->cached_light_vector_pairs(), 1u);
 
     const tangent::Status in_use = r->remove_material(mat);
     ASSERT_FALSE(in_use);
     EXPECT_NE(in_use.error().find("'brick' is still used by draw item 0"), std::string::npos)
         << in_use.error();
     ASSERT_TRUE(r->remove_mesh(mesh));
-    EXPECT_FALSE(r->remove_mesh(mesh));  // twice
+    EXPECT_FALSE(r->remove_mesh(mesh));             // twice
+    EXPECT_EQ(r->cached_light_vector_pairs(), 0u);  // its light vectors went with it
     EXPECT_EQ(r->mesh(mesh), nullptr);
     EXPECT_EQ(r->mesh_count(), 0u);
     ASSERT_TRUE(r->remove_material(mat));  // its only item's mesh is gone

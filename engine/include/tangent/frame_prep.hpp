@@ -103,6 +103,9 @@ class FramePreparer {
     }
 
     void clear();
+    // Drops what is kept for items that drew this mesh (PreparedMesh::id): their baked meshes and
+    // light vectors go now instead of after keep_frames (a removed mesh, a level change).
+    void forget_mesh(std::uint64_t mesh_id);
     std::size_t cached_pairs() const;
     int keep_frames = 120;
 

@@ -8,6 +8,7 @@
 // No ImGui header leaks from here.
 #include <tangent/frame.hpp>
 #include <tangent/material_library.hpp>
+#include <tangent/platform.hpp>
 #include <tangent/renderer.hpp>
 #include <tangent/result.hpp>
 
@@ -86,8 +87,9 @@ struct ViewInput {
 };
 
 struct PanelDesc {
-    void* glfw_window = nullptr;  // Window::native_handle(); null: headless (feed())
-    int plot_frames = 240;        // frame-time history length
+    GLFWwindow* glfw_window = nullptr;  // the host's window (Window::native_handle() or its own);
+                                        // null: headless (feed())
+    int plot_frames = 240;              // frame-time history length
 };
 
 struct WidgetRect {

@@ -10,6 +10,9 @@
 #include <string>
 #include <vector>
 
+// GLFW's window type, declared only: hosts that bring GLFW pass theirs; no GLFW header here.
+struct GLFWwindow;
+
 namespace tangent {
 
 struct HeadlessDesc {
@@ -64,8 +67,8 @@ class Window {
     void poll_events();
     int framebuffer_width() const;
     int framebuffer_height() const;
-    Image8 read_pixels() const;   // back buffer, before swap_buffers()
-    void* native_handle() const;  // the GLFWwindow*, for the ImGui backend
+    Image8 read_pixels() const;         // back buffer, before swap_buffers()
+    GLFWwindow* native_handle() const;  // for the ImGui backend or the host's own GLFW calls
 
   private:
     struct Impl;

@@ -94,6 +94,8 @@ class Renderer {
         int programs = 0;
     };
     GlObjects live_gl_objects() const;
+    // (item, light) pairs whose light vectors are kept for reuse (CPU memory, for leak checks).
+    std::size_t cached_light_vector_pairs() const;
     const FrameStats& last_stats() const;
     // Tier choices, warnings; each line once.
     std::vector<std::string> take_log();

@@ -252,6 +252,10 @@ void FramePreparer::clear() {
     state_->out.clear();
 }
 
+void FramePreparer::forget_mesh(std::uint64_t mesh_id) {
+    std::erase_if(state_->items, [&](const auto& kv) { return kv.second.mesh_id == mesh_id; });
+}
+
 std::size_t FramePreparer::cached_pairs() const {
     std::size_t n = 0;
     for (const auto& [id, st] : state_->items) {

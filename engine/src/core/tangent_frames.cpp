@@ -79,131 +79,120 @@ float sanitize_handedness(float w) {
     return (std::isfinite(w) && w < 0.0f) ? -1.0f : 1.0f;
 }
 
-TangentReport generate_tangents(Mesh& m) {
-    TangentReport rep;
-    const std::size_t nv = m.positions.size();
-    m.normals.resize(nv, glm::vec3(0, 0, 1));
-    for (glm::vec3& n : m.normals) {
-        n = safe_normal(n);
-    }
-    const bool have_uvs = m.uvs.size() == nv;
-    const std::uint32_t nt = std::uint32_t(m.indices.size() / 3);
-    rep.triangles = nt;
+namespace {
 
-    std::vector<std::vector<Corner>> corners(nv);
-    for (std::uint32_t t = 0; t < nt; ++t) {
-        const std::uint32_t i0 = m.indices[3 * t], i1 = m.indices[3 * t + 1],
-                            i2 = m.indices[3 * t + 2];
-        if (i0 >= nv || i1 >= nv || i2 >= nv) {
-            ++rep.out_of_range_indices;
-            continue;
-        }
-        const std::uint32_t vi[3] = {i0, i1, i2};
-        const glm::dvec3 p[3] = {dvec(m.positions[i0]), dvec(m.positions[i1]),
-                                 dvec(m.positions[i2])};
-        const glm::dvec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
-        const double scale2 = glm::dot(e1, e1) + glm::dot(e2, e2);
-        const double area2 = glm::length(glm::cross(e1, e2));
-        const bool pos_ok = std::isfinite(area2) && area2 > kDegenerateRel * scale2 && scale2 > 0.0;
-        glm::dvec3 dpdu(0.0);
-        int orientation = 0;
-        if (have_uvs && pos_ok) {
-            const glm::dvec2 uv0(m.uvs[i0]), uv1(m.uvs[i1]), uv2(m.uvs[i2]);
-            const glm::dvec2 d1 = uv1 - uv0, d2 = uv2 - uv0;
-            const double det = d1.x * d2.y - d2.x * d1.y;
-            const double uv_scale = glm::dot(d1, d1) + glm::dot(d2, d2);
-            if (std::isfinite(det) && std::abs(det) > kDegenerateRel * uv_scale && uv_scale > 0.0) {
-                dpdu = (e1 * d2.y - e2 * d1.y) / det;
-                const glm::dvec3 dpdv = (e2 * d1.x - e1 * d2.x) / det;
-                // w says whether B = cross(N, T) points along -dP/dv (glTF's v runs down the
-                // image). Judged against the vertex normals, so it holds whatever the winding;
-                // where they cancel, the winding decides (counter-clockwise, v down: det < 0 is
-                // unmirrored).
-                const glm::dvec3 navg =
-                    dvec(m.normals[i0]) + dvec(m.normals[i1]) + dvec(m.normals[i2]);
-                const double side = glm::dot(glm::cross(navg, dpdu), -dpdv);
-                orientation = side != 0.0 && std::isfinite(side) ? (side > 0.0 ? 1 : -1)
-                                                                 : (det < 0.0 ? 1 : -1);
+// One triangle's dP/du and its UV orientation (+1 unmirrored, -1 mirrored, 0 degenerate).
+struct TriangleFrame {
+    bool positions_ok = false;
+    glm::dvec3 dpdu{0.0};
+    int orientation = 0;
+};
+
+TriangleFrame triangle_frame(const Mesh& m, const std::uint32_t vi[3], const glm::dvec3 p[3],
+                             bool have_uvs) {
+    TriangleFrame f;
+    const glm::dvec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+    const double scale2 = glm::dot(e1, e1) + glm::dot(e2, e2);
+    const double area2 = glm::length(glm::cross(e1, e2));
+    f.positions_ok = std::isfinite(area2) && area2 > kDegenerateRel * scale2 && scale2 > 0.0;
+    if (!have_uvs || !f.positions_ok) {
+        return f;
+    }
+    const glm::dvec2 uv0(m.uvs[vi[0]]), uv1(m.uvs[vi[1]]), uv2(m.uvs[vi[2]]);
+    const glm::dvec2 d1 = uv1 - uv0, d2 = uv2 - uv0;
+    const double det = d1.x * d2.y - d2.x * d1.y;
+    const double uv_scale = glm::dot(d1, d1) + glm::dot(d2, d2);
+    if (!(std::isfinite(det) && std::abs(det) > kDegenerateRel * uv_scale && uv_scale > 0.0)) {
+        return f;
+    }
+    f.dpdu = (e1 * d2.y - e2 * d1.y) / det;
+    const glm::dvec3 dpdv = (e2 * d1.x - e1 * d2.x) / det;
+    // w says whether B = cross(N, T) points along -dP/dv (glTF's v runs down the image). Judged
+    // against the vertex normals, so it holds whatever the winding; where they cancel, the winding
+    // decides (counter-clockwise, v down: det < 0 is unmirrored).
+    const glm::dvec3 navg =
+        dvec(m.normals[vi[0]]) + dvec(m.normals[vi[1]]) + dvec(m.normals[vi[2]]);
+    const double side = glm::dot(glm::cross(navg, f.dpdu), -dpdv);
+    f.orientation =
+        side != 0.0 && std::isfinite(side) ? (side > 0.0 ? 1 : -1) : (det < 0.0 ? 1 : -1);
+    return f;
+}
+
+// Each corner's contribution: dP/du projected off its vertex normal, weighted by the corner angle.
+void add_corners(const Mesh& m, std::uint32_t t, const std::uint32_t vi[3], const glm::dvec3 p[3],
+                 const TriangleFrame& f, std::vector<std::vector<Corner>>& corners) {
+    for (int k = 0; k < 3; ++k) {
+        Corner c{t, std::uint8_t(k), glm::dvec3(0.0), f.orientation};
+        if (f.orientation != 0) {
+            const glm::dvec3 n = dvec(m.normals[vi[k]]);
+            glm::dvec3 tp = f.dpdu - n * glm::dot(n, f.dpdu);
+            const double len = glm::length(tp);
+            const glm::dvec3 a = p[(k + 1) % 3] - p[k], b = p[(k + 2) % 3] - p[k];
+            const double la = glm::length(a), lb = glm::length(b);
+            if (len > 0.0 && std::isfinite(len) && la > 0.0 && lb > 0.0) {
+                const double angle = std::acos(std::clamp(glm::dot(a, b) / (la * lb), -1.0, 1.0));
+                c.tangent = tp / len * angle;
             }
         }
-        if (!pos_ok) {
-            ++rep.degenerate_position_triangles;
-        } else if (orientation == 0) {
-            ++rep.degenerate_uv_triangles;
-        }
-        for (int k = 0; k < 3; ++k) {
-            Corner c{t, std::uint8_t(k), glm::dvec3(0.0), orientation};
-            if (orientation != 0) {
-                const glm::dvec3 n = dvec(m.normals[vi[k]]);
-                glm::dvec3 tp = dpdu - n * glm::dot(n, dpdu);
-                const double len = glm::length(tp);
-                const glm::dvec3 a = p[(k + 1) % 3] - p[k], b = p[(k + 2) % 3] - p[k];
-                const double la = glm::length(a), lb = glm::length(b);
-                if (len > 0.0 && std::isfinite(len) && la > 0.0 && lb > 0.0) {
-                    const double angle =
-                        std::acos(std::clamp(glm::dot(a, b) / (la * lb), -1.0, 1.0));
-                    c.tangent = tp / len * angle;
-                }
-            }
-            corners[vi[k]].push_back(c);
+        corners[vi[k]].push_back(c);
+    }
+}
+
+// A vertex used by both mirrored and unmirrored corners is split: the copy takes these corners.
+struct Split {
+    std::uint32_t vertex;
+    glm::vec4 tangent;
+    std::vector<std::pair<std::uint32_t, std::uint8_t>> corners;
+};
+
+// The tangent of vertex v from its corners (sorted so the sum does not depend on face order).
+glm::vec4 resolve_vertex(const Mesh& m, std::uint32_t v, std::vector<Corner>& cs,
+                         TangentReport& rep, std::vector<Split>& splits) {
+    std::sort(cs.begin(), cs.end(), [&](const Corner& a, const Corner& b) {
+        return triangle_key(m.indices, a.triangle) < triangle_key(m.indices, b.triangle);
+    });
+    glm::dvec3 sum[2] = {glm::dvec3(0.0), glm::dvec3(0.0)};  // [0] = +1, [1] = -1
+    int count[2] = {0, 0};
+    for (const Corner& c : cs) {
+        if (c.orientation != 0) {
+            const int g = c.orientation > 0 ? 0 : 1;
+            sum[g] += c.tangent;
+            ++count[g];
         }
     }
-
-    std::vector<glm::vec4> tangents(nv);
-    struct Split {
-        std::uint32_t vertex;
-        glm::vec4 tangent;
-        std::vector<std::pair<std::uint32_t, std::uint8_t>> corners;
+    const glm::vec3 n = m.normals[v];
+    auto finish = [&](int g) {
+        glm::vec3 t;
+        if (!(glm::length(sum[g]) > 1e-12) || !perpendicular_unit(n, sum[g], 1e-9, t)) {
+            // Opposing contributions cancelled, or nothing usable: any frame around N.
+            ++rep.fallback_frames;
+            t = any_perpendicular(n);
+        }
+        return glm::vec4(t, g == 0 ? 1.0f : -1.0f);
     };
-    std::vector<Split> splits;
-    for (std::uint32_t v = 0; v < nv; ++v) {
-        std::vector<Corner>& cs = corners[v];
-        std::sort(cs.begin(), cs.end(), [&](const Corner& a, const Corner& b) {
-            return triangle_key(m.indices, a.triangle) < triangle_key(m.indices, b.triangle);
-        });
-        glm::dvec3 sum[2] = {glm::dvec3(0.0), glm::dvec3(0.0)};  // [0] = +1, [1] = -1
-        int count[2] = {0, 0};
-        for (const Corner& c : cs) {
-            if (c.orientation != 0) {
-                const int g = c.orientation > 0 ? 0 : 1;
-                sum[g] += c.tangent;
-                ++count[g];
-            }
-        }
-        const glm::vec3 n = m.normals[v];
-        auto finish = [&](int g) {
-            glm::vec3 t;
-            if (!(glm::length(sum[g]) > 1e-12) || !perpendicular_unit(n, sum[g], 1e-9, t)) {
-                // Opposing contributions cancelled, or nothing usable: any frame around N.
-                ++rep.fallback_frames;
-                t = any_perpendicular(n);
-            }
-            return glm::vec4(t, g == 0 ? 1.0f : -1.0f);
-        };
-        if (count[0] == 0 && count[1] == 0) {
-            tangents[v] = glm::vec4(any_perpendicular(n), 1.0f);
-            rep.fallback_frames += cs.empty() ? 0 : 1;
-            continue;
-        }
-        // Degenerate corners follow the majority (ties go to +1).
-        const int major = count[1] > count[0] ? 1 : 0;
-        if (count[0] > 0 && count[1] > 0) {
-            tangents[v] = finish(0);
-            Split s{v, finish(1), {}};
-            for (const Corner& c : cs) {
-                if (c.orientation < 0 || (c.orientation == 0 && major == 1)) {
-                    s.corners.emplace_back(c.triangle, c.slot);
-                }
-            }
-            splits.push_back(std::move(s));
-        } else {
-            tangents[v] = finish(major);
+    if (count[0] == 0 && count[1] == 0) {
+        rep.fallback_frames += cs.empty() ? 0 : 1;
+        return glm::vec4(any_perpendicular(n), 1.0f);
+    }
+    // Degenerate corners follow the majority (ties go to +1).
+    const int major = count[1] > count[0] ? 1 : 0;
+    if (count[0] == 0 || count[1] == 0) {
+        return finish(major);
+    }
+    Split s{v, finish(1), {}};
+    for (const Corner& c : cs) {
+        if (c.orientation < 0 || (c.orientation == 0 && major == 1)) {
+            s.corners.emplace_back(c.triangle, c.slot);
         }
     }
+    splits.push_back(std::move(s));
+    return finish(0);
+}
+
+void apply_splits(Mesh& m, bool have_uvs, std::vector<Split>& splits, TangentReport& rep) {
     if (have_uvs) {
-        m.uvs.reserve(nv + splits.size());
+        m.uvs.reserve(m.positions.size() + splits.size());
     }
-    m.tangents = std::move(tangents);
     for (Split& s : splits) {
         const std::uint32_t nvtx = std::uint32_t(m.positions.size());
         m.positions.push_back(m.positions[s.vertex]);
@@ -218,6 +207,44 @@ TangentReport generate_tangents(Mesh& m) {
         ++rep.split_vertices;
         rep.split_sources.push_back(s.vertex);
     }
+}
+
+}  // namespace
+
+TangentReport generate_tangents(Mesh& m) {
+    TangentReport rep;
+    const std::size_t nv = m.positions.size();
+    m.normals.resize(nv, glm::vec3(0, 0, 1));
+    for (glm::vec3& n : m.normals) {
+        n = safe_normal(n);
+    }
+    const bool have_uvs = m.uvs.size() == nv;
+    const std::uint32_t nt = std::uint32_t(m.indices.size() / 3);
+    rep.triangles = nt;
+    std::vector<std::vector<Corner>> corners(nv);
+    for (std::uint32_t t = 0; t < nt; ++t) {
+        const std::uint32_t vi[3] = {m.indices[3 * t], m.indices[3 * t + 1], m.indices[3 * t + 2]};
+        if (vi[0] >= nv || vi[1] >= nv || vi[2] >= nv) {
+            ++rep.out_of_range_indices;
+            continue;
+        }
+        const glm::dvec3 p[3] = {dvec(m.positions[vi[0]]), dvec(m.positions[vi[1]]),
+                                 dvec(m.positions[vi[2]])};
+        const TriangleFrame f = triangle_frame(m, vi, p, have_uvs);
+        if (!f.positions_ok) {
+            ++rep.degenerate_position_triangles;
+        } else if (f.orientation == 0) {
+            ++rep.degenerate_uv_triangles;
+        }
+        add_corners(m, t, vi, p, f, corners);
+    }
+    std::vector<glm::vec4> tangents(nv);
+    std::vector<Split> splits;
+    for (std::uint32_t v = 0; v < nv; ++v) {
+        tangents[v] = resolve_vertex(m, v, corners[v], rep, splits);
+    }
+    m.tangents = std::move(tangents);
+    apply_splits(m, have_uvs, splits, rep);
     return rep;
 }
 

@@ -185,6 +185,7 @@ Status Renderer::remove_mesh(MeshHandle h) {
         return Error{"remove_mesh: stale or invalid mesh handle " + std::to_string(h.index) +
                      " (generation " + std::to_string(h.generation) + ")"};
     }
+    impl_->preparer.forget_mesh(e->data->id);
     e->data.reset();
     e->alive = false;
     ++e->generation;
@@ -346,6 +347,10 @@ Renderer::GlObjects Renderer::live_gl_objects() const {
 const CapabilityMask& Renderer::mask() const {
     return impl_->mask;
 }
+std::size_t Renderer::cached_light_vector_pairs() const {
+    return impl_->preparer.cached_pairs();
+}
+
 const RendererDesc& Renderer::desc() const {
     return impl_->desc;
 }

@@ -86,7 +86,7 @@ Image8 Window::read_pixels() const {
     glReadBuffer(GL_BACK);
     return read_framebuffer_rgba8(framebuffer_width(), framebuffer_height());
 }
-void* Window::native_handle() const {
+GLFWwindow* Window::native_handle() const {
     return impl_->window;
 }
 

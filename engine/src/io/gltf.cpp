@@ -432,6 +432,256 @@ Result<GltfScene> load_gltf_from_memory(std::span<const std::uint8_t> bytes,
 }
 
 namespace {
+
+glm::dvec3 vec3_of(const tinygltf::Value& c) {
+    return {c.Get(0).GetNumberAsDouble(), c.Get(1).GetNumberAsDouble(),
+            c.Get(2).GetNumberAsDouble()};
+}
+
+// KHR_materials_specular, or else KHR_materials_pbrSpecularGlossiness, where the material has it.
+void apply_specular_extensions(const tinygltf::Material& gm, MaterialDesc& d) {
+    if (auto it = gm.extensions.find("KHR_materials_specular"); it != gm.extensions.end()) {
+        double factor = 1.0;
+        glm::dvec3 color(1.0);
+        if (it->second.Has("specularFactor")) {
+            factor = it->second.Get("specularFactor").GetNumberAsDouble();
+        }
+        if (it->second.Has("specularColorFactor")) {
+            const auto& c = it->second.Get("specularColorFactor");
+            if (c.IsArray() && c.ArrayLen() == 3) {
+                color = vec3_of(c);
+            }
+        }
+        d.specular = glm::vec3(color * factor);
+        return;
+    }
+    auto sg = gm.extensions.find("KHR_materials_pbrSpecularGlossiness");
+    if (sg == gm.extensions.end()) {
+        return;
+    }
+    const tinygltf::Value& v = sg->second;
+    if (v.Has("diffuseFactor") && v.Get("diffuseFactor").IsArray() &&
+        v.Get("diffuseFactor").ArrayLen() >= 3) {
+        d.diffuse = glm::vec3(vec3_of(v.Get("diffuseFactor")));
+    }
+    d.specular = glm::vec3(1.0f);
+    if (v.Has("specularFactor") && v.Get("specularFactor").IsArray() &&
+        v.Get("specularFactor").ArrayLen() == 3) {
+        d.specular = glm::vec3(vec3_of(v.Get("specularFactor")));
+    }
+    const double gloss =
+        v.Has("glossinessFactor") ? v.Get("glossinessFactor").GetNumberAsDouble() : 1.0;
+    d.shininess = float(roughness_to_shininess(1.0 - gloss));
+}
+
+MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const std::string& path,
+                              std::vector<std::string>& warnings) {
+    const tinygltf::Material& gm = model.materials[i];
+    const std::string what = "material " + std::to_string(i) + " '" + gm.name + "'";
+    MaterialDesc d;
+    d.name = gm.name.empty() ? "material " + std::to_string(i) : gm.name;
+    const auto& pbr = gm.pbrMetallicRoughness;
+    glm::dvec3 base(1.0);
+    if (pbr.baseColorFactor.size() >= 3) {
+        base = {pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]};
+    }
+    const double metallic = std::clamp(pbr.metallicFactor, 0.0, 1.0);
+    d.diffuse = glm::vec3(base * (1.0 - metallic));
+    d.specular = glm::vec3(glm::mix(glm::dvec3(0.04), base, metallic));
+    d.shininess = float(roughness_to_shininess(pbr.roughnessFactor));
+    d.diffuse_texture = texture_image(model, pbr.baseColorTexture.index, path,
+                                      what + " baseColorTexture", warnings, false);
+    apply_specular_extensions(gm, d);
+    d.normal_map =
+        texture_image(model, gm.normalTexture.index, path, what + " normalTexture", warnings, true);
+    d.normal_scale = float(gm.normalTexture.scale);
+    d.double_sided = gm.doubleSided;
+    return d;
+}
+
+// The primitive's TANGENT where it has NORMAL too (glTF: tangents without normals are ignored).
+Status read_tangents(Reader& reader, int accessor, const std::string& path, const std::string& what,
+                     Mesh& mesh, std::vector<std::string>& warnings) {
+    if (accessor < 0) {
+        return Ok{};
+    }
+    if (mesh.normals.empty()) {
+        warnings.push_back(path + ": " + what +
+                           ": TANGENT without NORMAL ignored (flat normals made)");
+        return Ok{};
+    }
+    auto tan = reader.floats(accessor, 4, what + " TANGENT");
+    if (!tan) {
+        return Error{tan.error()};
+    }
+    const std::size_t n = mesh.vertex_count();
+    if (tan->size() != 4 * n) {
+        return Error{path + ": " + what + ": TANGENT has " + std::to_string(tan->size() / 4) +
+                     " elements, POSITION " + std::to_string(n)};
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+        mesh.tangents.emplace_back((*tan)[4 * k], (*tan)[4 * k + 1], (*tan)[4 * k + 2],
+                                   (*tan)[4 * k + 3]);
+    }
+    return Ok{};
+}
+
+// One triangle primitive as a PreparedMesh; nullopt (with a warning) for other modes.
+Result<std::optional<GltfPrimitive>> convert_primitive(const tinygltf::Model& model, Reader& reader,
+                                                       std::size_t mi, std::size_t pi,
+                                                       const std::string& path,
+                                                       std::vector<std::string>& warnings) {
+    const tinygltf::Mesh& gm = model.meshes[mi];
+    const tinygltf::Primitive& p = gm.primitives[pi];
+    const std::string what =
+        "mesh " + std::to_string(mi) + " '" + gm.name + "' primitive " + std::to_string(pi);
+    if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) {
+        warnings.push_back(path + ": " + what + ": mode " + std::to_string(p.mode) +
+                           " is not triangles, skipped");
+        return std::optional<GltfPrimitive>{};
+    }
+    auto attr = [&](const char* name) {
+        auto it = p.attributes.find(name);
+        return it == p.attributes.end() ? -1 : it->second;
+    };
+    auto read = read_triangles(reader, p, path, what);
+    if (!read) {
+        return Error{read.error()};
+    }
+    Mesh mesh = std::move(read).value();
+    for (std::size_t k = 0; k < mesh.vertex_count(); ++k) {
+        const glm::vec3 v = mesh.positions[k];
+        if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+            return Error{reader.where(what + " POSITION", attr("POSITION")) + ": vertex " +
+                         std::to_string(k) + " is NaN or infinite"};
+        }
+    }
+    if (auto st = read_tangents(reader, attr("TANGENT"), path, what, mesh, warnings); !st) {
+        return Error{st.error()};
+    }
+    if (p.material >= int(model.materials.size())) {
+        return Error{path + ": " + what + ": material " + std::to_string(p.material) +
+                     " out of range"};
+    }
+    GltfPrimitive prim;
+    prim.material = p.material;
+    auto prepared = prepare_mesh(std::move(mesh), path + ": " + what);
+    warnings.insert(warnings.end(), prepared->warnings.begin(), prepared->warnings.end());
+    prim.mesh = std::move(prepared);
+    return std::optional<GltfPrimitive>(std::move(prim));
+}
+
+// KHR_lights_punctual lights.
+std::vector<SceneLight> convert_lights(const tinygltf::Model& model, const std::string& path,
+                                       std::vector<std::string>& warnings) {
+    std::vector<SceneLight> lights;
+    for (const tinygltf::Light& l : model.lights) {
+        SceneLight s;
+        s.kind = l.type == "directional" ? LightKind::Directional : LightKind::Point;
+        if (l.type == "spot") {
+            warnings.push_back(path + ": light '" + l.name +
+                               "': spot lights are drawn as point lights");
+        }
+        if (l.color.size() == 3) {
+            s.color = glm::vec3(l.color[0], l.color[1], l.color[2]);
+        }
+        s.intensity = std::isfinite(l.intensity) && l.intensity >= 0 ? float(l.intensity) : 1.0f;
+        s.range = l.range > 0 ? l.range : 0.0;
+        lights.push_back(s);
+    }
+    return lights;
+}
+
+void convert_camera(const tinygltf::Model& model, int camera, const std::string& path, GltfNode& g,
+                    std::vector<std::string>& warnings) {
+    if (camera < 0 || std::size_t(camera) >= model.cameras.size()) {
+        return;
+    }
+    const tinygltf::Camera& c = model.cameras[std::size_t(camera)];
+    if (c.type != "perspective") {
+        warnings.push_back(path + ": camera " + std::to_string(camera) +
+                           ": orthographic cameras are ignored");
+        return;
+    }
+    SceneCamera sc;
+    sc.fov_y = c.perspective.yfov > 0 ? c.perspective.yfov : 0.6;
+    sc.znear = c.perspective.znear > 0 ? c.perspective.znear : 0.1;
+    sc.zfar = c.perspective.zfar > sc.znear ? c.perspective.zfar : 1000.0;
+    g.camera = sc;
+}
+
+// Node i: name, matrix, children (each with one parent), mesh primitives, camera, light.
+Status convert_node(const tinygltf::Model& model, std::size_t i,
+                    const std::vector<SceneLight>& lights,
+                    const std::vector<std::vector<int>>& mesh_primitives, GltfScene& out) {
+    const tinygltf::Node& n = model.nodes[i];
+    const std::string& path = out.path;
+    GltfNode& g = out.nodes[i];
+    g.name = n.name.empty() ? "node " + std::to_string(i) : n.name;
+    g.local = node_matrix(n);
+    for (int c : n.children) {
+        if (c < 0 || std::size_t(c) >= model.nodes.size() || std::size_t(c) == i) {
+            return Error{path + ": node " + std::to_string(i) + ": child " + std::to_string(c) +
+                         " out of range"};
+        }
+        if (out.nodes[std::size_t(c)].parent >= 0) {
+            return Error{path + ": node " + std::to_string(c) + " has two parents"};
+        }
+        out.nodes[std::size_t(c)].parent = int(i);
+    }
+    if (n.mesh >= 0) {
+        if (std::size_t(n.mesh) >= model.meshes.size()) {
+            return Error{path + ": node " + std::to_string(i) + ": mesh " + std::to_string(n.mesh) +
+                         " out of range"};
+        }
+        g.primitives = mesh_primitives[std::size_t(n.mesh)];
+    }
+    convert_camera(model, n.camera, path, g, out.warnings);
+    if (auto it = n.extensions.find("KHR_lights_punctual");
+        it != n.extensions.end() && it->second.Has("light")) {
+        const int li = it->second.Get("light").GetNumberAsInt();
+        if (li < 0 || std::size_t(li) >= lights.size()) {
+            return Error{path + ": node " + std::to_string(i) + ": light " + std::to_string(li) +
+                         " out of range"};
+        }
+        g.light = lights[std::size_t(li)];
+    }
+    return Ok{};
+}
+
+// A cycle would make some node its own ancestor.
+Status check_cycles(const GltfScene& out) {
+    for (std::size_t i = 0; i < out.nodes.size(); ++i) {
+        std::size_t steps = 0;
+        for (int p = out.nodes[i].parent; p >= 0; p = out.nodes[std::size_t(p)].parent) {
+            if (++steps > out.nodes.size()) {
+                return Error{out.path + ": node " + std::to_string(i) + " is part of a cycle"};
+            }
+        }
+    }
+    return Ok{};
+}
+
+// Meshes: one PreparedMesh per triangle primitive; per glTF mesh, its primitives' indices.
+Result<std::vector<std::vector<int>>> convert_meshes(const tinygltf::Model& model, GltfScene& out) {
+    Reader reader(model, out.path);
+    std::vector<std::vector<int>> mesh_primitives(model.meshes.size());
+    for (std::size_t mi = 0; mi < model.meshes.size(); ++mi) {
+        for (std::size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
+            auto prim = convert_primitive(model, reader, mi, pi, out.path, out.warnings);
+            if (!prim) {
+                return Error{prim.error()};
+            }
+            if (*prim) {
+                mesh_primitives[mi].push_back(int(out.primitives.size()));
+                out.primitives.push_back(std::move(**prim));
+            }
+        }
+    }
+    return mesh_primitives;
+}
+
+// The loaded model as CPU data, element kind by element kind (materials, meshes, lights, nodes).
 Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool ok,
                           const std::string& err, const std::string& warn) {
     if (!ok) {
@@ -451,204 +701,26 @@ Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool 
             return Error{path + ": requires the unsupported extension " + ext};
         }
     }
-    // Materials.
     for (std::size_t i = 0; i < model.materials.size(); ++i) {
-        const tinygltf::Material& gm = model.materials[i];
-        const std::string what = "material " + std::to_string(i) + " '" + gm.name + "'";
-        MaterialDesc d;
-        d.name = gm.name.empty() ? "material " + std::to_string(i) : gm.name;
-        const auto& pbr = gm.pbrMetallicRoughness;
-        glm::dvec3 base(1.0);
-        if (pbr.baseColorFactor.size() >= 3) {
-            base = {pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]};
-        }
-        const double metallic = std::clamp(pbr.metallicFactor, 0.0, 1.0);
-        d.diffuse = glm::vec3(base * (1.0 - metallic));
-        d.specular = glm::vec3(glm::mix(glm::dvec3(0.04), base, metallic));
-        d.shininess = float(roughness_to_shininess(pbr.roughnessFactor));
-        d.diffuse_texture = texture_image(model, pbr.baseColorTexture.index, path,
-                                          what + " baseColorTexture", out.warnings, false);
-        if (auto it = gm.extensions.find("KHR_materials_specular"); it != gm.extensions.end()) {
-            double factor = 1.0;
-            glm::dvec3 color(1.0);
-            if (it->second.Has("specularFactor")) {
-                factor = it->second.Get("specularFactor").GetNumberAsDouble();
-            }
-            if (it->second.Has("specularColorFactor")) {
-                const auto& c = it->second.Get("specularColorFactor");
-                if (c.IsArray() && c.ArrayLen() == 3) {
-                    color = {c.Get(0).GetNumberAsDouble(), c.Get(1).GetNumberAsDouble(),
-                             c.Get(2).GetNumberAsDouble()};
-                }
-            }
-            d.specular = glm::vec3(color * factor);
-        } else if (auto sg = gm.extensions.find("KHR_materials_pbrSpecularGlossiness");
-                   sg != gm.extensions.end()) {
-            const tinygltf::Value& v = sg->second;
-            if (v.Has("diffuseFactor") && v.Get("diffuseFactor").IsArray() &&
-                v.Get("diffuseFactor").ArrayLen() >= 3) {
-                const auto& c = v.Get("diffuseFactor");
-                d.diffuse = glm::vec3(c.Get(0).GetNumberAsDouble(), c.Get(1).GetNumberAsDouble(),
-                                      c.Get(2).GetNumberAsDouble());
-            }
-            d.specular = glm::vec3(1.0f);
-            if (v.Has("specularFactor") && v.Get("specularFactor").IsArray() &&
-                v.Get("specularFactor").ArrayLen() == 3) {
-                const auto& c = v.Get("specularFactor");
-                d.specular = glm::vec3(c.Get(0).GetNumberAsDouble(), c.Get(1).GetNumberAsDouble(),
-                                       c.Get(2).GetNumberAsDouble());
-            }
-            const double gloss =
-                v.Has("glossinessFactor") ? v.Get("glossinessFactor").GetNumberAsDouble() : 1.0;
-            d.shininess = float(roughness_to_shininess(1.0 - gloss));
-        }
-        d.normal_map = texture_image(model, gm.normalTexture.index, path, what + " normalTexture",
-                                     out.warnings, true);
-        d.normal_scale = float(gm.normalTexture.scale);
-        d.double_sided = gm.doubleSided;
-        out.materials.push_back(d);
+        out.materials.push_back(convert_material(model, i, path, out.warnings));
     }
-    // Meshes: one PreparedMesh per primitive.
-    Reader reader(model, path);
-    std::vector<std::vector<int>> mesh_primitives(model.meshes.size());
-    for (std::size_t mi = 0; mi < model.meshes.size(); ++mi) {
-        const tinygltf::Mesh& gm = model.meshes[mi];
-        for (std::size_t pi = 0; pi < gm.primitives.size(); ++pi) {
-            const tinygltf::Primitive& p = gm.primitives[pi];
-            const std::string what =
-                "mesh " + std::to_string(mi) + " '" + gm.name + "' primitive " + std::to_string(pi);
-            if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) {
-                out.warnings.push_back(path + ": " + what + ": mode " + std::to_string(p.mode) +
-                                       " is not triangles, skipped");
-                continue;
-            }
-            auto attr = [&](const char* name) {
-                auto it = p.attributes.find(name);
-                return it == p.attributes.end() ? -1 : it->second;
-            };
-            auto read = read_triangles(reader, p, path, what);
-            if (!read) {
-                return Error{read.error()};
-            }
-            Mesh mesh = std::move(read).value();
-            const std::size_t n = mesh.vertex_count();
-            for (std::size_t k = 0; k < n; ++k) {
-                const glm::vec3 v = mesh.positions[k];
-                if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
-                    return Error{reader.where(what + " POSITION", attr("POSITION")) + ": vertex " +
-                                 std::to_string(k) + " is NaN or infinite"};
-                }
-            }
-            const bool has_normal = !mesh.normals.empty();
-            if (attr("TANGENT") >= 0) {
-                if (!has_normal) {
-                    out.warnings.push_back(path + ": " + what +
-                                           ": TANGENT without NORMAL ignored (flat normals made)");
-                } else {
-                    auto tan = reader.floats(attr("TANGENT"), 4, what + " TANGENT");
-                    if (!tan) {
-                        return Error{tan.error()};
-                    }
-                    if (tan->size() != 4 * n) {
-                        return Error{path + ": " + what + ": TANGENT has " +
-                                     std::to_string(tan->size() / 4) + " elements, POSITION " +
-                                     std::to_string(n)};
-                    }
-                    for (std::size_t k = 0; k < n; ++k) {
-                        mesh.tangents.emplace_back((*tan)[4 * k], (*tan)[4 * k + 1],
-                                                   (*tan)[4 * k + 2], (*tan)[4 * k + 3]);
-                    }
-                }
-            }
-            if (p.material >= int(model.materials.size())) {
-                return Error{path + ": " + what + ": material " + std::to_string(p.material) +
-                             " out of range"};
-            }
-            GltfPrimitive prim;
-            prim.material = p.material;
-            auto prepared = prepare_mesh(std::move(mesh), path + ": " + what);
-            for (const std::string& w : prepared->warnings) {
-                out.warnings.push_back(w);
-            }
-            prim.mesh = std::move(prepared);
-            mesh_primitives[mi].push_back(int(out.primitives.size()));
-            out.primitives.push_back(std::move(prim));
-        }
+    auto mesh_primitives = convert_meshes(model, out);
+    if (!mesh_primitives) {
+        return Error{mesh_primitives.error()};
     }
-    // KHR_lights_punctual lights.
-    std::vector<SceneLight> lights;
-    for (const tinygltf::Light& l : model.lights) {
-        SceneLight s;
-        s.kind = l.type == "directional" ? LightKind::Directional : LightKind::Point;
-        if (l.type == "spot") {
-            out.warnings.push_back(path + ": light '" + l.name +
-                                   "': spot lights are drawn as point lights");
-        }
-        if (l.color.size() == 3) {
-            s.color = glm::vec3(l.color[0], l.color[1], l.color[2]);
-        }
-        s.intensity = std::isfinite(l.intensity) && l.intensity >= 0 ? float(l.intensity) : 1.0f;
-        s.range = l.range > 0 ? l.range : 0.0;
-        lights.push_back(s);
-    }
-    // Nodes.
+    const std::vector<SceneLight> lights = convert_lights(model, path, out.warnings);
     out.nodes.resize(model.nodes.size());
     for (std::size_t i = 0; i < model.nodes.size(); ++i) {
-        const tinygltf::Node& n = model.nodes[i];
-        GltfNode& g = out.nodes[i];
-        g.name = n.name.empty() ? "node " + std::to_string(i) : n.name;
-        g.local = node_matrix(n);
-        for (int c : n.children) {
-            if (c < 0 || std::size_t(c) >= model.nodes.size() || std::size_t(c) == i) {
-                return Error{path + ": node " + std::to_string(i) + ": child " + std::to_string(c) +
-                             " out of range"};
-            }
-            if (out.nodes[std::size_t(c)].parent >= 0) {
-                return Error{path + ": node " + std::to_string(c) + " has two parents"};
-            }
-            out.nodes[std::size_t(c)].parent = int(i);
-        }
-        if (n.mesh >= 0) {
-            if (std::size_t(n.mesh) >= model.meshes.size()) {
-                return Error{path + ": node " + std::to_string(i) + ": mesh " +
-                             std::to_string(n.mesh) + " out of range"};
-            }
-            g.primitives = mesh_primitives[std::size_t(n.mesh)];
-        }
-        if (n.camera >= 0 && std::size_t(n.camera) < model.cameras.size()) {
-            const tinygltf::Camera& c = model.cameras[std::size_t(n.camera)];
-            if (c.type == "perspective") {
-                SceneCamera sc;
-                sc.fov_y = c.perspective.yfov > 0 ? c.perspective.yfov : 0.6;
-                sc.znear = c.perspective.znear > 0 ? c.perspective.znear : 0.1;
-                sc.zfar = c.perspective.zfar > sc.znear ? c.perspective.zfar : 1000.0;
-                g.camera = sc;
-            } else {
-                out.warnings.push_back(path + ": camera " + std::to_string(n.camera) +
-                                       ": orthographic cameras are ignored");
-            }
-        }
-        if (auto it = n.extensions.find("KHR_lights_punctual");
-            it != n.extensions.end() && it->second.Has("light")) {
-            const int li = it->second.Get("light").GetNumberAsInt();
-            if (li < 0 || std::size_t(li) >= lights.size()) {
-                return Error{path + ": node " + std::to_string(i) + ": light " +
-                             std::to_string(li) + " out of range"};
-            }
-            g.light = lights[std::size_t(li)];
+        if (auto st = convert_node(model, i, lights, *mesh_primitives, out); !st) {
+            return Error{st.error()};
         }
     }
-    // A cycle would make some node its own ancestor.
-    for (std::size_t i = 0; i < out.nodes.size(); ++i) {
-        std::size_t steps = 0;
-        for (int p = out.nodes[i].parent; p >= 0; p = out.nodes[std::size_t(p)].parent) {
-            if (++steps > out.nodes.size()) {
-                return Error{path + ": node " + std::to_string(i) + " is part of a cycle"};
-            }
-        }
+    if (auto st = check_cycles(out); !st) {
+        return Error{st.error()};
     }
     return out;
 }
+
 }  // namespace
 
 namespace {
@@ -692,114 +764,106 @@ int append_accessor(tinygltf::Model& m, const void* data, std::size_t bytes, int
 
 }  // namespace
 
-Result<std::vector<std::string>> write_gltf_tangents(const std::string& in, const std::string& out,
-                                                     bool force) {
-    namespace fs = std::filesystem;
-    auto ends = [](const std::string& s, const char* e) {
-        const std::size_t n = std::strlen(e);
-        return s.size() >= n && s.compare(s.size() - n, n, e) == 0;
-    };
-    tinygltf::TinyGLTF io;
-    io.SetImageLoader(keep_image_bytes, nullptr);
-    io.SetImageWriter(keep_image_uri, nullptr);
-    tinygltf::Model model;
-    std::string err, warn;
-    const bool ok = ends(in, ".glb") ? io.LoadBinaryFromFile(&model, &err, &warn, in)
-                                     : io.LoadASCIIFromFile(&model, &err, &warn, in);
-    if (!ok) {
-        return Error{in + ": " + (err.empty() ? std::string("not a readable glTF file") : err)};
+namespace {
+
+bool ends_with(const std::string& s, const char* e) {
+    const std::size_t n = std::strlen(e);
+    return s.size() >= n && s.compare(s.size() - n, n, e) == 0;
+}
+
+// An attribute of a primitive whose vertices were split: the split copies appended, as a new
+// accessor (POSITION with its new bounds).
+Result<int> split_attribute(tinygltf::Model& model, Reader& reader, const std::string& in,
+                            const std::string& what, const std::string& name, int index,
+                            const Mesh& mesh, const TangentReport& rep, std::size_t n) {
+    auto raw = reader.raw(index, what + " " + name);
+    if (!raw) {
+        return Error{raw.error()};
     }
-    std::vector<std::string> log;
-    Reader reader(model, in);
-    for (std::size_t mi = 0; mi < model.meshes.size(); ++mi) {
-        for (std::size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
-            tinygltf::Primitive& p = model.meshes[mi].primitives[pi];
-            const std::string what =
-                "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi);
-            auto attr = [&](const char* name) {
-                auto it = p.attributes.find(name);
-                return it == p.attributes.end() ? -1 : it->second;
-            };
-            if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) {
-                log.push_back(what + ": not triangles, left as is");
-                continue;
-            }
-            if (attr("POSITION") < 0 || attr("NORMAL") < 0 || attr("TEXCOORD_0") < 0) {
-                log.push_back(what + ": needs POSITION, NORMAL and TEXCOORD_0, left as is");
-                continue;
-            }
-            if (attr("TANGENT") >= 0 && !force) {
-                log.push_back(what + ": has TANGENT, kept (use --force to regenerate)");
-                continue;
-            }
-            auto read = read_triangles(reader, p, in, what);
-            if (!read) {
-                return Error{read.error()};
-            }
-            Mesh mesh = std::move(read).value();
-            const std::size_t n = mesh.vertex_count();
-            const TangentReport rep = generate_tangents(mesh);
-            const std::size_t nn = mesh.positions.size();
-            // Every attribute, rewritten when vertices were split; TANGENT always new.
-            std::map<std::string, int> attributes;
-            for (const auto& [name, index] : p.attributes) {
-                if (name == "TANGENT") {
-                    continue;
-                }
-                if (rep.split_vertices == 0) {
-                    attributes[name] = index;
-                    continue;
-                }
-                auto raw = reader.raw(index, what + " " + name);
-                if (!raw) {
-                    return Error{raw.error()};
-                }
-                auto [elem, bytes] = std::move(raw).value();
-                if (bytes.size() != n * elem) {
-                    return Error{in + ": " + what + ": " + name + " count differs from POSITION"};
-                }
-                for (std::uint32_t src : rep.split_sources) {
-                    const std::size_t at = bytes.size();
-                    bytes.resize(at + elem);
-                    std::memcpy(bytes.data() + at, bytes.data() + std::size_t(src) * elem, elem);
-                }
-                // A copy: append_accessor grows model.accessors, which would leave a reference
-                // dangling (ASan found it).
-                const tinygltf::Accessor old = model.accessors[std::size_t(index)];
-                const int a = append_accessor(model, bytes.data(), bytes.size(), old.componentType,
-                                              old.type, nn, TINYGLTF_TARGET_ARRAY_BUFFER);
-                model.accessors[std::size_t(a)].normalized = old.normalized;
-                if (name == "POSITION") {
-                    glm::dvec3 lo(1e300), hi(-1e300);
-                    for (const glm::vec3& v : mesh.positions) {
-                        lo = glm::min(lo, glm::dvec3(v));
-                        hi = glm::max(hi, glm::dvec3(v));
-                    }
-                    model.accessors[std::size_t(a)].minValues = {lo.x, lo.y, lo.z};
-                    model.accessors[std::size_t(a)].maxValues = {hi.x, hi.y, hi.z};
-                }
-                attributes[name] = a;
-            }
-            attributes["TANGENT"] =
-                append_accessor(model, mesh.tangents.data(), mesh.tangents.size() * 16,
-                                TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, nn,
-                                TINYGLTF_TARGET_ARRAY_BUFFER);
-            p.attributes = attributes;
-            if (rep.split_vertices > 0 || p.indices < 0) {
-                p.indices =
-                    append_accessor(model, mesh.indices.data(), mesh.indices.size() * 4,
+    auto [elem, bytes] = std::move(raw).value();
+    if (bytes.size() != n * elem) {
+        return Error{in + ": " + what + ": " + name + " count differs from POSITION"};
+    }
+    for (std::uint32_t src : rep.split_sources) {
+        const std::size_t at = bytes.size();
+        bytes.resize(at + elem);
+        std::memcpy(bytes.data() + at, bytes.data() + std::size_t(src) * elem, elem);
+    }
+    // A copy: append_accessor grows model.accessors, which would leave a reference dangling
+    // (ASan found it).
+    const tinygltf::Accessor old = model.accessors[std::size_t(index)];
+    const int a = append_accessor(model, bytes.data(), bytes.size(), old.componentType, old.type,
+                                  mesh.positions.size(), TINYGLTF_TARGET_ARRAY_BUFFER);
+    model.accessors[std::size_t(a)].normalized = old.normalized;
+    if (name == "POSITION") {
+        glm::dvec3 lo(1e300), hi(-1e300);
+        for (const glm::vec3& v : mesh.positions) {
+            lo = glm::min(lo, glm::dvec3(v));
+            hi = glm::max(hi, glm::dvec3(v));
+        }
+        model.accessors[std::size_t(a)].minValues = {lo.x, lo.y, lo.z};
+        model.accessors[std::size_t(a)].maxValues = {hi.x, hi.y, hi.z};
+    }
+    return a;
+}
+
+// One primitive: tangents generated and written (every attribute rewritten where vertices were
+// split); the line saying what was done, or why it was left as is.
+Result<std::string> write_primitive_tangents(tinygltf::Model& model, Reader& reader,
+                                             const std::string& in, std::size_t mi, std::size_t pi,
+                                             bool force) {
+    tinygltf::Primitive& p = model.meshes[mi].primitives[pi];
+    const std::string what = "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi);
+    auto has = [&](const char* name) { return p.attributes.count(name) > 0; };
+    if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) {
+        return what + ": not triangles, left as is";
+    }
+    if (!has("POSITION") || !has("NORMAL") || !has("TEXCOORD_0")) {
+        return what + ": needs POSITION, NORMAL and TEXCOORD_0, left as is";
+    }
+    if (has("TANGENT") && !force) {
+        return what + ": has TANGENT, kept (use --force to regenerate)";
+    }
+    auto read = read_triangles(reader, p, in, what);
+    if (!read) {
+        return Error{read.error()};
+    }
+    Mesh mesh = std::move(read).value();
+    const std::size_t n = mesh.vertex_count();
+    const TangentReport rep = generate_tangents(mesh);
+    std::map<std::string, int> attributes;
+    for (const auto& [name, index] : p.attributes) {
+        if (name == "TANGENT") {
+            continue;
+        }
+        if (rep.split_vertices == 0) {
+            attributes[name] = index;
+            continue;
+        }
+        auto a = split_attribute(model, reader, in, what, name, index, mesh, rep, n);
+        if (!a) {
+            return Error{a.error()};
+        }
+        attributes[name] = *a;
+    }
+    attributes["TANGENT"] = append_accessor(model, mesh.tangents.data(), mesh.tangents.size() * 16,
+                                            TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4,
+                                            mesh.positions.size(), TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.attributes = attributes;
+    if (rep.split_vertices > 0 || p.indices < 0) {
+        p.indices = append_accessor(model, mesh.indices.data(), mesh.indices.size() * 4,
                                     TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
                                     mesh.indices.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-            }
-            log.push_back(what + ": tangents written (" + std::to_string(rep.split_vertices) +
-                          " vertices split at mirrored seams, " +
-                          std::to_string(rep.fallback_frames) + " fallback frames)");
-        }
     }
-    for (tinygltf::Buffer& b : model.buffers) {
-        b.uri.clear();  // embedded in the output
-    }
-    // External images stay external: copy them beside the output when it lives elsewhere.
+    return what + ": tangents written (" + std::to_string(rep.split_vertices) +
+           " vertices split at mirrored seams, " + std::to_string(rep.fallback_frames) +
+           " fallback frames)";
+}
+
+// External images stay external: copied beside the output when it lives elsewhere.
+void copy_external_images(const tinygltf::Model& model, const std::string& in,
+                          const std::string& out, std::vector<std::string>& log) {
+    namespace fs = std::filesystem;
     const fs::path in_dir = fs::path(in).parent_path(), out_dir = fs::path(out).parent_path();
     std::error_code ec;
     for (const tinygltf::Image& img : model.images) {
@@ -814,7 +878,38 @@ Result<std::vector<std::string>> write_gltf_tangents(const std::string& in, cons
             }
         }
     }
-    if (!io.WriteGltfSceneToFile(&model, out, false, true, true, ends(out, ".glb"))) {
+}
+
+}  // namespace
+
+Result<std::vector<std::string>> write_gltf_tangents(const std::string& in, const std::string& out,
+                                                     bool force) {
+    tinygltf::TinyGLTF io;
+    io.SetImageLoader(keep_image_bytes, nullptr);
+    io.SetImageWriter(keep_image_uri, nullptr);
+    tinygltf::Model model;
+    std::string err, warn;
+    const bool ok = ends_with(in, ".glb") ? io.LoadBinaryFromFile(&model, &err, &warn, in)
+                                          : io.LoadASCIIFromFile(&model, &err, &warn, in);
+    if (!ok) {
+        return Error{in + ": " + (err.empty() ? std::string("not a readable glTF file") : err)};
+    }
+    std::vector<std::string> log;
+    Reader reader(model, in);
+    for (std::size_t mi = 0; mi < model.meshes.size(); ++mi) {
+        for (std::size_t pi = 0; pi < model.meshes[mi].primitives.size(); ++pi) {
+            auto line = write_primitive_tangents(model, reader, in, mi, pi, force);
+            if (!line) {
+                return Error{line.error()};
+            }
+            log.push_back(std::move(line).value());
+        }
+    }
+    for (tinygltf::Buffer& b : model.buffers) {
+        b.uri.clear();  // embedded in the output
+    }
+    copy_external_images(model, in, out, log);
+    if (!io.WriteGltfSceneToFile(&model, out, false, true, true, ends_with(out, ".glb"))) {
         return Error{out + ": cannot write glTF"};
     }
     return log;

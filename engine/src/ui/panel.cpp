@@ -53,7 +53,7 @@ std::string mask_text(const CapabilityMask& m) {
 
 struct Panel::Impl {
     ImGuiContext* ctx = nullptr;
-    void* window = nullptr;  // the host's GLFWwindow; null when headless
+    GLFWwindow* window = nullptr;  // the host's; null when headless
     bool gl_ready = false;
     bool glfw_ready = false;
     PanelDesc desc;
