@@ -149,6 +149,14 @@ std::variant<Args, int> parse_args(int argc, char** argv) {
     return a;
 }
 
+Config baseline(const std::string& tier) {
+    Config c;
+    c.tier = tier;
+    c.knob = "baseline";
+    c.variant = "default";
+    return c;
+}
+
 Config variant(Config c, const char* knob, std::string name) {
     c.knob = knob;
     c.variant = std::move(name);
@@ -180,10 +188,7 @@ void dot3_sweep(const Config& c, bool quick, std::vector<Config>& out) {
 std::vector<Config> sphere_sweep(bool quick) {
     std::vector<Config> out;
     for (const std::string t : {"perpixel", "dot3", "gouraud"}) {
-        Config c;
-        c.tier = t;
-        c.knob = "baseline";
-        c.variant = "default";
+        const Config c = baseline(t);
         out.push_back(c);
         for (int s :
              quick ? std::vector<int>{8, 32, 128} : std::vector<int>{8, 16, 32, 64, 128, 256}) {
@@ -222,10 +227,7 @@ std::vector<Config> sphere_sweep(bool quick) {
 std::vector<Config> gltf_sweep() {
     std::vector<Config> out;
     for (const std::string t : {"perpixel", "dot3", "gouraud"}) {
-        Config c;
-        c.tier = t;
-        c.knob = "baseline";
-        c.variant = "default";
+        const Config c = baseline(t);
         out.push_back(c);
         if (t == "dot3") {
             for (int n : {16, 512}) {

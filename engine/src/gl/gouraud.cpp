@@ -68,12 +68,6 @@ void set_material(TierContext& ctx, const TierItem& t) {
 
 class GouraudTier final : public TierModule {
   public:
-    ItemNeeds needs(bool diffuse, bool specular) const override {
-        ItemNeeds n;
-        n.draw = diffuse || specular;
-        return n;
-    }
-
     TierDrawn draw(TierContext& ctx, const TierItem& t) override {
         const Mesh& mesh = *t.item.mesh;
         glEnable(GL_LIGHTING);

@@ -21,13 +21,17 @@ constexpr GLuint kTangentAttribute = 6;
 // Shader variant bits: a program holds only the code its material and passes use.
 constexpr unsigned kDiffuse = 1, kSpecular = 2, kDiffuseTex = 4, kNormalMap = 8, kDoubleSided = 16;
 
-const char* kVertexShader = R"(
-attribute vec4 a_tangent;
+// What the vertex shader hands the fragment shader; compiled into both.
+const char* kVaryings = R"(
 varying vec3 v_pos;
 varying vec3 v_n;
 varying vec3 v_t;
 varying float v_w;
 varying vec2 v_uv;
+)";
+
+const char* kVertexShader = R"(
+attribute vec4 a_tangent;
 void main() {
     v_pos = gl_Vertex.xyz;
     v_n = gl_Normal;
@@ -50,11 +54,6 @@ uniform float u_shininess;
 uniform float u_normal_scale;
 uniform sampler2D u_diffuse_tex;
 uniform sampler2D u_normal_tex;
-varying vec3 v_pos;
-varying vec3 v_n;
-varying vec3 v_t;
-varying float v_w;
-varying vec2 v_uv;
 void main() {
     vec3 ng = normalize(v_n);
     vec3 n = ng;
@@ -223,12 +222,6 @@ class PerPixelTier final : public TierModule {
   public:
     explicit PerPixelTier(bool core) : gl_(glsl_api(core)) {}
 
-    ItemNeeds needs(bool diffuse, bool specular) const override {
-        ItemNeeds n;
-        n.draw = diffuse || specular;
-        return n;
-    }
-
     TierDrawn draw(TierContext& ctx, const TierItem& t) override {
         const Mesh& mesh = *t.item.mesh;
         const bool have_uvs = mesh.uvs.size() == mesh.positions.size();
@@ -290,9 +283,9 @@ class PerPixelTier final : public TierModule {
                    std::string& error) {
         ctx.count(Feature::Glsl);
         const GLuint sh = gl_.create_shader(type);
-        const char* parts[2] = {defines.c_str(), body};
+        const char* parts[3] = {defines.c_str(), kVaryings, body};
         GLint ok = 0;
-        gl_.shader_source(sh, 2, parts, nullptr);
+        gl_.shader_source(sh, 3, parts, nullptr);
         gl_.compile_shader(sh);
         gl_.shader_iv(sh, GL_COMPILE_STATUS, &ok);
         if (!ok) {

@@ -77,8 +77,13 @@ struct TierDrawn {
 class TierModule {
   public:
     virtual ~TierModule() = default;
-    // What the frame preparer computes for an item this tier draws with these passes.
-    virtual ItemNeeds needs(bool diffuse, bool specular) const = 0;
+    // What the frame preparer computes for an item this tier draws with these passes; by default
+    // nothing per vertex (the item is drawn when any pass is on).
+    virtual ItemNeeds needs(bool diffuse, bool specular) const {
+        ItemNeeds n;
+        n.draw = diffuse || specular;
+        return n;
+    }
     virtual TierDrawn draw(TierContext& ctx, const TierItem& item) = 0;
     // GL objects the tier holds itself (not the materials' textures).
     virtual Renderer::GlObjects held() const = 0;
