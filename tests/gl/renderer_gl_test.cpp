@@ -297,3 +297,23 @@ TEST(RendererGLTest, StaleHandlesAreErrorsNotCrashes) {
     ASSERT_EQ(log.size(), 1u);
     EXPECT_NE(log[0].find("stale or invalid"), std::string::npos);
 }
+
+// What a tier approximates is its own to say: dot3 the exponent it really draws on this many
+// units, the tiers that draw eq. 3 as given nothing.
+TEST(RendererGLTest, MaterialNoteComesFromItsTier) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    tangent::CapabilityMask two_units;
+    two_units.technique = Tier::Dot3;
+    two_units.max_texture_units = 2;
+    auto r = fx.renderer(two_units);
+    const tangent::ThreeSphereDraw draw = tangent::add_three_spheres(*r, fx.scene, {16, 64});
+    EXPECT_EQ(r->material_note(draw.materials[0]), "");  // no specular
+    EXPECT_EQ(r->material_note(draw.materials[2]),
+              "dot3 specular exponent 32 approximated as 8 (0 squarings x 8 passes on 2 units)");
+    tangent::CapabilityMask gouraud;
+    gouraud.technique = Tier::Gouraud;
+    r->set_mask(gouraud);
+    EXPECT_EQ(r->material_note(draw.materials[2]), "");
+    EXPECT_EQ(r->material_note({99, 1}), "");
+}

@@ -237,7 +237,10 @@ class Dot3Tier final : public TierModule {
         const Dot3Exponent ex = dot3_exponent(sanitize_shininess(t.desc.shininess), units,
                                               ctx.desc->max_specular_passes);
         if (t.specular) {
-            exponent_note(ctx, t, ex, units);
+            // Said when it changes, per material (live tweaks would otherwise fill the once-only
+            // set).
+            ctx.note_changed("material '" + t.desc.name + "': " + note(ctx, t.desc),
+                             t.gl.last_note);
         }
         Dot3Passes passes(ctx, t, shared_, colors_);
         int n = passes.depth_pass();
@@ -273,19 +276,20 @@ class Dot3Tier final : public TierModule {
 
     bool uses_normal_map() const override { return true; }
 
-  private:
-    // Said when it changes, per material (live tweaks would otherwise fill the once-only set).
-    static void exponent_note(TierContext& ctx, const TierItem& t, const Dot3Exponent& ex,
-                              int units) {
-        ctx.note_changed("material '" + t.desc.name + "': dot3 specular exponent " +
-                             std::to_string(int(std::lround(t.desc.shininess))) +
-                             " approximated as " + std::to_string(int(ex.effective())) + " (" +
-                             std::to_string(ex.squarings) + " squarings x " +
-                             std::to_string(ex.passes) + " passes on " + std::to_string(units) +
-                             " units)",
-                         t.gl.last_note);
+    std::string note(const TierContext& ctx, const MaterialDesc& d) const override {
+        if (!material_needs(d).specular) {
+            return {};
+        }
+        const int units = ctx.active->max_texture_units;
+        const Dot3Exponent ex =
+            dot3_exponent(sanitize_shininess(d.shininess), units, ctx.desc->max_specular_passes);
+        return "dot3 specular exponent " + std::to_string(int(std::lround(d.shininess))) +
+               " approximated as " + std::to_string(int(ex.effective())) + " (" +
+               std::to_string(ex.squarings) + " squarings x " + std::to_string(ex.passes) +
+               " passes on " + std::to_string(units) + " units)";
     }
 
+  private:
     void ensure_shared(TierContext& ctx, bool flat_normal) {
         if (!shared_.white) {
             Image8 w;

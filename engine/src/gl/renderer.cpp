@@ -281,6 +281,12 @@ Status Renderer::force_material_tier(MaterialHandle h, std::optional<Tier> tier)
     return Ok{};
 }
 
+std::string Renderer::material_note(MaterialHandle h) const {
+    const MaterialEntry* e = lookup(impl_->materials, h);
+    return e ? impl_->tiers[static_cast<std::size_t>(e->choice.tier)]->note(impl_->ctx, e->desc)
+             : std::string();
+}
+
 std::optional<Tier> Renderer::material_forced_tier(MaterialHandle h) const {
     const MaterialEntry* e = lookup(impl_->materials, h);
     return e ? e->forced : std::nullopt;

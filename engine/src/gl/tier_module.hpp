@@ -91,6 +91,9 @@ class TierModule {
     virtual void release(TierContext& ctx) = 0;
     // Whether the tier samples the material's normal map (else it is freed when the tier is its).
     virtual bool uses_normal_map() const = 0;
+    // What the tier approximates for this material on this driver, "" when nothing (dot3: the
+    // specular exponent it really draws). The log says it when it changes; the panel shows it.
+    virtual std::string note(const TierContext&, const MaterialDesc&) const { return {}; }
 };
 
 std::unique_ptr<TierModule> make_gouraud_tier();

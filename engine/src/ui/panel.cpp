@@ -447,11 +447,8 @@ void Panel::Impl::materials(const Renderer& r, PanelEdits& edits, const Material
     remember("material.exponent");
     changed |= ImGui::SliderFloat("Normal strength", &m.normal_scale, 0.0f, 4.0f, "%.2f");
     remember("material.normal_scale");
-    if (choice->tier == Tier::Dot3 && material_needs(m).specular) {
-        const Dot3Exponent e =
-            dot3_exponent(m.shininess, r.active().max_texture_units, r.desc().max_specular_passes);
-        ImGui::TextDisabled("dot3 draws m = %.0f as (N.H)^%.0f", double(m.shininess),
-                            e.effective());
+    if (const std::string note = r.material_note(h); !note.empty()) {
+        ImGui::TextWrapped("%s", note.c_str());  // what the tier really draws
     }
     textures(h, m, files, edits, changed);
     if (changed) {
