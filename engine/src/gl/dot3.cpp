@@ -66,12 +66,20 @@ struct Dot3Shared {
     GLuint flat_normal = 0;  // materials without a normal map
 };
 
-// One item's passes: the textures it binds, the arrays, the scratch vertex colours.
+// One item's passes: the textures it binds, the arrays, the scratch vertex colours. Each pass
+// begins (begin_pass), binds the units it needs, and draws; a draw first switches off the units an
+// earlier pass left on that this one did not bind, and finish() puts every unit back to
+// GL_MODULATE with no target and no coordinates, so no pass undoes another's state by hand.
 class Dot3Passes {
   public:
     Dot3Passes(TierContext& ctx, const TierItem& t, const Dot3Shared& shared,
                std::vector<float>& colors)
-        : ctx_(ctx), t_(t), mesh_(*t.item.mesh), shared_(shared), colors_(colors) {
+        : ctx_(ctx),
+          t_(t),
+          mesh_(*t.item.mesh),
+          shared_(shared),
+          colors_(colors),
+          units_(std::size_t(std::max(2, ctx.active->max_texture_units))) {
         const std::size_t nv = mesh_.positions.size();
         have_uvs_ = mesh_.uvs.size() == nv;
         normal_ =
@@ -82,6 +90,7 @@ class Dot3Passes {
     }
 
     int depth_pass() {
+        begin_pass();
         ctx_.state.no_blend();
         glColor4f(0.0f, 0.0f, 0.0f, 0.0f);
         ctx_.state.depth(GL_LESS, true);
@@ -91,6 +100,7 @@ class Dot3Passes {
     }
 
     int diffuse_one_pass(const PairVectors& p, const LightDesc& l) {
+        begin_pass();
         normal_dot(p.l.data(), GL_DOT3_RGB);
         bind_2d(2, albedo_);
         combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE);
@@ -101,23 +111,24 @@ class Dot3Passes {
         ctx_.state.color_mask(true, false);
         draw();
         glDisableClientState(GL_COLOR_ARRAY);
-        unbind(4);
         return 1;
     }
 
     int diffuse_two_passes(const PairVectors& p, const LightDesc& l) {
+        begin_pass();
         normal_dot(p.l.data(), GL_DOT3_RGBA);
         ctx_.state.no_blend();
         ctx_.state.color_mask(false, true);
         draw();
-        unbind(2);
+        begin_pass();
         bind_2d(0, albedo_);
         glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-        return 1 + add_colour(p, l, t_.desc.diffuse, 1);
+        return 1 + add_colour(p, l, t_.desc.diffuse);
     }
 
     int specular_passes(const PairVectors& p, const LightDesc& l, const Dot3Exponent& ex) {
         const int used = 2 + ex.squarings;
+        begin_pass();
         normal_dot(p.h.data(), GL_DOT3_RGBA);
         for (int u = 2; u < used; ++u) {
             bind_2d(u, shared_.white);
@@ -133,11 +144,14 @@ class Dot3Passes {
             }
             draw();
         }
-        unbind(used);
-        return ex.passes + add_colour(p, l, t_.desc.specular, 0);
+        begin_pass();  // the colour pass binds no texture
+        return ex.passes + add_colour(p, l, t_.desc.specular);
     }
 
     void finish() {
+        for (std::size_t u = 0; u < units_.size(); ++u) {
+            release(int(u));
+        }
         ctx_.active_texture(0);
         ctx_.client_active_texture(0);
         glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
@@ -151,47 +165,82 @@ class Dot3Passes {
         bind_cube(1, vectors);
         combine_rgb(ctx_, dot, GL_PREVIOUS, GL_TEXTURE, true);
     }
-    // The coloured surface (textured on unit 0 when `units_bound`) added with DST_ALPHA, ONE.
-    int add_colour(const PairVectors& p, const LightDesc& l, glm::vec3 c, int units_bound) {
+    // The coloured surface (textured on unit 0 when the pass bound it) added with DST_ALPHA, ONE.
+    int add_colour(const PairVectors& p, const LightDesc& l, glm::vec3 c) {
         vertex_colors(p, l, c);
         ctx_.state.blend(GL_DST_ALPHA, GL_ONE);
         ctx_.state.color_mask(true, false);
         draw();
         glDisableClientState(GL_COLOR_ARRAY);
-        unbind(units_bound);
         return 1;
     }
-    void bind_2d(int u, GLuint tex) {
+
+    // What each fixed-function unit has on: its texture target and whether coordinates flow.
+    struct Unit {
+        GLenum target = 0;
+        bool coords = false;
+        bool bound = false;  // by the current pass
+    };
+    void begin_pass() {
+        for (Unit& u : units_) {
+            u.bound = false;
+        }
+    }
+    // Switches a unit's target and coordinates to `target` (0: none), its array to `coords`.
+    void set_unit(int u, GLenum target, bool coords) {
+        Unit& s = units_[std::size_t(u)];
         ctx_.active_texture(u);
-        glEnable(GL_TEXTURE_2D);
-        glBindTexture(GL_TEXTURE_2D, tex);
+        if (s.target != target && s.target != 0) {
+            if (s.target == GL_TEXTURE_CUBE_MAP) {
+                ctx_.count(Feature::TextureCubeMap);
+            }
+            glDisable(s.target);
+        }
+        if (target != 0 && s.target != target) {
+            if (target == GL_TEXTURE_CUBE_MAP) {
+                ctx_.count(Feature::TextureCubeMap);
+            }
+            glEnable(target);
+        }
+        s.target = target;
         ctx_.client_active_texture(u);
+        if (coords != s.coords) {
+            coords ? glEnableClientState(GL_TEXTURE_COORD_ARRAY)
+                   : glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+            s.coords = coords;
+        }
+        s.bound = target != 0;
+    }
+    void release(int u) {
+        if (units_[std::size_t(u)].target != 0 || units_[std::size_t(u)].coords) {
+            set_unit(u, 0, false);
+            ctx_.active_texture(u);
+            glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+        }
+    }
+    // Leaves unit `u` active, for the combiner set-up that follows.
+    void bind_2d(int u, GLuint tex) {
+        set_unit(u, GL_TEXTURE_2D, have_uvs_);
         if (have_uvs_) {
-            glEnableClientState(GL_TEXTURE_COORD_ARRAY);
             glTexCoordPointer(2, GL_FLOAT, 0, mesh_.uvs.data());
         }
+        ctx_.active_texture(u);
+        glBindTexture(GL_TEXTURE_2D, tex);
     }
     void bind_cube(int u, const float* vectors) {
+        set_unit(u, GL_TEXTURE_CUBE_MAP, true);
+        glTexCoordPointer(3, GL_FLOAT, 0, vectors);
         ctx_.active_texture(u);
         ctx_.count(Feature::TextureCubeMap);
-        glEnable(GL_TEXTURE_CUBE_MAP);
         glBindTexture(GL_TEXTURE_CUBE_MAP, shared_.cube_map);
-        ctx_.client_active_texture(u);
-        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-        glTexCoordPointer(3, GL_FLOAT, 0, vectors);
     }
-    void unbind(int used) {
-        for (int u = used - 1; u >= 0; --u) {
-            ctx_.active_texture(u);
-            glDisable(GL_TEXTURE_2D);
-            ctx_.count(Feature::TextureCubeMap);
-            glDisable(GL_TEXTURE_CUBE_MAP);
-            glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-            ctx_.client_active_texture(u);
-            glDisableClientState(GL_TEXTURE_COORD_ARRAY);
-        }
-    }
+    // Units an earlier pass left on and this one did not bind go off before it draws.
     void draw() {
+        for (std::size_t u = 0; u < units_.size(); ++u) {
+            if (!units_[u].bound) {
+                release(int(u));
+            }
+        }
         glDrawElements(GL_TRIANGLES, GLsizei(mesh_.indices.size()), GL_UNSIGNED_INT,
                        mesh_.indices.data());
     }
@@ -219,6 +268,7 @@ class Dot3Passes {
     std::vector<float>& colors_;
     bool have_uvs_ = false;
     GLuint normal_ = 0, albedo_ = 0;
+    std::vector<Unit> units_;
 };
 
 class Dot3Tier final : public TierModule {
