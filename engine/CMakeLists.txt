@@ -41,6 +41,7 @@ tangent_library(tangent_core core
     src/core/material.cpp
     src/core/transform.cpp
     src/core/orbit_camera.cpp
+    src/core/workarounds.cpp
 )
 target_link_libraries(tangent_core PUBLIC glm::glm PRIVATE Threads::Threads)
 

@@ -41,7 +41,8 @@ const char* usage() {
            "In a window: left-drag orbits, the wheel zooms, a click selects a material, F1 hides\n"
            "the panel, Escape quits.\n"
            "Environment: TANGENT_DISABLE_EXTENSIONS, TANGENT_MAX_GL_VERSION,\n"
-           "TANGENT_MAX_TEXTURE_UNITS, TANGENT_TECHNIQUE (flags win over them).\n"
+           "TANGENT_MAX_TEXTURE_UNITS, TANGENT_TECHNIQUE (flags win over them),\n"
+           "TANGENT_DISABLE_WORKAROUNDS (names from the report's \"workarounds\").\n"
            "Exit codes: 0 success, 2 bad flags, 1 any other error.\n";
 }
 

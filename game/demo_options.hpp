@@ -24,6 +24,7 @@ struct Options {
     std::optional<bool> panel;  // --panel / --no-panel; default: on in a window, off headless
     std::string materials;      // --materials DIR; empty = beside the scene / assets/materials
     std::string select;         // --select NAME: the material the panel opens on
+    std::vector<std::string> disabled_workarounds;  // TANGENT_DISABLE_WORKAROUNDS
     bool help = false;
 };
 

@@ -12,6 +12,7 @@
 #include <tangent/panel.hpp>
 #include <tangent/platform.hpp>
 #include <tangent/report.hpp>
+#include <tangent/workarounds.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -61,6 +62,11 @@ std::filesystem::path materials_dir(const demo::Options& opt) {
         return "assets/materials";
     }
     return std::filesystem::path(TANGENT_ASSETS_DIR) / "materials";
+}
+
+bool disabled(const demo::Options& opt, std::string_view workaround) {
+    const auto& d = opt.disabled_workarounds;
+    return std::find(d.begin(), d.end(), workaround) != d.end();
 }
 
 // The GL context the demo owns: a window when a display exists, else an offscreen one.
@@ -315,6 +321,10 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
         r.scene = content_.stats();
     }
     r.gl_errors = gl_errors_;
+    for (const tangent::Workaround& w : tangent::known_workarounds()) {
+        r.workarounds.push_back(
+            {std::string(w.name), std::string(w.reason), !disabled(opt_, w.name)});
+    }
     return r;
 }
 
@@ -373,6 +383,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     if (opt.panel.value_or(!headless)) {
         tangent::PanelDesc pd;
         pd.glfw_window = surface->window ? surface->window->native_handle() : nullptr;
+        pd.latch_keys = !disabled(opt, "imgui-186-lost-key-press");
         auto p = tangent::Panel::create(pd);
         if (!p) {
             std::cerr << "tangent-demo: " << p.error() << "\n";
@@ -411,6 +422,12 @@ int main(int argc, char** argv) {
         return 2;
     }
     opt.mask = tangent::merge_masks(*env, opt.mask);
+    auto workarounds = tangent::disabled_workarounds_from_environment();
+    if (!workarounds) {
+        std::cerr << "tangent-demo: " << workarounds.error() << "\n";
+        return 2;
+    }
+    opt.disabled_workarounds = std::move(workarounds).value();
     if (!opt.scene.empty()) {
         auto gltf = tangent::load_gltf(opt.scene);
         if (!gltf) {

@@ -18,6 +18,7 @@ add_executable(tangent-unit-tests
     unit/bad_input_test.cpp
     unit/material_file_test.cpp
     unit/orbit_camera_test.cpp
+    unit/workarounds_test.cpp
 )
 target_link_libraries(tangent-unit-tests PRIVATE Tangent::engine tangent_demo_options PkgConfig::OIIO
                                                  TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json

@@ -46,6 +46,9 @@ TEST(DemoGLTest, HeadlessRunWritesReportAndScreenshot) {
     EXPECT_GT(j["frame_ms"]["median"].get<double>(), 0.0);
     EXPECT_GE(j["frame_ms"]["p95"].get<double>(), j["frame_ms"]["median"].get<double>());
     EXPECT_TRUE(j["gl_errors"].empty());
+    ASSERT_FALSE(j["workarounds"].empty());  // the table, each with its state
+    EXPECT_EQ(j["workarounds"][0]["name"], "imgui-186-lost-key-press");
+    EXPECT_TRUE(j["workarounds"][0]["enabled"].get<bool>());
     for (const char* key : {"passes", "vertices_updated", "pairs_recomputed", "pairs_reused"}) {
         EXPECT_TRUE(j["stats"].contains(key)) << key;
     }
@@ -150,6 +153,12 @@ TEST(DemoGLTest, BadFlagsAndVariablesExitWithCode2) {
     const auto e = testutil::run(kClean + "TANGENT_MAX_GL_VERSION=abc", demo + " --headless", true);
     EXPECT_EQ(e.exit_code, 2);
     EXPECT_NE(e.output.find("TANGENT_MAX_GL_VERSION"), std::string::npos) << e.output;
+    const auto w = testutil::run(kClean + "TANGENT_DISABLE_WORKAROUNDS=no-such-workaround",
+                                 demo + " --headless", true);
+    EXPECT_EQ(w.exit_code, 2);
+    EXPECT_NE(w.output.find("TANGENT_DISABLE_WORKAROUNDS: unknown workaround 'no-such-workaround'"),
+              std::string::npos)
+        << w.output;
     const auto h = testutil::run(kClean, demo + " --help");
     EXPECT_EQ(h.exit_code, 0);
     for (const char* flag : {"--headless", "--frames", "--size", "--scene", "--technique",

@@ -1,13 +1,17 @@
 // Runs under xvfb-run (see tests/CMakeLists.txt): a real GLFW window on an X server.
 #include "subprocess.hpp"
 
+#include <tangent/panel.hpp>
 #include <tangent/platform.hpp>
+#include <tangent/renderer.hpp>
 
 #include <epoxy/gl.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 TEST(WindowGLTest, OpensAWindowWithAFullCompatibilityContext) {
@@ -123,4 +127,45 @@ TEST(WindowGLTest, DragWheelAndEscapeReachTheOrbitCamera) {
     EXPECT_LT(j["frames"].get<int>(), 20000) << "Escape did not end the run";
     EXPECT_TRUE(j["gl_errors"].empty());
     std::remove(report.c_str());
+}
+
+// Workaround "imgui-186-lost-key-press": a key pressed and released while the host is not polling
+// arrives as two events in one glfwPollEvents, and ImGui 1.86's key state never sees it down. With
+// the latch (the default) Escape still quits; with PanelDesc::latch_keys off the press is lost,
+// which is what this workaround is for (if that half fails, ImGui no longer needs it).
+TEST(WindowGLTest, AKeyPressedAndReleasedBetweenTwoPollsIsNotLost) {
+    for (const bool latch : {true, false}) {
+        auto w = tangent::Window::create({320, 200, "tangent latch test", true, false});
+        ASSERT_TRUE(w) << w.error();
+        auto r = tangent::Renderer::create(tangent::probe_capabilities());
+        ASSERT_TRUE(r) << r.error();
+        tangent::PanelDesc pd;
+        pd.glfw_window = (*w)->native_handle();
+        pd.latch_keys = latch;
+        auto panel = tangent::Panel::create(pd);
+        ASSERT_TRUE(panel) << panel.error();
+        tangent::PanelState state;
+        tangent::FrameDesc f;
+        f.width = 320;
+        f.height = 200;
+        const tangent::FrameStats stats;
+        auto frame = [&] {
+            (*w)->poll_events();
+            const tangent::PanelEdits e = (*panel)->draw(**r, state, f, stats, 16.0, nullptr);
+            (*w)->swap_buffers();
+            return e;
+        };
+        for (int i = 0; i < 3; ++i) {
+            state = frame().state;  // mapped and laid out
+        }
+        // Sent while this process is not polling: the next poll gets the press and the release.
+        ASSERT_EQ(std::system("xdotool search --sync --name 'tangent latch test' key --window %1 "
+                              "Escape"),
+                  0);
+        usleep(300000);
+        const tangent::PanelEdits e = frame();
+        EXPECT_EQ(e.state.quit, latch) << (latch ? "the latch lost the Escape press"
+                                                 : "ImGui saw the press without the latch");
+        EXPECT_TRUE(tangent::drain_gl_errors().empty());
+    }
 }

@@ -90,6 +90,10 @@ struct PanelDesc {
     GLFWwindow* glfw_window = nullptr;  // the host's window (Window::native_handle() or its own);
                                         // null: headless (feed())
     int plot_frames = 240;              // frame-time history length
+    // Workaround "imgui-186-lost-key-press": Escape and F1 are taken from GLFW's press events, so
+    // a press and release within one poll are not lost (ImGui 1.86 only sees key state). False:
+    // ImGui's own key state decides, as before.
+    bool latch_keys = true;
 };
 
 struct WidgetRect {

@@ -42,6 +42,12 @@ struct ReportMaterialFile {
     std::string error;
 };
 
+struct ReportWorkaround {
+    std::string name;
+    std::string reason;
+    bool enabled = true;
+};
+
 // A run of frames as a host reports it (the demo's --report, DESIGN §9): filled from the structs
 // the engine already has, written by run_report_json.
 struct RunReport {
@@ -62,11 +68,12 @@ struct RunReport {
     std::optional<std::string> scene_path;
     std::optional<SceneStats> scene;
     std::vector<std::string> gl_errors;
+    std::vector<ReportWorkaround> workarounds;  // tangent/workarounds.hpp, with their state
 };
 // {"gl": {vendor, renderer, version}, "capabilities": {"supported": {...}, "active": {...}},
 //  "materials": [...], "frame_ms": {median, p95}, "fps", "frames", "size", "headless", "panel",
 //  "panel_ms", "camera", "material_files", "material_reloads", "stats": {...}, "scene",
-//  "gl_errors"}
+//  "gl_errors", "workarounds": [{name, reason, enabled}]}
 std::string run_report_json(const RunReport& report);
 
 }  // namespace tangent

@@ -11,10 +11,18 @@ namespace tangent::detail {
 inline constexpr int kGlfwKeyEscape = 256;
 inline constexpr int kGlfwKeyF1 = 290;
 
-// Input from a GLFWwindow (its callbacks installed, chaining any the host set).
-bool imgui_glfw_init(void* glfw_window);
+// Input from a GLFWwindow (its callbacks installed, chaining any the host set). With `latch_keys`
+// the Escape and F1 presses are also counted as GLFW delivers them (workaround
+// "imgui-186-lost-key-press", engine/src/gl/imgui_gl.cpp).
+bool imgui_glfw_init(void* glfw_window, bool latch_keys);
 void imgui_glfw_shutdown();
 void imgui_glfw_new_frame();
+// Escape and F1 presses counted since the last call (zero without the latch).
+struct KeyPresses {
+    int escape = 0;
+    int f1 = 0;
+};
+KeyPresses imgui_glfw_take_key_presses();
 
 bool imgui_gl_init();
 void imgui_gl_shutdown();

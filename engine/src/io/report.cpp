@@ -115,6 +115,11 @@ std::string run_report_json(const RunReport& in) {
     r["stats"] = stats_value(in.stats);
     put_optional(r, in);
     r["gl_errors"] = in.gl_errors;
+    nlohmann::json workarounds = nlohmann::json::array();
+    for (const ReportWorkaround& w : in.workarounds) {
+        workarounds.push_back({{"name", w.name}, {"reason", w.reason}, {"enabled", w.enabled}});
+    }
+    r["workarounds"] = workarounds;
     return dump(r) + "\n";
 }
 

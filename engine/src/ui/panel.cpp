@@ -1,6 +1,7 @@
 // The live panel (tangent/panel.hpp): widgets only; drawing is in src/gl/imgui_gl.cpp.
 #include <tangent/frame_reference.hpp>
 #include <tangent/panel.hpp>
+#include <tangent/workarounds.hpp>
 
 #include "gl/imgui_gl.hpp"
 
@@ -97,6 +98,7 @@ struct Panel::Impl {
     void lights(PanelState& state);
     void stats(const Renderer& r, const FrameStats& s, double frame_ms);
     void pick(const Renderer& r, const FrameDesc& drawn, PanelState& state);
+    void keys(const ImGuiIO& io, PanelState& state);
     void feed_io(ImGuiIO& io, const FrameDesc& drawn);
     void contents(const Renderer& r, const FrameStats& stats, double frame_ms,
                   const MaterialLibrary* files, PanelEdits& edits);
@@ -116,7 +118,7 @@ Result<std::unique_ptr<Panel>> Panel::create(const PanelDesc& desc) {
     ImGui::StyleColorsDark();
     ImGui::GetStyle().WindowRounding = 4.0f;
     if (impl->window) {
-        impl->glfw_ready = detail::imgui_glfw_init(impl->window);
+        impl->glfw_ready = detail::imgui_glfw_init(impl->window, desc.latch_keys);
         if (!impl->glfw_ready) {
             ImGui::DestroyContext(impl->ctx);
             ImGui::SetCurrentContext(previous);
@@ -217,6 +219,25 @@ void Panel::Impl::feed_io(ImGuiIO& io, const FrameDesc& drawn) {
     scale = glm::dvec2(io.DisplayFramebufferScale.x, io.DisplayFramebufferScale.y);
 }
 
+// F1 shows or hides the panel; Escape outside a text field quits.
+void Panel::Impl::keys(const ImGuiIO& io, PanelState& state) {
+    int f1 = 0, escape = 0;
+    if (desc.latch_keys) {
+        const detail::KeyPresses p = detail::imgui_glfw_take_key_presses();
+        f1 = p.f1;
+        escape = p.escape;
+    } else {
+        f1 = ImGui::IsKeyPressed(detail::kGlfwKeyF1, false) ? 1 : 0;
+        escape = ImGui::IsKeyPressed(detail::kGlfwKeyEscape, false) ? 1 : 0;
+    }
+    if (f1 % 2 == 1) {
+        state.visible = !state.visible;
+    }
+    if (escape > 0 && !io.WantCaptureKeyboard) {
+        state.quit = true;
+    }
+}
+
 void Panel::Impl::pick(const Renderer& r, const FrameDesc& drawn, PanelState& state) {
     const auto hit = pick_item(
         drawn, [&](MeshHandle h) { return r.mesh(h); },
@@ -290,11 +311,8 @@ PanelEdits Panel::draw(const Renderer& renderer, const PanelState& state, const 
     ImGui::NewFrame();
     s.rects.clear();
     s.update_view_input(io);
-    if (s.window && ImGui::IsKeyPressed(detail::kGlfwKeyF1, false)) {
-        edits.state.visible = !edits.state.visible;
-    }
-    if (s.window && !io.WantCaptureKeyboard && ImGui::IsKeyPressed(detail::kGlfwKeyEscape, false)) {
-        edits.state.quit = true;
+    if (s.window) {
+        s.keys(io, edits.state);
     }
     if (s.view.clicked) {
         s.pick(renderer, drawn, edits.state);
@@ -697,6 +715,15 @@ void Panel::Impl::stats(const Renderer& r, const FrameStats& s, double frame_ms)
     ImGui::Text("pairs recomputed %zu, reused %zu", s.pairs_recomputed, s.pairs_reused);
     const Renderer::GlObjects o = r.live_gl_objects();
     ImGui::Text("GL objects: %d textures, %d programs", o.textures, o.programs);
+    for (const Workaround& w : known_workarounds()) {
+        const bool on = w.name != "imgui-186-lost-key-press" || desc.latch_keys;
+        ImGui::TextWrapped("workaround %.*s: %s", int(w.name.size()), w.name.data(),
+                           on ? "on" : "off (disabled)");
+        if (ImGui::IsItemHovered()) {
+            ImGui::SetTooltip("%.*s", int(w.reason.size()), w.reason.data());
+        }
+    }
+    remember("stats.workarounds");
     float top = 1.0f;
     for (float v : history) {
         top = std::max(top, v);

@@ -1,0 +1,34 @@
+#pragma once
+// The workarounds Tangent carries at run time, in one table (Magnum's KnownWorkarounds idea): each
+// has a name, the reason, where it lives and the test that triggers it, and can be switched off
+// to see whether it is still needed: TANGENT_DISABLE_WORKAROUNDS=name[,name], or in code where
+// its row says (e.g. PanelDesc::latch_keys). The report and the panel list them with their state.
+// Build- and test-level workarounds (CMake, sanitizer suppressions) are in the README.
+#include <tangent/mask.hpp>
+#include <tangent/result.hpp>
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace tangent {
+
+struct Workaround {
+    std::string_view name;
+    std::string_view reason;
+    std::string_view where;  // the code that carries it, and its switch in code
+    std::string_view test;   // the test that triggers it
+};
+
+std::span<const Workaround> known_workarounds();
+
+// A comma-separated list of workaround names; an unknown or empty name is an error naming
+// `source` and the name.
+Result<std::vector<std::string>> parse_workaround_list(std::string_view value,
+                                                       std::string_view source);
+// TANGENT_DISABLE_WORKAROUNDS (unset or empty: none disabled).
+Result<std::vector<std::string>> disabled_workarounds_from_environment(
+    const EnvLookup& getenv = {});
+
+}  // namespace tangent

@@ -1,0 +1,77 @@
+#include <tangent/workarounds.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cstdlib>
+
+namespace tangent {
+
+std::span<const Workaround> known_workarounds() {
+    static const std::array<Workaround, 1> table = {{
+        {"imgui-186-lost-key-press",
+         "Dear ImGui 1.86 keeps keys as state (io.KeysDown), so a key pressed and released within "
+         "one glfwPollEvents (a slow frame, a scripted key) never reads as pressed: the panel "
+         "counts GLFW's Escape and F1 press events itself",
+         "engine/src/gl/imgui_gl.cpp; PanelDesc::latch_keys",
+         "WindowGLTest.AKeyPressedAndReleasedBetweenTwoPollsIsNotLost"},
+    }};
+    return table;
+}
+
+namespace {
+
+std::string_view trim(std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) {
+        s.remove_prefix(1);
+    }
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) {
+        s.remove_suffix(1);
+    }
+    return s;
+}
+
+std::string known_names() {
+    std::string out;
+    for (const Workaround& w : known_workarounds()) {
+        out += (out.empty() ? "" : ", ") + std::string(w.name);
+    }
+    return out;
+}
+
+}  // namespace
+
+Result<std::vector<std::string>> parse_workaround_list(std::string_view value,
+                                                       std::string_view source) {
+    std::vector<std::string> names;
+    const auto table = known_workarounds();
+    for (std::size_t start = 0;;) {
+        const std::size_t comma = value.find(',', start);
+        const std::size_t end = comma == std::string_view::npos ? value.size() : comma;
+        const std::string_view item = trim(value.substr(start, end - start));
+        const bool known = std::any_of(table.begin(), table.end(),
+                                       [&](const Workaround& w) { return w.name == item; });
+        if (!known) {
+            return Error{std::string(source) + ": " +
+                         (item.empty() ? std::string("empty workaround name")
+                                       : "unknown workaround '" + std::string(item) + "'") +
+                         " (known: " + known_names() + ")"};
+        }
+        names.emplace_back(item);
+        if (comma == std::string_view::npos) {
+            break;
+        }
+        start = comma + 1;
+    }
+    return names;
+}
+
+Result<std::vector<std::string>> disabled_workarounds_from_environment(const EnvLookup& lookup) {
+    const char* v =
+        lookup ? lookup("TANGENT_DISABLE_WORKAROUNDS") : std::getenv("TANGENT_DISABLE_WORKAROUNDS");
+    if (!v || !*v) {
+        return std::vector<std::string>{};
+    }
+    return parse_workaround_list(v, "TANGENT_DISABLE_WORKAROUNDS");
+}
+
+}  // namespace tangent

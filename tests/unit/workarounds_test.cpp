@@ -1,0 +1,46 @@
+#include <tangent/workarounds.hpp>
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+// Every runtime workaround has a name, a reason, a place and the test that triggers it; names are
+// unique, and the switch accepts only known names, with an error naming the variable and the name.
+TEST(WorkaroundsTest, EveryRowIsCompleteAndTheSwitchTakesOnlyKnownNames) {
+    std::set<std::string_view> names;
+    for (const tangent::Workaround& w : tangent::known_workarounds()) {
+        EXPECT_FALSE(w.name.empty());
+        EXPECT_FALSE(w.reason.empty()) << w.name;
+        EXPECT_FALSE(w.where.empty()) << w.name;
+        EXPECT_NE(w.test.find("Test."), std::string_view::npos) << w.name;
+        EXPECT_TRUE(names.insert(w.name).second) << "duplicate " << w.name;
+    }
+    ASSERT_FALSE(names.empty());
+    const std::string first(*names.begin());
+    auto one = tangent::parse_workaround_list(" " + first + " ", "X");
+    ASSERT_TRUE(one) << one.error();
+    EXPECT_EQ(*one, std::vector<std::string>{first});
+    auto two = tangent::parse_workaround_list(first + "," + first, "X");
+    ASSERT_TRUE(two) << two.error();
+    EXPECT_EQ(two->size(), 2u);
+    const auto bad = tangent::parse_workaround_list(first + ",no-such-thing", "TANGENT_X");
+    ASSERT_FALSE(bad);
+    EXPECT_EQ(bad.error().rfind("TANGENT_X: unknown workaround 'no-such-thing' (known: ", 0), 0u)
+        << bad.error();
+    EXPECT_FALSE(tangent::parse_workaround_list(first + ",", "X"));  // empty name
+    auto env = [](const char* v) {
+        return [v](const char* name) {
+            return std::string_view(name) == "TANGENT_DISABLE_WORKAROUNDS" ? v : nullptr;
+        };
+    };
+    auto none = tangent::disabled_workarounds_from_environment(env(nullptr));
+    ASSERT_TRUE(none);
+    EXPECT_TRUE(none->empty());
+    auto from_env = tangent::disabled_workarounds_from_environment(env(first.c_str()));
+    ASSERT_TRUE(from_env) << from_env.error();
+    EXPECT_EQ(from_env->size(), 1u);
+    const auto bad_env = tangent::disabled_workarounds_from_environment(env("nope"));
+    ASSERT_FALSE(bad_env);
+    EXPECT_NE(bad_env.error().find("TANGENT_DISABLE_WORKAROUNDS: unknown workaround 'nope'"),
+              std::string::npos);
+}
