@@ -383,7 +383,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     if (opt.panel.value_or(!headless)) {
         tangent::PanelDesc pd;
         pd.glfw_window = surface->window ? surface->window->native_handle() : nullptr;
-        pd.latch_keys = !disabled(opt, "imgui-186-lost-key-press");
+        pd.latch_keys = !disabled(opt, tangent::kWorkaroundImguiLostKeyPress);
         auto p = tangent::Panel::create(pd);
         if (!p) {
             std::cerr << "tangent-demo: " << p.error() << "\n";

@@ -7,6 +7,8 @@
 #include <tangent/renderer.hpp>
 #include <tangent/scene.hpp>
 
+#include "memory.hpp"
+
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -20,13 +22,7 @@
 
 namespace {
 
-std::size_t trimmed_resident_bytes() {
-    malloc_trim(0);
-    std::ifstream statm("/proc/self/statm");
-    std::size_t pages = 0, resident = 0;
-    statm >> pages >> resident;
-    return resident * std::size_t(sysconf(_SC_PAGESIZE));
-}
+using testutil::trimmed_resident_bytes;
 
 // Memory over a run, sampled in a window after warm-up and in one at the end, compared by the
 // windows' medians. One sample per end is not enough on llvmpipe: with the heap in use flat to a

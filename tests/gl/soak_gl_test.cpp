@@ -15,35 +15,17 @@
 #include <tangent/platform.hpp>
 #include <tangent/three_spheres_draw.hpp>
 
+#include "memory.hpp"
+
 #include <gtest/gtest.h>
 
-#include <malloc.h>
-#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
 
-namespace {
-
-std::size_t resident_bytes() {
-    std::ifstream statm("/proc/self/statm");
-    std::size_t pages = 0, resident = 0;
-    statm >> pages >> resident;
-    return resident * std::size_t(sysconf(_SC_PAGESIZE));
-}
-
-// RSS after glibc has handed its free pages back (malloc_trim): memory the process holds, not the
-// allocator's cache. Workaround `glibc-heap-fragmentation`: in about 2 of 5 runs the free-but-kept
-// heap (mallinfo2().fordblks) grows ~0.2 MiB per 1,000 frames while the heap in use stays flat, so
-// untrimmed RSS drifts +1.5% over 20,000 frames; which runs do varies from run to run with the same
-// inputs (thread timing is the likely cause, not verified). Both figures are printed.
-std::size_t trimmed_resident_bytes() {
-    malloc_trim(0);
-    return resident_bytes();
-}
-
-}  // namespace
+using testutil::resident_bytes;
+using testutil::trimmed_resident_bytes;
 
 TEST(SoakGLTest, TwentyThousandFramesWithTweaksMaskChangesAndReloadsStayFlat) {
     auto ctx = tangent::HeadlessContext::create({64, 64, true});

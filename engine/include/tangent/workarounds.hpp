@@ -23,6 +23,9 @@ struct Workaround {
 
 std::span<const Workaround> known_workarounds();
 
+// The names the code that carries a workaround checks (rows of known_workarounds()).
+inline constexpr std::string_view kWorkaroundImguiLostKeyPress = "imgui-186-lost-key-press";
+
 // A comma-separated list of workaround names; an unknown or empty name is an error naming
 // `source` and the name.
 Result<std::vector<std::string>> parse_workaround_list(std::string_view value,

@@ -1,5 +1,7 @@
 #include <tangent/mask.hpp>
 
+#include "list_text.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cstdlib>
@@ -7,15 +9,7 @@
 namespace tangent {
 namespace {
 
-std::string_view trim(std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) {
-        s.remove_prefix(1);
-    }
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) {
-        s.remove_suffix(1);
-    }
-    return s;
-}
+using detail::trim;
 
 bool valid_extension_name(std::string_view s) {
     if (s.size() < 4 || s.substr(0, 3) != "GL_") {
@@ -98,13 +92,7 @@ CapabilityMask merge_masks(const CapabilityMask& base, const CapabilityMask& ove
 Result<std::vector<std::string>> parse_extension_list(std::string_view value,
                                                       std::string_view source) {
     std::vector<std::string> names;
-    std::size_t pos = 0;
-    while (pos <= value.size()) {
-        std::size_t comma = value.find(',', pos);
-        if (comma == std::string_view::npos) {
-            comma = value.size();
-        }
-        const std::string_view item = trim(value.substr(pos, comma - pos));
+    for (const std::string_view item : detail::split_list(value)) {
         if (!valid_extension_name(item)) {
             return Error{std::string(source) + ": " +
                          (item.empty() ? std::string("empty extension name")
@@ -114,7 +102,6 @@ Result<std::vector<std::string>> parse_extension_list(std::string_view value,
                          "GL_ARB_texture_env_dot3,GL_ARB_texture_cube_map)"};
         }
         names.emplace_back(item);
-        pos = comma + 1;
     }
     return names;
 }

@@ -1,5 +1,7 @@
 #include <tangent/workarounds.hpp>
 
+#include "list_text.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstdlib>
@@ -8,7 +10,7 @@ namespace tangent {
 
 std::span<const Workaround> known_workarounds() {
     static const std::array<Workaround, 1> table = {{
-        {"imgui-186-lost-key-press",
+        {kWorkaroundImguiLostKeyPress,
          "Dear ImGui 1.86 keeps keys as state (io.KeysDown), so a key pressed and released within "
          "one glfwPollEvents (a slow frame, a scripted key) never reads as pressed: the panel "
          "counts GLFW's Escape and F1 press events itself",
@@ -19,16 +21,6 @@ std::span<const Workaround> known_workarounds() {
 }
 
 namespace {
-
-std::string_view trim(std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) {
-        s.remove_prefix(1);
-    }
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) {
-        s.remove_suffix(1);
-    }
-    return s;
-}
 
 std::string known_names() {
     std::string out;
@@ -44,10 +36,7 @@ Result<std::vector<std::string>> parse_workaround_list(std::string_view value,
                                                        std::string_view source) {
     std::vector<std::string> names;
     const auto table = known_workarounds();
-    for (std::size_t start = 0;;) {
-        const std::size_t comma = value.find(',', start);
-        const std::size_t end = comma == std::string_view::npos ? value.size() : comma;
-        const std::string_view item = trim(value.substr(start, end - start));
+    for (const std::string_view item : detail::split_list(value)) {
         const bool known = std::any_of(table.begin(), table.end(),
                                        [&](const Workaround& w) { return w.name == item; });
         if (!known) {
@@ -57,10 +46,6 @@ Result<std::vector<std::string>> parse_workaround_list(std::string_view value,
                          " (known: " + known_names() + ")"};
         }
         names.emplace_back(item);
-        if (comma == std::string_view::npos) {
-            break;
-        }
-        start = comma + 1;
     }
     return names;
 }

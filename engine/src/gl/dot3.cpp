@@ -211,10 +211,10 @@ class Dot3Passes {
         }
         s.bound = target != 0;
     }
+    // set_unit leaves unit `u` active (and client-active) for what follows.
     void release(int u) {
         if (units_[std::size_t(u)].target != 0 || units_[std::size_t(u)].coords) {
             set_unit(u, 0, false);
-            ctx_.active_texture(u);
             glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
         }
     }
@@ -224,13 +224,11 @@ class Dot3Passes {
         if (have_uvs_) {
             glTexCoordPointer(2, GL_FLOAT, 0, mesh_.uvs.data());
         }
-        ctx_.active_texture(u);
         glBindTexture(GL_TEXTURE_2D, tex);
     }
     void bind_cube(int u, const float* vectors) {
         set_unit(u, GL_TEXTURE_CUBE_MAP, true);
         glTexCoordPointer(3, GL_FLOAT, 0, vectors);
-        ctx_.active_texture(u);
         ctx_.count(Feature::TextureCubeMap);
         glBindTexture(GL_TEXTURE_CUBE_MAP, shared_.cube_map);
     }

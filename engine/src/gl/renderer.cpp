@@ -398,6 +398,7 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
 
 void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
     out.assign(f.items.size(), PlannedItem{});
+    item_passes.assign(f.items.size(), {});
     for (std::size_t i = 0; i < f.items.size(); ++i) {
         const DrawItem& item = f.items[i];
         const MeshEntry* me = lookup(meshes, item.mesh);
@@ -406,17 +407,17 @@ void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
             out[i].needs.draw = false;
             continue;
         }
-        const bool diffuse = f.diffuse && mat->desc.diffuse_enabled;
-        const bool specular = f.specular && material_needs(mat->desc).specular;
-        out[i] = {me->data.get(), tier(mat->choice.tier).needs(diffuse, specular)};
+        ItemPasses& p = item_passes[i];
+        p.diffuse = f.diffuse && mat->desc.diffuse_enabled;
+        p.specular = f.specular && material_needs(mat->desc).specular;
+        out[i] = {me->data.get(), tier(mat->choice.tier).needs(p.diffuse, p.specular)};
     }
 }
 
 void Renderer::Impl::draw_item(const FrameDesc& f, std::size_t i, const PreparedItem& it,
                                glm::dvec3 eye) {
     MaterialEntry& mat = *lookup(materials, f.items[i].material);
-    const bool diffuse = f.diffuse && mat.desc.diffuse_enabled;
-    const bool specular = f.specular && material_needs(mat.desc).specular;
+    const auto [diffuse, specular] = item_passes[i];
     glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.view * it.model)));
     glFrontFace(it.frame.mirrored ? GL_CW : GL_CCW);
     if (mat.desc.double_sided) {

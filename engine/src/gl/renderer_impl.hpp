@@ -73,6 +73,12 @@ struct Renderer::Impl {
     std::array<std::unique_ptr<TierModule>, 3> tiers;  // indexed by Tier
     GpuTimer timer;
     std::vector<PlannedItem> plan_scratch;  // reused every frame
+    // The passes each item of the frame draws (global and material toggles), set by plan().
+    struct ItemPasses {
+        bool diffuse = false;
+        bool specular = false;
+    };
+    std::vector<ItemPasses> item_passes;
 
     TierModule& tier(Tier t) { return *tiers[static_cast<std::size_t>(t)]; }
     void choose(MaterialEntry& m);

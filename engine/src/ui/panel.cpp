@@ -716,7 +716,7 @@ void Panel::Impl::stats(const Renderer& r, const FrameStats& s, double frame_ms)
     const Renderer::GlObjects o = r.live_gl_objects();
     ImGui::Text("GL objects: %d textures, %d programs", o.textures, o.programs);
     for (const Workaround& w : known_workarounds()) {
-        const bool on = w.name != "imgui-186-lost-key-press" || desc.latch_keys;
+        const bool on = w.name != kWorkaroundImguiLostKeyPress || desc.latch_keys;
         ImGui::TextWrapped("workaround %.*s: %s", int(w.name.size()), w.name.data(),
                            on ? "on" : "off (disabled)");
         if (ImGui::IsItemHovered()) {
