@@ -54,6 +54,7 @@ tangent_library(tangent_gl gl
     src/gl/gouraud.cpp
     src/gl/dot3.cpp
     src/gl/perpixel.cpp
+    src/gl/vertex_stream.cpp
 )
 target_link_libraries(tangent_gl PUBLIC tangent_core PRIVATE PkgConfig::EPOXY)
 

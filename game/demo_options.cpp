@@ -27,6 +27,8 @@ const char* usage() {
            "  --disable-ext A,B       pretend the driver lacks these GL extensions\n"
            "  --max-gl-version X.Y    pretend the driver is at most GL X.Y\n"
            "  --max-texture-units N   pretend the driver has at most N texture units\n"
+           "  --profile P             compat|core: the GL context's profile (default compat; core\n"
+           "                          runs perpixel only)\n"
            "  --no-diffuse            do not draw the diffuse passes\n"
            "  --no-specular           do not draw the specular passes\n"
            "  --screenshot PATH.png   write the last frame\n"
@@ -41,7 +43,8 @@ const char* usage() {
            "In a window: left-drag orbits, the wheel zooms, a click selects a material, F1 hides\n"
            "the panel, Escape quits.\n"
            "Environment: TANGENT_DISABLE_EXTENSIONS, TANGENT_MAX_GL_VERSION,\n"
-           "TANGENT_MAX_TEXTURE_UNITS, TANGENT_TECHNIQUE (flags win over them),\n"
+           "TANGENT_MAX_TEXTURE_UNITS, TANGENT_TECHNIQUE, TANGENT_GL_PROFILE (flags win over "
+           "them),\n"
            "TANGENT_DISABLE_WORKAROUNDS (names from the report's \"workarounds\").\n"
            "Exit codes: 0 success, 2 bad flags, 1 any other error.\n";
 }
@@ -144,6 +147,12 @@ tangent::Status set_value(const std::string& flag, const std::string& s, Options
         return set_path(flag, s, o.report);
     } else if (flag == "--materials") {
         return set_path(flag, s, o.materials);
+    } else if (flag == "--profile") {
+        auto p = tangent::parse_gl_profile(s, "--profile");
+        if (!p) {
+            return tangent::Error{p.error()};
+        }
+        o.profile = *p;
     } else {
         o.select = s;  // --select
     }
@@ -151,9 +160,9 @@ tangent::Status set_value(const std::string& flag, const std::string& s, Options
 }
 
 bool takes_value(const std::string& flag) {
-    for (const char* f :
-         {"--frames", "--size", "--scene", "--technique", "--disable-ext", "--max-gl-version",
-          "--max-texture-units", "--screenshot", "--report", "--materials", "--select"}) {
+    for (const char* f : {"--frames", "--size", "--scene", "--technique", "--disable-ext",
+                          "--max-gl-version", "--max-texture-units", "--screenshot", "--report",
+                          "--materials", "--select", "--profile"}) {
         if (flag == f) {
             return true;
         }

@@ -77,14 +77,17 @@ struct Surface {
     static tangent::Result<Surface> open(const demo::Options& opt, bool headless) {
         Surface s;
         if (headless) {
-            auto c = tangent::HeadlessContext::create({opt.width, opt.height, true});
+            tangent::HeadlessDesc d{opt.width, opt.height, true};
+            d.profile = opt.profile.value_or(tangent::GlProfile::Compatibility);
+            auto c = tangent::HeadlessContext::create(d);
             if (!c) {
                 return tangent::Error{c.error()};
             }
             s.offscreen = std::move(c).value();
         } else {
-            auto w =
-                tangent::Window::create({opt.width, opt.height, "Tangent — bump mapping demo"});
+            tangent::WindowDesc d{opt.width, opt.height, "Tangent — bump mapping demo"};
+            d.profile = opt.profile.value_or(tangent::GlProfile::Compatibility);
+            auto w = tangent::Window::create(d);
             if (!w) {
                 return tangent::Error{w.error()};
             }
@@ -422,6 +425,12 @@ int main(int argc, char** argv) {
         return 2;
     }
     opt.mask = tangent::merge_masks(*env, opt.mask);
+    auto profile = tangent::gl_profile_from_environment();
+    if (!profile) {
+        std::cerr << "tangent-demo: " << profile.error() << "\n";
+        return 2;
+    }
+    opt.profile = opt.profile.value_or(*profile);
     auto workarounds = tangent::disabled_workarounds_from_environment();
     if (!workarounds) {
         std::cerr << "tangent-demo: " << workarounds.error() << "\n";

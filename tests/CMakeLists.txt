@@ -40,6 +40,7 @@ if(NOT TANGENT_SANITIZE)
         gl/soak_gl_test.cpp
         gl/panel_gl_test.cpp
         gl/lifetime_gl_test.cpp
+        gl/host_gl_test.cpp
     )
     target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main PkgConfig::EPOXY PkgConfig::OIIO
                                                    nlohmann_json::nlohmann_json tangent_warnings)

@@ -203,9 +203,16 @@ int main(int argc, char** argv) {
         return 2;
     }
     s.mask = *mask;
+    auto profile = tangent::gl_profile_from_environment();
+    if (!profile) {
+        std::cerr << "tangent-shots: " << profile.error() << "\n";
+        return 2;
+    }
     std::error_code ec;
     std::filesystem::create_directories(s.args.out_dir, ec);
-    auto ctx = tangent::HeadlessContext::create({s.args.width, s.args.height, true});
+    tangent::HeadlessDesc desc{s.args.width, s.args.height, true};
+    desc.profile = *profile;
+    auto ctx = tangent::HeadlessContext::create(desc);
     if (!ctx) {
         std::cerr << "tangent-shots: " << ctx.error() << "\n";
         return 1;
@@ -228,6 +235,9 @@ int main(int argc, char** argv) {
                                              std::optional(tangent::Tier::Gouraud)}) {
         if (cap && s.mask.technique && *s.mask.technique < *cap) {
             continue;  // above what the environment allows
+        }
+        if (cap && s.supported.core_profile && *cap < tangent::Tier::PerPixel) {
+            continue;  // a core profile has no fixed-function tiers to cap down to
         }
         if (auto run = shoot(s, cap)) {
             j["runs"].push_back(*run);

@@ -104,6 +104,14 @@ std::vector<Row> rows() {
          "GL 1.3 < 2.0",
          {"glsl"},
          3},
+        // A core-profile context (EGL, GL 3.3 core): perpixel on buffers, and the fixed-function
+        // tiers' entry points never called.
+        {"core_profile",
+         "TANGENT_GL_PROFILE=core",
+         "perpixel",
+         "best tier available",
+         {"texture_cube_map", "texture_env_combine", "texture_env_dot3", "separate_specular_color"},
+         8},
     };
 }
 

@@ -38,7 +38,8 @@ inline RunResult run(const std::string& env, const std::string& command,
 // cannot leak into a child under test.
 inline const std::string kCleanEnv =
     "-u TANGENT_DISABLE_EXTENSIONS -u TANGENT_MAX_GL_VERSION -u TANGENT_MAX_TEXTURE_UNITS "
-    "-u TANGENT_TECHNIQUE -u TANGENT_DISABLE_WORKAROUNDS -u MESA_GL_VERSION_OVERRIDE "
+    "-u TANGENT_TECHNIQUE -u TANGENT_DISABLE_WORKAROUNDS -u TANGENT_GL_PROFILE -u "
+    "MESA_GL_VERSION_OVERRIDE "
     "-u MESA_EXTENSION_OVERRIDE ";
 
 inline std::string bin(const char* name) {

@@ -149,3 +149,46 @@ TEST(TierChoiceTest, Dot3ExponentUsesSpareUnitsThenPasses) {
     EXPECT_EQ(e(1e30, 8).effective(), 64.0 * 8.0);
     EXPECT_EQ(e(5, 8).effective(), 4.0);  // 2^round(log2 5) = 4, 5 / 4 rounds to 1 pass
 }
+
+TEST(TierChoiceTest, CoreProfileRunsOnlyPerpixelAndSaysWhy) {
+    Capabilities core = caps("3.3 (Core Profile) Mesa", kAll, 16);
+    core.core_profile = true;
+    const auto best = tangent::choose_tier(core, std::nullopt, kBumpSpec);
+    EXPECT_EQ(best.tier, Tier::PerPixel);
+    EXPECT_TRUE(best.available);
+    EXPECT_EQ(tangent::tier_unavailable_reason(Tier::Dot3, core, kBumpSpec),
+              "core profile: no fixed-function pipeline");
+    EXPECT_EQ(tangent::tier_unavailable_reason(Tier::Gouraud, core, kBumpSpec),
+              "core profile: no fixed-function pipeline");
+    // Forced below perpixel, or without GLSL, nothing can draw it: unavailable, never gouraud.
+    const auto forced = tangent::choose_tier(core, Tier::Dot3, kBumpSpec);
+    EXPECT_FALSE(forced.available);
+    EXPECT_EQ(forced.reason,
+              "dot3 unavailable (core profile: no fixed-function pipeline); gouraud unavailable "
+              "(core profile: no fixed-function pipeline) -> not drawn");
+    CapabilityMask no_glsl;
+    no_glsl.disabled_extensions = {"GL_ARB_shader_objects"};
+    const auto none = tangent::choose_tier(tangent::apply_mask(core, no_glsl), {}, kBumpSpec);
+    EXPECT_FALSE(none.available);
+    EXPECT_EQ(none.reason.rfind("perpixel unavailable (no GLSL", 0), 0u) << none.reason;
+    // A mask never turns a core profile into a compatibility one.
+    EXPECT_TRUE(tangent::apply_mask(core, no_glsl).core_profile);
+}
+
+TEST(TierChoiceTest, GlProfileParsesFromFlagsAndTheEnvironment) {
+    EXPECT_EQ(*tangent::parse_gl_profile("core", "x"), tangent::GlProfile::Core);
+    EXPECT_EQ(*tangent::parse_gl_profile("compat", "x"), tangent::GlProfile::Compatibility);
+    EXPECT_EQ(*tangent::parse_gl_profile("compatibility", "x"), tangent::GlProfile::Compatibility);
+    auto bad = tangent::parse_gl_profile("Core", "--profile");
+    ASSERT_FALSE(bad);
+    EXPECT_EQ(bad.error(), "--profile: unknown GL profile 'Core' (expected compat or core)");
+    auto unset = tangent::gl_profile_from_environment([](const char*) { return nullptr; });
+    EXPECT_EQ(*unset, tangent::GlProfile::Compatibility);
+    auto core = tangent::gl_profile_from_environment([](const char* n) {
+        return std::string_view(n) == "TANGENT_GL_PROFILE" ? "core" : nullptr;
+    });
+    EXPECT_EQ(*core, tangent::GlProfile::Core);
+    auto wrong = tangent::gl_profile_from_environment([](const char*) { return "es"; });
+    ASSERT_FALSE(wrong);
+    EXPECT_NE(wrong.error().find("TANGENT_GL_PROFILE"), std::string::npos);
+}

@@ -30,6 +30,12 @@ std::optional<GlVersion> parse_glsl_version(std::string_view glsl_string);
 // Strict "X.Y" as written by a user (flags, environment): digits, one dot, digits, nothing else.
 std::optional<GlVersion> parse_version_value(std::string_view text);
 
+// Which desktop-GL profile a context has (what Tangent's own contexts ask for). Compatibility runs
+// every tier; core (3.2+, as modern game hosts create) runs perpixel only (DESIGN §2).
+enum class GlProfile : std::uint8_t { Compatibility, Core };
+// "compat"/"compatibility" or "core"; anything else is an error naming `source`.
+Result<GlProfile> parse_gl_profile(std::string_view value, std::string_view source);
+
 // A set of extension names, matched as whole tokens: GL_ARB_texture_cube_map never matches
 // GL_ARB_texture_cube_map_array.
 class ExtensionSet {
@@ -81,6 +87,10 @@ struct Capabilities {
     // Destination alpha bits of the framebuffer the probe saw (GL_ALPHA_BITS). The dot3 tier keeps
     // N.L and (N.H)^m there between passes.
     int alpha_bits = 8;
+    // A core-profile context (GL_CONTEXT_PROFILE_MASK has the core bit on GL >= 3.2, or GL 3.1
+    // without GL_ARB_compatibility): no fixed-function pipeline, no client arrays. Only perpixel
+    // runs there (on vertex buffers and a vertex array object). A mask cannot change it.
+    bool core_profile = false;
 
     // Derived by compute_features(); a feature is present when its extension is listed or it is
     // core in gl_version, and not removed by a mask. `why_missing` says why an absent feature is

@@ -43,5 +43,8 @@ Result<int> parse_max_texture_units(std::string_view value, std::string_view sou
 // the variable. `getenv` is injectable for tests.
 using EnvLookup = std::function<const char*(const char*)>;
 Result<CapabilityMask> mask_from_environment(const EnvLookup& getenv = {});
+// TANGENT_GL_PROFILE (compat or core): the profile Tangent's own contexts ask for (the demo, the
+// tools, the fallback matrix's core rows). Unset or empty: compatibility.
+Result<GlProfile> gl_profile_from_environment(const EnvLookup& getenv = {});
 
 }  // namespace tangent

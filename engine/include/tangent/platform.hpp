@@ -19,10 +19,13 @@ struct HeadlessDesc {
     int width = 256;
     int height = 256;
     bool debug = true;  // ask for a debug context so KHR_debug reports errors
+    GlProfile profile = GlProfile::Compatibility;
+    GlVersion core_version{3, 3};  // the version asked for with GlProfile::Core (>= 3.2)
 };
 
-// An offscreen desktop-GL compatibility context through EGL (Mesa's surfaceless platform, a pbuffer
-// as the default framebuffer). Current on the creating thread after create().
+// An offscreen desktop-GL context through EGL (Mesa's surfaceless platform, a pbuffer as the
+// default framebuffer), compatibility or core profile. Current on the creating thread after
+// create().
 class HeadlessContext {
   public:
     static Result<std::unique_ptr<HeadlessContext>> create(const HeadlessDesc& desc = {});
@@ -51,9 +54,11 @@ struct WindowDesc {
     std::string title = "Tangent";
     bool visible = true;
     bool vsync = false;
+    GlProfile profile = GlProfile::Compatibility;
+    GlVersion core_version{3, 3};  // with GlProfile::Core (>= 3.2)
 };
 
-// A GLFW window with a compatibility-profile context, current after create().
+// A GLFW window with a compatibility- or core-profile context, current after create().
 class Window {
   public:
     static Result<std::unique_ptr<Window>> create(const WindowDesc& desc = {});

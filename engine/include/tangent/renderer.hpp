@@ -91,10 +91,13 @@ class Renderer {
     const Capabilities& active() const;
 
     const FrameStats& render(const FrameDesc& frame);
-    // GL objects the renderer holds now (textures, shader programs), for leak checks.
+    // GL objects the renderer holds now, for leak checks.
     struct GlObjects {
         int textures = 0;
         int programs = 0;
+        int buffers = 0;        // buffer objects (core profile: the vertex stream)
+        int vertex_arrays = 0;  // vertex array objects (core profile)
+        int total() const { return textures + programs + buffers + vertex_arrays; }
     };
     GlObjects live_gl_objects() const;
     // (item, light) pairs whose light vectors are kept for reuse (CPU memory, for leak checks).

@@ -36,10 +36,17 @@ struct TierChoice {
     // e.g. "dot3 unavailable (missing GL_ARB_texture_env_dot3) -> gouraud", or
     // "perpixel: best tier available".
     std::string reason;
+    // False only on a core profile when perpixel cannot run either (its GLSL masked off, or a
+    // tier forced below it): the material's items are not drawn, and `reason` says why.
+    bool available = true;
 };
 
+// Why dot3 and gouraud are unavailable on a core-profile context.
+inline constexpr std::string_view kCoreProfileReason = "core profile: no fixed-function pipeline";
+
 // The best tier not above `forced` (all tiers when nullopt) that `active` can run for `needs`.
-// Gouraud needs only GL 1.1, so a choice always exists.
+// Gouraud needs only GL 1.1, so a choice always exists on a compatibility context; on a core
+// profile the choice may be unavailable (TierChoice::available).
 TierChoice choose_tier(const Capabilities& active, std::optional<Tier> forced,
                        const MaterialNeeds& needs);
 

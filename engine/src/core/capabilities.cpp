@@ -91,6 +91,17 @@ std::optional<GlVersion> parse_glsl_version(std::string_view s) {
     return leading_version(s);
 }
 
+Result<GlProfile> parse_gl_profile(std::string_view value, std::string_view source) {
+    if (value == "core") {
+        return GlProfile::Core;
+    }
+    if (value == "compat" || value == "compatibility") {
+        return GlProfile::Compatibility;
+    }
+    return Error{std::string(source) + ": unknown GL profile '" + std::string(value) +
+                 "' (expected compat or core)"};
+}
+
 std::optional<GlVersion> parse_version_value(std::string_view s) {
     std::size_t pos = 0;
     GlVersion v;

@@ -163,4 +163,12 @@ Result<CapabilityMask> mask_from_environment(const EnvLookup& lookup) {
     return mask;
 }
 
+Result<GlProfile> gl_profile_from_environment(const EnvLookup& lookup) {
+    const char* v = lookup ? lookup("TANGENT_GL_PROFILE") : std::getenv("TANGENT_GL_PROFILE");
+    if (!v || !*v) {
+        return GlProfile::Compatibility;
+    }
+    return parse_gl_profile(v, "TANGENT_GL_PROFILE");
+}
+
 }  // namespace tangent

@@ -31,9 +31,12 @@ Result<std::optional<Tier>> parse_technique(std::string_view value, std::string_
 
 std::string tier_unavailable_reason(Tier tier, const Capabilities& active,
                                     const MaterialNeeds& needs) {
+    if (tier != Tier::PerPixel && active.core_profile) {
+        return std::string(kCoreProfileReason);
+    }
     switch (tier) {
         case Tier::Gouraud:
-            return {};  // GL 1.1 is the floor every context has.
+            return {};  // GL 1.1 is the floor every compatibility context has.
         case Tier::Dot3: {
             // Cube map on one unit, normal map on another; the diffuse texture folds into a third
             // unit or an extra pass, so two units always suffice.
@@ -92,7 +95,8 @@ TierChoice choose_tier(const Capabilities& active, std::optional<Tier> forced,
         reason += reason.empty() ? "" : "; ";
         reason += std::string(tier_name(t)) + " unavailable (" + why + ")";
     }
-    return {Tier::Gouraud, reason};  // unreachable: gouraud is always available
+    // Only on a core profile (gouraud runs on every compatibility context): nothing can draw it.
+    return {Tier::Gouraud, reason + " -> not drawn", false};
 }
 
 std::string describe_choice(std::string_view material, const TierChoice& choice) {

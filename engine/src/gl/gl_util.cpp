@@ -51,6 +51,36 @@ const char* gl_error_name(GLenum e) {
     }
 }
 
+bool core_profile_context(GlVersion v, const ExtensionSet& extensions) {
+    if (v >= GlVersion{3, 2}) {
+        GLint profile = 0;
+        glGetIntegerv(GL_CONTEXT_PROFILE_MASK, &profile);
+        return (profile & GL_CONTEXT_CORE_PROFILE_BIT) != 0;
+    }
+    return v == GlVersion{3, 1} && !extensions.has("GL_ARB_compatibility");
+}
+
+int compat_alpha_bits() {
+    GLint alpha = 0;
+    glGetIntegerv(GL_ALPHA_BITS, &alpha);
+    return alpha;
+}
+
+// GL_ALPHA_BITS is gone from core profiles; the default framebuffer's back buffer says it there.
+int default_framebuffer_alpha_bits() {
+    GLint fbo = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    GLint alpha = 0;
+    glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, GL_BACK_LEFT,
+                                          GL_FRAMEBUFFER_ATTACHMENT_ALPHA_SIZE, &alpha);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(fbo));
+    while (glGetError() != GL_NO_ERROR) {
+        // A pbuffer without a back buffer reports GL_INVALID_ENUM here; alpha stays unknown (0).
+    }
+    return alpha;
+}
+
 }  // namespace
 
 Capabilities probe_capabilities() {
@@ -77,15 +107,18 @@ Capabilities probe_capabilities() {
     if (v >= GlVersion{2, 0} || extensions.has("GL_ARB_shading_language_100")) {
         glsl = gl_string(GL_SHADING_LANGUAGE_VERSION);
     }
+    const bool core = core_profile_context(v, extensions);
+    // Core contexts have no fixed-function units: their limit is the shaders' image units.
     GLint units = 1;
-    if (v >= GlVersion{1, 3} || extensions.has("GL_ARB_multitexture")) {
+    if (core) {
+        glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &units);
+    } else if (v >= GlVersion{1, 3} || extensions.has("GL_ARB_multitexture")) {
         glGetIntegerv(GL_MAX_TEXTURE_UNITS, &units);
     }
     Capabilities caps = capabilities_from_strings(gl_string(GL_VENDOR), gl_string(GL_RENDERER),
                                                   version, glsl, extensions, units);
-    GLint alpha = 0;
-    glGetIntegerv(GL_ALPHA_BITS, &alpha);
-    caps.alpha_bits = alpha;
+    caps.core_profile = core;
+    caps.alpha_bits = core ? default_framebuffer_alpha_bits() : compat_alpha_bits();
     return caps;
 }
 

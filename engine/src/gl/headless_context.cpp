@@ -108,13 +108,26 @@ Result<std::unique_ptr<HeadlessContext>> HeadlessContext::create(const HeadlessD
     if (s.surface == EGL_NO_SURFACE) {
         return Error{egl_error("eglCreatePbufferSurface")};
     }
-    // Compatibility profile: the dot3 and gouraud tiers are fixed-function GL.
+    // Compatibility profile by default: the dot3 and gouraud tiers are fixed-function GL.
+    const bool core = desc.profile == GlProfile::Core;
+    if (core && desc.core_version < GlVersion{3, 2}) {
+        return Error{"headless context: a core profile needs GL 3.2 or later, " +
+                     desc.core_version.str() + " asked for"};
+    }
     const EGLint ctx_attribs[] = {
-        EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT,
-        EGL_CONTEXT_OPENGL_DEBUG, desc.debug ? EGL_TRUE : EGL_FALSE, EGL_NONE};
+        EGL_CONTEXT_OPENGL_PROFILE_MASK,
+        core ? EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT : EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT,
+        EGL_CONTEXT_MAJOR_VERSION,
+        core ? desc.core_version.major : 1,
+        EGL_CONTEXT_MINOR_VERSION,
+        core ? desc.core_version.minor : 0,
+        EGL_CONTEXT_OPENGL_DEBUG,
+        desc.debug ? EGL_TRUE : EGL_FALSE,
+        EGL_NONE};
     s.context = eglCreateContext(s.display, config, EGL_NO_CONTEXT, ctx_attribs);
     if (s.context == EGL_NO_CONTEXT) {
-        return Error{egl_error("eglCreateContext (desktop GL, compatibility profile)")};
+        return Error{egl_error(core ? "eglCreateContext (desktop GL, core profile)"
+                                    : "eglCreateContext (desktop GL, compatibility profile)")};
     }
     if (!eglMakeCurrent(s.display, s.surface, s.surface, s.context)) {
         return Error{egl_error("eglMakeCurrent")};

@@ -3,6 +3,7 @@
 // on first use; a variant that fails to build is reported as the draw's failure, and the renderer
 // re-picks that material after the frame (never inside the draw loop).
 #include "tier_module.hpp"
+#include "vertex_stream.hpp"
 
 #include <tangent/lighting.hpp>
 #include <tangent/transform.hpp>
@@ -30,17 +31,52 @@ varying float v_w;
 varying vec2 v_uv;
 )";
 
+// POSITION, NORMAL, UV0, MVP and FRAG_COLOR come from the profile's prologue (kCompatVertex ...):
+// fixed-function built-ins on a compatibility context, attributes and uniforms on a core profile.
 const char* kVertexShader = R"(
 attribute vec4 a_tangent;
 void main() {
-    v_pos = gl_Vertex.xyz;
-    v_n = gl_Normal;
+    v_pos = POSITION.xyz;
+    v_n = NORMAL;
     v_t = a_tangent.xyz;
     v_w = a_tangent.w < 0.0 ? -1.0 : 1.0;
-    v_uv = gl_MultiTexCoord0.xy;
-    gl_Position = gl_ModelViewProjectionMatrix * gl_Vertex;
+    v_uv = UV0;
+    gl_Position = MVP * POSITION;
 }
 )";
+
+const char* kCompatVertex = R"(
+#define POSITION gl_Vertex
+#define NORMAL gl_Normal
+#define UV0 gl_MultiTexCoord0.xy
+#define MVP gl_ModelViewProjectionMatrix
+)";
+const char* kCompatFragment = R"(
+#define FRAG_COLOR gl_FragColor
+)";
+// GLSL 1.50 (GL 3.2 core): `in`/`out` for attribute/varying, texture() for texture2D.
+const char* kCoreVertex = R"(
+#define attribute in
+#define varying out
+in vec4 a_position;
+in vec3 a_normal;
+in vec2 a_uv;
+uniform mat4 u_mvp;
+#define POSITION a_position
+#define NORMAL a_normal
+#define UV0 a_uv
+#define MVP u_mvp
+)";
+const char* kCoreFragment = R"(
+#define varying in
+#define texture2D texture
+out vec4 frag_color;
+#define FRAG_COLOR frag_color
+)";
+
+// Attribute locations (bound before linking). 6 for the tangent keeps clear of the slots some
+// compatibility drivers alias to gl_Normal and gl_Color.
+constexpr GLuint kPositionAttribute = 0, kNormalAttribute = 2, kUvAttribute = 3;
 
 // Eq. 3 per pixel with the conventions of tangent/lighting.hpp, in the object's baked space.
 const char* kFragmentShader = R"(
@@ -115,7 +151,7 @@ void main() {
         }
 #endif
     }
-    gl_FragColor = vec4(col, 1.0);
+    FRAG_COLOR = vec4(col, 1.0);
 }
 )";
 
@@ -203,8 +239,8 @@ GlslApi glsl_api(bool core) {
             glVertexAttribPointerARB};
 }
 
-std::string variant_defines(unsigned key) {
-    std::string defines = "#version 110\n";
+std::string variant_defines(unsigned key, bool core) {
+    std::string defines = core ? "#version 150\n" : "#version 110\n";
     const std::pair<unsigned, const char*> bits[] = {{kDiffuse, "DIFFUSE"},
                                                      {kSpecular, "SPECULAR"},
                                                      {kDiffuseTex, "DIFFUSE_TEX"},
@@ -220,7 +256,8 @@ std::string variant_defines(unsigned key) {
 
 class PerPixelTier final : public TierModule {
   public:
-    explicit PerPixelTier(bool core) : gl_(glsl_api(core)) {}
+    // `gl2`: GL >= 2.0 (core entry point names); `core_profile`: GLSL 1.50 on buffers.
+    PerPixelTier(bool gl2, bool core_profile) : gl_(glsl_api(gl2)), core_profile_(core_profile) {}
 
     TierDrawn draw(TierContext& ctx, const TierItem& t) override {
         const Mesh& mesh = *t.item.mesh;
@@ -248,6 +285,8 @@ class PerPixelTier final : public TierModule {
     Renderer::GlObjects held() const override {
         Renderer::GlObjects o;
         o.programs = int(programs_.size());
+        o.buffers = stream_.buffers();
+        o.vertex_arrays = stream_.vertex_arrays();
         return o;
     }
 
@@ -257,6 +296,7 @@ class PerPixelTier final : public TierModule {
             gl_.delete_program(prog);
         }
         programs_.clear();
+        stream_.release();
     }
 
     bool uses_normal_map() const override { return true; }
@@ -270,7 +310,7 @@ class PerPixelTier final : public TierModule {
             error = "previously failed";
             return 0;
         }
-        const GLuint prog = build(ctx, variant_defines(key), error);
+        const GLuint prog = build(ctx, variant_defines(key, core_profile_), error);
         if (!prog) {
             failed_.insert(key);
             return 0;
@@ -283,9 +323,12 @@ class PerPixelTier final : public TierModule {
                    std::string& error) {
         ctx.count(Feature::Glsl);
         const GLuint sh = gl_.create_shader(type);
-        const char* parts[3] = {defines.c_str(), kVaryings, body};
+        const bool vertex = type == GL_VERTEX_SHADER;
+        const char* prologue = core_profile_ ? (vertex ? kCoreVertex : kCoreFragment)
+                                             : (vertex ? kCompatVertex : kCompatFragment);
+        const char* parts[4] = {defines.c_str(), prologue, kVaryings, body};
         GLint ok = 0;
-        gl_.shader_source(sh, 3, parts, nullptr);
+        gl_.shader_source(sh, 4, parts, nullptr);
         gl_.compile_shader(sh);
         gl_.shader_iv(sh, GL_COMPILE_STATUS, &ok);
         if (!ok) {
@@ -311,6 +354,11 @@ class PerPixelTier final : public TierModule {
             gl_.attach(prog, vs);
             gl_.attach(prog, fs);
             gl_.bind_attrib(prog, kTangentAttribute, "a_tangent");
+            if (core_profile_) {
+                gl_.bind_attrib(prog, kPositionAttribute, "a_position");
+                gl_.bind_attrib(prog, kNormalAttribute, "a_normal");
+                gl_.bind_attrib(prog, kUvAttribute, "a_uv");
+            }
             gl_.link(prog);
             gl_.program_iv(prog, GL_LINK_STATUS, &ok);
             if (!ok) {
@@ -361,6 +409,10 @@ class PerPixelTier final : public TierModule {
         gl_.uniform3fv(loc("u_specular"), 1, glm::value_ptr(t.desc.specular));
         gl_.uniform1f(loc("u_shininess"), float(sanitize_shininess(t.desc.shininess)));
         gl_.uniform1f(loc("u_normal_scale"), t.desc.normal_scale);
+        if (core_profile_) {
+            const glm::mat4 mvp(t.frame.camera.projection * t.frame.camera.view * t.item.model);
+            glUniformMatrix4fv(loc("u_mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
+        }
     }
 
     void bind_textures(TierContext& ctx, const TierItem& t, GLuint prog, bool tex, bool nmap) {
@@ -390,6 +442,10 @@ class PerPixelTier final : public TierModule {
     }
 
     void draw_arrays(TierContext& ctx, const Mesh& mesh, bool have_uvs) {
+        if (core_profile_) {
+            draw_buffers(ctx, mesh, have_uvs);
+            return;
+        }
         glEnableClientState(GL_NORMAL_ARRAY);
         glNormalPointer(GL_FLOAT, 0, mesh.normals.data());
         if (have_uvs) {
@@ -408,7 +464,24 @@ class PerPixelTier final : public TierModule {
         glDisableClientState(GL_NORMAL_ARRAY);
     }
 
+    // Core profile: the same attributes from buffer objects (no client arrays, no built-ins).
+    void draw_buffers(TierContext& ctx, const Mesh& mesh, bool have_uvs) {
+        auto floats = [](const auto& v) {
+            return std::span<const float>(reinterpret_cast<const float*>(v.data()),
+                                          v.size() * sizeof(v[0]) / sizeof(float));
+        };
+        const VertexStream::Attribute attributes[] = {
+            {kPositionAttribute, 3, floats(mesh.positions)},
+            {kNormalAttribute, 3, floats(mesh.normals)},
+            {kUvAttribute, 2, have_uvs ? floats(mesh.uvs) : std::span<const float>()},
+            {kTangentAttribute, 4, floats(mesh.tangents)}};
+        ctx.count(Feature::Glsl);
+        stream_.draw_triangles(attributes, mesh.indices);
+    }
+
     GlslApi gl_;
+    bool core_profile_ = false;
+    VertexStream stream_;
     std::map<unsigned, GLuint> programs_;  // by variant key
     std::set<unsigned> failed_;
 };
@@ -416,7 +489,8 @@ class PerPixelTier final : public TierModule {
 }  // namespace
 
 std::unique_ptr<TierModule> make_perpixel_tier(const Capabilities& active) {
-    return std::make_unique<PerPixelTier>(active.gl_version >= GlVersion{2, 0});
+    return std::make_unique<PerPixelTier>(active.gl_version >= GlVersion{2, 0},
+                                          active.core_profile);
 }
 
 }  // namespace tangent

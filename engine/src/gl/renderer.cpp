@@ -344,8 +344,11 @@ Renderer::GlObjects Renderer::live_gl_objects() const {
         o.textures += (m.gl.diffuse_tex ? 1 : 0) + (m.gl.normal_tex ? 1 : 0);
     }
     for (const auto& t : impl_->tiers) {
-        o.textures += t->held().textures;
-        o.programs += t->held().programs;
+        const GlObjects h = t->held();
+        o.textures += h.textures;
+        o.programs += h.programs;
+        o.buffers += h.buffers;
+        o.vertex_arrays += h.vertex_arrays;
     }
     return o;
 }
@@ -391,9 +394,11 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     ctx.state.reset();  // colour and depth writes on, so the clear reaches both
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glEnable(GL_DEPTH_TEST);
-    glMatrixMode(GL_PROJECTION);
-    glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.projection)));
-    glMatrixMode(GL_MODELVIEW);
+    if (!active.core_profile) {
+        glMatrixMode(GL_PROJECTION);
+        glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.projection)));
+        glMatrixMode(GL_MODELVIEW);
+    }
 }
 
 void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
@@ -407,6 +412,11 @@ void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
             out[i].needs.draw = false;
             continue;
         }
+        if (!mat->choice.available) {
+            out[i] = {me->data.get(),
+                      ItemNeeds{false, false, false}};  // the choice's log line says why
+            continue;
+        }
         ItemPasses& p = item_passes[i];
         p.diffuse = f.diffuse && mat->desc.diffuse_enabled;
         p.specular = f.specular && material_needs(mat->desc).specular;
@@ -418,7 +428,12 @@ void Renderer::Impl::draw_item(const FrameDesc& f, std::size_t i, const Prepared
                                glm::dvec3 eye) {
     MaterialEntry& mat = *lookup(materials, f.items[i].material);
     const auto [diffuse, specular] = item_passes[i];
-    glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.view * it.model)));
+    const bool fixed_function = !active.core_profile;
+    if (fixed_function) {
+        glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.view * it.model)));
+        glEnableClientState(GL_VERTEX_ARRAY);
+        glVertexPointer(3, GL_FLOAT, 0, it.mesh->positions.data());
+    }
     glFrontFace(it.frame.mirrored ? GL_CW : GL_CCW);
     if (mat.desc.double_sided) {
         glDisable(GL_CULL_FACE);
@@ -426,13 +441,13 @@ void Renderer::Impl::draw_item(const FrameDesc& f, std::size_t i, const Prepared
         glEnable(GL_CULL_FACE);
         glCullFace(GL_BACK);
     }
-    glEnableClientState(GL_VERTEX_ARRAY);
-    glVertexPointer(3, GL_FLOAT, 0, it.mesh->positions.data());
     const Tier t = mat.choice.tier;
     const TierDrawn drawn =
         tier(t).draw(ctx, TierItem{it, mat.desc, mat.gl, f, eye, diffuse, specular});
     ctx.state.reset();
-    glDisableClientState(GL_VERTEX_ARRAY);
+    if (fixed_function) {
+        glDisableClientState(GL_VERTEX_ARRAY);
+    }
     if (!drawn.failure.empty()) {
         // Re-picked after the frame, below the tier that failed (never inside the draw loop).
         ctx.note("material '" + mat.desc.name + "': " + drawn.failure);

@@ -43,7 +43,19 @@ Result<std::unique_ptr<Window>> Window::create(const WindowDesc& desc) {
     }
     glfwDefaultWindowHints();
     glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_API);
-    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_ANY_PROFILE);  // legacy/compatibility context
+    if (desc.profile == GlProfile::Core) {
+        if (desc.core_version < GlVersion{3, 2}) {
+            glfwTerminate();
+            return Error{"window: a core profile needs GL 3.2 or later, " +
+                         desc.core_version.str() + " asked for"};
+        }
+        glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+        glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, desc.core_version.major);
+        glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, desc.core_version.minor);
+        glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    } else {
+        glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_ANY_PROFILE);  // legacy/compatibility
+    }
     glfwWindowHint(GLFW_VISIBLE, desc.visible ? GLFW_TRUE : GLFW_FALSE);
     glfwWindowHint(GLFW_DEPTH_BITS, 24);
     glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, GLFW_TRUE);

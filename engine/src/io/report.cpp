@@ -15,6 +15,7 @@ nlohmann::json capabilities_value(const Capabilities& caps, bool with_extensions
     j["glsl_version"] = caps.has(Feature::Glsl) ? caps.glsl_version.str() : "";
     j["max_texture_units"] = caps.max_texture_units;
     j["alpha_bits"] = caps.alpha_bits;
+    j["profile"] = caps.core_profile ? "core" : "compatibility";
     nlohmann::json features = nlohmann::json::object();
     nlohmann::json missing = nlohmann::json::object();
     for (std::size_t i = 0; i < kFeatureCount; ++i) {
