@@ -55,6 +55,7 @@ tangent_library(tangent_gl gl
     src/gl/dot3.cpp
     src/gl/perpixel.cpp
     src/gl/vertex_stream.cpp
+    src/gl/host_state.cpp
 )
 target_link_libraries(tangent_gl PUBLIC tangent_core PRIVATE PkgConfig::EPOXY)
 

@@ -5,7 +5,10 @@
 #include <tangent/platform.hpp>
 #include <tangent/three_spheres_draw.hpp>
 
+#include <epoxy/gl.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include <memory>
 
@@ -123,4 +126,254 @@ TEST(CoreProfileGLTest, CoreAndCompatibilityPerpixelImagesAgree) {
     // Same shader body, same maths: only the matrix product's rounding differs (the host's
     // MVP in double on the CPU against gl_ModelViewProjectionMatrix).
     EXPECT_LT(tangent::compare_images(images[0], images[1], 0.1).rmse, 0.005);
+}
+
+namespace {
+
+// A host's GL objects and state, set before render() and read back after it.
+struct HostGl {
+    GLuint vbo = 0, vao = 0, program = 0;
+    GLuint textures[3] = {};
+    bool core = false;
+
+    explicit HostGl(bool core_profile) : core(core_profile) {
+        glGenBuffers(1, &vbo);
+        glBindBuffer(GL_ARRAY_BUFFER, vbo);
+        const float junk[64] = {};
+        glBufferData(GL_ARRAY_BUFFER, sizeof junk, junk, GL_STATIC_DRAW);
+        glGenVertexArrays(1, &vao);
+        glGenTextures(3, textures);
+        program = make_program();
+    }
+    ~HostGl() {
+        glDeleteBuffers(1, &vbo);
+        glDeleteVertexArrays(1, &vao);
+        glDeleteTextures(3, textures);
+        glDeleteProgram(program);
+    }
+    GLuint make_program() const {
+        const char* vs = core ? "#version 150\nin vec4 p; void main() { gl_Position = p; }\n"
+                              : "#version 110\nvoid main() { gl_Position = gl_Vertex; }\n";
+        const char* fs = core ? "#version 150\nout vec4 c; void main() { c = vec4(1.0); }\n"
+                              : "#version 110\nvoid main() { gl_FragColor = vec4(1.0); }\n";
+        const GLuint p = glCreateProgram();
+        for (auto [type, src] : {std::pair{GL_VERTEX_SHADER, vs}, {GL_FRAGMENT_SHADER, fs}}) {
+            const GLuint sh = glCreateShader(type);
+            glShaderSource(sh, 1, &src, nullptr);
+            glCompileShader(sh);
+            glAttachShader(p, sh);
+            glDeleteShader(sh);
+        }
+        glLinkProgram(p);
+        return p;
+    }
+    // Everything a host might have set; render() must put each of these back.
+    void set() const {
+        glBindVertexArray(vao);
+        glBindBuffer(GL_ARRAY_BUFFER, vbo);
+        glUseProgram(program);
+        for (int u = 0; u < 3; ++u) {
+            glActiveTexture(GLenum(GL_TEXTURE0 + u));
+            glBindTexture(GL_TEXTURE_2D, textures[u]);
+        }
+        glActiveTexture(GL_TEXTURE2);
+        glEnable(GL_BLEND);
+        glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE, GL_ZERO, GL_ONE_MINUS_SRC_ALPHA);
+        glDepthFunc(GL_LEQUAL);
+        glDepthMask(GL_FALSE);
+        glDisable(GL_DEPTH_TEST);
+        glEnable(GL_CULL_FACE);
+        glCullFace(GL_FRONT);
+        glFrontFace(GL_CW);
+        glColorMask(GL_TRUE, GL_FALSE, GL_TRUE, GL_FALSE);
+        glViewport(7, 9, 100, 50);
+        glEnable(GL_SCISSOR_TEST);
+        glScissor(3, 4, 200, 100);
+        glClearColor(0.25f, 0.5f, 0.75f, 0.5f);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 2);
+        if (!core) {
+            glEnable(GL_LIGHTING);
+            glEnable(GL_TEXTURE_2D);  // on unit 2
+            glMatrixMode(GL_PROJECTION);
+            glLoadIdentity();
+            glScalef(2.0f, 3.0f, 4.0f);
+            glMatrixMode(GL_TEXTURE);
+        }
+    }
+    static GLint get(GLenum name) {
+        GLint v = 0;
+        glGetIntegerv(name, &v);
+        return v;
+    }
+    // What differs from set(), one line each.
+    std::vector<std::string> differences() const {
+        std::vector<std::string> out;
+        auto expect = [&](const char* what, long long got, long long want) {
+            if (got != want) {
+                out.push_back(std::string(what) + ": " + std::to_string(got) +
+                              " != " + std::to_string(want));
+            }
+        };
+        expect("vertex array", get(GL_VERTEX_ARRAY_BINDING), vao);
+        expect("array buffer", get(GL_ARRAY_BUFFER_BINDING), vbo);
+        expect("program", get(GL_CURRENT_PROGRAM), program);
+        expect("active texture", get(GL_ACTIVE_TEXTURE), GL_TEXTURE2);
+        for (int u = 0; u < 3; ++u) {
+            glActiveTexture(GLenum(GL_TEXTURE0 + u));
+            expect("texture binding", get(GL_TEXTURE_BINDING_2D), textures[u]);
+        }
+        glActiveTexture(GL_TEXTURE2);
+        expect("blend", glIsEnabled(GL_BLEND), GL_TRUE);
+        expect("blend src rgb", get(GL_BLEND_SRC_RGB), GL_SRC_ALPHA);
+        expect("blend dst rgb", get(GL_BLEND_DST_RGB), GL_ONE);
+        expect("blend src alpha", get(GL_BLEND_SRC_ALPHA), GL_ZERO);
+        expect("blend dst alpha", get(GL_BLEND_DST_ALPHA), GL_ONE_MINUS_SRC_ALPHA);
+        expect("depth func", get(GL_DEPTH_FUNC), GL_LEQUAL);
+        expect("depth mask", get(GL_DEPTH_WRITEMASK), GL_FALSE);
+        expect("depth test", glIsEnabled(GL_DEPTH_TEST), GL_FALSE);
+        expect("cull face", glIsEnabled(GL_CULL_FACE), GL_TRUE);
+        expect("cull face mode", get(GL_CULL_FACE_MODE), GL_FRONT);
+        expect("front face", get(GL_FRONT_FACE), GL_CW);
+        GLboolean mask[4] = {};
+        glGetBooleanv(GL_COLOR_WRITEMASK, mask);
+        expect("colour mask", mask[0] * 8 + mask[1] * 4 + mask[2] * 2 + mask[3], 8 + 2);
+        GLint rect[4] = {};
+        glGetIntegerv(GL_VIEWPORT, rect);
+        expect("viewport", rect[0] * 1000 + rect[1] + rect[2] * 100000 + rect[3] * 10000000ll,
+               7 * 1000 + 9 + 100 * 100000 + 50 * 10000000ll);
+        glGetIntegerv(GL_SCISSOR_BOX, rect);
+        expect("scissor box", rect[0] + rect[1] * 10 + rect[2] * 100 + rect[3] * 100000,
+               3 + 40 + 20000 + 10000000);
+        expect("scissor test", glIsEnabled(GL_SCISSOR_TEST), GL_TRUE);
+        GLfloat clear[4] = {};
+        glGetFloatv(GL_COLOR_CLEAR_VALUE, clear);
+        expect("clear colour x4", std::lround(clear[0] * 4 + clear[1] * 40 + clear[3] * 400),
+               1 + 20 + 200);
+        expect("unpack alignment", get(GL_UNPACK_ALIGNMENT), 2);
+        if (!core) {
+            expect("lighting", glIsEnabled(GL_LIGHTING), GL_TRUE);
+            expect("texture 2d on unit 2", glIsEnabled(GL_TEXTURE_2D), GL_TRUE);
+            expect("matrix mode", get(GL_MATRIX_MODE), GL_TEXTURE);
+            GLfloat m[16] = {};
+            glGetFloatv(GL_PROJECTION_MATRIX, m);
+            expect("projection scale x10", std::lround(m[0] * 10 + m[5] * 100 + m[10] * 1000),
+                   20 + 300 + 4000);
+        }
+        return out;
+    }
+};
+
+tangent::FrameDesc full_frame(tangent::FrameDesc f) {
+    f.viewport = tangent::Viewport{0, 0, kW, kH};
+    return f;
+}
+
+std::vector<std::uint8_t> raw_pixels() {
+    std::vector<std::uint8_t> px(std::size_t(kW) * kH * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, kW, kH, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+    return px;
+}
+
+}  // namespace
+
+TEST(HostStateGLTest, RenderPutsBackTheHostsStateInEveryTierAndProfile) {
+    const tangent::ThreeSphereScene scene = tangent::make_three_sphere_scene();
+    for (const auto profile : {tangent::GlProfile::Compatibility, tangent::GlProfile::Core}) {
+        Gl gl(profile);
+        ASSERT_TRUE(gl.ctx);
+        HostGl host(gl.caps.core_profile);
+        for (const Tier t : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
+            if (gl.caps.core_profile && t != Tier::PerPixel) {
+                continue;
+            }
+            tangent::CapabilityMask m;
+            m.technique = t;
+            auto r = gl.renderer(m);
+            const auto draw = tangent::add_three_spheres(*r, scene);
+            host.set();
+            // The host's VBO is bound: client arrays must still be read from memory, and the
+            // host's viewport must not limit a frame that names its own.
+            r->render(full_frame(tangent::three_sphere_frame(scene, draw, kW, kH)));
+            const std::string what =
+                std::string(tangent::tier_name(t)) + (gl.caps.core_profile ? " core" : " compat");
+            for (const std::string& d : host.differences()) {
+                ADD_FAILURE() << what << ": " << d;
+            }
+            const std::vector<std::string> errors = tangent::drain_gl_errors();
+            EXPECT_TRUE(errors.empty()) << what << ": " << errors.front();
+            glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+            const std::vector<std::uint8_t> px = raw_pixels();
+            // The centre of the middle sphere is lit.
+            const std::size_t c = (std::size_t(kH / 2) * kW + kW / 2) * 4;
+            EXPECT_GT(px[c] + px[c + 1] + px[c + 2], 60) << what;
+        }
+    }
+}
+
+TEST(HostStateGLTest, BackBufferAlphaIsOneAfterEveryTier) {
+    const tangent::ThreeSphereScene scene = tangent::make_three_sphere_scene();
+    Gl gl(tangent::GlProfile::Compatibility);
+    ASSERT_TRUE(gl.ctx);
+    for (const Tier t : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
+        for (const int units : {2, 8}) {
+            tangent::CapabilityMask m;
+            m.technique = t;
+            m.max_texture_units = units;
+            auto r = gl.renderer(m);
+            const auto draw = tangent::add_three_spheres(*r, scene);
+            r->render(tangent::three_sphere_frame(scene, draw, kW, kH));
+            const std::vector<std::uint8_t> px = raw_pixels();
+            int not_opaque = 0;
+            for (std::size_t i = 3; i < px.size(); i += 4) {
+                not_opaque += px[i] != 255 ? 1 : 0;
+            }
+            EXPECT_EQ(not_opaque, 0) << tangent::tier_name(t) << " on " << units << " units";
+        }
+    }
+}
+
+TEST(HostStateGLTest, ViewportAndClearModesLeaveTheHostsPixelsOutsideAlone) {
+    const tangent::ThreeSphereScene scene = tangent::make_three_sphere_scene();
+    Gl gl(tangent::GlProfile::Compatibility);
+    ASSERT_TRUE(gl.ctx);
+    for (const Tier t : {Tier::PerPixel, Tier::Dot3}) {
+        tangent::CapabilityMask m;
+        m.technique = t;
+        auto r = gl.renderer(m);
+        const auto draw = tangent::add_three_spheres(*r, scene);
+        for (const auto clear : {tangent::FrameClear::ColorAndDepth, tangent::FrameClear::Depth,
+                                 tangent::FrameClear::None}) {
+            // The host's own picture: pure green everywhere.
+            glClearColor(0.0f, 1.0f, 0.0f, 1.0f);
+            glClearDepth(1.0);
+            glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+            tangent::FrameDesc f = tangent::three_sphere_frame(scene, draw, kW / 2, kH);
+            f.width = kW;  // the framebuffer; the view is its right half
+            f.viewport = tangent::Viewport{kW / 2, 0, kW / 2, kH};
+            f.clear = clear;
+            r->render(f);
+            EXPECT_TRUE(tangent::drain_gl_errors().empty());
+            const std::vector<std::uint8_t> px = raw_pixels();
+            auto at = [&](int x, int y) { return &px[(std::size_t(y) * kW + x) * 4]; };
+            const std::string what =
+                std::string(tangent::tier_name(t)) + " clear " + std::to_string(int(clear));
+            // Left half: the host's, whatever the clear mode.
+            const std::uint8_t* left = at(kW / 4, kH / 2);
+            EXPECT_EQ(left[0] + left[2], 0) << what;
+            EXPECT_EQ(left[1], 255) << what;
+            // Right half, a corner no sphere covers: cleared to Tangent's colour, or the host's.
+            const std::uint8_t* corner = at(kW - 3, 2);
+            if (clear == tangent::FrameClear::ColorAndDepth) {
+                EXPECT_LT(corner[1], 100) << what;
+            } else {
+                EXPECT_EQ(corner[1], 255) << what;
+            }
+            // The middle sphere is drawn in the right half's centre, and alpha is 1 everywhere.
+            const std::uint8_t* centre = at(kW / 2 + kW / 4, kH / 2);
+            EXPECT_GT(centre[0], 40) << what;
+            EXPECT_EQ(centre[3], 255) << what;
+            EXPECT_EQ(left[3], 255) << what;
+        }
+    }
 }

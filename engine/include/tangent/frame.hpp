@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -48,8 +49,20 @@ struct DrawItem {
     std::span<const std::uint32_t> lights;
 };
 
-struct FrameDesc {
+// What render() clears before drawing: colour and depth (it owns the frame), depth only (draw over
+// the host's picture, in front of nothing of it), or nothing (draw into the host's depth too).
+enum class FrameClear : std::uint8_t { ColorAndDepth, Depth, None };
+
+// A rectangle of the framebuffer in GL's pixels (origin bottom-left).
+struct Viewport {
+    int x = 0;
+    int y = 0;
     int width = 0;
+    int height = 0;
+};
+
+struct FrameDesc {
+    int width = 0;  // the framebuffer's size
     int height = 0;
     CameraDesc camera;
     std::span<const LightDesc> lights;
@@ -57,6 +70,9 @@ struct FrameDesc {
     bool diffuse = true;  // global pass toggles
     bool specular = true;
     glm::vec3 clear_color{0.08f, 0.08f, 0.1f};
+    FrameClear clear = FrameClear::ColorAndDepth;
+    // Where to draw (and clear: the clear is scissored to it); nullopt: the whole framebuffer.
+    std::optional<Viewport> viewport;
 };
 
 // What the renderer did for one frame (Renderer::render returns it).

@@ -34,6 +34,9 @@ struct RendererDesc {
     int cube_map_size = 128;      // normalization cube map face size (dot3)
     int max_specular_passes = 8;  // dot3: alpha passes allowed for the exponent
     bool gpu_timing = true;  // FrameStats::gpu_ms through timer queries where the driver has them
+    // Put the host's GL state back after render() (the contract below). False: the state is left
+    // as the last pass had it (a host that sets everything itself each frame saves ~100 glGet).
+    bool restore_host_state = true;
 };
 
 // How the dot3 tier approximates m on this driver: (N.H)^(2^squarings * passes).
@@ -90,6 +93,28 @@ class Renderer {
     const Capabilities& supported() const;
     const Capabilities& active() const;
 
+    // Draws one frame into the host's current draw framebuffer.
+    //
+    // The GL state contract (DESIGN §13). render() *sets*, for its own drawing: the viewport (the
+    // frame's, or the whole framebuffer), a scissored clear (FrameDesc::clear), vertex array 0
+    // and buffer bindings 0 for client arrays (compatibility) or its own vertex array object and
+    // buffers (core), its programs, texture units from 0 up, blend, depth, colour mask, culling
+    // and, in compatibility profiles, both matrices and the fixed-function state of its tier.
+    // It *restores* on return (RendererDesc::restore_host_state, on by default): the vertex array,
+    // array and element buffer bindings, the generic attribute and client arrays that were
+    // enabled, the program, the active (and client active) texture unit, the 2D and cube map
+    // binding and enables of every unit it may use, the enables of blend, depth test, cull face,
+    // scissor test, stencil test, polygon offset fill, alpha to coverage and (compatibility)
+    // lighting, lights 0-7, normalize, rescale normal, alpha test, fog and colour material; the
+    // blend functions, depth function and mask, colour mask, cull face mode, front face,
+    // viewport, scissor box, clear colour, GL_UNPACK_ALIGNMENT and (compatibility) the matrix
+    // mode, projection and modelview matrices, the current colour and the shade model.
+    // It *leaves* (documented exceptions): the back buffer's alpha at 1 over the viewport (dot3
+    // keeps N.L there between passes and clears it to 1 when done); the depth buffer as drawn;
+    // the array pointers of vertex array 0 (a host using client arrays specifies them per draw);
+    // texture environments of the units it used at GL_MODULATE; fixed-function light, material
+    // and light-model parameters as gouraud set them; texture parameters of its own textures.
+    // It never changes the bound framebuffer, the debug callback or any GLFW or ImGui state.
     const FrameStats& render(const FrameDesc& frame);
     // GL objects the renderer holds now, for leak checks.
     struct GlObjects {

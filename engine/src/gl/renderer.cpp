@@ -388,17 +388,50 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
         last_items.emplace_back(item.mesh, item.material);
     }
     timer.begin();
-    glViewport(0, 0, f.width, f.height);
-    glClearColor(f.clear_color.x, f.clear_color.y, f.clear_color.z, 1.0f);
+    if (desc.restore_host_state) {
+        const int units = active.core_profile ? 2 : std::min(supported.max_texture_units, 16);
+        host.save(supported, units);
+        host.neutral();
+    }
+    ctx.alpha_scratch = false;
+    const Viewport v = f.viewport.value_or(Viewport{0, 0, f.width, f.height});
+    glViewport(v.x, v.y, v.width, v.height);
     ctx.state.invalidate();
     ctx.state.reset();  // colour and depth writes on, so the clear reaches both
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    if (f.clear != FrameClear::None) {
+        glScissor(v.x, v.y, v.width, v.height);
+        glEnable(GL_SCISSOR_TEST);
+        glClearColor(f.clear_color.x, f.clear_color.y, f.clear_color.z, 1.0f);
+        glClear(f.clear == FrameClear::ColorAndDepth ? GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT
+                                                     : GL_DEPTH_BUFFER_BIT);
+        glDisable(GL_SCISSOR_TEST);
+    }
     glEnable(GL_DEPTH_TEST);
     if (!active.core_profile) {
         glMatrixMode(GL_PROJECTION);
         glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.projection)));
         glMatrixMode(GL_MODELVIEW);
     }
+}
+
+void Renderer::Impl::end_frame(const FrameDesc& f) {
+    if (ctx.alpha_scratch) {
+        // Destination alpha held N.L and (N.H)^m between dot3's passes: opaque again, over the
+        // viewport, so a host that composites or captures with alpha sees 1.
+        const Viewport v = f.viewport.value_or(Viewport{0, 0, f.width, f.height});
+        glScissor(v.x, v.y, v.width, v.height);
+        glEnable(GL_SCISSOR_TEST);
+        ctx.state.color_mask(false, true);
+        glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+        ctx.state.reset();
+        glDisable(GL_SCISSOR_TEST);
+    }
+    glFrontFace(GL_CCW);
+    if (desc.restore_host_state) {
+        host.restore();
+    }
+    ctx.state.invalidate();  // the host owns the state between frames
 }
 
 void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
@@ -492,7 +525,7 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
             s.choose(m);
         }
     }
-    glFrontFace(GL_CCW);
+    s.end_frame(f);
     s.timer.end();
     s.stats.gpu_ms = s.timer.last_ms();
     s.stats.cpu_ms =

@@ -1,6 +1,7 @@
 #pragma once
 // Internals of tangent::Renderer (engine/src/gl only): the handle tables, the tier modules, the
 // frame preparer, GPU timing.
+#include "host_state.hpp"
 #include "tier_module.hpp"
 
 #include <tangent/frame_prep.hpp>
@@ -72,6 +73,7 @@ struct Renderer::Impl {
     TierContext ctx;
     std::array<std::unique_ptr<TierModule>, 3> tiers;  // indexed by Tier
     GpuTimer timer;
+    HostState host;
     std::vector<PlannedItem> plan_scratch;  // reused every frame
     // The passes each item of the frame draws (global and material toggles), set by plan().
     struct ItemPasses {
@@ -88,6 +90,7 @@ struct Renderer::Impl {
     void plan(const FrameDesc& f, std::vector<PlannedItem>& out);
     void draw_item(const FrameDesc& f, std::size_t i, const PreparedItem& it, glm::dvec3 eye);
     void begin_frame(const FrameDesc& f);
+    void end_frame(const FrameDesc& f);
 };
 
 }  // namespace tangent

@@ -33,6 +33,9 @@ class TierContext {
     const RendererDesc* desc = nullptr;
     FrameStats* stats = nullptr;
     GlState state;
+    // Set by a tier that used destination alpha as scratch this frame (dot3): the renderer puts
+    // the viewport's alpha back to 1 at the end of the frame.
+    bool alpha_scratch = false;
 
     // Counted GL entry points: every call that needs a feature goes through one of these.
     void count(Feature f) { ++stats->feature_calls.calls[static_cast<std::size_t>(f)]; }
