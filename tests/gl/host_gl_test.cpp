@@ -377,3 +377,69 @@ TEST(HostStateGLTest, ViewportAndClearModesLeaveTheHostsPixelsOutsideAlone) {
         }
     }
 }
+
+namespace {
+
+struct HostLog {
+    int messages = 0;
+    std::string last;
+};
+
+void GLAPIENTRY host_callback(GLenum, GLenum, GLuint, GLenum, GLsizei length, const GLchar* msg,
+                              const void* user) {
+    auto* log = static_cast<HostLog*>(const_cast<void*>(user));
+    ++log->messages;
+    log->last.assign(msg, std::size_t(length));
+}
+
+}  // namespace
+
+TEST(HostDebugGLTest, TangentChainsToTheHostsCallbackAndLeavesItsErrorsWhenAsked) {
+    Gl gl(tangent::GlProfile::Compatibility);  // enable_gl_debug_output already called once
+    ASSERT_TRUE(gl.ctx);
+    tangent::disable_gl_debug_output(gl.caps);
+    HostLog log;
+    glEnable(GL_DEBUG_OUTPUT);
+    glDebugMessageCallback(host_callback, &log);
+    tangent::enable_gl_debug_output(gl.caps);
+    tangent::enable_gl_debug_output(gl.caps);  // twice: still one chain, no loop
+    glDebugMessageInsert(GL_DEBUG_SOURCE_APPLICATION, GL_DEBUG_TYPE_MARKER, 1,
+                         GL_DEBUG_SEVERITY_NOTIFICATION, -1, "host marker");
+    EXPECT_EQ(log.messages, 1);
+    EXPECT_EQ(log.last, "host marker");
+    // An error reaches both: the host's callback and Tangent's queue.
+    glEnable(GLenum(0x1234));
+    EXPECT_EQ(log.messages, 2);
+    // Tangent's queue without glGetError: the host's own error code is still pending after.
+    const std::vector<std::string> ours = tangent::drain_gl_errors(false);
+    ASSERT_EQ(ours.size(), 1u);
+    EXPECT_NE(ours[0].find("KHR_debug"), std::string::npos) << ours[0];
+    EXPECT_EQ(glGetError(), GLenum(GL_INVALID_ENUM));
+    // Switched off, the host's callback is the installed one again.
+    tangent::disable_gl_debug_output(gl.caps);
+    GLvoid* fn = nullptr;
+    glGetPointerv(GL_DEBUG_CALLBACK_FUNCTION, &fn);
+    EXPECT_EQ(reinterpret_cast<GLDEBUGPROC>(fn), host_callback);
+}
+
+TEST(HostDebugGLTest, RendererLinesGoToTheHostsLoggerWhenItHasOne) {
+    Gl gl(tangent::GlProfile::Compatibility);
+    ASSERT_TRUE(gl.ctx);
+    std::vector<std::string> lines;
+    tangent::RendererDesc d;
+    d.mask.technique = Tier::Dot3;
+    d.log = [&](std::string_view line) { lines.emplace_back(line); };
+    auto r = tangent::Renderer::create(gl.caps, d);
+    ASSERT_TRUE(r);
+    const tangent::ThreeSphereScene scene = tangent::make_three_sphere_scene();
+    const auto draw = tangent::add_three_spheres(**r, scene);
+    (*r)->render(tangent::three_sphere_frame(scene, draw, kW, kH));
+    ASSERT_GE(lines.size(), 3u);
+    EXPECT_EQ(lines[0], "material 'plain': dot3: forced by mask");
+    bool exponent = false;
+    for (const std::string& l : lines) {
+        exponent = exponent || l.find("specular exponent") != std::string::npos;
+    }
+    EXPECT_TRUE(exponent);
+    EXPECT_TRUE((*r)->take_log().empty());
+}

@@ -89,9 +89,17 @@ bool display_available();
 Capabilities probe_capabilities();
 
 // Routes KHR_debug messages (where the extension is listed in `caps`) into the queue that
-// drain_gl_errors() empties; without KHR_debug only glGetError is used.
+// drain_gl_errors() empties; without KHR_debug only glGetError is used. A callback the host had
+// installed is never replaced: Tangent's chains to it (glGetPointerv(GL_DEBUG_CALLBACK_FUNCTION)
+// and its user parameter), so the host receives every message it received before, in order.
+// Turns GL_DEBUG_OUTPUT and GL_DEBUG_OUTPUT_SYNCHRONOUS on. Calling it twice changes nothing.
 void enable_gl_debug_output(const Capabilities& caps);
-// Every GL error since the last call: high-severity/error KHR_debug messages and glGetError codes.
-std::vector<std::string> drain_gl_errors();
+// Puts the host's callback back (if Tangent's is still the one installed).
+void disable_gl_debug_output(const Capabilities& caps);
+// Every GL error since the last call: high-severity/error KHR_debug messages, then (with
+// `read_gl_error`) glGetError codes. glGetError is the context's one error queue: reading it
+// takes codes the host's own calls raised too. Hosts that check glGetError themselves pass false
+// and read Tangent's KHR_debug messages only.
+std::vector<std::string> drain_gl_errors(bool read_gl_error = true);
 
 }  // namespace tangent

@@ -21,10 +21,12 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace tangent {
@@ -37,6 +39,9 @@ struct RendererDesc {
     // Put the host's GL state back after render() (the contract below). False: the state is left
     // as the last pass had it (a host that sets everything itself each frame saves ~100 glGet).
     bool restore_host_state = true;
+    // Where the renderer's lines go (tier choices, warnings, the dot3 exponent) as they are said,
+    // for the host's own logger. Unset: they queue for take_log().
+    std::function<void(std::string_view line)> log;
 };
 
 // How the dot3 tier approximates m on this driver: (N.H)^(2^squarings * passes).
@@ -128,7 +133,7 @@ class Renderer {
     // (item, light) pairs whose light vectors are kept for reuse (CPU memory, for leak checks).
     std::size_t cached_light_vector_pairs() const;
     const FrameStats& last_stats() const;
-    // Tier choices, warnings; each line once.
+    // Tier choices, warnings; each line once. Empty when RendererDesc::log takes them.
     std::vector<std::string> take_log();
 
   private:

@@ -17,9 +17,17 @@ std::string gl_string(GLenum name) {
 
 std::mutex g_debug_mutex;
 std::vector<std::string> g_debug_messages;
+// The callback that was installed before ours (the host's) and its user parameter: every message
+// is handed on to it, so the host's logger keeps receiving what it received before.
+GLDEBUGPROC g_host_callback = nullptr;
+const void* g_host_user = nullptr;
 
-void GLAPIENTRY on_debug_message(GLenum /*source*/, GLenum type, GLuint id, GLenum severity,
-                                 GLsizei length, const GLchar* message, const void* /*user*/) {
+void GLAPIENTRY on_debug_message(GLenum source, GLenum type, GLuint id, GLenum severity,
+                                 GLsizei length, const GLchar* message, const void* user) {
+    if (g_host_callback) {
+        g_host_callback(source, type, id, severity, length, message, g_host_user);
+    }
+    (void)user;
     if (type != GL_DEBUG_TYPE_ERROR && severity != GL_DEBUG_SEVERITY_HIGH) {
         return;  // performance hints and notifications are not errors
     }
@@ -126,18 +134,46 @@ void enable_gl_debug_output(const Capabilities& caps) {
     if (!caps.extensions.has("GL_KHR_debug")) {
         return;
     }
+    GLvoid* fn = nullptr;
+    GLvoid* user = nullptr;
+    glGetPointerv(GL_DEBUG_CALLBACK_FUNCTION, &fn);
+    glGetPointerv(GL_DEBUG_CALLBACK_USER_PARAM, &user);
+    if (reinterpret_cast<GLDEBUGPROC>(fn) == on_debug_message) {
+        return;  // already ours (called twice); the host's stays chained
+    }
+    {
+        std::lock_guard lock(g_debug_mutex);
+        g_host_callback = reinterpret_cast<GLDEBUGPROC>(fn);
+        g_host_user = user;
+    }
     glEnable(GL_DEBUG_OUTPUT);
     glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
     glDebugMessageCallback(on_debug_message, nullptr);
 }
 
-std::vector<std::string> drain_gl_errors() {
+void disable_gl_debug_output(const Capabilities& caps) {
+    if (!caps.extensions.has("GL_KHR_debug")) {
+        return;
+    }
+    GLvoid* fn = nullptr;
+    glGetPointerv(GL_DEBUG_CALLBACK_FUNCTION, &fn);
+    if (reinterpret_cast<GLDEBUGPROC>(fn) != on_debug_message) {
+        return;  // not ours: someone installed theirs since
+    }
+    std::lock_guard lock(g_debug_mutex);
+    glDebugMessageCallback(g_host_callback, g_host_user);
+    g_host_callback = nullptr;
+    g_host_user = nullptr;
+}
+
+std::vector<std::string> drain_gl_errors(bool read_gl_error) {
     std::vector<std::string> out;
     {
         std::lock_guard lock(g_debug_mutex);
         out.swap(g_debug_messages);
     }
-    for (int i = 0; i < 32; ++i) {  // bounded: a lost context can return errors forever
+    for (int i = 0; read_gl_error && i < 32;
+         ++i) {  // bounded: a lost context can return errors forever
         const GLenum e = glGetError();
         if (e == GL_NO_ERROR) {
             break;

@@ -123,6 +123,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Capabilities& supported
     impl->ctx.active = &impl->active;
     impl->ctx.desc = &impl->desc;
     impl->ctx.stats = &impl->stats;
+    impl->ctx.sink = desc.log;
     impl->tiers[static_cast<std::size_t>(Tier::Gouraud)] = make_gouraud_tier();
     impl->tiers[static_cast<std::size_t>(Tier::Dot3)] = make_dot3_tier();
     impl->tiers[static_cast<std::size_t>(Tier::PerPixel)] = make_perpixel_tier(impl->active);

@@ -22,14 +22,22 @@ void TierContext::note(const std::string& line) {
         logged_.clear();
     }
     if (logged_.insert(line).second) {
-        log_.push_back(line);
+        say(line);
     }
 }
 
 void TierContext::note_changed(const std::string& line, std::string& last) {
     if (line != last) {
-        log_.push_back(line);
+        say(line);
         last = line;
+    }
+}
+
+void TierContext::say(const std::string& line) {
+    if (sink) {
+        sink(line);
+    } else {
+        log_.push_back(line);
     }
 }
 

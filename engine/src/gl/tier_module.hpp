@@ -11,6 +11,7 @@
 
 #include <epoxy/gl.h>
 
+#include <functional>
 #include <memory>
 #include <set>
 #include <string>
@@ -47,6 +48,8 @@ class TierContext {
     // Says a line when it differs from `last` (per-material notes that change with live edits).
     void note_changed(const std::string& line, std::string& last);
     std::vector<std::string> take_log();
+    // The host's logger (RendererDesc::log): lines go there instead of the queue.
+    std::function<void(std::string_view)> sink;
 
     GLuint upload_color_texture(const Image8& img);
     GLuint upload_normal_map(const Image8& img);
@@ -55,6 +58,7 @@ class TierContext {
     GLuint normal_texture(MaterialGl& m, const Image8& img);
 
   private:
+    void say(const std::string& line);
     static constexpr std::size_t kMaxLogged = 4096;
     std::vector<std::string> log_;
     std::set<std::string> logged_;
