@@ -27,6 +27,17 @@ struct CapabilityMask {
 
 Capabilities apply_mask(const Capabilities& supported, const CapabilityMask& mask);
 
+// Old drivers in one name, as the panel's Emulate buttons and the fallback matrix have them. A
+// version cap alone keeps what the driver still lists, so the presets also remove the ARB names.
+struct MaskPreset {
+    std::string name;   // "gl11", "gl13", "units2": --emulate NAME, TANGENT_EMULATE
+    std::string label;  // "GL 1.1", "1.3, no GLSL", "2 units"
+    CapabilityMask mask;
+};
+const std::vector<MaskPreset>& mask_presets();
+// The preset called `name`; an error naming `source` and the known names otherwise.
+Result<CapabilityMask> mask_preset(std::string_view name, std::string_view source);
+
 // Combines two masks: extension lists are joined, caps take the lower value, the technique of
 // `over` wins where it has one.
 CapabilityMask merge_masks(const CapabilityMask& base, const CapabilityMask& over);

@@ -1,11 +1,14 @@
 #pragma once
-// The live panel (Dear ImGui, drawn with its OpenGL2 backend, so it runs on every tier down to
-// GL 1.1): pass toggles, materials (pick, edit, force a tier, save, hot reload), capabilities
-// (remove extensions, cap the GL version or texture units: live fallback), lights, and stats.
+// The live panel (Dear ImGui, drawn with its OpenGL2 backend on compatibility contexts, so it runs
+// on every tier down to GL 1.1, and its OpenGL3 backend on core profiles): pass toggles, materials
+// (pick, edit, force a tier, save, hot reload), capabilities (remove extensions, cap the GL version
+// or texture units: live fallback), lights, and stats.
 //
-// The host owns the window and the context. Windowed hosts hand the GLFW window over and ImGui's
-// GLFW backend reads the input; headless hosts (tests, scripted runs) feed PanelInput each frame.
-// No ImGui header leaks from here.
+// The host owns the window and the context. Standalone, the panel has its own ImGui context:
+// windowed hosts hand the GLFW window over and ImGui's GLFW backend reads the input; headless
+// hosts (tests, scripted runs) feed PanelInput each frame. As a guest (PanelDesc::host_imgui) it
+// draws into the host's ImGui. Either way every call leaves the ImGui context that was current
+// current again, constructor and destructor included. No ImGui header leaks from here.
 #include <tangent/frame.hpp>
 #include <tangent/material_library.hpp>
 #include <tangent/platform.hpp>
@@ -15,6 +18,7 @@
 #include <glm/glm.hpp>
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -66,6 +70,36 @@ struct PanelEdits {
 std::vector<std::string> apply_panel_edits(const PanelEdits& edits, Renderer& renderer,
                                            PanelState& state, MaterialLibrary* files);
 
+// The keys a text field and a list need, for hosts that feed input themselves.
+enum class PanelKey : std::uint8_t {
+    Enter,
+    Backspace,
+    A,  // with ctrl: select all
+    Delete,
+    Tab,
+    Left,
+    Right,
+    Up,
+    Down,
+    Home,
+    End,
+    Escape,
+    C,  // with ctrl: copy, paste, cut, undo, redo
+    V,
+    X,
+    Z,
+    Y,
+};
+inline constexpr std::size_t kPanelKeyCount = 17;
+struct PanelKeyEvent {
+    PanelKey key = PanelKey::Enter;
+    bool down = true;  // pressed (true) or released
+};
+struct PanelButtonEvent {
+    int button = 0;  // 0 left, 1 right, 2 middle
+    bool down = true;
+};
+
 // Input for a host without the GLFW backend, in framebuffer pixels (top-left origin).
 struct PanelInput {
     glm::dvec2 mouse{-1.0, -1.0};
@@ -75,7 +109,14 @@ struct PanelInput {
     bool enter = false;
     bool backspace = false;
     bool ctrl = false;
+    bool shift = false;
     bool key_a = false;  // with ctrl: select all
+    // Presses and releases in the order they happened since the last feed (the host's event
+    // callbacks). Each reaches ImGui in its own frame, so a key or a click that goes down and up
+    // within one poll is seen as a press and then a release, never lost. The state fields above
+    // (buttons, enter, backspace, key_a) still say "held" for hosts that poll.
+    std::vector<PanelKeyEvent> key_events;
+    std::vector<PanelButtonEvent> button_events;
 };
 
 // What the pointer did in the view (not over the panel) this frame, for the host's camera.
@@ -89,7 +130,12 @@ struct ViewInput {
 struct PanelDesc {
     GLFWwindow* glfw_window = nullptr;  // the host's window (Window::native_handle() or its own);
                                         // null: headless (feed())
-    int plot_frames = 240;              // frame-time history length
+    // The host owns ImGui (its context, fonts, backends, GLFW callbacks): the panel creates no
+    // context and installs nothing, and draws its window into the host's frame with
+    // draw_widgets() (or draw()), between the host's ImGui::NewFrame() and ImGui::Render(). Input
+    // then comes from the host's ImGui (feed() is not used). Excludes glfw_window.
+    bool host_imgui = false;
+    int plot_frames = 240;  // frame-time history length
     // Workaround "imgui-186-lost-key-press": Escape and F1 are taken from GLFW's press events, so
     // a press and release within one poll are not lost (ImGui 1.86 only sees key state). False:
     // ImGui's own key state decides, as before.
@@ -120,6 +166,11 @@ class Panel {
     // picking); `files` may be null (no Save).
     PanelEdits draw(const Renderer& renderer, const PanelState& state, const FrameDesc& drawn,
                     const FrameStats& stats, double frame_ms, const MaterialLibrary* files);
+    // A guest panel (PanelDesc::host_imgui): the panel's window in the host's current ImGui frame.
+    // Same edits as draw(); the host renders its ImGui draw data as it always does.
+    PanelEdits draw_widgets(const Renderer& renderer, const PanelState& state,
+                            const FrameDesc& drawn, const FrameStats& stats, double frame_ms,
+                            const MaterialLibrary* files);
     // The earlier form: polls `files`, draws, and applies the edits at once.
     [[deprecated(
         "call draw(), then apply_panel_edits() before the next frame; poll the files "

@@ -163,6 +163,35 @@ Result<CapabilityMask> mask_from_environment(const EnvLookup& lookup) {
     return mask;
 }
 
+const std::vector<MaskPreset>& mask_presets() {
+    static const std::vector<MaskPreset> presets = [] {
+        std::vector<std::string> every;
+        for (std::size_t i = 0; i < kFeatureCount; ++i) {
+            every.emplace_back(feature_extensions(Feature(i)).front());
+        }
+        return std::vector<MaskPreset>{
+            {"gl11", "GL 1.1", {every, GlVersion{1, 1}, std::nullopt, std::nullopt}},
+            {"gl13",
+             "1.3, no GLSL",
+             {{"GL_ARB_shader_objects"}, GlVersion{1, 3}, std::nullopt, std::nullopt}},
+            {"units2", "2 units", {{"GL_ARB_shader_objects"}, std::nullopt, 2, std::nullopt}},
+        };
+    }();
+    return presets;
+}
+
+Result<CapabilityMask> mask_preset(std::string_view name, std::string_view source) {
+    std::string known;
+    for (const MaskPreset& p : mask_presets()) {
+        if (p.name == name) {
+            return p.mask;
+        }
+        known += (known.empty() ? "" : ", ") + p.name;
+    }
+    return Error{std::string(source) + ": unknown preset '" + std::string(name) + "' (expected " +
+                 known + ")"};
+}
+
 Result<GlProfile> gl_profile_from_environment(const EnvLookup& lookup) {
     const char* v = lookup ? lookup("TANGENT_GL_PROFILE") : std::getenv("TANGENT_GL_PROFILE");
     if (!v || !*v) {

@@ -12,7 +12,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <map>
+#include <set>
 
 namespace tangent {
 
@@ -21,8 +23,33 @@ namespace {
 constexpr const char* kTechniques[] = {"auto", "gouraud", "dot3", "perpixel"};
 constexpr const char* kVersions[] = {"no cap", "1.1", "1.2", "1.3", "1.4", "1.5",
                                      "2.0",    "2.1", "3.0", "3.3", "4.5"};
-// Headless key slots in io.KeysDown (a GLFW host uses GLFW's key codes instead).
-enum HeadlessKey { kKeyEnter = 1, kKeyBackspace, kKeyA };
+// Headless key slots in io.KeysDown: 1 + PanelKey (a GLFW host uses GLFW's key codes instead).
+int key_slot(PanelKey k) {
+    return 1 + int(k);
+}
+
+void map_headless_keys(ImGuiIO& io) {
+    const std::pair<ImGuiKey_, PanelKey> keys[] = {{ImGuiKey_Enter, PanelKey::Enter},
+                                                   {ImGuiKey_Backspace, PanelKey::Backspace},
+                                                   {ImGuiKey_A, PanelKey::A},
+                                                   {ImGuiKey_Delete, PanelKey::Delete},
+                                                   {ImGuiKey_Tab, PanelKey::Tab},
+                                                   {ImGuiKey_LeftArrow, PanelKey::Left},
+                                                   {ImGuiKey_RightArrow, PanelKey::Right},
+                                                   {ImGuiKey_UpArrow, PanelKey::Up},
+                                                   {ImGuiKey_DownArrow, PanelKey::Down},
+                                                   {ImGuiKey_Home, PanelKey::Home},
+                                                   {ImGuiKey_End, PanelKey::End},
+                                                   {ImGuiKey_Escape, PanelKey::Escape},
+                                                   {ImGuiKey_C, PanelKey::C},
+                                                   {ImGuiKey_V, PanelKey::V},
+                                                   {ImGuiKey_X, PanelKey::X},
+                                                   {ImGuiKey_Z, PanelKey::Z},
+                                                   {ImGuiKey_Y, PanelKey::Y}};
+    for (const auto& [imgui, key] : keys) {
+        io.KeyMap[imgui] = key_slot(key);
+    }
+}
 
 int technique_index(std::optional<Tier> t) {
     return t ? 1 + int(*t) : 0;
@@ -59,6 +86,17 @@ struct Panel::Impl {
     bool glfw_ready = false;
     PanelDesc desc;
     PanelInput input;
+    // Fed events not yet given to ImGui (ImGui 1.86 reads key and button *state*: one change per
+    // key or button per frame, the rest wait), and the state they have set so far.
+    struct Event {
+        bool key = true;
+        int index = 0;
+        bool down = true;
+    };
+    std::deque<Event> pending;
+    std::array<bool, kPanelKeyCount> keys_down{};
+    std::array<bool, 3> buttons_down{};
+    void apply_events();
     ViewInput view;
     bool press_in_view = false;
     bool moved = false;
@@ -102,14 +140,53 @@ struct Panel::Impl {
     void feed_io(ImGuiIO& io, const FrameDesc& drawn);
     void contents(const Renderer& r, const FrameStats& stats, double frame_ms,
                   const MaterialLibrary* files, PanelEdits& edits);
+    PanelEdits widgets(const Renderer& r, const PanelState& state, const FrameDesc& drawn,
+                       const FrameStats& stats, double frame_ms, const MaterialLibrary* files);
 };
+
+namespace {
+
+// Every entry point runs under the panel's context (standalone) or the host's current one (guest)
+// and leaves the host's current context current on return, whatever it was.
+class ContextGuard {
+  public:
+    explicit ContextGuard(ImGuiContext* use) : previous_(ImGui::GetCurrentContext()) {
+        if (use) {
+            ImGui::SetCurrentContext(use);
+        }
+    }
+    ~ContextGuard() { ImGui::SetCurrentContext(previous_); }
+    // The panel's own context is going away: never make it current again.
+    void forget(ImGuiContext* dying) {
+        if (previous_ == dying) {
+            previous_ = nullptr;
+        }
+    }
+    ContextGuard(const ContextGuard&) = delete;
+    ContextGuard& operator=(const ContextGuard&) = delete;
+
+  private:
+    ImGuiContext* previous_;
+};
+
+}  // namespace
 
 Result<std::unique_ptr<Panel>> Panel::create(const PanelDesc& desc) {
     auto impl = std::make_unique<Impl>();
     impl->desc = desc;
+    impl->history.assign(std::size_t(std::max(desc.plot_frames, 2)), 0.0f);
+    if (desc.host_imgui) {
+        // A guest: the host's context, fonts, backends and GLFW callbacks; nothing of our own.
+        if (desc.glfw_window) {
+            return Error{
+                "panel: host_imgui and glfw_window exclude each other (the host's ImGui "
+                "backend reads its window)"};
+        }
+        return std::unique_ptr<Panel>(new Panel(std::move(impl)));
+    }
     impl->window = desc.glfw_window;
     IMGUI_CHECKVERSION();
-    ImGuiContext* previous = ImGui::GetCurrentContext();
+    ContextGuard guard(nullptr);
     impl->ctx = ImGui::CreateContext();
     ImGui::SetCurrentContext(impl->ctx);
     ImGuiIO& io = ImGui::GetIO();
@@ -121,13 +198,10 @@ Result<std::unique_ptr<Panel>> Panel::create(const PanelDesc& desc) {
         impl->glfw_ready = detail::imgui_glfw_init(impl->window, desc.latch_keys);
         if (!impl->glfw_ready) {
             ImGui::DestroyContext(impl->ctx);
-            ImGui::SetCurrentContext(previous);
             return Error{"panel: the ImGui GLFW backend did not start"};
         }
     } else {
-        io.KeyMap[ImGuiKey_Enter] = kKeyEnter;
-        io.KeyMap[ImGuiKey_Backspace] = kKeyBackspace;
-        io.KeyMap[ImGuiKey_A] = kKeyA;
+        map_headless_keys(io);
     }
     impl->gl_ready = detail::imgui_gl_init();
     if (!impl->gl_ready) {
@@ -135,17 +209,19 @@ Result<std::unique_ptr<Panel>> Panel::create(const PanelDesc& desc) {
             detail::imgui_glfw_shutdown();
         }
         ImGui::DestroyContext(impl->ctx);
-        ImGui::SetCurrentContext(previous);
-        return Error{"panel: the ImGui OpenGL2 backend did not start"};
+        return Error{"panel: the ImGui OpenGL backend did not start"};
     }
-    impl->history.assign(std::size_t(std::max(desc.plot_frames, 2)), 0.0f);
     return std::unique_ptr<Panel>(new Panel(std::move(impl)));
 }
 
 Panel::Panel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 Panel::~Panel() {
-    ImGui::SetCurrentContext(impl_->ctx);
+    if (!impl_->ctx) {
+        return;  // a guest: nothing of ImGui is ours
+    }
+    ContextGuard guard(impl_->ctx);
+    guard.forget(impl_->ctx);
     detail::imgui_gl_shutdown();
     if (impl_->glfw_ready) {
         detail::imgui_glfw_shutdown();
@@ -159,6 +235,28 @@ void Panel::feed(const PanelInput& input) {
     impl_->input = input;
     impl_->input.wheel = wheel;
     impl_->input.text = text;
+    for (const PanelKeyEvent& e : input.key_events) {
+        impl_->pending.push_back({true, int(e.key), e.down});
+    }
+    for (const PanelButtonEvent& e : input.button_events) {
+        if (e.button >= 0 && e.button < 3) {
+            impl_->pending.push_back({false, e.button, e.down});
+        }
+    }
+    impl_->input.key_events.clear();
+    impl_->input.button_events.clear();
+}
+
+void Panel::Impl::apply_events() {
+    std::set<std::pair<bool, int>> changed;
+    while (!pending.empty()) {
+        const Event e = pending.front();
+        if (!changed.insert({e.key, e.index}).second) {
+            break;  // a second change of the same key this frame: next frame
+        }
+        (e.key ? keys_down[std::size_t(e.index)] : buttons_down[std::size_t(e.index)]) = e.down;
+        pending.pop_front();
+    }
 }
 
 void Panel::Impl::update_view_input(const ImGuiIO& io) {
@@ -200,14 +298,19 @@ void Panel::Impl::feed_io(ImGuiIO& io, const FrameDesc& drawn) {
         io.DeltaTime = float(std::clamp(dt, 1e-4, 0.5));
         io.MousePos = input.mouse.x < 0.0 ? ImVec2(-FLT_MAX, -FLT_MAX)
                                           : ImVec2(float(input.mouse.x), float(input.mouse.y));
+        apply_events();
         for (int b = 0; b < 3; ++b) {
-            io.MouseDown[b] = input.buttons[std::size_t(b)];
+            io.MouseDown[b] = input.buttons[std::size_t(b)] || buttons_down[std::size_t(b)];
         }
         io.MouseWheel = float(input.wheel);
         io.KeyCtrl = input.ctrl;
-        io.KeysDown[kKeyEnter] = input.enter;
-        io.KeysDown[kKeyBackspace] = input.backspace;
-        io.KeysDown[kKeyA] = input.key_a;
+        io.KeyShift = input.shift;
+        for (std::size_t k = 0; k < kPanelKeyCount; ++k) {
+            io.KeysDown[key_slot(PanelKey(k))] = keys_down[k];
+        }
+        io.KeysDown[key_slot(PanelKey::Enter)] |= input.enter;
+        io.KeysDown[key_slot(PanelKey::Backspace)] |= input.backspace;
+        io.KeysDown[key_slot(PanelKey::A)] |= input.key_a;
         for (char c : input.text) {
             io.AddInputCharacter(static_cast<unsigned char>(c));
         }
@@ -299,39 +402,68 @@ void Panel::Impl::contents(const Renderer& r, const FrameStats& st, double frame
 PanelEdits Panel::draw(const Renderer& renderer, const PanelState& state, const FrameDesc& drawn,
                        const FrameStats& stats, double frame_ms, const MaterialLibrary* files) {
     Impl& s = *impl_;
-    ImGui::SetCurrentContext(s.ctx);
-    PanelEdits edits;
-    edits.state = state;
-    edits.state.lights_edited = false;
-    s.history[s.history_next] = float(frame_ms);
-    s.history_next = (s.history_next + 1) % s.history.size();
+    if (!s.ctx) {
+        return draw_widgets(renderer, state, drawn, stats, frame_ms, files);
+    }
+    ContextGuard guard(s.ctx);
     ImGuiIO& io = ImGui::GetIO();
     detail::imgui_gl_new_frame();
     s.feed_io(io, drawn);
     ImGui::NewFrame();
-    s.rects.clear();
-    s.update_view_input(io);
-    if (s.window) {
-        s.keys(io, edits.state);
+    PanelEdits edits = s.widgets(renderer, state, drawn, stats, frame_ms, files);
+    ImGui::Render();
+    detail::imgui_gl_render(ImGui::GetDrawData(), drawn.width, drawn.height);
+    return edits;
+}
+
+PanelEdits Panel::draw_widgets(const Renderer& renderer, const PanelState& state,
+                               const FrameDesc& drawn, const FrameStats& stats, double frame_ms,
+                               const MaterialLibrary* files) {
+    Impl& s = *impl_;
+    if (s.ctx || !ImGui::GetCurrentContext()) {
+        PanelEdits edits;
+        edits.state = state;
+        s.say(s.ctx ? "panel: draw_widgets() is for a guest panel (PanelDesc::host_imgui); call "
+                      "draw()"
+                    : "panel: draw_widgets() needs the host's ImGui context current, inside its "
+                      "frame");
+        return edits;
     }
-    if (s.view.clicked) {
-        s.pick(renderer, drawn, edits.state);
+    const ImGuiIO& io = ImGui::GetIO();
+    s.scale = glm::dvec2(io.DisplayFramebufferScale.x, io.DisplayFramebufferScale.y);
+    return s.widgets(renderer, state, drawn, stats, frame_ms, files);
+}
+
+PanelEdits Panel::Impl::widgets(const Renderer& renderer, const PanelState& state,
+                                const FrameDesc& drawn, const FrameStats& stats, double frame_ms,
+                                const MaterialLibrary* files) {
+    PanelEdits edits;
+    edits.state = state;
+    edits.state.lights_edited = false;
+    history[history_next] = float(frame_ms);
+    history_next = (history_next + 1) % history.size();
+    const ImGuiIO& io = ImGui::GetIO();
+    rects.clear();
+    update_view_input(io);
+    if (window) {
+        keys(io, edits.state);
+    }
+    if (view.clicked) {
+        pick(renderer, drawn, edits.state);
     }
     if (edits.state.visible) {
-        const float fb_h = float(std::max(drawn.height, 1)) / float(s.scale.y);
+        const float fb_h = float(std::max(drawn.height, 1)) / float(scale.y);
         ImGui::SetNextWindowPos(ImVec2(10.0f, 10.0f), ImGuiCond_FirstUseEver);
         ImGui::SetNextWindowSize(ImVec2(380.0f, std::min(fb_h - 20.0f, 470.0f)),
                                  ImGuiCond_FirstUseEver);
         ImGui::SetNextWindowBgAlpha(0.82f);
         ImGui::Begin("Tangent");
         const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
-        s.rects["window"] = {glm::dvec2(pos.x, pos.y) * s.scale,
-                             glm::dvec2(pos.x + size.x, pos.y + size.y) * s.scale};
-        s.contents(renderer, stats, frame_ms, files, edits);
+        rects["window"] = {glm::dvec2(pos.x, pos.y) * scale,
+                           glm::dvec2(pos.x + size.x, pos.y + size.y) * scale};
+        contents(renderer, stats, frame_ms, files, edits);
         ImGui::End();
     }
-    ImGui::Render();
-    detail::imgui_gl_render(ImGui::GetDrawData(), drawn.width, drawn.height);
     return edits;
 }
 
@@ -635,38 +767,16 @@ void Panel::Impl::capabilities(const Renderer& r, PanelEdits& edits) {
         mask = {};
     }
     remember("cap.reset");
-    // One click to an old driver, as the fallback matrix has them (a version cap alone keeps what
-    // the driver still lists, so the presets also remove the ARB names).
+    // One click to an old driver (tangent/mask.hpp's presets).
     ImGui::SameLine();
     ImGui::TextUnformatted("Emulate:");
-    struct Preset {
-        const char* label;
-        const char* id;
-        CapabilityMask mask;
-    };
-    auto no_arb = [] {
-        std::vector<std::string> all;
-        for (std::size_t i = 0; i < kFeatureCount; ++i) {
-            all.emplace_back(feature_extensions(Feature(i)).front());
-        }
-        return all;
-    };
-    const Preset presets[] = {
-        {"GL 1.1", "cap.preset.gl11", {no_arb(), GlVersion{1, 1}, std::nullopt, std::nullopt}},
-        {"1.3, no GLSL",
-         "cap.preset.gl13",
-         {{"GL_ARB_shader_objects"}, GlVersion{1, 3}, std::nullopt, std::nullopt}},
-        {"2 units",
-         "cap.preset.units2",
-         {{"GL_ARB_shader_objects"}, std::nullopt, 2, std::nullopt}},
-    };
-    for (const Preset& p : presets) {
+    for (const MaskPreset& p : mask_presets()) {
         ImGui::SameLine();
-        if (ImGui::SmallButton(p.label)) {
+        if (ImGui::SmallButton(p.label.c_str())) {
             mask = p.mask;
             changed = true;
         }
-        remember(p.id);
+        remember("cap.preset." + p.name);
     }
     if (changed) {
         edits.mask = mask;
@@ -739,12 +849,12 @@ ViewInput Panel::view_input() const {
     return impl_->view;
 }
 bool Panel::wants_mouse() const {
-    ImGui::SetCurrentContext(impl_->ctx);
-    return ImGui::GetIO().WantCaptureMouse;
+    ContextGuard guard(impl_->ctx);
+    return ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse;
 }
 bool Panel::wants_keyboard() const {
-    ImGui::SetCurrentContext(impl_->ctx);
-    return ImGui::GetIO().WantCaptureKeyboard;
+    ContextGuard guard(impl_->ctx);
+    return ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard;
 }
 std::optional<WidgetRect> Panel::widget(std::string_view id) const {
     const auto it = impl_->rects.find(id);
