@@ -42,7 +42,7 @@ if(NOT TANGENT_SANITIZE)
         gl/lifetime_gl_test.cpp
         gl/host_gl_test.cpp
     )
-    target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main PkgConfig::EPOXY PkgConfig::OIIO
+    target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main PkgConfig::EPOXY PkgConfig::OIIO PkgConfig::IMGUI
                                                    nlohmann_json::nlohmann_json tangent_warnings)
     target_compile_definitions(tangent-gl-tests PRIVATE
         TANGENT_BIN_DIR="${TANGENT_BIN_DIR}" TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -6,6 +6,7 @@
 #include <tangent/three_spheres_draw.hpp>
 
 #include <gtest/gtest.h>
+#include <imgui.h>
 
 #include <chrono>
 #include <filesystem>
@@ -356,4 +357,136 @@ TEST(PanelGLTest, SaveWritesTheFileAndEditsOnDiskReloadWithinASecond) {
     EXPECT_TRUE(h.panel->widget("material.error")) << "error not drawn";
     EXPECT_TRUE(h.errors.empty()) << h.errors.front();
     fs::remove_all(dir);
+}
+
+// --- The panel as a guest in a host's ImGui (DESIGN §13) -------------------------------------
+
+namespace {
+
+// The host's own ImGui: a context with its fonts built, frames begun and rendered by the host.
+struct HostImGui {
+    ImGuiContext* ctx = ImGui::CreateContext();
+    HostImGui() {
+        ImGui::SetCurrentContext(ctx);
+        ImGuiIO& io = ImGui::GetIO();
+        io.IniFilename = nullptr;
+        io.DisplaySize = ImVec2(float(kW), float(kH));
+        unsigned char* pixels = nullptr;
+        int w = 0, h = 0;
+        io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);  // a backend would upload these
+    }
+    ~HostImGui() { ImGui::DestroyContext(ctx); }
+};
+
+}  // namespace
+
+TEST(PanelHostGLTest, EveryPanelCallLeavesTheHostsImGuiContextCurrent) {
+    Harness h;  // a standalone headless panel, created with no context current
+    ASSERT_TRUE(h.panel);
+    EXPECT_EQ(ImGui::GetCurrentContext(), nullptr);
+    HostImGui host;
+    ASSERT_EQ(ImGui::GetCurrentContext(), host.ctx);
+    h.step();
+    EXPECT_EQ(ImGui::GetCurrentContext(), host.ctx) << "draw()";
+    (void)h.panel->wants_mouse();
+    (void)h.panel->wants_keyboard();
+    EXPECT_EQ(ImGui::GetCurrentContext(), host.ctx) << "wants_*()";
+    {
+        auto p = Panel::create({});
+        ASSERT_TRUE(p);
+        EXPECT_EQ(ImGui::GetCurrentContext(), host.ctx) << "create()";
+    }
+    EXPECT_EQ(ImGui::GetCurrentContext(), host.ctx) << "~Panel()";
+    h.panel.reset();
+    EXPECT_EQ(ImGui::GetCurrentContext(), host.ctx) << "~Panel()";
+}
+
+TEST(PanelHostGLTest, AGuestPanelDrawsInTheHostsFrameAndItsClicksBecomeEdits) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    HostImGui host;
+    PanelDesc guest_desc;
+    guest_desc.host_imgui = true;
+    auto g = Panel::create(guest_desc);
+    ASSERT_TRUE(g) << g.error();
+    Panel& guest = **g;
+    guest_desc.glfw_window = reinterpret_cast<GLFWwindow*>(&host);  // any non-null window
+    EXPECT_FALSE(Panel::create(guest_desc));
+    ImGuiIO& io = ImGui::GetIO();
+    int windows_before = 0;
+    // The host's frames: its NewFrame, its own window, the panel's widgets, its Render.
+    auto host_frame = [&](glm::dvec2 mouse, bool down) {
+        io.DeltaTime = 1.0f / 60.0f;
+        io.MousePos = ImVec2(float(mouse.x), float(mouse.y));
+        io.MouseDown[0] = down;
+        ImGui::NewFrame();
+        ImGui::SetNextWindowPos(ImVec2(600.0f, 10.0f));
+        ImGui::Begin("Host window");
+        ImGui::TextUnformatted("the game's own UI");
+        ImGui::End();
+        const PanelEdits edits =
+            guest.draw_widgets(*h.renderer, h.state, h.frame, h.stats, 16.0, nullptr);
+        EXPECT_EQ(ImGui::GetCurrentContext(), host.ctx);
+        ImGui::Render();
+        windows_before = ImGui::GetDrawData()->CmdListsCount;
+        apply_panel_edits(edits, *h.renderer, h.state, nullptr);
+    };
+    for (int i = 0; i < 3; ++i) {
+        host_frame({-1, -1}, false);
+    }
+    EXPECT_EQ(windows_before, 2);  // the host's window and the panel's, in one draw data
+    const auto rect = guest.widget("pass.specular");
+    ASSERT_TRUE(rect);
+    ASSERT_TRUE(h.state.specular);
+    host_frame(rect->centre(), false);
+    host_frame(rect->centre(), true);
+    host_frame(rect->centre(), false);
+    EXPECT_FALSE(h.state.specular);
+    EXPECT_TRUE(guest.wants_mouse());  // the host's io says the pointer is over a window
+    // draw_widgets() is for guests; a standalone panel says so and changes nothing.
+    const PanelEdits none =
+        h.panel->draw_widgets(*h.renderer, h.state, h.frame, h.stats, 16.0, nullptr);
+    EXPECT_TRUE(none.empty());
+    const auto log = h.panel->take_log();
+    ASSERT_FALSE(log.empty());
+    EXPECT_NE(log.back().find("draw_widgets() is for a guest panel"), std::string::npos);
+}
+
+TEST(PanelHostGLTest, AClickAndKeysPressedAndReleasedWithinOnePollAreNotLost) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    h.step();
+    const auto rect = h.panel->widget("pass.specular");
+    ASSERT_TRUE(rect);
+    PanelInput in;
+    in.mouse = rect->centre();
+    h.step(in);
+    // Down and up in the same poll, as a fast click between two frames arrives.
+    in.button_events = {{0, true}, {0, false}};
+    h.step(in);
+    in.button_events.clear();
+    h.step(in);
+    h.step(in);
+    EXPECT_FALSE(h.state.specular);
+    // A text field: type, then Home, Delete (drops the stray 'X') and Enter, all as events.
+    h.state.selected = 1;
+    ASSERT_TRUE(h.click("material.normal_map.path"));
+    PanelInput typed;
+    typed.text = "X/nonexistent/normal.png";
+    h.step(typed);
+    PanelInput keys;
+    keys.key_events = {{PanelKey::Home, true},   {PanelKey::Home, false},
+                       {PanelKey::Delete, true}, {PanelKey::Delete, false},
+                       {PanelKey::Enter, true},  {PanelKey::Enter, false}};
+    h.step(keys);
+    for (int i = 0; i < 6; ++i) {
+        h.step();
+    }
+    bool said = false;
+    std::string lines;
+    for (const std::string& l : h.panel->take_log()) {
+        said = said || l.rfind("/nonexistent/normal.png: cannot read image", 0) == 0;
+        lines += l + "\n";
+    }
+    EXPECT_TRUE(said) << lines;
 }
