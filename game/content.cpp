@@ -47,28 +47,6 @@ tangent::CameraDesc Content::initial_camera(int width, int height) {
     return frame(width, height, std::nullopt).camera;
 }
 
-std::vector<tangent::PanelLight> Content::panel_lights() const {
-    std::vector<tangent::PanelLight> out;
-    for (const tangent::NodeHandle n : graph_.light_nodes()) {
-        const tangent::SceneLight l = *graph_.light(n);
-        out.push_back({*graph_.name(n), l.kind == tangent::LightKind::Point,
-                       glm::dvec3((*graph_.world(n))[3]), l.color, l.intensity});
-    }
-    return out;
-}
-
-void Content::set_lights(const std::vector<tangent::PanelLight>& edited) {
-    const auto nodes = graph_.light_nodes();
-    for (std::size_t i = 0; i < edited.size() && i < nodes.size(); ++i) {
-        tangent::SceneLight l = *graph_.light(nodes[i]);
-        l.color = edited[i].color;
-        l.intensity = edited[i].intensity;
-        (void)graph_.set_light(nodes[i], l);
-        (void)graph_.set_world_position(nodes[i], edited[i].position);
-    }
-    graph_.update();
-}
-
 void Content::orbit_light(double angle) {
     if (!graph_.alive(orbiting_)) {
         return;

@@ -24,8 +24,8 @@ class Content {
     double orbit_distance() const { return orbit_distance_; }
 
     // The lights as the panel shows them, and its edits (colour, intensity, world position).
-    std::vector<tangent::PanelLight> panel_lights() const;
-    void set_lights(const std::vector<tangent::PanelLight>& edited);
+    tangent::Scene& scene() { return graph_; }
+    const tangent::Scene& scene() const { return graph_; }
     // Moves the orbiting light (the built-in one, or the one added to a glTF without lights).
     void orbit_light(double angle);
 

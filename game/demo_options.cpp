@@ -27,6 +27,8 @@ const char* usage() {
            "  --disable-ext A,B       pretend the driver lacks these GL extensions\n"
            "  --max-gl-version X.Y    pretend the driver is at most GL X.Y\n"
            "  --max-texture-units N   pretend the driver has at most N texture units\n"
+           "  --emulate NAME          gl11|gl13|units2: an old driver in one flag (the panel's\n"
+           "                          Emulate presets), merged with the flags above\n"
            "  --profile P             compat|core: the GL context's profile (default compat; core\n"
            "                          runs perpixel only)\n"
            "  --no-diffuse            do not draw the diffuse passes\n"
@@ -147,6 +149,12 @@ tangent::Status set_value(const std::string& flag, const std::string& s, Options
         return set_path(flag, s, o.report);
     } else if (flag == "--materials") {
         return set_path(flag, s, o.materials);
+    } else if (flag == "--emulate") {
+        auto m = tangent::mask_preset(s, "--emulate");
+        if (!m) {
+            return tangent::Error{m.error()};
+        }
+        o.mask = tangent::merge_masks(o.mask, *m);
     } else if (flag == "--profile") {
         auto p = tangent::parse_gl_profile(s, "--profile");
         if (!p) {
@@ -162,7 +170,7 @@ tangent::Status set_value(const std::string& flag, const std::string& s, Options
 bool takes_value(const std::string& flag) {
     for (const char* f : {"--frames", "--size", "--scene", "--technique", "--disable-ext",
                           "--max-gl-version", "--max-texture-units", "--screenshot", "--report",
-                          "--materials", "--select", "--profile"}) {
+                          "--materials", "--select", "--profile", "--emulate"}) {
         if (flag == f) {
             return true;
         }

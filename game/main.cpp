@@ -130,7 +130,7 @@ class Demo {
                                                    content.orbit_distance())) {
         ui_.diffuse = opt.diffuse;
         ui_.specular = opt.specular;
-        ui_.lights = content.panel_lights();
+        ui_.lights = tangent::panel_lights(content.scene());
     }
 
     // --select: the material the panel opens on. False when no material has that name.
@@ -248,17 +248,12 @@ void Demo::step(int f, bool last_frame) {
 
 // The panel draws over the frame; its edits are applied now, before the next frame.
 void Demo::panel_frame(const tangent::FrameDesc& frame, int h) {
-    if (ui_.animate_lights) {
-        ui_.lights = content_.panel_lights();
-    }
     const auto start = Clock::now();
     const tangent::PanelEdits edits = panel_->draw(
         renderer_, ui_, frame, stats_, frame_ms_.empty() ? 0.0 : frame_ms_.back(), &library_);
-    panel_->note(tangent::apply_panel_edits(edits, renderer_, ui_, &library_));
+    // With the scene: light edits land on its light nodes, and ui_.lights is read back from it.
+    panel_->note(tangent::apply_panel_edits(edits, renderer_, ui_, &library_, &content_.scene()));
     panel_ms_.push_back(ms_since(start));
-    if (ui_.lights_edited) {
-        content_.set_lights(ui_.lights);
-    }
     const tangent::ViewInput in = panel_->view_input();
     if (in.drag != glm::dvec2(0.0) || in.wheel != 0.0) {
         orbit_.rotate(in.drag.x, in.drag.y, h);

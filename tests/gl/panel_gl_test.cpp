@@ -490,3 +490,42 @@ TEST(PanelHostGLTest, AClickAndKeysPressedAndReleasedWithinOnePollAreNotLost) {
     }
     EXPECT_TRUE(said) << lines;
 }
+
+TEST(PanelHostGLTest, GivenTheSceneThePanelReadsAndEditsItsLightsItself) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    Scene scene;
+    const NodeHandle parent = scene.create_node({}, "rig");
+    Trs t;
+    t.translation = {1.0, 0.0, 0.0};
+    ASSERT_TRUE(scene.set_trs(parent, t));
+    const NodeHandle lamp = scene.create_node(parent, "lamp");
+    ASSERT_TRUE(scene.set_light(lamp, {}));
+    scene.update();
+    PanelState state;
+    PanelEdits none;
+    none.state = state;
+    apply_panel_edits(none, *h.renderer, state, nullptr, &scene);
+    ASSERT_EQ(state.lights.size(), 1u);
+    EXPECT_EQ(state.lights[0].name, "lamp");
+    EXPECT_EQ(state.lights[0].position, glm::dvec3(1.0, 0.0, 0.0));
+    // An edit as the Lights tab makes it: the scene's node moves (in world space, under its
+    // parent) and its light changes; the state shows what the scene now holds.
+    PanelEdits e;
+    e.state = state;
+    e.state.lights[0].position = {2.0, 3.0, 4.0};
+    e.state.lights[0].intensity = 2.5f;
+    e.state.lights_edited = true;
+    apply_panel_edits(e, *h.renderer, state, nullptr, &scene);
+    EXPECT_FLOAT_EQ(scene.light(lamp)->intensity, 2.5f);
+    EXPECT_LT(glm::length(glm::dvec3((*scene.world(lamp))[3]) - glm::dvec3(2.0, 3.0, 4.0)), 1e-9);
+    EXPECT_LT(glm::length(state.lights[0].position - glm::dvec3(2.0, 3.0, 4.0)), 1e-9);
+    // The scene changes on its own (the host animates it): the next apply shows it.
+    t.translation = {5.0, 0.0, 0.0};
+    ASSERT_TRUE(scene.set_trs(parent, t));
+    scene.update();
+    none.state = state;
+    apply_panel_edits(none, *h.renderer, state, nullptr, &scene);
+    EXPECT_NEAR(state.lights[0].position.x, 6.0, 1e-9);
+    EXPECT_FALSE(state.lights_edited);  // consumed by the scene
+}

@@ -93,3 +93,19 @@ TEST(DemoOptionsTest, BadFlagsNameTheFlag) {
         EXPECT_NE(o.error().find(flag), std::string::npos) << o.error();
     }
 }
+
+TEST(DemoOptionsTest, EmulateAndProfileFlags) {
+    auto o = parse({"--emulate", "gl13", "--max-texture-units", "3", "--profile=core"});
+    ASSERT_TRUE(o) << o.error();
+    EXPECT_EQ(o->mask.max_gl_version, (tangent::GlVersion{1, 3}));
+    EXPECT_EQ(o->mask.max_texture_units, 3);
+    ASSERT_EQ(o->mask.disabled_extensions.size(), 1u);
+    EXPECT_EQ(o->mask.disabled_extensions[0], "GL_ARB_shader_objects");
+    EXPECT_EQ(o->profile, tangent::GlProfile::Core);
+    auto bad = parse({"--emulate", "gl99"});
+    ASSERT_FALSE(bad);
+    EXPECT_EQ(bad.error(), "--emulate: unknown preset 'gl99' (expected gl11, gl13, units2)");
+    auto bad_profile = parse({"--profile", "es"});
+    ASSERT_FALSE(bad_profile);
+    EXPECT_EQ(bad_profile.error(), "--profile: unknown GL profile 'es' (expected compat or core)");
+}

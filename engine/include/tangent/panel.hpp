@@ -14,6 +14,7 @@
 #include <tangent/platform.hpp>
 #include <tangent/renderer.hpp>
 #include <tangent/result.hpp>
+#include <tangent/scene.hpp>
 
 #include <glm/glm.hpp>
 
@@ -67,8 +68,14 @@ struct PanelEdits {
 
 // Applies `edits` in order (state, mask, forced tiers, materials, texture paths, saves); returns
 // one line per change or failure worth saying. `files` may be null (file edits are dropped).
+// With a `scene`, edited lights are written to its light nodes (colour, intensity, world
+// position) and `state.lights` is then read back from it, so the panel always shows the scene's
+// lights without the host copying them either way.
 std::vector<std::string> apply_panel_edits(const PanelEdits& edits, Renderer& renderer,
-                                           PanelState& state, MaterialLibrary* files);
+                                           PanelState& state, MaterialLibrary* files,
+                                           Scene* scene = nullptr);
+// The scene's lights as the panel lists them: one per node with a light, in light_nodes() order.
+std::vector<PanelLight> panel_lights(const Scene& scene);
 
 // The keys a text field and a list need, for hosts that feed input themselves.
 enum class PanelKey : std::uint8_t {

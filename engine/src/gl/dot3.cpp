@@ -291,6 +291,7 @@ class Dot3Tier final : public TierModule {
                              t.gl.last_note);
         }
         Dot3Passes passes(ctx, t, shared_, colors_);
+        ctx.alpha_scratch = true;  // N.L and (N.H)^m go through destination alpha
         int n = passes.depth_pass();
         for (std::size_t k = 0; k < t.item.lights.size() && k < t.item.vectors.size(); ++k) {
             const PairVectors& p = *t.item.vectors[k];

@@ -491,10 +491,46 @@ bool PanelEdits::empty() const {
            save.empty() && !save_all;
 }
 
+std::vector<PanelLight> panel_lights(const Scene& scene) {
+    std::vector<PanelLight> out;
+    for (const NodeHandle n : scene.light_nodes()) {
+        const SceneLight l = *scene.light(n);
+        out.push_back({*scene.name(n), l.kind == LightKind::Point, glm::dvec3((*scene.world(n))[3]),
+                       l.color, l.intensity});
+    }
+    return out;
+}
+
+namespace {
+
+void write_lights(const std::vector<PanelLight>& edited, Scene& scene) {
+    const std::vector<NodeHandle> nodes = scene.light_nodes();
+    for (std::size_t i = 0; i < edited.size() && i < nodes.size(); ++i) {
+        SceneLight l = *scene.light(nodes[i]);
+        l.color = edited[i].color;
+        l.intensity = edited[i].intensity;
+        (void)scene.set_light(nodes[i], l);
+        if (edited[i].point) {
+            (void)scene.set_world_position(nodes[i], edited[i].position);
+        }
+    }
+    scene.update();
+}
+
+}  // namespace
+
 std::vector<std::string> apply_panel_edits(const PanelEdits& edits, Renderer& renderer,
-                                           PanelState& state, MaterialLibrary* files) {
+                                           PanelState& state, MaterialLibrary* files,
+                                           Scene* scene) {
     std::vector<std::string> said;
     state = edits.state;
+    if (scene) {
+        if (edits.state.lights_edited) {
+            write_lights(edits.state.lights, *scene);
+        }
+        state.lights = panel_lights(*scene);
+        state.lights_edited = false;  // applied: the scene holds them now
+    }
     if (edits.mask) {
         renderer.set_mask(*edits.mask);
         said.push_back("mask: " + mask_text(*edits.mask) + " (every material re-picked)");
