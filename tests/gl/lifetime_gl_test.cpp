@@ -3,6 +3,7 @@
 // objects go at once (live_gl_objects), and add/remove cycles and level streaming leave resident
 // memory flat (within 1%, measured after malloc_trim as in the soak test) with no GL error.
 #include <tangent/gltf.hpp>
+#include <tangent/material_library.hpp>
 #include <tangent/platform.hpp>
 #include <tangent/renderer.hpp>
 #include <tangent/scene.hpp>
@@ -16,6 +17,7 @@
 #include <unistd.h>
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <vector>
@@ -246,42 +248,80 @@ TEST(LifetimeGLTest, TenThousandAddRemoveCyclesLeaveGlObjectsAndMemoryFlat) {
 }
 
 // A level change, 200 times: load a glTF, draw 50 frames through the scene graph, remove all of it.
-TEST(LifetimeGLTest, LevelStreamingLeavesGlObjectsAndMemoryFlat) {
+// Level B: level A's geometry under other materials (one more of them), so a change from A to B
+// swaps every material and texture of the level.
+tangent::GltfScene level_b(tangent::GltfScene a) {
+    for (tangent::MaterialDesc& m : a.materials) {
+        m.name = "b_" + m.name;
+        m.shininess = 64.0;
+    }
+    tangent::MaterialDesc extra = a.materials.front();
+    extra.name = "b_extra";
+    a.materials.push_back(extra);
+    if (!a.primitives.empty()) {
+        a.primitives.back().material = int(a.materials.size()) - 1;
+    }
+    return a;
+}
+
+TEST(LifetimeGLTest, LevelChangesInOneRendererLeaveGlObjectsMemoryMaskAndForcedTiersAsTheyWere) {
     Gl gl(64);
     ASSERT_TRUE(gl.ctx);
-    auto r = gl.renderer();
-    const auto baseline = r->live_gl_objects();
+    tangent::RendererDesc d;
+    d.mask.max_texture_units = 3;  // the host's mask, kept across every level change
+    auto rr = tangent::Renderer::create(gl.caps, d);
+    ASSERT_TRUE(rr);
+    tangent::Renderer& r = **rr;
+    // A material the game keeps across levels (its UI, a player model), forced to gouraud.
+    const tangent::MaterialHandle keep = r.add_material({});
+    ASSERT_TRUE(r.force_material_tier(keep, tangent::Tier::Gouraud));
+    const auto baseline = r.live_gl_objects();
     const std::string path =
         std::string(TANGENT_SOURCE_DIR) + "/assets/scenes/mirrored_quads/scene.gltf";
+    auto a = tangent::load_gltf(path);
+    ASSERT_TRUE(a) << a.error();
+    const tangent::GltfScene levels[2] = {*a, level_b(*a)};
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("tangent-levels-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
     tangent::Scene scene;
+    tangent::MaterialLibrary files;
     MemoryTrend memory;
     std::size_t bad_objects = 0, gl_errors = 0, frames = 0;
-    constexpr int kLevels = 200;
+    constexpr int kLevels = 200;  // A, B, A, B, ...: 100 changes each way
     for (int level = 0; level < kLevels; ++level) {
-        auto gltf = tangent::load_gltf(path);
-        ASSERT_TRUE(gltf) << gltf.error();
-        tangent::GltfInstance inst = tangent::instantiate_gltf(*gltf, *r, scene);
+        const tangent::GltfScene& g = levels[level % 2];
+        tangent::GltfInstance inst = tangent::instantiate_gltf(g, r, scene);
+        files.bind_all(r, dir);
         ASSERT_FALSE(inst.meshes.empty());
+        EXPECT_EQ(r.material_count(), 1 + g.materials.size() + 1);  // + the level's default
         for (int k = 0; k < 50; ++k, ++frames) {
             scene.update();
-            r->render(scene.frame(64, 64));
+            r.render(scene.frame(64, 64));
         }
-        EXPECT_GT(r->last_stats().passes, 0);
+        EXPECT_GT(r.last_stats().passes, 0);
         gl.ctx->finish();
-        ASSERT_TRUE(tangent::remove_gltf(inst, *r, scene));
-        bad_objects += same(r->live_gl_objects(), baseline) ? 0 : 1;
+        ASSERT_TRUE(tangent::remove_gltf(inst, r, scene, &files));
+        bad_objects += same(r.live_gl_objects(), baseline) ? 0 : 1;
         gl_errors += tangent::drain_gl_errors().size();
         EXPECT_EQ(scene.node_count(), 0u);
-        EXPECT_EQ(r->material_count(), 0u);
-        EXPECT_EQ(r->mesh_count(), 0u);
-        (void)r->take_log();
+        EXPECT_EQ(r.material_count(), 1u);
+        EXPECT_EQ(r.mesh_count(), 0u);
+        EXPECT_EQ(files.size(), 1u);  // only the kept material's file is still watched
+        (void)r.take_log();
+        (void)files.take_log();
         if ((level >= 20 && level < 40) || level >= kLevels - 20) {
             memory.sample(level >= kLevels - 20);
         }
     }
-    std::printf("level streaming: %d levels, %zu frames\n", kLevels, frames);
-    memory.print("level streaming");
+    EXPECT_EQ(r.mask().max_texture_units, 3);
+    EXPECT_EQ(r.material_forced_tier(keep), tangent::Tier::Gouraud);
+    EXPECT_EQ(r.material_tier(keep)->tier, tangent::Tier::Gouraud);
+    EXPECT_FALSE(files.unbind(tangent::MaterialHandle{}));  // nothing bound: an error, no crash
+    std::printf("level changes: %d levels, %zu frames\n", kLevels, frames);
+    memory.print("level changes");
     EXPECT_EQ(bad_objects, 0u);
     EXPECT_EQ(gl_errors, 0u);
     EXPECT_LT(std::abs(memory.rss_growth()), 0.01);
+    std::filesystem::remove_all(dir);
 }

@@ -98,6 +98,9 @@ class MaterialWatcher {
     // Sets a texture path for Save (relative to the file's directory when it is inside it).
     void set_texture_path(std::size_t index, bool normal_map, const std::string& path);
 
+    // Drops a binding (its file is no longer watched); later indices move down by one.
+    void remove(std::size_t index);
+
     std::size_t size() const { return bindings_.size(); }
     const MaterialBinding& at(std::size_t i) const { return bindings_.at(i); }
     std::uint64_t reloads() const { return reloads_; }

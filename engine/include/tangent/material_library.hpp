@@ -18,6 +18,13 @@ class MaterialLibrary {
     // material with the same stem gets "_2", ...). Files that exist are applied now.
     void bind_all(Renderer& renderer, const std::filesystem::path& dir);
     void bind(Renderer& renderer, MaterialHandle material, std::string path);
+    // Forgets a material's file (a level change): it is no longer watched, reloaded or saved. An
+    // error when the material has no binding.
+    Status unbind(MaterialHandle material);
+    // Forgets the files of every material `renderer` no longer has (removed, or its handle stale).
+    // Returns how many bindings went.
+    std::size_t unbind_removed(const Renderer& renderer);
+    std::size_t size() const { return handles_.size(); }  // bindings
 
     // Looks at the files (at most every watcher().interval unless `force`) and applies the ones
     // that changed. Returns one line per reload or failed reload.

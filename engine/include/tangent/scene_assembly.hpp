@@ -11,6 +11,7 @@
 namespace tangent {
 
 class Renderer;
+class MaterialLibrary;
 struct GltfScene;
 
 struct GltfInstance {
@@ -26,9 +27,11 @@ struct GltfInstance {
 GltfInstance instantiate_gltf(const GltfScene& gltf, Renderer& renderer, Scene& scene);
 
 // The level change: destroys the instance's nodes, then removes its meshes and materials from the
-// renderer (GL objects released at once), leaving `instance` empty. Handles already stale (a node
-// the host destroyed itself) are skipped; the first other error is returned after the rest are
-// removed.
-Status remove_gltf(GltfInstance& instance, Renderer& renderer, Scene& scene);
+// renderer (GL objects released at once) and, with `files`, their material-file bindings, leaving
+// `instance` empty. Everything else the renderer holds stays: the mask, other materials and their
+// forced tiers. Handles already stale (a node the host destroyed itself) are skipped; the first
+// other error is returned after the rest are removed.
+Status remove_gltf(GltfInstance& instance, Renderer& renderer, Scene& scene,
+                   MaterialLibrary* files = nullptr);
 
 }  // namespace tangent

@@ -3,6 +3,7 @@
 #include <tangent/gltf.hpp>
 #include <tangent/renderer.hpp>
 #include <tangent/scene_assembly.hpp>
+#include <tangent/material_library.hpp>
 
 namespace tangent {
 
@@ -73,7 +74,7 @@ GltfInstance instantiate_gltf(const GltfScene& g, Renderer& renderer, Scene& sce
     return inst;
 }
 
-Status remove_gltf(GltfInstance& inst, Renderer& renderer, Scene& scene) {
+Status remove_gltf(GltfInstance& inst, Renderer& renderer, Scene& scene, MaterialLibrary* files) {
     for (const NodeHandle n : inst.nodes) {
         if (scene.alive(n)) {
             (void)scene.destroy_node(n);  // a subtree may already be gone with its parent
@@ -93,6 +94,9 @@ Status remove_gltf(GltfInstance& inst, Renderer& renderer, Scene& scene) {
     }
     inst.materials.push_back(inst.default_material);
     for (const MaterialHandle m : inst.materials) {
+        if (files && files->binding(m)) {
+            keep_first(files->unbind(m));
+        }
         if (renderer.material(m)) {
             keep_first(renderer.remove_material(m));
         }

@@ -396,6 +396,12 @@ std::string material_file_stem(std::string_view name) {
 
 // ---- the watcher ----
 
+void MaterialWatcher::remove(std::size_t index) {
+    if (index < bindings_.size()) {
+        bindings_.erase(bindings_.begin() + std::ptrdiff_t(index));
+    }
+}
+
 std::size_t MaterialWatcher::add(std::string path, MaterialDesc base) {
     MaterialBinding b;
     b.path = std::move(path);

@@ -39,6 +39,30 @@ void MaterialLibrary::bind(Renderer& renderer, MaterialHandle material, std::str
     }
 }
 
+Status MaterialLibrary::unbind(MaterialHandle material) {
+    const int i = find(material);
+    if (i < 0) {
+        return Error{"material library: no file is bound to material handle " +
+                     std::to_string(material.index) + " (generation " +
+                     std::to_string(material.generation) + ")"};
+    }
+    watcher_.remove(std::size_t(i));
+    handles_.erase(handles_.begin() + i);
+    return Ok{};
+}
+
+std::size_t MaterialLibrary::unbind_removed(const Renderer& renderer) {
+    std::size_t removed = 0;
+    for (std::size_t i = handles_.size(); i-- > 0;) {
+        if (!renderer.material(handles_[i])) {
+            watcher_.remove(i);
+            handles_.erase(handles_.begin() + std::ptrdiff_t(i));
+            ++removed;
+        }
+    }
+    return removed;
+}
+
 void MaterialLibrary::apply(Renderer& renderer, std::size_t i) {
     const MaterialBinding& b = watcher_.at(i);
     for (const std::string& w : b.warnings) {
