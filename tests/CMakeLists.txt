@@ -69,6 +69,17 @@ if(NOT TANGENT_SANITIZE)
                      -DGENERATOR=${CMAKE_GENERATOR}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
     set_tests_properties(PackageConsumerGLTest PROPERTIES LABELS gl TIMEOUT 600)
+
+    # examples/host: a game's host against the installed package, under Xvfb, both profiles.
+    add_test(NAME HostExampleGLTest
+             COMMAND ${CMAKE_COMMAND}
+                     -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                     -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/host-work
+                     -DGENERATOR=${CMAKE_GENERATOR}
+                     -DXVFB_RUN=${XVFB_RUN}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_host.cmake)
+    set_tests_properties(HostExampleGLTest PROPERTIES LABELS gl TIMEOUT 600)
 endif()
 
 # No function in engine/, game/ or tools/ over 120 lines (DESIGN §3).

@@ -281,8 +281,8 @@ TEST(LifetimeGLTest, LevelChangesInOneRendererLeaveGlObjectsMemoryMaskAndForcedT
     auto a = tangent::load_gltf(path);
     ASSERT_TRUE(a) << a.error();
     const tangent::GltfScene levels[2] = {*a, level_b(*a)};
-    const auto dir = std::filesystem::temp_directory_path() /
-                     ("tangent-levels-" + std::to_string(::getpid()));
+    const auto dir =
+        std::filesystem::temp_directory_path() / ("tangent-levels-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     tangent::Scene scene;
     tangent::MaterialLibrary files;

@@ -1,9 +1,9 @@
 // Scene assembly: CPU data from io (a GltfScene) into the renderer (gl) and the scene graph (core).
 // It lives above both, in the umbrella library, so io never includes the renderer.
 #include <tangent/gltf.hpp>
+#include <tangent/material_library.hpp>
 #include <tangent/renderer.hpp>
 #include <tangent/scene_assembly.hpp>
-#include <tangent/material_library.hpp>
 
 namespace tangent {
 
