@@ -22,7 +22,9 @@ function(tangent_library name export_name)
         PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-    target_link_libraries(${name} PRIVATE $<BUILD_INTERFACE:tangent_warnings>)
+    # The warning flags, not the tangent_warnings target: a private link of a build-only target
+    # exports as an empty $<LINK_ONLY:> in the installed package.
+    target_compile_options(${name} PRIVATE $<TARGET_PROPERTY:tangent_warnings,INTERFACE_COMPILE_OPTIONS>)
 endfunction()
 
 tangent_library(tangent_core core
@@ -57,7 +59,7 @@ tangent_library(tangent_gl gl
     src/gl/vertex_stream.cpp
     src/gl/host_state.cpp
 )
-target_link_libraries(tangent_gl PUBLIC tangent_core PRIVATE PkgConfig::EPOXY)
+target_link_libraries(tangent_gl PUBLIC tangent_core PRIVATE Tangent::dep_epoxy)
 
 tangent_library(tangent_io io
     src/io/image_io.cpp
@@ -68,15 +70,15 @@ tangent_library(tangent_io io
     src/io/material_library.cpp
 )
 target_link_libraries(tangent_io PUBLIC tangent_core
-    PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+    PRIVATE Tangent::dep_oiio TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 
 tangent_library(tangent_window window src/gl/window.cpp)
-target_link_libraries(tangent_window PUBLIC tangent_gl PRIVATE PkgConfig::EPOXY glfw)
+target_link_libraries(tangent_window PUBLIC tangent_gl PRIVATE Tangent::dep_epoxy glfw)
 
 tangent_library(tangent_ui ui src/ui/panel.cpp src/gl/imgui_gl.cpp)
 target_link_libraries(tangent_ui PUBLIC tangent_gl tangent_io
     # libimgui.a's OpenGL2 backend calls GL 1.1 through libGL (GLVND dispatch).
-    PRIVATE PkgConfig::EPOXY PkgConfig::IMGUI)
+    PRIVATE Tangent::dep_epoxy Tangent::dep_imgui)
 
 tangent_library(tangent_scenes scenes scenes/three_spheres.cpp scenes/three_spheres_draw.cpp)
 target_include_directories(tangent_scenes
@@ -112,4 +114,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/TangentConfigVersio
     COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/TangentConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/TangentConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/TangentDependencyTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Tangent)

@@ -20,7 +20,7 @@ add_executable(tangent-unit-tests
     unit/orbit_camera_test.cpp
     unit/workarounds_test.cpp
 )
-target_link_libraries(tangent-unit-tests PRIVATE Tangent::engine tangent_demo_options PkgConfig::OIIO
+target_link_libraries(tangent-unit-tests PRIVATE Tangent::engine tangent_demo_options Tangent::dep_oiio
                                                  TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
                                                  GTest::gtest_main tangent_warnings)
 target_include_directories(tangent-unit-tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
@@ -42,7 +42,7 @@ if(NOT TANGENT_SANITIZE)
         gl/lifetime_gl_test.cpp
         gl/host_gl_test.cpp
     )
-    target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main PkgConfig::EPOXY PkgConfig::OIIO PkgConfig::IMGUI
+    target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main Tangent::dep_epoxy Tangent::dep_oiio Tangent::dep_imgui
                                                    nlohmann_json::nlohmann_json tangent_warnings)
     target_compile_definitions(tangent-gl-tests PRIVATE
         TANGENT_BIN_DIR="${TANGENT_BIN_DIR}" TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -51,7 +51,7 @@ if(NOT TANGENT_SANITIZE)
 
     # Window tests need an X server: ctest runs them inside xvfb-run.
     add_executable(tangent-window-tests gl/window_gl_test.cpp)
-    target_link_libraries(tangent-window-tests PRIVATE Tangent::engine GTest::gtest_main PkgConfig::EPOXY nlohmann_json::nlohmann_json
+    target_link_libraries(tangent-window-tests PRIVATE Tangent::engine GTest::gtest_main Tangent::dep_epoxy nlohmann_json::nlohmann_json
                                                        tangent_warnings)
     target_compile_definitions(tangent-window-tests PRIVATE TANGENT_BIN_DIR="${TANGENT_BIN_DIR}")
     add_dependencies(tangent-window-tests tangent-demo)

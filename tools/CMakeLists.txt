@@ -16,4 +16,4 @@ add_executable(tangent-tangents tangents.cpp)
 target_link_libraries(tangent-tangents PRIVATE Tangent::engine tangent_warnings)
 
 add_executable(tangent-accuracy accuracy.cpp)
-target_link_libraries(tangent-accuracy PRIVATE Tangent::engine PkgConfig::OIIO tangent_warnings)
+target_link_libraries(tangent-accuracy PRIVATE Tangent::engine Tangent::dep_oiio tangent_warnings)

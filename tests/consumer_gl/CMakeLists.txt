@@ -3,7 +3,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(TangentRendererConsumer LANGUAGES C CXX)
 find_package(Tangent 0.1 REQUIRED COMPONENTS core gl)
-foreach(unwanted glfw PkgConfig::IMGUI PkgConfig::OIIO TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+foreach(unwanted glfw Tangent::dep_imgui Tangent::dep_oiio TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
                  Tangent::io Tangent::ui Tangent::window Tangent::engine)
     if(TARGET ${unwanted})
         message(FATAL_ERROR "find_package(Tangent COMPONENTS core gl) defined ${unwanted}")
