@@ -70,6 +70,7 @@ TEST(WindowGLTest, TheWindowedDemoDrawsThePanelBesideTheScene) {
         std::ifstream in(base + flag + ".json");
         const auto j = nlohmann::json::parse(in);
         EXPECT_EQ(j["panel"].get<bool>(), flag == "--panel");
+        ASSERT_TRUE(j.contains("gl_errors"));
         EXPECT_TRUE(j["gl_errors"].empty()) << j["gl_errors"].dump();
         auto img = tangent::load_image8(base + flag + ".png");
         EXPECT_TRUE(img) << img.error();
@@ -168,4 +169,30 @@ TEST(WindowGLTest, AKeyPressedAndReleasedBetweenTwoPollsIsNotLost) {
                                                  : "ImGui saw the press without the latch");
         EXPECT_TRUE(tangent::drain_gl_errors().empty());
     }
+}
+
+TEST(WindowGLTest, TheWindowedDemoRunsOnACoreProfileWithItsPanel) {
+    const std::string report = "/tmp/tangent-window-core-" + std::to_string(getpid()) + ".json";
+    const std::string shot = "/tmp/tangent-window-core-" + std::to_string(getpid()) + ".png";
+    const auto r = testutil::run("-u TANGENT_TECHNIQUE",
+                                 testutil::bin("tangent-demo") +
+                                     " --profile core --frames 5 --size 640x360 --report " +
+                                     report + " --screenshot " + shot,
+                                 true);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(report);
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["capabilities"]["supported"]["profile"], "core");
+    ASSERT_TRUE(j.contains("gl_errors"));
+    EXPECT_TRUE(j["gl_errors"].empty()) << j["gl_errors"].dump();
+    for (const auto& m : j["materials"]) {
+        EXPECT_EQ(m["technique"], "perpixel");
+    }
+    auto img = tangent::load_image8(shot);
+    ASSERT_TRUE(img) << img.error();
+    // The panel (OpenGL3 backend) at the top left: its title bar is ImGui's blue, not the clear.
+    const std::uint8_t* title = img->at(100, 10);
+    EXPECT_GT(int(title[2]), int(title[0]) + 40);
+    std::remove(report.c_str());
+    std::remove(shot.c_str());
 }
