@@ -70,7 +70,7 @@ TEST(WindowGLTest, TheWindowedDemoDrawsThePanelBesideTheScene) {
         std::ifstream in(base + flag + ".json");
         const auto j = nlohmann::json::parse(in);
         EXPECT_EQ(j["panel"].get<bool>(), flag == "--panel");
-        ASSERT_TRUE(j.contains("gl_errors"));
+        EXPECT_TRUE(j.contains("gl_errors"));
         EXPECT_TRUE(j["gl_errors"].empty()) << j["gl_errors"].dump();
         auto img = tangent::load_image8(base + flag + ".png");
         EXPECT_TRUE(img) << img.error();
