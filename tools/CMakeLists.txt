@@ -17,3 +17,8 @@ target_link_libraries(tangent-tangents PRIVATE Tangent::engine tangent_warnings)
 
 add_executable(tangent-accuracy accuracy.cpp)
 target_link_libraries(tangent-accuracy PRIVATE Tangent::engine Tangent::dep_oiio tangent_warnings)
+
+add_executable(tangent-matrix matrix.cpp)
+target_link_libraries(tangent-matrix PRIVATE Tangent::engine Tangent::dep_oiio nlohmann_json::nlohmann_json
+                                             tangent_warnings)
+add_dependencies(tangent-matrix tangent-demo)
