@@ -68,6 +68,7 @@ tangent_library(tangent_io io
     src/io/gltf.cpp
     src/io/material_file.cpp
     src/io/material_library.cpp
+    src/io/accuracy.cpp
 )
 target_link_libraries(tangent_io PUBLIC tangent_core
     PRIVATE Tangent::dep_oiio TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
@@ -75,7 +76,7 @@ target_link_libraries(tangent_io PUBLIC tangent_core
 tangent_library(tangent_window window src/gl/window.cpp)
 target_link_libraries(tangent_window PUBLIC tangent_gl PRIVATE Tangent::dep_epoxy glfw)
 
-tangent_library(tangent_ui ui src/ui/panel.cpp src/gl/imgui_gl.cpp)
+tangent_library(tangent_ui ui src/ui/panel.cpp src/ui/accuracy_tab.cpp src/gl/imgui_gl.cpp)
 target_link_libraries(tangent_ui PUBLIC tangent_gl tangent_io
     # libimgui.a's OpenGL2 backend calls GL 1.1 through libGL (GLVND dispatch).
     PRIVATE Tangent::dep_epoxy Tangent::dep_imgui)

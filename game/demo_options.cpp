@@ -38,6 +38,9 @@ const char* usage() {
            "  --panel                 draw the ImGui panel headless too (windowed: on; F1 hides "
            "it)\n"
            "  --no-panel              no panel in a window either\n"
+           "  --accuracy              the report's \"accuracy\": the last frame against its CPU\n"
+           "                          reference (RMSE, PSNR, per material; the panel's Accuracy "
+           "tab)\n"
            "  --select NAME           the material the panel opens on (default: the first)\n"
            "  --materials DIR         material files (JSON) to load, watch and save (default:\n"
            "                          SCENE_DIR/materials for --scene, else assets/materials)\n"
@@ -61,6 +64,8 @@ bool set_switch(const std::string& flag, Options& o) {
         o.diffuse = false;
     } else if (flag == "--no-specular") {
         o.specular = false;
+    } else if (flag == "--accuracy") {
+        o.accuracy = true;
     } else if (flag == "--panel" || flag == "--no-panel") {
         o.panel = flag == "--panel";
     } else if (flag == "--help" || flag == "-h") {

@@ -25,6 +25,7 @@ struct Options {
     std::string materials;      // --materials DIR; empty = beside the scene / assets/materials
     std::string select;         // --select NAME: the material the panel opens on
     std::vector<std::string> disabled_workarounds;  // TANGENT_DISABLE_WORKAROUNDS
+    bool accuracy = false;  // --accuracy: the report's "accuracy" (the last frame vs its reference)
     // --profile compat|core (else TANGENT_GL_PROFILE): the context the demo asks for.
     std::optional<tangent::GlProfile> profile;
     bool help = false;

@@ -24,6 +24,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <set>
 
 namespace {
 
@@ -164,6 +165,7 @@ class Demo {
     void step(int f, bool last_frame);
     std::optional<tangent::CameraDesc> view_camera(int w, int h);
     void panel_frame(const tangent::FrameDesc& frame, int h);
+    void measure_accuracy(const tangent::FrameDesc& frame);
     void print_log();
 
     const demo::Options& opt_;
@@ -183,6 +185,10 @@ class Demo {
     std::vector<tangent::MaterialHandle> last_items_;
     std::vector<std::string> gl_errors_;
     tangent::Image8 last_;
+    std::set<std::string> logged_;  // lines printed, so the summary says each tier line once
+    bool compare_pending_ = false;  // the panel's "Compare tiers", run before the next frame
+    std::optional<tangent::FrameAccuracy> accuracy_;
+    std::optional<std::string> accuracy_error_;
 };
 
 // With the panel open the scene is drawn into the part of the view beside it: an off-centre
@@ -222,7 +228,16 @@ void Demo::step(int f, bool last_frame) {
     tangent::FrameDesc frame = content_.frame(w, h, view_camera(w, h));
     frame.diffuse = ui_.diffuse;
     frame.specular = ui_.specular;
+    if (compare_pending_ && panel_) {
+        // Draws the view in every tier into the back buffer, then the frame below draws over it.
+        panel_->set_tier_comparison(tangent::compare_tiers(renderer_, frame));
+        compare_pending_ = false;
+    }
     stats_ = renderer_.render(frame);
+    // --accuracy: the last frame (every 120th in a window run until closed) against its reference.
+    if (opt_.accuracy && (opt_.frames ? last_frame : f % 120 == 0)) {
+        measure_accuracy(frame);
+    }
     last_items_.clear();
     for (const tangent::DrawItem& item : frame.items) {
         last_items_.push_back(item.material);
@@ -253,6 +268,7 @@ void Demo::panel_frame(const tangent::FrameDesc& frame, int h) {
         renderer_, ui_, frame, stats_, frame_ms_.empty() ? 0.0 : frame_ms_.back(), &library_);
     // With the scene: light edits land on its light nodes, and ui_.lights is read back from it.
     panel_->note(tangent::apply_panel_edits(edits, renderer_, ui_, &library_, &content_.scene()));
+    compare_pending_ = compare_pending_ || edits.compare_tiers;
     panel_ms_.push_back(ms_since(start));
     const tangent::ViewInput in = panel_->view_input();
     if (in.drag != glm::dvec2(0.0) || in.wheel != 0.0) {
@@ -262,9 +278,25 @@ void Demo::panel_frame(const tangent::FrameDesc& frame, int h) {
     }
 }
 
+void Demo::measure_accuracy(const tangent::FrameDesc& frame) {
+    const auto snapshot = tangent::FrameSnapshot::take(
+        frame, [&](tangent::MeshHandle h) { return renderer_.mesh(h); },
+        [&](tangent::MaterialHandle h) { return renderer_.material(h); });
+    const tangent::Image8 drawn = tangent::read_framebuffer(frame.width, frame.height);
+    const int w = 320, h = std::max(1, 320 * frame.height / std::max(frame.width, 1));
+    auto a = tangent::measure_frame_accuracy(*snapshot, drawn, w, h);
+    if (a) {
+        accuracy_ = std::move(a).value();
+        accuracy_error_.reset();
+    } else {
+        accuracy_error_ = a.error();
+    }
+}
+
 void Demo::print_log() {
     for (const std::string& line : renderer_.take_log()) {
         (headless_ ? std::cout : std::cerr) << line << "\n";
+        logged_.insert(line);
     }
     if (panel_) {
         for (const std::string& line : panel_->take_log()) {
@@ -276,9 +308,13 @@ void Demo::print_log() {
 void Demo::print_summary(const tangent::Capabilities& supported) const {
     for (std::size_t i = 0; i < renderer_.material_count(); ++i) {
         const tangent::MaterialHandle mh = renderer_.material_at(i);
-        std::printf("material %-16s %-8s %s\n", renderer_.material(mh)->name.c_str(),
-                    std::string(tangent::tier_name(renderer_.material_tier(mh)->tier)).c_str(),
-                    renderer_.material_tier(mh)->reason.c_str());
+        // The reason only where the log has not said this very choice already.
+        const std::string& name = renderer_.material(mh)->name;
+        const tangent::TierChoice& c = *renderer_.material_tier(mh);
+        const bool said = logged_.count(tangent::describe_choice(name, c)) != 0;
+        std::printf("material %-16s %-8s %s\n", name.c_str(),
+                    std::string(tangent::tier_name(c.tier)).c_str(),
+                    said ? "(as above)" : c.reason.c_str());
     }
     const tangent::ReportTiming t = timing(frame_ms_);
     std::printf("frames %zu  frame_ms median %.3f  p95 %.3f  (%s)\n", frame_ms_.size(), t.median,
@@ -319,6 +355,8 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
         r.scene = content_.stats();
     }
     r.gl_errors = gl_errors_;
+    r.accuracy = accuracy_;
+    r.accuracy_error = accuracy_error_;
     for (const tangent::Workaround& w : tangent::known_workarounds()) {
         r.workarounds.push_back(
             {std::string(w.name), std::string(w.reason), !disabled(opt_, w.name)});

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <thread>
 
 namespace fs = std::filesystem;
@@ -31,7 +32,8 @@ struct Harness {
     FrameStats stats;
     MaterialLibrary* files = nullptr;
     std::vector<std::string> errors;
-    bool move_light = false;  // every frame, so light vectors are recomputed, never reused
+    bool move_light = false;         // every frame, so light vectors are recomputed, never reused
+    bool compare_requested = false;  // some frame's edits asked for compare_tiers()
 
     explicit Harness(CapabilityMask mask = {}) {
         auto c = HeadlessContext::create({kW, kH, true});
@@ -75,6 +77,7 @@ struct Harness {
             panel->note(files->poll(*renderer));
         }
         const PanelEdits edits = panel->draw(*renderer, state, frame, stats, 16.0, files);
+        compare_requested = compare_requested || edits.compare_tiers;
         panel->note(apply_panel_edits(edits, *renderer, state, files));
         ctx->finish();
         for (std::string& e : drain_gl_errors()) {
@@ -528,4 +531,91 @@ TEST(PanelHostGLTest, GivenTheSceneThePanelReadsAndEditsItsLightsItself) {
     apply_panel_edits(none, *h.renderer, state, nullptr, &scene);
     EXPECT_NEAR(state.lights[0].position.x, 6.0, 1e-9);
     EXPECT_FALSE(state.lights_edited);  // consumed by the scene
+}
+
+// --- The Accuracy tab ------------------------------------------------------------------------
+
+namespace {
+
+// Steps until the tab has finished `n` references (the worker runs beside the frames).
+bool wait_for_references(Harness& h, std::size_t n) {
+    for (int i = 0; i < 400 && h.panel->accuracy_stats().references_finished < n; ++i) {
+        h.step();
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return h.panel->accuracy_stats().references_finished >= n;
+}
+
+double material_rmse(const Panel& p, const std::string& name) {
+    for (const MaterialAccuracy& m : p.accuracy()->per_material) {
+        if (m.name == name) {
+            return m.rmse;
+        }
+    }
+    ADD_FAILURE() << "no " << name << " in the accuracy result";
+    return -1.0;
+}
+
+}  // namespace
+
+TEST(PanelAccuracyGLTest, TheTabMeasuresOnlyWhenTheFrameChanges) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    EXPECT_EQ(h.panel->accuracy_stats().references_started, 0u);  // closed tab: no work
+    ASSERT_TRUE(h.click("tab.accuracy"));
+    ASSERT_TRUE(wait_for_references(h, 1));
+    ASSERT_TRUE(h.panel->accuracy());
+    EXPECT_EQ(h.panel->accuracy()->per_material.size(), 3u);
+    EXPECT_GT(h.panel->accuracy()->psnr_db, 30.0);
+    const std::size_t started = h.panel->accuracy_stats().references_started;
+    // Steady frames: no reference work at all.
+    for (int i = 0; i < 20; ++i) {
+        h.step();
+    }
+    EXPECT_EQ(h.panel->accuracy_stats().references_started, started);
+    const double perpixel = material_rmse(*h.panel, "bump");
+    // A material's tier changes: measured again, and a bumped material under gouraud is worse.
+    ASSERT_TRUE(h.renderer->force_material_tier(h.draw.materials[1], Tier::Gouraud));
+    ASSERT_TRUE(wait_for_references(h, started + 1));
+    EXPECT_EQ(h.panel->accuracy_stats().references_started, started + 1);
+    const double gouraud = material_rmse(*h.panel, "bump");
+    EXPECT_GT(gouraud, 2.0 * perpixel) << perpixel << " vs " << gouraud;
+    // A pass toggle changes the frame too.
+    h.state.specular = false;
+    ASSERT_TRUE(wait_for_references(h, started + 2));
+    EXPECT_TRUE(h.errors.empty()) << h.errors.front();
+}
+
+TEST(PanelAccuracyGLTest, CompareTiersPlotsEveryTierAndItsParetoFront) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    ASSERT_TRUE(h.click("tab.accuracy"));
+    ASSERT_TRUE(h.click("accuracy.compare"));
+    ASSERT_TRUE(h.compare_requested);
+    const std::vector<TierPoint> points = compare_tiers(*h.renderer, h.frame);
+    h.panel->set_tier_comparison(points);
+    EXPECT_FALSE(h.renderer->mask().technique.has_value());  // the mask is put back
+    std::map<std::string, TierPoint> by;
+    for (const TierPoint& p : points) {
+        by[p.label] = p;
+    }
+    for (const char* label : {"perpixel", "dot3", "dot3 3 units", "dot3 2 units", "gouraud"}) {
+        EXPECT_EQ(by.count(label), 1u) << label;
+    }
+    EXPECT_LT(by["perpixel"].rmse, by["gouraud"].rmse);
+    EXPECT_LT(by["perpixel"].rmse, by["dot3 2 units"].rmse);
+    EXPECT_TRUE(by["perpixel"].pareto);  // nothing is more accurate
+    for (const TierPoint& p : points) {
+        EXPECT_GT(p.frame_ms, 0.0) << p.label;
+        for (const TierPoint& q : points) {  // no Pareto point is dominated
+            if (p.pareto) {
+                EXPECT_FALSE(q.rmse < p.rmse && q.frame_ms < p.frame_ms) << p.label << q.label;
+            }
+        }
+    }
+    for (int i = 0; i < 3; ++i) {
+        h.step();  // the plot draws
+    }
+    EXPECT_EQ(h.panel->tier_comparison().size(), points.size());
+    EXPECT_TRUE(h.errors.empty()) << h.errors.front();
 }

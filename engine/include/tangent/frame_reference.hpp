@@ -10,8 +10,10 @@
 #include <tangent/material.hpp>
 #include <tangent/result.hpp>
 
+#include <cstdint>
 #include <functional>
 #include <optional>
+#include <vector>
 
 namespace tangent {
 
@@ -19,6 +21,9 @@ struct FrameReferenceDesc {
     bool diffuse = true;
     bool specular = true;
     double max_work = 4e9;  // pixels x triangles; more is refused
+    // When set, filled with the index (in frame.items) of the item each pixel shows, -1 for the
+    // background, row by row from the top: what per-material errors are measured over.
+    std::vector<std::int32_t>* hit_items = nullptr;
 };
 
 Result<Image8> render_frame_reference(

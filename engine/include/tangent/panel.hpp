@@ -9,6 +9,7 @@
 // hosts (tests, scripted runs) feed PanelInput each frame. As a guest (PanelDesc::host_imgui) it
 // draws into the host's ImGui. Either way every call leaves the ImGui context that was current
 // current again, constructor and destructor included. No ImGui header leaks from here.
+#include <tangent/accuracy.hpp>
 #include <tangent/frame.hpp>
 #include <tangent/material_library.hpp>
 #include <tangent/platform.hpp>
@@ -63,6 +64,9 @@ struct PanelEdits {
     std::vector<TexturePath> texture_paths;  // MaterialLibrary::set_texture_path (for Save)
     std::vector<MaterialHandle> save;        // MaterialLibrary::save
     bool save_all = false;
+    // "Compare tiers" was pressed: the host calls compare_tiers() before its next frame and hands
+    // the points to Panel::set_tier_comparison.
+    bool compare_tiers = false;
     bool empty() const;  // no renderer or file edit (the state may still differ)
 };
 
@@ -74,6 +78,29 @@ struct PanelEdits {
 std::vector<std::string> apply_panel_edits(const PanelEdits& edits, Renderer& renderer,
                                            PanelState& state, MaterialLibrary* files,
                                            Scene* scene = nullptr);
+// One configuration of the tier comparison: the same view drawn under `mask`.
+struct TierPoint {
+    std::string label;  // "perpixel", "dot3 2 units", ...
+    CapabilityMask mask;
+    double rmse = 0.0;  // the whole view against the CPU reference
+    double psnr_db = 0.0;
+    double frame_ms = 0.0;  // median of three frames, render() to glFinish
+    bool pareto = false;    // no other point is both faster and more accurate
+};
+// Draws `frame` in every tier the driver allows under the renderer's mask (and dot3 at 2 and 3
+// units as well as all of them), each measured against one CPU reference of the view at
+// `width` x `height`; puts the mask back. Renders into the current framebuffer: call it before
+// the next frame's render().
+std::vector<TierPoint> compare_tiers(Renderer& renderer, const FrameDesc& frame, int width = 320,
+                                     int height = 180);
+
+// What the Accuracy tab has done: references started and finished (none on a steady frame).
+struct AccuracyStats {
+    std::size_t references_started = 0;
+    std::size_t references_finished = 0;
+    double last_reference_ms = 0.0;
+};
+
 // The scene's lights as the panel lists them: one per node with a light, in light_nodes() order.
 std::vector<PanelLight> panel_lights(const Scene& scene);
 
@@ -184,6 +211,12 @@ class Panel {
         "in the host")]] void
     frame(Renderer& renderer, PanelState& state, const FrameDesc& drawn, const FrameStats& stats,
           double frame_ms, MaterialLibrary* files);
+    // The Accuracy tab's last measurement (nullopt before the first, or while the tab was never
+    // open), its work counters, and the comparison it plots.
+    const std::optional<FrameAccuracy>& accuracy() const;
+    AccuracyStats accuracy_stats() const;
+    void set_tier_comparison(std::vector<TierPoint> points);
+    const std::vector<TierPoint>& tier_comparison() const;
     // Lines for the panel's status line and log (e.g. what apply_panel_edits or a reload said).
     void note(std::vector<std::string> lines);
 

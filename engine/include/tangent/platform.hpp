@@ -84,6 +84,11 @@ class Window {
 // True when a window can be opened (an X display is reachable).
 bool display_available();
 
+// The current draw framebuffer's bottom-left `width` x `height` pixels as RGBA8, top row first,
+// alpha forced to 255. Waits for rendering to finish (glFinish). For hosts and the panel's
+// accuracy tab; the contexts above have read_pixels().
+Image8 read_framebuffer(int width, int height);
+
 // Reads the current context's strings and limits once into a Capabilities (the supported set).
 // Uses glGetStringi on GL >= 3.0, GL_EXTENSIONS before. Precondition: a context is current.
 Capabilities probe_capabilities();

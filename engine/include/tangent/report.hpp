@@ -1,5 +1,6 @@
 #pragma once
 // Machine-readable descriptions of engine state, as JSON text (so no JSON library header leaks).
+#include <tangent/accuracy.hpp>
 #include <tangent/capabilities.hpp>
 #include <tangent/frame.hpp>
 #include <tangent/scene.hpp>
@@ -69,11 +70,15 @@ struct RunReport {
     std::optional<SceneStats> scene;
     std::vector<std::string> gl_errors;
     std::vector<ReportWorkaround> workarounds;  // tangent/workarounds.hpp, with their state
+    // The last frame against its CPU reference (tangent/accuracy.hpp), when asked for.
+    std::optional<FrameAccuracy> accuracy;
+    std::optional<std::string> accuracy_error;
 };
 // {"gl": {vendor, renderer, version}, "capabilities": {"supported": {...}, "active": {...}},
 //  "materials": [...], "frame_ms": {median, p95}, "fps", "frames", "size", "headless", "panel",
 //  "panel_ms", "camera", "material_files", "material_reloads", "stats": {...}, "scene",
-//  "gl_errors", "workarounds": [{name, reason, enabled}]}
+//  "gl_errors", "workarounds": [{name, reason, enabled}], "accuracy": {rmse, psnr_db,
+//  reference_ms, size, per_material: [{name, rmse, psnr_db, pixels}]} (or {"error"})}
 std::string run_report_json(const RunReport& report);
 
 }  // namespace tangent

@@ -166,6 +166,9 @@ Result<Image8> render_frame_reference(
     img.pixels.resize(std::size_t(f.width) * f.height * 4);
     const glm::dmat4 inv = glm::inverse(f.camera.projection * f.camera.view);
     const glm::dvec3 eye = glm::dvec3(glm::inverse(f.camera.view)[3]);
+    if (desc.hit_items) {
+        desc.hit_items->assign(std::size_t(f.width) * f.height, -1);
+    }
     for (int y = 0; y < f.height; ++y) {
         for (int x = 0; x < f.width; ++x) {
             const detail::Ray ray = detail::pixel_ray(inv, x, y, f.width, f.height);
@@ -175,6 +178,9 @@ Result<Image8> render_frame_reference(
             const std::uint32_t tri = found.tri;
             const double hb1 = found.b1, hb2 = found.b2, best = found.dist;
             glm::dvec3 col(f.clear_color);
+            if (hit && desc.hit_items) {
+                (*desc.hit_items)[std::size_t(y) * f.width + x] = std::int32_t(found.item);
+            }
             if (hit) {
                 const auto& idx = hit->mesh->indices;
                 const std::uint32_t i0 = idx[tri], i1 = idx[tri + 1], i2 = idx[tri + 2];

@@ -208,4 +208,8 @@ Image8 read_framebuffer_rgba8(int width, int height) {
     return img;
 }
 
+Image8 read_framebuffer(int width, int height) {
+    return read_framebuffer_rgba8(width, height);
+}
+
 }  // namespace tangent

@@ -152,6 +152,31 @@ bool core_profile_current() {
 
 }  // namespace
 
+unsigned imgui_texture(unsigned texture, int width, int height, const unsigned char* rgba) {
+    GLint bound = 0, alignment = 4;
+    glGetIntegerv(GL_TEXTURE_BINDING_2D, &bound);
+    glGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
+    GLuint t = texture;
+    if (!t) {
+        glGenTextures(1, &t);
+    }
+    glBindTexture(GL_TEXTURE_2D, t);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
+    glBindTexture(GL_TEXTURE_2D, GLuint(bound));
+    return t;
+}
+
+void imgui_texture_delete(unsigned texture) {
+    const GLuint t = texture;
+    if (t) {
+        glDeleteTextures(1, &t);
+    }
+}
+
 bool imgui_gl_init() {
     // Core profiles have no fixed function: ImGui's OpenGL3 backend (GLSL 1.50) draws there.
     return core_profile_current() ? ImGui_ImplOpenGL3_Init("#version 150")

@@ -24,6 +24,10 @@ struct KeyPresses {
 };
 KeyPresses imgui_glfw_take_key_presses();
 
+// An RGBA8 texture for ImGui::Image (created when `texture` is 0, else replaced); its id.
+unsigned imgui_texture(unsigned texture, int width, int height, const unsigned char* rgba);
+void imgui_texture_delete(unsigned texture);
+
 bool imgui_gl_init();
 void imgui_gl_shutdown();
 void imgui_gl_new_frame();

@@ -116,6 +116,20 @@ std::string run_report_json(const RunReport& in) {
     r["stats"] = stats_value(in.stats);
     put_optional(r, in);
     r["gl_errors"] = in.gl_errors;
+    if (in.accuracy) {
+        nlohmann::json per = nlohmann::json::array();
+        for (const MaterialAccuracy& m : in.accuracy->per_material) {
+            per.push_back(
+                {{"name", m.name}, {"rmse", m.rmse}, {"psnr_db", m.psnr_db}, {"pixels", m.pixels}});
+        }
+        r["accuracy"] = {{"rmse", in.accuracy->rmse},
+                         {"psnr_db", in.accuracy->psnr_db},
+                         {"reference_ms", in.accuracy->reference_ms},
+                         {"size", {in.accuracy->width, in.accuracy->height}},
+                         {"per_material", per}};
+    } else if (in.accuracy_error) {
+        r["accuracy"] = {{"error", *in.accuracy_error}};
+    }
     nlohmann::json workarounds = nlohmann::json::array();
     for (const ReportWorkaround& w : in.workarounds) {
         workarounds.push_back({{"name", w.name}, {"reason", w.reason}, {"enabled", w.enabled}});

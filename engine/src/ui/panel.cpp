@@ -4,6 +4,7 @@
 #include <tangent/workarounds.hpp>
 
 #include "gl/imgui_gl.hpp"
+#include "ui/accuracy_tab.hpp"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -138,8 +139,9 @@ struct Panel::Impl {
     void pick(const Renderer& r, const FrameDesc& drawn, PanelState& state);
     void keys(const ImGuiIO& io, PanelState& state);
     void feed_io(ImGuiIO& io, const FrameDesc& drawn);
-    void contents(const Renderer& r, const FrameStats& stats, double frame_ms,
-                  const MaterialLibrary* files, PanelEdits& edits);
+    void contents(const Renderer& r, const FrameDesc& drawn, const FrameStats& stats,
+                  double frame_ms, const MaterialLibrary* files, PanelEdits& edits);
+    detail::AccuracyTab accuracy;
     PanelEdits widgets(const Renderer& r, const PanelState& state, const FrameDesc& drawn,
                        const FrameStats& stats, double frame_ms, const MaterialLibrary* files);
 };
@@ -357,8 +359,8 @@ void Panel::Impl::pick(const Renderer& r, const FrameDesc& drawn, PanelState& st
     }
 }
 
-void Panel::Impl::contents(const Renderer& r, const FrameStats& st, double frame_ms,
-                           const MaterialLibrary* files, PanelEdits& edits) {
+void Panel::Impl::contents(const Renderer& r, const FrameDesc& drawn, const FrameStats& st,
+                           double frame_ms, const MaterialLibrary* files, PanelEdits& edits) {
     const double fps = frame_ms > 0.0 ? 1000.0 / frame_ms : 0.0;
     char gpu[32] = "n/a";
     if (st.gpu_ms >= 0.0) {
@@ -389,6 +391,14 @@ void Panel::Impl::contents(const Renderer& r, const FrameStats& st, double frame
         remember("tab.stats", false);
         if (sta) {
             stats(r, st, frame_ms);
+            ImGui::EndTabItem();
+        }
+        // Measured only while the tab is open, and then only when the frame changed.
+        const bool acc = ImGui::BeginTabItem("Accuracy");
+        remember("tab.accuracy", false);
+        if (acc) {
+            accuracy.draw(r, drawn, st, frame_ms, edits,
+                          [this](const std::string& id) { remember(id); });
             ImGui::EndTabItem();
         }
         ImGui::EndTabBar();
@@ -461,7 +471,7 @@ PanelEdits Panel::Impl::widgets(const Renderer& renderer, const PanelState& stat
         const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
         rects["window"] = {glm::dvec2(pos.x, pos.y) * scale,
                            glm::dvec2(pos.x + size.x, pos.y + size.y) * scale};
-        contents(renderer, stats, frame_ms, files, edits);
+        contents(renderer, drawn, stats, frame_ms, files, edits);
         ImGui::End();
     }
     return edits;
@@ -910,6 +920,18 @@ std::vector<std::string> Panel::take_log() {
     std::vector<std::string> out;
     out.swap(impl_->log);
     return out;
+}
+const std::optional<FrameAccuracy>& Panel::accuracy() const {
+    return impl_->accuracy.result();
+}
+AccuracyStats Panel::accuracy_stats() const {
+    return impl_->accuracy.stats();
+}
+void Panel::set_tier_comparison(std::vector<TierPoint> points) {
+    impl_->accuracy.set_comparison(std::move(points));
+}
+const std::vector<TierPoint>& Panel::tier_comparison() const {
+    return impl_->accuracy.comparison();
 }
 const std::string& Panel::shown_error() const {
     return impl_->shown_error;
