@@ -83,6 +83,17 @@ if(NOT TANGENT_SANITIZE)
     set_tests_properties(HostExampleGLTest PROPERTIES LABELS gl TIMEOUT 600)
 endif()
 
+if(TANGENT_BUILD_TOOLS AND NOT TANGENT_SANITIZE)
+    # The shipped demo textures are what tools/make-demo-textures makes (tangent-bricks, then
+    # tangent-normalmap): byte for byte.
+    add_test(NAME DemoTexturesTest
+             COMMAND bash -c "set -e; d=$(mktemp -d); trap 'rm -rf $d' EXIT; \
+                 ${PROJECT_SOURCE_DIR}/tools/make-demo-textures ${TANGENT_BIN_DIR} $d; \
+                 for f in bricks_diffuse.png bricks_normal.png; do \
+                     cmp $d/$f ${PROJECT_SOURCE_DIR}/assets/textures/$f; done")
+    set_tests_properties(DemoTexturesTest PROPERTIES LABELS unit)
+endif()
+
 # No function in engine/, game/ or tools/ over 120 lines (DESIGN §3).
 add_test(NAME FunctionLengthTest COMMAND ${PROJECT_SOURCE_DIR}/tools/check-function-length 120)
 set_tests_properties(FunctionLengthTest PROPERTIES LABELS unit)

@@ -22,3 +22,6 @@ add_executable(tangent-matrix matrix.cpp)
 target_link_libraries(tangent-matrix PRIVATE Tangent::engine Tangent::dep_oiio nlohmann_json::nlohmann_json
                                              tangent_warnings)
 add_dependencies(tangent-matrix tangent-demo)
+
+add_executable(tangent-bricks bricks.cpp)
+target_link_libraries(tangent-bricks PRIVATE Tangent::dep_oiio tangent_warnings)
