@@ -32,6 +32,13 @@ TEST(DemoGLTest, HeadlessRunWritesReportAndScreenshot) {
               std::string::npos)
         << r.output;
     EXPECT_NE(r.output.find("frame_ms median"), std::string::npos);
+    // Each tier line once: the summary does not repeat a reason the log has said.
+    std::size_t said = 0;
+    for (std::size_t at = r.output.find("perpixel: best tier available"); at != std::string::npos;
+         at = r.output.find("perpixel: best tier available", at + 1)) {
+        ++said;
+    }
+    EXPECT_EQ(said, 3u) << r.output;  // one per material
 
     std::ifstream in(json);
     const auto j = nlohmann::json::parse(in);
@@ -218,4 +225,33 @@ TEST(DemoGLTest, ThePanelRunsOnTheOldestDrivers) {
         EXPECT_GT(std::abs(int(p[0]) + p[1] + p[2] - (3 * 20 + 26)), 60)
             << row.env << row.flags << ": no panel";
     }
+}
+
+TEST(DemoGLTest, AccuracyReportHasTheFiguresAndAGouraudBumpIsWorse) {
+    double bump[2] = {};
+    int k = 0;
+    for (const char* technique : {"perpixel", "gouraud"}) {
+        const fs::path json = scratch((std::string("accuracy-") + technique + ".json").c_str());
+        const auto r = testutil::run(kClean, testutil::bin("tangent-demo") +
+                                                 " --headless --panel --accuracy --frames 3 "
+                                                 "--size 640x360 --technique " +
+                                                 technique + " --report " + json.string());
+        ASSERT_EQ(r.exit_code, 0) << r.output;
+        std::ifstream in(json);
+        const auto j = nlohmann::json::parse(in);
+        ASSERT_TRUE(j.contains("accuracy")) << j.dump();
+        const auto& a = j["accuracy"];
+        EXPECT_GT(a["psnr_db"].get<double>(), 20.0);
+        EXPECT_GT(a["reference_ms"].get<double>(), 0.0);
+        ASSERT_EQ(a["per_material"].size(), 3u);
+        for (const auto& m : a["per_material"]) {
+            if (m["name"] == "bump") {
+                bump[k] = m["rmse"].get<double>();
+            }
+        }
+        ++k;
+    }
+    // Gouraud loses the bumps: 0.042 against perpixel's 0.027 here (the rest is the brick
+    // texture's filtering, which the reference approximates by rendering at twice the size).
+    EXPECT_GT(bump[1], 1.3 * bump[0]) << bump[0] << " vs " << bump[1];
 }

@@ -116,6 +116,20 @@ void per_pixel(const Image8& drawn, const Image8& ref, const std::vector<std::in
     }
 }
 
+// The item under each pixel of a `width` x `height` grid, from a finer grid (nearest sample).
+std::vector<std::int32_t> coarser(const std::vector<std::int32_t>& hits, int rw, int rh, int width,
+                                  int height) {
+    std::vector<std::int32_t> out(std::size_t(width) * height);
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            const int sx = std::min(rw - 1, int((x + 0.5) * rw / width));
+            const int sy = std::min(rh - 1, int((y + 0.5) * rh / height));
+            out[std::size_t(y) * width + x] = hits[std::size_t(sy) * rw + sx];
+        }
+    }
+    return out;
+}
+
 }  // namespace
 
 Result<FrameAccuracy> measure_frame_accuracy(const FrameSnapshot& s, const Image8& drawn, int width,
@@ -123,9 +137,11 @@ Result<FrameAccuracy> measure_frame_accuracy(const FrameSnapshot& s, const Image
     if (drawn.width < 1 || drawn.height < 1 || drawn.pixels.empty()) {
         return Error{"accuracy: no drawn image to compare"};
     }
+    // The reference samples textures at level 0: rendered at up to twice the compared size and
+    // box-filtered down like the drawn frame, so texture minification does not read as error.
     FrameDesc f = s.frame;
-    f.width = width;
-    f.height = height;
+    f.width = std::min(drawn.width, 2 * width);
+    f.height = std::max(1, int(std::lround(double(f.width) * height / width)));
     f.viewport.reset();
     std::vector<std::int32_t> hits;
     FrameReferenceDesc rd;
@@ -145,10 +161,11 @@ Result<FrameAccuracy> measure_frame_accuracy(const FrameSnapshot& s, const Image
     out.width = width;
     out.height = height;
     const Image8 small = resized(drawn, width, height);
-    const ImageErrors e = compare_images(small, *ref, 0.1);
+    const Image8 reference = resized(*ref, width, height);
+    const ImageErrors e = compare_images(small, reference, 0.1);
     out.rmse = e.rmse;
     out.psnr_db = e.psnr_db;
-    per_pixel(small, *ref, hits, s, out);
+    per_pixel(small, reference, coarser(hits, f.width, f.height, width, height), s, out);
     return out;
 }
 
