@@ -50,9 +50,22 @@ struct FrameAccuracy {
     Image8 heat;  // per pixel, the largest channel error: black 0, red 0.125, yellow 0.25+
 };
 
-// `drawn` is the frame as the tier drew it, at any size (resized to `width` x `height`, a box
-// filter through OpenImageIO); the reference is rendered at that size. An error when the
-// reference refuses the frame (too many triangles) or `drawn` is empty.
+// The CPU reference of a snapshot, ready to compare frames of it against: rendered at up to twice
+// `width` x `height` (capped by `drawn_width`, the size frames are drawn at) and box-filtered
+// down, with the item under each pixel. An error when the reference refuses the frame (too many
+// triangles for the brute-force reference).
+struct AccuracyReference {
+    Image8 image;                     // width x height
+    std::vector<std::int32_t> items;  // per pixel, index in frame.items or -1
+    double reference_ms = 0.0;
+};
+Result<AccuracyReference> render_accuracy_reference(const FrameSnapshot& frame, int drawn_width,
+                                                    int width, int height);
+// `drawn` (any size, box-filtered to the reference's) against a reference of the same frame.
+Result<FrameAccuracy> compare_to_reference(const FrameSnapshot& frame,
+                                           const AccuracyReference& reference, const Image8& drawn);
+// Both at once: `drawn` is the frame as the tier drew it, at any size. An error when the
+// reference refuses the frame or `drawn` is empty.
 Result<FrameAccuracy> measure_frame_accuracy(const FrameSnapshot& frame, const Image8& drawn,
                                              int width, int height);
 

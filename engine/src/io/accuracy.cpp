@@ -132,15 +132,12 @@ std::vector<std::int32_t> coarser(const std::vector<std::int32_t>& hits, int rw,
 
 }  // namespace
 
-Result<FrameAccuracy> measure_frame_accuracy(const FrameSnapshot& s, const Image8& drawn, int width,
-                                             int height) {
-    if (drawn.width < 1 || drawn.height < 1 || drawn.pixels.empty()) {
-        return Error{"accuracy: no drawn image to compare"};
-    }
+Result<AccuracyReference> render_accuracy_reference(const FrameSnapshot& s, int drawn_width,
+                                                    int width, int height) {
     // The reference samples textures at level 0: rendered at up to twice the compared size and
     // box-filtered down like the drawn frame, so texture minification does not read as error.
     FrameDesc f = s.frame;
-    f.width = std::min(drawn.width, 2 * width);
+    f.width = std::max(width, std::min(drawn_width, 2 * width));
     f.height = std::max(1, int(std::lround(double(f.width) * height / width)));
     f.viewport.reset();
     std::vector<std::int32_t> hits;
@@ -155,18 +152,41 @@ Result<FrameAccuracy> measure_frame_accuracy(const FrameSnapshot& s, const Image
     if (!ref) {
         return Error{ref.error()};
     }
-    FrameAccuracy out;
+    AccuracyReference out;
     out.reference_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    out.width = width;
-    out.height = height;
-    const Image8 small = resized(drawn, width, height);
-    const Image8 reference = resized(*ref, width, height);
-    const ImageErrors e = compare_images(small, reference, 0.1);
+    out.image = resized(*ref, width, height);
+    out.items = coarser(hits, f.width, f.height, width, height);
+    return out;
+}
+
+Result<FrameAccuracy> compare_to_reference(const FrameSnapshot& s, const AccuracyReference& ref,
+                                           const Image8& drawn) {
+    if (drawn.width < 1 || drawn.height < 1 || drawn.pixels.empty()) {
+        return Error{"accuracy: no drawn image to compare"};
+    }
+    FrameAccuracy out;
+    out.reference_ms = ref.reference_ms;
+    out.width = ref.image.width;
+    out.height = ref.image.height;
+    const Image8 small = resized(drawn, out.width, out.height);
+    const ImageErrors e = compare_images(small, ref.image, 0.1);
     out.rmse = e.rmse;
     out.psnr_db = e.psnr_db;
-    per_pixel(small, reference, coarser(hits, f.width, f.height, width, height), s, out);
+    per_pixel(small, ref.image, ref.items, s, out);
     return out;
+}
+
+Result<FrameAccuracy> measure_frame_accuracy(const FrameSnapshot& s, const Image8& drawn, int width,
+                                             int height) {
+    if (drawn.width < 1 || drawn.height < 1 || drawn.pixels.empty()) {
+        return Error{"accuracy: no drawn image to compare"};
+    }
+    auto ref = render_accuracy_reference(s, drawn.width, width, height);
+    if (!ref) {
+        return Error{ref.error()};
+    }
+    return compare_to_reference(s, *ref, drawn);
 }
 
 }  // namespace tangent

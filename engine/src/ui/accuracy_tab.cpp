@@ -273,6 +273,10 @@ std::vector<TierPoint> compare_tiers(Renderer& r, const FrameDesc& frame, int wi
     const auto snapshot = FrameSnapshot::take(
         frame, [&](MeshHandle h) { return r.mesh(h); },
         [&](MaterialHandle h) { return r.material(h); });
+    const auto reference = render_accuracy_reference(*snapshot, frame.width, width, height);
+    if (!reference) {
+        return {};  // the reference refuses the frame: nothing to plot
+    }
     std::vector<TierPoint> points;
     for (const auto& [label, mask] : configurations(r)) {
         r.set_mask(mask);
@@ -282,7 +286,7 @@ std::vector<TierPoint> compare_tiers(Renderer& r, const FrameDesc& frame, int wi
         TierPoint p{label, mask, 0.0, 0.0, 0.0, false};
         Image8 drawn;
         p.frame_ms = timed_frames(r, frame, drawn);
-        if (auto a = measure_frame_accuracy(*snapshot, drawn, width, height)) {
+        if (auto a = compare_to_reference(*snapshot, *reference, drawn)) {
             p.rmse = a->rmse;
             p.psnr_db = a->psnr_db;
             points.push_back(std::move(p));
