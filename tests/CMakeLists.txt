@@ -59,7 +59,9 @@ if(NOT TANGENT_SANITIZE)
     find_program(XVFB_RUN xvfb-run REQUIRED)
     add_test(NAME WindowGLTest COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24"
                                        $<TARGET_FILE:tangent-window-tests>)
-    set_tests_properties(WindowGLTest PROPERTIES LABELS gl TIMEOUT 120)
+    # xvfb-run -a picks a free display number racily: two started at once can take the same one
+    # and one test loses its X server. The tests that start one never run together.
+    set_tests_properties(WindowGLTest PROPERTIES LABELS gl TIMEOUT 120 RESOURCE_LOCK xvfb)
 
     # Packaging: install into a scratch prefix, build a consumer with find_package(Tangent), run it.
     add_test(NAME PackageConsumerGLTest
@@ -80,7 +82,7 @@ if(NOT TANGENT_SANITIZE)
                      -DGENERATOR=${CMAKE_GENERATOR}
                      -DXVFB_RUN=${XVFB_RUN}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_host.cmake)
-    set_tests_properties(HostExampleGLTest PROPERTIES LABELS gl TIMEOUT 600)
+    set_tests_properties(HostExampleGLTest PROPERTIES LABELS gl TIMEOUT 600 RESOURCE_LOCK xvfb)
 endif()
 
 if(TANGENT_BUILD_TOOLS AND NOT TANGENT_SANITIZE)
