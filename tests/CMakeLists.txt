@@ -5,6 +5,7 @@ add_executable(tangent-unit-tests
     unit/capabilities_test.cpp
     unit/mask_test.cpp
     unit/tier_test.cpp
+    unit/accuracy_test.cpp
     unit/demo_options_test.cpp
     unit/mesh_test.cpp
     unit/tangent_frames_test.cpp
