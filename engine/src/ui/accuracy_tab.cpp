@@ -94,9 +94,10 @@ void AccuracyTab::start(const Renderer& r, const FrameDesc& drawn, std::uint64_t
     auto snapshot = FrameSnapshot::take(
         drawn, [&](MeshHandle h) { return r.mesh(h); },
         [&](MaterialHandle h) { return r.material(h); });
-    const int w = 320, h = std::max(1, int(320.0 * drawn.height / std::max(drawn.width, 1)));
-    job_ = std::async(std::launch::async, [snapshot, image = std::move(image), w, h] {
-        return measure_frame_accuracy(*snapshot, image, w, h);
+    constexpr int kWidth = 320;  // the compared size (the reference is up to twice that)
+    const int h = std::max(1, int(double(kWidth) * drawn.height / std::max(drawn.width, 1)));
+    job_ = std::async(std::launch::async, [snapshot, image = std::move(image), h] {
+        return measure_frame_accuracy(*snapshot, image, kWidth, h);
     });
     running_ = signature;
     ++stats_.references_started;
