@@ -2,24 +2,11 @@
 # against it: consumer (Tangent::engine, everything) and consumer_gl (COMPONENTS core gl only).
 # The renderer-only binary must not need ImGui, GLFW, OpenImageIO or tinygltf: neither on its link
 # line nor among its DT_NEEDED entries.
-file(REMOVE_RECURSE ${WORK_DIR})
-execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix
-                RESULT_VARIABLE rc OUTPUT_QUIET)
-if(rc)
-    message(FATAL_ERROR "cmake --install failed: ${rc}")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/package.cmake)
+install_package()
 
 function(build_and_run name source binary)
-    execute_process(COMMAND ${CMAKE_COMMAND} -S ${source} -B ${WORK_DIR}/${name} -G ${GENERATOR}
-                            -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release
-                    RESULT_VARIABLE rc)
-    if(rc)
-        message(FATAL_ERROR "configuring ${name} against the installed package failed: ${rc}")
-    endif()
-    execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/${name} RESULT_VARIABLE rc)
-    if(rc)
-        message(FATAL_ERROR "building ${name} failed: ${rc}")
-    endif()
+    configure_and_build(${name} ${source})
     execute_process(COMMAND ${WORK_DIR}/${name}/${binary} RESULT_VARIABLE rc)
     if(rc)
         message(FATAL_ERROR "${name}'s frame failed: ${rc}")

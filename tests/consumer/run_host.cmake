@@ -1,23 +1,9 @@
 # examples/host, built as a game builds it: against the installed package (WORK_DIR/prefix), with
 # its own GLFW, ImGui and GL loader. Then run under Xvfb in a compatibility and a core-profile
 # context; it exits 1 naming the first broken promise of the host contract (DESIGN §13).
-file(REMOVE_RECURSE ${WORK_DIR})
-execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix
-                RESULT_VARIABLE rc OUTPUT_QUIET)
-if(rc)
-    message(FATAL_ERROR "cmake --install failed: ${rc}")
-endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/host -B ${WORK_DIR}/host
-                        -G ${GENERATOR} -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix
-                        -DCMAKE_BUILD_TYPE=Release
-                RESULT_VARIABLE rc)
-if(rc)
-    message(FATAL_ERROR "configuring examples/host against the installed package failed: ${rc}")
-endif()
-execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/host RESULT_VARIABLE rc)
-if(rc)
-    message(FATAL_ERROR "building examples/host failed: ${rc}")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/package.cmake)
+install_package()
+configure_and_build(host ${SOURCE_DIR}/examples/host)
 foreach(profile compat core)
     set(flag)
     if(profile STREQUAL "core")

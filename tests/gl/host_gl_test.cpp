@@ -1,6 +1,7 @@
 // The host's contract (DESIGN §13): Tangent as a guest in a host's context. Core profiles run
 // perpixel on buffers and say why the fixed-function tiers are unavailable.
 #include "budgets.hpp"
+#include "headless_gl.hpp"
 
 #include <tangent/platform.hpp>
 #include <tangent/three_spheres_draw.hpp>
@@ -18,34 +19,17 @@ namespace {
 
 constexpr int kW = 320, kH = 180;
 
-struct Gl {
-    std::unique_ptr<tangent::HeadlessContext> ctx;
-    tangent::Capabilities caps;
-    explicit Gl(tangent::GlProfile profile) {
+// A 320x180 context of the given profile.
+struct Gl : testutil::HeadlessGl {
+    explicit Gl(tangent::GlProfile profile) : HeadlessGl(desc(profile)) {}
+    static tangent::HeadlessDesc desc(tangent::GlProfile profile) {
         tangent::HeadlessDesc d{kW, kH, true};
         d.profile = profile;
-        auto c = tangent::HeadlessContext::create(d);
-        EXPECT_TRUE(c) << c.error();
-        if (c) {
-            ctx = std::move(c).value();
-            caps = tangent::probe_capabilities();
-            tangent::enable_gl_debug_output(caps);
-        }
-    }
-    std::unique_ptr<tangent::Renderer> renderer(tangent::CapabilityMask mask = {}) {
-        tangent::RendererDesc d;
-        d.mask = mask;
-        auto r = tangent::Renderer::create(caps, d);
-        EXPECT_TRUE(r) << r.error();
-        return std::move(r).value();
+        return d;
     }
 };
 
-double sphere_error(const tangent::ThreeSphereScene& scene, const tangent::Image8& img,
-                    const tangent::Image8& ref, int i) {
-    const auto r = tangent::sphere_screen_rect(scene, i, img.width, img.height);
-    return tangent::compare_images(img, ref, 0.1, r.x0, r.y0, r.x1, r.y1).rmse;
-}
+using testutil::sphere_error;
 
 }  // namespace
 

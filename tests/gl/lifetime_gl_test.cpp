@@ -8,6 +8,7 @@
 #include <tangent/renderer.hpp>
 #include <tangent/scene.hpp>
 
+#include "headless_gl.hpp"
 #include "memory.hpp"
 
 #include <gtest/gtest.h>
@@ -57,26 +58,15 @@ struct MemoryTrend {
     }
 };
 
-struct Gl {
-    std::unique_ptr<tangent::HeadlessContext> ctx;
-    tangent::Capabilities caps;
-    explicit Gl(int size = 64) {
-        auto c = tangent::HeadlessContext::create({size, size, true});
-        EXPECT_TRUE(c) << c.error();
-        if (c) {
-            ctx = std::move(c).value();
-        }
-        caps = tangent::probe_capabilities();
-        tangent::enable_gl_debug_output(caps);
-    }
+// A small square context; renderers without GPU timing, with a chosen cube-map size.
+struct Gl : testutil::HeadlessGl {
+    explicit Gl(int size = 64) : HeadlessGl({size, size, true}) {}
     std::unique_ptr<tangent::Renderer> renderer(tangent::CapabilityMask mask = {}, int cube = 128) {
         tangent::RendererDesc d;
-        d.mask = mask;
+        d.mask = std::move(mask);
         d.cube_map_size = cube;
         d.gpu_timing = false;
-        auto r = tangent::Renderer::create(caps, d);
-        EXPECT_TRUE(r) << r.error();
-        return std::move(r).value();
+        return HeadlessGl::renderer(d);
     }
 };
 

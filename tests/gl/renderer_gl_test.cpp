@@ -1,4 +1,5 @@
 #include "budgets.hpp"
+#include "headless_gl.hpp"
 
 #include <tangent/platform.hpp>
 #include <tangent/three_spheres_draw.hpp>
@@ -14,33 +15,13 @@ namespace {
 
 constexpr int kW = 320, kH = 180;
 
-struct Fixture {
-    std::unique_ptr<tangent::HeadlessContext> ctx;
-    tangent::Capabilities caps;
+// The paper's scene in a 320x180 context.
+struct Fixture : testutil::HeadlessGl {
     tangent::ThreeSphereScene scene = tangent::make_three_sphere_scene();
-    Fixture() {
-        auto c = tangent::HeadlessContext::create({kW, kH, true});
-        EXPECT_TRUE(c) << c.error();
-        if (c) {
-            ctx = std::move(c).value();
-        }
-        caps = tangent::probe_capabilities();
-        tangent::enable_gl_debug_output(caps);
-    }
-    std::unique_ptr<tangent::Renderer> renderer(tangent::CapabilityMask mask = {}) {
-        tangent::RendererDesc d;
-        d.mask = mask;
-        auto r = tangent::Renderer::create(caps, d);
-        EXPECT_TRUE(r) << r.error();
-        return std::move(r).value();
-    }
+    Fixture() : HeadlessGl({kW, kH, true}) {}
 };
 
-double sphere_error(const tangent::ThreeSphereScene& scene, const tangent::Image8& img,
-                    const tangent::Image8& ref, int i) {
-    const auto r = tangent::sphere_screen_rect(scene, i, img.width, img.height);
-    return tangent::compare_images(img, ref, 0.1, r.x0, r.y0, r.x1, r.y1).rmse;
-}
+using testutil::sphere_error;
 
 }  // namespace
 
