@@ -279,12 +279,10 @@ void Demo::panel_frame(const tangent::FrameDesc& frame, int h) {
 }
 
 void Demo::measure_accuracy(const tangent::FrameDesc& frame) {
-    const auto snapshot = tangent::FrameSnapshot::take(
-        frame, [&](tangent::MeshHandle h) { return renderer_.mesh(h); },
-        [&](tangent::MaterialHandle h) { return renderer_.material(h); });
+    const auto snapshot = tangent::snapshot_frame(renderer_, frame);
     const tangent::Image8 drawn = tangent::read_framebuffer(frame.width, frame.height);
-    const int w = 320, h = std::max(1, 320 * frame.height / std::max(frame.width, 1));
-    auto a = tangent::measure_frame_accuracy(*snapshot, drawn, w, h);
+    auto a = tangent::measure_frame_accuracy(*snapshot, drawn, tangent::kAccuracyWidth,
+                                             tangent::accuracy_height(frame));
     if (a) {
         accuracy_ = std::move(a).value();
         accuracy_error_.reset();

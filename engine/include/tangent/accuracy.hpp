@@ -50,6 +50,10 @@ struct FrameAccuracy {
     Image8 heat;  // per pixel, the largest channel error: black 0, red 0.125, yellow 0.25+
 };
 
+// The size frames are compared at: 320 wide, with the frame's aspect.
+inline constexpr int kAccuracyWidth = 320;
+int accuracy_height(const FrameDesc& frame, int width = kAccuracyWidth);
+
 // The CPU reference of a snapshot, ready to compare frames of it against: rendered at up to twice
 // `width` x `height` (capped by `drawn_width`, the size frames are drawn at) and box-filtered
 // down, with the item under each pixel. An error when the reference refuses the frame (too many

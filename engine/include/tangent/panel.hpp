@@ -89,10 +89,12 @@ struct TierPoint {
 };
 // Draws `frame` in every tier the driver allows under the renderer's mask (and dot3 at 2 and 3
 // units as well as all of them), each measured against one CPU reference of the view at
-// `width` x `height`; puts the mask back. Renders into the current framebuffer: call it before
-// the next frame's render().
-std::vector<TierPoint> compare_tiers(Renderer& renderer, const FrameDesc& frame, int width = 320,
-                                     int height = 180);
+// `width` wide (the frame's aspect); puts the mask back. Renders into the current framebuffer:
+// call it before the next frame's render().
+std::vector<TierPoint> compare_tiers(Renderer& renderer, const FrameDesc& frame,
+                                     int width = kAccuracyWidth);
+// The frame with the renderer's meshes and materials it draws, copied (tangent/accuracy.hpp).
+std::shared_ptr<FrameSnapshot> snapshot_frame(const Renderer& renderer, const FrameDesc& frame);
 
 // What the Accuracy tab has done: references started and finished (none on a steady frame).
 struct AccuracyStats {

@@ -185,7 +185,7 @@ std::vector<std::string> drain_gl_errors(bool read_gl_error) {
     return out;
 }
 
-Image8 read_framebuffer_rgba8(int width, int height) {
+Image8 read_framebuffer(int width, int height) {
     Image8 img;
     img.width = width;
     img.height = height;
@@ -206,10 +206,6 @@ Image8 read_framebuffer_rgba8(int width, int height) {
         img.pixels[i] = 255;
     }
     return img;
-}
-
-Image8 read_framebuffer(int width, int height) {
-    return read_framebuffer_rgba8(width, height);
 }
 
 }  // namespace tangent

@@ -151,10 +151,8 @@ int HeadlessContext::height() const {
     return impl_->height;
 }
 
-Image8 read_framebuffer_rgba8(int width, int height);  // gl_util.cpp
-
 Image8 HeadlessContext::read_pixels() const {
-    return read_framebuffer_rgba8(impl_->width, impl_->height);
+    return read_framebuffer(impl_->width, impl_->height);
 }
 
 }  // namespace tangent

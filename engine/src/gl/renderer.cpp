@@ -378,6 +378,23 @@ std::vector<std::string> Renderer::take_log() {
     return impl_->ctx.take_log();
 }
 
+namespace {
+
+Viewport frame_viewport(const FrameDesc& f) {
+    return f.viewport.value_or(Viewport{0, 0, f.width, f.height});
+}
+
+// Clears `bits` inside the frame's viewport only (glClear ignores the viewport, not the scissor).
+void clear_viewport(const FrameDesc& f, GLbitfield bits) {
+    const Viewport v = frame_viewport(f);
+    glScissor(v.x, v.y, v.width, v.height);
+    glEnable(GL_SCISSOR_TEST);
+    glClear(bits);
+    glDisable(GL_SCISSOR_TEST);
+}
+
+}  // namespace
+
 void Renderer::Impl::begin_frame(const FrameDesc& f) {
     const FeatureCalls calls = stats.feature_calls;
     stats = FrameStats{};
@@ -395,17 +412,15 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
         host.neutral();
     }
     ctx.alpha_scratch = false;
-    const Viewport v = f.viewport.value_or(Viewport{0, 0, f.width, f.height});
+    const Viewport v = frame_viewport(f);
     glViewport(v.x, v.y, v.width, v.height);
     ctx.state.invalidate();
     ctx.state.reset();  // colour and depth writes on, so the clear reaches both
     if (f.clear != FrameClear::None) {
-        glScissor(v.x, v.y, v.width, v.height);
-        glEnable(GL_SCISSOR_TEST);
         glClearColor(f.clear_color.x, f.clear_color.y, f.clear_color.z, 1.0f);
-        glClear(f.clear == FrameClear::ColorAndDepth ? GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT
-                                                     : GL_DEPTH_BUFFER_BIT);
-        glDisable(GL_SCISSOR_TEST);
+        clear_viewport(f, f.clear == FrameClear::ColorAndDepth
+                              ? GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT
+                              : GL_DEPTH_BUFFER_BIT);
     }
     glEnable(GL_DEPTH_TEST);
     if (!active.core_profile) {
@@ -419,14 +434,10 @@ void Renderer::Impl::end_frame(const FrameDesc& f) {
     if (ctx.alpha_scratch) {
         // Destination alpha held N.L and (N.H)^m between dot3's passes: opaque again, over the
         // viewport, so a host that composites or captures with alpha sees 1.
-        const Viewport v = f.viewport.value_or(Viewport{0, 0, f.width, f.height});
-        glScissor(v.x, v.y, v.width, v.height);
-        glEnable(GL_SCISSOR_TEST);
         ctx.state.color_mask(false, true);
         glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-        glClear(GL_COLOR_BUFFER_BIT);
+        clear_viewport(f, GL_COLOR_BUFFER_BIT);
         ctx.state.reset();
-        glDisable(GL_SCISSOR_TEST);
     }
     glFrontFace(GL_CCW);
     if (desc.restore_host_state) {

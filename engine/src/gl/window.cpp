@@ -8,8 +8,6 @@
 
 namespace tangent {
 
-Image8 read_framebuffer_rgba8(int width, int height);  // gl_util.cpp
-
 namespace {
 std::string g_glfw_error;
 void on_glfw_error(int code, const char* description) {
@@ -96,7 +94,7 @@ int Window::framebuffer_height() const {
 }
 Image8 Window::read_pixels() const {
     glReadBuffer(GL_BACK);
-    return read_framebuffer_rgba8(framebuffer_width(), framebuffer_height());
+    return read_framebuffer(framebuffer_width(), framebuffer_height());
 }
 GLFWwindow* Window::native_handle() const {
     return impl_->window;

@@ -56,6 +56,10 @@ const MaterialDesc* FrameSnapshot::material(MaterialHandle h) const {
     return nullptr;
 }
 
+int accuracy_height(const FrameDesc& frame, int width) {
+    return std::max(1, int(std::lround(double(width) * frame.height / std::max(frame.width, 1))));
+}
+
 namespace {
 
 Image8 resized(const Image8& img, int width, int height) {

@@ -91,13 +91,10 @@ void AccuracyTab::start(const Renderer& r, const FrameDesc& drawn, std::uint64_t
     // The view as drawn, read back before the panel draws over it; the frame copied with its
     // meshes and materials, so the host may change them while the worker measures.
     Image8 image = read_framebuffer(drawn.width, drawn.height);
-    auto snapshot = FrameSnapshot::take(
-        drawn, [&](MeshHandle h) { return r.mesh(h); },
-        [&](MaterialHandle h) { return r.material(h); });
-    constexpr int kWidth = 320;  // the compared size (the reference is up to twice that)
-    const int h = std::max(1, int(double(kWidth) * drawn.height / std::max(drawn.width, 1)));
+    auto snapshot = snapshot_frame(r, drawn);
+    const int h = accuracy_height(drawn);
     job_ = std::async(std::launch::async, [snapshot, image = std::move(image), h] {
-        return measure_frame_accuracy(*snapshot, image, kWidth, h);
+        return measure_frame_accuracy(*snapshot, image, kAccuracyWidth, h);
     });
     running_ = signature;
     ++stats_.references_started;
@@ -269,12 +266,17 @@ bool uses_tier(const Renderer& r, const FrameDesc& frame, Tier t) {
 
 }  // namespace
 
-std::vector<TierPoint> compare_tiers(Renderer& r, const FrameDesc& frame, int width, int height) {
-    const CapabilityMask saved = r.mask();
-    const auto snapshot = FrameSnapshot::take(
+std::shared_ptr<FrameSnapshot> snapshot_frame(const Renderer& r, const FrameDesc& frame) {
+    return FrameSnapshot::take(
         frame, [&](MeshHandle h) { return r.mesh(h); },
         [&](MaterialHandle h) { return r.material(h); });
-    const auto reference = render_accuracy_reference(*snapshot, frame.width, width, height);
+}
+
+std::vector<TierPoint> compare_tiers(Renderer& r, const FrameDesc& frame, int width) {
+    const CapabilityMask saved = r.mask();
+    const auto snapshot = snapshot_frame(r, frame);
+    const auto reference =
+        render_accuracy_reference(*snapshot, frame.width, width, accuracy_height(frame, width));
     if (!reference) {
         return {};  // the reference refuses the frame: nothing to plot
     }
