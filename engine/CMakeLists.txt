@@ -56,7 +56,7 @@ tangent_library(tangent_gl gl
     src/gl/gouraud.cpp
     src/gl/dot3.cpp
     src/gl/perpixel.cpp
-    src/gl/vertex_stream.cpp
+    src/gl/mesh_buffers.cpp
     src/gl/host_state.cpp
 )
 target_link_libraries(tangent_gl PUBLIC tangent_core PRIVATE Tangent::dep_epoxy)
@@ -81,7 +81,8 @@ target_link_libraries(tangent_ui PUBLIC tangent_gl tangent_io
     # libimgui.a's OpenGL2 backend calls GL 1.1 through libGL (GLVND dispatch).
     PRIVATE Tangent::dep_epoxy Tangent::dep_imgui)
 
-tangent_library(tangent_scenes scenes scenes/three_spheres.cpp scenes/three_spheres_draw.cpp)
+tangent_library(tangent_scenes scenes scenes/three_spheres.cpp scenes/three_spheres_draw.cpp
+                scenes/crowd.cpp)
 target_include_directories(tangent_scenes
     PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/scenes/include>
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/core)

@@ -10,6 +10,10 @@ namespace demo {
 
 void Content::load(tangent::Renderer& renderer, const Options& opt,
                    const tangent::GltfScene* gltf) {
+    if (opt.crowd) {
+        load_crowd(renderer, *opt.crowd);
+        return;
+    }
     if (!gltf) {
         const tangent::ThreeSphereScene spheres = tangent::make_three_sphere_scene();
         orbiting_ = tangent::add_three_spheres(renderer, graph_, spheres).light;
@@ -40,6 +44,23 @@ void Content::load(tangent::Renderer& renderer, const Options& opt,
         (void)graph_.set_light(orbiting_, {});
         orbit_radius_ = 2.0 * radius;
         orbit_height_ = radius;
+    }
+}
+
+void Content::load_crowd(tangent::Renderer& renderer, const tangent::CrowdDesc& crowd) {
+    crowd_ = tangent::add_crowd(renderer, graph_, crowd);
+    graph_.update();
+    orbiting_ = crowd_->light;
+    const double half = crowd_->bounds.max.x;
+    orbit_radius_ = half;
+    orbit_height_ = 0.5 * half;
+    orbit_phase_ = 0.6;
+    orbit_distance_ = glm::length(glm::dvec3(graph_.world(crowd_->camera).value()[3]));
+}
+
+void Content::animate(std::uint64_t frame) {
+    if (crowd_) {
+        tangent::animate_crowd(graph_, *crowd_, frame);
     }
 }
 

@@ -4,6 +4,7 @@
 // plans what each frame calls for.
 #include "demo_options.hpp"
 
+#include <tangent/crowd.hpp>
 #include <tangent/gltf.hpp>
 #include <tangent/panel.hpp>
 #include <tangent/renderer.hpp>
@@ -28,6 +29,8 @@ class Content {
     const tangent::Scene& scene() const { return graph_; }
     // Moves the orbiting light (the built-in one, or the one added to a glTF without lights).
     void orbit_light(double angle);
+    // What the scene animates for frame `frame` (a crowd's turning nodes).
+    void animate(std::uint64_t frame);
 
     // The frame for a view; `camera` overrides the scene's (the orbit camera).
     const tangent::FrameDesc& frame(int width, int height,
@@ -35,7 +38,9 @@ class Content {
     const tangent::SceneStats& stats() const { return graph_.stats(); }
 
   private:
+    void load_crowd(tangent::Renderer& renderer, const tangent::CrowdDesc& crowd);
     tangent::Scene graph_;
+    std::optional<tangent::CrowdNodes> crowd_;
     tangent::NodeHandle orbiting_;  // the light that orbits; none for a glTF with its own lights
     glm::dvec3 orbit_centre_{0.0};
     double orbit_radius_ = 0.0, orbit_height_ = 0.0, orbit_phase_ = 0.0;

@@ -23,6 +23,7 @@ const char* usage() {
            "closed)\n"
            "  --size WxH              framebuffer size (default 1280x720)\n"
            "  --scene PATH            a .gltf or .glb scene instead of the three spheres\n"
+           "  --scene crowd:N[:M]     N bump-mapped spheres in a grid, M% of them turning\n"
            "  --technique T           auto|perpixel|dot3|gouraud: the best tier allowed\n"
            "  --disable-ext A,B       pretend the driver lacks these GL extensions\n"
            "  --max-gl-version X.Y    pretend the driver is at most GL X.Y\n"
@@ -141,8 +142,15 @@ tangent::Status set_value(const std::string& flag, const std::string& s, Options
     } else if (flag == "--size") {
         return set_size(s, o);
     } else if (flag == "--scene") {
-        if (!ends_with(s, ".gltf") && !ends_with(s, ".glb")) {
-            return tangent::Error{"--scene: '" + s + "' is not a .gltf or .glb file"};
+        if (tangent::is_crowd_spec(s)) {
+            auto crowd = tangent::parse_crowd(s);
+            if (!crowd) {
+                return tangent::Error{"--scene: " + crowd.error()};
+            }
+            o.crowd = *crowd;
+        } else if (!ends_with(s, ".gltf") && !ends_with(s, ".glb")) {
+            return tangent::Error{"--scene: '" + s +
+                                  "' is not a .gltf or .glb file, nor crowd:N[:MOVING%]"};
         }
         o.scene = s;
     } else if (flag == "--technique" || flag == "--disable-ext" || flag == "--max-gl-version" ||

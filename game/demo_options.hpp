@@ -1,5 +1,6 @@
 #pragma once
 // tangent-demo's command line (DESIGN §9 — outside scripts rely on these flags).
+#include <tangent/crowd.hpp>
 #include <tangent/mask.hpp>
 #include <tangent/result.hpp>
 
@@ -14,7 +15,8 @@ struct Options {
     std::optional<int> frames;  // --frames N; headless default 120, windowed: until closed
     int width = 1280;           // --size WxH
     int height = 720;
-    std::string scene;  // --scene PATH.gltf|glb; empty = built-in three spheres
+    std::string scene;  // --scene PATH.gltf|glb|crowd:N[:M]; empty = built-in three spheres
+    std::optional<tangent::CrowdDesc> crowd;  // --scene crowd:N[:M]
     tangent::CapabilityMask
         mask;                   // --technique, --disable-ext, --max-gl-version, --max-texture-units
     bool diffuse = true;        // --no-diffuse

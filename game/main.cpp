@@ -49,13 +49,37 @@ tangent::ReportTiming timing(const std::vector<double>& v) {
     return {percentile(v, 0.5), percentile(v, 0.95)};
 }
 
+// Frames left out of the timing: the first ones upload textures and buffers and build programs.
+// A fifth of the run, at most 10 (none of a one-frame run).
+std::size_t warmup_frames(std::size_t frames) {
+    return std::min<std::size_t>(10, frames / 5);
+}
+
+// After the warm-up.
+tangent::ReportTiming steady_timing(const std::vector<double>& v) {
+    const std::size_t skip = warmup_frames(v.size());
+    return timing(std::vector<double>(v.begin() + std::ptrdiff_t(skip), v.end()));
+}
+
+// VmHWM of /proc/self/status in bytes; 0 where there is none.
+std::size_t peak_rss_bytes() {
+    std::ifstream in("/proc/self/status");
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.starts_with("VmHWM:")) {
+            return std::size_t(std::stoull(line.substr(6))) * 1024;
+        }
+    }
+    return 0;
+}
+
 // Where the material files live: --materials, else beside a glTF scene, else the shipped
 // assets/materials (looked up from the working directory, then the source tree).
 std::filesystem::path materials_dir(const demo::Options& opt) {
     if (!opt.materials.empty()) {
         return opt.materials;
     }
-    if (!opt.scene.empty()) {
+    if (!opt.scene.empty() && !opt.crowd) {
         return std::filesystem::path(opt.scene).parent_path() / "materials";
     }
     std::error_code ec;
@@ -224,6 +248,7 @@ void Demo::step(int f, bool last_frame) {
     if (ui_.animate_lights) {
         content_.orbit_light(angle_);
     }
+    content_.animate(std::uint64_t(f));
     const int w = surface_.width(opt_), h = surface_.height(opt_);
     tangent::FrameDesc frame = content_.frame(w, h, view_camera(w, h));
     frame.diffuse = ui_.diffuse;
@@ -314,9 +339,12 @@ void Demo::print_summary(const tangent::Capabilities& supported) const {
                     std::string(tangent::tier_name(c.tier)).c_str(),
                     said ? "(as above)" : c.reason.c_str());
     }
-    const tangent::ReportTiming t = timing(frame_ms_);
-    std::printf("frames %zu  frame_ms median %.3f  p95 %.3f  (%s)\n", frame_ms_.size(), t.median,
-                t.p95, supported.renderer.c_str());
+    const tangent::ReportTiming t = steady_timing(frame_ms_);
+    std::printf("frames %zu  frame_ms median %.3f  p95 %.3f  after %zu warm-up  (%s)\n",
+                frame_ms_.size(), t.median, t.p95, warmup_frames(frame_ms_.size()),
+                supported.renderer.c_str());
+    std::printf("draw_calls %d  bytes_uploaded %zu  buffer_bytes %zu\n", stats_.draw_calls,
+                stats_.bytes_uploaded, stats_.buffer_bytes);
 }
 
 tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
@@ -332,8 +360,11 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
         }
         r.materials.push_back(std::move(m));
     }
-    r.frame_ms = timing(frame_ms_);
+    r.frame_ms = steady_timing(frame_ms_);
     r.frames = frame_ms_.size();
+    r.warmup_frames = warmup_frames(frame_ms_.size());
+    r.first_frame_ms = frame_ms_.empty() ? 0.0 : frame_ms_.front();
+    r.peak_rss_bytes = peak_rss_bytes();
     r.width = opt_.width;
     r.height = opt_.height;
     r.headless = headless_;
@@ -468,7 +499,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     opt.disabled_workarounds = std::move(workarounds).value();
-    if (!opt.scene.empty()) {
+    if (!opt.scene.empty() && !opt.crowd) {
         auto gltf = tangent::load_gltf(opt.scene);
         if (!gltf) {
             std::cerr << "tangent-demo: --scene: " << gltf.error() << "\n";

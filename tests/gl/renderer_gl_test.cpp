@@ -64,23 +64,23 @@ TEST(RendererGLTest, PassTogglesRemovePassesAndHalfVectorWork) {
     const auto draw = tangent::add_three_spheres(*r, fx.scene);
     tangent::FrameDesc f = tangent::three_sphere_frame(fx.scene, draw, kW, kH);
     const auto all = r->render(f);
-    // Per sphere one depth pass and one diffuse pass; the specular sphere adds N.H^m to alpha and
-    // its colour pass (8 units: m = 32 by squaring alone).
-    EXPECT_EQ(all.passes, 2 + 2 + 4);
+    // Per sphere one diffuse pass, which lays depth too (no depth-only pass); the specular sphere
+    // adds N.H^m to alpha and its colour pass (8 units: m = 32 by squaring alone).
+    EXPECT_EQ(all.passes, 1 + 1 + 3);
     EXPECT_GT(all.half_vectors_updated, 0u);
     f.specular = false;
     const auto no_spec = r->render(f);
-    EXPECT_EQ(no_spec.passes, 6);
+    EXPECT_EQ(no_spec.passes, 3);
     EXPECT_EQ(no_spec.half_vectors_updated, 0u);
     f.specular = true;
     f.diffuse = false;
     const auto no_diffuse = r->render(f);
-    EXPECT_EQ(no_diffuse.passes, 3);  // only the specular sphere: depth, alpha, colour
+    EXPECT_EQ(no_diffuse.passes, 2);  // only the specular sphere: alpha (laying depth), colour
     f.diffuse = true;
     tangent::MaterialDesc d = *r->material(draw.materials[2]);
     d.specular_enabled = false;  // per material
     ASSERT_TRUE(r->update_material(draw.materials[2], d));
-    EXPECT_EQ(r->render(f).passes, 6);
+    EXPECT_EQ(r->render(f).passes, 3);
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
 }
 

@@ -140,3 +140,26 @@ TEST(CapabilitiesTest, EdgeClampComesFromEitherNameAndEveryCheckIsInTheTable) {
     EXPECT_FALSE(tangent::apply_mask(gl33, mask).has(Feature::TextureEdgeClamp));
     EXPECT_FALSE(tangent::apply_mask(sgis, mask).has(Feature::TextureEdgeClamp));
 }
+
+// Vertex buffers: core in 1.5, or the ARB extension before it; a mask removes them only with the
+// extension disabled, core or not (as every feature: we emulate a driver that lacks it).
+TEST(CapabilitiesTest, VertexBuffersAreCoreInOneFiveOrTheArbExtension) {
+    const auto gl14 = tangent::capabilities_from_strings("v", "r", "1.4", "", ExtensionSet{}, 4);
+    EXPECT_FALSE(gl14.has(Feature::VertexBufferObject));
+    EXPECT_EQ(gl14.missing_reason(Feature::VertexBufferObject),
+              "missing GL_ARB_vertex_buffer_object (GL 1.4 < 1.5)");
+    const auto arb = tangent::capabilities_from_strings(
+        "v", "r", "1.4", "", ExtensionSet::from_string("GL_ARB_vertex_buffer_object"), 4);
+    EXPECT_TRUE(arb.has(Feature::VertexBufferObject));
+    const auto gl15 = tangent::capabilities_from_strings("v", "r", "1.5", "", ExtensionSet{}, 4);
+    EXPECT_TRUE(gl15.has(Feature::VertexBufferObject));
+    EXPECT_EQ(tangent::feature_name(Feature::VertexBufferObject), "vertex_buffer_object");
+    tangent::CapabilityMask mask;
+    mask.disabled_extensions = {"GL_ARB_vertex_buffer_object"};
+    EXPECT_FALSE(tangent::apply_mask(gl15, mask).has(Feature::VertexBufferObject));
+    EXPECT_FALSE(tangent::apply_mask(arb, mask).has(Feature::VertexBufferObject));
+    tangent::CapabilityMask old;
+    old.max_gl_version = GlVersion{1, 4};
+    EXPECT_FALSE(tangent::apply_mask(gl15, old).has(Feature::VertexBufferObject));
+    EXPECT_TRUE(tangent::apply_mask(arb, old).has(Feature::VertexBufferObject));
+}

@@ -64,8 +64,11 @@ enum class Feature : std::uint8_t {
     TextureEdgeClamp,  // GL_EXT_texture_edge_clamp or GL_SGIS_texture_edge_clamp, core in 1.2
     SeparateSpecular,  // GL_EXT_separate_specular_color, core in 1.2
     TimerQuery,        // GL_ARB_timer_query, core in 3.3 (the renderer's GPU timing)
+    // GL_ARB_vertex_buffer_object, core in 1.5: static mesh data and dot3's light vectors live in
+    // buffer objects, uploaded once; without it every draw hands GL client arrays.
+    VertexBufferObject,
 };
-inline constexpr std::size_t kFeatureCount = 8;
+inline constexpr std::size_t kFeatureCount = 9;
 std::string_view feature_name(Feature f);  // "multitexture", ...
 // The extension names that provide a feature: all of them (the ARB trio for Glsl), or any one
 // where feature_any_extension() (edge clamp's EXT and SGIS names). The first is the canonical one.

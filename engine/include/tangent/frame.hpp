@@ -83,8 +83,13 @@ struct FrameStats {
     std::size_t half_vectors_updated = 0;  // ... of which also wrote H (specular planned)
     std::size_t pairs_recomputed = 0;      // (item, light) pairs whose vectors were recomputed
     std::size_t pairs_reused = 0;          // ... kept from the previous frame
-    double cpu_ms = 0.0;                   // all of render() on the CPU
-    double cpu_update_ms = 0.0;  // of which preparing the frame (light vectors, baked meshes)
+    int draw_calls = 0;                    // glDrawElements calls
+    // Vertex and index bytes handed to GL this frame: buffer uploads, and every client array a
+    // draw read, in full (the driver copies them per draw).
+    std::size_t bytes_uploaded = 0;
+    std::size_t buffer_bytes = 0;  // vertex and index bytes held in buffer objects after the frame
+    double cpu_ms = 0.0;           // all of render() on the CPU
+    double cpu_update_ms = 0.0;    // of which preparing the frame (light vectors, baked meshes)
     // GPU time of a recent frame (GL timer queries, read back without waiting, so 1-3 frames old);
     // -1 where the driver has no timer queries (GL < 3.3 without GL_ARB_timer_query).
     double gpu_ms = -1.0;

@@ -39,6 +39,8 @@ std::shared_ptr<const PreparedMesh> prepare_mesh(Mesh mesh, const std::string& n
 struct PairVectors {
     std::vector<float> l, h;  // interleaved xyz per vertex (light_vectors.hpp)
     bool has_h = false;
+    // Unique per computed state (in its preparer): a GL copy of l/h is stale when it differs.
+    std::uint64_t version = 0;
     glm::dvec3 light{0.0};
     glm::dvec3 eye{0.0};
     std::uint64_t streams_version = 0;
@@ -69,6 +71,10 @@ struct PlannedItem {
 struct PreparedItem {
     bool draw = false;
     const Mesh* mesh = nullptr;  // what to draw: baked when the world matrix stretches it
+    std::uint64_t mesh_id = 0;   // the PreparedMesh it comes from (PreparedMesh::id)
+    // Names `mesh`'s data: mesh_id for the shared mesh, a value of its own for a baked one (a GL
+    // copy made under this key stays right as long as the key is drawn).
+    std::uint64_t mesh_key = 0;
     ObjectFrame frame;
     glm::dmat4 model{1.0};  // mesh space -> world ([s R | t], or the world matrix when uniform)
     std::span<const std::uint32_t> lights;        // indices into FrameDesc::lights

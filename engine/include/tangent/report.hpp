@@ -55,8 +55,13 @@ struct RunReport {
     Capabilities supported;
     Capabilities active;
     std::vector<ReportMaterial> materials;
-    ReportTiming frame_ms;
+    ReportTiming frame_ms;  // over the frames after the warm-up
     std::size_t frames = 0;
+    // The first frames upload textures and buffers and build programs: kept out of frame_ms.
+    std::size_t warmup_frames = 0;
+    double first_frame_ms = 0.0;
+    // Peak resident memory of the process so far (VmHWM), in bytes; 0 where unknown.
+    std::size_t peak_rss_bytes = 0;
     int width = 0;
     int height = 0;
     bool headless = true;
@@ -75,7 +80,8 @@ struct RunReport {
     std::optional<std::string> accuracy_error;
 };
 // {"gl": {vendor, renderer, version}, "capabilities": {"supported": {...}, "active": {...}},
-//  "materials": [...], "frame_ms": {median, p95}, "fps", "frames", "size", "headless", "panel",
+//  "materials": [...], "frame_ms": {median, p95}, "fps", "frames", "warmup_frames",
+//  "first_frame_ms", "peak_rss_bytes", "size", "headless", "panel",
 //  "panel_ms", "camera", "material_files", "material_reloads", "stats": {...}, "scene",
 //  "gl_errors", "workarounds": [{name, reason, enabled}], "accuracy": {rmse, psnr_db,
 //  reference_ms, size, per_material: [{name, rmse, psnr_db, pixels}]} (or {"error"})}

@@ -125,6 +125,9 @@ void FramePreparer::State::update_shape(ItemState& st, const PreparedMesh& pm, P
         st.streams_version = next_version++;
     }
     out.mesh = out.frame.uniform ? &pm.mesh : &st.baked;
+    out.mesh_id = pm.id;
+    // Baked keys have the top bit set: never a PreparedMesh id.
+    out.mesh_key = out.frame.uniform ? pm.id : (std::uint64_t(1) << 63) | st.streams_version;
     if (out.frame.uniform) {
         out.model = st.world;
     } else {
@@ -166,6 +169,7 @@ void FramePreparer::State::update_pairs(const FrameDesc& f, ItemState& st, const
         compute_light_vectors(streams, req, pm.referenced, p.l.data(),
                               need.half_vectors ? p.h.data() : nullptr);
         p.has_h = need.half_vectors;
+        p.version = next_version++;
         p.light = lb;
         p.eye = eye;
         p.streams_version = st.streams_version;

@@ -61,6 +61,10 @@ std::string tier_unavailable_reason(Tier tier, const Capabilities& active,
             if (!active.has(Feature::Glsl)) {
                 return "no GLSL: " + active.missing_reason(Feature::Glsl);
             }
+            if (active.core_profile && !active.has(Feature::VertexBufferObject)) {
+                return "core profile has no client arrays, and no vertex buffers: " +
+                       active.missing_reason(Feature::VertexBufferObject);
+            }
             const int units = (needs.bump ? 1 : 0) + (needs.diffuse_texture ? 1 : 0);
             if (units > active.max_texture_units) {
                 return "needs " + std::to_string(units) + " texture units, " +

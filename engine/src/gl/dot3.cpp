@@ -20,6 +20,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <unordered_map>
 
 namespace tangent {
 
@@ -66,22 +69,139 @@ struct Dot3Shared {
     GLuint flat_normal = 0;  // materials without a normal map
 };
 
-// One item's passes: the textures it binds, the arrays, the scratch vertex colours. Each pass
-// begins (begin_pass), binds the units it needs, and draws; a draw first switches off the units an
-// earlier pass left on that this one did not bind, and finish() puts every unit back to
+// One (item, light) pair's per-vertex arrays as GL reads them: L, H and the self-shadow factor
+// clamp(8 Lz / |L|, 0, 1) as an RGBA byte colour (the same value in all four). In one buffer
+// object, written only when the pair's vectors were recomputed (PairVectors::version), or, without
+// buffers, in client memory (the shadow colours kept here, L and H in the pair).
+struct PairStream {
+    GLuint buffer = 0;
+    std::uint64_t version = 0;
+    std::uint64_t last_frame = 0;
+    std::uint64_t mesh_id = 0;
+    std::vector<std::uint8_t> shadow;  // client arrays only
+    const void* l = nullptr;
+    const void* h = nullptr;
+    const void* colors = nullptr;
+    std::size_t bytes = 0;  // held in `buffer`
+};
+
+class PairStreams {
+  public:
+    const PairStream& get(TierContext& ctx, const PairVectors& p, std::uint64_t mesh_id,
+                          std::size_t nv) {
+        PairStream& s = streams_[&p];
+        s.last_frame = ctx.frame;
+        s.mesh_id = mesh_id;
+        if (s.version == p.version && (s.buffer != 0) == ctx.buffers) {
+            return s;
+        }
+        s.version = p.version;
+        std::vector<std::uint8_t>& shadow = ctx.buffers ? scratch_ : s.shadow;
+        self_shadow(p, nv, shadow);
+        if (!ctx.buffers) {
+            free(ctx, s);
+            s.l = p.l.data();
+            s.h = p.has_h ? p.h.data() : nullptr;
+            s.colors = s.shadow.data();
+            return s;
+        }
+        s.shadow = {};
+        upload(ctx, s, p, shadow);
+        return s;
+    }
+    void evict(TierContext& ctx, int keep_frames, std::optional<std::uint64_t> mesh_id = {}) {
+        for (auto it = streams_.begin(); it != streams_.end();) {
+            PairStream& s = it->second;
+            const bool old = ctx.frame - s.last_frame > std::uint64_t(keep_frames);
+            if (!old && (!mesh_id || s.mesh_id != *mesh_id) && (s.buffer != 0) == ctx.buffers) {
+                ++it;
+                continue;
+            }
+            free(ctx, s);
+            it = streams_.erase(it);
+        }
+    }
+    void release(TierContext& ctx) {
+        for (auto& [p, s] : streams_) {
+            free(ctx, s);
+        }
+        streams_.clear();
+    }
+    int buffers() const { return buffers_; }
+    std::size_t bytes() const { return bytes_; }
+
+  private:
+    static void self_shadow(const PairVectors& p, std::size_t nv, std::vector<std::uint8_t>& out) {
+        out.resize(4 * nv);
+        for (std::size_t v = 0; v < nv; ++v) {
+            const float x = p.l[3 * v], y = p.l[3 * v + 1], z = p.l[3 * v + 2];
+            const float len = std::sqrt(x * x + y * y + z * z);
+            const float ss = len > 0.0f ? std::clamp(8.0f * z / len, 0.0f, 1.0f) : 0.0f;
+            std::fill_n(out.begin() + std::ptrdiff_t(4 * v), 4, std::uint8_t(ss * 255.0f + 0.5f));
+        }
+    }
+    void upload(TierContext& ctx, PairStream& s, const PairVectors& p,
+                const std::vector<std::uint8_t>& shadow) {
+        const std::size_t lb = p.l.size() * sizeof(float);
+        const std::size_t hb = p.has_h ? p.h.size() * sizeof(float) : 0;
+        const std::size_t total = lb + hb + shadow.size();
+        if (!s.buffer) {
+            ctx.count(Feature::VertexBufferObject);
+            glGenBuffers(1, &s.buffer);
+            ++buffers_;
+        }
+        ctx.bind_array_buffer(s.buffer);
+        ctx.count(Feature::VertexBufferObject);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(total), nullptr, GL_DYNAMIC_DRAW);
+        glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(lb), p.l.data());
+        if (hb) {
+            glBufferSubData(GL_ARRAY_BUFFER, GLintptr(lb), GLsizeiptr(hb), p.h.data());
+        }
+        glBufferSubData(GL_ARRAY_BUFFER, GLintptr(lb + hb), GLsizeiptr(shadow.size()),
+                        shadow.data());
+        s.l = nullptr;  // offset 0
+        s.h = hb ? reinterpret_cast<const void*>(lb) : nullptr;
+        s.colors = reinterpret_cast<const void*>(lb + hb);
+        bytes_ += total - s.bytes;
+        s.bytes = total;
+        ctx.stats->bytes_uploaded += total;
+    }
+    void free(TierContext& ctx, PairStream& s) {
+        if (s.buffer) {
+            ctx.count(Feature::VertexBufferObject);
+            ctx.forget_buffer(s.buffer);
+            glDeleteBuffers(1, &s.buffer);
+            s.buffer = 0;
+            --buffers_;
+            bytes_ -= s.bytes;
+            s.bytes = 0;
+        }
+    }
+    // By address: a pair lives in the preparer's node-based maps until forgotten; an address
+    // reused by a new pair comes with a new version, so its data is written again.
+    std::unordered_map<const PairVectors*, PairStream> streams_;
+    std::vector<std::uint8_t> scratch_;  // shadow colours on their way into a buffer
+    int buffers_ = 0;
+    std::size_t bytes_ = 0;
+};
+
+// One item's passes. The first pass lays depth (LESS, writing) and the first that writes colour
+// replaces what was there (blend destination factor ZERO); every later pass tests EQUAL and adds.
+// So no depth-only pass is drawn, except for an item that no light reaches (drawn black). Colours:
+// the material's and the light's as the last unit's constant (GL_TEXTURE_ENV_COLOR), the per-vertex
+// self-shadow as the primary colour, so nothing per vertex is computed per pass or per frame.
+// Each pass begins (begin_pass), binds the units it needs, and draws; a draw first switches off the
+// units an earlier pass left on that this one did not bind, and finish() puts every unit back to
 // GL_MODULATE with no target and no coordinates, so no pass undoes another's state by hand.
 class Dot3Passes {
   public:
-    Dot3Passes(TierContext& ctx, const TierItem& t, const Dot3Shared& shared,
-               std::vector<float>& colors)
+    Dot3Passes(TierContext& ctx, const TierItem& t, const Dot3Shared& shared)
         : ctx_(ctx),
           t_(t),
-          mesh_(*t.item.mesh),
+          a_(t.arrays),
           shared_(shared),
-          colors_(colors),
           units_(std::size_t(std::max(2, ctx.active->max_texture_units))) {
-        const std::size_t nv = mesh_.positions.size();
-        have_uvs_ = mesh_.uvs.size() == nv;
+        have_uvs_ = a_.uvs != nullptr;
         normal_ =
             t.desc.normal_map ? ctx.normal_texture(t.gl, *t.desc.normal_map) : shared.flat_normal;
         albedo_ = t.desc.diffuse_texture && have_uvs_
@@ -89,47 +209,53 @@ class Dot3Passes {
                       : shared.white;
     }
 
-    int depth_pass() {
+    // What no light reaches is black, and hides what is behind it.
+    int black_pass() {
         begin_pass();
         ctx_.state.no_blend();
         glColor4f(0.0f, 0.0f, 0.0f, 0.0f);
-        ctx_.state.depth(GL_LESS, true);
         draw();
-        ctx_.state.depth(GL_EQUAL, false);
         return 1;
     }
+    bool drew_colour() const { return rgb_written_; }
 
-    int diffuse_one_pass(const PairVectors& p, const LightDesc& l) {
+    int diffuse_one_pass(const PairStream& s, const LightDesc& l) {
         begin_pass();
-        normal_dot(p.l.data(), GL_DOT3_RGB);
+        normal_dot(s.l, GL_DOT3_RGB);
+        combine_alpha(ctx_, GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
+        ctx_.active_texture(0);
+        combine_alpha(ctx_, GL_REPLACE, GL_PRIMARY_COLOR, GL_PRIMARY_COLOR);
         bind_2d(2, albedo_);
         combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE);
+        combine_alpha(ctx_, GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
         bind_2d(3, shared_.white);
-        combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_PRIMARY_COLOR);
-        vertex_colors(p, l, t_.desc.diffuse);
-        ctx_.state.blend(GL_ONE, GL_ONE);
-        ctx_.state.color_mask(true, false);
+        constant_colour(t_.desc.diffuse, l);
+        combine_alpha(ctx_, GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
+        shadow_colours(s);
+        colour_blend(GL_SRC_ALPHA);  // x self-shadow (the primary alpha)
         draw();
         glDisableClientState(GL_COLOR_ARRAY);
         return 1;
     }
 
-    int diffuse_two_passes(const PairVectors& p, const LightDesc& l) {
+    int diffuse_two_passes(const PairStream& s, const LightDesc& l) {
         begin_pass();
-        normal_dot(p.l.data(), GL_DOT3_RGBA);
+        normal_dot(s.l, GL_DOT3_RGBA);
         ctx_.state.no_blend();
         ctx_.state.color_mask(false, true);
         draw();
         begin_pass();
         bind_2d(0, albedo_);
-        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-        return 1 + add_colour(p, l, t_.desc.diffuse);
+        combine_rgb(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);  // x self-shadow
+        bind_2d(1, shared_.white);
+        constant_colour(t_.desc.diffuse, l);
+        return 1 + add_colour(s);
     }
 
-    int specular_passes(const PairVectors& p, const LightDesc& l, const Dot3Exponent& ex) {
+    int specular_passes(const PairStream& s, const LightDesc& l, const Dot3Exponent& ex) {
         const int used = 2 + ex.squarings;
         begin_pass();
-        normal_dot(p.h.data(), GL_DOT3_RGBA);
+        normal_dot(s.h, GL_DOT3_RGBA);
         for (int u = 2; u < used; ++u) {
             bind_2d(u, shared_.white);
             combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_PREVIOUS);
@@ -144,8 +270,11 @@ class Dot3Passes {
             }
             draw();
         }
-        begin_pass();  // the colour pass binds no texture
-        return ex.passes + add_colour(p, l, t_.desc.specular);
+        begin_pass();
+        bind_2d(0, shared_.white);
+        combine_rgb(ctx_, GL_MODULATE, GL_PRIMARY_COLOR, GL_CONSTANT);  // self-shadow x colour
+        set_env_colour(t_.desc.specular, l);
+        return ex.passes + add_colour(s);
     }
 
     void finish() {
@@ -159,20 +288,40 @@ class Dot3Passes {
 
   private:
     // Units 0 and 1: the normal map, dotted with the cube map's unit `vectors`.
-    void normal_dot(const float* vectors, GLenum dot) {
+    void normal_dot(const void* vectors, GLenum dot) {
         bind_2d(0, normal_);
         combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
         bind_cube(1, vectors);
         combine_rgb(ctx_, dot, GL_PREVIOUS, GL_TEXTURE, true);
     }
-    // The coloured surface (textured on unit 0 when the pass bound it) added with DST_ALPHA, ONE.
-    int add_colour(const PairVectors& p, const LightDesc& l, glm::vec3 c) {
-        vertex_colors(p, l, c);
-        ctx_.state.blend(GL_DST_ALPHA, GL_ONE);
-        ctx_.state.color_mask(true, false);
+    // The active unit multiplies by the constant `c` x the light's colour.
+    void constant_colour(glm::vec3 c, const LightDesc& l) {
+        combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_CONSTANT);
+        set_env_colour(c, l);
+    }
+    void set_env_colour(glm::vec3 c, const LightDesc& l) {
+        const glm::vec4 k(c * l.color * l.intensity, 1.0f);  // GL clamps it to [0, 1]
+        glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, &k.x);
+    }
+    // The surface the pass's units make, weighted by destination alpha (N.L, or (N.H)^m).
+    int add_colour(const PairStream& s) {
+        shadow_colours(s);
+        colour_blend(GL_DST_ALPHA);
         draw();
         glDisableClientState(GL_COLOR_ARRAY);
         return 1;
+    }
+    // The item's first colour pass replaces, the others add.
+    void colour_blend(GLenum src) {
+        ctx_.state.blend(src, rgb_written_ ? GL_ONE : GL_ZERO);
+        ctx_.state.color_mask(true, false);
+        rgb_written_ = true;
+    }
+    void shadow_colours(const PairStream& s) {
+        ctx_.bind_array_buffer(s.buffer);
+        glEnableClientState(GL_COLOR_ARRAY);
+        glColorPointer(4, GL_UNSIGNED_BYTE, 0, s.colors);
+        colours_on_ = true;
     }
 
     // What each fixed-function unit has on: its texture target and whether coordinates flow.
@@ -185,6 +334,7 @@ class Dot3Passes {
         for (Unit& u : units_) {
             u.bound = false;
         }
+        colours_on_ = false;
     }
     // Switches a unit's target and coordinates to `target` (0: none), its array to `coords`.
     void set_unit(int u, GLenum target, bool coords) {
@@ -222,49 +372,49 @@ class Dot3Passes {
     void bind_2d(int u, GLuint tex) {
         set_unit(u, GL_TEXTURE_2D, have_uvs_);
         if (have_uvs_) {
-            glTexCoordPointer(2, GL_FLOAT, 0, mesh_.uvs.data());
+            ctx_.bind_array_buffer(a_.vertex_buffer);
+            glTexCoordPointer(2, GL_FLOAT, 0, a_.uvs);
         }
         glBindTexture(GL_TEXTURE_2D, tex);
     }
-    void bind_cube(int u, const float* vectors) {
+    void bind_cube(int u, const void* vectors) {
         set_unit(u, GL_TEXTURE_CUBE_MAP, true);
+        ctx_.bind_array_buffer(stream_buffer_);
         glTexCoordPointer(3, GL_FLOAT, 0, vectors);
         ctx_.count(Feature::TextureCubeMap);
         glBindTexture(GL_TEXTURE_CUBE_MAP, shared_.cube_map);
     }
-    // Units an earlier pass left on and this one did not bind go off before it draws.
+    // Units an earlier pass left on and this one did not bind go off before it draws; the first
+    // draw lays depth, the rest test EQUAL.
     void draw() {
+        std::size_t client = 0;
         for (std::size_t u = 0; u < units_.size(); ++u) {
             if (!units_[u].bound) {
                 release(int(u));
+            } else if (units_[u].coords) {
+                client += (units_[u].target == GL_TEXTURE_CUBE_MAP ? 3 : 2) * sizeof(float);
             }
         }
-        glDrawElements(GL_TRIANGLES, GLsizei(mesh_.indices.size()), GL_UNSIGNED_INT,
-                       mesh_.indices.data());
-    }
-    // Per-vertex colour: `c` x light colour x self-shadow from the pair's L.
-    void vertex_colors(const PairVectors& p, const LightDesc& l, glm::vec3 c) {
-        const std::size_t nv = mesh_.positions.size();
-        colors_.resize(3 * nv);
-        const glm::vec3 k = c * l.color * l.intensity;
-        for (std::size_t v = 0; v < nv; ++v) {
-            const float x = p.l[3 * v], y = p.l[3 * v + 1], z = p.l[3 * v + 2];
-            const float len = std::sqrt(x * x + y * y + z * z);
-            const float ss = len > 0.0f ? std::clamp(8.0f * z / len, 0.0f, 1.0f) : 0.0f;
-            colors_[3 * v] = k.x * ss;
-            colors_[3 * v + 1] = k.y * ss;
-            colors_[3 * v + 2] = k.z * ss;
-        }
-        glEnableClientState(GL_COLOR_ARRAY);
-        glColorPointer(3, GL_FLOAT, 0, colors_.data());
+        client += colours_on_ ? 4 : 0;
+        const bool from_client = !a_.in_buffers();
+        ctx_.state.depth(lay_depth_ ? GL_LESS : GL_EQUAL, lay_depth_);
+        lay_depth_ = false;
+        ctx_.draw_triangles(a_, a_.client_bytes(false, false, false) +
+                                    (from_client ? client * a_.vertex_count : 0));
     }
 
+  public:
+    GLuint stream_buffer_ = 0;  // the pair stream the next passes read (set per pair)
+
+  private:
     TierContext& ctx_;
     const TierItem& t_;
-    const Mesh& mesh_;
+    const MeshArrays& a_;
     const Dot3Shared& shared_;
-    std::vector<float>& colors_;
     bool have_uvs_ = false;
+    bool lay_depth_ = true;
+    bool rgb_written_ = false;
+    bool colours_on_ = false;
     GLuint normal_ = 0, albedo_ = 0;
     std::vector<Unit> units_;
 };
@@ -290,18 +440,23 @@ class Dot3Tier final : public TierModule {
             ctx.note_changed("material '" + t.desc.name + "': " + note(ctx, t.desc),
                              t.gl.last_note);
         }
-        Dot3Passes passes(ctx, t, shared_, colors_);
+        Dot3Passes passes(ctx, t, shared_);
         ctx.alpha_scratch = true;  // N.L and (N.H)^m go through destination alpha
-        int n = passes.depth_pass();
+        int n = 0;
+        const std::size_t nv = t.arrays.vertex_count;
         for (std::size_t k = 0; k < t.item.lights.size() && k < t.item.vectors.size(); ++k) {
-            const PairVectors& p = *t.item.vectors[k];
+            const PairStream& s = streams_.get(ctx, *t.item.vectors[k], t.item.mesh_id, nv);
+            passes.stream_buffer_ = s.buffer;
             const LightDesc& l = t.frame.lights[t.item.lights[k]];
             if (t.diffuse) {
-                n += units >= 4 ? passes.diffuse_one_pass(p, l) : passes.diffuse_two_passes(p, l);
+                n += units >= 4 ? passes.diffuse_one_pass(s, l) : passes.diffuse_two_passes(s, l);
             }
             if (t.specular) {
-                n += passes.specular_passes(p, l, ex);
+                n += passes.specular_passes(s, l, ex);
             }
+        }
+        if (!passes.drew_colour()) {
+            n += passes.black_pass();
         }
         passes.finish();
         return {n, {}};
@@ -311,10 +466,19 @@ class Dot3Tier final : public TierModule {
         Renderer::GlObjects o;
         o.textures =
             (shared_.cube_map ? 1 : 0) + (shared_.white ? 1 : 0) + (shared_.flat_normal ? 1 : 0);
+        o.buffers = streams_.buffers();
         return o;
     }
+    std::size_t held_bytes() const override { return streams_.bytes(); }
 
-    void release(TierContext&) override {
+    // Streams of pairs not drawn lately go, and all of them when the mask took buffers away.
+    void end_frame(TierContext& ctx, int keep_frames) override { streams_.evict(ctx, keep_frames); }
+    void forget_mesh(TierContext& ctx, std::uint64_t mesh_id) override {
+        streams_.evict(ctx, std::numeric_limits<int>::max(), mesh_id);
+    }
+
+    void release(TierContext& ctx) override {
+        streams_.release(ctx);
         for (GLuint* t : {&shared_.cube_map, &shared_.white, &shared_.flat_normal}) {
             if (*t) {
                 glDeleteTextures(1, t);
@@ -382,7 +546,7 @@ class Dot3Tier final : public TierModule {
     }
 
     Dot3Shared shared_;
-    std::vector<float> colors_;  // scratch, reused every pass
+    PairStreams streams_;
 };
 
 }  // namespace

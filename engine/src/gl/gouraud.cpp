@@ -69,7 +69,6 @@ void set_material(TierContext& ctx, const TierItem& t) {
 class GouraudTier final : public TierModule {
   public:
     TierDrawn draw(TierContext& ctx, const TierItem& t) override {
-        const Mesh& mesh = *t.item.mesh;
         glEnable(GL_LIGHTING);
         glEnable(GL_NORMALIZE);  // the modelview may scale
         glShadeModel(GL_SMOOTH);
@@ -82,19 +81,19 @@ class GouraudTier final : public TierModule {
         }
         set_lights(ctx, t);
         set_material(ctx, t);
+        const MeshArrays& a = t.arrays;
+        ctx.bind_array_buffer(a.vertex_buffer);
         glEnableClientState(GL_NORMAL_ARRAY);
-        glNormalPointer(GL_FLOAT, 0, mesh.normals.data());
-        const bool textured =
-            t.diffuse && t.desc.diffuse_texture && mesh.uvs.size() == mesh.positions.size();
+        glNormalPointer(GL_FLOAT, 0, a.normals);
+        const bool textured = t.diffuse && t.desc.diffuse_texture && a.uvs;
         if (textured) {
             glEnable(GL_TEXTURE_2D);
             glBindTexture(GL_TEXTURE_2D, ctx.diffuse_texture(t.gl, *t.desc.diffuse_texture));
             glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
             glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-            glTexCoordPointer(2, GL_FLOAT, 0, mesh.uvs.data());
+            glTexCoordPointer(2, GL_FLOAT, 0, a.uvs);
         }
-        glDrawElements(GL_TRIANGLES, GLsizei(mesh.indices.size()), GL_UNSIGNED_INT,
-                       mesh.indices.data());
+        ctx.draw_triangles(a, a.client_bytes(true, textured, false));
         if (textured) {
             glDisableClientState(GL_TEXTURE_COORD_ARRAY);
             glDisable(GL_TEXTURE_2D);

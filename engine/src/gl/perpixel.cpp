@@ -3,7 +3,6 @@
 // on first use; a variant that fails to build is reported as the draw's failure, and the renderer
 // re-picks that material after the frame (never inside the draw loop).
 #include "tier_module.hpp"
-#include "vertex_stream.hpp"
 
 #include <tangent/lighting.hpp>
 #include <tangent/transform.hpp>
@@ -11,6 +10,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <array>
 #include <map>
 
 namespace tangent {
@@ -19,8 +19,10 @@ namespace {
 constexpr int kMaxLights = 8;
 constexpr GLuint kTangentAttribute = 6;
 
-// Shader variant bits: a program holds only the code its material and passes use.
+// Shader variant bits: a program holds only the code its material and passes use, and loops over
+// exactly the item's lights (the count, 0-8, in the bits from kLightShift up).
 constexpr unsigned kDiffuse = 1, kSpecular = 2, kDiffuseTex = 4, kNormalMap = 8, kDoubleSided = 16;
+constexpr unsigned kLightShift = 5;
 
 // What the vertex shader hands the fragment shader; compiled into both.
 const char* kVaryings = R"(
@@ -80,7 +82,6 @@ constexpr GLuint kPositionAttribute = 0, kNormalAttribute = 2, kUvAttribute = 3;
 
 // Eq. 3 per pixel with the conventions of tangent/lighting.hpp, in the object's baked space.
 const char* kFragmentShader = R"(
-uniform int u_light_count;
 uniform vec4 u_light[8];       // xyz, w = 1 point / 0 direction towards the light
 uniform vec3 u_light_color[8];
 uniform vec3 u_eye;
@@ -117,10 +118,7 @@ void main() {
     vec3 v = u_eye - v_pos;
     float vl = length(v);
     vec3 col = vec3(0.0);
-    for (int i = 0; i < 8; ++i) {
-        if (i >= u_light_count) {
-            break;
-        }
+    for (int i = 0; i < LIGHTS; ++i) {
         vec3 l = u_light[i].w > 0.5 ? u_light[i].xyz - v_pos : u_light[i].xyz;
         float ll = length(l);
         if (ll <= 0.0) {
@@ -251,6 +249,7 @@ std::string variant_defines(unsigned key, bool core) {
             defines += std::string("#define ") + name + "\n";
         }
     }
+    defines.append("#define LIGHTS ").append(std::to_string(key >> kLightShift)).append("\n");
     return defines;
 }
 
@@ -260,63 +259,103 @@ class PerPixelTier final : public TierModule {
     PerPixelTier(bool gl2, bool core_profile) : gl_(glsl_api(gl2)), core_profile_(core_profile) {}
 
     TierDrawn draw(TierContext& ctx, const TierItem& t) override {
-        const Mesh& mesh = *t.item.mesh;
-        const bool have_uvs = mesh.uvs.size() == mesh.positions.size();
+        const bool have_uvs = t.arrays.uvs != nullptr;
         const bool tex = t.diffuse && t.desc.diffuse_texture && have_uvs;
         const bool nmap = t.desc.normal_map && have_uvs;
+        const unsigned lights = unsigned(std::min<std::size_t>(t.item.lights.size(), kMaxLights));
         const unsigned key = (t.diffuse ? kDiffuse : 0u) | (t.specular ? kSpecular : 0u) |
                              (tex ? kDiffuseTex : 0u) | (nmap ? kNormalMap : 0u) |
-                             (t.desc.double_sided ? kDoubleSided : 0u);
+                             (t.desc.double_sided ? kDoubleSided : 0u) | lights << kLightShift;
         std::string error;
-        const GLuint prog = program(ctx, key, error);
+        const Program* prog = program(ctx, key, error);
         if (!prog) {
             return {0, "perpixel shader failed (" + error + ")"};
         }
-        ctx.count(Feature::Glsl);
-        gl_.use(prog);
-        set_uniforms(ctx, t, prog);
-        bind_textures(ctx, t, prog, tex, nmap);
-        draw_arrays(ctx, mesh, have_uvs);
-        ctx.count(Feature::Glsl);
-        gl_.use(0);
+        if (current_ != prog->id) {  // items come sorted: runs of one program
+            ctx.count(Feature::Glsl);
+            gl_.use(prog->id);
+            current_ = prog->id;
+        }
+        set_uniforms(ctx, t, *prog);
+        bind_textures(ctx, t, tex, nmap);
+        draw_arrays(ctx, t.arrays);
         return {1, {}};
+    }
+
+    // The program stays bound across the frame's perpixel items; the fixed-function tiers (and
+    // the host, when it restores nothing) get none.
+    void end_frame(TierContext& ctx, int) override {
+        if (current_) {
+            ctx.count(Feature::Glsl);
+            gl_.use(0);
+            current_ = 0;
+        }
     }
 
     Renderer::GlObjects held() const override {
         Renderer::GlObjects o;
         o.programs = int(programs_.size());
-        o.buffers = stream_.buffers();
-        o.vertex_arrays = stream_.vertex_arrays();
+        o.vertex_arrays = vao_ ? 1 : 0;
         return o;
     }
 
     void release(TierContext& ctx) override {
+        end_frame(ctx, 0);
         for (auto& [key, prog] : programs_) {
             ctx.count(Feature::Glsl);
-            gl_.delete_program(prog);
+            gl_.delete_program(prog.id);
         }
         programs_.clear();
-        stream_.release();
+        if (vao_) {
+            glDeleteVertexArrays(1, &vao_);
+            vao_ = 0;
+        }
     }
 
     bool uses_normal_map() const override { return true; }
 
   private:
-    GLuint program(TierContext& ctx, unsigned key, std::string& error) {
+    // Uniforms, looked up once per program.
+    enum Uniform : std::size_t {
+        kLight,
+        kLightColor,
+        kEye,
+        kDiffuseColor,
+        kSpecularColor,
+        kShininess,
+        kNormalScale,
+        kDiffuseSampler,
+        kNormalSampler,
+        kMvp,
+        kUniformCount
+    };
+    static constexpr const char* kUniformNames[kUniformCount] = {
+        "u_light",     "u_light_color",  "u_eye",         "u_diffuse",    "u_specular",
+        "u_shininess", "u_normal_scale", "u_diffuse_tex", "u_normal_tex", "u_mvp"};
+    struct Program {
+        GLuint id = 0;
+        std::array<GLint, kUniformCount> loc{};
+    };
+
+    const Program* program(TierContext& ctx, unsigned key, std::string& error) {
         if (auto it = programs_.find(key); it != programs_.end()) {
-            return it->second;
+            return &it->second;
         }
         if (failed_.count(key)) {
             error = "previously failed";
-            return 0;
+            return nullptr;
         }
-        const GLuint prog = build(ctx, variant_defines(key, core_profile_), error);
-        if (!prog) {
+        Program p;
+        p.id = build(ctx, variant_defines(key, core_profile_), error);
+        if (!p.id) {
             failed_.insert(key);
-            return 0;
+            return nullptr;
         }
-        programs_[key] = prog;
-        return prog;
+        for (std::size_t u = 0; u < kUniformCount; ++u) {
+            ctx.count(Feature::Glsl);
+            p.loc[u] = gl_.uniform_location(p.id, kUniformNames[u]);
+        }
+        return &(programs_[key] = p);
     }
 
     GLuint compile(TierContext& ctx, GLenum type, const std::string& defines, const char* body,
@@ -377,11 +416,7 @@ class PerPixelTier final : public TierModule {
         return prog;
     }
 
-    void set_uniforms(TierContext& ctx, const TierItem& t, GLuint prog) {
-        auto loc = [&](const char* name) {
-            ctx.count(Feature::Glsl);
-            return gl_.uniform_location(prog, name);
-        };
+    void set_uniforms(TierContext& ctx, const TierItem& t, const Program& p) {
         const ObjectFrame& of = t.item.frame;
         const auto& lights = t.item.lights;
         const int n = std::min<int>(int(lights.size()), kMaxLights);
@@ -398,91 +433,104 @@ class PerPixelTier final : public TierModule {
                          : glm::vec4(glm::vec3(world_direction_to_baked(of, l.direction)), 0.0f);
             colors[i] = l.color * l.intensity;
         }
-        gl_.uniform1i(loc("u_light_count"), n);
+        ctx.count(Feature::Glsl);
         if (n > 0) {
-            gl_.uniform4fv(loc("u_light"), n, glm::value_ptr(pos[0]));
-            gl_.uniform3fv(loc("u_light_color"), n, glm::value_ptr(colors[0]));
+            gl_.uniform4fv(p.loc[kLight], n, glm::value_ptr(pos[0]));
+            gl_.uniform3fv(p.loc[kLightColor], n, glm::value_ptr(colors[0]));
         }
         const glm::vec3 eye(world_point_to_baked(of, t.eye_world));
-        gl_.uniform3fv(loc("u_eye"), 1, glm::value_ptr(eye));
-        gl_.uniform3fv(loc("u_diffuse"), 1, glm::value_ptr(t.desc.diffuse));
-        gl_.uniform3fv(loc("u_specular"), 1, glm::value_ptr(t.desc.specular));
-        gl_.uniform1f(loc("u_shininess"), float(sanitize_shininess(t.desc.shininess)));
-        gl_.uniform1f(loc("u_normal_scale"), t.desc.normal_scale);
+        gl_.uniform3fv(p.loc[kEye], 1, glm::value_ptr(eye));
+        gl_.uniform3fv(p.loc[kDiffuseColor], 1, glm::value_ptr(t.desc.diffuse));
+        gl_.uniform3fv(p.loc[kSpecularColor], 1, glm::value_ptr(t.desc.specular));
+        gl_.uniform1f(p.loc[kShininess], float(sanitize_shininess(t.desc.shininess)));
+        gl_.uniform1f(p.loc[kNormalScale], t.desc.normal_scale);
+        gl_.uniform1i(p.loc[kDiffuseSampler], 0);
+        gl_.uniform1i(p.loc[kNormalSampler], p.loc[kDiffuseSampler] >= 0 ? 1 : 0);
         if (core_profile_) {
             const glm::mat4 mvp(t.frame.camera.projection * t.frame.camera.view * t.item.model);
-            glUniformMatrix4fv(loc("u_mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
+            glUniformMatrix4fv(p.loc[kMvp], 1, GL_FALSE, glm::value_ptr(mvp));
         }
     }
 
-    void bind_textures(TierContext& ctx, const TierItem& t, GLuint prog, bool tex, bool nmap) {
+    // The diffuse texture on unit 0 and the normal map on the next (unit 0 without a diffuse
+    // texture), as set_uniforms told the samplers.
+    void bind_textures(TierContext& ctx, const TierItem& t, bool tex, bool nmap) {
         // Upload first: an upload binds to the active unit and would replace a binding made
         // before it.
         const GLuint diffuse = tex ? ctx.diffuse_texture(t.gl, *t.desc.diffuse_texture) : 0;
         const GLuint normal = nmap ? ctx.normal_texture(t.gl, *t.desc.normal_map) : 0;
-        int next_unit = 0;
         if (tex) {
             glBindTexture(GL_TEXTURE_2D, diffuse);
-            ctx.count(Feature::Glsl);
-            gl_.uniform1i(gl_.uniform_location(prog, "u_diffuse_tex"), 0);
-            next_unit = 1;
         }
         if (nmap) {
-            const int unit = next_unit;
-            if (unit > 0) {
-                ctx.active_texture(unit);
+            if (tex) {
+                ctx.active_texture(1);
             }
             glBindTexture(GL_TEXTURE_2D, normal);
-            if (unit > 0) {
+            if (tex) {
                 ctx.active_texture(0);
             }
-            ctx.count(Feature::Glsl);
-            gl_.uniform1i(gl_.uniform_location(prog, "u_normal_tex"), unit);
         }
     }
 
-    void draw_arrays(TierContext& ctx, const Mesh& mesh, bool have_uvs) {
+    void draw_arrays(TierContext& ctx, const MeshArrays& a) {
         if (core_profile_) {
-            draw_buffers(ctx, mesh, have_uvs);
+            draw_core(ctx, a);
             return;
         }
+        ctx.bind_array_buffer(a.vertex_buffer);
         glEnableClientState(GL_NORMAL_ARRAY);
-        glNormalPointer(GL_FLOAT, 0, mesh.normals.data());
-        if (have_uvs) {
+        glNormalPointer(GL_FLOAT, 0, a.normals);
+        if (a.uvs) {
             glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-            glTexCoordPointer(2, GL_FLOAT, 0, mesh.uvs.data());
+            glTexCoordPointer(2, GL_FLOAT, 0, a.uvs);
         }
         ctx.count(Feature::Glsl);
         gl_.enable_attrib(kTangentAttribute);
-        gl_.attrib_pointer(kTangentAttribute, 4, GL_FLOAT, GL_FALSE, 0, mesh.tangents.data());
-        glDrawElements(GL_TRIANGLES, GLsizei(mesh.indices.size()), GL_UNSIGNED_INT,
-                       mesh.indices.data());
+        gl_.attrib_pointer(kTangentAttribute, 4, GL_FLOAT, GL_FALSE, 0, a.tangents);
+        ctx.draw_triangles(a, a.client_bytes(true, a.uvs != nullptr, true));
         gl_.disable_attrib(kTangentAttribute);
-        if (have_uvs) {
+        if (a.uvs) {
             glDisableClientState(GL_TEXTURE_COORD_ARRAY);
         }
         glDisableClientState(GL_NORMAL_ARRAY);
     }
 
-    // Core profile: the same attributes from buffer objects (no client arrays, no built-ins).
-    void draw_buffers(TierContext& ctx, const Mesh& mesh, bool have_uvs) {
-        auto floats = [](const auto& v) {
-            return std::span<const float>(reinterpret_cast<const float*>(v.data()),
-                                          v.size() * sizeof(v[0]) / sizeof(float));
+    // Core profile: the same attributes as generic arrays of our vertex array object, from the
+    // mesh's buffers (the tier is unavailable on a core profile without them).
+    void draw_core(TierContext& ctx, const MeshArrays& a) {
+        if (!vao_) {
+            glGenVertexArrays(1, &vao_);
+        }
+        ctx.bind_vertex_array(vao_);
+        ctx.bind_array_buffer(a.vertex_buffer);
+        struct Attribute {
+            GLuint location;
+            int components;
+            const void* data;  // an offset (positions: 0)
+            bool present;
         };
-        const VertexStream::Attribute attributes[] = {
-            {kPositionAttribute, 3, floats(mesh.positions)},
-            {kNormalAttribute, 3, floats(mesh.normals)},
-            {kUvAttribute, 2, have_uvs ? floats(mesh.uvs) : std::span<const float>()},
-            {kTangentAttribute, 4, floats(mesh.tangents)}};
+        const Attribute attributes[] = {{kPositionAttribute, 3, a.positions, true},
+                                        {kNormalAttribute, 3, a.normals, true},
+                                        {kUvAttribute, 2, a.uvs, a.uvs != nullptr},
+                                        {kTangentAttribute, 4, a.tangents, true}};
         ctx.count(Feature::Glsl);
-        stream_.draw_triangles(attributes, mesh.indices);
+        for (const Attribute& at : attributes) {
+            if (!at.present) {
+                glDisableVertexAttribArray(at.location);  // its constant value (0, 0, 0, 1)
+                continue;
+            }
+            glVertexAttribPointer(at.location, at.components, GL_FLOAT, GL_FALSE, 0, at.data);
+            glEnableVertexAttribArray(at.location);
+        }
+        ctx.draw_triangles(a, 0);
     }
 
     GlslApi gl_;
     bool core_profile_ = false;
-    VertexStream stream_;
-    std::map<unsigned, GLuint> programs_;  // by variant key
+    GLuint vao_ = 0;                        // core profiles
+    GLuint current_ = 0;                    // the program bound now (0 between frames)
+    std::map<unsigned, Program> programs_;  // by variant key
     std::set<unsigned> failed_;
 };
 

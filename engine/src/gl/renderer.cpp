@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <tuple>
 
 namespace tangent {
 
@@ -106,6 +107,7 @@ Renderer::~Renderer() {
     for (const auto& t : impl_->tiers) {
         t->release(impl_->ctx);
     }
+    impl_->mesh_buffers.release(impl_->ctx);
     impl_->timer.destroy();
 }
 
@@ -187,6 +189,10 @@ Status Renderer::remove_mesh(MeshHandle h) {
                      " (generation " + std::to_string(h.generation) + ")"};
     }
     impl_->preparer.forget_mesh(e->data->id);
+    impl_->mesh_buffers.forget(impl_->ctx, e->data->id);
+    for (const auto& t : impl_->tiers) {
+        t->forget_mesh(impl_->ctx, e->data->id);
+    }
     e->data.reset();
     e->alive = false;
     ++e->generation;
@@ -337,6 +343,9 @@ void Renderer::set_mask(const CapabilityMask& mask) {
     }
     impl_->release_unused();
     impl_->preparer.clear();  // vectors of tiers that may no longer run
+    if (!s.active.has(Feature::VertexBufferObject)) {
+        s.mesh_buffers.release(s.ctx);  // client arrays from now on (tiers drop theirs too)
+    }
 }
 
 Renderer::GlObjects Renderer::live_gl_objects() const {
@@ -351,6 +360,7 @@ Renderer::GlObjects Renderer::live_gl_objects() const {
         o.buffers += h.buffers;
         o.vertex_arrays += h.vertex_arrays;
     }
+    o.buffers += impl_->mesh_buffers.buffers();
     return o;
 }
 
@@ -412,6 +422,9 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
         host.neutral();
     }
     ctx.alpha_scratch = false;
+    ctx.frame = frame;
+    ctx.buffers = active.has(Feature::VertexBufferObject);
+    ctx.begin_buffers(desc.restore_host_state, supported.has(Feature::VertexBufferObject));
     const Viewport v = frame_viewport(f);
     glViewport(v.x, v.y, v.width, v.height);
     ctx.state.invalidate();
@@ -440,6 +453,14 @@ void Renderer::Impl::end_frame(const FrameDesc& f) {
         ctx.state.reset();
     }
     glFrontFace(GL_CCW);
+    mesh_buffers.evict(ctx, frame, preparer.keep_frames);
+    for (const auto& t : tiers) {
+        t->end_frame(ctx, preparer.keep_frames);
+    }
+    stats.buffer_bytes = mesh_buffers.bytes();
+    for (const auto& t : tiers) {
+        stats.buffer_bytes += t->held_bytes();
+    }
     if (desc.restore_host_state) {
         host.restore();
     }
@@ -469,15 +490,37 @@ void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
     }
 }
 
+// Drawn items in the order that changes the least state between them: by tier (programs and
+// fixed-function set-up), then material (textures, uniforms), then mesh (buffers); ties keep the
+// frame's order, so a frame draws the same way every time.
+void Renderer::Impl::sort_items(const FrameDesc& f, const std::vector<PreparedItem>& prepared) {
+    order.clear();
+    for (std::uint32_t i = 0; i < f.items.size(); ++i) {
+        if (prepared[i].draw) {
+            order.push_back(i);
+        }
+    }
+    auto key = [&](std::uint32_t i) {
+        const MaterialHandle m = f.items[i].material;
+        const int t = int(lookup(materials, m)->choice.tier);
+        return std::tuple(t, m.index, prepared[i].mesh_key);
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+}
+
 void Renderer::Impl::draw_item(const FrameDesc& f, std::size_t i, const PreparedItem& it,
                                glm::dvec3 eye) {
     MaterialEntry& mat = *lookup(materials, f.items[i].material);
     const auto [diffuse, specular] = item_passes[i];
     const bool fixed_function = !active.core_profile;
+    const MeshArrays arrays =
+        mesh_buffers.arrays(ctx, *it.mesh, it.mesh_key, it.mesh_id, ctx.buffers, frame);
     if (fixed_function) {
         glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.view * it.model)));
         glEnableClientState(GL_VERTEX_ARRAY);
-        glVertexPointer(3, GL_FLOAT, 0, it.mesh->positions.data());
+        ctx.bind_array_buffer(arrays.vertex_buffer);
+        glVertexPointer(3, GL_FLOAT, 0, arrays.positions);
     }
     glFrontFace(it.frame.mirrored ? GL_CW : GL_CCW);
     if (mat.desc.double_sided) {
@@ -488,7 +531,7 @@ void Renderer::Impl::draw_item(const FrameDesc& f, std::size_t i, const Prepared
     }
     const Tier t = mat.choice.tier;
     const TierDrawn drawn =
-        tier(t).draw(ctx, TierItem{it, mat.desc, mat.gl, f, eye, diffuse, specular});
+        tier(t).draw(ctx, TierItem{it, arrays, mat.desc, mat.gl, f, eye, diffuse, specular});
     ctx.state.reset();
     if (fixed_function) {
         glDisableClientState(GL_VERTEX_ARRAY);
@@ -528,9 +571,11 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
         if (!plan[i].mesh) {
             s.ctx.note("draw item " + std::to_string(i) +
                        ": stale or invalid mesh/material handle, skipped");
-        } else if (prepared[i].draw) {
-            s.draw_item(f, i, prepared[i], eye_world);
         }
+    }
+    s.sort_items(f, prepared);
+    for (const std::uint32_t i : s.order) {
+        s.draw_item(f, i, prepared[i], eye_world);
     }
     for (MaterialEntry& m : s.materials) {
         if (m.alive && m.failed_tier && m.choice.tier == *m.failed_tier) {

@@ -74,7 +74,9 @@ struct Renderer::Impl {
     std::array<std::unique_ptr<TierModule>, 3> tiers;  // indexed by Tier
     GpuTimer timer;
     HostState host;
+    MeshBufferCache mesh_buffers;           // static vertex data, shared by every tier
     std::vector<PlannedItem> plan_scratch;  // reused every frame
+    std::vector<std::uint32_t> order;       // the items in drawing order (tier, material, mesh)
     // The passes each item of the frame draws (global and material toggles), set by plan().
     struct ItemPasses {
         bool diffuse = false;
@@ -89,6 +91,7 @@ struct Renderer::Impl {
     // What each item needs of the frame preparer, and its tier, as data (no callbacks).
     void plan(const FrameDesc& f, std::vector<PlannedItem>& out);
     void draw_item(const FrameDesc& f, std::size_t i, const PreparedItem& it, glm::dvec3 eye);
+    void sort_items(const FrameDesc& f, const std::vector<PreparedItem>& prepared);
     void begin_frame(const FrameDesc& f);
     void end_frame(const FrameDesc& f);
 };

@@ -17,6 +17,61 @@ void TierContext::client_active_texture(int unit) {
     glClientActiveTexture(GLenum(GL_TEXTURE0 + unit));
 }
 
+void TierContext::begin_buffers(bool known_zero, bool driver_has_buffers) {
+    driver_has_buffers_ = driver_has_buffers;
+    array_buffer_ = element_buffer_ = known_zero ? 0 : kUnknown;
+    vertex_array_ = kUnknown;
+}
+
+void TierContext::bind_buffer(GLenum target, GLuint b, GLuint& known) {
+    if (known == b) {
+        return;
+    }
+    if (b == 0 && !buffers) {
+        // Client arrays after a host that left a buffer bound (restore_host_state off): unbind it,
+        // or the addresses would be read as offsets. Hygiene the host skipped, not a feature use.
+        if (driver_has_buffers_) {
+            glBindBuffer(target, 0);
+        }
+        known = 0;
+        return;
+    }
+    count(Feature::VertexBufferObject);
+    glBindBuffer(target, b);
+    known = b;
+}
+
+void TierContext::bind_array_buffer(GLuint b) {
+    bind_buffer(GL_ARRAY_BUFFER, b, array_buffer_);
+}
+
+void TierContext::bind_element_buffer(GLuint b) {
+    bind_buffer(GL_ELEMENT_ARRAY_BUFFER, b, element_buffer_);
+}
+
+void TierContext::bind_vertex_array(GLuint vao) {
+    if (vertex_array_ != vao) {
+        glBindVertexArray(vao);
+        vertex_array_ = vao;
+        element_buffer_ = kUnknown;
+    }
+}
+
+void TierContext::forget_buffer(GLuint b) {
+    for (GLuint* known : {&array_buffer_, &element_buffer_}) {
+        if (*known == b) {
+            *known = kUnknown;
+        }
+    }
+}
+
+void TierContext::draw_triangles(const MeshArrays& a, std::size_t client_bytes) {
+    bind_element_buffer(a.index_buffer);
+    glDrawElements(GL_TRIANGLES, a.index_count, GL_UNSIGNED_INT, a.indices);
+    ++stats->draw_calls;
+    stats->bytes_uploaded += client_bytes;
+}
+
 void TierContext::note(const std::string& line) {
     if (logged_.size() >= kMaxLogged) {
         logged_.clear();

@@ -5,6 +5,7 @@
 // objects it holds and how it frees them, and what it reports (the dot3 exponent) all live in its
 // file. Adding a material feature touches each tier's file once.
 #include "gl_state.hpp"
+#include "mesh_buffers.hpp"
 
 #include <tangent/frame_prep.hpp>
 #include <tangent/renderer.hpp>
@@ -43,6 +44,21 @@ class TierContext {
     void active_texture(int unit);
     void client_active_texture(int unit);
 
+    // Vertex data (mesh_buffers.hpp). Static data in buffers when `buffers`; the bindings are
+    // tracked so a pass binds only what differs. begin_frame() says what is bound when the frame
+    // starts: 0 after HostState::neutral(), else unknown (the first bind is sent).
+    bool buffers = false;
+    std::uint64_t frame = 0;  // the renderer's frame counter
+    void begin_buffers(bool known_zero, bool driver_has_buffers);
+    void bind_array_buffer(GLuint b);
+    void bind_element_buffer(GLuint b);
+    // Core profiles: the element buffer binding belongs to the vertex array object bound.
+    void bind_vertex_array(GLuint vao);
+    void forget_buffer(GLuint b);  // about to be deleted: a binding of it is no longer known
+    // glDrawElements of the mesh's triangles, counted: one draw call, and `client_bytes` (what the
+    // draw copies from client memory: MeshArrays::client_bytes plus any client array of the pass).
+    void draw_triangles(const MeshArrays& a, std::size_t client_bytes);
+
     // Says a line once. The set of lines said is bounded (kMaxLogged): past it, it starts over.
     void note(const std::string& line);
     // Says a line when it differs from `last` (per-material notes that change with live edits).
@@ -58,6 +74,10 @@ class TierContext {
     GLuint normal_texture(MaterialGl& m, const Image8& img);
 
   private:
+    static constexpr GLuint kUnknown = ~GLuint(0);
+    GLuint array_buffer_ = kUnknown, element_buffer_ = kUnknown, vertex_array_ = kUnknown;
+    bool driver_has_buffers_ = false;
+    void bind_buffer(GLenum target, GLuint b, GLuint& known);
     void say(const std::string& line);
     static constexpr std::size_t kMaxLogged = 4096;
     std::vector<std::string> log_;
@@ -65,9 +85,11 @@ class TierContext {
 };
 
 // One item as a tier draws it, after the renderer's set-up: modelview = view x model, projection,
-// GL_VERTEX_ARRAY bound to the mesh's positions, depth test on, culling as the material asks.
+// GL_VERTEX_ARRAY bound to the mesh's positions (compatibility profiles), depth test on, culling
+// as the material asks. `arrays` are the mesh's arrays (buffer offsets or client addresses).
 struct TierItem {
     const PreparedItem& item;
+    const MeshArrays& arrays;
     const MaterialDesc& desc;
     MaterialGl& gl;
     const FrameDesc& frame;
@@ -94,8 +116,15 @@ class TierModule {
     virtual TierDrawn draw(TierContext& ctx, const TierItem& item) = 0;
     // GL objects the tier holds itself (not the materials' textures).
     virtual Renderer::GlObjects held() const = 0;
+    // Bytes of vertex data it holds in buffer objects (FrameStats::buffer_bytes).
+    virtual std::size_t held_bytes() const { return 0; }
     // Frees them; called when no material uses the tier any more, and by ~Renderer.
     virtual void release(TierContext& ctx) = 0;
+    // After each frame: frees per-item data not drawn for `keep_frames` frames (dot3's light
+    // vector buffers).
+    virtual void end_frame(TierContext&, int /*keep_frames*/) {}
+    // Frees per-item data of items that drew this PreparedMesh (a removed mesh).
+    virtual void forget_mesh(TierContext&, std::uint64_t /*mesh_id*/) {}
     // Whether the tier samples the material's normal map (else it is freed when the tier is its).
     virtual bool uses_normal_map() const = 0;
     // What the tier approximates for this material on this driver, "" when nothing (dot3: the

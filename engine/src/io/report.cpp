@@ -44,6 +44,9 @@ nlohmann::json stats_value(const FrameStats& stats) {
             {"half_vectors_updated", stats.half_vectors_updated},
             {"pairs_recomputed", stats.pairs_recomputed},
             {"pairs_reused", stats.pairs_reused},
+            {"draw_calls", stats.draw_calls},
+            {"bytes_uploaded", stats.bytes_uploaded},
+            {"buffer_bytes", stats.buffer_bytes},
             {"cpu_ms", stats.cpu_ms},
             {"gpu_ms", stats.gpu_ms},
             {"cpu_update_ms", stats.cpu_update_ms}};
@@ -104,6 +107,9 @@ std::string run_report_json(const RunReport& in) {
     r["frame_ms"] = timing_value(in.frame_ms);
     r["fps"] = in.frame_ms.median > 0.0 ? 1000.0 / in.frame_ms.median : 0.0;
     r["frames"] = in.frames;
+    r["warmup_frames"] = in.warmup_frames;
+    r["first_frame_ms"] = in.first_frame_ms;
+    r["peak_rss_bytes"] = in.peak_rss_bytes;
     r["size"] = {{"width", in.width}, {"height", in.height}};
     r["headless"] = in.headless;
     r["panel"] = in.panel;
