@@ -430,6 +430,9 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     tangent::enable_gl_debug_output(supported);
     tangent::RendererDesc rd;
     rd.mask = opt.mask;
+    if (disabled(opt, tangent::kWorkaroundLlvmpipeSlowInstancing)) {
+        rd.instance_runs = true;
+    }
     auto renderer = tangent::Renderer::create(supported, rd);
     if (!renderer) {
         std::cerr << "tangent-demo: " << renderer.error() << "\n";

@@ -43,6 +43,7 @@ if(NOT TANGENT_SANITIZE)
         gl/lifetime_gl_test.cpp
         gl/host_gl_test.cpp
         gl/matrix_gl_test.cpp
+        gl/scale_gl_test.cpp
     )
     target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main Tangent::dep_epoxy Tangent::dep_oiio Tangent::dep_imgui
                                                    nlohmann_json::nlohmann_json tangent_warnings)

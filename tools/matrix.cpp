@@ -72,7 +72,7 @@ std::vector<Row> builtin_rows() {
          {{"TANGENT_MAX_GL_VERSION", "1.1"},
           {"TANGENT_DISABLE_EXTENSIONS",
            "GL_ARB_multitexture,GL_ARB_texture_cube_map,"
-           "GL_ARB_texture_env_combine,GL_ARB_texture_env_dot3," +
+           "GL_ARB_texture_env_combine,GL_ARB_texture_env_dot3,GL_ARB_vertex_buffer_object," +
                no_glsl}}},
         {"units2", {{"TANGENT_MAX_TEXTURE_UNITS", "2"}, {"TANGENT_DISABLE_EXTENSIONS", no_glsl}}},
         {"units3", {{"TANGENT_MAX_TEXTURE_UNITS", "3"}, {"TANGENT_DISABLE_EXTENSIONS", no_glsl}}},

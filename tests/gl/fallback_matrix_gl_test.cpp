@@ -27,10 +27,10 @@ struct Row {
 const char* kAllOff =
     "GL_ARB_multitexture,GL_ARB_texture_cube_map,GL_ARB_texture_env_combine,GL_ARB_texture_env_"
     "dot3,"
-    "GL_ARB_shader_objects";
+    "GL_ARB_shader_objects,GL_ARB_vertex_buffer_object";
 const char* kMesaAllOff =
     "'-GL_ARB_multitexture -GL_ARB_texture_cube_map -GL_ARB_texture_env_combine "
-    "-GL_ARB_texture_env_dot3 -GL_ARB_shader_objects'";
+    "-GL_ARB_texture_env_dot3 -GL_ARB_shader_objects -GL_ARB_vertex_buffer_object'";
 
 std::vector<Row> rows() {
     return {
@@ -51,8 +51,16 @@ std::vector<Row> rows() {
          std::string("TANGENT_MAX_GL_VERSION=1.1 TANGENT_DISABLE_EXTENSIONS=") + kAllOff,
          "gouraud",
          "missing GL_ARB_multitexture (GL 1.1 < 1.3)",
-         {"glsl", "multitexture", "texture_cube_map", "texture_env_combine", "texture_env_dot3"},
+         {"glsl", "multitexture", "texture_cube_map", "texture_env_combine", "texture_env_dot3",
+          "vertex_buffer_object", "instancing"},
          1},
+        // GL 1.4 with the ARB shader objects but no vertex buffers: perpixel on client arrays.
+        {"mask_no_vertex_buffers",
+         "TANGENT_MAX_GL_VERSION=1.4 TANGENT_DISABLE_EXTENSIONS=GL_ARB_vertex_buffer_object",
+         "perpixel",
+         "best tier available",
+         {"vertex_buffer_object", "instancing"},
+         8},
         {"mask_2_units",
          "TANGENT_MAX_TEXTURE_UNITS=2 TANGENT_DISABLE_EXTENSIONS=GL_ARB_shader_objects",
          "dot3",
@@ -88,7 +96,8 @@ std::vector<Row> rows() {
          std::string("MESA_GL_VERSION_OVERRIDE=1.1 MESA_EXTENSION_OVERRIDE=") + kMesaAllOff,
          "gouraud",
          "(GL 1.1 < 1.3)",
-         {"glsl", "multitexture", "texture_cube_map", "texture_env_combine", "texture_env_dot3"},
+         {"glsl", "multitexture", "texture_cube_map", "texture_env_combine", "texture_env_dot3",
+          "vertex_buffer_object", "instancing"},
          1},
         {"mesa_2_units",
          "MESA_GL_VERSION_OVERRIDE=1.3 MESA_EXTENSION_OVERRIDE=-GL_ARB_shader_objects "

@@ -67,8 +67,11 @@ enum class Feature : std::uint8_t {
     // GL_ARB_vertex_buffer_object, core in 1.5: static mesh data and dot3's light vectors live in
     // buffer objects, uploaded once; without it every draw hands GL client arrays.
     VertexBufferObject,
+    // GL_ARB_draw_instanced + GL_ARB_instanced_arrays, core in 3.3: perpixel draws a run of items
+    // that share mesh, material and lights in one call, their model matrices per instance.
+    Instancing,
 };
-inline constexpr std::size_t kFeatureCount = 9;
+inline constexpr std::size_t kFeatureCount = 10;
 std::string_view feature_name(Feature f);  // "multitexture", ...
 // The extension names that provide a feature: all of them (the ARB trio for Glsl), or any one
 // where feature_any_extension() (edge clamp's EXT and SGIS names). The first is the canonical one.

@@ -39,6 +39,10 @@ struct RendererDesc {
     // Put the host's GL state back after render() (the contract below). False: the state is left
     // as the last pass had it (a host that sets everything itself each frame saves ~100 glGet).
     bool restore_host_state = true;
+    // perpixel draws a run of items that share mesh, material and lights as one instanced call
+    // where the driver has instancing. nullopt: on, except on llvmpipe, where it is slower
+    // (workaround llvmpipe-slow-instancing, tangent/workarounds.hpp); true/false: as said.
+    std::optional<bool> instance_runs;
     // Where the renderer's lines go (tier choices, warnings, the dot3 exponent) as they are said,
     // for the host's own logger. Unset: they queue for take_log().
     std::function<void(std::string_view line)> log;

@@ -25,6 +25,7 @@ std::span<const Workaround> known_workarounds();
 
 // The names the code that carries a workaround checks (rows of known_workarounds()).
 inline constexpr std::string_view kWorkaroundImguiLostKeyPress = "imgui-186-lost-key-press";
+inline constexpr std::string_view kWorkaroundLlvmpipeSlowInstancing = "llvmpipe-slow-instancing";
 
 // A comma-separated list of workaround names; an unknown or empty name is an error naming
 // `source` and the name.

@@ -68,6 +68,7 @@ const std::array<FeatureInfo, kFeatureCount>& feature_table() {
         {"separate_specular_color", {"GL_EXT_separate_specular_color"}, {1, 2}},
         {"timer_query", {"GL_ARB_timer_query"}, {3, 3}},
         {"vertex_buffer_object", {"GL_ARB_vertex_buffer_object"}, {1, 5}},
+        {"instancing", {"GL_ARB_draw_instanced", "GL_ARB_instanced_arrays"}, {3, 3}},
     }};
     return table;
 }

@@ -22,7 +22,10 @@ constexpr GLuint kTangentAttribute = 6;
 // Shader variant bits: a program holds only the code its material and passes use, and loops over
 // exactly the item's lights (the count, 0-8, in the bits from kLightShift up).
 constexpr unsigned kDiffuse = 1, kSpecular = 2, kDiffuseTex = 4, kNormalMap = 8, kDoubleSided = 16;
-constexpr unsigned kLightShift = 5;
+constexpr unsigned kLightShift = 5;  // 4 bits
+// Instanced: lit in world space, each instance's model matrix from attributes 8-11.
+constexpr unsigned kInstanced = 1u << 9;
+constexpr GLuint kModelAttribute = 8;
 
 // What the vertex shader hands the fragment shader; compiled into both.
 const char* kVaryings = R"(
@@ -35,15 +38,33 @@ varying vec2 v_uv;
 
 // POSITION, NORMAL, UV0, MVP and FRAG_COLOR come from the profile's prologue (kCompatVertex ...):
 // fixed-function built-ins on a compatibility context, attributes and uniforms on a core profile.
+// Instanced, the same in world space: the model matrix is s R + t with s > 0 (uniform frames, not
+// mirrored), so it carries normals and tangents too (the fragment shader normalizes).
 const char* kVertexShader = R"(
 attribute vec4 a_tangent;
+#ifdef INSTANCED
+attribute vec4 a_model0;
+attribute vec4 a_model1;
+attribute vec4 a_model2;
+attribute vec4 a_model3;
+uniform mat4 u_view_proj;
+#endif
 void main() {
+#ifdef INSTANCED
+    mat4 model = mat4(a_model0, a_model1, a_model2, a_model3);
+    vec4 world = model * POSITION;
+    v_pos = world.xyz;
+    v_n = mat3(model[0].xyz, model[1].xyz, model[2].xyz) * NORMAL;
+    v_t = mat3(model[0].xyz, model[1].xyz, model[2].xyz) * a_tangent.xyz;
+    gl_Position = u_view_proj * world;
+#else
     v_pos = POSITION.xyz;
     v_n = NORMAL;
     v_t = a_tangent.xyz;
+    gl_Position = MVP * POSITION;
+#endif
     v_w = a_tangent.w < 0.0 ? -1.0 : 1.0;
     v_uv = UV0;
-    gl_Position = MVP * POSITION;
 }
 )";
 
@@ -239,19 +260,42 @@ GlslApi glsl_api(bool core) {
 
 std::string variant_defines(unsigned key, bool core) {
     std::string defines = core ? "#version 150\n" : "#version 110\n";
-    const std::pair<unsigned, const char*> bits[] = {{kDiffuse, "DIFFUSE"},
-                                                     {kSpecular, "SPECULAR"},
-                                                     {kDiffuseTex, "DIFFUSE_TEX"},
-                                                     {kNormalMap, "NORMAL_MAP"},
-                                                     {kDoubleSided, "DOUBLE_SIDED"}};
+    const std::pair<unsigned, const char*> bits[] = {
+        {kDiffuse, "DIFFUSE"},      {kSpecular, "SPECULAR"},        {kDiffuseTex, "DIFFUSE_TEX"},
+        {kNormalMap, "NORMAL_MAP"}, {kDoubleSided, "DOUBLE_SIDED"}, {kInstanced, "INSTANCED"}};
     for (const auto& [bit, name] : bits) {
         if (key & bit) {
             defines += std::string("#define ") + name + "\n";
         }
     }
-    defines.append("#define LIGHTS ").append(std::to_string(key >> kLightShift)).append("\n");
+    defines.append("#define LIGHTS ")
+        .append(std::to_string((key >> kLightShift) & 15u))
+        .append("\n");
     return defines;
 }
+
+// Uniforms, looked up once per program.
+enum Uniform : std::size_t {
+    kLight,
+    kLightColor,
+    kEye,
+    kDiffuseColor,
+    kSpecularColor,
+    kShininess,
+    kNormalScale,
+    kDiffuseSampler,
+    kNormalSampler,
+    kMvp,
+    kViewProj,
+    kUniformCount
+};
+static constexpr const char* kUniformNames[kUniformCount] = {
+    "u_light",        "u_light_color", "u_eye",        "u_diffuse", "u_specular", "u_shininess",
+    "u_normal_scale", "u_diffuse_tex", "u_normal_tex", "u_mvp",     "u_view_proj"};
+struct Program {
+    GLuint id = 0;
+    std::array<GLint, kUniformCount> loc{};
+};
 
 class PerPixelTier final : public TierModule {
   public:
@@ -259,32 +303,38 @@ class PerPixelTier final : public TierModule {
     PerPixelTier(bool gl2, bool core_profile) : gl_(glsl_api(gl2)), core_profile_(core_profile) {}
 
     TierDrawn draw(TierContext& ctx, const TierItem& t) override {
-        const bool have_uvs = t.arrays.uvs != nullptr;
-        const bool tex = t.diffuse && t.desc.diffuse_texture && have_uvs;
-        const bool nmap = t.desc.normal_map && have_uvs;
-        const unsigned lights = unsigned(std::min<std::size_t>(t.item.lights.size(), kMaxLights));
-        const unsigned key = (t.diffuse ? kDiffuse : 0u) | (t.specular ? kSpecular : 0u) |
-                             (tex ? kDiffuseTex : 0u) | (nmap ? kNormalMap : 0u) |
-                             (t.desc.double_sided ? kDoubleSided : 0u) | lights << kLightShift;
         std::string error;
-        const Program* prog = program(ctx, key, error);
+        const Program* prog = use_program(ctx, t, 0, error);
         if (!prog) {
             return {0, "perpixel shader failed (" + error + ")"};
         }
-        if (current_ != prog->id) {  // items come sorted: runs of one program
-            ctx.count(Feature::Glsl);
-            gl_.use(prog->id);
-            current_ = prog->id;
-        }
         set_uniforms(ctx, t, *prog);
-        bind_textures(ctx, t, tex, nmap);
+        bind_textures(ctx, t);
         draw_arrays(ctx, t.arrays);
+        return {1, {}};
+    }
+
+    bool draws_runs(const TierContext& ctx) const override { return ctx.instancing; }
+
+    // One instanced draw: the run's model matrices as per-instance attributes, lit in world space.
+    TierDrawn draw_run(TierContext& ctx, std::span<const TierItem> run) override {
+        std::string error;
+        const TierItem& t = run.front();
+        const Program* prog = use_program(ctx, t, kInstanced, error);
+        if (!prog) {
+            return {0, "perpixel shader failed (" + error + ")"};
+        }
+        set_uniforms(ctx, t, *prog, true);
+        bind_textures(ctx, t);
+        const InstanceArray models = instance_data(ctx, run);
+        draw_arrays(ctx, t.arrays, &models, run.size());
         return {1, {}};
     }
 
     // The program stays bound across the frame's perpixel items; the fixed-function tiers (and
     // the host, when it restores nothing) get none.
     void end_frame(TierContext& ctx, int) override {
+        run_index_ = 0;
         if (current_) {
             ctx.count(Feature::Glsl);
             gl_.use(0);
@@ -296,6 +346,9 @@ class PerPixelTier final : public TierModule {
         Renderer::GlObjects o;
         o.programs = int(programs_.size());
         o.vertex_arrays = vao_ ? 1 : 0;
+        for (const Instances& in : instances_) {
+            o.buffers += in.buffer ? 1 : 0;
+        }
         return o;
     }
 
@@ -310,32 +363,73 @@ class PerPixelTier final : public TierModule {
             glDeleteVertexArrays(1, &vao_);
             vao_ = 0;
         }
+        for (Instances& in : instances_) {
+            if (in.buffer) {
+                ctx.count(Feature::VertexBufferObject);
+                ctx.forget_buffer(in.buffer);
+                glDeleteBuffers(1, &in.buffer);
+            }
+        }
+        instances_.clear();
     }
 
     bool uses_normal_map() const override { return true; }
 
   private:
-    // Uniforms, looked up once per program.
-    enum Uniform : std::size_t {
-        kLight,
-        kLightColor,
-        kEye,
-        kDiffuseColor,
-        kSpecularColor,
-        kShininess,
-        kNormalScale,
-        kDiffuseSampler,
-        kNormalSampler,
-        kMvp,
-        kUniformCount
+    // The program of the item's variant (plus `extra` bits), bound; null when it did not build.
+    const Program* use_program(TierContext& ctx, const TierItem& t, unsigned extra,
+                               std::string& error) {
+        const bool have_uvs = t.arrays.uvs != nullptr;
+        const bool tex = t.diffuse && t.desc.diffuse_texture && have_uvs;
+        const bool nmap = t.desc.normal_map && have_uvs;
+        const unsigned lights = unsigned(std::min<std::size_t>(t.item.lights.size(), kMaxLights));
+        const unsigned key = (t.diffuse ? kDiffuse : 0u) | (t.specular ? kSpecular : 0u) |
+                             (tex ? kDiffuseTex : 0u) | (nmap ? kNormalMap : 0u) |
+                             (t.desc.double_sided ? kDoubleSided : 0u) | lights << kLightShift |
+                             extra;
+        const Program* prog = program(ctx, key, error);
+        if (prog && current_ != prog->id) {  // items come sorted: runs of one program
+            ctx.count(Feature::Glsl);
+            gl_.use(prog->id);
+            current_ = prog->id;
+        }
+        return prog;
+    }
+
+    // The run's model matrices, 16 floats each: in a buffer (written only when they changed since
+    // the run with this index last frame) or, without buffers, in client memory.
+    struct InstanceArray {
+        GLuint buffer = 0;  // 0: `data` is an address
+        const void* data = nullptr;
     };
-    static constexpr const char* kUniformNames[kUniformCount] = {
-        "u_light",     "u_light_color",  "u_eye",         "u_diffuse",    "u_specular",
-        "u_shininess", "u_normal_scale", "u_diffuse_tex", "u_normal_tex", "u_mvp"};
-    struct Program {
-        GLuint id = 0;
-        std::array<GLint, kUniformCount> loc{};
-    };
+    InstanceArray instance_data(TierContext& ctx, std::span<const TierItem> run) {
+        if (run_index_ >= instances_.size()) {
+            instances_.resize(run_index_ + 1);
+        }
+        Instances& in = instances_[run_index_++];
+        scratch_.resize(16 * run.size());
+        for (std::size_t i = 0; i < run.size(); ++i) {
+            const glm::mat4 m(run[i].item.model);
+            std::copy_n(glm::value_ptr(m), 16, scratch_.begin() + std::ptrdiff_t(16 * i));
+        }
+        if (!ctx.buffers) {
+            in.data.swap(scratch_);
+            return {0, in.data.data()};
+        }
+        if (!in.buffer) {
+            ctx.count(Feature::VertexBufferObject);
+            glGenBuffers(1, &in.buffer);
+        }
+        ctx.bind_array_buffer(in.buffer);
+        if (scratch_ != in.data) {
+            ctx.count(Feature::VertexBufferObject);
+            glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(scratch_.size() * sizeof(float)),
+                         scratch_.data(), GL_DYNAMIC_DRAW);
+            ctx.stats->bytes_uploaded += scratch_.size() * sizeof(float);
+            in.data.swap(scratch_);
+        }
+        return {in.buffer, nullptr};  // offset 0
+    }
 
     const Program* program(TierContext& ctx, unsigned key, std::string& error) {
         if (auto it = programs_.find(key); it != programs_.end()) {
@@ -393,6 +487,10 @@ class PerPixelTier final : public TierModule {
             gl_.attach(prog, vs);
             gl_.attach(prog, fs);
             gl_.bind_attrib(prog, kTangentAttribute, "a_tangent");
+            for (GLuint c = 0; c < 4; ++c) {
+                const std::string name = "a_model" + std::to_string(c);
+                gl_.bind_attrib(prog, kModelAttribute + c, name.c_str());
+            }
             if (core_profile_) {
                 gl_.bind_attrib(prog, kPositionAttribute, "a_position");
                 gl_.bind_attrib(prog, kNormalAttribute, "a_normal");
@@ -416,8 +514,9 @@ class PerPixelTier final : public TierModule {
         return prog;
     }
 
-    void set_uniforms(TierContext& ctx, const TierItem& t, const Program& p) {
-        const ObjectFrame& of = t.item.frame;
+    // Lights and eye in the item's baked space, or in world space for an instanced run.
+    void set_uniforms(TierContext& ctx, const TierItem& t, const Program& p, bool world = false) {
+        const ObjectFrame of = world ? ObjectFrame{} : t.item.frame;
         const auto& lights = t.item.lights;
         const int n = std::min<int>(int(lights.size()), kMaxLights);
         if (int(lights.size()) > kMaxLights) {
@@ -446,15 +545,20 @@ class PerPixelTier final : public TierModule {
         gl_.uniform1f(p.loc[kNormalScale], t.desc.normal_scale);
         gl_.uniform1i(p.loc[kDiffuseSampler], 0);
         gl_.uniform1i(p.loc[kNormalSampler], p.loc[kDiffuseSampler] >= 0 ? 1 : 0);
-        if (core_profile_) {
-            const glm::mat4 mvp(t.frame.camera.projection * t.frame.camera.view * t.item.model);
+        const glm::mat4 view_proj(t.frame.camera.projection * t.frame.camera.view);
+        if (world) {
+            glUniformMatrix4fv(p.loc[kViewProj], 1, GL_FALSE, glm::value_ptr(view_proj));
+        } else if (core_profile_) {
+            const glm::mat4 mvp(glm::dmat4(view_proj) * t.item.model);
             glUniformMatrix4fv(p.loc[kMvp], 1, GL_FALSE, glm::value_ptr(mvp));
         }
     }
 
     // The diffuse texture on unit 0 and the normal map on the next (unit 0 without a diffuse
     // texture), as set_uniforms told the samplers.
-    void bind_textures(TierContext& ctx, const TierItem& t, bool tex, bool nmap) {
+    void bind_textures(TierContext& ctx, const TierItem& t) {
+        const bool tex = t.diffuse && t.desc.diffuse_texture && t.arrays.uvs;
+        const bool nmap = t.desc.normal_map && t.arrays.uvs;
         // Upload first: an upload binds to the active unit and would replace a binding made
         // before it.
         const GLuint diffuse = tex ? ctx.diffuse_texture(t.gl, *t.desc.diffuse_texture) : 0;
@@ -473,9 +577,12 @@ class PerPixelTier final : public TierModule {
         }
     }
 
-    void draw_arrays(TierContext& ctx, const MeshArrays& a) {
+    // `instances` > 0: an instanced draw, the model matrices at `models` (offset or address).
+    void draw_arrays(TierContext& ctx, const MeshArrays& a, const InstanceArray* models = nullptr,
+                     std::size_t instances = 0) {
         if (core_profile_) {
-            draw_core(ctx, a);
+            bind_core_arrays(ctx, a);
+            draw(ctx, a, models, instances);
             return;
         }
         ctx.bind_array_buffer(a.vertex_buffer);
@@ -488,7 +595,7 @@ class PerPixelTier final : public TierModule {
         ctx.count(Feature::Glsl);
         gl_.enable_attrib(kTangentAttribute);
         gl_.attrib_pointer(kTangentAttribute, 4, GL_FLOAT, GL_FALSE, 0, a.tangents);
-        ctx.draw_triangles(a, a.client_bytes(true, a.uvs != nullptr, true));
+        draw(ctx, a, models, instances);
         gl_.disable_attrib(kTangentAttribute);
         if (a.uvs) {
             glDisableClientState(GL_TEXTURE_COORD_ARRAY);
@@ -496,9 +603,35 @@ class PerPixelTier final : public TierModule {
         glDisableClientState(GL_NORMAL_ARRAY);
     }
 
+    // The draw: one item, or `instances` with a model matrix each (attributes 8-11, divisor 1,
+    // switched off again after it).
+    void draw(TierContext& ctx, const MeshArrays& a, const InstanceArray* models,
+              std::size_t instances) {
+        const std::size_t client = a.client_bytes(true, a.uvs != nullptr, true);
+        if (instances == 0) {
+            ctx.draw_triangles(a, client);
+            return;
+        }
+        ctx.count(Feature::Instancing);
+        ctx.bind_array_buffer(models->buffer);
+        const auto* base = static_cast<const char*>(models->data);
+        for (GLuint c = 0; c < 4; ++c) {
+            glVertexAttribPointer(kModelAttribute + c, 4, GL_FLOAT, GL_FALSE, 16 * sizeof(float),
+                                  base + c * 4 * sizeof(float));
+            glVertexAttribDivisor(kModelAttribute + c, 1);
+            glEnableVertexAttribArray(kModelAttribute + c);
+        }
+        ctx.draw_instanced(a, GLsizei(instances),
+                           client + (a.in_buffers() ? 0 : instances * 16 * sizeof(float)));
+        for (GLuint c = 0; c < 4; ++c) {
+            glVertexAttribDivisor(kModelAttribute + c, 0);
+            glDisableVertexAttribArray(kModelAttribute + c);
+        }
+    }
+
     // Core profile: the same attributes as generic arrays of our vertex array object, from the
     // mesh's buffers (the tier is unavailable on a core profile without them).
-    void draw_core(TierContext& ctx, const MeshArrays& a) {
+    void bind_core_arrays(TierContext& ctx, const MeshArrays& a) {
         if (!vao_) {
             glGenVertexArrays(1, &vao_);
         }
@@ -523,11 +656,17 @@ class PerPixelTier final : public TierModule {
             glVertexAttribPointer(at.location, at.components, GL_FLOAT, GL_FALSE, 0, at.data);
             glEnableVertexAttribArray(at.location);
         }
-        ctx.draw_triangles(a, 0);
     }
 
     GlslApi gl_;
     bool core_profile_ = false;
+    struct Instances {
+        GLuint buffer = 0;
+        std::vector<float> data;  // as last written
+    };
+    std::vector<Instances> instances_;  // by run index within the frame
+    std::size_t run_index_ = 0;
+    std::vector<float> scratch_;
     GLuint vao_ = 0;                        // core profiles
     GLuint current_ = 0;                    // the program bound now (0 between frames)
     std::map<unsigned, Program> programs_;  // by variant key

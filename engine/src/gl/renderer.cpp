@@ -424,6 +424,9 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     ctx.alpha_scratch = false;
     ctx.frame = frame;
     ctx.buffers = active.has(Feature::VertexBufferObject);
+    ctx.instancing =
+        active.has(Feature::Instancing) &&
+        desc.instance_runs.value_or(supported.renderer.find("llvmpipe") == std::string::npos);
     ctx.begin_buffers(desc.restore_host_state, supported.has(Feature::VertexBufferObject));
     const Viewport v = frame_viewport(f);
     glViewport(v.x, v.y, v.width, v.height);
@@ -509,14 +512,11 @@ void Renderer::Impl::sort_items(const FrameDesc& f, const std::vector<PreparedIt
                      [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
 }
 
-void Renderer::Impl::draw_item(const FrameDesc& f, std::size_t i, const PreparedItem& it,
-                               glm::dvec3 eye) {
-    MaterialEntry& mat = *lookup(materials, f.items[i].material);
-    const auto [diffuse, specular] = item_passes[i];
-    const bool fixed_function = !active.core_profile;
+MeshArrays Renderer::Impl::set_up_item(const FrameDesc& f, const PreparedItem& it,
+                                       const MaterialEntry& mat) {
     const MeshArrays arrays =
         mesh_buffers.arrays(ctx, *it.mesh, it.mesh_key, it.mesh_id, ctx.buffers, frame);
-    if (fixed_function) {
+    if (!active.core_profile) {
         glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.view * it.model)));
         glEnableClientState(GL_VERTEX_ARRAY);
         ctx.bind_array_buffer(arrays.vertex_buffer);
@@ -529,22 +529,82 @@ void Renderer::Impl::draw_item(const FrameDesc& f, std::size_t i, const Prepared
         glEnable(GL_CULL_FACE);
         glCullFace(GL_BACK);
     }
-    const Tier t = mat.choice.tier;
-    const TierDrawn drawn =
-        tier(t).draw(ctx, TierItem{it, arrays, mat.desc, mat.gl, f, eye, diffuse, specular});
+    return arrays;
+}
+
+void Renderer::Impl::finish_item(MaterialEntry& mat, const TierDrawn& drawn,
+                                 std::span<const std::uint32_t> items) {
     ctx.state.reset();
-    if (fixed_function) {
+    if (!active.core_profile) {
         glDisableClientState(GL_VERTEX_ARRAY);
     }
+    const Tier t = mat.choice.tier;
     if (!drawn.failure.empty()) {
         // Re-picked after the frame, below the tier that failed (never inside the draw loop).
         ctx.note("material '" + mat.desc.name + "': " + drawn.failure);
         mat.failed_tier = t;
         mat.failure = std::string(tier_name(t)) + " failed: " + drawn.failure;
     }
-    stats.passes += drawn.passes;
-    stats.item_passes[i] = drawn.passes;
-    stats.passes_per_tier[static_cast<std::size_t>(t)] += drawn.passes;
+    for (const std::uint32_t i : items) {
+        stats.passes += drawn.passes;
+        stats.item_passes[i] = drawn.passes;
+        stats.passes_per_tier[static_cast<std::size_t>(t)] += drawn.passes;
+    }
+}
+
+void Renderer::Impl::draw_item(const FrameDesc& f, std::size_t i, const PreparedItem& it,
+                               glm::dvec3 eye) {
+    MaterialEntry& mat = *lookup(materials, f.items[i].material);
+    const auto [diffuse, specular] = item_passes[i];
+    const MeshArrays arrays = set_up_item(f, it, mat);
+    const TierDrawn drawn =
+        tier(mat.choice.tier)
+            .draw(ctx, TierItem{it, arrays, mat.desc, mat.gl, f, eye, diffuse, specular});
+    const std::uint32_t index = std::uint32_t(i);
+    finish_item(mat, drawn, std::span(&index, 1));
+}
+
+std::size_t Renderer::Impl::run_end(const FrameDesc& f, const std::vector<PreparedItem>& prepared,
+                                    std::size_t k) const {
+    const std::uint32_t first = order[k];
+    const MaterialHandle m = f.items[first].material;
+    const MaterialEntry& mat = *lookup(materials, m);
+    const PreparedItem& a = prepared[first];
+    if (!tiers[static_cast<std::size_t>(mat.choice.tier)]->draws_runs(ctx) || !a.frame.uniform ||
+        a.frame.mirrored) {
+        return k + 1;
+    }
+    std::size_t end = k + 1;
+    for (; end < order.size(); ++end) {
+        const std::uint32_t i = order[end];
+        const PreparedItem& b = prepared[i];
+        const bool same =
+            f.items[i].material.index == m.index &&
+            f.items[i].material.generation == m.generation && b.mesh_key == a.mesh_key &&
+            b.frame.uniform && !b.frame.mirrored &&
+            std::equal(a.lights.begin(), a.lights.end(), b.lights.begin(), b.lights.end()) &&
+            item_passes[i].diffuse == item_passes[first].diffuse &&
+            item_passes[i].specular == item_passes[first].specular;
+        if (!same) {
+            break;
+        }
+    }
+    return end;
+}
+
+void Renderer::Impl::draw_run(const FrameDesc& f, const std::vector<PreparedItem>& prepared,
+                              std::size_t k, std::size_t end, glm::dvec3 eye) {
+    const std::uint32_t first = order[k];
+    MaterialEntry& mat = *lookup(materials, f.items[first].material);
+    const auto [diffuse, specular] = item_passes[first];
+    const MeshArrays arrays = set_up_item(f, prepared[first], mat);
+    run_scratch.clear();
+    for (std::size_t r = k; r < end; ++r) {
+        run_scratch.push_back(
+            TierItem{prepared[order[r]], arrays, mat.desc, mat.gl, f, eye, diffuse, specular});
+    }
+    const TierDrawn drawn = tier(mat.choice.tier).draw_run(ctx, run_scratch);
+    finish_item(mat, drawn, std::span(order).subspan(k, end - k));
 }
 
 const FrameStats& Renderer::render(const FrameDesc& f) {
@@ -574,8 +634,14 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
         }
     }
     s.sort_items(f, prepared);
-    for (const std::uint32_t i : s.order) {
-        s.draw_item(f, i, prepared[i], eye_world);
+    for (std::size_t k = 0; k < s.order.size();) {
+        const std::size_t end = s.run_end(f, prepared, k);
+        if (end - k > 1) {
+            s.draw_run(f, prepared, k, end, eye_world);
+        } else {
+            s.draw_item(f, s.order[k], prepared[s.order[k]], eye_world);
+        }
+        k = end;
     }
     for (MaterialEntry& m : s.materials) {
         if (m.alive && m.failed_tier && m.choice.tier == *m.failed_tier) {

@@ -77,6 +77,7 @@ struct Renderer::Impl {
     MeshBufferCache mesh_buffers;           // static vertex data, shared by every tier
     std::vector<PlannedItem> plan_scratch;  // reused every frame
     std::vector<std::uint32_t> order;       // the items in drawing order (tier, material, mesh)
+    std::vector<TierItem> run_scratch;      // the run draw_run hands its tier
     // The passes each item of the frame draws (global and material toggles), set by plan().
     struct ItemPasses {
         bool diffuse = false;
@@ -91,6 +92,15 @@ struct Renderer::Impl {
     // What each item needs of the frame preparer, and its tier, as data (no callbacks).
     void plan(const FrameDesc& f, std::vector<PlannedItem>& out);
     void draw_item(const FrameDesc& f, std::size_t i, const PreparedItem& it, glm::dvec3 eye);
+    // Items order[k, end) that the tier can draw as one run (end = k + 1 when it cannot).
+    std::size_t run_end(const FrameDesc& f, const std::vector<PreparedItem>& prepared,
+                        std::size_t k) const;
+    void draw_run(const FrameDesc& f, const std::vector<PreparedItem>& prepared, std::size_t k,
+                  std::size_t end, glm::dvec3 eye);
+    // What draw_item and draw_run share: the mesh's arrays, the positions, front face, culling.
+    MeshArrays set_up_item(const FrameDesc& f, const PreparedItem& it, const MaterialEntry& mat);
+    void finish_item(MaterialEntry& mat, const TierDrawn& drawn,
+                     std::span<const std::uint32_t> items);
     void sort_items(const FrameDesc& f, const std::vector<PreparedItem>& prepared);
     void begin_frame(const FrameDesc& f);
     void end_frame(const FrameDesc& f);

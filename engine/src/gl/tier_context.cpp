@@ -72,6 +72,14 @@ void TierContext::draw_triangles(const MeshArrays& a, std::size_t client_bytes) 
     stats->bytes_uploaded += client_bytes;
 }
 
+void TierContext::draw_instanced(const MeshArrays& a, GLsizei instances, std::size_t client_bytes) {
+    bind_element_buffer(a.index_buffer);
+    count(Feature::Instancing);
+    glDrawElementsInstanced(GL_TRIANGLES, a.index_count, GL_UNSIGNED_INT, a.indices, instances);
+    ++stats->draw_calls;
+    stats->bytes_uploaded += client_bytes;
+}
+
 void TierContext::note(const std::string& line) {
     if (logged_.size() >= kMaxLogged) {
         logged_.clear();

@@ -15,6 +15,7 @@
 #include <functional>
 #include <memory>
 #include <set>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,7 @@ class TierContext {
     // tracked so a pass binds only what differs. begin_frame() says what is bound when the frame
     // starts: 0 after HostState::neutral(), else unknown (the first bind is sent).
     bool buffers = false;
+    bool instancing = false;  // Feature::Instancing and RendererDesc::instance_runs
     std::uint64_t frame = 0;  // the renderer's frame counter
     void begin_buffers(bool known_zero, bool driver_has_buffers);
     void bind_array_buffer(GLuint b);
@@ -58,6 +60,7 @@ class TierContext {
     // glDrawElements of the mesh's triangles, counted: one draw call, and `client_bytes` (what the
     // draw copies from client memory: MeshArrays::client_bytes plus any client array of the pass).
     void draw_triangles(const MeshArrays& a, std::size_t client_bytes);
+    void draw_instanced(const MeshArrays& a, GLsizei instances, std::size_t client_bytes);
 
     // Says a line once. The set of lines said is bounded (kMaxLogged): past it, it starts over.
     void note(const std::string& line);
@@ -114,6 +117,11 @@ class TierModule {
         return n;
     }
     virtual TierDrawn draw(TierContext& ctx, const TierItem& item) = 0;
+    // Whether the tier draws a run of items at once on this driver (draw_run). A run shares
+    // material, mesh data, passes and lights, and every frame in it is uniform and not mirrored.
+    virtual bool draws_runs(const TierContext&) const { return false; }
+    // Draws such a run (at least two items, in drawing order); `passes` is per item.
+    virtual TierDrawn draw_run(TierContext&, std::span<const TierItem>) { return {}; }
     // GL objects the tier holds itself (not the materials' textures).
     virtual Renderer::GlObjects held() const = 0;
     // Bytes of vertex data it holds in buffer objects (FrameStats::buffer_bytes).
