@@ -217,3 +217,62 @@ TEST(SceneTest, DirectionalLightsShineAlongTheNodesMinusZ) {
     ASSERT_EQ(f.lights.size(), 1u);
     EXPECT_NEAR(glm::distance(f.lights[0].direction, glm::dvec3(0, -1, 0)), 0.0, 1e-12);
 }
+
+// The kept frame: a still scene and a few moved nodes change only their items' worlds (named in
+// changed_items, the version stepping from base_version), and the preparer's vectors then equal a
+// fresh preparer's on the same frame. Anything else builds the frame anew (base_version 0).
+TEST(SceneTest, MovedNodesUpdateTheKeptFrameAndTheVectorsMatchAFullPrepare) {
+    Grid g(400);
+    g.scene.update();
+    const tangent::FrameDesc& f0 = g.scene.frame(320, 180);
+    EXPECT_EQ(f0.base_version, 0u);
+    const std::uint64_t v0 = f0.version;
+    g.prep.run(f0);
+    g.scene.update();
+    const tangent::FrameDesc& still = g.scene.frame(320, 180);
+    EXPECT_EQ(still.version, v0);
+    EXPECT_EQ(still.base_version, v0);
+    EXPECT_TRUE(still.changed_items.empty());
+    EXPECT_EQ(g.prep.run(still).pairs_recomputed, 0u);
+
+    for (const int i : {17, 250}) {
+        ASSERT_TRUE(g.scene.set_matrix(
+            g.nodes[std::size_t(i)],
+            glm::rotate(g.scene.world(g.nodes[std::size_t(i)]).value(), 0.4, {0.0, 1.0, 0.0})));
+    }
+    g.scene.update();
+    const tangent::FrameDesc& moved = g.scene.frame(320, 180);
+    EXPECT_EQ(moved.base_version, v0);
+    EXPECT_EQ(moved.version, v0 + 1);
+    ASSERT_EQ(moved.changed_items.size(), 2u);
+    for (const std::uint32_t item : moved.changed_items) {
+        const NodeHandle n{std::uint32_t(moved.items[item].id & 0xffffffffu),
+                           std::uint32_t(moved.items[item].id >> 32)};
+        EXPECT_EQ(moved.items[item].world, g.scene.world(n).value());
+    }
+    const std::vector<tangent::PlannedItem> plan(moved.items.size(), {g.prep.mesh.get(), dot3()});
+    tangent::PrepStats kept_stats, fresh_stats;
+    const auto& kept = g.prep.prep.prepare(moved, plan, kept_stats);
+    EXPECT_EQ(kept_stats.pairs_recomputed, 2u);
+    tangent::FramePreparer fresh;
+    tangent::FrameDesc full = moved;
+    full.version = full.base_version = 0;  // everything looked at
+    const auto& all = fresh.prepare(full, plan, fresh_stats);
+    ASSERT_EQ(kept.size(), all.size());
+    for (std::size_t i = 0; i < all.size(); ++i) {
+        ASSERT_EQ(kept[i].vectors.size(), all[i].vectors.size()) << i;
+        EXPECT_EQ(kept[i].model, all[i].model) << i;
+        EXPECT_EQ(kept[i].vectors[0]->l, all[i].vectors[0]->l) << i;
+        EXPECT_EQ(kept[i].vectors[0]->h, all[i].vectors[0]->h) << i;
+    }
+
+    // A light that moves, and a node that leaves the view: the frame is built anew.
+    ASSERT_TRUE(g.scene.set_matrix(g.light, translate(5, 0, 50)));
+    g.scene.update();
+    EXPECT_EQ(g.scene.frame(320, 180).base_version, 0u);
+    ASSERT_TRUE(g.scene.set_matrix(g.nodes[3], translate(0, 0, 5000)));
+    g.scene.update();
+    const tangent::FrameDesc& rebuilt = g.scene.frame(320, 180);
+    EXPECT_EQ(rebuilt.base_version, 0u);
+    EXPECT_EQ(rebuilt.items.size(), 399u);
+}

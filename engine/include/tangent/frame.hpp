@@ -73,6 +73,14 @@ struct FrameDesc {
     FrameClear clear = FrameClear::ColorAndDepth;
     // Where to draw (and clear: the clear is scissored to it); nullopt: the whole framebuffer.
     std::optional<Viewport> viewport;
+    // What changed since an earlier frame, so the CPU work of unchanged items is skipped (a Scene
+    // sets these; 0 = unknown, everything is looked at). `version` names this frame's content;
+    // when `base_version` is the version of the last frame prepared, this frame equals it except
+    // for the world matrices of `changed_items` (indices into items): same items in the same
+    // order, same lights, camera and size.
+    std::uint64_t version = 0;
+    std::uint64_t base_version = 0;
+    std::span<const std::uint32_t> changed_items;
 };
 
 // What the renderer did for one frame (Renderer::render returns it).

@@ -66,6 +66,11 @@ struct ItemNeeds {
 struct PlannedItem {
     const PreparedMesh* mesh = nullptr;
     ItemNeeds needs;
+    bool operator==(const PlannedItem& o) const {
+        return mesh == o.mesh && needs.draw == o.needs.draw &&
+               needs.light_vectors == o.needs.light_vectors &&
+               needs.half_vectors == o.needs.half_vectors;
+    }
 };
 
 struct PreparedItem {
@@ -89,7 +94,9 @@ class FramePreparer {
     FramePreparer& operator=(FramePreparer&&) noexcept;
 
     // One PreparedItem per frame.items entry; `plan` has one entry per item too (shorter: the rest
-    // are not drawn). Items and pairs not seen for `keep_frames` frames are forgotten.
+    // are not drawn). Items and pairs not seen for `keep_frames` frames are forgotten. A frame
+    // whose base_version is the last one prepared, with the same plan, redoes only its
+    // changed_items (FrameDesc): the cost of a still scene is then nothing per item.
     const std::vector<PreparedItem>& prepare(const FrameDesc& frame,
                                              std::span<const PlannedItem> plan, PrepStats& stats);
 

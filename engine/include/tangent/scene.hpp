@@ -98,7 +98,11 @@ class Scene {
     // Recomputes world transforms of dirty subtrees only.
     void update();
     // The frame for a `width` x `height` view: visible mesh nodes, the lights that reach each, the
-    // camera. Spans point into the scene; valid until the next frame() or edit.
+    // camera. Spans point into the scene; valid until the next frame() or edit. With the same view
+    // and only mesh nodes moved (staying in view, reaching the same lights) the last frame is
+    // kept and only their items' worlds change (FrameDesc::changed_items): no work per still
+    // node. Anything else (a light, camera or size change, a node added or removed, a node coming
+    // into view) builds the frame anew.
     const FrameDesc& frame(int width, int height);
     const SceneStats& stats() const { return stats_; }
 
@@ -124,6 +128,11 @@ class Scene {
     const Node* get(NodeHandle h) const;
     void mark_dirty(std::uint32_t i);
     void update_subtree(std::uint32_t i, const glm::dmat4& parent_world);
+    CameraDesc view_camera(int width, int height) const;
+    bool update_items();
+    void build_frame(const CameraDesc& cam, int width, int height);
+    void lights_reaching(const Aabb& bounds, std::vector<std::uint32_t>& out) const;
+    LightDesc light_desc(std::uint32_t node) const;
 
     std::vector<Node> nodes_;
     std::vector<std::uint32_t> free_;
@@ -137,7 +146,16 @@ class Scene {
     // Frame storage.
     std::vector<LightDesc> lights_;
     std::vector<DrawItem> items_;
+    // Lights that shine at all (lights_: those of them that reach a visible node), their ranges,
+    // and each one's index in lights_ (UINT32_MAX: left out).
+    std::vector<LightDesc> candidates_;
+    std::vector<double> candidate_ranges_;
+    std::vector<std::uint32_t> remap_;
     std::vector<std::uint32_t> item_lights_;
+    std::vector<std::uint32_t> item_of_;  // node index -> index in items_ (UINT32_MAX: none)
+    std::vector<std::uint32_t> moved_;    // mesh and light nodes whose world update() changed
+    std::vector<std::uint32_t> changed_;  // items whose world changed since the last frame
+    bool structure_changed_ = true;
     FrameDesc frame_;
     SceneStats stats_;
 };

@@ -69,6 +69,8 @@ struct ItemState {
     std::uint64_t last_frame = 0;
 };
 
+constexpr std::size_t kNoVectors = SIZE_MAX;  // a span's first vector when it has none
+
 struct FramePreparer::State {
     std::unordered_map<std::uint64_t, ItemState> items;
     std::vector<PreparedItem> out;
@@ -78,12 +80,19 @@ struct FramePreparer::State {
     std::vector<std::array<std::size_t, 3>> spans;  // per item: first light, count, first vector
     std::uint64_t frame = 0;
     std::uint64_t next_version = 1;
+    std::uint64_t prepared_version = 0;  // FrameDesc::version of the last frame prepared
+    std::vector<PlannedItem> last_plan;
 
     void gather_lights(const FrameDesc& f, const DrawItem& item);
+    // One item: its frame, shape and pairs; its spans' storage already in place.
+    void prepare_item(const FrameDesc& f, std::size_t i, const PlannedItem& plan,
+                      glm::dvec3 eye_world, PrepStats& stats);
+    bool can_update(const FrameDesc& f, std::span<const PlannedItem> plan) const;
     void update_shape(ItemState& st, const PreparedMesh& pm, PreparedItem& out);
     void update_pairs(const FrameDesc& f, ItemState& st, const PreparedMesh& pm,
-                      const ItemNeeds& need, std::size_t first_light, const PreparedItem& out,
-                      glm::dvec3 eye_world, PrepStats& stats);
+                      const ItemNeeds& need, std::size_t first_light, std::size_t count,
+                      std::size_t first_vector, const PreparedItem& out, glm::dvec3 eye_world,
+                      PrepStats& stats);
     void link_spans();
     void forget(int keep_frames);
 };
@@ -139,16 +148,17 @@ void FramePreparer::State::update_shape(ItemState& st, const PreparedMesh& pm, P
 // Each (item, light) pair: kept when nothing it depends on moved, recomputed otherwise.
 void FramePreparer::State::update_pairs(const FrameDesc& f, ItemState& st, const PreparedMesh& pm,
                                         const ItemNeeds& need, std::size_t first_light,
+                                        std::size_t count, std::size_t first_vector,
                                         const PreparedItem& out, glm::dvec3 eye_world,
                                         PrepStats& stats) {
     const LightingStreams& streams = out.frame.uniform ? pm.streams : st.streams;
     const glm::dvec3 eye = world_point_to_baked(out.frame, eye_world);
-    for (std::size_t k = first_light; k < light_pool.size(); ++k) {
-        const std::uint32_t j = light_pool[k];
+    for (std::size_t k = 0; k < count; ++k) {
+        const std::uint32_t j = light_pool[first_light + k];
         const LightDesc& l = f.lights[j];
         PairVectors& p = st.pairs[l.id != 0 ? l.id : j + 1];
         p.last_frame = frame;
-        vector_pool.push_back(&p);
+        vector_pool[first_vector + k] = &p;
         const glm::dvec3 lb = l.kind == LightKind::Point
                                   ? world_point_to_baked(out.frame, l.position)
                                   : world_direction_to_baked(out.frame, l.direction);
@@ -208,46 +218,91 @@ void FramePreparer::State::forget(int keep_frames) {
     }
 }
 
+void FramePreparer::State::prepare_item(const FrameDesc& f, std::size_t i, const PlannedItem& plan,
+                                        glm::dvec3 eye_world, PrepStats& stats) {
+    const DrawItem& item = f.items[i];
+    PreparedItem& o = out[i];
+    ItemState& st = items[item.id != 0 ? item.id : (std::uint64_t(1) << 63) | i];
+    st.last_frame = frame;
+    // The polar decomposition is the costly part of a static item: redo it only on change.
+    if (!st.has_frame || st.world != item.world) {
+        st.frame = decompose_world(item.world);
+        st.world = item.world;
+        st.has_frame = true;
+    }
+    o.frame = st.frame;
+    o.draw = !o.frame.singular;  // zero volume: nothing to light or see
+    if (!o.draw) {
+        return;
+    }
+    const auto [first_light, count, first_vector] = spans[i];
+    update_shape(st, *plan.mesh, o);
+    if (plan.needs.light_vectors) {  // perpixel and gouraud need nothing per vertex
+        update_pairs(f, st, *plan.mesh, plan.needs, first_light, count, first_vector, o, eye_world,
+                     stats);
+    }
+}
+
+// The frame is the last one but for some world matrices, and each changed item was drawn (an
+// item that was singular has no spans to fill in place).
+bool FramePreparer::State::can_update(const FrameDesc& f, std::span<const PlannedItem> plan) const {
+    if (f.version == 0 || f.base_version != prepared_version || out.size() != f.items.size() ||
+        !std::equal(plan.begin(), plan.end(), last_plan.begin(), last_plan.end())) {
+        return false;
+    }
+    return std::all_of(f.changed_items.begin(), f.changed_items.end(), [&](std::uint32_t i) {
+        return i < out.size() &&
+               (out[i].draw || i >= plan.size() || !plan[i].mesh || !plan[i].needs.draw);
+    });
+}
+
 const std::vector<PreparedItem>& FramePreparer::prepare(const FrameDesc& f,
                                                         std::span<const PlannedItem> plan,
                                                         PrepStats& stats) {
     State& s = *state_;
+    const glm::dvec3 eye_world = glm::dvec3(glm::inverse(f.camera.view)[3]);
+    if (s.can_update(f, plan)) {
+        // Only the moved items; the others keep their output, pairs and age (the frame counter
+        // does not advance, so nothing unchanged is forgotten for standing still).
+        const std::size_t before = stats.pairs_recomputed;
+        for (const std::uint32_t i : f.changed_items) {
+            if (s.out[i].draw) {
+                s.prepare_item(f, i, plan[i], eye_world, stats);
+            }
+        }
+        stats.pairs_reused += s.vector_pool.size() - (stats.pairs_recomputed - before);
+        s.prepared_version = f.version;  // the pools did not move: the spans stand
+        return s.out;
+    }
     ++s.frame;
     s.out.assign(f.items.size(), PreparedItem{});
     s.light_pool.clear();
     s.vector_pool.clear();
     s.spans.assign(f.items.size(), {0, 0, 0});
-    const glm::dvec3 eye_world = glm::dvec3(glm::inverse(f.camera.view)[3]);
     for (std::size_t i = 0; i < f.items.size() && i < plan.size(); ++i) {
-        const DrawItem& item = f.items[i];
-        const PreparedMesh* pm = plan[i].mesh;
-        if (!pm || !plan[i].needs.draw) {
+        if (!plan[i].mesh || !plan[i].needs.draw) {
             continue;
         }
-        PreparedItem& out = s.out[i];
-        ItemState& st = s.items[item.id != 0 ? item.id : (std::uint64_t(1) << 63) | i];
-        st.last_frame = s.frame;
-        // The polar decomposition is the costly part of a static item: redo it only on change.
-        if (!st.has_frame || st.world != item.world) {
-            st.frame = decompose_world(item.world);
-            st.world = item.world;
-            st.has_frame = true;
-        }
-        out.frame = st.frame;
-        if (out.frame.singular) {
-            continue;  // zero volume: nothing to light or see
-        }
-        out.draw = true;
         const std::size_t first_light = s.light_pool.size();
-        s.gather_lights(f, item);
-        s.spans[i] = {first_light, s.light_pool.size() - first_light, s.vector_pool.size()};
-        s.update_shape(st, *pm, out);
-        if (plan[i].needs.light_vectors) {  // perpixel and gouraud need nothing per vertex
-            s.update_pairs(f, st, *pm, plan[i].needs, first_light, out, eye_world, stats);
+        s.gather_lights(f, f.items[i]);
+        const std::size_t count = s.light_pool.size() - first_light;
+        const bool vectors = plan[i].needs.light_vectors;
+        const std::size_t first_vector = vectors ? s.vector_pool.size() : kNoVectors;
+        if (vectors) {
+            s.vector_pool.resize(first_vector + count);
+        }
+        s.spans[i] = {first_light, count, first_vector};
+        s.prepare_item(f, i, plan[i], eye_world, stats);
+        if (!s.out[i].draw) {  // singular: nothing of it is drawn
+            s.light_pool.resize(first_light);
+            s.vector_pool.resize(vectors ? first_vector : s.vector_pool.size());
+            s.spans[i] = {first_light, 0, kNoVectors};
         }
     }
     s.link_spans();
     s.forget(keep_frames);
+    s.prepared_version = f.version;
+    s.last_plan.assign(plan.begin(), plan.end());
     return s.out;
 }
 

@@ -109,6 +109,7 @@ NodeHandle Scene::create_node(NodeHandle parent, std::string name) {
     }
     ++live_;
     mark_dirty(i);
+    structure_changed_ = true;
     return {i, gen};
 }
 
@@ -121,6 +122,7 @@ Status Scene::destroy_node(NodeHandle h) {
         auto& siblings = nodes_[n->parent].children;
         siblings.erase(std::remove(siblings.begin(), siblings.end(), h.index), siblings.end());
     }
+    structure_changed_ = true;
     std::vector<std::uint32_t> stack{h.index};
     while (!stack.empty()) {
         const std::uint32_t i = stack.back();
@@ -224,6 +226,7 @@ Status Scene::set_mesh(NodeHandle h, std::shared_ptr<const PreparedMesh> mesh, M
     n->gpu_mesh = gpu;
     n->material = material;
     mark_dirty(h.index);  // its world bounds change
+    structure_changed_ = true;
     return Ok{};
 }
 
@@ -237,6 +240,7 @@ Status Scene::set_light(NodeHandle h, const SceneLight& light) {
                            h.index);
     }
     n->light = light;
+    structure_changed_ = true;
     return Ok{};
 }
 
@@ -249,6 +253,7 @@ Status Scene::clear_light(NodeHandle h) {
         return Error{"clear_light: node '" + n->name + "' has no light"};
     }
     n->light.reset();
+    structure_changed_ = true;
     light_list_.erase(std::lower_bound(light_list_.begin(), light_list_.end(), h.index));
     return Ok{};
 }
@@ -265,6 +270,7 @@ Status Scene::clear_mesh(NodeHandle h) {
     n->gpu_mesh = {};
     n->material = {};
     mark_dirty(h.index);
+    structure_changed_ = true;
     return Ok{};
 }
 
@@ -300,6 +306,7 @@ Status Scene::set_camera(NodeHandle h, const SceneCamera& camera) {
     }
     n->camera = camera;
     camera_node_ = h.index;
+    structure_changed_ = true;
     return Ok{};
 }
 
@@ -313,6 +320,9 @@ void Scene::update_subtree(std::uint32_t root, const glm::dmat4& parent_world) {
         n.world_bounds = n.mesh ? transform_bounds(n.mesh->bounds, n.world) : Aabb{};
         n.dirty = false;
         ++stats_.worlds_updated;
+        if (n.mesh || n.light) {
+            moved_.push_back(i);
+        }
         for (std::uint32_t c : n.children) {
             stack.emplace_back(c, n.world);
         }
@@ -345,11 +355,7 @@ void Scene::update() {
     update_ms_ = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-const FrameDesc& Scene::frame(int width, int height) {
-    const auto t0 = Clock::now();
-    lights_.clear();
-    items_.clear();
-    item_lights_.clear();
+CameraDesc Scene::view_camera(int width, int height) const {
     CameraDesc cam;
     const double aspect = double(width) / double(std::max(height, 1));
     if (camera_override_) {
@@ -362,15 +368,84 @@ const FrameDesc& Scene::frame(int width, int height) {
         cam.view = glm::lookAt(glm::dvec3(0, 0, 5), glm::dvec3(0.0), glm::dvec3(0, 1, 0));
         cam.projection = glm::perspective(0.6, aspect, 0.1, 1000.0);
     }
-    const auto planes = frustum_planes(cam.projection * cam.view);
+    return cam;
+}
 
-    // Candidate lights, then the visible mesh nodes and which lights reach each.
-    struct Candidate {
-        LightDesc desc;
-        double range;
-        bool used = false;
-    };
-    std::vector<Candidate> candidates;
+const FrameDesc& Scene::frame(int width, int height) {
+    const auto t0 = Clock::now();
+    const CameraDesc cam = view_camera(width, height);
+    const bool same_view = frame_.version != 0 && width == frame_.width &&
+                           height == frame_.height && cam.view == frame_.camera.view &&
+                           cam.projection == frame_.camera.projection;
+    if (structure_changed_ || !same_view || !update_items()) {
+        build_frame(cam, width, height);
+    }
+    moved_.clear();
+    stats_.cpu_ms =
+        update_ms_ + std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    return frame_;
+}
+
+// The frame again with the moved mesh nodes' worlds, when nothing else differs: they stay inside
+// the view and reach the same lights (false: build it anew).
+bool Scene::update_items() {
+    changed_.clear();
+    const auto planes = frustum_planes(frame_.camera.projection * frame_.camera.view);
+    std::vector<std::uint32_t> reach;
+    for (const std::uint32_t i : moved_) {
+        const Node& n = nodes_[i];
+        if (!n.alive || n.light) {
+            return false;  // a light moved: every item's vectors may change
+        }
+        const std::uint32_t item = i < item_of_.size() ? item_of_[i] : UINT32_MAX;
+        const bool visible = n.world_bounds.valid && !outside(planes, n.world_bounds);
+        if (item == UINT32_MAX) {
+            if (visible) {
+                return false;  // it comes into view
+            }
+            continue;
+        }
+        reach.clear();
+        lights_reaching(n.world_bounds, reach);
+        for (std::uint32_t& c : reach) {
+            c = remap_[c];  // UINT32_MAX: a light the frame left out, as it reached nothing
+        }
+        const auto& was = items_[item].lights;
+        if (!visible || !std::equal(reach.begin(), reach.end(), was.begin(), was.end())) {
+            return false;
+        }
+        changed_.push_back(item);
+    }
+    for (const std::uint32_t item : changed_) {
+        const std::uint32_t node = std::uint32_t(items_[item].id & 0xffffffffu);
+        items_[item].world = nodes_[node].world;
+    }
+    frame_.base_version = frame_.version;
+    frame_.version += changed_.empty() ? 0 : 1;
+    frame_.changed_items = changed_;
+    return true;
+}
+
+// Indices (into candidates_) of the lights that reach `bounds`.
+void Scene::lights_reaching(const Aabb& bounds, std::vector<std::uint32_t>& out) const {
+    for (std::uint32_t c = 0; c < candidates_.size(); ++c) {
+        const double range = candidate_ranges_[c];
+        if (candidates_[c].kind == LightKind::Directional || range <= 0.0 ||
+            distance_to_box(candidates_[c].position, bounds) <= range) {
+            out.push_back(c);
+        }
+    }
+}
+
+void Scene::build_frame(const CameraDesc& cam, int width, int height) {
+    lights_.clear();
+    candidates_.clear();
+    candidate_ranges_.clear();
+    items_.clear();
+    item_lights_.clear();
+    item_of_.assign(nodes_.size(), UINT32_MAX);
+    const auto planes = frustum_planes(cam.projection * cam.view);
+    // Candidate lights (those that shine at all), then the visible mesh nodes.
     std::vector<std::uint32_t> visible;
     stats_.lights = 0;
     stats_.nodes_culled = 0;
@@ -381,16 +456,9 @@ const FrameDesc& Scene::frame(int width, int height) {
         }
         if (n.light) {
             ++stats_.lights;
-            LightDesc d;
-            d.id = (std::uint64_t(n.generation) << 32) | i;
-            d.kind = n.light->kind;
-            d.color = n.light->color;
-            d.intensity = n.light->intensity;
-            d.position = glm::dvec3(n.world[3]);
-            const glm::dvec3 z = glm::dvec3(n.world[2]);
-            d.direction = glm::length(z) > 0.0 ? glm::normalize(z) : glm::dvec3(0, 0, 1);
             if (n.light->intensity > 0.0f && glm::length(n.light->color) > 0.0f) {
-                candidates.push_back({d, n.light->range});
+                candidates_.push_back(light_desc(i));
+                candidate_ranges_.push_back(n.light->range);
             }
         }
         if (n.mesh && n.world_bounds.valid) {
@@ -401,37 +469,26 @@ const FrameDesc& Scene::frame(int width, int height) {
             }
         }
     }
-    std::vector<std::vector<std::uint32_t>> reach(visible.size());
-    stats_.pairs_planned = 0;
-    for (std::size_t v = 0; v < visible.size(); ++v) {
-        const Node& n = nodes_[visible[v]];
-        const Aabb& wb = n.world_bounds;
-        for (std::uint32_t c = 0; c < candidates.size(); ++c) {
-            const Candidate& l = candidates[c];
-            const bool reaches = l.desc.kind == LightKind::Directional || l.range <= 0.0 ||
-                                 distance_to_box(l.desc.position, wb) <= l.range;
-            if (reaches) {
-                reach[v].push_back(c);
-                candidates[c].used = true;
-            }
-        }
-        stats_.pairs_planned += reach[v].size();
-    }
-    // Only lights that reach something go into the frame.
-    std::vector<std::uint32_t> remap(candidates.size(), UINT32_MAX);
-    for (std::uint32_t c = 0; c < candidates.size(); ++c) {
-        if (candidates[c].used) {
-            remap[c] = std::uint32_t(lights_.size());
-            lights_.push_back(candidates[c].desc);
-        }
-    }
-    std::vector<std::size_t> offsets;
-    for (std::size_t v = 0; v < visible.size(); ++v) {
+    // Which lights reach each visible node; only lights that reach something stay in the frame.
+    std::vector<std::size_t> offsets{0};
+    for (const std::uint32_t i : visible) {
+        lights_reaching(nodes_[i].world_bounds, item_lights_);
         offsets.push_back(item_lights_.size());
-        for (std::uint32_t c : reach[v]) {
-            item_lights_.push_back(remap[c]);
+    }
+    remap_.assign(candidates_.size(), UINT32_MAX);
+    for (const std::uint32_t c : item_lights_) {
+        remap_[c] = 0;  // used
+    }
+    for (std::uint32_t c = 0; c < candidates_.size(); ++c) {
+        if (remap_[c] == 0) {
+            remap_[c] = std::uint32_t(lights_.size());
+            lights_.push_back(candidates_[c]);
         }
     }
+    for (std::uint32_t& c : item_lights_) {
+        c = remap_[c];
+    }
+    stats_.pairs_planned = item_lights_.size();
     for (std::size_t v = 0; v < visible.size(); ++v) {
         const Node& n = nodes_[visible[v]];
         DrawItem item;
@@ -440,22 +497,35 @@ const FrameDesc& Scene::frame(int width, int height) {
         item.world = n.world;
         item.id = (std::uint64_t(n.generation) << 32) | visible[v];
         item.all_lights = false;
-        const std::size_t end = v + 1 < visible.size() ? offsets[v + 1] : item_lights_.size();
-        item.lights =
-            std::span<const std::uint32_t>(item_lights_.data() + offsets[v], end - offsets[v]);
+        item.lights = std::span<const std::uint32_t>(item_lights_.data() + offsets[v],
+                                                     offsets[v + 1] - offsets[v]);
+        item_of_[visible[v]] = std::uint32_t(items_.size());
         items_.push_back(item);
     }
     stats_.nodes_visible = visible.size();
     stats_.lights_used = lights_.size();
+    const std::uint64_t version = frame_.version + 1;
     frame_ = FrameDesc{};
     frame_.width = width;
     frame_.height = height;
     frame_.camera = cam;
     frame_.lights = lights_;
     frame_.items = items_;
-    stats_.cpu_ms =
-        update_ms_ + std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    return frame_;
+    frame_.version = version;  // base_version 0: a new frame, everything looked at
+    structure_changed_ = false;
+}
+
+LightDesc Scene::light_desc(std::uint32_t i) const {
+    const Node& n = nodes_[i];
+    LightDesc d;
+    d.id = (std::uint64_t(n.generation) << 32) | i;
+    d.kind = n.light->kind;
+    d.color = n.light->color;
+    d.intensity = n.light->intensity;
+    d.position = glm::dvec3(n.world[3]);
+    const glm::dvec3 z = glm::dvec3(n.world[2]);
+    d.direction = glm::length(z) > 0.0 ? glm::normalize(z) : glm::dvec3(0, 0, 1);
+    return d;
 }
 
 }  // namespace tangent
