@@ -427,6 +427,9 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
         return 1;
     }
     const tangent::Capabilities supported = tangent::probe_capabilities();
+    if (!disabled(opt, tangent::kWorkaroundLlvmpipeHeapTrim)) {
+        tangent::apply_llvmpipe_heap_trim(supported);
+    }
     tangent::enable_gl_debug_output(supported);
     tangent::RendererDesc rd;
     rd.mask = opt.mask;

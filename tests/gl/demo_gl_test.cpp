@@ -22,6 +22,36 @@ fs::path scratch(const char* name) {
 }
 }  // namespace
 
+// The benchmark scene and what the report says the driver was handed (DESIGN §9).
+TEST(DemoGLTest, ACrowdReportsDrawCallsUploadsAndTheWarmUp) {
+    for (const char* tier : {"perpixel", "dot3", "gouraud"}) {
+        const fs::path json = scratch((std::string("crowd_") + tier + ".json").c_str());
+        const auto r = testutil::run(
+            kClean, testutil::bin("tangent-demo") + " --headless --frames 10 --size 320x180" +
+                        " --scene crowd:30:10 --technique " + tier + " --report " + json.string());
+        ASSERT_EQ(r.exit_code, 0) << r.output;
+        std::ifstream in(json);
+        const auto j = nlohmann::json::parse(in);
+        EXPECT_EQ(j["scene"]["path"], "crowd:30:10");
+        ASSERT_EQ(j["materials"].size(), 3u);  // crowd_0..2, all drawn by the forced tier
+        for (const auto& m : j["materials"]) {
+            EXPECT_EQ(m["technique"], tier) << m.dump();
+            EXPECT_GT(m["passes"].get<int>(), 0) << m.dump();
+        }
+        EXPECT_EQ(j["warmup_frames"], 2);
+        EXPECT_GT(j["first_frame_ms"].get<double>(), 0.0);
+        EXPECT_GT(j["peak_rss_bytes"].get<double>(), 1e6);
+        const auto& s = j["stats"];
+        EXPECT_GE(s["draw_calls"].get<int>(), 30) << tier;
+        EXPECT_GT(s["buffer_bytes"].get<std::size_t>(), 0u);
+        // The light orbits and 3 of the 30 nodes turn: dot3 streams the recomputed pairs' vectors
+        // every frame; the other tiers hand the driver nothing new after the first frame.
+        const std::size_t uploaded = s["bytes_uploaded"];
+        EXPECT_EQ(uploaded > 0, std::string(tier) == "dot3") << uploaded;
+        EXPECT_TRUE(j["gl_errors"].empty());
+    }
+}
+
 TEST(DemoGLTest, HeadlessRunWritesReportAndScreenshot) {
     const fs::path png = scratch("shot.png"), json = scratch("report.json");
     const auto r = testutil::run(kClean, testutil::bin("tangent-demo") +

@@ -82,6 +82,12 @@ TEST(DemoOptionsTest, BadFlagsNameTheFlag) {
         {"--max-texture-units", "-3"},
         {"--disable-ext", "dot3"},
         {"--scene", "a.obj"},
+        {"--scene", "crowd:"},
+        {"--scene", "crowd:0"},
+        {"--scene", "crowd:2.5"},
+        {"--scene", "crowd:10:101"},
+        {"--scene", "crowd:10:x%"},
+        {"--scene", "crowd:10000000"},
         {"--headless=yes"},
         {"--bogus"},
         {"--screenshot="},
@@ -92,6 +98,23 @@ TEST(DemoOptionsTest, BadFlagsNameTheFlag) {
         const std::string flag = args[0].substr(0, args[0].find('='));
         EXPECT_NE(o.error().find(flag), std::string::npos) << o.error();
     }
+}
+
+TEST(DemoOptionsTest, CrowdScenesParse) {
+    auto o = parse({"--scene", "crowd:1000"});
+    ASSERT_TRUE(o) << o.error();
+    ASSERT_TRUE(o->crowd);
+    EXPECT_EQ(o->crowd->count, 1000);
+    EXPECT_EQ(o->crowd->moving_percent, 0.0);
+    EXPECT_EQ(o->scene, "crowd:1000");
+    o = parse({"--scene=crowd:50:10%"});
+    ASSERT_TRUE(o) << o.error();
+    EXPECT_EQ(o->crowd->count, 50);
+    EXPECT_EQ(o->crowd->moving_percent, 10.0);
+    o = parse({"--scene", "crowd:3:2.5"});
+    ASSERT_TRUE(o) << o.error();
+    EXPECT_EQ(o->crowd->moving_percent, 2.5);
+    EXPECT_FALSE(parse({"--scene", "level.gltf"})->crowd);
 }
 
 TEST(DemoOptionsTest, EmulateAndProfileFlags) {

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <set>
 
 // Every runtime workaround has a name, a reason, a place and the test that triggers it; names are
@@ -43,4 +47,19 @@ TEST(WorkaroundsTest, EveryRowIsCompleteAndTheSwitchTakesOnlyKnownNames) {
     ASSERT_FALSE(bad_env);
     EXPECT_NE(bad_env.error().find("TANGENT_DISABLE_WORKAROUNDS: unknown workaround 'nope'"),
               std::string::npos);
+}
+
+TEST(WorkaroundsTest, HeapTrimAppliesOnlyOnLlvmpipe) {
+    tangent::Capabilities other;
+    other.renderer = "Mesa Intel(R) UHD Graphics 630";
+    EXPECT_FALSE(tangent::apply_llvmpipe_heap_trim(other));
+    tangent::Capabilities llvmpipe;
+    llvmpipe.renderer = "llvmpipe (LLVM 15.0.6, 256 bits)";
+#if defined(__GLIBC__)
+    // Applied where the allocator takes it: glibc's does, a sanitizer's own allocator does not.
+    const bool takes = mallopt(M_TRIM_THRESHOLD, 64 << 20) == 1;
+    EXPECT_EQ(tangent::apply_llvmpipe_heap_trim(llvmpipe), takes);
+#else
+    EXPECT_FALSE(tangent::apply_llvmpipe_heap_trim(llvmpipe));
+#endif
 }

@@ -4,6 +4,7 @@
 // to see whether it is still needed: TANGENT_DISABLE_WORKAROUNDS=name[,name], or in code where
 // its row says (e.g. PanelDesc::latch_keys). The report and the panel list them with their state.
 // Build- and test-level workarounds (CMake, sanitizer suppressions) are in the README.
+#include <tangent/capabilities.hpp>
 #include <tangent/mask.hpp>
 #include <tangent/result.hpp>
 
@@ -26,6 +27,13 @@ std::span<const Workaround> known_workarounds();
 // The names the code that carries a workaround checks (rows of known_workarounds()).
 inline constexpr std::string_view kWorkaroundImguiLostKeyPress = "imgui-186-lost-key-press";
 inline constexpr std::string_view kWorkaroundLlvmpipeSlowInstancing = "llvmpipe-slow-instancing";
+inline constexpr std::string_view kWorkaroundLlvmpipeHeapTrim = "llvmpipe-heap-trim";
+
+// The host's half of llvmpipe-heap-trim, an opt-in for the process (a library does not change the
+// host's allocator behind its back; the demo and tools call it): on llvmpipe, glibc keeps up to
+// 64 MiB of freed heap instead of returning it, so the driver's per-draw allocations stop faulting
+// in fresh pages. Returns whether it applied (false on other drivers and without glibc).
+bool apply_llvmpipe_heap_trim(const Capabilities& supported);
 
 // A comma-separated list of workaround names; an unknown or empty name is an error naming
 // `source` and the name.

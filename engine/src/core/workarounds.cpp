@@ -6,10 +6,14 @@
 #include <array>
 #include <cstdlib>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace tangent {
 
 std::span<const Workaround> known_workarounds() {
-    static const std::array<Workaround, 2> table = {{
+    static const std::array<Workaround, 3> table = {{
         {kWorkaroundImguiLostKeyPress,
          "Dear ImGui 1.86 keeps keys as state (io.KeysDown), so a key pressed and released within "
          "one glfwPollEvents (a slow frame, a scripted key) never reads as pressed: the panel "
@@ -22,8 +26,26 @@ std::span<const Workaround> known_workarounds() {
          "instanced against 87 ms in 1000 draws), so perpixel instances runs only on other drivers",
          "engine/src/gl/renderer.cpp; RendererDesc::instance_runs",
          "InstancingGLTest.AnInstancedRunDrawsTheSameImageInOneCall"},
+        {kWorkaroundLlvmpipeHeapTrim,
+         "llvmpipe allocates each draw's vertex data on the heap and frees it; glibc then returns "
+         "the top of the heap to the kernel, so every draw faults fresh pages in (a profile of "
+         "crowd:1000 at 64x36: a third of the time in page faults, 84 ms a frame); keeping 64 MiB "
+         "of freed heap (M_TRIM_THRESHOLD) gives 28 ms",
+         "engine/src/core/workarounds.cpp; apply_llvmpipe_heap_trim() (the demo calls it)",
+         "WorkaroundsTest.HeapTrimAppliesOnlyOnLlvmpipe"},
     }};
     return table;
+}
+
+bool apply_llvmpipe_heap_trim(const Capabilities& supported) {
+    if (supported.renderer.find("llvmpipe") == std::string::npos) {
+        return false;
+    }
+#if defined(__GLIBC__)
+    return mallopt(M_TRIM_THRESHOLD, 64 << 20) == 1;
+#else
+    return false;
+#endif
 }
 
 namespace {
