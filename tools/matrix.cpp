@@ -1,4 +1,4 @@
-// tangent-matrix --out DIR [--scene PATH.gltf] [--rows rows.json] [--materials DIR]
+// tangent-matrix --out DIR [--scene PATH.gltf|crowd:N] [--rows rows.json] [--materials DIR]
 //                [--baseline DIR] [--tolerance RMSE] [--size WxH] [--frames N]
 // The fallback matrix on any scene, for a game's CI (DESIGN §9): one fresh tangent-demo process
 // per emulated driver row (our mask, Mesa's overrides, or a core-profile context), then
@@ -52,7 +52,8 @@ struct Failure {
 };
 
 const char* const kUsage =
-    "usage: tangent-matrix --out DIR [--scene PATH.gltf] [--rows rows.json] [--materials DIR]\n"
+    "usage: tangent-matrix --out DIR [--scene PATH.gltf|crowd:N] [--rows rows.json] [--materials "
+    "DIR]\n"
     "                      [--baseline DIR] [--tolerance RMSE] [--size WxH] [--frames N]\n";
 
 // The variables a row may set; every other TANGENT_* or MESA_* override is cleared for rows.

@@ -43,6 +43,26 @@ const char* kRows = R"([
 
 }  // namespace
 
+// The benchmark scene goes through the same rows (the demo generates it in each row's process).
+TEST(MatrixGLTest, RunsOnACrowd) {
+    Dirs d;
+    const std::string rows = d.write("rows.json", kRows);
+    const std::string out = (d.root / "crowd").string();
+    auto r = matrix("--scene crowd:12 --rows " + rows + " --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(fs::path(out) / "matrix.json");
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["scene"], "crowd:12");
+    ASSERT_EQ(j["rows"].size(), 2u);
+    ASSERT_EQ(j["rows"][1]["materials"].size(), 3u);
+    for (const auto& m : j["rows"][1]["materials"]) {
+        EXPECT_EQ(m["name"].get<std::string>().rfind("crowd_", 0), 0u) << m.dump();
+        EXPECT_EQ(m["technique"], "dot3") << m.dump();
+    }
+    EXPECT_TRUE(fs::exists(fs::path(out) / "contact_sheet.png"));
+    EXPECT_FALSE(matrix("--scene crowd:0 --out " + (d.root / "bad").string()).exit_code == 0);
+}
+
 TEST(MatrixGLTest, WritesTheMatrixAndHoldsAGameToItsBaseline) {
     Dirs d;
     const std::string rows = d.write("rows.json", kRows);

@@ -18,13 +18,21 @@ using tangent::Tier;
 
 constexpr int kW = 320, kH = 180;
 
+tangent::HeadlessDesc context(tangent::GlProfile profile = tangent::GlProfile::Compatibility) {
+    tangent::HeadlessDesc d{kW, kH};
+    d.profile = profile;
+    return d;
+}
+
 struct Crowd {
-    testutil::HeadlessGl gl{tangent::HeadlessDesc{kW, kH}};
+    testutil::HeadlessGl gl;
     std::unique_ptr<tangent::Renderer> r;
     tangent::Scene scene;
     tangent::CrowdNodes nodes;
 
-    Crowd(int n, tangent::RendererDesc desc) {
+    Crowd(int n, tangent::RendererDesc desc,
+          tangent::GlProfile profile = tangent::GlProfile::Compatibility)
+        : gl(context(profile)) {
         if (!gl.ctx) {
             return;
         }
@@ -121,13 +129,15 @@ TEST(ScaleGLTest, WithoutVertexBuffersEveryDrawHandsItsArraysAndNoBufferCallIsMa
     }
 }
 
-TEST(InstancingGLTest, AnInstancedRunDrawsTheSameImageInOneCall) {
+class InstancingGLTest : public ::testing::TestWithParam<tangent::GlProfile> {};
+
+TEST_P(InstancingGLTest, AnInstancedRunDrawsTheSameImageInOneCall) {
     tangent::Image8 images[2];
     int draws[2] = {};
     for (const bool instanced : {false, true}) {
         tangent::RendererDesc d = forced(Tier::PerPixel);
         d.instance_runs = instanced;  // llvmpipe leaves it off by default (its workaround)
-        Crowd c(60, d);
+        Crowd c(60, d, GetParam());
         ASSERT_TRUE(c.r);
         ASSERT_TRUE(c.r->active().has(Feature::Instancing));
         c.frame();
@@ -149,3 +159,10 @@ TEST(InstancingGLTest, AnInstancedRunDrawsTheSameImageInOneCall) {
     EXPECT_EQ(draws[1], 3);  // one run per material
     EXPECT_LT(tangent::compare_images(images[1], images[0]).rmse, 2e-3);
 }
+
+INSTANTIATE_TEST_SUITE_P(Profiles, InstancingGLTest,
+                         ::testing::Values(tangent::GlProfile::Compatibility,
+                                           tangent::GlProfile::Core),
+                         [](const auto& info) {
+                             return info.param == tangent::GlProfile::Core ? "core" : "compat";
+                         });

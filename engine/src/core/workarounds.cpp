@@ -25,7 +25,7 @@ std::span<const Workaround> known_workarounds() {
          "more than the separate draws it replaces (crowd:1000 perpixel, 1280x720: 145 ms a frame "
          "instanced against 87 ms in 1000 draws), so perpixel instances runs only on other drivers",
          "engine/src/gl/renderer.cpp; RendererDesc::instance_runs",
-         "InstancingGLTest.AnInstancedRunDrawsTheSameImageInOneCall"},
+         "Profiles/InstancingGLTest.AnInstancedRunDrawsTheSameImageInOneCall/*"},
         {kWorkaroundLlvmpipeHeapTrim,
          "llvmpipe allocates each draw's vertex data on the heap and frees it; glibc then returns "
          "the top of the heap to the kernel, so every draw faults fresh pages in (a profile of "
