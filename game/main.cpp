@@ -343,8 +343,11 @@ void Demo::print_summary(const tangent::Capabilities& supported) const {
     std::printf("frames %zu  frame_ms median %.3f  p95 %.3f  after %zu warm-up  (%s)\n",
                 frame_ms_.size(), t.median, t.p95, warmup_frames(frame_ms_.size()),
                 supported.renderer.c_str());
-    std::printf("draw_calls %d  bytes_uploaded %zu  buffer_bytes %zu\n", stats_.draw_calls,
-                stats_.bytes_uploaded, stats_.buffer_bytes);
+    std::printf(
+        "draw_calls %d  bytes_uploaded %zu  buffer_bytes %zu  render cpu %.3f ms (in draw "
+        "calls %.3f, own %.2f us per draw)\n",
+        stats_.draw_calls, stats_.bytes_uploaded, stats_.buffer_bytes, stats_.cpu_ms,
+        stats_.draw_call_ms, stats_.own_us_per_draw());
 }
 
 tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {

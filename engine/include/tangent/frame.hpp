@@ -98,10 +98,17 @@ struct FrameStats {
     std::size_t buffer_bytes = 0;  // vertex and index bytes held in buffer objects after the frame
     double cpu_ms = 0.0;           // all of render() on the CPU
     double cpu_update_ms = 0.0;    // of which preparing the frame (light vectors, baked meshes)
+    // ... and inside the driver's draw calls (glDrawElements*, where llvmpipe does its vertex work
+    // and triangle set-up). cpu_ms - cpu_update_ms - draw_call_ms is the renderer's own time and
+    // the state calls it makes; per draw: own_us_per_draw().
+    double draw_call_ms = 0.0;
     // GPU time of a recent frame (GL timer queries, read back without waiting, so 1-3 frames old);
     // -1 where the driver has no timer queries (GL < 3.3 without GL_ARB_timer_query).
     double gpu_ms = -1.0;
     std::vector<int> item_passes;  // passes drawn for each FrameDesc::items entry
+    double own_us_per_draw() const {
+        return draw_calls > 0 ? 1000.0 * (cpu_ms - cpu_update_ms - draw_call_ms) / draw_calls : 0.0;
+    }
     FeatureCalls feature_calls;
 };
 

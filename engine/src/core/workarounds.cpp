@@ -29,8 +29,8 @@ std::span<const Workaround> known_workarounds() {
         {kWorkaroundLlvmpipeHeapTrim,
          "llvmpipe allocates each draw's vertex data on the heap and frees it; glibc then returns "
          "the top of the heap to the kernel, so every draw faults fresh pages in (a profile of "
-         "crowd:1000 at 64x36: a third of the time in page faults, 84 ms a frame); keeping 64 MiB "
-         "of freed heap (M_TRIM_THRESHOLD) gives 28 ms",
+         "crowd:1000 at 64x36: a third of the time in page faults, 102 ms a frame); keeping 64 "
+         "MiB of freed heap (M_TRIM_THRESHOLD) gives 35 ms",
          "engine/src/core/workarounds.cpp; apply_llvmpipe_heap_trim() (the demo calls it)",
          "WorkaroundsTest.HeapTrimAppliesOnlyOnLlvmpipe"},
     }};

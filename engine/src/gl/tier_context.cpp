@@ -4,6 +4,7 @@
 #include <tangent/texture_math.hpp>
 
 #include <algorithm>
+#include <chrono>
 
 namespace tangent {
 
@@ -65,9 +66,21 @@ void TierContext::forget_buffer(GLuint b) {
     }
 }
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+}  // namespace
+
 void TierContext::draw_triangles(const MeshArrays& a, std::size_t client_bytes) {
     bind_element_buffer(a.index_buffer);
+    const auto t0 = Clock::now();
     glDrawElements(GL_TRIANGLES, a.index_count, GL_UNSIGNED_INT, a.indices);
+    stats->draw_call_ms += ms_since(t0);
     ++stats->draw_calls;
     stats->bytes_uploaded += client_bytes;
 }
@@ -75,7 +88,9 @@ void TierContext::draw_triangles(const MeshArrays& a, std::size_t client_bytes) 
 void TierContext::draw_instanced(const MeshArrays& a, GLsizei instances, std::size_t client_bytes) {
     bind_element_buffer(a.index_buffer);
     count(Feature::Instancing);
+    const auto t0 = Clock::now();
     glDrawElementsInstanced(GL_TRIANGLES, a.index_count, GL_UNSIGNED_INT, a.indices, instances);
+    stats->draw_call_ms += ms_since(t0);
     ++stats->draw_calls;
     stats->bytes_uploaded += client_bytes;
 }

@@ -49,7 +49,9 @@ nlohmann::json stats_value(const FrameStats& stats) {
             {"buffer_bytes", stats.buffer_bytes},
             {"cpu_ms", stats.cpu_ms},
             {"gpu_ms", stats.gpu_ms},
-            {"cpu_update_ms", stats.cpu_update_ms}};
+            {"cpu_update_ms", stats.cpu_update_ms},
+            {"draw_call_ms", stats.draw_call_ms},
+            {"own_us_per_draw", stats.own_us_per_draw()}};
 }
 
 nlohmann::json timing_value(const ReportTiming& t) {
