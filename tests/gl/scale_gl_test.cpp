@@ -47,6 +47,11 @@ struct Crowd {
         return r->render(scene.frame(kW, kH));
     }
     std::size_t vertices() const { return r->mesh(nodes.mesh)->mesh.positions.size(); }
+    // Turns node `i` about its vertical axis (it stays where it is, uniform).
+    bool turn(std::size_t i) {
+        const glm::dmat4 world = scene.world(nodes.nodes[i]).value();
+        return bool(scene.set_matrix(nodes.nodes[i], glm::rotate(world, 0.3, {0.0, 1.0, 0.0})));
+    }
 };
 
 tangent::RendererDesc forced(Tier t, bool buffers = true) {
@@ -86,9 +91,7 @@ TEST(ScaleGLTest, OneMovingNodeOfAThousandUploadsOnlyItsOwnVectors) {
         ASSERT_TRUE(c.r);
         c.frame();
         c.frame();
-        const tangent::NodeHandle moved = c.nodes.nodes[417];
-        const glm::dmat4 world = c.scene.world(moved).value();
-        ASSERT_TRUE(c.scene.set_matrix(moved, glm::rotate(world, 0.3, glm::dvec3(0, 1, 0))));
+        ASSERT_TRUE(c.turn(417));
         const tangent::FrameStats& s = c.frame();
         const std::size_t nv = c.vertices();
         // dot3: its pair's L and H (3 floats each) and self-shadow colours (4 bytes) per vertex.
@@ -149,9 +152,7 @@ TEST_P(InstancingGLTest, AnInstancedRunDrawsTheSameImageInOneCall) {
         EXPECT_TRUE(tangent::drain_gl_errors().empty());
         if (instanced) {
             // One node moves: its run's matrices are written again, nothing else.
-            const tangent::NodeHandle moved = c.nodes.nodes[7];
-            const glm::dmat4 world = c.scene.world(moved).value();
-            ASSERT_TRUE(c.scene.set_matrix(moved, glm::rotate(world, 0.3, glm::dvec3(0, 1, 0))));
+            ASSERT_TRUE(c.turn(7));
             EXPECT_EQ(c.frame().bytes_uploaded, 20u * 16 * sizeof(float));  // 60 / 3 materials
         }
     }

@@ -476,6 +476,7 @@ class Dot3Tier final : public TierModule {
     void forget_mesh(TierContext& ctx, std::uint64_t mesh_id) override {
         streams_.evict(ctx, std::numeric_limits<int>::max(), mesh_id);
     }
+    void forget_vectors(TierContext& ctx) override { streams_.release(ctx); }
 
     void release(TierContext& ctx) override {
         streams_.release(ctx);

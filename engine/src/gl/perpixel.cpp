@@ -351,6 +351,14 @@ class PerPixelTier final : public TierModule {
         }
         return o;
     }
+    // The instance buffers' model matrices (FrameStats::buffer_bytes).
+    std::size_t held_bytes() const override {
+        std::size_t bytes = 0;
+        for (const Instances& in : instances_) {
+            bytes += in.buffer ? in.data.size() * sizeof(float) : 0;
+        }
+        return bytes;
+    }
 
     void release(TierContext& ctx) override {
         end_frame(ctx, 0);

@@ -343,6 +343,9 @@ void Renderer::set_mask(const CapabilityMask& mask) {
     }
     impl_->release_unused();
     impl_->preparer.clear();  // vectors of tiers that may no longer run
+    for (const auto& t : s.tiers) {
+        t->forget_vectors(s.ctx);  // their GL copies with them
+    }
     if (!s.active.has(Feature::VertexBufferObject)) {
         s.mesh_buffers.release(s.ctx);  // client arrays from now on (tiers drop theirs too)
     }

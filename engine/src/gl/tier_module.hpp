@@ -133,6 +133,9 @@ class TierModule {
     virtual void end_frame(TierContext&, int /*keep_frames*/) {}
     // Frees per-item data of items that drew this PreparedMesh (a removed mesh).
     virtual void forget_mesh(TierContext&, std::uint64_t /*mesh_id*/) {}
+    // Frees what it keeps of the frame preparer's light vectors (the preparer was cleared: a mask
+    // change), instead of waiting keep_frames for pairs that no longer exist.
+    virtual void forget_vectors(TierContext&) {}
     // Whether the tier samples the material's normal map (else it is freed when the tier is its).
     virtual bool uses_normal_map() const = 0;
     // What the tier approximates for this material on this driver, "" when nothing (dot3: the
