@@ -61,13 +61,13 @@ tangent::ReportTiming steady_timing(const std::vector<double>& v) {
     return timing(std::vector<double>(v.begin() + std::ptrdiff_t(skip), v.end()));
 }
 
-// VmHWM of /proc/self/status in bytes; 0 where there is none.
-std::size_t peak_rss_bytes() {
+// A "Key:   N kB" line of /proc/self/status in bytes (VmHWM, RssAnon, RssFile); 0 where none.
+std::size_t status_bytes(std::string_view key) {
     std::ifstream in("/proc/self/status");
     std::string line;
     while (std::getline(in, line)) {
-        if (line.starts_with("VmHWM:")) {
-            return std::size_t(std::stoull(line.substr(6))) * 1024;
+        if (line.starts_with(key) && line.size() > key.size() && line[key.size()] == ':') {
+            return std::size_t(std::stoull(line.substr(key.size() + 1))) * 1024;
         }
     }
     return 0;
@@ -354,6 +354,7 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
     tangent::RunReport r;
     r.supported = supported;
     r.active = renderer_.active();
+    std::set<const tangent::Image8*> images;  // shared images counted once
     for (std::size_t i = 0; i < renderer_.material_count(); ++i) {
         const tangent::MaterialHandle mh = renderer_.material_at(i);
         tangent::ReportMaterial m{renderer_.material(mh)->name, renderer_.material_tier(mh)->tier,
@@ -362,12 +363,20 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
             m.passes += last_items_[k].index == mh.index ? stats_.item_passes[k] : 0;
         }
         r.materials.push_back(std::move(m));
+        for (const auto* img : {renderer_.material(mh)->diffuse_texture.get(),
+                                renderer_.material(mh)->normal_map.get()}) {
+            if (img && images.insert(img).second) {
+                r.image_bytes += img->pixels.size();
+            }
+        }
     }
     r.frame_ms = steady_timing(frame_ms_);
     r.frames = frame_ms_.size();
     r.warmup_frames = warmup_frames(frame_ms_.size());
     r.first_frame_ms = frame_ms_.empty() ? 0.0 : frame_ms_.front();
-    r.peak_rss_bytes = peak_rss_bytes();
+    r.peak_rss_bytes = status_bytes("VmHWM");
+    r.rss_anon_bytes = status_bytes("RssAnon");
+    r.rss_file_bytes = status_bytes("RssFile");
     r.width = opt_.width;
     r.height = opt_.height;
     r.headless = headless_;

@@ -25,3 +25,6 @@ add_dependencies(tangent-matrix tangent-demo)
 
 add_executable(tangent-bricks bricks.cpp)
 target_link_libraries(tangent-bricks PRIVATE Tangent::dep_oiio tangent_warnings)
+
+add_executable(tangent-make-asset make_asset.cpp)
+target_link_libraries(tangent-make-asset PRIVATE Tangent::engine nlohmann_json::nlohmann_json tangent_warnings)

@@ -52,6 +52,35 @@ TEST(DemoGLTest, ACrowdReportsDrawCallsUploadsAndTheWarmUp) {
     }
 }
 
+// A game asset with five textures (tangent-make-asset): the report says what holds its memory. Only
+// the two textures the tiers draw today (base colour, normal) are decoded and kept, once each, and
+// the renderer's textures hold exactly their full mip chains.
+TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
+    const fs::path dir = scratch("asset"), json = scratch("asset.json");
+    auto made = testutil::run(kClean, testutil::bin("tangent-make-asset") + " " + dir.string() +
+                                          " --size 256 --segments 16");
+    ASSERT_EQ(made.exit_code, 0) << made.output;
+    const auto r = testutil::run(kClean, testutil::bin("tangent-demo") +
+                                             " --headless --frames 5 --size 160x90 --scene " +
+                                             (dir / "asset.gltf").string() +
+                                             " --technique perpixel --report " + json.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(json);
+    const auto j = nlohmann::json::parse(in);
+    const std::size_t level0 = 256 * 256 * 3;
+    EXPECT_EQ(j["image_bytes"].get<std::size_t>(), 2 * level0);
+    std::size_t chain = 0;
+    for (int s = 256; s >= 1; s /= 2) {
+        chain += std::size_t(s) * std::size_t(s) * 3;
+    }
+    EXPECT_EQ(j["stats"]["texture_bytes"].get<std::size_t>(), 2 * chain);
+    const double anon = j["rss_anon_bytes"], file = j["rss_file_bytes"];
+    EXPECT_GT(anon, 1e6);
+    EXPECT_GT(file, 1e6);
+    EXPECT_LE(anon + file, j["peak_rss_bytes"].get<double>() * 1.001);
+    EXPECT_TRUE(j["gl_errors"].empty());
+}
+
 TEST(DemoGLTest, HeadlessRunWritesReportAndScreenshot) {
     const fs::path png = scratch("shot.png"), json = scratch("report.json");
     const auto r = testutil::run(kClean, testutil::bin("tangent-demo") +

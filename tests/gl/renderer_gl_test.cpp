@@ -298,3 +298,50 @@ TEST(RendererGLTest, MaterialNoteComesFromItsTier) {
     EXPECT_EQ(r->material_note(draw.materials[2]), "");
     EXPECT_EQ(r->material_note({99, 1}), "");
 }
+
+namespace {
+
+// Texel bytes of a full mip chain of a w x h image with `channels` bytes per texel.
+std::size_t chain_bytes(int w, int h, int channels) {
+    std::size_t bytes = 0;
+    for (;;) {
+        bytes += std::size_t(w) * std::size_t(h) * std::size_t(channels);
+        if (w == 1 && h == 1) {
+            return bytes;
+        }
+        w = std::max(1, w / 2), h = std::max(1, h / 2);
+    }
+}
+
+}  // namespace
+
+// FrameStats::texture_bytes counts every level of every texture the renderer holds, as handed to
+// GL, and drops what a mask change frees: the memory a heavy asset costs is in the report.
+TEST(RendererGLTest, TextureBytesCountEveryLevelHeldAndDropWhatIsFreed) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    auto r = fx.renderer();
+    const auto draw = tangent::add_three_spheres(*r, fx.scene);
+    const auto frame = tangent::three_sphere_frame(fx.scene, draw, kW, kH);
+    std::size_t diffuse = 0, normal = 0;
+    for (auto h : draw.materials) {
+        const tangent::MaterialDesc& d = *r->material(h);
+        if (d.diffuse_texture) {
+            diffuse += chain_bytes(d.diffuse_texture->width, d.diffuse_texture->height,
+                                   d.diffuse_texture->channels == 4 ? 4 : 3);
+        }
+        if (d.normal_map) {
+            normal += chain_bytes(d.normal_map->width, d.normal_map->height, 3);
+        }
+    }
+    ASSERT_GT(diffuse, 0u);
+    ASSERT_GT(normal, 0u);
+    EXPECT_EQ(r->render(frame).texture_bytes, diffuse + normal);  // perpixel: both maps
+    tangent::CapabilityMask gouraud;
+    gouraud.technique = Tier::Gouraud;
+    r->set_mask(gouraud);
+    EXPECT_EQ(r->render(frame).texture_bytes, diffuse);  // the normal maps are freed
+    r->set_mask({});
+    EXPECT_EQ(r->render(frame).texture_bytes, diffuse + normal);
+    EXPECT_GT(r->last_stats().feature_calls.of(tangent::Feature::TextureStorage), 0u);
+}

@@ -283,3 +283,68 @@ TEST(GltfTest, LoadingFromMemoryMatchesLoadingTheFile) {
     ASSERT_FALSE(bad);
     EXPECT_EQ(bad.error().rfind("pack:broken.glb: ", 0), 0u) << bad.error();
 }
+
+namespace {
+
+// Writes a w x h RGBA PNG whose texels have colour (200, 100, 50) and alpha 0 in the left half.
+void write_rgba(const fs::path& p, int w, int h) {
+    std::vector<unsigned char> px(std::size_t(w) * h * 4);
+    for (int i = 0; i < w * h; ++i) {
+        px[4 * i] = 200, px[4 * i + 1] = 100, px[4 * i + 2] = 50;
+        px[4 * i + 3] = (i % w) < w / 2 ? 0 : 255;
+    }
+    auto out = OIIO::ImageOutput::create(p.string());
+    ASSERT_TRUE(out);
+    out->open(p.string(), OIIO::ImageSpec(w, h, 4, OIIO::TypeDesc::UINT8));
+    out->write_image(OIIO::TypeDesc::UINT8, px.data());
+    out->close();
+}
+
+}  // namespace
+
+// glTF colours are straight alpha: an RGBA base colour keeps its RGB where alpha is 0 (OpenImageIO
+// would premultiply them to black unless asked not to).
+TEST(GltfTest, RgbaTexturesKeepTheirColourWhereAlphaIsZero) {
+    const auto d = fx::dir("rgba");
+    write_rgba(d / "base.png", 8, 4);
+    auto path = fx::write(d, "scene", {}, [](nlohmann::json& j) {
+        j["images"].push_back({{"uri", "base.png"}});
+        j["textures"].push_back({{"source", 1}});
+        j["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 1}};
+    });
+    auto g = tangent::load_gltf(path.string());
+    ASSERT_TRUE(g) << g.error();
+    const auto& img = g->materials[0].diffuse_texture;
+    ASSERT_TRUE(img);
+    ASSERT_EQ(img->channels, 3);
+    for (int x : {0, 7}) {
+        EXPECT_EQ(img->at(x, 1)[0], 200) << x;
+        EXPECT_EQ(img->at(x, 1)[1], 100) << x;
+        EXPECT_EQ(img->at(x, 1)[2], 50) << x;
+    }
+    fs::remove_all(d);
+}
+
+// An image several textures (and materials) name is decoded once and shared: the scene holds one
+// copy of each used image's pixels (an unused image that is missing costs only tinygltf's warning).
+TEST(GltfTest, AnImageIsDecodedOnceHoweverManyTexturesNameIt) {
+    const auto d = fx::dir("shared-image");
+    auto path = fx::write(d, "scene", {}, [](nlohmann::json& j) {
+        j["textures"].push_back({{"source", 0}});  // a second texture of normal.png
+        j["images"].push_back({{"uri", "missing_but_unused.png"}});
+        nlohmann::json second = j["materials"][0];
+        second["name"] = "second";
+        second["normalTexture"]["index"] = 1;
+        second["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 1}};
+        j["materials"].push_back(second);
+    });
+    auto g = tangent::load_gltf(path.string());
+    ASSERT_TRUE(g) << g.error();
+    ASSERT_EQ(g->materials.size(), 2u);
+    const auto& a = g->materials[0].normal_map;
+    ASSERT_TRUE(a);
+    EXPECT_EQ(a.get(), g->materials[1].normal_map.get());
+    EXPECT_EQ(a.get(), g->materials[1].diffuse_texture.get());
+    EXPECT_EQ(a->width, 4);
+    fs::remove_all(d);
+}

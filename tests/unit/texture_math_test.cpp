@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <tuple>
 
 using tangent::SnormCentre;
 
@@ -302,4 +303,39 @@ TEST(ColorMipChainTest, MatchesOpenImageIOBoxResizeAndKeepsTheMean) {
     ASSERT_EQ(oc.size(), 3u);                 // 5x3, 2x1, 1x1
     EXPECT_EQ(oc[1].pixels[1], 250 * 3 / 9);  // the last texel covers 3x3 texels, none dropped
     EXPECT_EQ(oc[2].pixels[0], (oc[1].pixels[0] + oc[1].pixels[1] + 1) / 2);
+}
+
+// The uploader streams its mip chains a level at a time (engine/src/gl/tier_context.cpp); each
+// streamed piece must equal what the whole-chain functions give, texel for texel, on odd sizes and
+// on an RGBA normal map (alpha ignored) too.
+TEST(TextureMathTest, StreamedMipLevelsEqualTheWholeChain) {
+    std::mt19937 rng(11);
+    for (const auto& [w, h, ch] :
+         {std::tuple{33, 17, 3}, std::tuple{8, 8, 4}, std::tuple{1, 5, 3}}) {
+        tangent::Image8 img;
+        img.width = w;
+        img.height = h;
+        img.channels = ch;
+        img.pixels.resize(std::size_t(w) * h * std::size_t(ch));
+        for (std::uint8_t& p : img.pixels) {
+            p = std::uint8_t(rng() & 255);
+        }
+        const std::vector<tangent::Image8> colour = tangent::color_mip_chain(img);
+        tangent::Image8 level = img;
+        for (std::size_t i = 1; i < colour.size(); ++i) {
+            level = tangent::color_mip_next(level);
+            ASSERT_EQ(level.pixels, colour[i].pixels) << w << "x" << h << " level " << i;
+        }
+        const tangent::NormalField f = tangent::decode_normal_map(img);
+        EXPECT_EQ(tangent::renormalize_normal_map(img).pixels,
+                  tangent::encode_normal_map(f).pixels);
+        const std::vector<tangent::NormalField> chain = tangent::normal_mip_chain(f);
+        ASSERT_GT(chain.size(), 1u);
+        tangent::NormalField n = tangent::normal_mip_next(img);
+        for (std::size_t i = 1; i < chain.size(); ++i) {
+            ASSERT_EQ(n.width, chain[i].width);
+            ASSERT_EQ(n.normals, chain[i].normals) << w << "x" << h << " level " << i;
+            n = tangent::normal_mip_next(n);
+        }
+    }
 }

@@ -70,8 +70,11 @@ enum class Feature : std::uint8_t {
     // GL_ARB_draw_instanced + GL_ARB_instanced_arrays, core in 3.3: perpixel draws a run of items
     // that share mesh, material and lights in one call, their model matrices per instance.
     Instancing,
+    // GL_ARB_texture_storage, core in 4.2: a texture's whole mip chain is allocated once, so the
+    // driver never holds a level-0 copy beside the chain while it uploads.
+    TextureStorage,
 };
-inline constexpr std::size_t kFeatureCount = 10;
+inline constexpr std::size_t kFeatureCount = 11;
 std::string_view feature_name(Feature f);  // "multitexture", ...
 // The extension names that provide a feature: all of them (the ARB trio for Glsl), or any one
 // where feature_any_extension() (edge clamp's EXT and SGIS names). The first is the canonical one.

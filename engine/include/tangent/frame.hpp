@@ -96,8 +96,11 @@ struct FrameStats {
     // draw read, in full (the driver copies them per draw).
     std::size_t bytes_uploaded = 0;
     std::size_t buffer_bytes = 0;  // vertex and index bytes held in buffer objects after the frame
-    double cpu_ms = 0.0;           // all of render() on the CPU
-    double cpu_update_ms = 0.0;    // of which preparing the frame (light vectors, baked meshes)
+    // Texel bytes held in the renderer's textures after the frame, every mip level, as handed to
+    // GL (3 bytes per RGB texel; a driver may pad them to 4).
+    std::size_t texture_bytes = 0;
+    double cpu_ms = 0.0;         // all of render() on the CPU
+    double cpu_update_ms = 0.0;  // of which preparing the frame (light vectors, baked meshes)
     // ... and inside the driver's draw calls (glDrawElements*, where llvmpipe does its vertex work
     // and triangle set-up). cpu_ms - cpu_update_ms - draw_call_ms is the renderer's own time and
     // the state calls it makes; per draw: own_us_per_draw().

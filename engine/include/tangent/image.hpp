@@ -34,6 +34,8 @@ Result<Image8> load_image8(const std::string& path);
 // Pure CPU (core), so the renderer needs no image library; ColorMipChainTest holds it to
 // OpenImageIO's box resize.
 std::vector<Image8> color_mip_chain(const Image8& level0);
+// One level of that chain: color_mip_next(l) is color_mip_chain(l)[1] (for uploads that stream).
+Image8 color_mip_next(const Image8& level);
 
 // Error of `test` against `reference` inside [x0, x1) x [y0, y1) (whole image when the rectangle is
 // empty), through OpenImageIO's ImageBufAlgo::compare, in units of full scale (0..1).

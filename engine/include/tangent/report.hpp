@@ -62,6 +62,13 @@ struct RunReport {
     double first_frame_ms = 0.0;
     // Peak resident memory of the process so far (VmHWM), in bytes; 0 where unknown.
     std::size_t peak_rss_bytes = 0;
+    // Resident memory when the report is made, split: anonymous (heap, the driver's textures) and
+    // file-backed (the mapped code of the libraries: LLVM for llvmpipe, OpenImageIO's plugins).
+    std::size_t rss_anon_bytes = 0;
+    std::size_t rss_file_bytes = 0;
+    // CPU pixels of the materials' images (each shared image once): kept for the reference
+    // renderer, the panel and live edits.
+    std::size_t image_bytes = 0;
     int width = 0;
     int height = 0;
     bool headless = true;
@@ -81,7 +88,8 @@ struct RunReport {
 };
 // {"gl": {vendor, renderer, version}, "capabilities": {"supported": {...}, "active": {...}},
 //  "materials": [...], "frame_ms": {median, p95}, "fps", "frames", "warmup_frames",
-//  "first_frame_ms", "peak_rss_bytes", "size", "headless", "panel",
+//  "first_frame_ms", "peak_rss_bytes", "rss_anon_bytes", "rss_file_bytes", "image_bytes", "size",
+//  "headless", "panel",
 //  "panel_ms", "camera", "material_files", "material_reloads", "stats": {...}, "scene",
 //  "gl_errors", "workarounds": [{name, reason, enabled}], "accuracy": {rmse, psnr_db,
 //  reference_ms, size, per_material: [{name, rmse, psnr_db, pixels}]} (or {"error"})}

@@ -72,6 +72,14 @@ NormalField decode_normal_map(const Image8& image, float scale = 1.0f,
 // is renormalized unless keep_length (then the averaged length, <= 1, is kept, e.g. for Toksvig);
 // zero length falls back to flat either way. Element 0 is a copy of `level0`.
 std::vector<NormalField> normal_mip_chain(const NormalField& level0, bool keep_length = false);
+// The chain one level at a time, so an uploader holds two levels, not the whole float chain:
+// normal_mip_next(f) is normal_mip_chain(f)[1]; normal_mip_next(image) equals
+// normal_mip_next(decode_normal_map(image)) without the float copy of level 0, and
+// renormalize_normal_map(image) equals encode_normal_map(decode_normal_map(image)) (scale 1,
+// Centre128 both ways).
+NormalField normal_mip_next(const NormalField& level, bool keep_length = false);
+NormalField normal_mip_next(const Image8& level0);
+Image8 renormalize_normal_map(const Image8& image);
 
 // Cube maps follow GL's layout: faces in the order +X, -X, +Y, -Y, +Z, -Z; texel (i, j) of a face
 // is column i, row j, with row 0 the first row uploaded (t near 0).

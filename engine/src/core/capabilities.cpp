@@ -69,6 +69,7 @@ const std::array<FeatureInfo, kFeatureCount>& feature_table() {
         {"timer_query", {"GL_ARB_timer_query"}, {3, 3}},
         {"vertex_buffer_object", {"GL_ARB_vertex_buffer_object"}, {1, 5}},
         {"instancing", {"GL_ARB_draw_instanced", "GL_ARB_instanced_arrays"}, {3, 3}},
+        {"texture_storage", {"GL_ARB_texture_storage"}, {4, 2}},
     }};
     return table;
 }

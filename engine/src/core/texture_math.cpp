@@ -113,34 +113,81 @@ NormalField decode_normal_map(const Image8& img, float scale, SnormCentre centre
     return f;
 }
 
+namespace {
+
+// One 2x2 box-filtered normal level from a source of w x h unit normals read through `at(x, y)`
+// (the last row/column repeats on odd sizes), renormalized unless keep_length.
+template <class At>
+NormalField half_normals(int w, int h, const At& at, bool keep_length) {
+    NormalField dst;
+    dst.width = std::max(1, w / 2);
+    dst.height = std::max(1, h / 2);
+    dst.normals.resize(std::size_t(dst.width) * dst.height);
+    for (int y = 0; y < dst.height; ++y) {
+        for (int x = 0; x < dst.width; ++x) {
+            glm::dvec3 sum(0.0);
+            for (int dy = 0; dy < 2; ++dy) {
+                for (int dx = 0; dx < 2; ++dx) {
+                    sum += glm::dvec3(at(std::min(2 * x + dx, w - 1), std::min(2 * y + dy, h - 1)));
+                }
+            }
+            const glm::dvec3 avg = sum * 0.25;
+            const double len = glm::length(avg);
+            glm::vec3 n = unit_or_flat(avg);
+            if (keep_length && len > 1e-12) {
+                n *= float(std::min(len, 1.0));
+            }
+            dst.normals[std::size_t(y) * dst.width + x] = n;
+        }
+    }
+    return dst;
+}
+
+glm::vec3 decode_texel(const std::uint8_t* p, double s, SnormCentre centre) {
+    return unit_or_flat(glm::dvec3(decode_snorm8(p[0], centre) * s, decode_snorm8(p[1], centre) * s,
+                                   decode_snorm8(p[2], centre)));
+}
+
+}  // namespace
+
+NormalField normal_mip_next(const NormalField& src, bool keep_length) {
+    return half_normals(
+        src.width, src.height, [&](int x, int y) { return src.at(x, y); }, keep_length);
+}
+
+NormalField normal_mip_next(const Image8& level0) {
+    if (level0.channels < 3 || level0.width < 1 || level0.height < 1) {
+        return {};
+    }
+    return half_normals(
+        level0.width, level0.height,
+        [&](int x, int y) { return decode_texel(level0.at(x, y), 1.0, SnormCentre::Centre128); },
+        false);
+}
+
+Image8 renormalize_normal_map(const Image8& img) {
+    Image8 out;
+    if (img.channels < 3) {
+        return out;
+    }
+    out.width = img.width;
+    out.height = img.height;
+    out.channels = 3;
+    out.pixels.resize(std::size_t(img.width) * img.height * 3);
+    for (std::size_t i = 0; i < std::size_t(img.width) * img.height; ++i) {
+        const glm::vec3 n =
+            decode_texel(img.pixels.data() + i * img.channels, 1.0, SnormCentre::Centre128);
+        for (int c = 0; c < 3; ++c) {
+            out.pixels[3 * i + std::size_t(c)] = encode_snorm8(n[c], SnormCentre::Centre128);
+        }
+    }
+    return out;
+}
+
 std::vector<NormalField> normal_mip_chain(const NormalField& level0, bool keep_length) {
     std::vector<NormalField> chain{level0};
     while (chain.back().width > 1 || chain.back().height > 1) {
-        const NormalField& src = chain.back();
-        NormalField dst;
-        dst.width = std::max(1, src.width / 2);
-        dst.height = std::max(1, src.height / 2);
-        dst.normals.resize(std::size_t(dst.width) * dst.height);
-        for (int y = 0; y < dst.height; ++y) {
-            for (int x = 0; x < dst.width; ++x) {
-                glm::dvec3 sum(0.0);
-                for (int dy = 0; dy < 2; ++dy) {
-                    for (int dx = 0; dx < 2; ++dx) {
-                        const int sx = std::min(2 * x + dx, src.width - 1);
-                        const int sy = std::min(2 * y + dy, src.height - 1);
-                        sum += glm::dvec3(src.at(sx, sy));
-                    }
-                }
-                const glm::dvec3 avg = sum * 0.25;
-                const double len = glm::length(avg);
-                glm::vec3 n = unit_or_flat(avg);
-                if (keep_length && len > 1e-12) {
-                    n *= float(std::min(len, 1.0));
-                }
-                dst.normals[std::size_t(y) * dst.width + x] = n;
-            }
-        }
-        chain.push_back(std::move(dst));
+        chain.push_back(normal_mip_next(chain.back(), keep_length));
     }
     return chain;
 }
@@ -233,11 +280,9 @@ float dot3_combine(const std::uint8_t a[3], const std::uint8_t b[3]) {
     return std::min(1.0f, float(sum) / (255.0f * 255.0f));
 }
 
-namespace {
-
 // One box-filtered level: output texel (x, y) averages the source texels that fall in it, 2x2 for
 // even sizes, 3 wide (or tall) for the last texel of an odd size, so no source texel is dropped.
-Image8 box_half(const Image8& src) {
+Image8 color_mip_next(const Image8& src) {
     Image8 out;
     out.width = std::max(1, src.width / 2);
     out.height = std::max(1, src.height / 2);
@@ -267,15 +312,13 @@ Image8 box_half(const Image8& src) {
     return out;
 }
 
-}  // namespace
-
 std::vector<Image8> color_mip_chain(const Image8& level0) {
     std::vector<Image8> chain{level0};
     if (level0.width < 1 || level0.height < 1 || level0.channels < 1) {
         return chain;
     }
     while (chain.back().width > 1 || chain.back().height > 1) {
-        chain.push_back(box_half(chain.back()));
+        chain.push_back(color_mip_next(chain.back()));
     }
     return chain;
 }

@@ -481,10 +481,7 @@ class Dot3Tier final : public TierModule {
     void release(TierContext& ctx) override {
         streams_.release(ctx);
         for (GLuint* t : {&shared_.cube_map, &shared_.white, &shared_.flat_normal}) {
-            if (*t) {
-                glDeleteTextures(1, t);
-                *t = 0;
-            }
+            ctx.delete_texture(*t);
         }
     }
 
@@ -543,6 +540,7 @@ class Dot3Tier final : public TierModule {
         glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, wrap);
         glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_R, wrap);
         glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
+        ctx.held_texture(id, 6 * cube.faces[0].pixels.size());
         return id;
     }
 

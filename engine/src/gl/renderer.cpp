@@ -33,9 +33,8 @@ void Renderer::Impl::release_unused() {
             continue;
         }
         used[static_cast<std::size_t>(m.choice.tier)] = true;
-        if (!tier(m.choice.tier).uses_normal_map() && m.gl.normal_tex) {
-            glDeleteTextures(1, &m.gl.normal_tex);
-            m.gl.normal_tex = 0;
+        if (!tier(m.choice.tier).uses_normal_map()) {
+            ctx.delete_texture(m.gl.normal_tex);
         }
     }
     for (std::size_t t = 0; t < tiers.size(); ++t) {
@@ -214,12 +213,8 @@ MaterialHandle Renderer::add_material(MaterialDesc material) {
 }
 
 void Renderer::Impl::release_textures(MaterialEntry& m) {
-    for (GLuint* t : {&m.gl.diffuse_tex, &m.gl.normal_tex}) {
-        if (*t) {
-            glDeleteTextures(1, t);
-            *t = 0;
-        }
-    }
+    ctx.delete_texture(m.gl.diffuse_tex);
+    ctx.delete_texture(m.gl.normal_tex);
 }
 
 Status Renderer::remove_material(MaterialHandle h) {
@@ -257,13 +252,11 @@ Status Renderer::update_material(MaterialHandle h, MaterialDesc material) {
     for (const std::string& w : sanitize_material(material)) {
         impl_->ctx.note(w);
     }
-    if (material.diffuse_texture != e->desc.diffuse_texture && e->gl.diffuse_tex) {
-        glDeleteTextures(1, &e->gl.diffuse_tex);
-        e->gl.diffuse_tex = 0;
+    if (material.diffuse_texture != e->desc.diffuse_texture) {
+        impl_->ctx.delete_texture(e->gl.diffuse_tex);
     }
-    if (material.normal_map != e->desc.normal_map && e->gl.normal_tex) {
-        glDeleteTextures(1, &e->gl.normal_tex);
-        e->gl.normal_tex = 0;
+    if (material.normal_map != e->desc.normal_map) {
+        impl_->ctx.delete_texture(e->gl.normal_tex);
     }
     e->desc = std::move(material);
     impl_->choose(*e);
@@ -427,6 +420,7 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     ctx.alpha_scratch = false;
     ctx.frame = frame;
     ctx.buffers = active.has(Feature::VertexBufferObject);
+    ctx.texture_storage = active.has(Feature::TextureStorage);
     ctx.instancing =
         active.has(Feature::Instancing) &&
         desc.instance_runs.value_or(supported.renderer.find("llvmpipe") == std::string::npos);
@@ -464,6 +458,7 @@ void Renderer::Impl::end_frame(const FrameDesc& f) {
         t->end_frame(ctx, preparer.keep_frames);
     }
     stats.buffer_bytes = mesh_buffers.bytes();
+    stats.texture_bytes = ctx.texture_bytes();
     for (const auto& t : tiers) {
         stats.buffer_bytes += t->held_bytes();
     }

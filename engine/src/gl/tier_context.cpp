@@ -127,25 +127,47 @@ std::vector<std::string> TierContext::take_log() {
 
 namespace {
 
-void upload_levels(const std::vector<Image8>& levels) {
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    for (std::size_t i = 0; i < levels.size(); ++i) {
-        const Image8& l = levels[i];
-        const GLenum fmt = l.channels == 4 ? GL_RGBA : GL_RGB;
-        glTexImage2D(GL_TEXTURE_2D, GLint(i), l.channels == 4 ? GL_RGBA8 : GL_RGB8, l.width,
-                     l.height, 0, fmt, GL_UNSIGNED_BYTE, l.pixels.data());
+// Uploads one level. With ARB_texture_storage level 0 allocates the whole chain at once, immutable,
+// and each level is copied in; without it llvmpipe allocates level 0 alone and, when the texture is
+// first drawn, the full chain and copies the levels across (heaptrack: the driver's peak for two
+// 2048^2 maps 89 MB with glTexImage2D, 56 MB with storage).
+void upload_level(bool storage, int level, const Image8& l) {
+    const GLenum fmt = l.channels == 4 ? GL_RGBA : GL_RGB;
+    const GLenum internal = l.channels == 4 ? GL_RGBA8 : GL_RGB8;
+    if (!storage) {
+        glTexImage2D(GL_TEXTURE_2D, level, GLint(internal), l.width, l.height, 0, fmt,
+                     GL_UNSIGNED_BYTE, l.pixels.data());
+        return;
     }
+    if (level == 0) {
+        int levels = 1;
+        for (int size = std::max(l.width, l.height); size > 1; size /= 2) {
+            ++levels;
+        }
+        glTexStorage2D(GL_TEXTURE_2D, levels, internal, l.width, l.height);
+    }
+    glTexSubImage2D(GL_TEXTURE_2D, level, 0, 0, l.width, l.height, fmt, GL_UNSIGNED_BYTE,
+                    l.pixels.data());
+}
+
+// Creates and binds a texture object; level 0 is uploaded by the caller.
+GLuint new_texture() {
+    GLuint t = 0;
+    glGenTextures(1, &t);
+    glBindTexture(GL_TEXTURE_2D, t);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    return t;
+}
+
+void set_sampling(bool mipmapped) {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
-                    levels.size() > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+                    mipmapped ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
 }
 
 Image8 rgb_only(const Image8& img) {
-    if (img.channels == 3) {
-        return img;
-    }
     Image8 out;
     out.width = img.width;
     out.height = img.height;
@@ -161,26 +183,71 @@ Image8 rgb_only(const Image8& img) {
 
 }  // namespace
 
+// Both uploads stream their mip chains, one level at a time: a 2048^2 map holds its own pixels plus
+// two smaller levels while it uploads, not a copy of the chain (a float normal chain is 4x the
+// 8-bit image). The levels equal color_mip_chain / normal_mip_chain's (TextureMathTest).
 GLuint TierContext::upload_color_texture(const Image8& img) {
-    GLuint t = 0;
-    glGenTextures(1, &t);
-    glBindTexture(GL_TEXTURE_2D, t);
-    upload_levels(color_mip_chain(img));
+    const GLuint t = new_texture();
+    if (texture_storage) {
+        count(Feature::TextureStorage);
+    }
+    upload_level(texture_storage, 0, img);
+    std::size_t bytes = img.pixels.size();
+    Image8 level;
+    const Image8* above = &img;
+    for (int i = 1; above->width > 1 || above->height > 1; ++i) {
+        level = color_mip_next(*above);
+        upload_level(texture_storage, i, level);
+        bytes += level.pixels.size();
+        above = &level;
+    }
+    held_texture(t, bytes);
+    set_sampling(img.width > 1 || img.height > 1);
     return t;
 }
 
 GLuint TierContext::upload_normal_map(const Image8& img) {
     // Mips of a normal map are renormalized averages, not averaged texels (texture_math.hpp).
-    const auto chain = normal_mip_chain(decode_normal_map(rgb_only(img), 1.0f));
-    std::vector<Image8> levels;
-    for (const NormalField& f : chain) {
-        levels.push_back(encode_normal_map(f));
+    const Image8 grey = img.channels >= 3 ? Image8{} : rgb_only(img);
+    const Image8& src = img.channels >= 3 ? img : grey;
+    const GLuint t = new_texture();
+    if (texture_storage) {
+        count(Feature::TextureStorage);
     }
-    GLuint t = 0;
-    glGenTextures(1, &t);
-    glBindTexture(GL_TEXTURE_2D, t);
-    upload_levels(levels);
+    upload_level(texture_storage, 0, renormalize_normal_map(src));
+    std::size_t bytes = std::size_t(src.width) * std::size_t(src.height) * 3;
+    const bool mipmapped = src.width > 1 || src.height > 1;
+    if (mipmapped) {
+        NormalField level = normal_mip_next(src);
+        for (int i = 1;; ++i) {
+            upload_level(texture_storage, i, encode_normal_map(level));
+            bytes += level.normals.size() * 3;
+            if (level.width == 1 && level.height == 1) {
+                break;
+            }
+            level = normal_mip_next(level);
+        }
+    }
+    set_sampling(mipmapped);
+    held_texture(t, bytes);
     return t;
+}
+
+void TierContext::held_texture(GLuint t, std::size_t bytes) {
+    texture_sizes_[t] = bytes;
+    texture_bytes_ += bytes;
+}
+
+void TierContext::delete_texture(GLuint& t) {
+    if (!t) {
+        return;
+    }
+    if (auto it = texture_sizes_.find(t); it != texture_sizes_.end()) {
+        texture_bytes_ -= it->second;
+        texture_sizes_.erase(it);
+    }
+    glDeleteTextures(1, &t);
+    t = 0;
 }
 
 GLuint TierContext::diffuse_texture(MaterialGl& m, const Image8& img) {

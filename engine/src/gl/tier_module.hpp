@@ -17,6 +17,7 @@
 #include <set>
 #include <span>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace tangent {
@@ -49,8 +50,9 @@ class TierContext {
     // tracked so a pass binds only what differs. begin_frame() says what is bound when the frame
     // starts: 0 after HostState::neutral(), else unknown (the first bind is sent).
     bool buffers = false;
-    bool instancing = false;  // Feature::Instancing and RendererDesc::instance_runs
-    std::uint64_t frame = 0;  // the renderer's frame counter
+    bool instancing = false;       // Feature::Instancing and RendererDesc::instance_runs
+    bool texture_storage = false;  // Feature::TextureStorage: textures allocated once, immutable
+    std::uint64_t frame = 0;       // the renderer's frame counter
     void begin_buffers(bool known_zero, bool driver_has_buffers);
     void bind_array_buffer(GLuint b);
     void bind_element_buffer(GLuint b);
@@ -72,11 +74,19 @@ class TierContext {
 
     GLuint upload_color_texture(const Image8& img);
     GLuint upload_normal_map(const Image8& img);
+    // Deletes a texture made by the uploads above (or any, 0 ignored) and zeroes the name.
+    void delete_texture(GLuint& t);
+    // Counts a texture made elsewhere (dot3's cube map) in texture_bytes until delete_texture.
+    void held_texture(GLuint t, std::size_t bytes);
+    // Texel bytes the textures made above hold, all levels, as handed to GL (FrameStats).
+    std::size_t texture_bytes() const { return texture_bytes_; }
     // The material's textures, uploaded on first use.
     GLuint diffuse_texture(MaterialGl& m, const Image8& img);
     GLuint normal_texture(MaterialGl& m, const Image8& img);
 
   private:
+    std::unordered_map<GLuint, std::size_t> texture_sizes_;
+    std::size_t texture_bytes_ = 0;
     static constexpr GLuint kUnknown = ~GLuint(0);
     GLuint array_buffer_ = kUnknown, element_buffer_ = kUnknown, vertex_array_ = kUnknown;
     bool driver_has_buffers_ = false;

@@ -23,18 +23,39 @@ const std::set<std::string> kSupportedExtensions = {
     "KHR_lights_punctual", "KHR_materials_specular", "KHR_materials_pbrSpecularGlossiness",
     "KHR_materials_emissive_strength", "KHR_texture_transform"};
 
-bool load_image_with_oiio(tinygltf::Image* image, const int index, std::string* err,
-                          std::string* /*warn*/, int /*req_w*/, int /*req_h*/,
-                          const unsigned char* bytes, int size, void* /*user*/) {
-    OIIO::Filesystem::IOMemReader reader(const_cast<unsigned char*>(bytes), std::size_t(size));
-    const std::string hint = image->mimeType == "image/jpeg" ? "image.jpg" : "image.png";
-    auto in = OIIO::ImageInput::open(hint, nullptr, &reader);
+std::unique_ptr<OIIO::ImageInput> open_encoded(const std::string& mime,
+                                               OIIO::Filesystem::IOMemReader& reader,
+                                               OIIO::Filesystem::IOMemReader& again) {
+    // glTF colours are straight alpha: ask for it, or OpenImageIO premultiplies on read.
+    // A config replaces the one OpenImageIO would make to carry the proxy, so it carries it too.
+    auto config = [](OIIO::Filesystem::IOProxy* proxy) {
+        OIIO::ImageSpec c;
+        c.attribute("oiio:UnassociatedAlpha", 1);
+        c.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+        return c;
+    };
+    const std::string hint = mime == "image/jpeg" ? "image.jpg" : "image.png";
+    const OIIO::ImageSpec first = config(&reader);
+    auto in = OIIO::ImageInput::open(hint, &first, &reader);
     if (!in) {
         // The hint only orders the readers tried; try the other one explicitly.
-        OIIO::Filesystem::IOMemReader again(const_cast<unsigned char*>(bytes), std::size_t(size));
-        in = OIIO::ImageInput::open(hint == "image.png" ? "image.jpg" : "image.png", nullptr,
+        const OIIO::ImageSpec second = config(&again);
+        in = OIIO::ImageInput::open(hint == "image.png" ? "image.jpg" : "image.png", &second,
                                     &again);
     }
+    return in;
+}
+
+// tinygltf hands every image's file bytes here. We read the header only and keep the encoded bytes
+// (a PNG is a fraction of its pixels), so the model never holds decoded copies of images no
+// material uses; decode_rgb decodes one when a material needs it, straight into the Image8 the
+// scene keeps. `component` is the header's channel count; `image` holds the encoded bytes.
+bool keep_encoded_image(tinygltf::Image* image, const int index, std::string* err,
+                        std::string* /*warn*/, int /*req_w*/, int /*req_h*/,
+                        const unsigned char* bytes, int size, void* /*user*/) {
+    OIIO::Filesystem::IOMemReader reader(const_cast<unsigned char*>(bytes), std::size_t(size));
+    OIIO::Filesystem::IOMemReader again(const_cast<unsigned char*>(bytes), std::size_t(size));
+    auto in = open_encoded(image->mimeType, reader, again);
     if (!in) {
         if (err) {
             *err += "image " + std::to_string(index) + ": cannot decode (" + OIIO::geterror() + ")";
@@ -50,20 +71,51 @@ bool load_image_with_oiio(tinygltf::Image* image, const int index, std::string* 
         }
         return false;
     }
-    const int channels = std::min(spec.nchannels, 4);
     image->width = spec.width;
     image->height = spec.height;
-    image->component = channels;
+    image->component = std::min(spec.nchannels, 4);
     image->bits = 8;
     image->pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-    image->image.resize(std::size_t(spec.width) * spec.height * channels);
-    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, image->image.data())) {
-        if (err) {
-            *err += "image " + std::to_string(index) + ": " + in->geterror();
-        }
-        return false;
-    }
+    image->image.assign(bytes, bytes + size);
     return true;
+}
+
+// Decodes an image kept by keep_encoded_image into 3 channels (grey repeated, alpha dropped).
+Result<Image8> decode_rgb(const tinygltf::Image& img) {
+    auto* bytes = const_cast<unsigned char*>(img.image.data());
+    OIIO::Filesystem::IOMemReader reader(bytes, img.image.size());
+    OIIO::Filesystem::IOMemReader again(bytes, img.image.size());
+    auto in = open_encoded(img.mimeType, reader, again);
+    if (!in) {
+        return Error{"cannot decode (" + OIIO::geterror() + ")"};
+    }
+    const OIIO::ImageSpec spec = in->spec();
+    if (spec.width != img.width || spec.height != img.height) {
+        return Error{"changed size while decoding"};
+    }
+    const int read = std::min(spec.nchannels, 3);
+    Image8 out;
+    out.width = spec.width;
+    out.height = spec.height;
+    out.channels = read;
+    out.pixels.resize(std::size_t(out.width) * out.height * std::size_t(read));
+    if (!in->read_image(0, 0, 0, read, OIIO::TypeDesc::UINT8, out.pixels.data())) {
+        return Error{in->geterror()};
+    }
+    if (read == 3) {
+        return out;
+    }
+    Image8 rgb;  // one or two channels: the first is grey
+    rgb.width = out.width;
+    rgb.height = out.height;
+    rgb.channels = 3;
+    rgb.pixels.resize(std::size_t(out.width) * out.height * 3);
+    for (std::size_t i = 0; i < std::size_t(out.width) * out.height; ++i) {
+        for (int c = 0; c < 3; ++c) {
+            rgb.pixels[3 * i + std::size_t(c)] = out.pixels[i * std::size_t(read)];
+        }
+    }
+    return rgb;
 }
 
 class Reader {
@@ -348,9 +400,14 @@ double roughness_to_shininess(double r) {
     return r4 <= 2.0 / 10002.0 ? 10000.0 : std::clamp(2.0 / r4 - 2.0, 1.0, 10000.0);
 }
 
+// Images decoded so far, by image index: a texture used by two materials, or as two maps, is
+// decoded once and shared.
+using DecodedImages = std::vector<std::shared_ptr<const Image8>>;
+
 std::shared_ptr<const Image8> texture_image(const tinygltf::Model& m, int texture,
                                             const std::string& path, const std::string& what,
-                                            std::vector<std::string>& warnings, bool normal) {
+                                            std::vector<std::string>& warnings, bool normal,
+                                            DecodedImages& decoded) {
     if (texture < 0) {
         return nullptr;
     }
@@ -367,29 +424,25 @@ std::shared_ptr<const Image8> texture_image(const tinygltf::Model& m, int textur
         return fallback("texture " + std::to_string(texture) + " has no image");
     }
     const tinygltf::Image& img = m.images[std::size_t(source)];
-    if (img.image.empty() || img.width < 1 || img.height < 1 || img.component < 1 ||
-        img.bits != 8 || img.image.size() != std::size_t(img.width) * img.height * img.component) {
-        return fallback("image " + std::to_string(source) +
-                        (img.uri.empty() ? "" : " ('" + img.uri + "')") +
-                        " is missing or unreadable");
+    const std::string name =
+        "image " + std::to_string(source) + (img.uri.empty() ? "" : " ('" + img.uri + "')");
+    if (img.image.empty() || img.width < 1 || img.height < 1 || img.component < 1) {
+        return fallback(name + " is missing or unreadable");
     }
     if (normal && img.component < 3) {
         return fallback("image " + std::to_string(source) + " has " +
                         std::to_string(img.component) + " channel(s); a normal map needs 3");
     }
-    auto out = std::make_shared<Image8>();
-    out->width = img.width;
-    out->height = img.height;
-    out->channels = 3;
-    out->pixels.resize(std::size_t(img.width) * img.height * 3);
-    for (std::size_t i = 0; i < std::size_t(img.width) * img.height; ++i) {
-        for (int c = 0; c < 3; ++c) {
-            out->pixels[3 * i + std::size_t(c)] =
-                img.image[i * std::size_t(img.component) +
-                          std::size_t(std::min(c, img.component - 1))];
+    decoded.resize(m.images.size());
+    std::shared_ptr<const Image8>& slot = decoded[std::size_t(source)];
+    if (!slot) {
+        auto rgb = decode_rgb(img);
+        if (!rgb) {
+            return fallback(name + ": " + rgb.error());
         }
+        slot = std::make_shared<const Image8>(std::move(rgb).value());
     }
-    return out;
+    return slot;
 }
 
 }  // namespace
@@ -401,7 +454,7 @@ Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool 
 
 Result<GltfScene> load_gltf(const std::string& path) {
     tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(load_image_with_oiio, nullptr);
+    loader.SetImageLoader(keep_encoded_image, nullptr);
     tinygltf::Model model;
     std::string err, warn;
     const bool glb = path.size() >= 4 && (path.substr(path.size() - 4) == ".glb" ||
@@ -417,7 +470,7 @@ Result<GltfScene> load_gltf_from_memory(std::span<const std::uint8_t> bytes,
         return Error{name + ": larger than 4 GiB"};
     }
     tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(load_image_with_oiio, nullptr);
+    loader.SetImageLoader(keep_encoded_image, nullptr);
     tinygltf::Model model;
     std::string err, warn;
     // A .glb starts with the magic "glTF"; anything else is read as JSON.
@@ -475,7 +528,7 @@ void apply_specular_extensions(const tinygltf::Material& gm, MaterialDesc& d) {
 }
 
 MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const std::string& path,
-                              std::vector<std::string>& warnings) {
+                              std::vector<std::string>& warnings, DecodedImages& decoded) {
     const tinygltf::Material& gm = model.materials[i];
     const std::string what = "material " + std::to_string(i) + " '" + gm.name + "'";
     MaterialDesc d;
@@ -490,10 +543,10 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
     d.specular = glm::vec3(glm::mix(glm::dvec3(0.04), base, metallic));
     d.shininess = float(roughness_to_shininess(pbr.roughnessFactor));
     d.diffuse_texture = texture_image(model, pbr.baseColorTexture.index, path,
-                                      what + " baseColorTexture", warnings, false);
+                                      what + " baseColorTexture", warnings, false, decoded);
     apply_specular_extensions(gm, d);
-    d.normal_map =
-        texture_image(model, gm.normalTexture.index, path, what + " normalTexture", warnings, true);
+    d.normal_map = texture_image(model, gm.normalTexture.index, path, what + " normalTexture",
+                                 warnings, true, decoded);
     d.normal_scale = float(gm.normalTexture.scale);
     d.double_sided = gm.doubleSided;
     return d;
@@ -701,8 +754,9 @@ Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool 
             return Error{path + ": requires the unsupported extension " + ext};
         }
     }
+    DecodedImages decoded;
     for (std::size_t i = 0; i < model.materials.size(); ++i) {
-        out.materials.push_back(convert_material(model, i, path, out.warnings));
+        out.materials.push_back(convert_material(model, i, path, out.warnings, decoded));
     }
     auto mesh_primitives = convert_meshes(model, out);
     if (!mesh_primitives) {

@@ -47,6 +47,7 @@ nlohmann::json stats_value(const FrameStats& stats) {
             {"draw_calls", stats.draw_calls},
             {"bytes_uploaded", stats.bytes_uploaded},
             {"buffer_bytes", stats.buffer_bytes},
+            {"texture_bytes", stats.texture_bytes},
             {"cpu_ms", stats.cpu_ms},
             {"gpu_ms", stats.gpu_ms},
             {"cpu_update_ms", stats.cpu_update_ms},
@@ -112,6 +113,9 @@ std::string run_report_json(const RunReport& in) {
     r["warmup_frames"] = in.warmup_frames;
     r["first_frame_ms"] = in.first_frame_ms;
     r["peak_rss_bytes"] = in.peak_rss_bytes;
+    r["rss_anon_bytes"] = in.rss_anon_bytes;
+    r["rss_file_bytes"] = in.rss_file_bytes;
+    r["image_bytes"] = in.image_bytes;
     r["size"] = {{"width", in.width}, {"height", in.height}};
     r["headless"] = in.headless;
     r["panel"] = in.panel;

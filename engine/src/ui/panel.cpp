@@ -753,6 +753,23 @@ void Panel::Impl::capabilities(const Renderer& r, PanelEdits& edits) {
                        sup.version_string.c_str(), sup.max_texture_units);
     CapabilityMask mask = r.mask();
     bool changed = false;
+    // First, so they stay in view however many features the list below grows to.
+    if (ImGui::Button("No mask")) {
+        changed = !mask.empty();
+        mask = {};
+    }
+    remember("cap.reset");
+    // One click to an old driver (tangent/mask.hpp's presets).
+    ImGui::SameLine();
+    ImGui::TextUnformatted("Emulate:");
+    for (const MaskPreset& p : mask_presets()) {
+        ImGui::SameLine();
+        if (ImGui::SmallButton(p.label.c_str())) {
+            mask = p.mask;
+            changed = true;
+        }
+        remember("cap.preset." + p.name);
+    }
     ImGui::TextDisabled("feature: supported / active; tick to remove it (live fallback)");
     for (std::size_t i = 0; i < kFeatureCount; ++i) {
         const Feature f = Feature(i);
@@ -808,22 +825,6 @@ void Panel::Impl::capabilities(const Renderer& r, PanelEdits& edits) {
         mask.technique = technique_at(technique);
     }
     remember("cap.technique");
-    if (ImGui::Button("No mask")) {
-        changed = !mask.empty();
-        mask = {};
-    }
-    remember("cap.reset");
-    // One click to an old driver (tangent/mask.hpp's presets).
-    ImGui::SameLine();
-    ImGui::TextUnformatted("Emulate:");
-    for (const MaskPreset& p : mask_presets()) {
-        ImGui::SameLine();
-        if (ImGui::SmallButton(p.label.c_str())) {
-            mask = p.mask;
-            changed = true;
-        }
-        remember("cap.preset." + p.name);
-    }
     if (changed) {
         edits.mask = mask;
     }
