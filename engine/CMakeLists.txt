@@ -66,6 +66,7 @@ tangent_library(tangent_io io
     src/io/report.cpp
     src/io/texture_io.cpp
     src/io/gltf.cpp
+    src/io/gltf_files.cpp
     src/io/material_file.cpp
     src/io/material_library.cpp
     src/io/accuracy.cpp

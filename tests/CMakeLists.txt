@@ -97,6 +97,11 @@ if(TANGENT_BUILD_TOOLS AND NOT TANGENT_SANITIZE)
                  for f in bricks_diffuse.png bricks_normal.png; do \
                      cmp $d/$f ${PROJECT_SOURCE_DIR}/assets/textures/$f; done")
     set_tests_properties(DemoTexturesTest PROPERTIES LABELS unit)
+    # tangent-tangents writes valid glTF (Khronos glTF-Validator, installed by tools/setup-deps)
+    # for images as files, data URIs and bufferViews, to .gltf and .glb.
+    add_test(NAME GltfValidatorTest
+             COMMAND ${PROJECT_SOURCE_DIR}/tools/validate-written-gltf ${TANGENT_BIN_DIR})
+    set_tests_properties(GltfValidatorTest PROPERTIES LABELS unit)
 endif()
 
 # No function in engine/, game/ or tools/ over 120 lines (DESIGN §3).

@@ -5,6 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <tiny_gltf.h>
+
+namespace tinygltf {
+// Exported by libtinygltf (2.7) but declared only in its implementation section.
+std::string base64_encode(unsigned char const* bytes, unsigned int len);
+}  // namespace tinygltf
+
 #include <fstream>
 #include <iterator>
 
@@ -346,5 +352,110 @@ TEST(GltfTest, AnImageIsDecodedOnceHoweverManyTexturesNameIt) {
     EXPECT_EQ(a.get(), g->materials[1].normal_map.get());
     EXPECT_EQ(a.get(), g->materials[1].diffuse_texture.get());
     EXPECT_EQ(a->width, 4);
+    fs::remove_all(d);
+}
+
+namespace {
+
+// d/assets/level/scene.gltf beside its normal.png, and d/outside/secret.png (a valid 4x4 PNG) that
+// the scene's URIs try to reach.
+struct Escape {
+    fs::path d, scene_dir, outside;
+    explicit Escape(const std::string& name)
+        : d(fx::dir(name)), scene_dir(d / "assets" / "level"), outside(d / "outside") {
+        fs::create_directories(scene_dir);
+        fs::create_directories(outside);
+        fx::write(scene_dir, "probe");  // writes normal.png and scene.bin
+        fs::copy_file(scene_dir / "normal.png", outside / "secret.png");
+        fs::copy_file(scene_dir / "scene.bin", outside / "secret.bin");
+    }
+    ~Escape() { fs::remove_all(d); }
+    fs::path with_image_uri(const std::string& uri) const {
+        return fx::write(scene_dir, "scene", {},
+                         [&](nlohmann::json& j) { j["images"][0]["uri"] = uri; });
+    }
+};
+
+}  // namespace
+
+// A file reads only what belongs to it: a URI that climbs out of the asset's folder, however it is
+// spelled, is refused with one error naming the element and the URI, unless a trusted root holds
+// it.
+TEST(GltfTest, UrisThatLeaveTheAssetsFolderAreRefused) {
+    const Escape e("escape");
+    const struct {
+        std::string uri, says;
+    } cases[] = {
+        {"../../outside/secret.png", "leaves the asset's folder"},
+        {"%2e%2e/%2E%2E/outside/secret.png", "leaves the asset's folder"},
+        {"../../../../../../../../.." + (e.outside / "secret.png").string(),
+         "leaves the asset's folder"},
+        {(e.outside / "secret.png").string(), "is an absolute path"},
+        {"file://" + (e.outside / "secret.png").string(), "is not a relative reference"},
+    };
+    for (const auto& c : cases) {
+        auto g = tangent::load_gltf(e.with_image_uri(c.uri).string());
+        ASSERT_FALSE(g) << c.uri;
+        EXPECT_NE(g.error().find("image 0 uri '" + c.uri + "' " + c.says), std::string::npos)
+            << g.error();
+    }
+    // A symlink inside the folder that points out is the same escape.
+    fs::create_directory_symlink(e.outside, e.scene_dir / "linked");
+    auto linked = tangent::load_gltf(e.with_image_uri("linked/secret.png").string());
+    ASSERT_FALSE(linked);
+    EXPECT_NE(linked.error().find("image 0 uri 'linked/secret.png' leaves"), std::string::npos)
+        << linked.error();
+    // Buffers too (tinygltf stops at the buffer it cannot read: the error names the file).
+    auto buffer = fx::write(e.scene_dir, "scene", {}, [](nlohmann::json& j) {
+        j["buffers"][0]["uri"] = "../../outside/secret.bin";
+    });
+    auto b = tangent::load_gltf(buffer.string());
+    ASSERT_FALSE(b);
+    EXPECT_NE(b.error().find("resolves to '" + (e.outside / "secret.bin").string() +
+                             "', outside the asset's folder"),
+              std::string::npos)
+        << b.error();
+}
+
+TEST(GltfTest, ATrustedRootMayBeRead) {
+    const Escape e("trusted");
+    const fs::path scene = e.with_image_uri("../../outside/secret.png");
+    tangent::GltfLoadOptions opt;
+    opt.trusted_roots = {e.outside.string()};
+    auto g = tangent::load_gltf(scene.string(), opt);
+    ASSERT_TRUE(g) << g.error();
+    ASSERT_TRUE(g->materials[0].normal_map);
+    EXPECT_EQ(g->materials[0].normal_map->width, 4);  // the real image, not the flat default
+    // Its own folder and below are always fine.
+    fs::create_directories(e.scene_dir / "textures");
+    fs::copy_file(e.scene_dir / "normal.png", e.scene_dir / "textures" / "n.png");
+    auto own = tangent::load_gltf(e.with_image_uri("textures/./n.png").string());
+    ASSERT_TRUE(own) << own.error();
+    EXPECT_EQ(own->materials[0].normal_map->width, 4);
+}
+
+// tangent-tangents writes images back as they came: a data-URI image stays the same data URI
+// (it used to become {"bufferView": -1}, which the glTF validator rejects).
+TEST(GltfTest, TangentsKeepADataUriImage) {
+    const auto d = fx::dir("datauri");
+    const fs::path plain = fx::write(d, "plain");
+    std::ifstream png(d / "normal.png", std::ios::binary);
+    const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(png)), {});
+    const std::string uri =
+        "data:image/png;base64," + tinygltf::base64_encode(bytes.data(), unsigned(bytes.size()));
+    const fs::path in =
+        fx::write(d, "inline", {}, [&](nlohmann::json& j) { j["images"][0]["uri"] = uri; });
+    const fs::path out = d / "out" / "inline.gltf";
+    fs::create_directories(out.parent_path());
+    auto r = tangent::write_gltf_tangents(in.string(), out.string(), false);
+    ASSERT_TRUE(r) << r.error();
+    std::ifstream written(out);
+    const auto j = nlohmann::json::parse(written);
+    ASSERT_EQ(j["images"].size(), 1u);
+    EXPECT_EQ(j["images"][0].value("uri", ""), uri);
+    EXPECT_FALSE(j["images"][0].contains("bufferView"));
+    auto g = tangent::load_gltf(out.string());
+    ASSERT_TRUE(g) << g.error();
+    EXPECT_EQ(g->materials[0].normal_map->width, 4);
     fs::remove_all(d);
 }

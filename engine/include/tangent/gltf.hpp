@@ -47,12 +47,22 @@ struct GltfScene {
     std::vector<std::string> warnings;
 };
 
-Result<GltfScene> load_gltf(const std::string& path);
+// A file reads only what belongs to it: by default an external buffer or image whose URI leaves
+// the asset's folder (a ".." escape, percent-encoded or not, an absolute path, a file: or other
+// scheme, a symlink out) is refused with one error naming the element and the URI, and nothing
+// outside is read.
+struct GltfLoadOptions {
+    // Folders besides the asset's own that its URIs may also read (a game's shared textures).
+    std::vector<std::string> trusted_roots;
+};
+
+Result<GltfScene> load_gltf(const std::string& path, const GltfLoadOptions& options = {});
 // The same from bytes in memory (an asset pack, a download): a .glb when they start with "glTF",
 // else glTF JSON. `name` names the input in errors; external buffers and images resolve against
-// `base_dir`.
+// (and are confined to) `base_dir`.
 Result<GltfScene> load_gltf_from_memory(std::span<const std::uint8_t> bytes,
-                                        const std::string& name, const std::string& base_dir = ".");
+                                        const std::string& name, const std::string& base_dir = ".",
+                                        const GltfLoadOptions& options = {});
 
 // Writes `in` to `out` with MikkTSpace-style tangents (glTF convention) on every triangle
 // primitive that has NORMAL and TEXCOORD_0 and no TANGENT (all of them with `force`). Where

@@ -1,5 +1,7 @@
 #include <tangent/gltf.hpp>
+
 #include <tangent/tangent_frames.hpp>
+#include "gltf_files.hpp"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -13,6 +15,11 @@
 #include <filesystem>
 #include <map>
 #include <set>
+
+namespace tinygltf {
+// Exported by libtinygltf (2.7) but declared only in its implementation section.
+std::string base64_encode(unsigned char const* bytes, unsigned int len);
+}  // namespace tinygltf
 
 namespace tangent {
 namespace {
@@ -449,11 +456,14 @@ std::shared_ptr<const Image8> texture_image(const tinygltf::Model& m, int textur
 
 namespace {
 Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool ok,
-                          const std::string& err, const std::string& warn);
+                          const std::string& err, const std::string& warn, const GltfFiles& files);
 }  // namespace
 
-Result<GltfScene> load_gltf(const std::string& path) {
+Result<GltfScene> load_gltf(const std::string& path, const GltfLoadOptions& options) {
+    GltfFiles files =
+        confine_to(std::filesystem::path(path).parent_path().string(), options.trusted_roots);
     tinygltf::TinyGLTF loader;
+    loader.SetFsCallbacks(confined_fs(files));
     loader.SetImageLoader(keep_encoded_image, nullptr);
     tinygltf::Model model;
     std::string err, warn;
@@ -461,15 +471,18 @@ Result<GltfScene> load_gltf(const std::string& path) {
                                           path.substr(path.size() - 4) == ".GLB");
     const bool ok = glb ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
                         : loader.LoadASCIIFromFile(&model, &err, &warn, path);
-    return convert(path, model, ok, err, warn);
+    return convert(path, model, ok, err, warn, files);
 }
 
 Result<GltfScene> load_gltf_from_memory(std::span<const std::uint8_t> bytes,
-                                        const std::string& name, const std::string& base_dir) {
+                                        const std::string& name, const std::string& base_dir,
+                                        const GltfLoadOptions& options) {
     if (bytes.size() > std::size_t(UINT32_MAX)) {
         return Error{name + ": larger than 4 GiB"};
     }
+    GltfFiles files = confine_to(base_dir, options.trusted_roots);
     tinygltf::TinyGLTF loader;
+    loader.SetFsCallbacks(confined_fs(files));
     loader.SetImageLoader(keep_encoded_image, nullptr);
     tinygltf::Model model;
     std::string err, warn;
@@ -481,7 +494,7 @@ Result<GltfScene> load_gltf_from_memory(std::span<const std::uint8_t> bytes,
                         : loader.LoadASCIIFromString(&model, &err, &warn,
                                                      reinterpret_cast<const char*>(bytes.data()),
                                                      unsigned(bytes.size()), base_dir);
-    return convert(name, model, ok, err, warn);
+    return convert(name, model, ok, err, warn, files);
 }
 
 namespace {
@@ -736,7 +749,10 @@ Result<std::vector<std::vector<int>>> convert_meshes(const tinygltf::Model& mode
 
 // The loaded model as CPU data, element kind by element kind (materials, meshes, lights, nodes).
 Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool ok,
-                          const std::string& err, const std::string& warn) {
+                          const std::string& err, const std::string& warn, const GltfFiles& files) {
+    if (auto st = check_uris(model, path, files); !st) {
+        return Error{st.error()};
+    }
     if (!ok) {
         std::string e = err.empty() ? warn : err;
         while (!e.empty() && (e.back() == '\n' || e.back() == ' ')) {
@@ -779,14 +795,26 @@ Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool 
 
 namespace {
 
-bool keep_image_bytes(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                      const unsigned char*, int, void*) {
-    return true;  // rewriting tangents never touches images: leave them as they are
+// Rewriting tangents never touches images: each is written back as it came. A file or bufferView
+// image keeps its uri or view; a data-URI image (which tinygltf decodes and forgets the URI of)
+// keeps its encoded bytes here and is written back as the same data URI.
+bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                      const unsigned char* bytes, int size, void*) {
+    if (image->uri.empty() && image->bufferView < 0) {
+        image->image.assign(bytes, bytes + size);
+    }
+    return true;
 }
 
-bool keep_image_uri(const std::string*, const std::string*, const tinygltf::Image*, bool,
-                    std::string*, void*) {
-    return false;  // "not written": tinygltf keeps the original uri
+bool keep_image_uri(const std::string*, const std::string*, const tinygltf::Image* image, bool,
+                    std::string* out_uri, void*) {
+    if (!image->uri.empty() || image->bufferView >= 0 || image->image.empty()) {
+        return false;  // "not written": tinygltf keeps the original uri or bufferView
+    }
+    *out_uri = "data:" + (image->mimeType.empty() ? std::string("image/png") : image->mimeType) +
+               ";base64," +
+               tinygltf::base64_encode(image->image.data(), unsigned(image->image.size()));
+    return true;
 }
 
 // Appends `data` to buffer 0 as a new buffer view and accessor; returns the accessor index.
@@ -938,13 +966,18 @@ void copy_external_images(const tinygltf::Model& model, const std::string& in,
 
 Result<std::vector<std::string>> write_gltf_tangents(const std::string& in, const std::string& out,
                                                      bool force) {
+    GltfFiles files = confine_to(std::filesystem::path(in).parent_path().string(), {});
     tinygltf::TinyGLTF io;
+    io.SetFsCallbacks(confined_fs(files));
     io.SetImageLoader(keep_image_bytes, nullptr);
     io.SetImageWriter(keep_image_uri, nullptr);
     tinygltf::Model model;
     std::string err, warn;
     const bool ok = ends_with(in, ".glb") ? io.LoadBinaryFromFile(&model, &err, &warn, in)
                                           : io.LoadASCIIFromFile(&model, &err, &warn, in);
+    if (auto st = check_uris(model, in, files); !st) {
+        return Error{st.error()};
+    }
     if (!ok) {
         return Error{in + ": " + (err.empty() ? std::string("not a readable glTF file") : err)};
     }
