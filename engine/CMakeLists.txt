@@ -41,6 +41,7 @@ tangent_library(tangent_core core
     src/core/texture_math.cpp
     src/core/scene.cpp
     src/core/material.cpp
+    src/core/pbr.cpp
     src/core/transform.cpp
     src/core/orbit_camera.cpp
     src/core/workarounds.cpp

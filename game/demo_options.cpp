@@ -34,6 +34,7 @@ const char* usage() {
            "                          runs perpixel only)\n"
            "  --no-diffuse            do not draw the diffuse passes\n"
            "  --no-specular           do not draw the specular passes\n"
+           "  --ambient V|R,G,B       the scene ambient, each in [0, 1] (default 0: none)\n"
            "  --screenshot PATH.png   write the last frame\n"
            "  --report PATH.json      write GL info, capabilities, tiers, frame times, stats\n"
            "  --panel                 draw the ImGui panel headless too (windowed: on; F1 hides "
@@ -122,6 +123,30 @@ tangent::Status set_mask_flag(const std::string& flag, const std::string& s,
     return tangent::Ok{};
 }
 
+// --ambient V (grey) or R,G,B: finite, in [0, 1].
+tangent::Status set_ambient(const std::string& s, Options& o) {
+    std::vector<float> v;
+    std::size_t start = 0;
+    while (start <= s.size()) {
+        const std::size_t comma = std::min(s.find(',', start), s.size());
+        const std::string part = s.substr(start, comma - start);
+        char* end = nullptr;
+        const float x = std::strtof(part.c_str(), &end);
+        if (part.empty() || *end != '\0' || !std::isfinite(x) || x < 0.0f || x > 1.0f) {
+            return tangent::Error{"--ambient: '" + s +
+                                  "' is not a level in [0, 1] or three of them (R,G,B)"};
+        }
+        v.push_back(x);
+        start = comma + 1;
+    }
+    if (v.size() != 1 && v.size() != 3) {
+        return tangent::Error{"--ambient: '" + s + "' has " + std::to_string(v.size()) +
+                              " values; give one (grey) or three (R,G,B)"};
+    }
+    o.ambient = v.size() == 1 ? glm::vec3(v[0]) : glm::vec3(v[0], v[1], v[2]);
+    return tangent::Ok{};
+}
+
 // A path flag whose value must not be empty.
 tangent::Status set_path(const std::string& flag, const std::string& s, std::string& out) {
     if (s.empty()) {
@@ -168,6 +193,8 @@ tangent::Status set_value(const std::string& flag, const std::string& s, Options
             return tangent::Error{m.error()};
         }
         o.mask = tangent::merge_masks(o.mask, *m);
+    } else if (flag == "--ambient") {
+        return set_ambient(s, o);
     } else if (flag == "--profile") {
         auto p = tangent::parse_gl_profile(s, "--profile");
         if (!p) {
@@ -183,7 +210,7 @@ tangent::Status set_value(const std::string& flag, const std::string& s, Options
 bool takes_value(const std::string& flag) {
     for (const char* f : {"--frames", "--size", "--scene", "--technique", "--disable-ext",
                           "--max-gl-version", "--max-texture-units", "--screenshot", "--report",
-                          "--materials", "--select", "--profile", "--emulate"}) {
+                          "--materials", "--select", "--profile", "--emulate", "--ambient"}) {
         if (flag == f) {
             return true;
         }

@@ -4,6 +4,8 @@
 #include <tangent/mask.hpp>
 #include <tangent/result.hpp>
 
+#include <glm/glm.hpp>
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +23,7 @@ struct Options {
         mask;                   // --technique, --disable-ext, --max-gl-version, --max-texture-units
     bool diffuse = true;        // --no-diffuse
     bool specular = true;       // --no-specular
+    glm::vec3 ambient{0.0f};    // --ambient V or R,G,B: the scene ambient (FrameDesc::ambient)
     std::string screenshot;     // --screenshot PATH.png
     std::string report;         // --report PATH.json
     std::optional<bool> panel;  // --panel / --no-panel; default: on in a window, off headless

@@ -155,6 +155,7 @@ class Demo {
                                                    content.orbit_distance())) {
         ui_.diffuse = opt.diffuse;
         ui_.specular = opt.specular;
+        ui_.ambient = opt.ambient;
         ui_.lights = tangent::panel_lights(content.scene());
     }
 
@@ -253,6 +254,7 @@ void Demo::step(int f, bool last_frame) {
     tangent::FrameDesc frame = content_.frame(w, h, view_camera(w, h));
     frame.diffuse = ui_.diffuse;
     frame.specular = ui_.specular;
+    frame.ambient = ui_.ambient;
     if (compare_pending_ && panel_) {
         // Draws the view in every tier into the back buffer, then the frame below draws over it.
         panel_->set_tier_comparison(tangent::compare_tiers(renderer_, frame));
@@ -363,8 +365,12 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
             m.passes += last_items_[k].index == mh.index ? stats_.item_passes[k] : 0;
         }
         r.materials.push_back(std::move(m));
-        for (const auto* img : {renderer_.material(mh)->diffuse_texture.get(),
-                                renderer_.material(mh)->normal_map.get()}) {
+        const tangent::MaterialDesc& d = *renderer_.material(mh);
+        for (const auto* img :
+             {d.diffuse_texture.get(), d.normal_map.get(), d.specular_texture.get(),
+              d.occlusion_texture.get(), d.emissive_texture.get(),
+              d.pbr ? d.pbr->base_texture.get() : nullptr,
+              d.pbr ? d.pbr->metal_rough_texture.get() : nullptr}) {
             if (img && images.insert(img).second) {
                 r.image_bytes += img->pixels.size();
             }

@@ -11,6 +11,7 @@ add_executable(tangent-unit-tests
     unit/tangent_frames_test.cpp
     unit/lighting_test.cpp
     unit/light_vectors_test.cpp
+    unit/pbr_test.cpp
     unit/texture_math_test.cpp
     unit/transform_test.cpp
     unit/property_test.cpp
@@ -44,6 +45,7 @@ if(NOT TANGENT_SANITIZE)
         gl/host_gl_test.cpp
         gl/matrix_gl_test.cpp
         gl/scale_gl_test.cpp
+        gl/pbr_gl_test.cpp
     )
     target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main Tangent::dep_epoxy Tangent::dep_oiio Tangent::dep_imgui
                                                    nlohmann_json::nlohmann_json tangent_warnings)
@@ -97,6 +99,14 @@ if(TANGENT_BUILD_TOOLS AND NOT TANGENT_SANITIZE)
                  for f in bricks_diffuse.png bricks_normal.png; do \
                      cmp $d/$f ${PROJECT_SOURCE_DIR}/assets/textures/$f; done")
     set_tests_properties(DemoTexturesTest PROPERTIES LABELS unit)
+    # The showcase glTF in assets/scenes/panels is what tangent-make-asset makes at 256^2.
+    add_test(NAME ShowcaseAssetTest
+             COMMAND bash -c "set -e; d=$(mktemp -d); trap 'rm -rf $d' EXIT; \
+                 ${TANGENT_BIN_DIR}/tangent-make-asset $d --size 256 --segments 64 >/dev/null; \
+                 for f in asset.gltf asset.bin base_color.png metal_rough.png normal.png \
+                          occlusion.png emissive.png; do \
+                     cmp $d/$f ${PROJECT_SOURCE_DIR}/assets/scenes/panels/$f; done")
+    set_tests_properties(ShowcaseAssetTest PROPERTIES LABELS unit)
     # tangent-tangents writes valid glTF (Khronos glTF-Validator, installed by tools/setup-deps)
     # for images as files, data URIs and bufferViews, to .gltf and .glb.
     add_test(NAME GltfValidatorTest

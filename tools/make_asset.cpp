@@ -200,7 +200,7 @@ nlohmann::json document(const tangent::Mesh& mesh, Bin& bin) {
         {"extensionsUsed", {"KHR_lights_punctual"}},
         {"extensions",
          {{"KHR_lights_punctual",
-           {{"lights", {{{"type", "point"}, {"color", {1, 1, 1}}, {"intensity", 30.0}}}}}}}},
+           {{"lights", {{{"type", "point"}, {"color", {1, 1, 1}}, {"intensity", 1.0}}}}}}}},
         {"nodes",
          {{{"name", "asset"}, {"mesh", 0}},
           {{"name", "lamp"},

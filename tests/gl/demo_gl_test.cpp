@@ -52,9 +52,10 @@ TEST(DemoGLTest, ACrowdReportsDrawCallsUploadsAndTheWarmUp) {
     }
 }
 
-// A game asset with five textures (tangent-make-asset): the report says what holds its memory. Only
-// the two textures the tiers draw today (base colour, normal) are decoded and kept, once each, and
-// the renderer's textures hold exactly their full mip chains.
+// A game asset with five textures (tangent-make-asset): the report says what holds its memory. The
+// five images are decoded once each and kept with the kd and ks maps resolve_pbr baked from them;
+// the renderer's textures hold exactly the full mip chains of what perpixel samples without an
+// ambient (kd, normal, ks with roughness, emissive).
 TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     const fs::path dir = scratch("asset"), json = scratch("asset.json");
     auto made = testutil::run(kClean, testutil::bin("tangent-make-asset") + " " + dir.string() +
@@ -67,13 +68,14 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     ASSERT_EQ(r.exit_code, 0) << r.output;
     std::ifstream in(json);
     const auto j = nlohmann::json::parse(in);
-    const std::size_t level0 = 256 * 256 * 3;
-    EXPECT_EQ(j["image_bytes"].get<std::size_t>(), 2 * level0);
-    std::size_t chain = 0;
+    const std::size_t texels = 256 * 256;
+    // Decoded as RGB: base, metal/rough, normal, occlusion, emissive; baked: kd (RGB), ks (RGBA).
+    EXPECT_EQ(j["image_bytes"].get<std::size_t>(), texels * (5 * 3 + 3 + 4));
+    std::size_t chain = 0;  // texels of a full chain
     for (int s = 256; s >= 1; s /= 2) {
-        chain += std::size_t(s) * std::size_t(s) * 3;
+        chain += std::size_t(s) * std::size_t(s);
     }
-    EXPECT_EQ(j["stats"]["texture_bytes"].get<std::size_t>(), 2 * chain);
+    EXPECT_EQ(j["stats"]["texture_bytes"].get<std::size_t>(), chain * (3 + 3 + 4 + 3));
     const double anon = j["rss_anon_bytes"], file = j["rss_file_bytes"];
     EXPECT_GT(anon, 1e6);
     EXPECT_GT(file, 1e6);

@@ -320,7 +320,8 @@ TEST(GltfTest, RgbaTexturesKeepTheirColourWhereAlphaIsZero) {
     });
     auto g = tangent::load_gltf(path.string());
     ASSERT_TRUE(g) << g.error();
-    const auto& img = g->materials[0].diffuse_texture;
+    ASSERT_TRUE(g->materials[0].pbr);
+    const auto& img = g->materials[0].pbr->base_texture;  // as decoded (kd is baked from it)
     ASSERT_TRUE(img);
     ASSERT_EQ(img->channels, 3);
     for (int x : {0, 7}) {
@@ -350,7 +351,8 @@ TEST(GltfTest, AnImageIsDecodedOnceHoweverManyTexturesNameIt) {
     const auto& a = g->materials[0].normal_map;
     ASSERT_TRUE(a);
     EXPECT_EQ(a.get(), g->materials[1].normal_map.get());
-    EXPECT_EQ(a.get(), g->materials[1].diffuse_texture.get());
+    ASSERT_TRUE(g->materials[1].pbr);
+    EXPECT_EQ(a.get(), g->materials[1].pbr->base_texture.get());  // as decoded, before the bake
     EXPECT_EQ(a->width, 4);
     fs::remove_all(d);
 }

@@ -70,6 +70,9 @@ struct FrameDesc {
     bool diffuse = true;  // global pass toggles
     bool specular = true;
     glm::vec3 clear_color{0.08f, 0.08f, 0.1f};
+    // The scene ambient ka (glTF has none; the demo and the panel set it): each pixel adds
+    // ao ka kd (tangent/pbr.hpp). Black: no ambient term, no pass for it.
+    glm::vec3 ambient{0.0f};
     FrameClear clear = FrameClear::ColorAndDepth;
     // Where to draw (and clear: the clear is scissored to it); nullopt: the whole framebuffer.
     std::optional<Viewport> viewport;
@@ -99,6 +102,10 @@ struct FrameStats {
     // Texel bytes held in the renderer's textures after the frame, every mip level, as handed to
     // GL (3 bytes per RGB texel; a driver may pad them to 4).
     std::size_t texture_bytes = 0;
+    // Textures the fixed-function tiers baked this frame (kd x ao, ambient and emissive; after a
+    // material's load or edit, or an ambient change: 0 on a steady frame) and the CPU time of it.
+    int bakes = 0;
+    double bake_ms = 0.0;
     double cpu_ms = 0.0;         // all of render() on the CPU
     double cpu_update_ms = 0.0;  // of which preparing the frame (light vectors, baked meshes)
     // ... and inside the driver's draw calls (glDrawElements*, where llvmpipe does its vertex work

@@ -6,10 +6,23 @@
 #include <glm/glm.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace tangent {
+
+// glTF metal/rough, as authored (DESIGN §11). resolve_pbr (tangent/pbr.hpp) maps it per texel onto
+// the paper's model below: the tiers and the reference draw the resolved fields.
+struct PbrInputs {
+    glm::vec3 base_color{1.0f};                         // baseColorFactor.rgb
+    std::shared_ptr<const Image8> base_texture;         // baseColorTexture (RGB)
+    float metallic = 1.0f;                              // metallicFactor
+    float roughness = 1.0f;                             // roughnessFactor
+    std::shared_ptr<const Image8> metal_rough_texture;  // G: roughness, B: metalness
+    // KHR_materials_specular or pbrSpecularGlossiness: ks itself instead of mix(0.04, base, metal).
+    std::optional<glm::vec3> specular;
+};
 
 struct MaterialDesc {
     std::string name = "material";
@@ -20,6 +33,19 @@ struct MaterialDesc {
     // Tangent-space normal map, OpenGL convention (green up), 128-centred 8-bit (texture_math.hpp).
     std::shared_ptr<const Image8> normal_map;
     float normal_scale = 1.0f;  // glTF normalTexture.scale: x and y of the decoded normal scaled
+    // Per texel specular colour: RGB multiplies `specular`; with roughness_in_specular_alpha its
+    // alpha is the glTF roughness, from which perpixel and the reference take m per pixel
+    // (shininess_from_roughness); the fixed-function tiers use `shininess` (resolve_pbr's rule).
+    std::shared_ptr<const Image8> specular_texture;
+    bool roughness_in_specular_alpha = false;
+    // Ambient occlusion (red channel): ao = 1 + strength (o - 1) weights the frame's ambient.
+    std::shared_ptr<const Image8> occlusion_texture;
+    float occlusion_strength = 1.0f;
+    glm::vec3 emissive{0.0f};                        // multiplies emissive_texture (may exceed 1)
+    std::shared_ptr<const Image8> emissive_texture;  // none: the emissive colour alone
+    // The glTF source of diffuse, specular, shininess and the textures above, kept for edits:
+    // resolve_pbr() rebuilds them from it.
+    std::optional<PbrInputs> pbr;
     bool double_sided = false;
     // Per-material pass toggles (the renderer also has global ones). Off: the pass is not drawn and
     // nothing is computed for it.

@@ -44,6 +44,7 @@ struct PanelState {
     bool diffuse = true;  // global pass toggles (FrameDesc::diffuse / specular)
     bool specular = true;
     bool animate_lights = true;
+    glm::vec3 ambient{0.0f};  // FrameDesc::ambient (the Lights tab edits it)
     std::vector<PanelLight> lights;
     bool lights_edited = false;  // set by the panel when it changed `lights`
     std::size_t selected = 0;    // index of the material being edited (Renderer::material_at)

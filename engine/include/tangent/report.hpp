@@ -66,8 +66,8 @@ struct RunReport {
     // file-backed (the mapped code of the libraries: LLVM for llvmpipe, OpenImageIO's plugins).
     std::size_t rss_anon_bytes = 0;
     std::size_t rss_file_bytes = 0;
-    // CPU pixels of the materials' images (each shared image once): kept for the reference
-    // renderer, the panel and live edits.
+    // CPU pixels of the materials' images (each shared image once): the decoded glTF inputs and
+    // what resolve_pbr baked from them, kept for the reference renderer, the panel and live edits.
     std::size_t image_bytes = 0;
     int width = 0;
     int height = 0;

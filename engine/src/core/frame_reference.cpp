@@ -1,5 +1,6 @@
 #include <tangent/frame_reference.hpp>
 #include <tangent/lighting.hpp>
+#include <tangent/pbr.hpp>
 #include <tangent/texture_math.hpp>
 #include <tangent/transform.hpp>
 
@@ -24,19 +25,7 @@ struct WorldMesh {
 
 // Bilinear sample with GL_REPEAT and texel centres at (i + 0.5) / w, channels 0..2 in [0, 1].
 glm::dvec3 sample(const Image8& img, glm::dvec2 uv) {
-    const double x = uv.x * img.width - 0.5, y = uv.y * img.height - 0.5;
-    const double fx = std::floor(x), fy = std::floor(y);
-    const double ax = x - fx, ay = y - fy;
-    auto texel = [&](long i, long j) {
-        i = ((i % img.width) + img.width) % img.width;
-        j = ((j % img.height) + img.height) % img.height;
-        const std::uint8_t* p = img.at(int(i), int(j));
-        const int c = img.channels;
-        return glm::dvec3(p[0], p[std::min(1, c - 1)], p[std::min(2, c - 1)]) / 255.0;
-    };
-    const long i = long(fx), j = long(fy);
-    return glm::mix(glm::mix(texel(i, j), texel(i + 1, j), ax),
-                    glm::mix(texel(i, j + 1), texel(i + 1, j + 1), ax), ay);
+    return glm::dvec3(sample_bilinear(img, uv));
 }
 
 bool ray_box(glm::dvec3 o, glm::dvec3 inv_d, glm::dvec3 lo, glm::dvec3 hi, double tmax) {
@@ -222,11 +211,8 @@ Result<Image8> render_frame_reference(
                     n = -n;
                     ng = -ng;
                 }
-                glm::dvec3 albedo(m.diffuse);
-                if (m.diffuse_texture && uvs) {
-                    albedo *= sample(*m.diffuse_texture, uv);
-                }
-                col = glm::dvec3(0.0);
+                const MaterialSample ms = sample_material(m, uv, uvs);
+                col = ms.emissive + glm::dvec3(f.ambient) * ms.kd * ms.ao;
                 for (std::uint32_t j : hit->lights) {
                     if (j >= f.lights.size()) {
                         continue;
@@ -234,13 +220,13 @@ Result<Image8> render_frame_reference(
                     const LightDesc& l = f.lights[j];
                     const glm::dvec3 to_light =
                         l.kind == LightKind::Point ? l.position - p : l.direction;
-                    const LightingTerms lt = blinn_phong(n, ng, to_light, eye - p, m.shininess);
+                    const LightingTerms lt = blinn_phong(n, ng, to_light, eye - p, ms.m);
                     const glm::dvec3 lc = glm::dvec3(l.color) * double(l.intensity);
                     if (desc.diffuse && m.diffuse_enabled) {
-                        col += lt.diffuse * albedo * lc;
+                        col += lt.diffuse * ms.kd * lc;
                     }
                     if (desc.specular && m.specular_enabled) {
-                        col += lt.specular * glm::dvec3(m.specular) * lc;
+                        col += lt.specular * ms.ks * lc;
                     }
                 }
             }

@@ -83,6 +83,24 @@ std::vector<std::string> sanitize_material(MaterialDesc& m) {
         w.push_back(who + "normal scale not finite, using 1");
         m.normal_scale = 1.0f;
     }
+    for (const auto& [tex, name] :
+         {std::pair{&m.specular_texture, "specular"}, std::pair{&m.occlusion_texture, "occlusion"},
+          std::pair{&m.emissive_texture, "emissive"}}) {
+        if (*tex && !usable(*tex)) {
+            w.push_back(who + name + " texture unusable, left out");
+            *tex = nullptr;
+        }
+    }
+    if (!finite3(m.emissive)) {
+        w.push_back(who + "emissive colour not finite, using black");
+        m.emissive = glm::vec3(0.0f);
+    }
+    m.emissive = glm::max(m.emissive, glm::vec3(0.0f));
+    if (!(m.occlusion_strength >= 0.0f && m.occlusion_strength <= 1.0f)) {
+        w.push_back(who + "occlusion strength " + std::to_string(m.occlusion_strength) +
+                    " outside [0, 1], using 1");
+        m.occlusion_strength = 1.0f;
+    }
     return w;
 }
 

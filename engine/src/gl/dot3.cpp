@@ -204,9 +204,12 @@ class Dot3Passes {
         have_uvs_ = a_.uvs != nullptr;
         normal_ =
             t.desc.normal_map ? ctx.normal_texture(t.gl, *t.desc.normal_map) : shared.flat_normal;
-        albedo_ = t.desc.diffuse_texture && have_uvs_
-                      ? ctx.diffuse_texture(t.gl, *t.desc.diffuse_texture)
-                      : shared.white;
+        // kd x ao where the material has an occlusion map, and its specular map (tangent/pbr.hpp).
+        const GLuint diffuse = have_uvs_ ? ctx.diffuse_map(t.gl, t.desc) : 0;
+        albedo_ = diffuse ? diffuse : shared.white;
+        spec_ = t.desc.specular_texture && have_uvs_
+                    ? ctx.color_texture(t.gl.specular_tex, *t.desc.specular_texture)
+                    : shared.white;
     }
 
     // What no light reaches is black, and hides what is behind it.
@@ -218,6 +221,17 @@ class Dot3Passes {
         return 1;
     }
     bool drew_colour() const { return rgb_written_; }
+
+    // The ambient and emissive term (ka kd ao + emissive, baked): the item's first colour pass,
+    // laying depth and replacing; the lights' passes add to it.
+    int ambient_pass(GLuint map) {
+        begin_pass();
+        bind_2d(0, map);
+        combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
+        colour_blend(GL_ONE);
+        draw();
+        return 1;
+    }
 
     int diffuse_one_pass(const PairStream& s, const LightDesc& l) {
         begin_pass();
@@ -271,9 +285,10 @@ class Dot3Passes {
             draw();
         }
         begin_pass();
-        bind_2d(0, shared_.white);
-        combine_rgb(ctx_, GL_MODULATE, GL_PRIMARY_COLOR, GL_CONSTANT);  // self-shadow x colour
-        set_env_colour(t_.desc.specular, l);
+        bind_2d(0, spec_);
+        combine_rgb(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);  // ks map x self-shadow
+        bind_2d(1, shared_.white);
+        constant_colour(t_.desc.specular, l);
         return ex.passes + add_colour(s);
     }
 
@@ -415,7 +430,7 @@ class Dot3Passes {
     bool lay_depth_ = true;
     bool rgb_written_ = false;
     bool colours_on_ = false;
-    GLuint normal_ = 0, albedo_ = 0;
+    GLuint normal_ = 0, albedo_ = 0, spec_ = 0;
     std::vector<Unit> units_;
 };
 
@@ -443,6 +458,9 @@ class Dot3Tier final : public TierModule {
         Dot3Passes passes(ctx, t, shared_);
         ctx.alpha_scratch = true;  // N.L and (N.H)^m go through destination alpha
         int n = 0;
+        if (const GLuint ambient = ctx.ambient_map(t.gl, t.desc, t.frame.ambient)) {
+            n += passes.ambient_pass(ambient);
+        }
         const std::size_t nv = t.arrays.vertex_count;
         for (std::size_t k = 0; k < t.item.lights.size() && k < t.item.vectors.size(); ++k) {
             const PairStream& s = streams_.get(ctx, *t.item.vectors[k], t.item.mesh_id, nv);

@@ -3,6 +3,7 @@
 #include "tier_module.hpp"
 
 #include <tangent/lighting.hpp>
+#include <tangent/pbr.hpp>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -48,14 +49,59 @@ void set_lights(TierContext& ctx, const TierItem& t) {
     glPopMatrix();
 }
 
+// The mean RGB of `img` (white without one), worked out once and kept in `cache`.
+glm::vec3 mean_colour(std::optional<glm::vec3>& cache, const Image8* img) {
+    if (!img) {
+        return glm::vec3(1.0f);
+    }
+    if (!cache) {
+        glm::dvec3 sum(0.0);
+        const std::size_t n = std::size_t(img->width) * std::size_t(img->height);
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::uint8_t* p = img->pixels.data() + i * std::size_t(img->channels);
+            const int c = img->channels;
+            sum += glm::dvec3(p[0], p[std::min(1, c - 1)], p[std::min(2, c - 1)]);
+        }
+        cache = glm::vec3(sum / (255.0 * double(std::max<std::size_t>(n, 1))));
+    }
+    return *cache;
+}
+
+// The ambient-and-emissive term as a second pass where the material has one: its baked map,
+// added where the lit pass drew.
+int ambient_pass(TierContext& ctx, const TierItem& t) {
+    const GLuint map = ctx.ambient_map(t.gl, t.desc, t.frame.ambient);
+    if (!map) {
+        return 0;
+    }
+    const MeshArrays& a = t.arrays;
+    glEnable(GL_TEXTURE_2D);
+    glBindTexture(GL_TEXTURE_2D, map);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+    if (a.uvs) {
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoordPointer(2, GL_FLOAT, 0, a.uvs);
+    }
+    ctx.state.blend(GL_ONE, GL_ONE);
+    ctx.state.depth(GL_EQUAL, false);
+    ctx.draw_triangles(a, a.client_bytes(false, a.uvs != nullptr, false));
+    if (a.uvs) {
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    }
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    glDisable(GL_TEXTURE_2D);
+    return 1;
+}
+
 void set_material(TierContext& ctx, const TierItem& t) {
     const MaterialDesc& d = t.desc;
     const GLenum face = d.double_sided ? GL_FRONT_AND_BACK : GL_FRONT;
     glMaterialfv(face, GL_AMBIENT, glm::value_ptr(kBlack));
     glMaterialfv(face, GL_EMISSION, glm::value_ptr(kBlack));
     glMaterialfv(face, GL_DIFFUSE, glm::value_ptr(glm::vec4(d.diffuse, 1.0f)));
-    glMaterialfv(face, GL_SPECULAR,
-                 glm::value_ptr(t.specular ? glm::vec4(d.specular, 1.0f) : kBlack));
+    // A specular map cannot modulate per-vertex highlights: its mean colour does (README).
+    const glm::vec3 ks = d.specular * mean_colour(t.gl.mean_specular, d.specular_texture.get());
+    glMaterialfv(face, GL_SPECULAR, glm::value_ptr(t.specular ? glm::vec4(ks, 1.0f) : kBlack));
     float shininess = float(sanitize_shininess(d.shininess));
     if (shininess > 128.0f) {
         ctx.note("material '" + d.name + "': GL_SHININESS " +
@@ -85,10 +131,12 @@ class GouraudTier final : public TierModule {
         ctx.bind_array_buffer(a.vertex_buffer);
         glEnableClientState(GL_NORMAL_ARRAY);
         glNormalPointer(GL_FLOAT, 0, a.normals);
-        const bool textured = t.diffuse && t.desc.diffuse_texture && a.uvs;
+        // kd x ao where the material has an occlusion map (tangent/pbr.hpp).
+        const GLuint diffuse = t.diffuse && a.uvs ? ctx.diffuse_map(t.gl, t.desc) : 0;
+        const bool textured = diffuse != 0;
         if (textured) {
             glEnable(GL_TEXTURE_2D);
-            glBindTexture(GL_TEXTURE_2D, ctx.diffuse_texture(t.gl, *t.desc.diffuse_texture));
+            glBindTexture(GL_TEXTURE_2D, diffuse);
             glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
             glEnableClientState(GL_TEXTURE_COORD_ARRAY);
             glTexCoordPointer(2, GL_FLOAT, 0, a.uvs);
@@ -101,7 +149,7 @@ class GouraudTier final : public TierModule {
         glDisableClientState(GL_NORMAL_ARRAY);
         glDisable(GL_LIGHTING);
         glDisable(GL_NORMALIZE);
-        return {1, {}};
+        return {1 + ambient_pass(ctx, t), {}};
     }
 
     Renderer::GlObjects held() const override { return {}; }

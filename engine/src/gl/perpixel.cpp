@@ -25,6 +25,10 @@ constexpr unsigned kDiffuse = 1, kSpecular = 2, kDiffuseTex = 4, kNormalMap = 8,
 constexpr unsigned kLightShift = 5;  // 4 bits
 // Instanced: lit in world space, each instance's model matrix from attributes 8-11.
 constexpr unsigned kInstanced = 1u << 9;
+// The glTF material's extra terms (tangent/pbr.hpp): a specular map (its alpha the roughness), an
+// occlusion map weighting the frame's ambient, an emissive colour and map.
+constexpr unsigned kSpecularTex = 1u << 10, kRoughnessTex = 1u << 11, kOcclusionTex = 1u << 12,
+                   kEmissiveTex = 1u << 13, kAmbient = 1u << 14, kEmissive = 1u << 15;
 constexpr GLuint kModelAttribute = 8;
 
 // What the vertex shader hands the fragment shader; compiled into both.
@@ -112,6 +116,17 @@ uniform float u_shininess;
 uniform float u_normal_scale;
 uniform sampler2D u_diffuse_tex;
 uniform sampler2D u_normal_tex;
+uniform sampler2D u_specular_tex;
+uniform sampler2D u_occlusion_tex;
+uniform sampler2D u_emissive_tex;
+uniform vec3 u_ambient;
+uniform vec3 u_emissive;
+uniform float u_occlusion_strength;
+// tangent::shininess_from_roughness
+float shininess_of(float r) {
+    float r4 = r * r * r * r;
+    return r4 <= 2.0 / 10002.0 ? 10000.0 : clamp(2.0 / r4 - 2.0, 1.0, 10000.0);
+}
 void main() {
     vec3 ng = normalize(v_n);
     vec3 n = ng;
@@ -136,9 +151,32 @@ void main() {
 #ifdef DIFFUSE_TEX
     albedo *= texture2D(u_diffuse_tex, v_uv).rgb;
 #endif
+    vec3 ks = u_specular;
+    float shininess = u_shininess;
+#ifdef SPECULAR_TEX
+    vec4 st = texture2D(u_specular_tex, v_uv);
+    ks *= st.rgb;
+#ifdef ROUGHNESS_TEX
+    shininess = shininess_of(st.a);
+#endif
+#endif
     vec3 v = u_eye - v_pos;
     float vl = length(v);
     vec3 col = vec3(0.0);
+#ifdef AMBIENT
+    float ao = 1.0;
+#ifdef OCCLUSION_TEX
+    ao = 1.0 + u_occlusion_strength * (texture2D(u_occlusion_tex, v_uv).r - 1.0);
+#endif
+    col += u_ambient * albedo * ao;
+#endif
+#ifdef EMISSIVE
+    vec3 e = u_emissive;
+#ifdef EMISSIVE_TEX
+    e *= texture2D(u_emissive_tex, v_uv).rgb;
+#endif
+    col += e;
+#endif
     for (int i = 0; i < LIGHTS; ++i) {
         vec3 l = u_light[i].w > 0.5 ? u_light[i].xyz - v_pos : u_light[i].xyz;
         float ll = length(l);
@@ -163,8 +201,8 @@ void main() {
             if (hl > 1e-6) {
                 float ndh = clamp(dot(n, h / hl), 0.0, 1.0);
                 if (ndh > 0.0) {
-                    float s = u_shininess == 0.0 ? 1.0 : pow(ndh, u_shininess);
-                    col += s * u_specular * u_light_color[i];
+                    float s = shininess == 0.0 ? 1.0 : pow(ndh, shininess);
+                    col += s * ks * u_light_color[i];
                 }
             }
         }
@@ -260,9 +298,18 @@ GlslApi glsl_api(bool core) {
 
 std::string variant_defines(unsigned key, bool core) {
     std::string defines = core ? "#version 150\n" : "#version 110\n";
-    const std::pair<unsigned, const char*> bits[] = {
-        {kDiffuse, "DIFFUSE"},      {kSpecular, "SPECULAR"},        {kDiffuseTex, "DIFFUSE_TEX"},
-        {kNormalMap, "NORMAL_MAP"}, {kDoubleSided, "DOUBLE_SIDED"}, {kInstanced, "INSTANCED"}};
+    const std::pair<unsigned, const char*> bits[] = {{kDiffuse, "DIFFUSE"},
+                                                     {kSpecular, "SPECULAR"},
+                                                     {kDiffuseTex, "DIFFUSE_TEX"},
+                                                     {kNormalMap, "NORMAL_MAP"},
+                                                     {kDoubleSided, "DOUBLE_SIDED"},
+                                                     {kInstanced, "INSTANCED"},
+                                                     {kSpecularTex, "SPECULAR_TEX"},
+                                                     {kRoughnessTex, "ROUGHNESS_TEX"},
+                                                     {kOcclusionTex, "OCCLUSION_TEX"},
+                                                     {kEmissiveTex, "EMISSIVE_TEX"},
+                                                     {kAmbient, "AMBIENT"},
+                                                     {kEmissive, "EMISSIVE"}};
     for (const auto& [bit, name] : bits) {
         if (key & bit) {
             defines += std::string("#define ") + name + "\n";
@@ -287,15 +334,56 @@ enum Uniform : std::size_t {
     kNormalSampler,
     kMvp,
     kViewProj,
+    kSpecularSampler,
+    kOcclusionSampler,
+    kEmissiveSampler,
+    kAmbientColor,
+    kEmissiveColor,
+    kOcclusionStrength,
     kUniformCount
 };
 static constexpr const char* kUniformNames[kUniformCount] = {
-    "u_light",        "u_light_color", "u_eye",        "u_diffuse", "u_specular", "u_shininess",
-    "u_normal_scale", "u_diffuse_tex", "u_normal_tex", "u_mvp",     "u_view_proj"};
+    "u_light",     "u_light_color",       "u_eye",           "u_diffuse",      "u_specular",
+    "u_shininess", "u_normal_scale",      "u_diffuse_tex",   "u_normal_tex",   "u_mvp",
+    "u_view_proj", "u_specular_tex",      "u_occlusion_tex", "u_emissive_tex", "u_ambient",
+    "u_emissive",  "u_occlusion_strength"};
 struct Program {
     GLuint id = 0;
     std::array<GLint, kUniformCount> loc{};
 };
+
+// The textures an item samples and the terms it has. Units are dense, in this order: diffuse,
+// normal, specular, occlusion, emissive; what does not fit the unit count is left out (noted).
+struct Maps {
+    bool diffuse = false, normal = false, specular = false, occlusion = false, emissive = false;
+    bool ambient = false, emissive_on = false;
+    int unit_diffuse = -1, unit_normal = -1, unit_specular = -1, unit_occlusion = -1,
+        unit_emissive = -1;
+};
+
+Maps maps_of(TierContext& ctx, const TierItem& t) {
+    const bool uv = t.arrays.uvs != nullptr;
+    const MaterialDesc& d = t.desc;
+    Maps m;
+    m.ambient = glm::any(glm::greaterThan(t.frame.ambient, glm::vec3(0.0f)));
+    m.emissive_on = glm::any(glm::greaterThan(d.emissive, glm::vec3(0.0f)));
+    const int units = std::max(1, ctx.active->max_texture_units);
+    int next = 0;
+    auto take = [&](bool wanted, bool& on, int& unit) {
+        on = wanted && next < units;
+        unit = on ? next++ : -1;
+        if (wanted && !on) {
+            ctx.note("material '" + d.name + "': perpixel has " + std::to_string(units) +
+                     " texture units; a map is left out");
+        }
+    };
+    take((t.diffuse || m.ambient) && d.diffuse_texture && uv, m.diffuse, m.unit_diffuse);
+    take(d.normal_map && uv, m.normal, m.unit_normal);
+    take(t.specular && d.specular_texture && uv, m.specular, m.unit_specular);
+    take(m.ambient && d.occlusion_texture && uv, m.occlusion, m.unit_occlusion);
+    take(m.emissive_on && d.emissive_texture && uv, m.emissive, m.unit_emissive);
+    return m;
+}
 
 class PerPixelTier final : public TierModule {
   public:
@@ -387,14 +475,15 @@ class PerPixelTier final : public TierModule {
     // The program of the item's variant (plus `extra` bits), bound; null when it did not build.
     const Program* use_program(TierContext& ctx, const TierItem& t, unsigned extra,
                                std::string& error) {
-        const bool have_uvs = t.arrays.uvs != nullptr;
-        const bool tex = t.diffuse && t.desc.diffuse_texture && have_uvs;
-        const bool nmap = t.desc.normal_map && have_uvs;
+        const Maps m = maps_of(ctx, t);
         const unsigned lights = unsigned(std::min<std::size_t>(t.item.lights.size(), kMaxLights));
+        const bool rough = m.specular && t.desc.roughness_in_specular_alpha;
         const unsigned key = (t.diffuse ? kDiffuse : 0u) | (t.specular ? kSpecular : 0u) |
-                             (tex ? kDiffuseTex : 0u) | (nmap ? kNormalMap : 0u) |
+                             (m.diffuse ? kDiffuseTex : 0u) | (m.normal ? kNormalMap : 0u) |
                              (t.desc.double_sided ? kDoubleSided : 0u) | lights << kLightShift |
-                             extra;
+                             (m.specular ? kSpecularTex : 0u) | (rough ? kRoughnessTex : 0u) |
+                             (m.occlusion ? kOcclusionTex : 0u) | (m.emissive ? kEmissiveTex : 0u) |
+                             (m.ambient ? kAmbient : 0u) | (m.emissive_on ? kEmissive : 0u) | extra;
         const Program* prog = program(ctx, key, error);
         if (prog && current_ != prog->id) {  // items come sorted: runs of one program
             ctx.count(Feature::Glsl);
@@ -551,8 +640,20 @@ class PerPixelTier final : public TierModule {
         gl_.uniform3fv(p.loc[kSpecularColor], 1, glm::value_ptr(t.desc.specular));
         gl_.uniform1f(p.loc[kShininess], float(sanitize_shininess(t.desc.shininess)));
         gl_.uniform1f(p.loc[kNormalScale], t.desc.normal_scale);
-        gl_.uniform1i(p.loc[kDiffuseSampler], 0);
-        gl_.uniform1i(p.loc[kNormalSampler], p.loc[kDiffuseSampler] >= 0 ? 1 : 0);
+        const Maps m = maps_of(ctx, t);
+        const std::pair<Uniform, int> samplers[] = {{kDiffuseSampler, m.unit_diffuse},
+                                                    {kNormalSampler, m.unit_normal},
+                                                    {kSpecularSampler, m.unit_specular},
+                                                    {kOcclusionSampler, m.unit_occlusion},
+                                                    {kEmissiveSampler, m.unit_emissive}};
+        for (const auto& [u, unit] : samplers) {
+            if (unit >= 0) {
+                gl_.uniform1i(p.loc[u], unit);
+            }
+        }
+        gl_.uniform3fv(p.loc[kAmbientColor], 1, glm::value_ptr(t.frame.ambient));
+        gl_.uniform3fv(p.loc[kEmissiveColor], 1, glm::value_ptr(t.desc.emissive));
+        gl_.uniform1f(p.loc[kOcclusionStrength], t.desc.occlusion_strength);
         const glm::mat4 view_proj(t.frame.camera.projection * t.frame.camera.view);
         if (world) {
             glUniformMatrix4fv(p.loc[kViewProj], 1, GL_FALSE, glm::value_ptr(view_proj));
@@ -562,27 +663,28 @@ class PerPixelTier final : public TierModule {
         }
     }
 
-    // The diffuse texture on unit 0 and the normal map on the next (unit 0 without a diffuse
-    // texture), as set_uniforms told the samplers.
+    // Each map on its unit (maps_of), as set_uniforms told the samplers; unit 0 active after.
     void bind_textures(TierContext& ctx, const TierItem& t) {
-        const bool tex = t.diffuse && t.desc.diffuse_texture && t.arrays.uvs;
-        const bool nmap = t.desc.normal_map && t.arrays.uvs;
+        const Maps m = maps_of(ctx, t);
+        const MaterialDesc& d = t.desc;
         // Upload first: an upload binds to the active unit and would replace a binding made
         // before it.
-        const GLuint diffuse = tex ? ctx.diffuse_texture(t.gl, *t.desc.diffuse_texture) : 0;
-        const GLuint normal = nmap ? ctx.normal_texture(t.gl, *t.desc.normal_map) : 0;
-        if (tex) {
-            glBindTexture(GL_TEXTURE_2D, diffuse);
-        }
-        if (nmap) {
-            if (tex) {
-                ctx.active_texture(1);
+        const std::pair<int, GLuint> bound[] = {
+            {m.unit_diffuse, m.diffuse ? ctx.diffuse_texture(t.gl, *d.diffuse_texture) : 0},
+            {m.unit_normal, m.normal ? ctx.normal_texture(t.gl, *d.normal_map) : 0},
+            {m.unit_specular,
+             m.specular ? ctx.color_texture(t.gl.specular_tex, *d.specular_texture) : 0},
+            {m.unit_occlusion,
+             m.occlusion ? ctx.color_texture(t.gl.occlusion_tex, *d.occlusion_texture) : 0},
+            {m.unit_emissive,
+             m.emissive ? ctx.color_texture(t.gl.emissive_tex, *d.emissive_texture) : 0}};
+        for (const auto& [unit, tex] : bound) {
+            if (unit >= 0) {
+                ctx.active_texture(unit);
+                glBindTexture(GL_TEXTURE_2D, tex);
             }
-            glBindTexture(GL_TEXTURE_2D, normal);
-            if (tex) {
-                ctx.active_texture(0);
-            }
         }
+        ctx.active_texture(0);
     }
 
     // `instances` > 0: an instanced draw, the model matrices at `models` (offset or address).

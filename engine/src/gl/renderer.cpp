@@ -3,6 +3,8 @@
 // TierModule; nothing here branches on a tier.
 #include "renderer_impl.hpp"
 
+#include <tangent/pbr.hpp>
+
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
@@ -143,6 +145,19 @@ MeshHandle Renderer::add_mesh(Mesh mesh) {
 
 namespace {
 
+bool same_pbr(const std::optional<PbrInputs>& a, const std::optional<PbrInputs>& b) {
+    if (!a || !b) {
+        return !a && !b;
+    }
+    return a->base_color == b->base_color && a->base_texture == b->base_texture &&
+           a->metallic == b->metallic && a->roughness == b->roughness &&
+           a->metal_rough_texture == b->metal_rough_texture && a->specular == b->specular;
+}
+
+}  // namespace
+
+namespace {
+
 // Puts `entry` in a free slot (its generation already bumped by the removal) or a new one.
 template <class Entry>
 std::uint32_t place(std::vector<Entry>& table, std::vector<std::uint32_t>& free, Entry entry) {
@@ -213,8 +228,34 @@ MaterialHandle Renderer::add_material(MaterialDesc material) {
 }
 
 void Renderer::Impl::release_textures(MaterialEntry& m) {
-    ctx.delete_texture(m.gl.diffuse_tex);
-    ctx.delete_texture(m.gl.normal_tex);
+    for (GLuint* t : {&m.gl.diffuse_tex, &m.gl.normal_tex, &m.gl.specular_tex, &m.gl.occlusion_tex,
+                      &m.gl.emissive_tex, &m.gl.diffuse_ao_tex, &m.gl.ambient_tex}) {
+        ctx.delete_texture(*t);
+    }
+}
+
+// An edit keeps the uploads of what it did not change; the bakes go when anything they read did.
+void Renderer::Impl::drop_changed_textures(MaterialEntry& e, const MaterialDesc& next) {
+    const MaterialDesc& was = e.desc;
+    const std::pair<bool, GLuint*> uploads[] = {
+        {next.diffuse_texture != was.diffuse_texture, &e.gl.diffuse_tex},
+        {next.normal_map != was.normal_map, &e.gl.normal_tex},
+        {next.specular_texture != was.specular_texture, &e.gl.specular_tex},
+        {next.occlusion_texture != was.occlusion_texture, &e.gl.occlusion_tex},
+        {next.emissive_texture != was.emissive_texture, &e.gl.emissive_tex}};
+    bool any = false;
+    for (const auto& [changed, tex] : uploads) {
+        if (changed) {
+            ctx.delete_texture(*tex);
+            any = true;
+        }
+    }
+    if (any || next.diffuse != was.diffuse || next.emissive != was.emissive ||
+        next.occlusion_strength != was.occlusion_strength) {
+        ctx.delete_texture(e.gl.diffuse_ao_tex);
+        ctx.delete_texture(e.gl.ambient_tex);
+        e.gl.mean_specular.reset();
+    }
 }
 
 Status Renderer::remove_material(MaterialHandle h) {
@@ -249,15 +290,13 @@ Status Renderer::update_material(MaterialHandle h, MaterialDesc material) {
         return Error{"update_material: stale or invalid material handle " +
                      std::to_string(h.index)};
     }
+    if (material.pbr && !same_pbr(material.pbr, e->desc.pbr)) {
+        resolve_pbr(material);  // an edit of the glTF inputs: kd and ks again, per texel
+    }
     for (const std::string& w : sanitize_material(material)) {
         impl_->ctx.note(w);
     }
-    if (material.diffuse_texture != e->desc.diffuse_texture) {
-        impl_->ctx.delete_texture(e->gl.diffuse_tex);
-    }
-    if (material.normal_map != e->desc.normal_map) {
-        impl_->ctx.delete_texture(e->gl.normal_tex);
-    }
+    impl_->drop_changed_textures(*e, material);
     e->desc = std::move(material);
     impl_->choose(*e);
     impl_->release_unused();

@@ -89,6 +89,7 @@ struct Renderer::Impl {
     void choose(MaterialEntry& m);
     void release_unused();
     void release_textures(MaterialEntry& m);
+    void drop_changed_textures(MaterialEntry& e, const MaterialDesc& next);
     // What each item needs of the frame preparer, and its tier, as data (no callbacks).
     void plan(const FrameDesc& f, std::vector<PlannedItem>& out);
     void draw_item(const FrameDesc& f, std::size_t i, const PreparedItem& it, glm::dvec3 eye);

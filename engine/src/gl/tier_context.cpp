@@ -1,6 +1,7 @@
 // What the renderer lends its tiers: counted entry points, the log, texture uploads.
 #include "tier_module.hpp"
 
+#include <tangent/pbr.hpp>
 #include <tangent/texture_math.hpp>
 
 #include <algorithm>
@@ -248,6 +249,53 @@ void TierContext::delete_texture(GLuint& t) {
     }
     glDeleteTextures(1, &t);
     t = 0;
+}
+
+GLuint TierContext::color_texture(GLuint& slot, const Image8& img) {
+    if (!slot) {
+        slot = upload_color_texture(img);
+    }
+    return slot;
+}
+
+namespace {
+
+// Times a bake into the frame's stats.
+template <class F>
+auto timed_bake(FrameStats& stats, F&& bake) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto img = bake();
+    stats.bakes += 1;
+    stats.bake_ms +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return img;
+}
+
+}  // namespace
+
+GLuint TierContext::diffuse_map(MaterialGl& m, const MaterialDesc& d) {
+    if (!d.occlusion_texture) {
+        return d.diffuse_texture ? diffuse_texture(m, *d.diffuse_texture) : 0;
+    }
+    if (!m.diffuse_ao_tex) {
+        const auto img = timed_bake(*stats, [&] { return bake_diffuse_ao(d); });
+        m.diffuse_ao_tex = upload_color_texture(*img);
+    }
+    return m.diffuse_ao_tex;
+}
+
+GLuint TierContext::ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 ambient) {
+    if (!has_ambient_or_emissive(d, ambient)) {
+        return 0;
+    }
+    if (m.ambient_tex && m.ambient_of == ambient) {
+        return m.ambient_tex;
+    }
+    delete_texture(m.ambient_tex);
+    const auto img = timed_bake(*stats, [&] { return bake_ambient_emissive(d, ambient); });
+    m.ambient_tex = upload_color_texture(*img);
+    m.ambient_of = ambient;
+    return m.ambient_tex;
 }
 
 GLuint TierContext::diffuse_texture(MaterialGl& m, const Image8& img) {

@@ -14,6 +14,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <set>
 #include <span>
 #include <string>
@@ -26,6 +27,14 @@ namespace tangent {
 struct MaterialGl {
     GLuint diffuse_tex = 0;
     GLuint normal_tex = 0;
+    GLuint specular_tex = 0;   // MaterialDesc::specular_texture (alpha: roughness)
+    GLuint occlusion_tex = 0;  // MaterialDesc::occlusion_texture
+    GLuint emissive_tex = 0;   // MaterialDesc::emissive_texture
+    // The fixed-function tiers' bakes (tangent/pbr.hpp), made on first use after a load or edit:
+    GLuint diffuse_ao_tex = 0;  // kd x ao
+    GLuint ambient_tex = 0;     // ka kd ao + emissive, for `ambient_of`
+    glm::vec3 ambient_of{-1.0f};
+    std::optional<glm::vec3> mean_specular;  // of specular_texture (gouraud's one ks)
     std::string last_note;  // the tier's per-material line last said (the dot3 exponent)
 };
 
@@ -83,6 +92,14 @@ class TierContext {
     // The material's textures, uploaded on first use.
     GLuint diffuse_texture(MaterialGl& m, const Image8& img);
     GLuint normal_texture(MaterialGl& m, const Image8& img);
+    // A colour texture kept in `slot`, uploaded on first use.
+    GLuint color_texture(GLuint& slot, const Image8& img);
+    // The fixed-function tiers' diffuse map: kd x ao baked on first use (a bake, counted), else
+    // the diffuse texture; 0 when the material has neither.
+    GLuint diffuse_map(MaterialGl& m, const MaterialDesc& d);
+    // The ambient-and-emissive pass's map for the frame's ambient, rebaked when it changes; 0
+    // when the material has neither term.
+    GLuint ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 ambient);
 
   private:
     std::unordered_map<GLuint, std::size_t> texture_sizes_;

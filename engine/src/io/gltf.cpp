@@ -1,5 +1,6 @@
 #include <tangent/gltf.hpp>
 
+#include <tangent/pbr.hpp>
 #include <tangent/tangent_frames.hpp>
 #include "gltf_files.hpp"
 
@@ -401,12 +402,6 @@ glm::dmat4 node_matrix(const tinygltf::Node& n) {
     return trs.matrix();
 }
 
-double roughness_to_shininess(double r) {
-    r = std::clamp(r, 0.0, 1.0);
-    const double r4 = r * r * r * r;
-    return r4 <= 2.0 / 10002.0 ? 10000.0 : std::clamp(2.0 / r4 - 2.0, 1.0, 10000.0);
-}
-
 // Images decoded so far, by image index: a texture used by two materials, or as two maps, is
 // decoded once and shared.
 using DecodedImages = std::vector<std::shared_ptr<const Image8>>;
@@ -504,26 +499,32 @@ glm::dvec3 vec3_of(const tinygltf::Value& c) {
             c.Get(2).GetNumberAsDouble()};
 }
 
-// KHR_materials_specular, or else KHR_materials_pbrSpecularGlossiness, where the material has it.
-void apply_specular_extensions(const tinygltf::Material& gm, MaterialDesc& d) {
-    if (auto it = gm.extensions.find("KHR_materials_specular"); it != gm.extensions.end()) {
-        double factor = 1.0;
-        glm::dvec3 color(1.0);
-        if (it->second.Has("specularFactor")) {
-            factor = it->second.Get("specularFactor").GetNumberAsDouble();
-        }
-        if (it->second.Has("specularColorFactor")) {
-            const auto& c = it->second.Get("specularColorFactor");
-            if (c.IsArray() && c.ArrayLen() == 3) {
-                color = vec3_of(c);
-            }
-        }
-        d.specular = glm::vec3(color * factor);
-        return;
+// KHR_materials_specular's colour x factor, where the material has it.
+std::optional<glm::vec3> specular_extension(const tinygltf::Material& gm) {
+    auto it = gm.extensions.find("KHR_materials_specular");
+    if (it == gm.extensions.end()) {
+        return std::nullopt;
     }
+    double factor = 1.0;
+    glm::dvec3 color(1.0);
+    if (it->second.Has("specularFactor")) {
+        factor = it->second.Get("specularFactor").GetNumberAsDouble();
+    }
+    if (it->second.Has("specularColorFactor")) {
+        const auto& c = it->second.Get("specularColorFactor");
+        if (c.IsArray() && c.ArrayLen() == 3) {
+            color = vec3_of(c);
+        }
+    }
+    return glm::vec3(color * factor);
+}
+
+// KHR_materials_pbrSpecularGlossiness, the paper's model already (diffuse, specular, glossiness);
+// false when the material does not have it.
+bool apply_specular_glossiness(const tinygltf::Material& gm, MaterialDesc& d) {
     auto sg = gm.extensions.find("KHR_materials_pbrSpecularGlossiness");
     if (sg == gm.extensions.end()) {
-        return;
+        return false;
     }
     const tinygltf::Value& v = sg->second;
     if (v.Has("diffuseFactor") && v.Get("diffuseFactor").IsArray() &&
@@ -537,13 +538,38 @@ void apply_specular_extensions(const tinygltf::Material& gm, MaterialDesc& d) {
     }
     const double gloss =
         v.Has("glossinessFactor") ? v.Get("glossinessFactor").GetNumberAsDouble() : 1.0;
-    d.shininess = float(roughness_to_shininess(1.0 - gloss));
+    d.shininess = float(shininess_from_roughness(1.0 - gloss));
+    return true;
+}
+
+// emissiveFactor x KHR_materials_emissive_strength (a non-finite or negative strength is 1,
+// warned).
+glm::vec3 emissive_colour(const tinygltf::Material& gm, const std::string& path,
+                          const std::string& what, std::vector<std::string>& warnings) {
+    glm::dvec3 e(0.0);
+    if (gm.emissiveFactor.size() == 3) {
+        e = {gm.emissiveFactor[0], gm.emissiveFactor[1], gm.emissiveFactor[2]};
+    }
+    if (auto it = gm.extensions.find("KHR_materials_emissive_strength");
+        it != gm.extensions.end() && it->second.Has("emissiveStrength")) {
+        const double k = it->second.Get("emissiveStrength").GetNumberAsDouble();
+        if (std::isfinite(k) && k >= 0.0) {
+            e *= k;
+        } else {
+            warnings.push_back(path + ": " + what + ": emissiveStrength " + std::to_string(k) +
+                               " is not a finite non-negative number, using 1");
+        }
+    }
+    return glm::vec3(e);
 }
 
 MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const std::string& path,
                               std::vector<std::string>& warnings, DecodedImages& decoded) {
     const tinygltf::Material& gm = model.materials[i];
     const std::string what = "material " + std::to_string(i) + " '" + gm.name + "'";
+    auto texture = [&](int index, const char* name, bool normal = false) {
+        return texture_image(model, index, path, what + " " + name, warnings, normal, decoded);
+    };
     MaterialDesc d;
     d.name = gm.name.empty() ? "material " + std::to_string(i) : gm.name;
     const auto& pbr = gm.pbrMetallicRoughness;
@@ -551,16 +577,26 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
     if (pbr.baseColorFactor.size() >= 3) {
         base = {pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]};
     }
-    const double metallic = std::clamp(pbr.metallicFactor, 0.0, 1.0);
-    d.diffuse = glm::vec3(base * (1.0 - metallic));
-    d.specular = glm::vec3(glm::mix(glm::dvec3(0.04), base, metallic));
-    d.shininess = float(roughness_to_shininess(pbr.roughnessFactor));
-    d.diffuse_texture = texture_image(model, pbr.baseColorTexture.index, path,
-                                      what + " baseColorTexture", warnings, false, decoded);
-    apply_specular_extensions(gm, d);
-    d.normal_map = texture_image(model, gm.normalTexture.index, path, what + " normalTexture",
-                                 warnings, true, decoded);
+    if (apply_specular_glossiness(gm, d)) {
+        d.diffuse_texture = texture(pbr.baseColorTexture.index, "baseColorTexture");
+    } else {
+        PbrInputs p;
+        p.base_color = glm::vec3(base);
+        p.base_texture = texture(pbr.baseColorTexture.index, "baseColorTexture");
+        p.metallic = float(std::clamp(pbr.metallicFactor, 0.0, 1.0));
+        p.roughness = float(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
+        p.metal_rough_texture =
+            texture(pbr.metallicRoughnessTexture.index, "metallicRoughnessTexture");
+        p.specular = specular_extension(gm);
+        d.pbr = std::move(p);
+        resolve_pbr(d);
+    }
+    d.normal_map = texture(gm.normalTexture.index, "normalTexture", true);
     d.normal_scale = float(gm.normalTexture.scale);
+    d.occlusion_texture = texture(gm.occlusionTexture.index, "occlusionTexture");
+    d.occlusion_strength = float(std::clamp(gm.occlusionTexture.strength, 0.0, 1.0));
+    d.emissive = emissive_colour(gm, path, what, warnings);
+    d.emissive_texture = texture(gm.emissiveTexture.index, "emissiveTexture");
     d.double_sided = gm.doubleSided;
     return d;
 }

@@ -48,6 +48,8 @@ nlohmann::json stats_value(const FrameStats& stats) {
             {"bytes_uploaded", stats.bytes_uploaded},
             {"buffer_bytes", stats.buffer_bytes},
             {"texture_bytes", stats.texture_bytes},
+            {"bakes", stats.bakes},
+            {"bake_ms", stats.bake_ms},
             {"cpu_ms", stats.cpu_ms},
             {"gpu_ms", stats.gpu_ms},
             {"cpu_update_ms", stats.cpu_update_ms},

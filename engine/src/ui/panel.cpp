@@ -839,6 +839,8 @@ void Panel::Impl::capabilities(const Renderer& r, PanelEdits& edits) {
 void Panel::Impl::lights(PanelState& state) {
     ImGui::Checkbox("Animate", &state.animate_lights);
     remember("light.animate");
+    ImGui::ColorEdit3("Ambient", &state.ambient.x);
+    remember("light.ambient");
     for (std::size_t i = 0; i < state.lights.size(); ++i) {
         PanelLight& l = state.lights[i];
         ImGui::PushID(int(i));

@@ -1,0 +1,50 @@
+#pragma once
+// glTF metal/rough onto the paper's eq. 3 (DESIGN §11): one mapping, shared by every tier and the
+// CPU reference. A pixel is
+//     emissive + ao ka kd + sum over lights (kd max(N.L, 0) + ks max(N.H, 0)^m) light
+// with, per texel: base = baseColorFactor x baseColorTexture; metal = metallicFactor x B and
+// rough = roughnessFactor x G of metallicRoughnessTexture; kd = base (1 - metal);
+// ks = mix(0.04, base, metal) (or the specular extensions' colour); m = shininess_from_roughness;
+// ao = 1 + strength (occlusion - 1); emissive = emissiveFactor x emissiveTexture x strength; ka the
+// frame's ambient (FrameDesc::ambient).
+#include <tangent/image.hpp>
+#include <tangent/material.hpp>
+
+#include <glm/glm.hpp>
+
+namespace tangent {
+
+// The Blinn-Phong exponent whose lobe matches GGX with alpha = r^2: m = 2 / r^4 - 2, clamped to
+// [1, 10000] (r^4 <= 2 / 10002 gives 10000; r is clamped to [0, 1], non-finite gives 1).
+double shininess_from_roughness(double r);
+
+// Rebuilds m's diffuse, specular, shininess and textures from m.pbr (no-op without it): kd into
+// diffuse_texture (diffuse 1), ks into specular_texture's RGB and roughness into its alpha
+// (specular 1), per texel, at the larger of the base and metal/rough textures' sizes (the other
+// sampled bilinearly, wrapping, at the texel centres). Constant inputs give constants, no texture.
+// shininess, the one m of the fixed-function tiers, is shininess_from_roughness of the mean
+// roughness over the texels. Returns the bytes baked.
+std::size_t resolve_pbr(MaterialDesc& m);
+
+// What a material is at one point (textures bilinear at level 0, wrapping): the reference's view.
+struct MaterialSample {
+    glm::dvec3 kd{0.0}, ks{0.0};
+    double m = 0.0;   // the Blinn-Phong exponent
+    double ao = 1.0;  // ambient occlusion
+    glm::dvec3 emissive{0.0};
+};
+MaterialSample sample_material(const MaterialDesc& m, glm::dvec2 uv, bool has_uv);
+// Bilinear, wrapping, level 0: channels 0..2 (a grey image repeats its channel); `alpha` in 0..1.
+glm::dvec4 sample_bilinear(const Image8& img, glm::dvec2 uv);
+
+// The fixed-function tiers' baked maps (they cannot sample five textures per pass):
+//  - the diffuse map with ao folded in, kd ao (ao then weights direct light too: an approximation
+//    the accuracy report measures); null when the material has no occlusion texture;
+//  - the ambient-and-emissive pass's map, ka kd ao + emissive, clamped to 8 bits; null when both
+//    terms are black. Both at the size of the largest texture they read (1x1 for constants).
+std::shared_ptr<const Image8> bake_diffuse_ao(const MaterialDesc& m);
+std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::vec3 ambient);
+// Whether the material has an ambient or emissive term under `ambient`.
+bool has_ambient_or_emissive(const MaterialDesc& m, glm::vec3 ambient);
+
+}  // namespace tangent

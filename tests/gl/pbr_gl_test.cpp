@@ -1,0 +1,140 @@
+// glTF metal/rough assets in every tier (DESIGN §11, tangent/pbr.hpp): tangent-make-asset's
+// five-texture asset (painted dielectric panels, metal panels, bevelled grooves with occlusion,
+// emissive lamps) drawn by each tier against the CPU reference of the same material, with a scene
+// ambient. Not a plaster cast: the tiers keep the base colour's saturation.
+#include "headless_gl.hpp"
+#include "subprocess.hpp"
+
+#include <tangent/frame_reference.hpp>
+#include <tangent/gltf.hpp>
+#include <tangent/pbr.hpp>
+#include <tangent/scene.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+using tangent::Tier;
+
+namespace {
+
+constexpr int kW = 320, kH = 180;
+
+const fs::path& asset_dir() {
+    static const fs::path dir = [] {
+        const fs::path d =
+            fs::temp_directory_path() / ("tangent-pbr-test-" + std::to_string(getpid()));
+        const auto r = testutil::run("", testutil::bin("tangent-make-asset") + " " + d.string() +
+                                             " --size 128 --segments 48");
+        EXPECT_EQ(r.exit_code, 0) << r.output;
+        return d;
+    }();
+    return dir;
+}
+
+// Mean HSV saturation of the pixels that differ from the clear colour.
+double mean_saturation(const tangent::Image8& img, const tangent::Image8* mask_from = nullptr) {
+    const tangent::Image8& mask = mask_from ? *mask_from : img;
+    double sum = 0.0;
+    int n = 0;
+    for (int y = 0; y < img.height; ++y) {
+        for (int x = 0; x < img.width; ++x) {
+            const std::uint8_t* m = mask.at(x, y);
+            if (m[0] == 20 && m[1] == 20 && m[2] == 26) {
+                continue;  // the clear colour (0.08, 0.08, 0.1)
+            }
+            const std::uint8_t* p = img.at(x, y);
+            const int hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
+            sum += hi > 0 ? double(hi - lo) / hi : 0.0;
+            ++n;
+        }
+    }
+    return n ? sum / n : 0.0;
+}
+
+struct Drawn {
+    tangent::Image8 image, reference;
+    tangent::FrameStats first, second;
+};
+
+Drawn draw(Tier tier, glm::vec3 ambient) {
+    testutil::HeadlessGl gl({kW, kH});
+    EXPECT_TRUE(gl.ctx);
+    Drawn d;
+    if (!gl.ctx) {
+        return d;
+    }
+    auto g = tangent::load_gltf((asset_dir() / "asset.gltf").string());
+    EXPECT_TRUE(g) << (g ? "" : g.error());
+    if (!g) {
+        return d;
+    }
+    tangent::CapabilityMask mask;
+    mask.technique = tier;
+    auto r = gl.renderer(mask);
+    tangent::Scene scene;
+    tangent::instantiate_gltf(*g, *r, scene);
+    scene.update();
+    tangent::FrameDesc f = scene.frame(kW, kH);
+    f.ambient = ambient;
+    d.first = r->render(f);
+    d.second = r->render(f);
+    d.image = gl.ctx->read_pixels();
+    auto ref = tangent::render_frame_reference(
+        f, [&](tangent::MeshHandle h) { return r->mesh(h); },
+        [&](tangent::MaterialHandle h) { return r->material(h); });
+    EXPECT_TRUE(ref) << (ref ? "" : ref.error());
+    if (ref) {
+        d.reference = std::move(ref).value();
+    }
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+    return d;
+}
+
+}  // namespace
+
+// Each tier against the reference of the same material: perpixel evaluates the mapping per pixel
+// (budget as for the paper's spheres); dot3 and gouraud draw their documented approximations
+// (kd x ao for direct light too, one m per material, gouraud's mean ks and per-vertex lighting),
+// held to budgets set from measurement with about 1.5x margin (measured 0.0083, 0.0377, 0.0441;
+// README, "glTF materials").
+TEST(PbrGLTest, EveryTierMatchesTheReferenceOfTheSameMaterialWithinItsBudget) {
+    const struct {
+        Tier tier;
+        double budget;
+    } cases[] = {{Tier::PerPixel, 0.012}, {Tier::Dot3, 0.056}, {Tier::Gouraud, 0.066}};
+    for (const auto& c : cases) {
+        const Drawn d = draw(c.tier, glm::vec3(0.2f));
+        ASSERT_EQ(d.image.width, kW);
+        const double rmse = tangent::compare_images(d.image, d.reference).rmse;
+        EXPECT_LT(rmse, c.budget) << tangent::tier_name(c.tier);
+        std::printf("pbr asset, %s: RMSE %.4f against the reference\n",
+                    std::string(tangent::tier_name(c.tier)).c_str(), rmse);
+    }
+}
+
+// The plaster cast is gone: the model keeps most of its base colour's saturation in every tier
+// (before, metallicFactor 1 made kd = 0 and a white lobe covered everything: saturation 0.000).
+TEST(PbrGLTest, TheAssetKeepsItsColourInEveryTier) {
+    for (const Tier t : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
+        const Drawn d = draw(t, glm::vec3(0.2f));
+        const double s = mean_saturation(d.image), ref = mean_saturation(d.reference);
+        EXPECT_GT(ref, 0.3);
+        EXPECT_GT(s, 0.75 * ref) << tangent::tier_name(t) << " saturation " << s << " vs " << ref;
+    }
+}
+
+// Bakes happen when a material is first drawn (or edited, or the ambient changes), never on a
+// steady frame; perpixel needs none.
+TEST(PbrGLTest, BakesHappenOnceAndNeverOnASteadyFrame) {
+    for (const Tier t : {Tier::Dot3, Tier::Gouraud}) {
+        const Drawn d = draw(t, glm::vec3(0.2f));
+        EXPECT_EQ(d.first.bakes, 2) << tangent::tier_name(t);  // kd x ao, ambient + emissive
+        EXPECT_GT(d.first.bake_ms, 0.0);
+        EXPECT_EQ(d.second.bakes, 0) << tangent::tier_name(t);
+    }
+    const Drawn p = draw(Tier::PerPixel, glm::vec3(0.2f));
+    EXPECT_EQ(p.first.bakes, 0);
+}

@@ -1,0 +1,138 @@
+// The glTF metal/rough mapping onto eq. 3 (tangent/pbr.hpp), per texel, and the fixed-function
+// tiers' bakes.
+#include <tangent/material.hpp>
+#include <tangent/pbr.hpp>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+
+namespace {
+
+std::shared_ptr<const tangent::Image8> image(int w, int h, int channels,
+                                             std::vector<std::uint8_t> px) {
+    auto img = std::make_shared<tangent::Image8>();
+    img->width = w, img->height = h, img->channels = channels, img->pixels = std::move(px);
+    return img;
+}
+
+glm::ivec4 texel(const tangent::Image8& img, int x, int y) {
+    const std::uint8_t* p = img.at(x, y);
+    return {p[0], p[1], p[2], img.channels == 4 ? p[3] : 255};
+}
+
+}  // namespace
+
+TEST(PbrTest, ShininessFromRoughnessFollowsTheDocumentedRuleAndClamps) {
+    EXPECT_DOUBLE_EQ(tangent::shininess_from_roughness(0.5), 2.0 / 0.0625 - 2.0);  // 30
+    EXPECT_DOUBLE_EQ(tangent::shininess_from_roughness(1.0), 1.0);                 // 0 -> 1
+    EXPECT_DOUBLE_EQ(tangent::shininess_from_roughness(0.0), 10000.0);
+    EXPECT_DOUBLE_EQ(tangent::shininess_from_roughness(-3.0), 10000.0);
+    EXPECT_DOUBLE_EQ(tangent::shininess_from_roughness(std::nan("")), 1.0);
+}
+
+// Two texels side by side: a red dielectric (metal 0, rough 0.5) and a red metal (metal 1, rough
+// 0.2): kd = base (1 - metal), ks = mix(0.04, base, metal), roughness in the specular alpha.
+TEST(PbrTest, MetalAndRoughnessAreMappedPerTexel) {
+    tangent::MaterialDesc m;
+    tangent::PbrInputs p;
+    p.base_texture = image(2, 1, 3, {255, 0, 0, 255, 0, 0});
+    p.metal_rough_texture = image(2, 1, 3, {0, 128, 0, 0, 51, 255});
+    m.pbr = p;
+    EXPECT_GT(tangent::resolve_pbr(m), 0u);
+    ASSERT_TRUE(m.diffuse_texture && m.specular_texture);
+    EXPECT_EQ(m.diffuse, glm::vec3(1.0f));
+    EXPECT_EQ(m.specular, glm::vec3(1.0f));
+    EXPECT_TRUE(m.roughness_in_specular_alpha);
+    EXPECT_EQ(texel(*m.diffuse_texture, 0, 0), glm::ivec4(255, 0, 0, 255));    // dielectric
+    EXPECT_EQ(texel(*m.diffuse_texture, 1, 0), glm::ivec4(0, 0, 0, 255));      // metal: no kd
+    EXPECT_EQ(texel(*m.specular_texture, 0, 0), glm::ivec4(10, 10, 10, 128));  // 0.04, rough .5
+    EXPECT_EQ(texel(*m.specular_texture, 1, 0), glm::ivec4(255, 0, 0, 51));    // base, rough .2
+    // One m for the fixed-function tiers: that of the mean roughness.
+    const double mean = (128.0 / 255.0 + 51.0 / 255.0) / 2.0;
+    EXPECT_NEAR(m.shininess, tangent::shininess_from_roughness(mean), 1e-3);
+    // And the reference sees the per-texel values.
+    const tangent::MaterialSample s = tangent::sample_material(m, {0.75, 0.5}, true);
+    EXPECT_NEAR(s.ks.r, 1.0, 1e-9);
+    EXPECT_NEAR(s.kd.r, 0.0, 1e-9);
+    EXPECT_NEAR(s.m, tangent::shininess_from_roughness(51.0 / 255.0), 1e-9);
+}
+
+TEST(PbrTest, ConstantInputsGiveConstantsAndTheSpecularExtensionWins) {
+    tangent::MaterialDesc m;
+    tangent::PbrInputs p;
+    p.base_color = {0.5f, 0.25f, 1.0f};
+    p.metallic = 0.5f;
+    p.roughness = 0.5f;
+    m.pbr = p;
+    EXPECT_EQ(tangent::resolve_pbr(m), 0u);
+    EXPECT_FALSE(m.diffuse_texture);
+    EXPECT_FALSE(m.specular_texture);
+    EXPECT_NEAR(m.diffuse.r, 0.25f, 1e-6f);
+    EXPECT_NEAR(m.specular.g, 0.5f * 0.04f + 0.5f * 0.25f, 1e-6f);
+    EXPECT_NEAR(m.shininess, 30.0f, 1e-4f);
+    p.specular = glm::vec3(0.3f);
+    m.pbr = p;
+    tangent::resolve_pbr(m);
+    EXPECT_EQ(m.specular, glm::vec3(0.3f));
+}
+
+// Textures of different sizes: the bake takes the larger and samples the other at its texel
+// centres (a 1x1 metal/rough map is its constant everywhere).
+TEST(PbrTest, TexturesOfDifferentSizesBakeAtTheLarger) {
+    tangent::MaterialDesc m;
+    tangent::PbrInputs p;
+    p.base_texture = image(4, 2, 3, std::vector<std::uint8_t>(24, 200));
+    p.metal_rough_texture = image(1, 1, 3, {0, 255, 255});
+    p.metallic = 0.5f;
+    m.pbr = p;
+    tangent::resolve_pbr(m);
+    ASSERT_EQ(m.diffuse_texture->width, 4);
+    ASSERT_EQ(m.diffuse_texture->height, 2);
+    for (int x = 0; x < 4; ++x) {
+        EXPECT_EQ(texel(*m.diffuse_texture, x, 1).r, 100);  // 200 (1 - 0.5)
+        EXPECT_EQ(texel(*m.specular_texture, x, 1).a, 255);
+    }
+}
+
+TEST(PbrTest, OcclusionAndEmissiveBakesForTheFixedFunctionTiers) {
+    tangent::MaterialDesc m;
+    m.diffuse = glm::vec3(0.5f);
+    m.diffuse_texture = image(2, 1, 3, {255, 255, 255, 255, 0, 0});
+    m.occlusion_texture = image(2, 1, 1, {255, 51});
+    m.occlusion_strength = 1.0f;
+    EXPECT_FALSE(tangent::bake_ambient_emissive(m, glm::vec3(0.0f)));  // nothing to draw
+    const auto kd_ao = tangent::bake_diffuse_ao(m);
+    ASSERT_TRUE(kd_ao);
+    EXPECT_EQ(texel(*kd_ao, 0, 0), glm::ivec4(255, 255, 255, 255));  // the texture x ao
+    EXPECT_EQ(texel(*kd_ao, 1, 0), glm::ivec4(51, 0, 0, 255));
+    m.emissive = {0.0f, 0.2f, 0.0f};
+    const auto amb = tangent::bake_ambient_emissive(m, glm::vec3(0.4f));
+    ASSERT_TRUE(amb);
+    // ka kd ao + emissive: 0.4 x 0.5 x 1 x 1 + (0, 0.2, 0); 0.4 x 0.5 x 1 x 0.2 + (0, 0.2, 0).
+    EXPECT_EQ(texel(*amb, 0, 0), glm::ivec4(51, 102, 51, 255));
+    EXPECT_EQ(texel(*amb, 1, 0), glm::ivec4(10, 51, 0, 255));
+    m.occlusion_strength = 0.0f;  // strength 0: no occlusion
+    EXPECT_EQ(texel(*tangent::bake_diffuse_ao(m), 1, 0), glm::ivec4(255, 0, 0, 255));
+}
+
+// The speed target: a 2048^2 bake (base and metal/rough) well under 100 ms here; the time is
+// printed (a figure for the README), never asserted.
+TEST(PbrTest, ABakeOfTwo2048TexturesIsTimed) {
+    tangent::MaterialDesc m;
+    tangent::PbrInputs p;
+    std::vector<std::uint8_t> px(std::size_t(2048) * 2048 * 3);
+    for (std::size_t i = 0; i < px.size(); ++i) {
+        px[i] = std::uint8_t(i * 7);
+    }
+    p.base_texture = image(2048, 2048, 3, px);
+    p.metal_rough_texture = image(2048, 2048, 3, std::move(px));
+    m.pbr = p;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t bytes = tangent::resolve_pbr(m);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(bytes, std::size_t(2048) * 2048 * 7);
+    std::printf("resolve_pbr of two 2048^2 textures: %.1f ms, %zu bytes baked\n", ms, bytes);
+}
