@@ -42,6 +42,7 @@ tangent_library(tangent_core core
     src/core/scene.cpp
     src/core/material.cpp
     src/core/pbr.cpp
+    src/core/animation.cpp
     src/core/transform.cpp
     src/core/orbit_camera.cpp
     src/core/workarounds.cpp

@@ -27,7 +27,9 @@ void Content::load(tangent::Renderer& renderer, const Options& opt,
     for (const std::string& w : gltf->warnings) {
         std::cerr << "tangent-demo: " << w << "\n";
     }
-    const tangent::GltfInstance instance = tangent::instantiate_gltf(*gltf, renderer, graph_);
+    instance_ = tangent::instantiate_gltf(*gltf, renderer, graph_);
+    gltf_ = gltf;
+    const tangent::GltfInstance& instance = instance_;
     double radius = 1.0;
     if (instance.bounds.valid) {
         orbit_centre_ = (instance.bounds.min + instance.bounds.max) * 0.5;
@@ -61,6 +63,21 @@ void Content::load_crowd(tangent::Renderer& renderer, const tangent::CrowdDesc& 
 void Content::animate(std::uint64_t frame) {
     if (crowd_) {
         tangent::animate_crowd(graph_, *crowd_, frame);
+    }
+}
+
+double Content::animation_length() const {
+    return gltf_ && !gltf_->animations.empty() ? gltf_->animations.front().duration() : 0.0;
+}
+
+void Content::pose(double seconds) {
+    const double length = animation_length();
+    if (length <= 0.0) {
+        return;
+    }
+    const double t = std::fmod(std::max(0.0, seconds), length);
+    if (auto st = tangent::animate_gltf(*gltf_, instance_, graph_, 0, t); !st) {
+        std::cerr << "tangent-demo: " << st.error() << "\n";
     }
 }
 

@@ -31,6 +31,9 @@ class Content {
     void orbit_light(double angle);
     // What the scene animates for frame `frame` (a crowd's turning nodes).
     void animate(std::uint64_t frame);
+    // The glTF's first animation posed at `seconds` (looped); its length, 0 without one.
+    void pose(double seconds);
+    double animation_length() const;
 
     // The frame for a view; `camera` overrides the scene's (the orbit camera).
     const tangent::FrameDesc& frame(int width, int height,
@@ -41,6 +44,8 @@ class Content {
     void load_crowd(tangent::Renderer& renderer, const tangent::CrowdDesc& crowd);
     tangent::Scene graph_;
     std::optional<tangent::CrowdNodes> crowd_;
+    const tangent::GltfScene* gltf_ = nullptr;  // owned by the caller, alive for the run
+    tangent::GltfInstance instance_;
     tangent::NodeHandle orbiting_;  // the light that orbits; none for a glTF with its own lights
     glm::dvec3 orbit_centre_{0.0};
     double orbit_radius_ = 0.0, orbit_height_ = 0.0, orbit_phase_ = 0.0;

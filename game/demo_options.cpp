@@ -35,6 +35,8 @@ const char* usage() {
            "  --no-diffuse            do not draw the diffuse passes\n"
            "  --no-specular           do not draw the specular passes\n"
            "  --ambient V|R,G,B       the scene ambient, each in [0, 1] (default 0: none)\n"
+           "  --animate               play the glTF scene's first animation, looped (60 frames a\n"
+           "                          second headless; the panel's Lights tab plays and scrubs)\n"
            "  --screenshot PATH.png   write the last frame\n"
            "  --report PATH.json      write GL info, capabilities, tiers, frame times, stats\n"
            "  --panel                 draw the ImGui panel headless too (windowed: on; F1 hides "
@@ -68,6 +70,8 @@ bool set_switch(const std::string& flag, Options& o) {
         o.specular = false;
     } else if (flag == "--accuracy") {
         o.accuracy = true;
+    } else if (flag == "--animate") {
+        o.animate = true;
     } else if (flag == "--panel" || flag == "--no-panel") {
         o.panel = flag == "--panel";
     } else if (flag == "--help" || flag == "-h") {

@@ -24,6 +24,7 @@ struct Options {
     bool diffuse = true;        // --no-diffuse
     bool specular = true;       // --no-specular
     glm::vec3 ambient{0.0f};    // --ambient V or R,G,B: the scene ambient (FrameDesc::ambient)
+    bool animate = false;       // --animate: play the glTF's first animation (looped)
     std::string screenshot;     // --screenshot PATH.png
     std::string report;         // --report PATH.json
     std::optional<bool> panel;  // --panel / --no-panel; default: on in a window, off headless

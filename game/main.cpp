@@ -156,6 +156,8 @@ class Demo {
         ui_.diffuse = opt.diffuse;
         ui_.specular = opt.specular;
         ui_.ambient = opt.ambient;
+        ui_.clock_end = content.animation_length();
+        ui_.playing = opt.animate && ui_.clock_end > 0.0;
         ui_.lights = tangent::panel_lights(content.scene());
     }
 
@@ -189,6 +191,7 @@ class Demo {
   private:
     void step(int f, bool last_frame);
     std::optional<tangent::CameraDesc> view_camera(int w, int h);
+    double posed_ = -1.0;  // the scene clock the glTF animation was last posed at
     void panel_frame(const tangent::FrameDesc& frame, int h);
     void measure_accuracy(const tangent::FrameDesc& frame);
     void print_log();
@@ -250,6 +253,16 @@ void Demo::step(int f, bool last_frame) {
         content_.orbit_light(angle_);
     }
     content_.animate(std::uint64_t(f));
+    if (ui_.clock_end > 0.0) {
+        if (ui_.playing && f > 0) {
+            ui_.clock =
+                std::fmod(ui_.clock + (headless_ ? 1.0 / 60.0 : std::min(dt, 0.1)), ui_.clock_end);
+        }
+        if (ui_.clock != posed_) {  // a paused, unscrubbed clock moves nothing
+            content_.pose(ui_.clock);
+            posed_ = ui_.clock;
+        }
+    }
     const int w = surface_.width(opt_), h = surface_.height(opt_);
     tangent::FrameDesc frame = content_.frame(w, h, view_camera(w, h));
     frame.diffuse = ui_.diffuse;

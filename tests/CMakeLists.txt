@@ -12,6 +12,7 @@ add_executable(tangent-unit-tests
     unit/lighting_test.cpp
     unit/light_vectors_test.cpp
     unit/pbr_test.cpp
+    unit/animation_test.cpp
     unit/texture_math_test.cpp
     unit/transform_test.cpp
     unit/property_test.cpp

@@ -138,3 +138,38 @@ TEST(PbrGLTest, BakesHappenOnceAndNeverOnASteadyFrame) {
     const Drawn p = draw(Tier::PerPixel, glm::vec3(0.2f));
     EXPECT_EQ(p.first.bakes, 0);
 }
+
+// An edit of the glTF inputs re-resolves the material (kd and ks again) and drops the bakes; a new
+// ambient rebakes the ambient pass's map only; an unchanged update keeps everything.
+TEST(PbrGLTest, EditsAndAmbientChangesRebakeOnlyWhatTheyChange) {
+    testutil::HeadlessGl gl({kW, kH});
+    ASSERT_TRUE(gl.ctx);
+    auto g = tangent::load_gltf((asset_dir() / "asset.gltf").string());
+    ASSERT_TRUE(g) << g.error();
+    tangent::CapabilityMask mask;
+    mask.technique = Tier::Dot3;
+    auto r = gl.renderer(mask);
+    tangent::Scene scene;
+    const tangent::GltfInstance inst = tangent::instantiate_gltf(*g, *r, scene);
+    scene.update();
+    tangent::FrameDesc f = scene.frame(kW, kH);
+    f.ambient = glm::vec3(0.2f);
+    EXPECT_EQ(r->render(f).bakes, 2);
+    const tangent::MaterialHandle h = inst.materials.at(0);
+    tangent::MaterialDesc same = *r->material(h);
+    ASSERT_TRUE(r->update_material(h, same));
+    EXPECT_EQ(r->render(f).bakes, 0);
+    f.ambient = glm::vec3(0.3f);
+    EXPECT_EQ(r->render(f).bakes, 1);  // the ambient map only
+    tangent::MaterialDesc edited = *r->material(h);
+    ASSERT_TRUE(edited.pbr);
+    edited.pbr->metallic = 0.0f;  // every panel a dielectric now
+    const auto kd_before = edited.diffuse_texture;
+    ASSERT_TRUE(r->update_material(h, edited));
+    const tangent::MaterialDesc& now = *r->material(h);
+    EXPECT_NE(now.diffuse_texture, kd_before);  // re-resolved
+    EXPECT_EQ(r->render(f).bakes, 2);
+    // The reference sees the edit too: a metal panel's texel now has kd = base.
+    EXPECT_GT(tangent::sample_material(now, {0.0625, 0.0625}, true).kd.r, 0.5);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}

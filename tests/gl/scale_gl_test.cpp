@@ -2,7 +2,11 @@
 // uploaded once; a moved node costs only its own recomputed vectors; without the vertex buffer
 // feature no buffer entry point is called and every draw counts its client arrays; an instanced
 // run draws the same picture as the draws it replaces.
+#include "../unit/gltf_fixture.hpp"
 #include "headless_gl.hpp"
+
+#include <tangent/gltf.hpp>
+#include <tangent/scene_assembly.hpp>
 
 #include <tangent/crowd.hpp>
 #include <tangent/scene.hpp>
@@ -167,3 +171,46 @@ INSTANTIATE_TEST_SUITE_P(Profiles, InstancingGLTest,
                          [](const auto& info) {
                              return info.param == tangent::GlProfile::Core ? "core" : "compat";
                          });
+
+// Effects on demand under animation: a glTF of 40 bumped quads, one of them animated (its
+// translation keyed over 2 s); in dot3, posing the animation at a new time recomputes only that
+// node's (node, light) pair and reuses the other 39, and a static frame recomputes none.
+#include <tangent/scene_assembly.hpp>
+#include "../unit/gltf_fixture.hpp"
+
+TEST(ScaleGLTest, OneAnimatedNodeAmongManyRecomputesOnlyItsPairs) {
+    namespace fx = gltf_fixture;
+    const auto dir = fx::dir("animated-crowd");
+    const auto path = fx::write(dir, "crowd", {}, [](nlohmann::json& j) {
+        auto& nodes = j["nodes"];
+        for (int i = 0; i < 40; ++i) {
+            nodes.push_back(
+                {{"mesh", 0}, {"translation", {(i % 8) * 2.5 - 9.0, (i / 8) * 2.5 - 5.0, -6.0}}});
+            j["scenes"][0]["nodes"].push_back(nodes.size() - 1);
+        }
+        const int animated = int(nodes.size()) - 1;
+        fx::add_channel(j, animated, "translation", {0, 2}, {0, 5, -6, 2, 5, -6});
+    });
+    auto g = tangent::load_gltf(path.string());
+    ASSERT_TRUE(g) << g.error();
+    testutil::HeadlessGl gl(context());
+    ASSERT_TRUE(gl.ctx);
+    auto r = gl.renderer(forced(Tier::Dot3));
+    tangent::Scene scene;
+    const tangent::GltfInstance inst = tangent::instantiate_gltf(*g, *r, scene);
+    auto frame = [&] {
+        scene.update();
+        return r->render(scene.frame(kW, kH));
+    };
+    ASSERT_TRUE(tangent::animate_gltf(*g, inst, scene, 0, 0.0));
+    const tangent::FrameStats first = frame();
+    ASSERT_GE(first.pairs_recomputed, 40u);  // every visible quad and the lamp
+    const std::size_t pairs = first.pairs_recomputed + first.pairs_reused;
+    EXPECT_EQ(frame().pairs_recomputed, 0u);  // nothing moved
+    ASSERT_TRUE(tangent::animate_gltf(*g, inst, scene, 0, 1.0));
+    const tangent::FrameStats moved = frame();
+    EXPECT_EQ(moved.pairs_recomputed, 1u);
+    EXPECT_EQ(moved.pairs_reused, pairs - 1);
+    EXPECT_FALSE(tangent::animate_gltf(*g, inst, scene, 3, 0.0));  // no animation 3
+    std::filesystem::remove_all(dir);
+}

@@ -36,6 +36,7 @@ TEST(DemoOptionsTest, EveryFlagParses) {
                     "--max-texture-units=2",
                     "--no-diffuse",
                     "--no-specular",
+                    "--animate",
                     "--screenshot",
                     "s.png",
                     "--report",
@@ -91,6 +92,12 @@ TEST(DemoOptionsTest, BadFlagsNameTheFlag) {
         {"--headless=yes"},
         {"--bogus"},
         {"--screenshot="},
+        {"--ambient", "2"},
+        {"--ambient", "-0.1"},
+        {"--ambient", "nan"},
+        {"--ambient", "0.1,0.2"},
+        {"--ambient", "0.1,,0.2"},
+        {"--ambient", "grey"},
     };
     for (const auto& args : bad) {
         auto o = parse(args);
@@ -131,4 +138,19 @@ TEST(DemoOptionsTest, EmulateAndProfileFlags) {
     auto bad_profile = parse({"--profile", "es"});
     ASSERT_FALSE(bad_profile);
     EXPECT_EQ(bad_profile.error(), "--profile: unknown GL profile 'es' (expected compat or core)");
+}
+
+TEST(DemoOptionsTest, AmbientIsAGreyLevelOrThreeOfThem) {
+    auto grey = parse({"--ambient", "0.25"});
+    ASSERT_TRUE(grey) << grey.error();
+    EXPECT_EQ(grey->ambient, glm::vec3(0.25f));
+    auto rgb = parse({"--ambient=0.1,0.2,0.3"});
+    ASSERT_TRUE(rgb) << rgb.error();
+    EXPECT_EQ(rgb->ambient, glm::vec3(0.1f, 0.2f, 0.3f));
+    EXPECT_EQ(parse({})->ambient, glm::vec3(0.0f));
+    EXPECT_FALSE(parse({})->animate);
+    EXPECT_TRUE(parse({"--animate"})->animate);
+    auto two = parse({"--ambient", "0.1,0.2"});
+    ASSERT_FALSE(two);
+    EXPECT_EQ(two.error(), "--ambient: '0.1,0.2' has 2 values; give one (grey) or three (R,G,B)");
 }

@@ -130,4 +130,61 @@ inline fs::path write(const fs::path& d, const std::string& name, const Quad& q 
     return path;
 }
 
+// Standard base64 of `bytes` (for data URIs in test files).
+inline std::string base64(const std::vector<unsigned char>& bytes) {
+    static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (std::size_t i = 0; i < bytes.size(); i += 3) {
+        const unsigned v = unsigned(bytes[i]) << 16 |
+                           (i + 1 < bytes.size() ? unsigned(bytes[i + 1]) << 8 : 0u) |
+                           (i + 2 < bytes.size() ? unsigned(bytes[i + 2]) : 0u);
+        out += k[(v >> 18) & 63];
+        out += k[(v >> 12) & 63];
+        out += i + 1 < bytes.size() ? k[(v >> 6) & 63] : '=';
+        out += i + 2 < bytes.size() ? k[v & 63] : '=';
+    }
+    return out;
+}
+
+// Adds an animation channel on `node` (`path`: translation, rotation or scale) with its keys in a
+// new data-URI buffer; `interpolation` as written (may be bad on purpose); animation 0 is created
+// or extended.
+inline void add_channel(nlohmann::json& j, int node, const std::string& path,
+                        const std::vector<float>& times, const std::vector<float>& values,
+                        const std::string& interpolation = "LINEAR") {
+    std::vector<unsigned char> bin(
+        reinterpret_cast<const unsigned char*>(times.data()),
+        reinterpret_cast<const unsigned char*>(times.data()) + times.size() * 4);
+    bin.insert(bin.end(), reinterpret_cast<const unsigned char*>(values.data()),
+               reinterpret_cast<const unsigned char*>(values.data()) + values.size() * 4);
+    const std::size_t buffer = j["buffers"].size(), view = j["bufferViews"].size();
+    j["buffers"].push_back({{"byteLength", bin.size()},
+                            {"uri", "data:application/octet-stream;base64," + base64(bin)}});
+    j["bufferViews"].push_back(
+        {{"buffer", buffer}, {"byteOffset", 0}, {"byteLength", times.size() * 4}});
+    j["bufferViews"].push_back(
+        {{"buffer", buffer}, {"byteOffset", times.size() * 4}, {"byteLength", values.size() * 4}});
+    const int comps = path == "rotation" ? 4 : 3;
+    const std::size_t input = j["accessors"].size();
+    j["accessors"].push_back({{"bufferView", view},
+                              {"componentType", 5126},
+                              {"count", times.size()},
+                              {"type", "SCALAR"},
+                              {"min", {times.empty() ? 0.0f : times.front()}},
+                              {"max", {times.empty() ? 0.0f : times.back()}}});
+    j["accessors"].push_back({{"bufferView", view + 1},
+                              {"componentType", 5126},
+                              {"count", values.size() / std::size_t(comps)},
+                              {"type", comps == 4 ? "VEC4" : "VEC3"}});
+    if (!j.contains("animations")) {
+        j["animations"] = {
+            {{"channels", nlohmann::json::array()}, {"samplers", nlohmann::json::array()}}};
+    }
+    auto& a = j["animations"][0];
+    a["channels"].push_back(
+        {{"sampler", a["samplers"].size()}, {"target", {{"node", node}, {"path", path}}}});
+    a["samplers"].push_back(
+        {{"input", input}, {"output", input + 1}, {"interpolation", interpolation}});
+}
+
 }  // namespace gltf_fixture

@@ -1,6 +1,7 @@
 #include "gltf_fixture.hpp"
 
 #include <tangent/gltf.hpp>
+#include <tangent/scene.hpp>
 
 #include <gtest/gtest.h>
 
@@ -459,5 +460,98 @@ TEST(GltfTest, TangentsKeepADataUriImage) {
     auto g = tangent::load_gltf(out.string());
     ASSERT_TRUE(g) << g.error();
     EXPECT_EQ(g->materials[0].normal_map->width, 4);
+    fs::remove_all(d);
+}
+
+// Node animations load with their keys; each broken rule is one error naming the animation and
+// channel; morph-target weights are left out with a warning.
+TEST(GltfTest, AnimationsLoadAndBrokenOnesAreOneErrorNamingTheChannel) {
+    const auto d = fx::dir("anim");
+    auto ok = tangent::load_gltf(
+        fx::write(d, "anim", {}, [](nlohmann::json& j) {
+            fx::add_channel(j, 0, "translation", {0, 1, 2}, {0, 0, 0, 1, 0, 0, 1, 1, 0});
+            fx::add_channel(j, 0, "rotation", {0, 1}, {0, 0, 0, 1, 0, 0.7071f, 0, 0.7071f}, "STEP");
+        }).string());
+    ASSERT_TRUE(ok) << ok.error();
+    ASSERT_EQ(ok->animations.size(), 1u);
+    ASSERT_EQ(ok->animations[0].channels.size(), 2u);
+    EXPECT_EQ(ok->animations[0].duration(), 2.0);
+    EXPECT_EQ(ok->animations[0].channels[1].interpolation, tangent::Interpolation::Step);
+    EXPECT_EQ(tangent::sample_vector(ok->animations[0].channels[0], 1.5), glm::dvec3(1, 0.5, 0));
+
+    const struct {
+        std::function<void(nlohmann::json&)> edit;
+        const char* says;
+    } bad[] = {
+        {[](nlohmann::json& j) {
+             fx::add_channel(j, 0, "translation", {0, 0}, {0, 0, 0, 1, 1, 1});
+         },
+         "animation 0 channel 0: input time 1"},
+        {[](nlohmann::json& j) {
+             fx::add_channel(j, 0, "translation", {0, 1}, {0, 0, 0});
+         },
+         "animation 0 channel 0: 3 output values for 2 keyframes"},
+        {[](nlohmann::json& j) {
+             fx::add_channel(j, 0, "translation", {0, 1}, {0, 0, 0, 1, 1, 1}, "BEZIER");
+         },
+         "unknown interpolation 'BEZIER'"},
+        {[](nlohmann::json& j) {
+             fx::add_channel(j, 9, "scale", {0, 1}, {1, 1, 1, 2, 2, 2});
+         },
+         "target node 9 out of range"},
+        {[](nlohmann::json& j) {
+             j["nodes"][0]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+             fx::add_channel(j, 0, "scale", {0, 1}, {1, 1, 1, 2, 2, 2});
+         },
+         "has a matrix"},
+    };
+    for (const auto& b : bad) {
+        auto g = tangent::load_gltf(fx::write(d, "bad", {}, b.edit).string());
+        ASSERT_FALSE(g) << b.says;
+        EXPECT_NE(g.error().find(b.says), std::string::npos) << g.error();
+        EXPECT_EQ(g.error().rfind((d / "bad.gltf").string(), 0), 0u) << g.error();
+    }
+    auto weights =
+        tangent::load_gltf(fx::write(d, "weights", {}, [](nlohmann::json& j) {
+                               fx::add_channel(j, 0, "weights", {0, 1}, {0, 0, 0, 1, 1, 1});
+                           }).string());
+    ASSERT_TRUE(weights) << weights.error();
+    EXPECT_TRUE(weights->animations[0].channels.empty());
+    bool warned = false;
+    for (const auto& w : weights->warnings) {
+        warned |= w.find("morph-target weights") != std::string::npos;
+    }
+    EXPECT_TRUE(warned);
+    fs::remove_all(d);
+}
+
+// An orthographic glTF camera frames the scene with an orthographic projection: ymag is half the
+// view's height, the viewport's aspect gives the width, and sizes do not shrink with distance.
+TEST(GltfTest, OrthographicCamerasProjectOrthographically) {
+    const auto d = fx::dir("ortho");
+    auto g = tangent::load_gltf(
+        fx::write(d, "ortho", {}, [](nlohmann::json& j) {
+            j["cameras"][0] = {
+                {"type", "orthographic"},
+                {"orthographic", {{"xmag", 3.0}, {"ymag", 2.0}, {"znear", 0.5}, {"zfar", 50.0}}}};
+        }).string());
+    ASSERT_TRUE(g) << g.error();
+    const tangent::GltfNode& eye = g->nodes[2];
+    ASSERT_TRUE(eye.camera);
+    EXPECT_TRUE(eye.camera->orthographic);
+    EXPECT_EQ(eye.camera->ymag, 2.0);
+    tangent::Scene scene;
+    const tangent::NodeHandle n = scene.create_node({}, "eye");
+    ASSERT_TRUE(scene.set_camera(n, *eye.camera));
+    scene.update();
+    const tangent::CameraDesc cam = scene.frame(400, 200).camera;
+    const glm::dmat4 vp = cam.projection * cam.view;
+    auto ndc = [&](glm::dvec3 p) {
+        const glm::dvec4 c = vp * glm::dvec4(p, 1.0);
+        return glm::dvec3(c) / c.w;
+    };
+    EXPECT_NEAR(ndc({0, 2, -10}).y, 1.0, 1e-9);  // ymag up
+    EXPECT_NEAR(ndc({4, 0, -10}).x, 1.0, 1e-9);  // ymag x aspect 2 across
+    EXPECT_NEAR(ndc({4, 0, -40}).x, 1.0, 1e-9);  // the same size further away
     fs::remove_all(d);
 }

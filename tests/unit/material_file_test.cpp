@@ -124,6 +124,9 @@ TEST(MaterialFileTest, ValueErrorsPointAtTheirKey) {
         {"{\"a\\\"b\": 3}", "k.json:1:2: ", "not a material file key"},
         {"{\"shininess\": 3, \"shininess\": 4}", "k.json:1:18: ", "appears twice"},
         {"  [1, 2, 3]", "k.json:1:3: ", "one JSON object"},
+        {"{\"metallic\": 1.5}", "k.json:1:2: ", "in [0, 1]"},
+        {"{\"occlusion_strength\": -0.5}", "k.json:1:2: ", "in [0, 1]"},
+        {"{\"emissive\": [0, 1]}", "k.json:1:2: ", "array of 3 numbers"},
     };
     for (const Case& c : cases) {
         auto f = parse_material_file(c.text, "k.json");
@@ -313,4 +316,40 @@ TEST(MaterialWatcherTest, SaveWritesTheEditAndDoesNotReloadIt) {
     EXPECT_EQ(*f->normal_map, "");
     EXPECT_EQ(*f->diffuse_texture, "tex/albedo.png");
     fs::remove_all(dir);
+}
+
+// The glTF keys: emissive and occlusion strength on any material; metallic and roughness edit a
+// glTF material's inputs and resolve it again (kd of a metal is 0); on a plain material they are
+// ignored with a warning. A saved glTF material writes its inputs, not what is resolved from them.
+TEST(MaterialFileTest, GltfKeysEditTheMetalRoughInputs) {
+    auto f = parse_material_file(
+        "{\"emissive\": [0.5, 0.25, 0], \"occlusion_strength\": 0.5, \"metallic\": 1, "
+        "\"roughness\": 0.5}",
+        "g.json");
+    ASSERT_TRUE(f) << f.error();
+    MaterialDesc gltf = base_material();
+    PbrInputs p;
+    p.base_color = glm::vec3(0.8f, 0.2f, 0.1f);
+    p.metallic = 0.0f;
+    p.roughness = 1.0f;
+    gltf.pbr = p;
+    std::vector<std::string> warnings;
+    const MaterialDesc m = apply_material_file(gltf, *f, ".", warnings);
+    EXPECT_TRUE(warnings.empty());
+    EXPECT_EQ(m.emissive, glm::vec3(0.5f, 0.25f, 0.0f));
+    EXPECT_EQ(m.occlusion_strength, 0.5f);
+    ASSERT_TRUE(m.pbr);
+    EXPECT_EQ(m.pbr->metallic, 1.0f);
+    EXPECT_EQ(m.diffuse, glm::vec3(0.0f));  // a metal: no kd
+    EXPECT_NEAR(m.specular.r, 0.8f, 1e-6f);
+    EXPECT_NEAR(m.shininess, 30.0f, 1e-4f);  // 2 / 0.5^4 - 2
+    const MaterialDesc plain = apply_material_file(base_material(), *f, ".", warnings);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("metallic / roughness ignored"), std::string::npos);
+    EXPECT_EQ(plain.diffuse, base_material().diffuse);
+    const std::string json = material_file_json(*f);
+    auto again = parse_material_file(json, "again.json");
+    ASSERT_TRUE(again) << again.error();
+    EXPECT_EQ(again->roughness, 0.5f);
+    EXPECT_EQ(again->emissive, f->emissive);
 }

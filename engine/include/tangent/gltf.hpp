@@ -13,6 +13,7 @@
 //    normal maps are linear in glTF anyway).
 // Spec rules: no NORMAL -> flat normals, TANGENT ignored; no TANGENT -> generated (MikkTSpace
 // semantics); nodes with a negative determinant draw with reversed winding (the renderer).
+#include <tangent/animation.hpp>
 #include <tangent/frame_prep.hpp>
 #include <tangent/material.hpp>
 #include <tangent/result.hpp>
@@ -34,6 +35,8 @@ struct GltfNode {
     std::string name;
     int parent = -1;
     glm::dmat4 local{1.0};
+    Trs trs;                  // the node's TRS (identity parts where absent): what animations move
+    bool has_matrix = false;  // given as a matrix (glTF animates only TRS nodes)
     std::vector<int> primitives;  // indices into GltfScene::primitives
     std::optional<SceneLight> light;
     std::optional<SceneCamera> camera;
@@ -44,6 +47,9 @@ struct GltfScene {
     std::vector<GltfPrimitive> primitives;
     std::vector<MaterialDesc> materials;
     std::vector<GltfNode> nodes;
+    // Node animations (tangent/animation.hpp); channel targets index `nodes`. Morph-target
+    // ("weights") channels are left out with a warning.
+    std::vector<Animation> animations;
     std::vector<std::string> warnings;
 };
 

@@ -8,7 +8,13 @@
 //     "diffuse": [0.8, 0.7, 0.6], "diffuse_texture": "bricks.png",
 //     "specular": [0.6, 0.6, 0.6], "shininess": 32,
 //     "normal_map": "bricks_n.png", "normal_scale": 1.0, "double_sided": false,
-//     "diffuse_pass": true, "specular_pass": true, "technique": "auto" }
+//     "diffuse_pass": true, "specular_pass": true, "technique": "auto",
+//     "emissive": [0, 0, 0], "occlusion_strength": 1.0, "metallic": 1.0, "roughness": 0.5 }
+//
+// "metallic" and "roughness" edit a glTF material's metal/rough inputs (MaterialDesc::pbr, which
+// is then resolved again: tangent/pbr.hpp); on a material without them they are ignored with a
+// warning. Saving a glTF material writes them instead of the diffuse, specular and shininess that
+// are resolved from them.
 //
 // Texture paths are relative to the file; "" means no texture. Unknown keys are errors (a typo
 // must not silently do nothing). Every error names the file, line and column.
@@ -41,8 +47,12 @@ struct MaterialFile {
     std::optional<bool> double_sided;
     std::optional<bool> diffuse_pass;
     std::optional<bool> specular_pass;
-    bool has_technique = false;     // "technique" present
-    std::optional<Tier> technique;  // nullopt with has_technique: "auto"
+    std::optional<glm::vec3> emissive;
+    std::optional<float> occlusion_strength;  // [0, 1]
+    std::optional<float> metallic;            // [0, 1], glTF materials only
+    std::optional<float> roughness;           // [0, 1], glTF materials only
+    bool has_technique = false;               // "technique" present
+    std::optional<Tier> technique;            // nullopt with has_technique: "auto"
 };
 
 // `path` only names the input in errors ("scene/materials/brick.json:4:17: ...").

@@ -45,6 +45,11 @@ struct PanelState {
     bool specular = true;
     bool animate_lights = true;
     glm::vec3 ambient{0.0f};  // FrameDesc::ambient (the Lights tab edits it)
+    // The scene clock of a glTF animation (seconds): the Lights tab plays, pauses and scrubs it
+    // when clock_end > 0 (the host sets it to the animation's duration).
+    bool playing = false;
+    double clock = 0.0;
+    double clock_end = 0.0;
     std::vector<PanelLight> lights;
     bool lights_edited = false;  // set by the panel when it changed `lights`
     std::size_t selected = 0;    // index of the material being edited (Renderer::material_at)

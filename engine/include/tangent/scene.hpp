@@ -46,6 +46,11 @@ struct SceneCamera {
     double fov_y = 0.6;  // radians
     double znear = 0.1;
     double zfar = 1000.0;
+    // glTF orthographic: half the view's height is ymag, its width ymag x the viewport's aspect
+    // (glTF's xmag is the authored aspect's; the viewport decides). Specular still takes the eye
+    // at the camera's position (a local viewer), in the tiers and the reference alike.
+    bool orthographic = false;
+    double ymag = 1.0;
 };
 
 struct SceneStats {

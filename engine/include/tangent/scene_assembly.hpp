@@ -26,6 +26,12 @@ struct GltfInstance {
 // Adds the scene's meshes and materials to `renderer` and its nodes to `scene` (updated).
 GltfInstance instantiate_gltf(const GltfScene& gltf, Renderer& renderer, Scene& scene);
 
+// Poses the instance as animation `index` of `gltf` has it at `seconds` (clamped to its keys):
+// Scene::set_trs on the nodes it animates, nothing else, so only their items (and (node, light)
+// pairs) are redone next frame. An index out of range is an error naming it.
+Status animate_gltf(const GltfScene& gltf, const GltfInstance& instance, Scene& scene,
+                    std::size_t index, double seconds);
+
 // The level change: destroys the instance's nodes, then removes its meshes and materials from the
 // renderer (GL objects released at once) and, with `files`, their material-file bindings, leaving
 // `instance` empty. Everything else the renderer holds stays: the mask, other materials and their

@@ -1,5 +1,6 @@
 // Scene assembly: CPU data from io (a GltfScene) into the renderer (gl) and the scene graph (core).
 // It lives above both, in the umbrella library, so io never includes the renderer.
+#include <tangent/animation.hpp>
 #include <tangent/gltf.hpp>
 #include <tangent/material_library.hpp>
 #include <tangent/renderer.hpp>
@@ -103,6 +104,29 @@ Status remove_gltf(GltfInstance& inst, Renderer& renderer, Scene& scene, Materia
     }
     inst = GltfInstance{};
     return first;
+}
+
+Status animate_gltf(const GltfScene& gltf, const GltfInstance& instance, Scene& scene,
+                    std::size_t index, double seconds) {
+    if (index >= gltf.animations.size()) {
+        return Error{"animate_gltf: animation " + std::to_string(index) + " out of range (" +
+                     std::to_string(gltf.animations.size()) + " animations)"};
+    }
+    std::vector<Trs> base, pose;
+    std::vector<bool> touched;
+    base.reserve(gltf.nodes.size());
+    for (const GltfNode& n : gltf.nodes) {
+        base.push_back(n.trs);
+    }
+    pose_at(gltf.animations[index], seconds, base, pose, touched);
+    for (std::size_t i = 0; i < touched.size() && i < instance.nodes.size(); ++i) {
+        if (touched[i]) {
+            if (auto st = scene.set_trs(instance.nodes[i], pose[i]); !st) {
+                return st;
+            }
+        }
+    }
+    return Ok{};
 }
 
 }  // namespace tangent

@@ -363,7 +363,10 @@ CameraDesc Scene::view_camera(int width, int height) const {
     } else if (camera_node_ != UINT32_MAX && nodes_[camera_node_].alive) {
         const Node& c = nodes_[camera_node_];
         cam.view = glm::inverse(c.world);
-        cam.projection = glm::perspective(c.camera->fov_y, aspect, c.camera->znear, c.camera->zfar);
+        const SceneCamera& sc = *c.camera;
+        cam.projection = sc.orthographic ? glm::ortho(-sc.ymag * aspect, sc.ymag * aspect, -sc.ymag,
+                                                      sc.ymag, sc.znear, sc.zfar)
+                                         : glm::perspective(sc.fov_y, aspect, sc.znear, sc.zfar);
     } else {
         cam.view = glm::lookAt(glm::dvec3(0, 0, 5), glm::dvec3(0.0), glm::dvec3(0, 1, 0));
         cam.projection = glm::perspective(0.6, aspect, 0.1, 1000.0);

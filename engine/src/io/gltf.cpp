@@ -382,12 +382,7 @@ Result<Mesh> read_triangles(Reader& reader, const tinygltf::Primitive& p, const 
     return mesh;
 }
 
-glm::dmat4 node_matrix(const tinygltf::Node& n) {
-    if (n.matrix.size() == 16) {
-        glm::dmat4 m;
-        std::copy(n.matrix.begin(), n.matrix.end(), glm::value_ptr(m));
-        return m;
-    }
+Trs node_trs(const tinygltf::Node& n) {
     Trs trs;
     if (n.translation.size() == 3) {
         trs.translation = {n.translation[0], n.translation[1], n.translation[2]};
@@ -399,7 +394,16 @@ glm::dmat4 node_matrix(const tinygltf::Node& n) {
     if (n.scale.size() == 3) {
         trs.scale = {n.scale[0], n.scale[1], n.scale[2]};
     }
-    return trs.matrix();
+    return trs;
+}
+
+glm::dmat4 node_matrix(const tinygltf::Node& n) {
+    if (n.matrix.size() == 16) {
+        glm::dmat4 m;
+        std::copy(n.matrix.begin(), n.matrix.end(), glm::value_ptr(m));
+        return m;
+    }
+    return node_trs(n).matrix();
 }
 
 // Images decoded so far, by image index: a texture used by two materials, or as two maps, is
@@ -700,12 +704,26 @@ void convert_camera(const tinygltf::Model& model, int camera, const std::string&
         return;
     }
     const tinygltf::Camera& c = model.cameras[std::size_t(camera)];
-    if (c.type != "perspective") {
-        warnings.push_back(path + ": camera " + std::to_string(camera) +
-                           ": orthographic cameras are ignored");
+    SceneCamera sc;
+    if (c.type == "orthographic") {
+        const auto& o = c.orthographic;
+        sc.orthographic = true;
+        const bool ok = std::isfinite(o.ymag) && o.ymag > 0.0;
+        sc.ymag = ok ? o.ymag : 1.0;
+        sc.znear = std::isfinite(o.znear) && o.znear >= 0.0 ? o.znear : 0.0;
+        sc.zfar = std::isfinite(o.zfar) && o.zfar > sc.znear ? o.zfar : sc.znear + 1000.0;
+        if (!ok) {
+            warnings.push_back(path + ": camera " + std::to_string(camera) + ": ymag " +
+                               std::to_string(o.ymag) + " is not positive, using 1");
+        }
+        g.camera = sc;
         return;
     }
-    SceneCamera sc;
+    if (c.type != "perspective") {
+        warnings.push_back(path + ": camera " + std::to_string(camera) + ": unknown type '" +
+                           c.type + "' ignored");
+        return;
+    }
     sc.fov_y = c.perspective.yfov > 0 ? c.perspective.yfov : 0.6;
     sc.znear = c.perspective.znear > 0 ? c.perspective.znear : 0.1;
     sc.zfar = c.perspective.zfar > sc.znear ? c.perspective.zfar : 1000.0;
@@ -721,6 +739,8 @@ Status convert_node(const tinygltf::Model& model, std::size_t i,
     GltfNode& g = out.nodes[i];
     g.name = n.name.empty() ? "node " + std::to_string(i) : n.name;
     g.local = node_matrix(n);
+    g.has_matrix = n.matrix.size() == 16;
+    g.trs = node_trs(n);
     for (int c : n.children) {
         if (c < 0 || std::size_t(c) >= model.nodes.size() || std::size_t(c) == i) {
             return Error{path + ": node " + std::to_string(i) + ": child " + std::to_string(c) +
@@ -747,6 +767,85 @@ Status convert_node(const tinygltf::Model& model, std::size_t i,
                          " out of range"};
         }
         g.light = lights[std::size_t(li)];
+    }
+    return Ok{};
+}
+
+// One channel of animation `ai`: its sampler's keys read and checked (validate_channel); false
+// for a channel left out with a warning (morph-target weights).
+Result<bool> convert_channel(const tinygltf::Model& model, Reader& reader, std::size_t ai,
+                             std::size_t ci, const std::string& path, AnimationChannel& c,
+                             std::vector<std::string>& warnings) {
+    const tinygltf::Animation& a = model.animations[ai];
+    const tinygltf::AnimationChannel& ch = a.channels[ci];
+    const std::string what =
+        path + ": animation " + std::to_string(ai) + " channel " + std::to_string(ci);
+    static const std::map<std::string, AnimationPath> kPaths = {
+        {"translation", AnimationPath::Translation},
+        {"rotation", AnimationPath::Rotation},
+        {"scale", AnimationPath::Scale}};
+    if (ch.target_path == "weights") {
+        warnings.push_back(what + ": morph-target weights are not supported, channel left out");
+        return false;
+    }
+    const auto p = kPaths.find(ch.target_path);
+    if (p == kPaths.end()) {
+        return Error{what + ": unknown target path '" + ch.target_path + "'"};
+    }
+    if (ch.sampler < 0 || std::size_t(ch.sampler) >= a.samplers.size()) {
+        return Error{what + ": sampler " + std::to_string(ch.sampler) + " out of range"};
+    }
+    const tinygltf::AnimationSampler& sm = a.samplers[std::size_t(ch.sampler)];
+    static const std::map<std::string, Interpolation> kModes = {
+        {"", Interpolation::Linear},
+        {"LINEAR", Interpolation::Linear},
+        {"STEP", Interpolation::Step},
+        {"CUBICSPLINE", Interpolation::CubicSpline}};
+    const auto mode = kModes.find(sm.interpolation);
+    if (mode == kModes.end()) {
+        return Error{what + ": unknown interpolation '" + sm.interpolation + "'"};
+    }
+    c.node = ch.target_node;
+    c.path = p->second;
+    c.interpolation = mode->second;
+    auto times = reader.floats(sm.input, 1, "animation " + std::to_string(ai) + " input");
+    if (!times) {
+        return Error{times.error()};
+    }
+    auto values = reader.floats(sm.output, c.path == AnimationPath::Rotation ? 4 : 3,
+                                "animation " + std::to_string(ai) + " output");
+    if (!values) {
+        return Error{values.error()};
+    }
+    c.times = std::move(times).value();
+    c.values = std::move(values).value();
+    if (auto st = validate_channel(c, model.nodes.size(), what); !st) {
+        return Error{st.error()};
+    }
+    if (model.nodes[std::size_t(c.node)].matrix.size() == 16) {
+        return Error{what + ": target node " + std::to_string(c.node) +
+                     " has a matrix (glTF animates only nodes given as TRS)"};
+    }
+    return true;
+}
+
+Status convert_animations(const tinygltf::Model& model, GltfScene& out) {
+    Reader reader(model, out.path);
+    for (std::size_t ai = 0; ai < model.animations.size(); ++ai) {
+        Animation anim;
+        anim.name = model.animations[ai].name.empty() ? "animation " + std::to_string(ai)
+                                                      : model.animations[ai].name;
+        for (std::size_t ci = 0; ci < model.animations[ai].channels.size(); ++ci) {
+            AnimationChannel c;
+            auto kept = convert_channel(model, reader, ai, ci, out.path, c, out.warnings);
+            if (!kept) {
+                return Error{kept.error()};
+            }
+            if (*kept) {
+                anim.channels.push_back(std::move(c));
+            }
+        }
+        out.animations.push_back(std::move(anim));
     }
     return Ok{};
 }
@@ -822,6 +921,9 @@ Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool 
         }
     }
     if (auto st = check_cycles(out); !st) {
+        return Error{st.error()};
+    }
+    if (auto st = convert_animations(model, out); !st) {
         return Error{st.error()};
     }
     return out;

@@ -2,6 +2,7 @@
 // position-counting iterator records where each top-level key starts, so errors about a value can
 // name the line and column of its key (nlohmann 3.11 keeps no positions in its DOM).
 #include <tangent/material_file.hpp>
+#include <tangent/pbr.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -195,7 +196,7 @@ Result<MaterialFile> parse_material_file(std::string_view text, std::string_view
                 return fail(key, "must be a string");
             }
             f.name = v.get<std::string>();
-        } else if (key == "diffuse" || key == "specular") {
+        } else if (key == "diffuse" || key == "specular" || key == "emissive") {
             if (!v.is_array() || v.size() != 3) {
                 return fail(key, "must be an array of 3 numbers [r, g, b]");
             }
@@ -209,7 +210,14 @@ Result<MaterialFile> parse_material_file(std::string_view text, std::string_view
                 }
                 c[i] = e.get<float>();
             }
-            (key == "diffuse" ? f.diffuse : f.specular) = c;
+            (key == "diffuse" ? f.diffuse : key == "specular" ? f.specular : f.emissive) = c;
+        } else if (key == "occlusion_strength" || key == "metallic" || key == "roughness") {
+            if (!v.is_number() || !(v.get<double>() >= 0.0 && v.get<double>() <= 1.0)) {
+                return fail(key, "must be a number in [0, 1]");
+            }
+            (key == "occlusion_strength" ? f.occlusion_strength
+             : key == "metallic"         ? f.metallic
+                                         : f.roughness) = v.get<float>();
         } else if (key == "shininess" || key == "normal_scale") {
             if (!v.is_number() || !std::isfinite(v.get<double>()) ||
                 std::abs(v.get<double>()) > 1e30) {
@@ -250,7 +258,8 @@ Result<MaterialFile> parse_material_file(std::string_view text, std::string_view
             return fail(key,
                         "is not a material file key (known: tangent_material, name, diffuse, "
                         "diffuse_texture, specular, shininess, normal_map, normal_scale, "
-                        "double_sided, diffuse_pass, specular_pass, technique)");
+                        "double_sided, diffuse_pass, specular_pass, technique, emissive, "
+                        "occlusion_strength, metallic, roughness)");
         }
     }
     return f;
@@ -309,6 +318,10 @@ std::string material_file_json(const MaterialFile& f) {
     if (f.has_technique) {
         j["technique"] = f.technique ? std::string(tier_name(*f.technique)) : "auto";
     }
+    put("emissive", f.emissive);
+    put("occlusion_strength", f.occlusion_strength);
+    put("metallic", f.metallic);
+    put("roughness", f.roughness);
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
@@ -338,6 +351,29 @@ Status write_material_file(const MaterialFile& file, const std::string& path) {
     return Ok{};
 }
 
+namespace {
+
+// "metallic" / "roughness": the glTF inputs, resolved again (kd, ks and m from them) before the
+// file's "diffuse" and "specular", which then multiply the result.
+void apply_metal_rough(const MaterialFile& f, MaterialDesc& m, std::vector<std::string>& warnings) {
+    if (!f.metallic && !f.roughness) {
+        return;
+    }
+    if (!m.pbr) {
+        warnings.push_back("material '" + m.name +
+                           "': metallic / roughness ignored (not a glTF metal/rough material)");
+        return;
+    }
+    m.pbr->metallic = f.metallic.value_or(m.pbr->metallic);
+    m.pbr->roughness = f.roughness.value_or(m.pbr->roughness);
+    const glm::vec3 diffuse = m.diffuse, specular = m.specular;
+    resolve_pbr(m);
+    m.diffuse = f.diffuse ? diffuse : m.diffuse;
+    m.specular = f.specular ? specular : m.specular;
+}
+
+}  // namespace
+
 MaterialDesc apply_material_file(const MaterialDesc& base, const MaterialFile& f,
                                  const std::filesystem::path& dir,
                                  std::vector<std::string>& warnings) {
@@ -349,6 +385,9 @@ MaterialDesc apply_material_file(const MaterialDesc& base, const MaterialFile& f
     m.double_sided = f.double_sided.value_or(m.double_sided);
     m.diffuse_enabled = f.diffuse_pass.value_or(m.diffuse_enabled);
     m.specular_enabled = f.specular_pass.value_or(m.specular_enabled);
+    m.emissive = f.emissive.value_or(m.emissive);
+    m.occlusion_strength = f.occlusion_strength.value_or(m.occlusion_strength);
+    apply_metal_rough(f, m, warnings);
     auto texture = [&](const std::optional<std::string>& rel, bool normal,
                        std::shared_ptr<const Image8>& slot) {
         if (!rel) {
@@ -497,6 +536,14 @@ Status MaterialWatcher::save(std::size_t index, const MaterialDesc& desc,
     f.specular_pass = desc.specular_enabled;
     f.has_technique = true;
     f.technique = technique;
+    f.emissive = desc.emissive;
+    f.occlusion_strength = desc.occlusion_strength;
+    if (desc.pbr) {  // kd, ks and m are resolved from these: they are what is saved
+        f.metallic = desc.pbr->metallic;
+        f.roughness = desc.pbr->roughness;
+        f.diffuse = f.specular = std::nullopt;
+        f.shininess = std::nullopt;
+    }
     // A texture is written as a path when one is known, as "" when the material has none, and
     // left out (the scene's own, e.g. embedded in a glb) otherwise.
     auto texture = [](const std::shared_ptr<const Image8>& now,

@@ -134,6 +134,7 @@ struct Panel::Impl {
     void textures(MaterialHandle h, MaterialDesc& m, const MaterialLibrary* files,
                   PanelEdits& edits, bool& changed);
     void capabilities(const Renderer& r, PanelEdits& edits);
+    bool gltf_inputs(MaterialDesc& m);
     void lights(PanelState& state);
     void stats(const Renderer& r, const FrameStats& s, double frame_ms);
     void pick(const Renderer& r, const FrameDesc& drawn, PanelState& state);
@@ -643,6 +644,7 @@ void Panel::Impl::materials(const Renderer& r, PanelEdits& edits, const Material
     remember("material.exponent");
     changed |= ImGui::SliderFloat("Normal strength", &m.normal_scale, 0.0f, 4.0f, "%.2f");
     remember("material.normal_scale");
+    changed |= gltf_inputs(m);
     if (const std::string note = r.material_note(h); !note.empty()) {
         ImGui::TextWrapped("%s", note.c_str());  // what the tier really draws
     }
@@ -746,6 +748,31 @@ void Panel::Impl::textures(MaterialHandle h, MaterialDesc& m, const MaterialLibr
     }
 }
 
+// The glTF material's inputs (metal/rough: the renderer resolves kd, ks and m again on the edit),
+// the emissive colour and the occlusion strength.
+bool Panel::Impl::gltf_inputs(MaterialDesc& m) {
+    bool changed = false;
+    // Only glTF materials have these (the paper's materials keep their compact editor).
+    const bool gltf = m.pbr || m.occlusion_texture || m.emissive_texture ||
+                      glm::any(glm::greaterThan(m.emissive, glm::vec3(0.0f)));
+    if (!gltf) {
+        return false;
+    }
+    if (m.pbr) {
+        changed |= ImGui::SliderFloat("Metallic", &m.pbr->metallic, 0.0f, 1.0f, "%.2f");
+        remember("material.metallic");
+        changed |= ImGui::SliderFloat("Roughness", &m.pbr->roughness, 0.0f, 1.0f, "%.2f");
+        remember("material.roughness");
+    }
+    changed |= ImGui::ColorEdit3("Emissive", &m.emissive.x, ImGuiColorEditFlags_Float);
+    remember("material.emissive");
+    if (m.occlusion_texture) {
+        changed |= ImGui::SliderFloat("Occlusion", &m.occlusion_strength, 0.0f, 1.0f, "%.2f");
+        remember("material.occlusion_strength");
+    }
+    return changed;
+}
+
 void Panel::Impl::capabilities(const Renderer& r, PanelEdits& edits) {
     const Capabilities& sup = r.supported();
     const Capabilities& act = r.active();
@@ -841,6 +868,16 @@ void Panel::Impl::lights(PanelState& state) {
     remember("light.animate");
     ImGui::ColorEdit3("Ambient", &state.ambient.x);
     remember("light.ambient");
+    if (state.clock_end > 0.0) {
+        ImGui::Checkbox("Play", &state.playing);
+        remember("anim.play");
+        ImGui::SameLine();
+        float t = float(state.clock);
+        if (ImGui::SliderFloat("Time", &t, 0.0f, float(state.clock_end), "%.2f s")) {
+            state.clock = t;  // scrubbing: the next frame poses the scene at t
+        }
+        remember("anim.time");
+    }
     for (std::size_t i = 0; i < state.lights.size(); ++i) {
         PanelLight& l = state.lights[i];
         ImGui::PushID(int(i));
