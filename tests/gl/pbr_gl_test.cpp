@@ -5,8 +5,10 @@
 #include "headless_gl.hpp"
 #include "subprocess.hpp"
 
+#include <tangent/frame_prep.hpp>
 #include <tangent/frame_reference.hpp>
 #include <tangent/gltf.hpp>
+#include <tangent/mesh.hpp>
 #include <tangent/pbr.hpp>
 #include <tangent/scene.hpp>
 
@@ -172,4 +174,63 @@ TEST(PbrGLTest, EditsAndAmbientChangesRebakeOnlyWhatTheyChange) {
     // The reference sees the edit too: a metal panel's texel now has kd = base.
     EXPECT_GT(tangent::sample_material(now, {0.0625, 0.0625}, true).kd.r, 0.5);
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}
+
+// Spot lights (KHR_lights_punctual) in every tier: a 4x4 plane of 32x32 quads lit by a spot 3
+// above its centre (outer 0.3 rad: a disc of radius 0.93). perpixel and the reference evaluate
+// glTF's falloff per pixel; dot3 per vertex, in the pair's colour stream with the self-shadow;
+// gouraud per vertex through GL_SPOT_CUTOFF / EXPONENT (no inner cone: the documented
+// approximation). RMSE budgets from measurement (perpixel < 0.0001, gouraud 0.0814, dot3 0.0096)
+// with about 1.5x margin.
+TEST(PbrGLTest, SpotLightsLightTheirConeInEveryTier) {
+    const struct {
+        Tier tier;
+        double budget;
+        bool corners_dark;
+    } cases[] = {
+        {Tier::PerPixel, 0.012, true}, {Tier::Gouraud, 0.12, true}, {Tier::Dot3, 0.015, true}};
+    for (const auto& c : cases) {
+        testutil::HeadlessGl gl({kW, kH});
+        ASSERT_TRUE(gl.ctx);
+        tangent::CapabilityMask mask;
+        mask.technique = c.tier;
+        auto r = gl.renderer(mask);
+        const auto plane = tangent::prepare_mesh(tangent::make_plane(4.0f, 32), "plane");
+        const tangent::MeshHandle mesh = r->add_mesh(plane);
+        tangent::MaterialDesc white;
+        white.diffuse = glm::vec3(0.9f);
+        const tangent::MaterialHandle mat = r->add_material(white);
+        tangent::Scene scene;
+        ASSERT_TRUE(scene.set_mesh(scene.create_node({}, "plane"), plane, mesh, mat));
+        const tangent::NodeHandle lamp = scene.create_node({}, "spot");
+        ASSERT_TRUE(scene.set_trs(lamp, {{0, 0, 3}, {1, 0, 0, 0}, {1, 1, 1}}));
+        tangent::SceneLight spot;
+        spot.spot = tangent::SpotCone{0.2, 0.3};
+        ASSERT_TRUE(scene.set_light(lamp, spot));
+        const tangent::NodeHandle eye = scene.create_node({}, "eye");
+        ASSERT_TRUE(scene.set_trs(eye, {{0, 0, 6}, {1, 0, 0, 0}, {1, 1, 1}}));
+        ASSERT_TRUE(scene.set_camera(eye, {}));
+        scene.update();
+        const tangent::FrameDesc& f = scene.frame(kW, kH);
+        r->render(f);
+        const tangent::Image8 img = gl.ctx->read_pixels();
+        auto ref = tangent::render_frame_reference(
+            f, [&](tangent::MeshHandle h) { return r->mesh(h); },
+            [&](tangent::MaterialHandle h) { return r->material(h); });
+        ASSERT_TRUE(ref) << ref.error();
+        const char* name = tangent::tier_name(c.tier).data();
+        // The centre is lit, in the reference and the tier; a plane corner is dark in the
+        // reference (and in the tiers that have a cone per pixel or per vertex).
+        const int cx = kW / 2, cy = kH / 2, corner_x = cx + 80, corner_y = cy + 70;
+        EXPECT_GT(ref->at(cx, cy)[0], 180) << name;
+        EXPECT_GT(img.at(cx, cy)[0], 150) << name;
+        EXPECT_LT(ref->at(corner_x, corner_y)[0], 5) << name;
+        if (c.corners_dark) {
+            EXPECT_LT(img.at(corner_x, corner_y)[0], 8) << name;
+        }
+        const double rmse = tangent::compare_images(img, *ref).rmse;
+        std::printf("spot, %s: RMSE %.4f against the reference\n", name, rmse);
+        EXPECT_LT(rmse, c.budget) << name;
+        EXPECT_TRUE(tangent::drain_gl_errors().empty());
+    }
 }

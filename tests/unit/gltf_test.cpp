@@ -555,3 +555,40 @@ TEST(GltfTest, OrthographicCamerasProjectOrthographically) {
     EXPECT_NEAR(ndc({4, 0, -40}).x, 1.0, 1e-9);  // the same size further away
     fs::remove_all(d);
 }
+
+// KHR_lights_punctual spots keep their cone; inner > outer is clamped to outer with a warning
+// naming the light, a bad outer angle takes glTF's default with a warning.
+TEST(GltfTest, SpotLightsKeepTheirConeAndBadConesAreClampedWithAWarning) {
+    const auto d = fx::dir("spot");
+    auto load = [&](double inner, double outer) {
+        return tangent::load_gltf(
+            fx::write(d, "spot", {}, [&](nlohmann::json& j) {
+                auto& l = j["extensions"]["KHR_lights_punctual"]["lights"][0];
+                l = {{"type", "spot"},
+                     {"name", "torch"},
+                     {"spot", {{"innerConeAngle", inner}, {"outerConeAngle", outer}}}};
+            }).string());
+    };
+    auto ok = load(0.1, 0.4);
+    ASSERT_TRUE(ok) << ok.error();
+    ASSERT_TRUE(ok->nodes[1].light && ok->nodes[1].light->spot);
+    EXPECT_EQ(ok->nodes[1].light->spot->inner, 0.1);
+    EXPECT_EQ(ok->nodes[1].light->spot->outer, 0.4);
+    auto swapped = load(0.5, 0.3);
+    ASSERT_TRUE(swapped) << swapped.error();
+    EXPECT_EQ(swapped->nodes[1].light->spot->inner, 0.3);
+    auto warned = [](const tangent::GltfScene& g, const char* what) {
+        for (const auto& w : g.warnings) {
+            if (w.find("light 'torch'") != std::string::npos && w.find(what) != std::string::npos) {
+                return true;
+            }
+        }
+        return false;
+    };
+    EXPECT_TRUE(warned(*swapped, "clamped to it"));
+    auto wide = load(0.1, 3.0);
+    ASSERT_TRUE(wide) << wide.error();
+    EXPECT_NEAR(wide->nodes[1].light->spot->outer, 0.785398, 1e-5);
+    EXPECT_TRUE(warned(*wide, "outside (0, pi/2]"));
+    fs::remove_all(d);
+}

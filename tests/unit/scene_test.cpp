@@ -45,8 +45,8 @@ struct Grid {
         EXPECT_TRUE(scene.set_camera(cam, {0.8, 0.1, 1000.0}));
         light = scene.create_node({}, "light");
         EXPECT_TRUE(scene.set_trs(light, Trs{{0, 0, 50}, {1, 0, 0, 0}, {1, 1, 1}}));
-        EXPECT_TRUE(
-            scene.set_light(light, {tangent::LightKind::Point, {1, 1, 1}, 1.0f, light_range}));
+        EXPECT_TRUE(scene.set_light(
+            light, {tangent::LightKind::Point, {1, 1, 1}, 1.0f, light_range, std::nullopt}));
         const int side = int(std::ceil(std::sqrt(double(n))));
         for (int i = 0; i < n; ++i) {
             const NodeHandle h = scene.create_node();
@@ -209,7 +209,8 @@ TEST(SceneTest, DirectionalLightsShineAlongTheNodesMinusZ) {
     // Rotated 90° about +X its -Z points up (+Y): it shines upwards, so it lies towards -Y.
     ASSERT_TRUE(s.set_trs(
         l, Trs{{0, 0, 0}, glm::angleAxis(glm::radians(90.0), glm::dvec3(1, 0, 0)), {1, 1, 1}}));
-    ASSERT_TRUE(s.set_light(l, {tangent::LightKind::Directional, {1, 1, 1}, 1.0f, 0.0}));
+    ASSERT_TRUE(
+        s.set_light(l, {tangent::LightKind::Directional, {1, 1, 1}, 1.0f, 0.0, std::nullopt}));
     const NodeHandle m = s.create_node();
     ASSERT_TRUE(s.set_mesh(m, tangent::prepare_mesh(tangent::make_cube(1.0f)), {0, 1}, {0, 1}));
     s.update();

@@ -24,14 +24,29 @@ struct MaterialHandle {
     std::uint32_t generation = 0;
 };
 
+// A spot light's cone (KHR_lights_punctual), radians, 0 <= inner <= outer <= pi/2: a point light
+// that shines along -direction, full inside `inner`, fading to 0 at `outer` (spot_attenuation).
+struct SpotCone {
+    double inner = 0.0;
+    double outer = 0.7853981633974483;  // pi/4, glTF's default
+};
+
 struct LightDesc {
     std::uint64_t id = 0;  // stable identity for reusing light vectors; 0 = its index + 1
     LightKind kind = LightKind::Point;
     glm::dvec3 position{0.0, 0.0, 10.0};  // world space (point lights)
-    glm::dvec3 direction{0.0, 0.0, 1.0};  // towards the light (directional lights)
+    glm::dvec3 direction{0.0, 0.0, 1.0};  // towards the light (directional lights); spots: -axis
     glm::vec3 color{1.0f, 1.0f, 1.0f};
     float intensity = 1.0f;
+    std::optional<SpotCone> spot;  // point lights only
 };
+
+// glTF's angular attenuation of a spot at a point `to_light` away from it (point to light, any
+// length): a = clamp((cos angle - cos outer) / max(0.001, cos inner - cos outer), 0, 1), squared;
+// 1 for lights without a cone.
+double spot_attenuation(const LightDesc& light, glm::dvec3 to_light);
+// The two numbers a shader needs: a = clamp(cos angle * scale + offset, 0, 1).
+glm::dvec2 spot_scale_offset(const SpotCone& cone);
 
 struct CameraDesc {
     glm::dmat4 view{1.0};

@@ -38,7 +38,8 @@ struct SceneLight {
     LightKind kind = LightKind::Point;
     glm::vec3 color{1.0f, 1.0f, 1.0f};
     float intensity = 1.0f;
-    double range = 0.0;  // point lights: reaches nothing beyond it; 0 = unlimited
+    double range = 0.0;            // point lights: reaches nothing beyond it; 0 = unlimited
+    std::optional<SpotCone> spot;  // a point light shining along the node's -Z, in a cone
 };
 
 // The camera looks along its node's -Z with +Y up (glTF).

@@ -221,7 +221,8 @@ Result<Image8> render_frame_reference(
                     const glm::dvec3 to_light =
                         l.kind == LightKind::Point ? l.position - p : l.direction;
                     const LightingTerms lt = blinn_phong(n, ng, to_light, eye - p, ms.m);
-                    const glm::dvec3 lc = glm::dvec3(l.color) * double(l.intensity);
+                    const glm::dvec3 lc =
+                        glm::dvec3(l.color) * double(l.intensity) * spot_attenuation(l, to_light);
                     if (desc.diffuse && m.diffuse_enabled) {
                         col += lt.diffuse * ms.kd * lc;
                     }

@@ -1,3 +1,4 @@
+#include <tangent/frame.hpp>
 #include <tangent/lighting.hpp>
 
 #include <algorithm>
@@ -86,6 +87,22 @@ glm::dvec3 perturbed_normal(glm::dvec3 pu, glm::dvec3 pv, double bu, double bv) 
     const glm::dvec3 big_n = glm::cross(pu, pv);
     const glm::dvec3 n = unit_or_zero(big_n);
     return big_n + bu * glm::cross(n, pv) + bv * glm::cross(pu, n);
+}
+
+glm::dvec2 spot_scale_offset(const SpotCone& cone) {
+    const double scale = 1.0 / std::max(0.001, std::cos(cone.inner) - std::cos(cone.outer));
+    return {scale, -std::cos(cone.outer) * scale};
+}
+
+double spot_attenuation(const LightDesc& light, glm::dvec3 to_light) {
+    const double len = glm::length(to_light);
+    if (!light.spot || !(len > 0.0)) {
+        return 1.0;
+    }
+    const glm::dvec2 so = spot_scale_offset(*light.spot);
+    const double cd = glm::dot(to_light / len, light.direction);  // the axis is -direction
+    const double a = std::clamp(cd * so.x + so.y, 0.0, 1.0);
+    return a * a;
 }
 
 }  // namespace tangent

@@ -528,6 +528,7 @@ LightDesc Scene::light_desc(std::uint32_t i) const {
     d.position = glm::dvec3(n.world[3]);
     const glm::dvec3 z = glm::dvec3(n.world[2]);
     d.direction = glm::length(z) > 0.0 ? glm::normalize(z) : glm::dvec3(0, 0, 1);
+    d.spot = n.light->kind == LightKind::Point ? n.light->spot : std::nullopt;
     return d;
 }
 

@@ -73,6 +73,15 @@ struct Dot3Shared {
 // clamp(8 Lz / |L|, 0, 1) as an RGBA byte colour (the same value in all four). In one buffer
 // object, written only when the pair's vectors were recomputed (PairVectors::version), or, without
 // buffers, in client memory (the shadow colours kept here, L and H in the pair).
+// A spot's cone in the item's baked space: the shining axis and spot_scale_offset. The falloff is
+// taken per vertex into the pair's colour stream with the self-shadow (dot3 has no per-pixel cone).
+struct BakedSpot {
+    glm::dvec3 axis{0.0};
+    glm::dvec2 scale_offset{0.0};
+    const Mesh* mesh = nullptr;  // the item's vertices, in the same baked space
+    bool operator==(const BakedSpot&) const = default;
+};
+
 struct PairStream {
     GLuint buffer = 0;
     std::uint64_t version = 0;
@@ -82,22 +91,24 @@ struct PairStream {
     const void* l = nullptr;
     const void* h = nullptr;
     const void* colors = nullptr;
-    std::size_t bytes = 0;  // held in `buffer`
+    std::size_t bytes = 0;          // held in `buffer`
+    std::optional<BakedSpot> spot;  // the cone the colours were made for
 };
 
 class PairStreams {
   public:
     const PairStream& get(TierContext& ctx, const PairVectors& p, std::uint64_t mesh_id,
-                          std::size_t nv) {
+                          std::size_t nv, const std::optional<BakedSpot>& spot) {
         PairStream& s = streams_[&p];
         s.last_frame = ctx.frame;
         s.mesh_id = mesh_id;
-        if (s.version == p.version && (s.buffer != 0) == ctx.buffers) {
+        if (s.version == p.version && s.spot == spot && (s.buffer != 0) == ctx.buffers) {
             return s;
         }
         s.version = p.version;
+        s.spot = spot;
         std::vector<std::uint8_t>& shadow = ctx.buffers ? scratch_ : s.shadow;
-        self_shadow(p, nv, shadow);
+        self_shadow(p, nv, shadow, spot);
         if (!ctx.buffers) {
             free(ctx, s);
             s.l = p.l.data();
@@ -131,12 +142,23 @@ class PairStreams {
     std::size_t bytes() const { return bytes_; }
 
   private:
-    static void self_shadow(const PairVectors& p, std::size_t nv, std::vector<std::uint8_t>& out) {
+    static void self_shadow(const PairVectors& p, std::size_t nv, std::vector<std::uint8_t>& out,
+                            const std::optional<BakedSpot>& spot) {
         out.resize(4 * nv);
         for (std::size_t v = 0; v < nv; ++v) {
             const float x = p.l[3 * v], y = p.l[3 * v + 1], z = p.l[3 * v + 2];
             const float len = std::sqrt(x * x + y * y + z * z);
-            const float ss = len > 0.0f ? std::clamp(8.0f * z / len, 0.0f, 1.0f) : 0.0f;
+            float ss = len > 0.0f ? std::clamp(8.0f * z / len, 0.0f, 1.0f) : 0.0f;
+            if (spot && v < spot->mesh->positions.size()) {
+                const glm::dvec3 from = glm::dvec3(spot->mesh->positions[v]) - p.light;
+                const double d = glm::length(from);
+                const double a =
+                    d > 0.0 ? std::clamp(glm::dot(from / d, spot->axis) * spot->scale_offset.x +
+                                             spot->scale_offset.y,
+                                         0.0, 1.0)
+                            : 1.0;
+                ss *= float(a * a);
+            }
             std::fill_n(out.begin() + std::ptrdiff_t(4 * v), 4, std::uint8_t(ss * 255.0f + 0.5f));
         }
     }
@@ -463,7 +485,14 @@ class Dot3Tier final : public TierModule {
         }
         const std::size_t nv = t.arrays.vertex_count;
         for (std::size_t k = 0; k < t.item.lights.size() && k < t.item.vectors.size(); ++k) {
-            const PairStream& s = streams_.get(ctx, *t.item.vectors[k], t.item.mesh_id, nv);
+            const LightDesc& light = t.frame.lights[t.item.lights[k]];
+            std::optional<BakedSpot> spot;
+            if (light.spot) {
+                spot = BakedSpot{
+                    glm::normalize(world_direction_to_baked(t.item.frame, -light.direction)),
+                    spot_scale_offset(*light.spot), t.item.mesh};
+            }
+            const PairStream& s = streams_.get(ctx, *t.item.vectors[k], t.item.mesh_id, nv, spot);
             passes.stream_buffer_ = s.buffer;
             const LightDesc& l = t.frame.lights[t.item.lights[k]];
             if (t.diffuse) {

@@ -16,6 +16,26 @@ namespace {
 constexpr int kMaxLights = 8;  // GL_LIGHT0..7
 const glm::vec4 kBlack(0, 0, 0, 1);
 
+// A spot in fixed function: GL_SPOT_CUTOFF at the outer cone and a GL_SPOT_EXPONENT e chosen so
+// that cos^e matches glTF's smooth falloff halfway between the inner and outer angles (README:
+// fixed function has no inner cone, so the edge is softer inside and harder at the cutoff).
+void set_spot(GLenum light, const LightDesc& l, const glm::dmat4& view) {
+    if (!l.spot) {
+        glLightf(light, GL_SPOT_CUTOFF, 180.0f);
+        glLightf(light, GL_SPOT_EXPONENT, 0.0f);
+        return;
+    }
+    const glm::vec3 axis(glm::dvec3(view * glm::dvec4(-l.direction, 0.0)));
+    glLightfv(light, GL_SPOT_DIRECTION, glm::value_ptr(axis));
+    glLightf(light, GL_SPOT_CUTOFF, float(glm::degrees(std::min(l.spot->outer, 1.5707963))));
+    const double mid = 0.5 * (l.spot->inner + l.spot->outer);
+    const glm::dvec2 so = spot_scale_offset(*l.spot);
+    const double a = std::clamp(std::cos(mid) * so.x + so.y, 0.0, 1.0);
+    const double target = std::max(a * a, 1e-4), c = std::cos(mid);
+    const double e = c > 0.0 && c < 1.0 ? std::log(target) / std::log(c) : 0.0;
+    glLightf(light, GL_SPOT_EXPONENT, float(std::clamp(e, 0.0, 128.0)));
+}
+
 // Light positions are given in eye space, computed in double.
 void set_lights(TierContext& ctx, const TierItem& t) {
     glPushMatrix();
@@ -42,6 +62,7 @@ void set_lights(TierContext& ctx, const TierItem& t) {
         glLightfv(light, GL_AMBIENT, glm::value_ptr(kBlack));
         glLightfv(light, GL_DIFFUSE, glm::value_ptr(t.diffuse ? c : kBlack));
         glLightfv(light, GL_SPECULAR, glm::value_ptr(t.specular ? c : kBlack));
+        set_spot(light, l, view);
         glLightf(light, GL_CONSTANT_ATTENUATION, 1.0f);
         glLightf(light, GL_LINEAR_ATTENUATION, 0.0f);
         glLightf(light, GL_QUADRATIC_ATTENUATION, 0.0f);

@@ -109,6 +109,8 @@ constexpr GLuint kPositionAttribute = 0, kNormalAttribute = 2, kUvAttribute = 3;
 const char* kFragmentShader = R"(
 uniform vec4 u_light[8];       // xyz, w = 1 point / 0 direction towards the light
 uniform vec3 u_light_color[8];
+uniform vec4 u_spot[8];       // xyz the cone's axis, w = 1 for a spot (tangent::spot_attenuation)
+uniform vec4 u_spot_cone[8];  // x scale, y offset
 uniform vec3 u_eye;
 uniform vec3 u_diffuse;
 uniform vec3 u_specular;
@@ -187,12 +189,17 @@ void main() {
         if (dot(ng, l) <= 0.0) {
             continue;
         }
+        vec3 lc = u_light_color[i];
+        if (u_spot[i].w > 0.5) {
+            float a = clamp(dot(-l, u_spot[i].xyz) * u_spot_cone[i].x + u_spot_cone[i].y, 0.0, 1.0);
+            lc *= a * a;
+        }
         float ndl = dot(n, l);
         if (ndl <= 0.0) {
             continue;
         }
 #ifdef DIFFUSE
-        col += min(ndl, 1.0) * albedo * u_light_color[i];
+        col += min(ndl, 1.0) * albedo * lc;
 #endif
 #ifdef SPECULAR
         if (vl > 0.0) {
@@ -202,7 +209,7 @@ void main() {
                 float ndh = clamp(dot(n, h / hl), 0.0, 1.0);
                 if (ndh > 0.0) {
                     float s = shininess == 0.0 ? 1.0 : pow(ndh, shininess);
-                    col += s * ks * u_light_color[i];
+                    col += s * ks * lc;
                 }
             }
         }
@@ -340,13 +347,15 @@ enum Uniform : std::size_t {
     kAmbientColor,
     kEmissiveColor,
     kOcclusionStrength,
+    kSpot,
+    kSpotCone,
     kUniformCount
 };
 static constexpr const char* kUniformNames[kUniformCount] = {
-    "u_light",     "u_light_color",       "u_eye",           "u_diffuse",      "u_specular",
-    "u_shininess", "u_normal_scale",      "u_diffuse_tex",   "u_normal_tex",   "u_mvp",
-    "u_view_proj", "u_specular_tex",      "u_occlusion_tex", "u_emissive_tex", "u_ambient",
-    "u_emissive",  "u_occlusion_strength"};
+    "u_light",     "u_light_color",        "u_eye",           "u_diffuse",      "u_specular",
+    "u_shininess", "u_normal_scale",       "u_diffuse_tex",   "u_normal_tex",   "u_mvp",
+    "u_view_proj", "u_specular_tex",       "u_occlusion_tex", "u_emissive_tex", "u_ambient",
+    "u_emissive",  "u_occlusion_strength", "u_spot",          "u_spot_cone"};
 struct Program {
     GLuint id = 0;
     std::array<GLint, kUniformCount> loc{};
@@ -620,7 +629,7 @@ class PerPixelTier final : public TierModule {
             ctx.note("perpixel: " + std::to_string(lights.size()) +
                      " lights, only the first 8 are used");
         }
-        glm::vec4 pos[kMaxLights];
+        glm::vec4 pos[kMaxLights], spot[kMaxLights], cone[kMaxLights];
         glm::vec3 colors[kMaxLights];
         for (int i = 0; i < n; ++i) {
             const LightDesc& l = t.frame.lights[lights[i]];
@@ -628,11 +637,18 @@ class PerPixelTier final : public TierModule {
                          ? glm::vec4(glm::vec3(world_point_to_baked(of, l.position)), 1.0f)
                          : glm::vec4(glm::vec3(world_direction_to_baked(of, l.direction)), 0.0f);
             colors[i] = l.color * l.intensity;
+            spot[i] = cone[i] = glm::vec4(0.0f);
+            if (l.spot) {  // the axis is -direction
+                spot[i] = glm::vec4(glm::vec3(world_direction_to_baked(of, -l.direction)), 1.0f);
+                cone[i] = glm::vec4(glm::vec2(spot_scale_offset(*l.spot)), 0.0f, 0.0f);
+            }
         }
         ctx.count(Feature::Glsl);
         if (n > 0) {
             gl_.uniform4fv(p.loc[kLight], n, glm::value_ptr(pos[0]));
             gl_.uniform3fv(p.loc[kLightColor], n, glm::value_ptr(colors[0]));
+            gl_.uniform4fv(p.loc[kSpot], n, glm::value_ptr(spot[0]));
+            gl_.uniform4fv(p.loc[kSpotCone], n, glm::value_ptr(cone[0]));
         }
         const glm::vec3 eye(world_point_to_baked(of, t.eye_world));
         gl_.uniform3fv(p.loc[kEye], 1, glm::value_ptr(eye));

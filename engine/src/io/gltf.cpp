@@ -677,6 +677,35 @@ Result<std::optional<GltfPrimitive>> convert_primitive(const tinygltf::Model& mo
     return std::optional<GltfPrimitive>(std::move(prim));
 }
 
+// A spot's cone: non-finite or out-of-range angles take glTF's defaults and inner > outer is
+// clamped to outer (a hard edge), each with a warning naming the light.
+SpotCone spot_cone(const tinygltf::Light& l, const std::string& path,
+                   std::vector<std::string>& warnings) {
+    const std::string who = path + ": light '" + l.name + "': ";
+    SpotCone c;
+    const double half_pi = 1.5707963267948966;
+    if (std::isfinite(l.spot.outerConeAngle) && l.spot.outerConeAngle > 0.0 &&
+        l.spot.outerConeAngle <= half_pi) {
+        c.outer = l.spot.outerConeAngle;
+    } else {
+        warnings.push_back(who + "outerConeAngle " + std::to_string(l.spot.outerConeAngle) +
+                           " outside (0, pi/2], using pi/4");
+    }
+    if (std::isfinite(l.spot.innerConeAngle) && l.spot.innerConeAngle >= 0.0) {
+        c.inner = l.spot.innerConeAngle;
+    } else {
+        warnings.push_back(who + "innerConeAngle " + std::to_string(l.spot.innerConeAngle) +
+                           " is not a non-negative number, using 0");
+    }
+    if (c.inner > c.outer) {
+        warnings.push_back(who + "innerConeAngle " + std::to_string(c.inner) +
+                           " is beyond outerConeAngle " + std::to_string(c.outer) +
+                           "; clamped to it (a hard edge)");
+        c.inner = c.outer;
+    }
+    return c;
+}
+
 // KHR_lights_punctual lights.
 std::vector<SceneLight> convert_lights(const tinygltf::Model& model, const std::string& path,
                                        std::vector<std::string>& warnings) {
@@ -685,8 +714,7 @@ std::vector<SceneLight> convert_lights(const tinygltf::Model& model, const std::
         SceneLight s;
         s.kind = l.type == "directional" ? LightKind::Directional : LightKind::Point;
         if (l.type == "spot") {
-            warnings.push_back(path + ": light '" + l.name +
-                               "': spot lights are drawn as point lights");
+            s.spot = spot_cone(l, path, warnings);
         }
         if (l.color.size() == 3) {
             s.color = glm::vec3(l.color[0], l.color[1], l.color[2]);
