@@ -234,3 +234,73 @@ TEST(PbrGLTest, SpotLightsLightTheirConeInEveryTier) {
         EXPECT_TRUE(tangent::drain_gl_errors().empty());
     }
 }
+
+namespace {
+
+// Pixels that differ from the clear colour.
+int covered_pixels(const tangent::Image8& img) {
+    int n = 0;
+    for (int y = 0; y < img.height; ++y) {
+        for (int x = 0; x < img.width; ++x) {
+            const std::uint8_t* p = img.at(x, y);
+            n += !(p[0] == 20 && p[1] == 20 && p[2] == 26);
+        }
+    }
+    return n;
+}
+
+}  // namespace
+
+// alphaMode MASK in every tier: a plane whose texture is opaque on the right half and alpha 0 on
+// the left covers half the pixels of the same plane OPAQUE (the equivalence), in each tier
+// and in the reference (rays pass through what is not covered); OPAQUE ignores the alpha.
+TEST(PbrGLTest, AMaskMaterialCoversHalfThePixelsOfTheOpaqueOne) {
+    auto tex = std::make_shared<tangent::Image8>();
+    tex->width = 16, tex->height = 16, tex->channels = 4;
+    tex->pixels.resize(16 * 16 * 4);
+    for (int y = 0; y < 16; ++y) {
+        for (int x = 0; x < 16; ++x) {
+            std::uint8_t* p = tex->at(x, y);
+            p[0] = 200, p[1] = 180, p[2] = 90, p[3] = x < 8 ? 0 : 255;
+        }
+    }
+    for (const Tier tier : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
+        int covered[2] = {0, 0}, reference[2] = {0, 0};
+        for (int masked = 0; masked < 2; ++masked) {
+            testutil::HeadlessGl gl({kW, kH});
+            ASSERT_TRUE(gl.ctx);
+            tangent::CapabilityMask mask;
+            mask.technique = tier;
+            auto r = gl.renderer(mask);
+            const auto plane = tangent::prepare_mesh(tangent::make_plane(2.0f, 8), "plane");
+            tangent::MaterialDesc m;
+            m.diffuse = glm::vec3(1.0f);
+            m.diffuse_texture = tex;
+            m.alpha_mode = masked ? tangent::AlphaMode::Mask : tangent::AlphaMode::Opaque;
+            const tangent::MaterialHandle mat = r->add_material(m);
+            tangent::Scene scene;
+            ASSERT_TRUE(
+                scene.set_mesh(scene.create_node({}, "plane"), plane, r->add_mesh(plane), mat));
+            const tangent::NodeHandle lamp = scene.create_node({}, "lamp");
+            ASSERT_TRUE(scene.set_trs(lamp, {{0, 0, 4}, {1, 0, 0, 0}, {1, 1, 1}}));
+            ASSERT_TRUE(scene.set_light(lamp, {}));
+            const tangent::NodeHandle eye = scene.create_node({}, "eye");
+            ASSERT_TRUE(scene.set_trs(eye, {{0, 0, 4}, {1, 0, 0, 0}, {1, 1, 1}}));
+            ASSERT_TRUE(scene.set_camera(eye, {}));
+            scene.update();
+            const tangent::FrameDesc& f = scene.frame(kW, kH);
+            r->render(f);
+            covered[masked] = covered_pixels(gl.ctx->read_pixels());
+            auto ref = tangent::render_frame_reference(
+                f, [&](tangent::MeshHandle h) { return r->mesh(h); },
+                [&](tangent::MaterialHandle h) { return r->material(h); });
+            ASSERT_TRUE(ref) << ref.error();
+            reference[masked] = covered_pixels(*ref);
+            EXPECT_TRUE(tangent::drain_gl_errors().empty());
+        }
+        const char* name = tangent::tier_name(tier).data();
+        ASSERT_GT(covered[0], 1000) << name;
+        EXPECT_NEAR(double(covered[1]) / covered[0], 0.5, 0.03) << name;
+        EXPECT_NEAR(double(reference[1]) / reference[0], 0.5, 0.03) << name;
+    }
+}

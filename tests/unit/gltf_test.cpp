@@ -324,7 +324,7 @@ TEST(GltfTest, RgbaTexturesKeepTheirColourWhereAlphaIsZero) {
     ASSERT_TRUE(g->materials[0].pbr);
     const auto& img = g->materials[0].pbr->base_texture;  // as decoded (kd is baked from it)
     ASSERT_TRUE(img);
-    ASSERT_EQ(img->channels, 3);
+    ASSERT_EQ(img->channels, 4);  // kept for MASK; OPAQUE ignores it
     for (int x : {0, 7}) {
         EXPECT_EQ(img->at(x, 1)[0], 200) << x;
         EXPECT_EQ(img->at(x, 1)[1], 100) << x;
@@ -590,5 +590,49 @@ TEST(GltfTest, SpotLightsKeepTheirConeAndBadConesAreClampedWithAWarning) {
     ASSERT_TRUE(wide) << wide.error();
     EXPECT_NEAR(wide->nodes[1].light->spot->outer, 0.785398, 1e-5);
     EXPECT_TRUE(warned(*wide, "outside (0, pi/2]"));
+    fs::remove_all(d);
+}
+
+// alphaMode: MASK keeps its cutoff and the base texture's alpha through resolve_pbr; BLEND and
+// unknown modes are drawn OPAQUE with a warning; a bad cutoff is 0.5 with a warning.
+TEST(GltfTest, AlphaModesLoadWithTheirCutoff) {
+    const auto d = fx::dir("alpha");
+    write_rgba(d / "base.png", 8, 4);
+    auto load = [&](nlohmann::json mode) {
+        return tangent::load_gltf(
+            fx::write(d, "alpha", {}, [&](nlohmann::json& j) {
+                j["images"].push_back({{"uri", "base.png"}});
+                j["textures"].push_back({{"source", 1}});
+                auto& m = j["materials"][0];
+                m["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 1}};
+                m.update(mode);
+            }).string());
+    };
+    auto mask = load({{"alphaMode", "MASK"}, {"alphaCutoff", 0.25}});
+    ASSERT_TRUE(mask) << mask.error();
+    const tangent::MaterialDesc& m = mask->materials[0];
+    EXPECT_EQ(m.alpha_mode, tangent::AlphaMode::Mask);
+    EXPECT_EQ(m.alpha_cutoff, 0.25f);
+    ASSERT_EQ(m.diffuse_texture->channels, 4);  // kd keeps the coverage
+    EXPECT_EQ(m.diffuse_texture->at(0, 0)[3], 0);
+    EXPECT_EQ(m.diffuse_texture->at(7, 0)[3], 255);
+    auto opaque = load({{"alphaMode", "OPAQUE"}});
+    ASSERT_TRUE(opaque) << opaque.error();
+    EXPECT_EQ(opaque->materials[0].diffuse_texture->channels, 3);
+    const struct {
+        const char* mode;
+        const char* says;
+    } warned_cases[] = {{R"({"alphaMode": "BLEND"})", "BLEND"},
+                        {R"({"alphaMode": "SOFT"})", "'SOFT'"},
+                        {R"({"alphaMode": "MASK", "alphaCutoff": -1})", "alphaCutoff"}};
+    for (const auto& [mode, says] : warned_cases) {
+        auto g = load(nlohmann::json::parse(mode));
+        ASSERT_TRUE(g) << g.error();
+        bool warned = false;
+        for (const auto& w : g->warnings) {
+            warned |= w.find(says) != std::string::npos;
+        }
+        EXPECT_TRUE(warned) << says;
+    }
     fs::remove_all(d);
 }

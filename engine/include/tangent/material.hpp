@@ -14,6 +14,11 @@ namespace tangent {
 
 // glTF metal/rough, as authored (DESIGN §11). resolve_pbr (tangent/pbr.hpp) maps it per texel onto
 // the paper's model below: the tiers and the reference draw the resolved fields.
+// glTF alphaMode. MASK: a pixel is drawn where alpha x the diffuse texture's alpha >= the cutoff
+// (an alpha test in every tier, a skipped hit in the reference). BLEND is not built yet: drawn as
+// OPAQUE (load_gltf warns).
+enum class AlphaMode : std::uint8_t { Opaque, Mask };
+
 struct PbrInputs {
     glm::vec3 base_color{1.0f};                         // baseColorFactor.rgb
     std::shared_ptr<const Image8> base_texture;         // baseColorTexture (RGB)
@@ -46,6 +51,9 @@ struct MaterialDesc {
     // The glTF source of diffuse, specular, shininess and the textures above, kept for edits:
     // resolve_pbr() rebuilds them from it.
     std::optional<PbrInputs> pbr;
+    AlphaMode alpha_mode = AlphaMode::Opaque;
+    float alpha = 1.0f;         // baseColorFactor.a: multiplies the diffuse texture's alpha
+    float alpha_cutoff = 0.5f;  // MASK
     bool double_sided = false;
     // Per-material pass toggles (the renderer also has global ones). Off: the pass is not drawn and
     // nothing is computed for it.

@@ -93,6 +93,24 @@ std::vector<WorldMesh> build_world(
 }
 
 // The nearest front-facing (or double-sided) triangle along the ray.
+// MASK: whether the hit on triangle `t` at barycentrics (b1, b2) is drawn, as the tiers test it:
+// alpha x the diffuse texture's alpha >= the cutoff. Rays pass through what is not.
+bool covered(const WorldMesh& w, std::uint32_t t, double b1, double b2) {
+    const MaterialDesc& m = *w.material;
+    if (m.alpha_mode != AlphaMode::Mask) {
+        return true;
+    }
+    double a = m.alpha;
+    const auto& uvs = w.mesh->uvs;
+    if (m.diffuse_texture && uvs.size() == w.mesh->positions.size()) {
+        const auto& idx = w.mesh->indices;
+        const glm::dvec2 uv = (1.0 - b1 - b2) * glm::dvec2(uvs[idx[t]]) +
+                              b1 * glm::dvec2(uvs[idx[t + 1]]) + b2 * glm::dvec2(uvs[idx[t + 2]]);
+        a *= sample_bilinear(*m.diffuse_texture, uv).a;
+    }
+    return a >= m.alpha_cutoff;
+}
+
 Hit closest_hit(const std::vector<WorldMesh>& world, glm::dvec3 o, glm::dvec3 d) {
     const glm::dvec3 inv_d(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
     Hit h;
@@ -127,7 +145,7 @@ Hit closest_hit(const std::vector<WorldMesh>& world, glm::dvec3 o, glm::dvec3 d)
                 continue;
             }
             const double dist = glm::dot(e2, qv) * id;
-            if (dist > 1e-9 && dist < h.dist) {
+            if (dist > 1e-9 && dist < h.dist && covered(w, t, b1, b2)) {
                 h = {&w, w.item, t, b1, b2, dist};
             }
         }

@@ -96,6 +96,11 @@ std::vector<std::string> sanitize_material(MaterialDesc& m) {
         m.emissive = glm::vec3(0.0f);
     }
     m.emissive = glm::max(m.emissive, glm::vec3(0.0f));
+    if (!(m.alpha >= 0.0f && m.alpha <= 1.0f) || !std::isfinite(m.alpha_cutoff)) {
+        w.push_back(who + "alpha or alpha cutoff not a number in range, using 1 and 0.5");
+        m.alpha = 1.0f;
+        m.alpha_cutoff = 0.5f;
+    }
     if (!(m.occlusion_strength >= 0.0f && m.occlusion_strength <= 1.0f)) {
         w.push_back(who + "occlusion strength " + std::to_string(m.occlusion_strength) +
                     " outside [0, 1], using 1");

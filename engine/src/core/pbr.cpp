@@ -161,8 +161,18 @@ std::size_t resolve_pbr(MaterialDesc& m) {
         return 0;
     }
     const int w = size->width, h = size->height;
-    Image8 kd_map = blank(w, h, 3), ks_map = blank(w, h, 4);
+    // MASK keeps the base texture's alpha (its coverage) in kd's alpha.
+    const bool alpha =
+        m.alpha_mode == AlphaMode::Mask && p.base_texture && p.base_texture->channels == 4;
+    Image8 kd_map = blank(w, h, alpha ? 4 : 3), ks_map = blank(w, h, 4);
     const double rough_sum = bake_kd_ks(p, w, h, kd_map, ks_map);
+    if (alpha) {
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                kd_map.at(x, y)[3] = unorm8(texel_of(*p.base_texture, x, y, w, h).a);
+            }
+        }
+    }
     m.diffuse = m.specular = glm::vec3(1.0f);
     m.diffuse_texture = std::make_shared<const Image8>(std::move(kd_map));
     m.specular_texture = std::make_shared<const Image8>(std::move(ks_map));
@@ -205,13 +215,17 @@ std::shared_ptr<const Image8> bake_diffuse_ao(const MaterialDesc& m) {
     }
     const Image8* size = larger(m.diffuse_texture.get(), m.occlusion_texture.get());
     const int w = size->width, h = size->height;
-    Image8 out = blank(w, h, 3);
+    const bool alpha = m.diffuse_texture && m.diffuse_texture->channels == 4;  // MASK coverage
+    Image8 out = blank(w, h, alpha ? 4 : 3);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
-            const glm::dvec3 kd = m.diffuse_texture
-                                      ? glm::dvec3(texel_of(*m.diffuse_texture, x, y, w, h))
-                                      : glm::dvec3(1.0);
-            store(out, x, y, kd * ao_of(m, texel_of(*m.occlusion_texture, x, y, w, h).r));
+            const glm::dvec4 kd =
+                m.diffuse_texture ? texel_of(*m.diffuse_texture, x, y, w, h) : glm::dvec4(1.0);
+            store(out, x, y,
+                  glm::dvec3(kd) * ao_of(m, texel_of(*m.occlusion_texture, x, y, w, h).r));
+            if (alpha) {
+                out.at(x, y)[3] = unorm8(kd.a);
+            }
         }
     }
     return std::make_shared<const Image8>(std::move(out));

@@ -238,11 +238,31 @@ class Dot3Passes {
     int black_pass() {
         begin_pass();
         ctx_.state.no_blend();
+        ctx_.state.color_mask(true, true);
         glColor4f(0.0f, 0.0f, 0.0f, 0.0f);
         draw();
         return 1;
     }
     bool drew_colour() const { return rgb_written_; }
+
+    // MASK: the item's coverage first, an alpha-tested pass that lays only depth (alpha x the
+    // diffuse texture's alpha >= the cutoff); the colour passes then draw where it is, at EQUAL.
+    int coverage_pass() {
+        begin_pass();
+        const MaterialDesc& d = t_.desc;
+        bind_2d(0, d.diffuse_texture && have_uvs_ ? ctx_.diffuse_texture(t_.gl, *d.diffuse_texture)
+                                                  : shared_.white);
+        combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
+        combine_alpha(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
+        glColor4f(1.0f, 1.0f, 1.0f, d.alpha);
+        ctx_.state.no_blend();
+        ctx_.state.color_mask(false, false);
+        glEnable(GL_ALPHA_TEST);
+        glAlphaFunc(GL_GEQUAL, d.alpha_cutoff);
+        draw();
+        glDisable(GL_ALPHA_TEST);
+        return 1;
+    }
 
     // The ambient and emissive term (ka kd ao + emissive, baked): the item's first colour pass,
     // laying depth and replacing; the lights' passes add to it.
@@ -480,6 +500,9 @@ class Dot3Tier final : public TierModule {
         Dot3Passes passes(ctx, t, shared_);
         ctx.alpha_scratch = true;  // N.L and (N.H)^m go through destination alpha
         int n = 0;
+        if (t.desc.alpha_mode == AlphaMode::Mask) {
+            n += passes.coverage_pass();
+        }
         if (const GLuint ambient = ctx.ambient_map(t.gl, t.desc, t.frame.ambient)) {
             n += passes.ambient_pass(ambient);
         }

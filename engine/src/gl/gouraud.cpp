@@ -119,7 +119,7 @@ void set_material(TierContext& ctx, const TierItem& t) {
     const GLenum face = d.double_sided ? GL_FRONT_AND_BACK : GL_FRONT;
     glMaterialfv(face, GL_AMBIENT, glm::value_ptr(kBlack));
     glMaterialfv(face, GL_EMISSION, glm::value_ptr(kBlack));
-    glMaterialfv(face, GL_DIFFUSE, glm::value_ptr(glm::vec4(d.diffuse, 1.0f)));
+    glMaterialfv(face, GL_DIFFUSE, glm::value_ptr(glm::vec4(d.diffuse, d.alpha)));
     // A specular map cannot modulate per-vertex highlights: its mean colour does (README).
     const glm::vec3 ks = d.specular * mean_colour(t.gl.mean_specular, d.specular_texture.get());
     glMaterialfv(face, GL_SPECULAR, glm::value_ptr(t.specular ? glm::vec4(ks, 1.0f) : kBlack));
@@ -153,7 +153,8 @@ class GouraudTier final : public TierModule {
         glEnableClientState(GL_NORMAL_ARRAY);
         glNormalPointer(GL_FLOAT, 0, a.normals);
         // kd x ao where the material has an occlusion map (tangent/pbr.hpp).
-        const GLuint diffuse = t.diffuse && a.uvs ? ctx.diffuse_map(t.gl, t.desc) : 0;
+        const bool coverage = t.desc.alpha_mode == AlphaMode::Mask;
+        const GLuint diffuse = (t.diffuse || coverage) && a.uvs ? ctx.diffuse_map(t.gl, t.desc) : 0;
         const bool textured = diffuse != 0;
         if (textured) {
             glEnable(GL_TEXTURE_2D);
@@ -162,7 +163,16 @@ class GouraudTier final : public TierModule {
             glEnableClientState(GL_TEXTURE_COORD_ARRAY);
             glTexCoordPointer(2, GL_FLOAT, 0, a.uvs);
         }
+        // MASK: the lit fragment's alpha is the material's x the texture's (GL_MODULATE).
+        const bool mask = t.desc.alpha_mode == AlphaMode::Mask;
+        if (mask) {
+            glEnable(GL_ALPHA_TEST);
+            glAlphaFunc(GL_GEQUAL, t.desc.alpha_cutoff);
+        }
         ctx.draw_triangles(a, a.client_bytes(true, textured, false));
+        if (mask) {
+            glDisable(GL_ALPHA_TEST);
+        }
         if (textured) {
             glDisableClientState(GL_TEXTURE_COORD_ARRAY);
             glDisable(GL_TEXTURE_2D);

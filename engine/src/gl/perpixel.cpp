@@ -28,7 +28,8 @@ constexpr unsigned kInstanced = 1u << 9;
 // The glTF material's extra terms (tangent/pbr.hpp): a specular map (its alpha the roughness), an
 // occlusion map weighting the frame's ambient, an emissive colour and map.
 constexpr unsigned kSpecularTex = 1u << 10, kRoughnessTex = 1u << 11, kOcclusionTex = 1u << 12,
-                   kEmissiveTex = 1u << 13, kAmbient = 1u << 14, kEmissive = 1u << 15;
+                   kEmissiveTex = 1u << 13, kAmbient = 1u << 14, kEmissive = 1u << 15,
+                   kAlphaMask = 1u << 16;  // glTF MASK: discard below the cutoff
 constexpr GLuint kModelAttribute = 8;
 
 // What the vertex shader hands the fragment shader; compiled into both.
@@ -124,6 +125,8 @@ uniform sampler2D u_emissive_tex;
 uniform vec3 u_ambient;
 uniform vec3 u_emissive;
 uniform float u_occlusion_strength;
+uniform float u_alpha;
+uniform float u_alpha_cutoff;
 // tangent::shininess_from_roughness
 float shininess_of(float r) {
     float r4 = r * r * r * r;
@@ -151,7 +154,17 @@ void main() {
 #endif
     vec3 albedo = u_diffuse;
 #ifdef DIFFUSE_TEX
-    albedo *= texture2D(u_diffuse_tex, v_uv).rgb;
+    vec4 dt = texture2D(u_diffuse_tex, v_uv);
+    albedo *= dt.rgb;
+#endif
+#ifdef ALPHA_MASK
+    float coverage = u_alpha;
+#ifdef DIFFUSE_TEX
+    coverage *= dt.a;
+#endif
+    if (coverage < u_alpha_cutoff) {
+        discard;
+    }
 #endif
     vec3 ks = u_specular;
     float shininess = u_shininess;
@@ -316,7 +329,8 @@ std::string variant_defines(unsigned key, bool core) {
                                                      {kOcclusionTex, "OCCLUSION_TEX"},
                                                      {kEmissiveTex, "EMISSIVE_TEX"},
                                                      {kAmbient, "AMBIENT"},
-                                                     {kEmissive, "EMISSIVE"}};
+                                                     {kEmissive, "EMISSIVE"},
+                                                     {kAlphaMask, "ALPHA_MASK"}};
     for (const auto& [bit, name] : bits) {
         if (key & bit) {
             defines += std::string("#define ") + name + "\n";
@@ -349,13 +363,16 @@ enum Uniform : std::size_t {
     kOcclusionStrength,
     kSpot,
     kSpotCone,
+    kAlpha,
+    kAlphaCutoff,
     kUniformCount
 };
 static constexpr const char* kUniformNames[kUniformCount] = {
-    "u_light",     "u_light_color",        "u_eye",           "u_diffuse",      "u_specular",
-    "u_shininess", "u_normal_scale",       "u_diffuse_tex",   "u_normal_tex",   "u_mvp",
-    "u_view_proj", "u_specular_tex",       "u_occlusion_tex", "u_emissive_tex", "u_ambient",
-    "u_emissive",  "u_occlusion_strength", "u_spot",          "u_spot_cone"};
+    "u_light",       "u_light_color",        "u_eye",           "u_diffuse",      "u_specular",
+    "u_shininess",   "u_normal_scale",       "u_diffuse_tex",   "u_normal_tex",   "u_mvp",
+    "u_view_proj",   "u_specular_tex",       "u_occlusion_tex", "u_emissive_tex", "u_ambient",
+    "u_emissive",    "u_occlusion_strength", "u_spot",          "u_spot_cone",    "u_alpha",
+    "u_alpha_cutoff"};
 struct Program {
     GLuint id = 0;
     std::array<GLint, kUniformCount> loc{};
@@ -386,7 +403,8 @@ Maps maps_of(TierContext& ctx, const TierItem& t) {
                      " texture units; a map is left out");
         }
     };
-    take((t.diffuse || m.ambient) && d.diffuse_texture && uv, m.diffuse, m.unit_diffuse);
+    const bool mask = d.alpha_mode == AlphaMode::Mask;
+    take((t.diffuse || m.ambient || mask) && d.diffuse_texture && uv, m.diffuse, m.unit_diffuse);
     take(d.normal_map && uv, m.normal, m.unit_normal);
     take(t.specular && d.specular_texture && uv, m.specular, m.unit_specular);
     take(m.ambient && d.occlusion_texture && uv, m.occlusion, m.unit_occlusion);
@@ -492,7 +510,8 @@ class PerPixelTier final : public TierModule {
                              (t.desc.double_sided ? kDoubleSided : 0u) | lights << kLightShift |
                              (m.specular ? kSpecularTex : 0u) | (rough ? kRoughnessTex : 0u) |
                              (m.occlusion ? kOcclusionTex : 0u) | (m.emissive ? kEmissiveTex : 0u) |
-                             (m.ambient ? kAmbient : 0u) | (m.emissive_on ? kEmissive : 0u) | extra;
+                             (m.ambient ? kAmbient : 0u) | (m.emissive_on ? kEmissive : 0u) |
+                             (t.desc.alpha_mode == AlphaMode::Mask ? kAlphaMask : 0u) | extra;
         const Program* prog = program(ctx, key, error);
         if (prog && current_ != prog->id) {  // items come sorted: runs of one program
             ctx.count(Feature::Glsl);
@@ -670,6 +689,8 @@ class PerPixelTier final : public TierModule {
         gl_.uniform3fv(p.loc[kAmbientColor], 1, glm::value_ptr(t.frame.ambient));
         gl_.uniform3fv(p.loc[kEmissiveColor], 1, glm::value_ptr(t.desc.emissive));
         gl_.uniform1f(p.loc[kOcclusionStrength], t.desc.occlusion_strength);
+        gl_.uniform1f(p.loc[kAlpha], t.desc.alpha);
+        gl_.uniform1f(p.loc[kAlphaCutoff], t.desc.alpha_cutoff);
         const glm::mat4 view_proj(t.frame.camera.projection * t.frame.camera.view);
         if (world) {
             glUniformMatrix4fv(p.loc[kViewProj], 1, GL_FALSE, glm::value_ptr(view_proj));

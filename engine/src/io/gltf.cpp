@@ -88,7 +88,8 @@ bool keep_encoded_image(tinygltf::Image* image, const int index, std::string* er
     return true;
 }
 
-// Decodes an image kept by keep_encoded_image into 3 channels (grey repeated, alpha dropped).
+// Decodes an image kept by keep_encoded_image into RGB, or RGBA when it has alpha (straight alpha:
+// only MASK materials read it); grey is repeated (a grey image's alpha is dropped).
 Result<Image8> decode_rgb(const tinygltf::Image& img) {
     auto* bytes = const_cast<unsigned char*>(img.image.data());
     OIIO::Filesystem::IOMemReader reader(bytes, img.image.size());
@@ -101,7 +102,7 @@ Result<Image8> decode_rgb(const tinygltf::Image& img) {
     if (spec.width != img.width || spec.height != img.height) {
         return Error{"changed size while decoding"};
     }
-    const int read = std::min(spec.nchannels, 3);
+    const int read = spec.nchannels >= 4 ? 4 : std::min(spec.nchannels, 3);
     Image8 out;
     out.width = spec.width;
     out.height = spec.height;
@@ -110,7 +111,7 @@ Result<Image8> decode_rgb(const tinygltf::Image& img) {
     if (!in->read_image(0, 0, 0, read, OIIO::TypeDesc::UINT8, out.pixels.data())) {
         return Error{in->geterror()};
     }
-    if (read == 3) {
+    if (read >= 3) {
         return out;
     }
     Image8 rgb;  // one or two channels: the first is grey
@@ -567,6 +568,31 @@ glm::vec3 emissive_colour(const tinygltf::Material& gm, const std::string& path,
     return glm::vec3(e);
 }
 
+// alphaMode, alphaCutoff and baseColorFactor's alpha (before resolve_pbr, which keeps the base
+// texture's alpha for MASK). BLEND is drawn opaque for now, with a warning.
+void set_alpha_mode(const tinygltf::Material& gm, const std::string& path, const std::string& what,
+                    MaterialDesc& d, std::vector<std::string>& warnings) {
+    const auto& f = gm.pbrMetallicRoughness.baseColorFactor;
+    d.alpha = f.size() == 4 && std::isfinite(f[3]) ? float(std::clamp(f[3], 0.0, 1.0)) : 1.0f;
+    if (gm.alphaMode == "MASK") {
+        d.alpha_mode = AlphaMode::Mask;
+        if (std::isfinite(gm.alphaCutoff) && gm.alphaCutoff >= 0.0) {
+            d.alpha_cutoff = float(gm.alphaCutoff);
+        } else {
+            warnings.push_back(path + ": " + what + ": alphaCutoff " +
+                               std::to_string(gm.alphaCutoff) +
+                               " is not a non-negative number, "
+                               "using 0.5");
+        }
+    } else if (gm.alphaMode == "BLEND") {
+        warnings.push_back(path + ": " + what +
+                           ": alphaMode BLEND is drawn OPAQUE (not built yet)");
+    } else if (!gm.alphaMode.empty() && gm.alphaMode != "OPAQUE") {
+        warnings.push_back(path + ": " + what + ": unknown alphaMode '" + gm.alphaMode +
+                           "', drawn OPAQUE");
+    }
+}
+
 MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const std::string& path,
                               std::vector<std::string>& warnings, DecodedImages& decoded) {
     const tinygltf::Material& gm = model.materials[i];
@@ -581,6 +607,7 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
     if (pbr.baseColorFactor.size() >= 3) {
         base = {pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]};
     }
+    set_alpha_mode(gm, path, what, d, warnings);
     if (apply_specular_glossiness(gm, d)) {
         d.diffuse_texture = texture(pbr.baseColorTexture.index, "baseColorTexture");
     } else {
