@@ -34,6 +34,9 @@ Result<Image8> load_image8(const std::string& path);
 // Pure CPU (core), so the renderer needs no image library; ColorMipChainTest holds it to
 // OpenImageIO's box resize.
 std::vector<Image8> color_mip_chain(const Image8& level0);
+// The image as 3 channels: the first three of a colour image, a grey one's channel repeated (a
+// grey-alpha image's alpha dropped). Pure CPU (core), for io's decoder and the renderer alike.
+Image8 rgb_channels(const Image8& image);
 // One level of that chain: color_mip_next(l) is color_mip_chain(l)[1] (for uploads that stream).
 Image8 color_mip_next(const Image8& level);
 

@@ -312,6 +312,21 @@ Image8 color_mip_next(const Image8& src) {
     return out;
 }
 
+Image8 rgb_channels(const Image8& img) {
+    Image8 out;
+    out.width = img.width;
+    out.height = img.height;
+    out.channels = 3;
+    out.pixels.resize(std::size_t(img.width) * std::size_t(img.height) * 3);
+    const std::size_t c = std::size_t(std::max(1, img.channels));
+    for (std::size_t i = 0; i < std::size_t(img.width) * std::size_t(img.height); ++i) {
+        for (std::size_t k = 0; k < 3; ++k) {
+            out.pixels[3 * i + k] = img.pixels[i * c + (c >= 3 ? k : 0)];
+        }
+    }
+    return out;
+}
+
 std::vector<Image8> color_mip_chain(const Image8& level0) {
     std::vector<Image8> chain{level0};
     if (level0.width < 1 || level0.height < 1 || level0.channels < 1) {

@@ -168,20 +168,6 @@ void set_sampling(bool mipmapped) {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
 }
 
-Image8 rgb_only(const Image8& img) {
-    Image8 out;
-    out.width = img.width;
-    out.height = img.height;
-    out.channels = 3;
-    out.pixels.resize(std::size_t(img.width) * img.height * 3);
-    for (std::size_t i = 0; i < std::size_t(img.width) * img.height; ++i) {
-        for (int c = 0; c < 3; ++c) {
-            out.pixels[3 * i + c] = img.pixels[i * img.channels + std::min(c, img.channels - 1)];
-        }
-    }
-    return out;
-}
-
 }  // namespace
 
 // Both uploads stream their mip chains, one level at a time: a 2048^2 map holds its own pixels plus
@@ -209,7 +195,7 @@ GLuint TierContext::upload_color_texture(const Image8& img) {
 
 GLuint TierContext::upload_normal_map(const Image8& img) {
     // Mips of a normal map are renormalized averages, not averaged texels (texture_math.hpp).
-    const Image8 grey = img.channels >= 3 ? Image8{} : rgb_only(img);
+    const Image8 grey = img.channels >= 3 ? Image8{} : rgb_channels(img);
     const Image8& src = img.channels >= 3 ? img : grey;
     const GLuint t = new_texture();
     if (texture_storage) {

@@ -114,17 +114,7 @@ Result<Image8> decode_rgb(const tinygltf::Image& img) {
     if (read >= 3) {
         return out;
     }
-    Image8 rgb;  // one or two channels: the first is grey
-    rgb.width = out.width;
-    rgb.height = out.height;
-    rgb.channels = 3;
-    rgb.pixels.resize(std::size_t(out.width) * out.height * 3);
-    for (std::size_t i = 0; i < std::size_t(out.width) * out.height; ++i) {
-        for (int c = 0; c < 3; ++c) {
-            rgb.pixels[3 * i + std::size_t(c)] = out.pixels[i * std::size_t(read)];
-        }
-    }
-    return rgb;
+    return rgb_channels(out);  // one or two channels: the first is grey
 }
 
 class Reader {
