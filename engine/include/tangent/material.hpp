@@ -27,6 +27,7 @@ struct PbrInputs {
     std::shared_ptr<const Image8> metal_rough_texture;  // G: roughness, B: metalness
     // KHR_materials_specular or pbrSpecularGlossiness: ks itself instead of mix(0.04, base, metal).
     std::optional<glm::vec3> specular;
+    bool operator==(const PbrInputs&) const = default;
 };
 
 struct MaterialDesc {
@@ -51,6 +52,10 @@ struct MaterialDesc {
     // The glTF source of diffuse, specular, shininess and the textures above, kept for edits:
     // resolve_pbr() rebuilds them from it.
     std::optional<PbrInputs> pbr;
+    // The inputs resolve_pbr last resolved (set by it): an edit that changed `pbr` without
+    // resolving it again differs, and Renderer::update_material resolves it; one that did is not
+    // baked twice.
+    std::optional<PbrInputs> resolved_from;
     AlphaMode alpha_mode = AlphaMode::Opaque;
     float alpha = 1.0f;         // baseColorFactor.a: multiplies the diffuse texture's alpha
     float alpha_cutoff = 0.5f;  // MASK

@@ -24,10 +24,6 @@ struct WorldMesh {
 };
 
 // Bilinear sample with GL_REPEAT and texel centres at (i + 0.5) / w, channels 0..2 in [0, 1].
-glm::dvec3 sample(const Image8& img, glm::dvec2 uv) {
-    return glm::dvec3(sample_bilinear(img, uv));
-}
-
 bool ray_box(glm::dvec3 o, glm::dvec3 inv_d, glm::dvec3 lo, glm::dvec3 hi, double tmax) {
     double t0 = 0.0, t1 = tmax;
     for (int a = 0; a < 3; ++a) {
@@ -215,7 +211,7 @@ Result<Image8> render_frame_reference(
                         t = glm::normalize(t);
                         const double w = hit->w[i0] < 0.0 ? -1.0 : 1.0;
                         const glm::dvec3 bt = glm::cross(n, t) * w;
-                        const glm::dvec3 c = sample(*m.normal_map, uv) * 255.0;
+                        const glm::dvec3 c = glm::dvec3(sample_bilinear(*m.normal_map, uv)) * 255.0;
                         glm::dvec3 tn = glm::max((c - 128.0) / 127.0, glm::dvec3(-1.0));
                         tn.x *= m.normal_scale;
                         tn.y *= m.normal_scale;

@@ -64,10 +64,8 @@ void kd_ks_texel(const PbrInputs& p, const float* base, float metal, float rough
     ks[3] = byte_of(rough);
 }
 
-// kd into kd_map, ks and roughness into ks_map, w x h; returns the sum of the roughness. Where a
-// texture has the bake's size its bytes are read through tables (both: bake_direct); otherwise it
-// is sampled bilinearly at the texel centres. The common case of bake_kd_ks: both textures at the
-// bake's size and no specular override, walked by pointer with the factors folded into tables.
+// The common case of bake_kd_ks: both textures at the bake's size, walked by pointer with the
+// factors folded into tables.
 double bake_direct(const PbrInputs& p, const Image8& bt, const Image8& mt, Image8& kd_map,
                    Image8& ks_map, const float (&base_lut)[3][256], const float (&metal_lut)[256],
                    const float (&rough_lut)[256]) {
@@ -79,21 +77,18 @@ double bake_direct(const PbrInputs& p, const Image8& bt, const Image8& mt, Image
     const std::uint8_t* mp = mt.pixels.data();
     std::uint8_t* kp = kd_map.pixels.data();
     std::uint8_t* sp = ks_map.pixels.data();
-    (void)p;
     std::uint64_t rough_bytes = 0;
     for (std::size_t i = 0; i < n; ++i, bp += bc, mp += mc, kp += kc, sp += 4) {
-        const float metal = metal_lut[mp[m_metal]];
         const float base[3] = {base_lut[0][bp[0]], base_lut[1][bp[b1]], base_lut[2][bp[b2]]};
-        for (int c = 0; c < 3; ++c) {
-            kp[c] = byte_of(base[c] * (1.0f - metal));
-            sp[c] = byte_of(0.04f + (base[c] - 0.04f) * metal);
-        }
-        sp[3] = byte_of(rough_lut[mp[m_rough]]);
+        kd_ks_texel(p, base, metal_lut[mp[m_metal]], rough_lut[mp[m_rough]], kp, sp);
         rough_bytes += sp[3];
     }
     return double(rough_bytes) / 255.0;
 }
 
+// kd into kd_map, ks and roughness into ks_map, w x h; returns the sum of the roughness. Where a
+// texture has the bake's size its bytes are read through tables (both: bake_direct); otherwise it
+// is sampled bilinearly at the texel centres.
 double bake_kd_ks(const PbrInputs& p, int w, int h, Image8& kd_map, Image8& ks_map) {
     float base_lut[3][256], metal_lut[256], rough_lut[256];
     for (int v = 0; v < 256; ++v) {
@@ -107,7 +102,7 @@ double bake_kd_ks(const PbrInputs& p, int w, int h, Image8& kd_map, Image8& ks_m
     const Image8* mt = p.metal_rough_texture.get();
     const bool base_direct = bt && bt->width == w && bt->height == h;
     const bool mr_direct = mt && mt->width == w && mt->height == h;
-    if (base_direct && mr_direct && !p.specular) {
+    if (base_direct && mr_direct) {
         return bake_direct(p, *bt, *mt, kd_map, ks_map, base_lut, metal_lut, rough_lut);
     }
     double rough_sum = 0.0;
@@ -174,6 +169,7 @@ std::size_t resolve_pbr(MaterialDesc& m) {
     if (!m.pbr) {
         return 0;
     }
+    m.resolved_from = m.pbr;
     const PbrInputs& p = *m.pbr;
     const glm::dvec3 base_color(p.base_color);
     auto kd_ks = [&](glm::dvec3 base, double metal, glm::dvec3& kd, glm::dvec3& ks) {

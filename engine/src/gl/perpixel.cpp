@@ -419,12 +419,13 @@ class PerPixelTier final : public TierModule {
 
     TierDrawn draw(TierContext& ctx, const TierItem& t) override {
         std::string error;
-        const Program* prog = use_program(ctx, t, 0, error);
+        const Maps m = maps_of(ctx, t);  // once per draw: the key, the samplers, the bindings
+        const Program* prog = use_program(ctx, t, m, 0, error);
         if (!prog) {
             return {0, "perpixel shader failed (" + error + ")"};
         }
-        set_uniforms(ctx, t, *prog);
-        bind_textures(ctx, t);
+        set_uniforms(ctx, t, m, *prog);
+        bind_textures(ctx, t, m);
         draw_arrays(ctx, t.arrays);
         return {1, {}};
     }
@@ -435,12 +436,13 @@ class PerPixelTier final : public TierModule {
     TierDrawn draw_run(TierContext& ctx, std::span<const TierItem> run) override {
         std::string error;
         const TierItem& t = run.front();
-        const Program* prog = use_program(ctx, t, kInstanced, error);
+        const Maps m = maps_of(ctx, t);
+        const Program* prog = use_program(ctx, t, m, kInstanced, error);
         if (!prog) {
             return {0, "perpixel shader failed (" + error + ")"};
         }
-        set_uniforms(ctx, t, *prog, true);
-        bind_textures(ctx, t);
+        set_uniforms(ctx, t, m, *prog, true);
+        bind_textures(ctx, t, m);
         const InstanceArray models = instance_data(ctx, run);
         draw_arrays(ctx, t.arrays, &models, run.size());
         return {1, {}};
@@ -500,9 +502,8 @@ class PerPixelTier final : public TierModule {
 
   private:
     // The program of the item's variant (plus `extra` bits), bound; null when it did not build.
-    const Program* use_program(TierContext& ctx, const TierItem& t, unsigned extra,
+    const Program* use_program(TierContext& ctx, const TierItem& t, const Maps& m, unsigned extra,
                                std::string& error) {
-        const Maps m = maps_of(ctx, t);
         const unsigned lights = unsigned(std::min<std::size_t>(t.item.lights.size(), kMaxLights));
         const bool rough = m.specular && t.desc.roughness_in_specular_alpha;
         const unsigned key = (t.diffuse ? kDiffuse : 0u) | (t.specular ? kSpecular : 0u) |
@@ -640,7 +641,8 @@ class PerPixelTier final : public TierModule {
     }
 
     // Lights and eye in the item's baked space, or in world space for an instanced run.
-    void set_uniforms(TierContext& ctx, const TierItem& t, const Program& p, bool world = false) {
+    void set_uniforms(TierContext& ctx, const TierItem& t, const Maps& m, const Program& p,
+                      bool world = false) {
         const ObjectFrame of = world ? ObjectFrame{} : t.item.frame;
         const auto& lights = t.item.lights;
         const int n = std::min<int>(int(lights.size()), kMaxLights);
@@ -675,7 +677,6 @@ class PerPixelTier final : public TierModule {
         gl_.uniform3fv(p.loc[kSpecularColor], 1, glm::value_ptr(t.desc.specular));
         gl_.uniform1f(p.loc[kShininess], float(sanitize_shininess(t.desc.shininess)));
         gl_.uniform1f(p.loc[kNormalScale], t.desc.normal_scale);
-        const Maps m = maps_of(ctx, t);
         const std::pair<Uniform, int> samplers[] = {{kDiffuseSampler, m.unit_diffuse},
                                                     {kNormalSampler, m.unit_normal},
                                                     {kSpecularSampler, m.unit_specular},
@@ -701,8 +702,7 @@ class PerPixelTier final : public TierModule {
     }
 
     // Each map on its unit (maps_of), as set_uniforms told the samplers; unit 0 active after.
-    void bind_textures(TierContext& ctx, const TierItem& t) {
-        const Maps m = maps_of(ctx, t);
+    void bind_textures(TierContext& ctx, const TierItem& t, const Maps& m) {
         const MaterialDesc& d = t.desc;
         // Upload first: an upload binds to the active unit and would replace a binding made
         // before it.

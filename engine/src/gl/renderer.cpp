@@ -145,19 +145,6 @@ MeshHandle Renderer::add_mesh(Mesh mesh) {
 
 namespace {
 
-bool same_pbr(const std::optional<PbrInputs>& a, const std::optional<PbrInputs>& b) {
-    if (!a || !b) {
-        return !a && !b;
-    }
-    return a->base_color == b->base_color && a->base_texture == b->base_texture &&
-           a->metallic == b->metallic && a->roughness == b->roughness &&
-           a->metal_rough_texture == b->metal_rough_texture && a->specular == b->specular;
-}
-
-}  // namespace
-
-namespace {
-
 // Puts `entry` in a free slot (its generation already bumped by the removal) or a new one.
 template <class Entry>
 std::uint32_t place(std::vector<Entry>& table, std::vector<std::uint32_t>& free, Entry entry) {
@@ -290,7 +277,7 @@ Status Renderer::update_material(MaterialHandle h, MaterialDesc material) {
         return Error{"update_material: stale or invalid material handle " +
                      std::to_string(h.index)};
     }
-    if (material.pbr && !same_pbr(material.pbr, e->desc.pbr)) {
+    if (material.pbr && material.pbr != material.resolved_from) {
         resolve_pbr(material);  // an edit of the glTF inputs: kd and ks again, per texel
     }
     for (const std::string& w : sanitize_material(material)) {
