@@ -61,6 +61,47 @@ struct Drawn {
     tangent::FrameStats first, second;
 };
 
+// The CPU reference of frame `f` as renderer `r` holds its meshes and materials.
+tangent::Image8 reference_of(const tangent::FrameDesc& f, const tangent::Renderer& r) {
+    auto ref = tangent::render_frame_reference(
+        f, [&](tangent::MeshHandle h) { return r.mesh(h); },
+        [&](tangent::MaterialHandle h) { return r.material(h); });
+    EXPECT_TRUE(ref) << (ref ? "" : ref.error());
+    return ref ? std::move(ref).value() : tangent::Image8{};
+}
+
+// A size x size plane of divisions^2 quads facing +Z at the origin, drawn in `tier` with material
+// `m`, lit by `light` at (0, 0, light_z) and seen from (0, 0, eye_z): the image and its reference.
+Drawn draw_plane(Tier tier, float size, int divisions, const tangent::MaterialDesc& m,
+                 const tangent::SceneLight& light, double light_z, double eye_z) {
+    testutil::HeadlessGl gl({kW, kH});
+    EXPECT_TRUE(gl.ctx);
+    Drawn d;
+    if (!gl.ctx) {
+        return d;
+    }
+    tangent::CapabilityMask mask;
+    mask.technique = tier;
+    auto r = gl.renderer(mask);
+    const auto plane = tangent::prepare_mesh(tangent::make_plane(size, divisions), "plane");
+    tangent::Scene scene;
+    EXPECT_TRUE(scene.set_mesh(scene.create_node({}, "plane"), plane, r->add_mesh(plane),
+                               r->add_material(m)));
+    const tangent::NodeHandle lamp = scene.create_node({}, "lamp");
+    EXPECT_TRUE(scene.set_trs(lamp, {{0, 0, light_z}, {1, 0, 0, 0}, {1, 1, 1}}));
+    EXPECT_TRUE(scene.set_light(lamp, light));
+    const tangent::NodeHandle eye = scene.create_node({}, "eye");
+    EXPECT_TRUE(scene.set_trs(eye, {{0, 0, eye_z}, {1, 0, 0, 0}, {1, 1, 1}}));
+    EXPECT_TRUE(scene.set_camera(eye, {}));
+    scene.update();
+    const tangent::FrameDesc& f = scene.frame(kW, kH);
+    d.first = r->render(f);
+    d.image = gl.ctx->read_pixels();
+    d.reference = reference_of(f, *r);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+    return d;
+}
+
 Drawn draw(Tier tier, glm::vec3 ambient) {
     testutil::HeadlessGl gl({kW, kH});
     EXPECT_TRUE(gl.ctx);
@@ -84,13 +125,7 @@ Drawn draw(Tier tier, glm::vec3 ambient) {
     d.first = r->render(f);
     d.second = r->render(f);
     d.image = gl.ctx->read_pixels();
-    auto ref = tangent::render_frame_reference(
-        f, [&](tangent::MeshHandle h) { return r->mesh(h); },
-        [&](tangent::MaterialHandle h) { return r->material(h); });
-    EXPECT_TRUE(ref) << (ref ? "" : ref.error());
-    if (ref) {
-        d.reference = std::move(ref).value();
-    }
+    d.reference = reference_of(f, *r);
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
     return d;
 }
@@ -189,49 +224,28 @@ TEST(PbrGLTest, SpotLightsLightTheirConeInEveryTier) {
         bool corners_dark;
     } cases[] = {
         {Tier::PerPixel, 0.012, true}, {Tier::Gouraud, 0.12, true}, {Tier::Dot3, 0.015, true}};
+    tangent::MaterialDesc white;
+    white.diffuse = glm::vec3(0.9f);
+    tangent::SceneLight spot;
+    spot.spot = tangent::SpotCone{0.2, 0.3};
     for (const auto& c : cases) {
-        testutil::HeadlessGl gl({kW, kH});
-        ASSERT_TRUE(gl.ctx);
-        tangent::CapabilityMask mask;
-        mask.technique = c.tier;
-        auto r = gl.renderer(mask);
-        const auto plane = tangent::prepare_mesh(tangent::make_plane(4.0f, 32), "plane");
-        const tangent::MeshHandle mesh = r->add_mesh(plane);
-        tangent::MaterialDesc white;
-        white.diffuse = glm::vec3(0.9f);
-        const tangent::MaterialHandle mat = r->add_material(white);
-        tangent::Scene scene;
-        ASSERT_TRUE(scene.set_mesh(scene.create_node({}, "plane"), plane, mesh, mat));
-        const tangent::NodeHandle lamp = scene.create_node({}, "spot");
-        ASSERT_TRUE(scene.set_trs(lamp, {{0, 0, 3}, {1, 0, 0, 0}, {1, 1, 1}}));
-        tangent::SceneLight spot;
-        spot.spot = tangent::SpotCone{0.2, 0.3};
-        ASSERT_TRUE(scene.set_light(lamp, spot));
-        const tangent::NodeHandle eye = scene.create_node({}, "eye");
-        ASSERT_TRUE(scene.set_trs(eye, {{0, 0, 6}, {1, 0, 0, 0}, {1, 1, 1}}));
-        ASSERT_TRUE(scene.set_camera(eye, {}));
-        scene.update();
-        const tangent::FrameDesc& f = scene.frame(kW, kH);
-        r->render(f);
-        const tangent::Image8 img = gl.ctx->read_pixels();
-        auto ref = tangent::render_frame_reference(
-            f, [&](tangent::MeshHandle h) { return r->mesh(h); },
-            [&](tangent::MaterialHandle h) { return r->material(h); });
-        ASSERT_TRUE(ref) << ref.error();
+        const Drawn d = draw_plane(c.tier, 4.0f, 32, white, spot, 3.0, 6.0);
+        ASSERT_EQ(d.image.width, kW);
+        ASSERT_EQ(d.reference.width, kW);
+        const tangent::Image8 &img = d.image, &ref = d.reference;
         const char* name = tangent::tier_name(c.tier).data();
         // The centre is lit, in the reference and the tier; a plane corner is dark in the
         // reference (and in the tiers that have a cone per pixel or per vertex).
         const int cx = kW / 2, cy = kH / 2, corner_x = cx + 80, corner_y = cy + 70;
-        EXPECT_GT(ref->at(cx, cy)[0], 180) << name;
+        EXPECT_GT(ref.at(cx, cy)[0], 180) << name;
         EXPECT_GT(img.at(cx, cy)[0], 150) << name;
-        EXPECT_LT(ref->at(corner_x, corner_y)[0], 5) << name;
+        EXPECT_LT(ref.at(corner_x, corner_y)[0], 5) << name;
         if (c.corners_dark) {
             EXPECT_LT(img.at(corner_x, corner_y)[0], 8) << name;
         }
-        const double rmse = tangent::compare_images(img, *ref).rmse;
+        const double rmse = tangent::compare_images(img, ref).rmse;
         std::printf("spot, %s: RMSE %.4f against the reference\n", name, rmse);
         EXPECT_LT(rmse, c.budget) << name;
-        EXPECT_TRUE(tangent::drain_gl_errors().empty());
     }
 }
 
@@ -267,36 +281,14 @@ TEST(PbrGLTest, AMaskMaterialCoversHalfThePixelsOfTheOpaqueOne) {
     for (const Tier tier : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
         int covered[2] = {0, 0}, reference[2] = {0, 0};
         for (int masked = 0; masked < 2; ++masked) {
-            testutil::HeadlessGl gl({kW, kH});
-            ASSERT_TRUE(gl.ctx);
-            tangent::CapabilityMask mask;
-            mask.technique = tier;
-            auto r = gl.renderer(mask);
-            const auto plane = tangent::prepare_mesh(tangent::make_plane(2.0f, 8), "plane");
             tangent::MaterialDesc m;
             m.diffuse = glm::vec3(1.0f);
             m.diffuse_texture = tex;
             m.alpha_mode = masked ? tangent::AlphaMode::Mask : tangent::AlphaMode::Opaque;
-            const tangent::MaterialHandle mat = r->add_material(m);
-            tangent::Scene scene;
-            ASSERT_TRUE(
-                scene.set_mesh(scene.create_node({}, "plane"), plane, r->add_mesh(plane), mat));
-            const tangent::NodeHandle lamp = scene.create_node({}, "lamp");
-            ASSERT_TRUE(scene.set_trs(lamp, {{0, 0, 4}, {1, 0, 0, 0}, {1, 1, 1}}));
-            ASSERT_TRUE(scene.set_light(lamp, {}));
-            const tangent::NodeHandle eye = scene.create_node({}, "eye");
-            ASSERT_TRUE(scene.set_trs(eye, {{0, 0, 4}, {1, 0, 0, 0}, {1, 1, 1}}));
-            ASSERT_TRUE(scene.set_camera(eye, {}));
-            scene.update();
-            const tangent::FrameDesc& f = scene.frame(kW, kH);
-            r->render(f);
-            covered[masked] = covered_pixels(gl.ctx->read_pixels());
-            auto ref = tangent::render_frame_reference(
-                f, [&](tangent::MeshHandle h) { return r->mesh(h); },
-                [&](tangent::MaterialHandle h) { return r->material(h); });
-            ASSERT_TRUE(ref) << ref.error();
-            reference[masked] = covered_pixels(*ref);
-            EXPECT_TRUE(tangent::drain_gl_errors().empty());
+            const Drawn d = draw_plane(tier, 2.0f, 8, m, {}, 4.0, 4.0);
+            ASSERT_EQ(d.reference.width, kW);
+            covered[masked] = covered_pixels(d.image);
+            reference[masked] = covered_pixels(d.reference);
         }
         const char* name = tangent::tier_name(tier).data();
         ASSERT_GT(covered[0], 1000) << name;
