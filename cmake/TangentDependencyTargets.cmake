@@ -1,6 +1,8 @@
-# The three dependencies without a CMake package on Debian 12 (libepoxy, OpenImageIO - whose
-# CMake config is broken there, see "debian-oiio-cmake-config" - and Dear ImGui) as
-# Tangent::dep_epoxy, Tangent::dep_oiio and Tangent::dep_imgui: INTERFACE IMPORTED targets found
+# The dependencies without a usable CMake package on Debian 12 (libepoxy, OpenImageIO - whose
+# CMake config is broken there, see "debian-oiio-cmake-config" - Dear ImGui, and Embree, whose
+# config defines unprefixed targets (embree, sys, math, simd, lexers) a game's project would see)
+# as Tangent::dep_epoxy, Tangent::dep_oiio, Tangent::dep_imgui and Tangent::dep_embree: INTERFACE
+# IMPORTED targets found
 # with find_path/find_library into Tangent_* cache variables. Used by the build and by the
 # installed TangentConfig.cmake alike, so the exported link interfaces name only Tangent:: targets
 # and a game's find_package(Tangent) defines no PkgConfig:: targets and no variables of ours
@@ -33,6 +35,8 @@ function(tangent_dependency_targets)
     foreach(component IN LISTS ARGN)
         if(component STREQUAL "epoxy")
             _tangent_dependency(dep_epoxy epoxy/gl.h "" LIBRARIES epoxy)
+        elseif(component STREQUAL "embree")
+            _tangent_dependency(dep_embree embree3/rtcore.h "" LIBRARIES embree3)
         elseif(component STREQUAL "oiio")
             _tangent_dependency(dep_oiio OpenImageIO/imageio.h ""
                                 LIBRARIES OpenImageIO OpenImageIO_Util)

@@ -1,8 +1,10 @@
 # Tangent's libraries (docs/architecture.md). Each links only what it uses, so a game that wants the
 # renderer alone does not find or link ImGui, GLFW, OpenImageIO or tinygltf:
 #   Tangent::core    pure CPU (GLM): capabilities, masks, tier choice, meshes, frames, kernels, scene
+#   Tangent::reference  core + Embree 3: the CPU reference of any frame, and picking
 #   Tangent::gl      core + libepoxy/EGL: probe, headless contexts, the renderer and its tiers
-#   Tangent::io      core + tinygltf + OpenImageIO + nlohmann-json: files in, CPU data out
+#   Tangent::io      core + reference + tinygltf + OpenImageIO + nlohmann-json: files in, CPU data
+#                    out, and the accuracy report (which measures against the reference)
 #   Tangent::window  gl + GLFW: a window for hosts that do not bring one
 #   Tangent::ui      gl + io + window + Dear ImGui: the live panel
 #   Tangent::scenes  core + gl: the paper's three-sphere scene (sample content, not engine API)
@@ -34,7 +36,6 @@ tangent_library(tangent_core core
     src/core/light_vectors.cpp
     src/core/light_vectors_kernel.cpp
     src/core/frame_prep.cpp
-    src/core/frame_reference.cpp
     src/core/lighting.cpp
     src/core/mesh_shapes.cpp
     src/core/tangent_frames.cpp
@@ -48,6 +49,10 @@ tangent_library(tangent_core core
     src/core/workarounds.cpp
 )
 target_link_libraries(tangent_core PUBLIC glm::glm PRIVATE Threads::Threads)
+
+tangent_library(tangent_reference reference src/reference/frame_reference.cpp)
+target_include_directories(tangent_reference PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/core)
+target_link_libraries(tangent_reference PUBLIC tangent_core PRIVATE Tangent::dep_embree)
 
 tangent_library(tangent_gl gl
     src/gl/gl_util.cpp
@@ -73,7 +78,7 @@ tangent_library(tangent_io io
     src/io/material_library.cpp
     src/io/accuracy.cpp
 )
-target_link_libraries(tangent_io PUBLIC tangent_core
+target_link_libraries(tangent_io PUBLIC tangent_reference tangent_core
     PRIVATE Tangent::dep_oiio TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 
 tangent_library(tangent_window window src/gl/window.cpp)
@@ -95,7 +100,7 @@ tangent_library(tangent_engine engine src/assembly/scene_assembly.cpp)
 set_target_properties(tangent_engine PROPERTIES OUTPUT_NAME tangent)
 # ui before window: libimgui.a's GLFW backend must come before libglfw on the link line.
 target_link_libraries(tangent_engine PUBLIC tangent_ui tangent_window tangent_scenes tangent_io
-                                            tangent_gl tangent_core)
+                                            tangent_reference tangent_gl tangent_core)
 
 # The light-vector kernel's hot loop (and nothing else) is built with -ffast-math: see the file's
 # header for why and what it assumes. Linking does not use it, so no FTZ/DAZ start-up code is added.
@@ -104,7 +109,7 @@ set_source_files_properties(src/core/light_vectors_kernel.cpp PROPERTIES COMPILE
 # Installed package: one export set per component, so find_package(Tangent COMPONENTS core gl)
 # loads (and finds the dependencies of) only those (cmake/TangentConfig.cmake.in).
 include(CMakePackageConfigHelpers)
-foreach(component core gl io window ui scenes engine)
+foreach(component core reference gl io window ui scenes engine)
     install(TARGETS tangent_${component} EXPORT Tangent_${component}
             ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
             INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

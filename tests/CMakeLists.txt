@@ -12,6 +12,7 @@ add_executable(tangent-unit-tests
     unit/lighting_test.cpp
     unit/light_vectors_test.cpp
     unit/pbr_test.cpp
+    unit/frame_reference_test.cpp
     unit/animation_test.cpp
     unit/texture_math_test.cpp
     unit/transform_test.cpp
@@ -47,6 +48,8 @@ if(NOT TANGENT_SANITIZE)
         gl/matrix_gl_test.cpp
         gl/scale_gl_test.cpp
         gl/pbr_gl_test.cpp
+        gl/texture_mapping_gl_test.cpp
+        gl/alpha_blend_gl_test.cpp
     )
     target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main Tangent::dep_epoxy Tangent::dep_oiio Tangent::dep_imgui
                                                    nlohmann_json::nlohmann_json tangent_warnings)

@@ -181,7 +181,9 @@ struct HostGl {
             glMatrixMode(GL_PROJECTION);
             glLoadIdentity();
             glScalef(2.0f, 3.0f, 4.0f);
-            glMatrixMode(GL_TEXTURE);
+            glMatrixMode(GL_TEXTURE);  // unit 2's: the tiers load texture transforms there
+            glLoadIdentity();
+            glScalef(5.0f, 6.0f, 7.0f);
         }
     }
     static GLint get(GLenum name) {
@@ -242,6 +244,9 @@ struct HostGl {
             glGetFloatv(GL_PROJECTION_MATRIX, m);
             expect("projection scale x10", std::lround(m[0] * 10 + m[5] * 100 + m[10] * 1000),
                    20 + 300 + 4000);
+            glGetFloatv(GL_TEXTURE_MATRIX, m);  // unit 2 is active
+            expect("texture matrix scale", std::lround(m[0] + m[5] * 10 + m[10] * 100),
+                   5 + 60 + 700);
         }
         return out;
     }

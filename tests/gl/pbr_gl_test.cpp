@@ -207,7 +207,7 @@ TEST(PbrGLTest, EditsAndAmbientChangesRebakeOnlyWhatTheyChange) {
     EXPECT_NE(now.diffuse_texture, kd_before);  // re-resolved
     EXPECT_EQ(r->render(f).bakes, 2);
     // The reference sees the edit too: a metal panel's texel now has kd = base.
-    EXPECT_GT(tangent::sample_material(now, {0.0625, 0.0625}, true).kd.r, 0.5);
+    EXPECT_GT(tangent::sample_material(now, {{0.0625, 0.0625}, {}, true, false}).kd.r, 0.5);
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
 }
 

@@ -619,11 +619,19 @@ TEST(GltfTest, AlphaModesLoadWithTheirCutoff) {
     auto opaque = load({{"alphaMode", "OPAQUE"}});
     ASSERT_TRUE(opaque) << opaque.error();
     EXPECT_EQ(opaque->materials[0].diffuse_texture->channels, 3);
+    auto blend =
+        load({{"alphaMode", "BLEND"},
+              {"pbrMetallicRoughness",
+               {{"baseColorTexture", {{"index", 1}}}, {"baseColorFactor", {1, 1, 1, 0.5}}}}});
+    ASSERT_TRUE(blend) << blend.error();
+    EXPECT_EQ(blend->materials[0].alpha_mode, tangent::AlphaMode::Blend);
+    EXPECT_EQ(blend->materials[0].alpha, 0.5f);
+    ASSERT_EQ(blend->materials[0].diffuse_texture->channels, 4);  // kd keeps the coverage
+    EXPECT_TRUE(blend->warnings.empty()) << blend->warnings.front();
     const struct {
         const char* mode;
         const char* says;
-    } warned_cases[] = {{R"({"alphaMode": "BLEND"})", "BLEND"},
-                        {R"({"alphaMode": "SOFT"})", "'SOFT'"},
+    } warned_cases[] = {{R"({"alphaMode": "SOFT"})", "'SOFT'"},
                         {R"({"alphaMode": "MASK", "alphaCutoff": -1})", "alphaCutoff"}};
     for (const auto& [mode, says] : warned_cases) {
         auto g = load(nlohmann::json::parse(mode));
@@ -634,5 +642,91 @@ TEST(GltfTest, AlphaModesLoadWithTheirCutoff) {
         }
         EXPECT_TRUE(warned) << says;
     }
+    fs::remove_all(d);
+}
+
+// textureInfo as glTF reads it: texCoord, KHR_texture_transform (which may override texCoord) and
+// the texture's sampler, per texture; TEXCOORD_1 is read when the primitive has it.
+TEST(GltfTest, TextureTransformsSamplersAndTexcoord1Load) {
+    const auto d = fx::dir("mapping");
+    write_rgba(d / "base.png", 8, 4);
+    auto load = [&](const std::function<void(nlohmann::json&)>& edit) {
+        return tangent::load_gltf(
+            fx::write(d, "mapping", {}, [&](nlohmann::json& j) {
+                j["images"].push_back({{"uri", "base.png"}});
+                j["textures"].push_back({{"source", 1}, {"sampler", 0}});
+                j["samplers"] = {
+                    {{"wrapS", 33071}, {"wrapT", 33648}, {"magFilter", 9728}, {"minFilter", 9729}}};
+                auto& prim = j["meshes"][0]["primitives"][0];
+                prim["attributes"]["TEXCOORD_1"] = 2;
+                auto& m = j["materials"][0];
+                m["occlusionTexture"] = {{"index", 1}, {"texCoord", 1}};
+                m["emissiveTexture"] = {{"index", 1},
+                                        {"extensions",
+                                         {{"KHR_texture_transform",
+                                           {{"offset", {0.5, -0.25}},
+                                            {"rotation", 1.5},
+                                            {"scale", {2, 3}},
+                                            {"texCoord", 1}}}}}};
+                if (edit) {
+                    edit(j);
+                }
+            }).string());
+    };
+    auto g = load({});
+    ASSERT_TRUE(g) << g.error();
+    const tangent::MaterialDesc& m = g->materials[0];
+    EXPECT_EQ(m.occlusion_uv.texcoord, 1);
+    EXPECT_TRUE(m.occlusion_uv.identity());
+    EXPECT_EQ(m.occlusion_uv.wrap_s, tangent::Wrap::ClampToEdge);
+    EXPECT_EQ(m.occlusion_uv.wrap_t, tangent::Wrap::MirroredRepeat);
+    EXPECT_TRUE(m.occlusion_uv.nearest_mag);
+    EXPECT_FALSE(m.occlusion_uv.mipmaps);  // minFilter LINEAR
+    EXPECT_EQ(m.emissive_uv.texcoord, 1);
+    EXPECT_EQ(m.emissive_uv.offset, glm::vec2(0.5f, -0.25f));
+    EXPECT_EQ(m.emissive_uv.rotation, 1.5f);
+    EXPECT_EQ(m.emissive_uv.scale, glm::vec2(2.0f, 3.0f));
+    EXPECT_TRUE(m.normal_uv.identity());  // the normal texture has no sampler: REPEAT, mipmaps
+    EXPECT_EQ(m.normal_uv.wrap_s, tangent::Wrap::Repeat);
+    EXPECT_TRUE(m.normal_uv.mipmaps);
+    const tangent::Mesh& mesh = g->primitives[0].mesh->mesh;
+    ASSERT_EQ(mesh.uvs1.size(), mesh.positions.size());
+    EXPECT_EQ(mesh.uvs1, mesh.uvs);
+
+    // Bad input: one warning naming the element, and the documented default.
+    const struct {
+        const char* ext;
+        const char* says;
+    } warned[] = {{R"({"offset": [1, "x"]})", "offset is not two finite numbers"},
+                  {R"({"scale": [1]})", "scale is not two finite numbers"},
+                  {R"({"rotation": "left"})", "rotation is not a finite number"},
+                  {R"({"texCoord": 4})", "texCoord 4 not supported"}};
+    for (const auto& [ext, says] : warned) {
+        auto b = load([&](nlohmann::json& j) {
+            j["materials"][0]["emissiveTexture"]["extensions"]["KHR_texture_transform"] =
+                nlohmann::json::parse(ext);
+        });
+        ASSERT_TRUE(b) << b.error();
+        bool found = false;
+        for (const auto& w : b->warnings) {
+            found |=
+                w.find(says) != std::string::npos && w.find("emissiveTexture") != std::string::npos;
+        }
+        EXPECT_TRUE(found) << says;
+        const tangent::TextureMapping& e = b->materials[0].emissive_uv;
+        EXPECT_TRUE(std::isfinite(e.offset.x) && std::isfinite(e.scale.x) && e.texcoord <= 1);
+    }
+    auto sampler = load([](nlohmann::json& j) { j["samplers"][0]["wrapS"] = 1234; });
+    ASSERT_TRUE(sampler) << sampler.error();
+    EXPECT_EQ(sampler->materials[0].occlusion_uv.wrap_s, tangent::Wrap::Repeat);
+    // TEXCOORD_1 with the wrong count is an error naming it.
+    auto short_uv1 = load([](nlohmann::json& j) {
+        j["accessors"].push_back(
+            {{"bufferView", 2}, {"componentType", 5126}, {"count", 2}, {"type", "VEC2"}});
+        j["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_1"] = 4;
+    });
+    ASSERT_FALSE(short_uv1);
+    EXPECT_NE(short_uv1.error().find("TEXCOORD_1 has 2 elements"), std::string::npos)
+        << short_uv1.error();
     fs::remove_all(d);
 }

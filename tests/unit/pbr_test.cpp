@@ -1,5 +1,10 @@
 // The glTF metal/rough mapping onto eq. 3 (tangent/pbr.hpp), per texel, and the fixed-function
 // tiers' bakes.
+// GCC 12 at -O3 reports the null shared_ptrs inside a copied std::optional<PbrInputs> as "may be
+// used uninitialized" (a known false positive of its optional/shared_ptr inlining; GCC bug 105562).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <tangent/material.hpp>
 #include <tangent/pbr.hpp>
 
@@ -39,7 +44,7 @@ TEST(PbrTest, MetalAndRoughnessAreMappedPerTexel) {
     tangent::PbrInputs p;
     p.base_texture = image(2, 1, 3, {255, 0, 0, 255, 0, 0});
     p.metal_rough_texture = image(2, 1, 3, {0, 128, 0, 0, 51, 255});
-    m.pbr = p;
+    m.pbr.emplace(p);
     EXPECT_GT(tangent::resolve_pbr(m), 0u);
     ASSERT_TRUE(m.diffuse_texture && m.specular_texture);
     EXPECT_EQ(m.diffuse, glm::vec3(1.0f));
@@ -53,7 +58,7 @@ TEST(PbrTest, MetalAndRoughnessAreMappedPerTexel) {
     const double mean = (128.0 / 255.0 + 51.0 / 255.0) / 2.0;
     EXPECT_NEAR(m.shininess, tangent::shininess_from_roughness(mean), 1e-3);
     // And the reference sees the per-texel values.
-    const tangent::MaterialSample s = tangent::sample_material(m, {0.75, 0.5}, true);
+    const tangent::MaterialSample s = tangent::sample_material(m, {{0.75, 0.5}, {}, true, false});
     EXPECT_NEAR(s.ks.r, 1.0, 1e-9);
     EXPECT_NEAR(s.kd.r, 0.0, 1e-9);
     EXPECT_NEAR(s.m, tangent::shininess_from_roughness(51.0 / 255.0), 1e-9);
@@ -65,7 +70,7 @@ TEST(PbrTest, ConstantInputsGiveConstantsAndTheSpecularExtensionWins) {
     p.base_color = {0.5f, 0.25f, 1.0f};
     p.metallic = 0.5f;
     p.roughness = 0.5f;
-    m.pbr = p;
+    m.pbr.emplace(p);
     EXPECT_EQ(tangent::resolve_pbr(m), 0u);
     EXPECT_FALSE(m.diffuse_texture);
     EXPECT_FALSE(m.specular_texture);
@@ -73,7 +78,7 @@ TEST(PbrTest, ConstantInputsGiveConstantsAndTheSpecularExtensionWins) {
     EXPECT_NEAR(m.specular.g, 0.5f * 0.04f + 0.5f * 0.25f, 1e-6f);
     EXPECT_NEAR(m.shininess, 30.0f, 1e-4f);
     p.specular = glm::vec3(0.3f);
-    m.pbr = p;
+    m.pbr.emplace(p);
     tangent::resolve_pbr(m);
     EXPECT_EQ(m.specular, glm::vec3(0.3f));
 }
@@ -86,7 +91,7 @@ TEST(PbrTest, TexturesOfDifferentSizesBakeAtTheLarger) {
     p.base_texture = image(4, 2, 3, std::vector<std::uint8_t>(24, 200));
     p.metal_rough_texture = image(1, 1, 3, {0, 255, 255});
     p.metallic = 0.5f;
-    m.pbr = p;
+    m.pbr.emplace(p);
     tangent::resolve_pbr(m);
     ASSERT_EQ(m.diffuse_texture->width, 4);
     ASSERT_EQ(m.diffuse_texture->height, 2);
@@ -128,11 +133,79 @@ TEST(PbrTest, ABakeOfTwo2048TexturesIsTimed) {
     }
     p.base_texture = image(2048, 2048, 3, px);
     p.metal_rough_texture = image(2048, 2048, 3, std::move(px));
-    m.pbr = p;
+    m.pbr.emplace(p);
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t bytes = tangent::resolve_pbr(m);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(bytes, std::size_t(2048) * 2048 * 7);
     std::printf("resolve_pbr of two 2048^2 textures: %.1f ms, %zu bytes baked\n", ms, bytes);
+}
+
+// KHR_texture_transform's example: offset (0, 1), rotation pi/2, scale 0.5 uses "only the lower
+// left quadrant of the source image, rotated clockwise 90 degrees".
+TEST(PbrTest, TheTextureTransformTakesTheExtensionsExampleQuadrant) {
+    tangent::TextureMapping t;
+    t.offset = {0.0f, 1.0f};
+    t.rotation = 1.57079632679f;
+    t.scale = {0.5f, 0.5f};
+    auto near = [](glm::dvec2 a, glm::dvec2 b) { return glm::length(a - b) < 1e-6; };
+    EXPECT_TRUE(near(t.apply({0, 0}), {0.0, 1.0}));  // the image's bottom-left corner
+    EXPECT_TRUE(near(t.apply({1, 0}), {0.0, 0.5}));
+    EXPECT_TRUE(near(t.apply({0, 1}), {0.5, 1.0}));
+    EXPECT_TRUE(near(t.apply({1, 1}), {0.5, 0.5}));
+    EXPECT_FALSE(t.identity());
+    EXPECT_TRUE(tangent::TextureMapping{}.identity());
+    // The extension's other example, "scale [1, -1], offset [0, 1]", flips v.
+    tangent::TextureMapping flip;
+    flip.offset = {0.0f, 1.0f};
+    flip.scale = {1.0f, -1.0f};
+    EXPECT_TRUE(near(flip.apply({0.25, 0.1}), {0.25, 0.9}));
+}
+
+// Wrap modes pick texel indices as GL does: REPEAT tiles, CLAMP_TO_EDGE holds the edge texel,
+// MIRRORED_REPEAT reflects every other tile; NEAREST takes one texel.
+TEST(PbrTest, SamplingWrapsEachAxisAsGlDoes) {
+    const auto img = image(4, 1, 3, {0, 0, 0, 80, 0, 0, 160, 0, 0, 240, 0, 0});
+    auto red = [&](double u, tangent::Wrap w, bool nearest) {
+        return std::lround(tangent::sample_at(*img, {u, 0.5}, w, w, nearest).r * 255.0);
+    };
+    using tangent::Wrap;
+    EXPECT_EQ(red(1.1, Wrap::Repeat, true), 0);            // texel 4 -> 0
+    EXPECT_EQ(red(1.1, Wrap::ClampToEdge, true), 240);     // -> 3
+    EXPECT_EQ(red(1.1, Wrap::MirroredRepeat, true), 240);  // 4 -> 3
+    EXPECT_EQ(red(1.4, Wrap::MirroredRepeat, true), 160);  // 5 -> 2
+    EXPECT_EQ(red(-0.1, Wrap::MirroredRepeat, true), 0);   // -1 -> 0
+    EXPECT_EQ(red(-0.3, Wrap::ClampToEdge, false), 0);
+    EXPECT_EQ(red(1.0, Wrap::ClampToEdge, false), 240);
+    EXPECT_EQ(red(1.0, Wrap::Repeat, false), 120);  // halfway between texels 3 and 0
+    EXPECT_EQ(red(0.375, Wrap::Repeat, true), 80);
+    EXPECT_EQ(red(0.375, Wrap::Repeat, false), 80);  // texel 1's centre
+}
+
+// resolve_pbr bakes in the base colour's texture space and reads the metal/rough texture through
+// its own transform: here the metal/rough map is the base's scaled by 2 (two tiles per base
+// tile), so the bake's texel x reads metal/rough texel x mod 4.
+TEST(PbrTest, TheBakeReadsEachTextureThroughItsOwnTransform) {
+    tangent::PbrInputs p;
+    p.base_texture = image(8, 1, 3, std::vector<std::uint8_t>(24, 255));
+    // metal (blue) 0 or 1 by texel; roughness (green) 1.
+    p.metal_rough_texture = image(4, 1, 3, {0, 255, 0, 0, 255, 255, 0, 255, 0, 0, 255, 255});
+    p.base_uv.offset = {0.25f, 0.0f};
+    p.metal_rough_uv.offset = {0.5f, 0.0f};
+    p.metal_rough_uv.scale = {2.0f, 1.0f};
+    p.metal_rough_uv.nearest_mag = true;
+    const tangent::TextureMapping base_uv = p.base_uv;
+    tangent::MaterialDesc m;
+    m.pbr.emplace(std::move(p));
+    tangent::resolve_pbr(m);
+    ASSERT_TRUE(m.diffuse_texture);
+    EXPECT_EQ(m.diffuse_uv, base_uv);  // the maps are read as the base texture is
+    EXPECT_EQ(m.specular_uv, base_uv);
+    for (int x = 0; x < 8; ++x) {
+        // Bake texel x is base st = (x + 0.5) / 8, mesh u = st - 0.25, metal/rough
+        // s = 2 u + 0.5 = (x + 0.5) / 4: texel x mod 4.
+        const bool metal = (x % 4) % 2 == 1;
+        EXPECT_EQ(texel(*m.diffuse_texture, x, 0).r, metal ? 0 : 255) << x;
+    }
 }

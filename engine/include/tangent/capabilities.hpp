@@ -73,8 +73,11 @@ enum class Feature : std::uint8_t {
     // GL_ARB_texture_storage, core in 4.2: a texture's whole mip chain is allocated once, so the
     // driver never holds a level-0 copy beside the chain while it uploads.
     TextureStorage,
+    // GL_ARB_texture_mirrored_repeat, core in 1.4: glTF's MIRRORED_REPEAT wrap. Without it the
+    // tiers draw REPEAT and say so.
+    MirroredRepeat,
 };
-inline constexpr std::size_t kFeatureCount = 11;
+inline constexpr std::size_t kFeatureCount = 12;
 std::string_view feature_name(Feature f);  // "multitexture", ...
 // The extension names that provide a feature: all of them (the ARB trio for Glsl), or any one
 // where feature_any_extension() (edge clamp's EXT and SGIS names). The first is the canonical one.

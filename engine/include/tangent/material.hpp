@@ -14,10 +14,43 @@ namespace tangent {
 
 // glTF metal/rough, as authored (DESIGN §11). resolve_pbr (tangent/pbr.hpp) maps it per texel onto
 // the paper's model below: the tiers and the reference draw the resolved fields.
-// glTF alphaMode. MASK: a pixel is drawn where alpha x the diffuse texture's alpha >= the cutoff
-// (an alpha test in every tier, a skipped hit in the reference). BLEND is not built yet: drawn as
-// OPAQUE (load_gltf warns).
-enum class AlphaMode : std::uint8_t { Opaque, Mask };
+// glTF alphaMode; a pixel's coverage is alpha x the diffuse texture's alpha. MASK: drawn where it
+// is >= the cutoff (an alpha test in every tier, a skipped hit in the reference). BLEND: drawn over
+// what is behind as coverage x colour + (1 - coverage) x behind, after every other item, blended
+// items back to front (by the view depth of their bounds' centres); each writes depth, so its own
+// later passes draw at EQUAL (DESIGN §11; README "Alpha").
+enum class AlphaMode : std::uint8_t { Opaque, Mask, Blend };
+
+// glTF sampler wrap modes. MirroredRepeat needs GL 1.4 or GL_ARB_texture_mirrored_repeat
+// (Feature::MirroredRepeat); without it the tiers draw REPEAT and say so.
+enum class Wrap : std::uint8_t { Repeat, ClampToEdge, MirroredRepeat };
+
+// How one texture is read (glTF textureInfo, KHR_texture_transform and the texture's sampler):
+// which coordinate set, the affine transform of those coordinates, wrap and filters. Every tier and
+// the reference read a texture through its mapping: perpixel with a uniform per map, the
+// fixed-function tiers with the unit's texture matrix and coordinate array.
+struct TextureMapping {
+    int texcoord = 0;  // 0: Mesh::uvs (TEXCOORD_0), 1: Mesh::uvs1 (TEXCOORD_1)
+    // uv' = T(offset) R(rotation) S(scale) uv. rotation is in radians, counter-clockwise in uv,
+    // which is the image turned clockwise: u' = cos u + sin v, v' = -sin u + cos v (the extension's
+    // example, offset (0,1), rotation pi/2, scale 0.5, takes the image's lower-left quadrant).
+    glm::vec2 offset{0.0f};
+    float rotation = 0.0f;
+    glm::vec2 scale{1.0f};
+    Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
+    bool nearest_mag = false;  // magFilter NEAREST (default LINEAR)
+    bool nearest_min = false;  // minFilter NEAREST or NEAREST_MIPMAP_* (default LINEAR)
+    bool mipmaps = true;       // minFilter without MIPMAP: level 0 only
+    bool operator==(const TextureMapping&) const = default;
+    // Whether the transform is the identity (the sampler may still be anything).
+    bool identity() const;
+    // Rows of the 2x3 affine matrix: uv' = (dot(row0, (u, v, 1)), dot(row1, (u, v, 1))).
+    glm::dvec3 row0() const;
+    glm::dvec3 row1() const;
+    glm::dvec2 apply(glm::dvec2 uv) const;
+    // Same transform (offset, rotation, scale and set), whatever the sampler.
+    bool same_transform(const TextureMapping& o) const;
+};
 
 struct PbrInputs {
     glm::vec3 base_color{1.0f};                         // baseColorFactor.rgb
@@ -27,6 +60,7 @@ struct PbrInputs {
     std::shared_ptr<const Image8> metal_rough_texture;  // G: roughness, B: metalness
     // KHR_materials_specular or pbrSpecularGlossiness: ks itself instead of mix(0.04, base, metal).
     std::optional<glm::vec3> specular;
+    TextureMapping base_uv, metal_rough_uv;  // how each texture is read
     bool operator==(const PbrInputs&) const = default;
 };
 
@@ -60,6 +94,9 @@ struct MaterialDesc {
     float alpha = 1.0f;         // baseColorFactor.a: multiplies the diffuse texture's alpha
     float alpha_cutoff = 0.5f;  // MASK
     bool double_sided = false;
+    // How each texture is read. resolve_pbr's kd and ks maps take the mapping of the texture they
+    // were baked in the space of (resolve_pbr).
+    TextureMapping diffuse_uv, normal_uv, specular_uv, occlusion_uv, emissive_uv;
     // Per-material pass toggles (the renderer also has global ones). Off: the pass is not drawn and
     // nothing is computed for it.
     bool diffuse_enabled = true;
@@ -74,6 +111,11 @@ MaterialNeeds material_needs(const MaterialDesc& m);
 // flat, non-finite colours become magenta, a non-finite or negative shininess becomes 0, a
 // non-finite normal scale becomes 1.
 std::vector<std::string> sanitize_material(MaterialDesc& m);
+
+// A non-finite transform becomes the identity, a texCoord other than 0 or 1 becomes 0; each with a
+// line naming `what` in `warnings`.
+void sanitize_mapping(TextureMapping& t, const std::string& what,
+                      std::vector<std::string>& warnings);
 
 // 8x8 magenta/black checker: the visible stand-in for a missing colour texture.
 std::shared_ptr<const Image8> missing_texture_checker();

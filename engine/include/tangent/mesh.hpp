@@ -18,6 +18,7 @@ struct Mesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;
     std::vector<glm::vec2> uvs;
+    std::vector<glm::vec2> uvs1;  // TEXCOORD_1 (empty: none), for textures that name texCoord 1
     std::vector<glm::vec4> tangents;
     std::vector<std::uint32_t> indices;  // triangle list
 

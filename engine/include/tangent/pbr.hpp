@@ -20,30 +20,51 @@ double shininess_from_roughness(double r);
 
 // Rebuilds m's diffuse, specular, shininess and textures from m.pbr (no-op without it): kd into
 // diffuse_texture (diffuse 1), ks into specular_texture's RGB and roughness into its alpha
-// (specular 1), per texel, at the larger of the base and metal/rough textures' sizes (the other
-// sampled bilinearly, wrapping, at the texel centres). Constant inputs give constants, no texture.
-// shininess, the one m of the fixed-function tiers, is shininess_from_roughness of the mean
-// roughness over the texels. Returns the bytes baked.
+// (specular 1), per texel, in the texture space of the larger of the base and metal/rough textures
+// (the base of equals): the maps take its mapping (diffuse_uv, specular_uv) and the other texture
+// is read at the texel centres through its own (exact within one tile when the two transforms
+// differ; a texture on another texCoord is read as if it shared the lead's: load_gltf warns).
+// Constant inputs give constants, no texture. shininess, the one m of the fixed-function tiers, is
+// shininess_from_roughness of the mean roughness over the texels. Returns the bytes baked.
 std::size_t resolve_pbr(MaterialDesc& m);
 
-// What a material is at one point (textures bilinear at level 0, wrapping): the reference's view.
+// A surface point's texture coordinates: uv0 (TEXCOORD_0) and uv1 where the mesh has them.
+struct SurfaceUv {
+    glm::dvec2 uv0{0.0}, uv1{0.0};
+    bool has0 = false, has1 = false;
+    // The set a mapping names (uv0 where the mesh lacks TEXCOORD_1, as the tiers draw it).
+    glm::dvec2 of(const TextureMapping& t) const;
+};
+
+// What a material is at one point (each texture through its mapping, level 0): the reference's
+// view.
 struct MaterialSample {
     glm::dvec3 kd{0.0}, ks{0.0};
     double m = 0.0;   // the Blinn-Phong exponent
     double ao = 1.0;  // ambient occlusion
     glm::dvec3 emissive{0.0};
 };
-MaterialSample sample_material(const MaterialDesc& m, glm::dvec2 uv, bool has_uv);
-// Bilinear, wrapping, level 0: channels 0..2 (a grey image repeats its channel); `alpha` in 0..1.
+MaterialSample sample_material(const MaterialDesc& m, const SurfaceUv& at);
+// Level 0 of `img` at texture-space coordinates `st` (already transformed), wrapped per axis as GL
+// wraps texel indices; bilinear, or the nearest texel. Channels 0..2 (a grey image repeats its
+// channel); `alpha` in 0..1.
+glm::dvec4 sample_at(const Image8& img, glm::dvec2 st, Wrap ws, Wrap wt, bool nearest);
+// sample_at with REPEAT, bilinear.
 glm::dvec4 sample_bilinear(const Image8& img, glm::dvec2 uv);
+// `img` read through mapping `t` at mesh coordinates `uv`: transform, wrap, magnification filter.
+glm::dvec4 sample_texture(const Image8& img, const TextureMapping& t, glm::dvec2 uv);
 
 // The fixed-function tiers' baked maps (they cannot sample five textures per pass):
 //  - the diffuse map with ao folded in, kd ao (ao then weights direct light too: an approximation
 //    the accuracy report measures); null when the material has no occlusion texture;
-//  - the ambient-and-emissive pass's map, ka kd ao + emissive, clamped to 8 bits; null when both
-//    terms are black. Both at the size of the largest texture they read (1x1 for constants).
+//  - the ambient-and-emissive pass's map, ka kd ao + emissive, clamped to 8 bits (a BLEND
+//    material's coverage in alpha); null when both terms are black. Both in the texture space of
+//    the largest texture they read (1x1 for constants), the others read through their mappings as
+//    resolve_pbr reads them; the tiers draw each through the mapping below.
 std::shared_ptr<const Image8> bake_diffuse_ao(const MaterialDesc& m);
 std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::vec3 ambient);
+TextureMapping diffuse_ao_mapping(const MaterialDesc& m);
+TextureMapping ambient_emissive_mapping(const MaterialDesc& m);
 // Whether the material has an ambient or emissive term under `ambient`.
 bool has_ambient_or_emissive(const MaterialDesc& m, glm::vec3 ambient);
 

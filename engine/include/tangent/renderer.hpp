@@ -117,7 +117,9 @@ class Renderer {
     // lighting, lights 0-7, normalize, rescale normal, alpha test, fog and colour material; the
     // blend functions, depth function and mask, colour mask, cull face mode, front face,
     // viewport, scissor box, clear colour, GL_UNPACK_ALIGNMENT and (compatibility) the matrix
-    // mode, projection and modelview matrices, the current colour and the shade model.
+    // mode, projection and modelview matrices, the texture matrix of every unit it may use (set
+    // to identity while it draws; the fixed-function tiers load texture transforms there), the
+    // current colour and the shade model.
     // It *leaves* (documented exceptions): the back buffer's alpha at 1 over the viewport (dot3
     // keeps N.L there between passes and clears it to 1 when done); the depth buffer as drawn;
     // the array pointers of vertex array 0 (a host using client arrays specifies them per draw);

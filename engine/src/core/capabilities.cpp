@@ -70,6 +70,7 @@ const std::array<FeatureInfo, kFeatureCount>& feature_table() {
         {"vertex_buffer_object", {"GL_ARB_vertex_buffer_object"}, {1, 5}},
         {"instancing", {"GL_ARB_draw_instanced", "GL_ARB_instanced_arrays"}, {3, 3}},
         {"texture_storage", {"GL_ARB_texture_storage"}, {4, 2}},
+        {"mirrored_repeat", {"GL_ARB_texture_mirrored_repeat"}, {1, 4}},
     }};
     return table;
 }

@@ -16,6 +16,48 @@ bool usable(const std::shared_ptr<const Image8>& img) {
 
 }  // namespace
 
+void sanitize_mapping(TextureMapping& t, const std::string& what, std::vector<std::string>& w) {
+    const bool finite = std::isfinite(t.offset.x) && std::isfinite(t.offset.y) &&
+                        std::isfinite(t.rotation) && std::isfinite(t.scale.x) &&
+                        std::isfinite(t.scale.y);
+    if (!finite) {
+        w.push_back(what + ": texture transform not finite, using none");
+        t.offset = glm::vec2(0.0f), t.rotation = 0.0f, t.scale = glm::vec2(1.0f);
+    }
+    if (t.texcoord != 0 && t.texcoord != 1) {
+        w.push_back(what + ": texCoord " + std::to_string(t.texcoord) +
+                    " not supported (0 and 1 are), using 0");
+        t.texcoord = 0;
+    }
+}
+
+bool TextureMapping::identity() const {
+    return offset == glm::vec2(0.0f) && rotation == 0.0f && scale == glm::vec2(1.0f);
+}
+
+glm::dvec3 TextureMapping::row0() const {
+    const double c = std::cos(double(rotation)), s = std::sin(double(rotation));
+    return {c * scale.x, s * scale.y, offset.x};
+}
+
+glm::dvec3 TextureMapping::row1() const {
+    const double c = std::cos(double(rotation)), s = std::sin(double(rotation));
+    return {-s * scale.x, c * scale.y, offset.y};
+}
+
+glm::dvec2 TextureMapping::apply(glm::dvec2 uv) const {
+    if (identity()) {
+        return uv;
+    }
+    const glm::dvec3 p(uv, 1.0);
+    return {glm::dot(row0(), p), glm::dot(row1(), p)};
+}
+
+bool TextureMapping::same_transform(const TextureMapping& o) const {
+    return texcoord == o.texcoord && offset == o.offset && rotation == o.rotation &&
+           scale == o.scale;
+}
+
 MaterialNeeds material_needs(const MaterialDesc& m) {
     MaterialNeeds n;
     n.diffuse = m.diffuse_enabled;
@@ -90,6 +132,12 @@ std::vector<std::string> sanitize_material(MaterialDesc& m) {
             w.push_back(who + name + " texture unusable, left out");
             *tex = nullptr;
         }
+    }
+    for (const auto& [map, name] :
+         {std::pair{&m.diffuse_uv, "diffuse"}, std::pair{&m.normal_uv, "normal"},
+          std::pair{&m.specular_uv, "specular"}, std::pair{&m.occlusion_uv, "occlusion"},
+          std::pair{&m.emissive_uv, "emissive"}}) {
+        sanitize_mapping(*map, who + name + " texture", w);
     }
     if (!finite3(m.emissive)) {
         w.push_back(who + "emissive colour not finite, using black");

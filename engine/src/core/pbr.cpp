@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 
 namespace tangent {
 
@@ -12,23 +13,77 @@ std::uint8_t unorm8(double v) {
     return std::uint8_t(std::lround(std::clamp(std::isfinite(v) ? v : 0.0, 0.0, 1.0) * 255.0));
 }
 
-const Image8* larger(const Image8* a, const Image8* b) {
-    if (!a || !b) {
-        return a ? a : b;
+// A texture and how it is read.
+struct Source {
+    const Image8* img = nullptr;
+    const TextureMapping* map = nullptr;
+    explicit operator bool() const { return img != nullptr; }
+};
+
+// The largest of the sources (the first of equals): the bake is made in its texture space.
+Source lead_of(std::initializer_list<Source> sources) {
+    Source best;
+    for (const Source& s : sources) {
+        if (s && (!best || double(s.img->width) * s.img->height >
+                               double(best.img->width) * best.img->height)) {
+            best = s;
+        }
     }
-    return double(b->width) * b->height > double(a->width) * a->height ? b : a;
+    return best;
 }
 
-// Texel (x, y) of a w x h bake, read from `img`: directly when it has that size, else bilinearly at
-// the texel's centre.
-glm::dvec4 texel_of(const Image8& img, int x, int y, int w, int h) {
-    if (img.width == w && img.height == h) {
-        const std::uint8_t* p = img.at(x, y);
-        const int c = img.channels;
-        return glm::dvec4(p[0], p[std::min(1, c - 1)], p[std::min(2, c - 1)], c == 4 ? p[3] : 255) /
-               255.0;
+// A bake: w x h texels in the texture space of `lead` (its transformed coordinates); another
+// texture is read at its own mapping of the mesh coordinates that lead there (the lead's transform
+// inverted), so textures with different transforms bake right within one tile of the lead. A
+// texture on another texCoord is read as if it shared the lead's (load_gltf warns).
+struct BakeSpace {
+    int w = 1, h = 1;
+    TextureMapping lead;
+    // The lead's transform inverted: mesh uv = inv (st - offset).
+    glm::dmat2 inv{1.0};
+    bool invertible = true;
+    explicit BakeSpace(Source s) {
+        if (!s) {
+            return;
+        }
+        w = s.img->width, h = s.img->height, lead = *s.map;
+        const glm::dvec3 r0 = lead.row0(), r1 = lead.row1();
+        const glm::dmat2 a(r0.x, r1.x, r0.y, r1.y);  // columns
+        const double det = glm::determinant(a);
+        invertible = std::abs(det) > 1e-12;
+        inv = invertible ? glm::inverse(a) : glm::dmat2(1.0);
     }
-    return sample_bilinear(img, {(x + 0.5) / w, (y + 0.5) / h});
+    // Texel (x, y)'s centre in `map`'s texture space.
+    glm::dvec2 at(int x, int y, const TextureMapping& map) const {
+        const glm::dvec2 st((x + 0.5) / w, (y + 0.5) / h);
+        if (map.same_transform(lead) || !invertible) {
+            return st;
+        }
+        const glm::dvec3 r0 = lead.row0(), r1 = lead.row1();
+        return map.apply(inv * (st - glm::dvec2(r0.z, r1.z)));
+    }
+    // Whether `s` is read texel for texel.
+    bool direct(const Source& s) const {
+        return s && s.img->width == w && s.img->height == h &&
+               (s.map->same_transform(lead) || !invertible);
+    }
+};
+
+glm::dvec4 texel8(const Image8& img, int x, int y) {
+    const std::uint8_t* p = img.at(x, y);
+    const int c = img.channels;
+    return glm::dvec4(p[0], p[std::min(1, c - 1)], p[std::min(2, c - 1)], c == 4 ? p[3] : 255) /
+           255.0;
+}
+
+// Texel (x, y) of the bake, read from `s`: directly when it lines up, else at its coordinates
+// through its wrap and filter.
+glm::dvec4 texel_of(const Source& s, int x, int y, const BakeSpace& b) {
+    if (b.direct(s)) {
+        return texel8(*s.img, x, y);
+    }
+    const TextureMapping& t = *s.map;
+    return sample_at(*s.img, b.at(x, y, t), t.wrap_s, t.wrap_t, t.nearest_mag);
 }
 
 Image8 blank(int w, int h, int channels) {
@@ -86,10 +141,10 @@ double bake_direct(const PbrInputs& p, const Image8& bt, const Image8& mt, Image
     return double(rough_bytes) / 255.0;
 }
 
-// kd into kd_map, ks and roughness into ks_map, w x h; returns the sum of the roughness. Where a
-// texture has the bake's size its bytes are read through tables (both: bake_direct); otherwise it
-// is sampled bilinearly at the texel centres.
-double bake_kd_ks(const PbrInputs& p, int w, int h, Image8& kd_map, Image8& ks_map) {
+// kd into kd_map, ks and roughness into ks_map, in the bake space `b`; returns the sum of the
+// roughness. Where a texture lines up with the bake its bytes are read through tables (both:
+// bake_direct); otherwise it is sampled at the texel centres (texel_of).
+double bake_kd_ks(const PbrInputs& p, const BakeSpace& b, Image8& kd_map, Image8& ks_map) {
     float base_lut[3][256], metal_lut[256], rough_lut[256];
     for (int v = 0; v < 256; ++v) {
         for (int c = 0; c < 3; ++c) {
@@ -98,25 +153,24 @@ double bake_kd_ks(const PbrInputs& p, int w, int h, Image8& kd_map, Image8& ks_m
         metal_lut[v] = std::clamp(float(v) / 255.0f * p.metallic, 0.0f, 1.0f);
         rough_lut[v] = std::clamp(float(v) / 255.0f * p.roughness, 0.0f, 1.0f);
     }
-    const Image8* bt = p.base_texture.get();
-    const Image8* mt = p.metal_rough_texture.get();
-    const bool base_direct = bt && bt->width == w && bt->height == h;
-    const bool mr_direct = mt && mt->width == w && mt->height == h;
+    const Source bs{p.base_texture.get(), &p.base_uv};
+    const Source ms{p.metal_rough_texture.get(), &p.metal_rough_uv};
+    const bool base_direct = b.direct(bs), mr_direct = b.direct(ms);
     if (base_direct && mr_direct) {
-        return bake_direct(p, *bt, *mt, kd_map, ks_map, base_lut, metal_lut, rough_lut);
+        return bake_direct(p, *bs.img, *ms.img, kd_map, ks_map, base_lut, metal_lut, rough_lut);
     }
     double rough_sum = 0.0;
-    for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
+    for (int y = 0; y < b.h; ++y) {
+        for (int x = 0; x < b.w; ++x) {
             float base[3] = {p.base_color.r, p.base_color.g, p.base_color.b};
             if (base_direct) {
-                const std::uint8_t* t = bt->at(x, y);
-                const int c = bt->channels;
+                const std::uint8_t* t = bs.img->at(x, y);
+                const int c = bs.img->channels;
                 base[0] = base_lut[0][t[0]];
                 base[1] = base_lut[1][t[std::min(1, c - 1)]];
                 base[2] = base_lut[2][t[std::min(2, c - 1)]];
-            } else if (bt) {
-                const glm::dvec4 t = texel_of(*bt, x, y, w, h);
+            } else if (bs) {
+                const glm::dvec4 t = texel_of(bs, x, y, b);
                 for (int c = 0; c < 3; ++c) {
                     base[c] *= float(t[c]);
                 }
@@ -124,12 +178,12 @@ double bake_kd_ks(const PbrInputs& p, int w, int h, Image8& kd_map, Image8& ks_m
             float metal = std::clamp(p.metallic, 0.0f, 1.0f);
             float rough = std::clamp(p.roughness, 0.0f, 1.0f);
             if (mr_direct) {
-                const std::uint8_t* t = mt->at(x, y);
-                const int c = mt->channels;
+                const std::uint8_t* t = ms.img->at(x, y);
+                const int c = ms.img->channels;
                 metal = metal_lut[t[std::min(2, c - 1)]];
                 rough = rough_lut[t[std::min(1, c - 1)]];
-            } else if (mt) {
-                const glm::dvec4 t = texel_of(*mt, x, y, w, h);
+            } else if (ms) {
+                const glm::dvec4 t = texel_of(ms, x, y, b);
                 metal = std::clamp(float(t.b) * p.metallic, 0.0f, 1.0f);
                 rough = std::clamp(float(t.g) * p.roughness, 0.0f, 1.0f);
             }
@@ -140,6 +194,30 @@ double bake_kd_ks(const PbrInputs& p, int w, int h, Image8& kd_map, Image8& ks_m
     return rough_sum;
 }
 
+Source diffuse_source(const MaterialDesc& m) {
+    return {m.diffuse_texture.get(), &m.diffuse_uv};
+}
+Source occlusion_source(const MaterialDesc& m) {
+    return {m.occlusion_texture.get(), &m.occlusion_uv};
+}
+Source emissive_source(const MaterialDesc& m) {
+    return {m.emissive_texture.get(), &m.emissive_uv};
+}
+
+// Wrapped texel index along one axis of n texels (GL's rules for each mode).
+long wrap_index(long i, long n, Wrap w) {
+    switch (w) {
+        case Wrap::ClampToEdge:
+            return std::clamp(i, 0L, n - 1);
+        case Wrap::MirroredRepeat: {
+            const long k = ((i % (2 * n)) + 2 * n) % (2 * n);
+            return k < n ? k : 2 * n - 1 - k;
+        }
+        default:
+            return ((i % n) + n) % n;
+    }
+}
+
 }  // namespace
 
 double shininess_from_roughness(double r) {
@@ -148,21 +226,37 @@ double shininess_from_roughness(double r) {
     return r4 <= 2.0 / 10002.0 ? 10000.0 : std::clamp(2.0 / r4 - 2.0, 1.0, 10000.0);
 }
 
-glm::dvec4 sample_bilinear(const Image8& img, glm::dvec2 uv) {
-    const double x = uv.x * img.width - 0.5, y = uv.y * img.height - 0.5;
+glm::dvec4 sample_at(const Image8& img, glm::dvec2 st, Wrap ws, Wrap wt, bool nearest) {
+    auto texel = [&](long i, long j) {
+        return texel8(img, int(wrap_index(i, img.width, ws)), int(wrap_index(j, img.height, wt)));
+    };
+    if (nearest) {
+        return texel(long(std::floor(st.x * img.width)), long(std::floor(st.y * img.height)));
+    }
+    const double x = st.x * img.width - 0.5, y = st.y * img.height - 0.5;
     const double fx = std::floor(x), fy = std::floor(y);
     const double ax = x - fx, ay = y - fy;
-    auto texel = [&](long i, long j) {
-        i = ((i % img.width) + img.width) % img.width;
-        j = ((j % img.height) + img.height) % img.height;
-        const std::uint8_t* p = img.at(int(i), int(j));
-        const int c = img.channels;
-        return glm::dvec4(p[0], p[std::min(1, c - 1)], p[std::min(2, c - 1)], c == 4 ? p[3] : 255) /
-               255.0;
-    };
     const long i = long(fx), j = long(fy);
     return glm::mix(glm::mix(texel(i, j), texel(i + 1, j), ax),
                     glm::mix(texel(i, j + 1), texel(i + 1, j + 1), ax), ay);
+}
+
+glm::dvec4 sample_bilinear(const Image8& img, glm::dvec2 uv) {
+    return sample_at(img, uv, Wrap::Repeat, Wrap::Repeat, false);
+}
+
+glm::dvec4 sample_texture(const Image8& img, const TextureMapping& t, glm::dvec2 uv) {
+    return sample_at(img, t.apply(uv), t.wrap_s, t.wrap_t, t.nearest_mag);
+}
+
+TextureMapping diffuse_ao_mapping(const MaterialDesc& m) {
+    const Source lead = lead_of({diffuse_source(m), occlusion_source(m)});
+    return lead ? *lead.map : TextureMapping{};
+}
+
+TextureMapping ambient_emissive_mapping(const MaterialDesc& m) {
+    const Source lead = lead_of({diffuse_source(m), occlusion_source(m), emissive_source(m)});
+    return lead ? *lead.map : TextureMapping{};
 }
 
 std::size_t resolve_pbr(MaterialDesc& m) {
@@ -176,8 +270,9 @@ std::size_t resolve_pbr(MaterialDesc& m) {
         kd = base * (1.0 - metal);
         ks = p.specular ? glm::dvec3(*p.specular) : glm::mix(glm::dvec3(0.04), base, metal);
     };
-    const Image8* size = larger(p.base_texture.get(), p.metal_rough_texture.get());
-    if (!size) {
+    const Source lead = lead_of(
+        {{p.base_texture.get(), &p.base_uv}, {p.metal_rough_texture.get(), &p.metal_rough_uv}});
+    if (!lead) {
         glm::dvec3 kd, ks;
         kd_ks(base_color, std::clamp(double(p.metallic), 0.0, 1.0), kd, ks);
         m.diffuse = glm::vec3(kd), m.specular = glm::vec3(ks);
@@ -186,19 +281,22 @@ std::size_t resolve_pbr(MaterialDesc& m) {
         m.shininess = float(shininess_from_roughness(p.roughness));
         return 0;
     }
-    const int w = size->width, h = size->height;
-    // MASK keeps the base texture's alpha (its coverage) in kd's alpha.
+    const BakeSpace b(lead);
+    const int w = b.w, h = b.h;
+    // MASK and BLEND keep the base texture's alpha (its coverage) in kd's alpha.
     const bool alpha =
-        m.alpha_mode == AlphaMode::Mask && p.base_texture && p.base_texture->channels == 4;
+        m.alpha_mode != AlphaMode::Opaque && p.base_texture && p.base_texture->channels == 4;
     Image8 kd_map = blank(w, h, alpha ? 4 : 3), ks_map = blank(w, h, 4);
-    const double rough_sum = bake_kd_ks(p, w, h, kd_map, ks_map);
+    const double rough_sum = bake_kd_ks(p, b, kd_map, ks_map);
     if (alpha) {
+        const Source bs{p.base_texture.get(), &p.base_uv};
         for (int y = 0; y < h; ++y) {
             for (int x = 0; x < w; ++x) {
-                kd_map.at(x, y)[3] = unorm8(texel_of(*p.base_texture, x, y, w, h).a);
+                kd_map.at(x, y)[3] = unorm8(texel_of(bs, x, y, b).a);
             }
         }
     }
+    m.diffuse_uv = m.specular_uv = b.lead;
     m.diffuse = m.specular = glm::vec3(1.0f);
     m.diffuse_texture = std::make_shared<const Image8>(std::move(kd_map));
     m.specular_texture = std::make_shared<const Image8>(std::move(ks_map));
@@ -207,30 +305,37 @@ std::size_t resolve_pbr(MaterialDesc& m) {
     return m.diffuse_texture->pixels.size() + m.specular_texture->pixels.size();
 }
 
-MaterialSample sample_material(const MaterialDesc& m, glm::dvec2 uv, bool has_uv) {
+glm::dvec2 SurfaceUv::of(const TextureMapping& t) const {
+    return t.texcoord == 1 && has1 ? uv1 : uv0;
+}
+
+MaterialSample sample_material(const MaterialDesc& m, const SurfaceUv& at) {
     MaterialSample s;
     s.kd = glm::dvec3(m.diffuse);
     s.ks = glm::dvec3(m.specular);
     s.m = sanitize_shininess(m.shininess);
     s.emissive = glm::dvec3(m.emissive);
-    if (!has_uv) {
+    if (!at.has0) {
         return s;
     }
+    auto read = [&](const Image8& img, const TextureMapping& t) {
+        return sample_texture(img, t, at.of(t));
+    };
     if (m.diffuse_texture) {
-        s.kd *= glm::dvec3(sample_bilinear(*m.diffuse_texture, uv));
+        s.kd *= glm::dvec3(read(*m.diffuse_texture, m.diffuse_uv));
     }
     if (m.specular_texture) {
-        const glm::dvec4 t = sample_bilinear(*m.specular_texture, uv);
+        const glm::dvec4 t = read(*m.specular_texture, m.specular_uv);
         s.ks *= glm::dvec3(t);
         if (m.roughness_in_specular_alpha) {
             s.m = shininess_from_roughness(t.a);
         }
     }
     if (m.occlusion_texture) {
-        s.ao = ao_of(m, sample_bilinear(*m.occlusion_texture, uv).r);
+        s.ao = ao_of(m, read(*m.occlusion_texture, m.occlusion_uv).r);
     }
     if (m.emissive_texture) {
-        s.emissive *= glm::dvec3(sample_bilinear(*m.emissive_texture, uv));
+        s.emissive *= glm::dvec3(read(*m.emissive_texture, m.emissive_uv));
     }
     return s;
 }
@@ -239,16 +344,14 @@ std::shared_ptr<const Image8> bake_diffuse_ao(const MaterialDesc& m) {
     if (!m.occlusion_texture) {
         return nullptr;
     }
-    const Image8* size = larger(m.diffuse_texture.get(), m.occlusion_texture.get());
-    const int w = size->width, h = size->height;
+    const Source kd_src = diffuse_source(m), ao_src = occlusion_source(m);
+    const BakeSpace b(lead_of({kd_src, ao_src}));
     const bool alpha = m.diffuse_texture && m.diffuse_texture->channels == 4;  // MASK coverage
-    Image8 out = blank(w, h, alpha ? 4 : 3);
-    for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
-            const glm::dvec4 kd =
-                m.diffuse_texture ? texel_of(*m.diffuse_texture, x, y, w, h) : glm::dvec4(1.0);
-            store(out, x, y,
-                  glm::dvec3(kd) * ao_of(m, texel_of(*m.occlusion_texture, x, y, w, h).r));
+    Image8 out = blank(b.w, b.h, alpha ? 4 : 3);
+    for (int y = 0; y < b.h; ++y) {
+        for (int x = 0; x < b.w; ++x) {
+            const glm::dvec4 kd = kd_src ? texel_of(kd_src, x, y, b) : glm::dvec4(1.0);
+            store(out, x, y, glm::dvec3(kd) * ao_of(m, texel_of(ao_src, x, y, b).r));
             if (alpha) {
                 out.at(x, y)[3] = unorm8(kd.a);
             }
@@ -267,22 +370,28 @@ std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::
     if (!has_ambient_or_emissive(m, ambient)) {
         return nullptr;
     }
-    const Image8* size = larger(larger(m.diffuse_texture.get(), m.occlusion_texture.get()),
-                                m.emissive_texture.get());
-    const int w = size ? size->width : 1, h = size ? size->height : 1;
-    Image8 out = blank(w, h, 3);
-    for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
+    const Source kd_src = diffuse_source(m), ao_src = occlusion_source(m),
+                 e_src = emissive_source(m);
+    const BakeSpace b(lead_of({kd_src, ao_src, e_src}));
+    // BLEND: the coverage rides along in alpha (the pass's blend weight).
+    const bool alpha = m.alpha_mode == AlphaMode::Blend && kd_src && kd_src.img->channels == 4;
+    Image8 out = blank(b.w, b.h, alpha ? 4 : 3);
+    for (int y = 0; y < b.h; ++y) {
+        for (int x = 0; x < b.w; ++x) {
             glm::dvec3 kd(m.diffuse), e(m.emissive);
             double ao = 1.0;
-            if (m.diffuse_texture) {
-                kd *= glm::dvec3(texel_of(*m.diffuse_texture, x, y, w, h));
+            if (kd_src) {
+                const glm::dvec4 t = texel_of(kd_src, x, y, b);
+                kd *= glm::dvec3(t);
+                if (alpha) {
+                    out.at(x, y)[3] = unorm8(t.a);
+                }
             }
-            if (m.occlusion_texture) {
-                ao = ao_of(m, texel_of(*m.occlusion_texture, x, y, w, h).r);
+            if (ao_src) {
+                ao = ao_of(m, texel_of(ao_src, x, y, b).r);
             }
-            if (m.emissive_texture) {
-                e *= glm::dvec3(texel_of(*m.emissive_texture, x, y, w, h));
+            if (e_src) {
+                e *= glm::dvec3(texel_of(e_src, x, y, b));
             }
             store(out, x, y, glm::dvec3(ambient) * kd * ao + e);
         }

@@ -200,6 +200,9 @@ void apply_splits(Mesh& m, bool have_uvs, std::vector<Split>& splits, TangentRep
         if (have_uvs) {
             m.uvs.push_back(m.uvs[s.vertex]);
         }
+        if (m.uvs1.size() == nvtx) {
+            m.uvs1.push_back(m.uvs1[s.vertex]);
+        }
         m.tangents.push_back(s.tangent);
         for (auto [t, slot] : s.corners) {
             m.indices[3 * t + slot] = nvtx;
@@ -299,6 +302,9 @@ void generate_flat_normals(Mesh& m) {
             out.normals.push_back(n);
             if (have_uvs) {
                 out.uvs.push_back(m.uvs[i]);
+            }
+            if (m.uvs1.size() == nv) {
+                out.uvs1.push_back(m.uvs1[i]);
             }
         }
     }

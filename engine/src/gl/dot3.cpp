@@ -15,6 +15,8 @@
 // (geometric-normal) component, so a bump never lights a surface that faces away from the light.
 #include "tier_module.hpp"
 
+#include <tangent/pbr.hpp>
+
 #include <tangent/lighting.hpp>
 #include <tangent/texture_math.hpp>
 
@@ -38,7 +40,9 @@ Dot3Exponent dot3_exponent(double shininess, int texture_units, int max_passes) 
 
 namespace {
 
-void combine_rgb(TierContext& ctx, GLenum mode, GLenum src0, GLenum src1, bool dot3 = false) {
+// `operand1`: GL_SRC_ALPHA takes source 1's alpha into all three channels (a coverage weight).
+void combine_rgb(TierContext& ctx, GLenum mode, GLenum src0, GLenum src1, bool dot3 = false,
+                 GLenum operand1 = GL_SRC_COLOR) {
     ctx.count(Feature::TextureEnvCombine);
     if (dot3) {
         ctx.count(Feature::TextureEnvDot3);
@@ -48,7 +52,7 @@ void combine_rgb(TierContext& ctx, GLenum mode, GLenum src0, GLenum src1, bool d
     glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_RGB, GLint(src0));
     glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_RGB, GL_SRC_COLOR);
     glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_RGB, GLint(src1));
-    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_RGB, GL_SRC_COLOR);
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_RGB, GLint(operand1));
     glTexEnvi(GL_TEXTURE_ENV, GL_RGB_SCALE, 1);
 }
 
@@ -224,14 +228,20 @@ class Dot3Passes {
           shared_(shared),
           units_(std::size_t(std::max(2, ctx.active->max_texture_units))) {
         have_uvs_ = a_.uvs != nullptr;
-        normal_ =
-            t.desc.normal_map ? ctx.normal_texture(t.gl, *t.desc.normal_map) : shared.flat_normal;
-        // kd x ao where the material has an occlusion map, and its specular map (tangent/pbr.hpp).
+        normal_ = t.desc.normal_map ? ctx.normal_texture(t.gl, t.desc) : shared.flat_normal;
+        normal_map_ = t.desc.normal_map ? &t.desc.normal_uv : nullptr;
+        // kd x ao where the material has an occlusion map, and its specular map (tangent/pbr.hpp),
+        // each read through its mapping.
         const GLuint diffuse = have_uvs_ ? ctx.diffuse_map(t.gl, t.desc) : 0;
         albedo_ = diffuse ? diffuse : shared.white;
-        spec_ = t.desc.specular_texture && have_uvs_
-                    ? ctx.color_texture(t.gl.specular_tex, *t.desc.specular_texture)
-                    : shared.white;
+        albedo_map_ = TierContext::diffuse_map_mapping(t.desc);
+        const bool spec_map = t.desc.specular_texture && have_uvs_;
+        spec_ = spec_map ? ctx.color_texture(t.gl.specular_tex, *t.desc.specular_texture,
+                                             t.desc.specular_uv)
+                         : shared.white;
+        spec_map_ = spec_map ? &t.desc.specular_uv : nullptr;
+        blend_ = t.desc.alpha_mode == AlphaMode::Blend;
+        weight_ = blend_ ? std::clamp(t.desc.alpha, 0.0f, 1.0f) : 1.0f;
     }
 
     // What no light reaches is black, and hides what is behind it.
@@ -250,8 +260,9 @@ class Dot3Passes {
     int coverage_pass() {
         begin_pass();
         const MaterialDesc& d = t_.desc;
-        bind_2d(0, d.diffuse_texture && have_uvs_ ? ctx_.diffuse_texture(t_.gl, *d.diffuse_texture)
-                                                  : shared_.white);
+        const bool map = d.diffuse_texture && have_uvs_;
+        bind_2d(0, map ? ctx_.diffuse_texture(t_.gl, d) : shared_.white,
+                map ? &d.diffuse_uv : nullptr);
         combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
         combine_alpha(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
         glColor4f(1.0f, 1.0f, 1.0f, d.alpha);
@@ -264,13 +275,39 @@ class Dot3Passes {
         return 1;
     }
 
+    // BLEND: what is behind scaled by 1 - coverage (ZERO, ONE_MINUS_SRC_ALPHA; the coverage is
+    // the diffuse map's alpha x the material's), laying depth. Every colour pass after it adds
+    // coverage x its term, the coverage taken from the source (a texture unit, the constant
+    // colour), never from destination alpha: the scratch N.L and (N.H)^m passes write alpha only,
+    // so they cannot leak into the blend, and the renderer puts alpha back to 1 after the frame.
+    int attenuate_pass() {
+        begin_pass();
+        bind_2d(0, albedo_, &albedo_map_);
+        combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
+        combine_alpha(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
+        glColor4f(1.0f, 1.0f, 1.0f, weight_);
+        ctx_.state.blend(GL_ZERO, GL_ONE_MINUS_SRC_ALPHA);
+        ctx_.state.color_mask(true, false);
+        rgb_written_ = true;
+        draw();
+        return 1;
+    }
+
     // The ambient and emissive term (ka kd ao + emissive, baked): the item's first colour pass,
-    // laying depth and replacing; the lights' passes add to it.
+    // laying depth and replacing; the lights' passes add to it. BLEND: added by the coverage (the
+    // map's alpha x the material's, as the source alpha).
     int ambient_pass(GLuint map) {
         begin_pass();
-        bind_2d(0, map);
-        combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
-        colour_blend(GL_ONE);
+        const TextureMapping mapping = ambient_emissive_mapping(t_.desc);
+        bind_2d(0, map, &mapping);
+        if (blend_) {
+            combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
+            combine_alpha(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
+            glColor4f(1.0f, 1.0f, 1.0f, weight_);
+        } else {
+            combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
+        }
+        colour_blend(blend_ ? GL_SRC_ALPHA : GL_ONE);
         draw();
         return 1;
     }
@@ -281,7 +318,7 @@ class Dot3Passes {
         combine_alpha(ctx_, GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
         ctx_.active_texture(0);
         combine_alpha(ctx_, GL_REPLACE, GL_PRIMARY_COLOR, GL_PRIMARY_COLOR);
-        bind_2d(2, albedo_);
+        bind_2d(2, albedo_, &albedo_map_);
         combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE);
         combine_alpha(ctx_, GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
         bind_2d(3, shared_.white);
@@ -301,10 +338,11 @@ class Dot3Passes {
         ctx_.state.color_mask(false, true);
         draw();
         begin_pass();
-        bind_2d(0, albedo_);
+        bind_2d(0, albedo_, &albedo_map_);
         combine_rgb(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);  // x self-shadow
         bind_2d(1, shared_.white);
         constant_colour(t_.desc.diffuse, l);
+        weight_by_coverage(2);
         return 1 + add_colour(s);
     }
 
@@ -327,10 +365,11 @@ class Dot3Passes {
             draw();
         }
         begin_pass();
-        bind_2d(0, spec_);
+        bind_2d(0, spec_, spec_map_);
         combine_rgb(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);  // ks map x self-shadow
         bind_2d(1, shared_.white);
         constant_colour(t_.desc.specular, l);
+        weight_by_coverage(2);
         return ex.passes + add_colour(s);
     }
 
@@ -338,6 +377,7 @@ class Dot3Passes {
         for (std::size_t u = 0; u < units_.size(); ++u) {
             release(int(u));
         }
+        ctx_.reset_texture_matrices();
         ctx_.active_texture(0);
         ctx_.client_active_texture(0);
         glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
@@ -346,7 +386,7 @@ class Dot3Passes {
   private:
     // Units 0 and 1: the normal map, dotted with the cube map's unit `vectors`.
     void normal_dot(const void* vectors, GLenum dot) {
-        bind_2d(0, normal_);
+        bind_2d(0, normal_, normal_map_);
         combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
         bind_cube(1, vectors);
         combine_rgb(ctx_, dot, GL_PREVIOUS, GL_TEXTURE, true);
@@ -356,9 +396,25 @@ class Dot3Passes {
         combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_CONSTANT);
         set_env_colour(c, l);
     }
+    // BLEND: x the material's alpha (the coverage's constant part).
     void set_env_colour(glm::vec3 c, const LightDesc& l) {
-        const glm::vec4 k(c * l.color * l.intensity, 1.0f);  // GL clamps it to [0, 1]
+        const glm::vec4 k(c * l.color * l.intensity * weight_, 1.0f);  // GL clamps it to [0, 1]
         glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, &k.x);
+    }
+    // BLEND: the colour so far x the diffuse map's alpha on unit `u` (the material's alpha is in
+    // the constant colour). Without a unit to spare the texture's alpha is left out (noted).
+    void weight_by_coverage(int u) {
+        if (!blend_) {
+            return;
+        }
+        if (u >= int(units_.size())) {
+            ctx_.note("material '" + t_.desc.name + "': dot3 with " +
+                      std::to_string(units_.size()) +
+                      " texture units blends by the material's alpha only, not its texture's");
+            return;
+        }
+        bind_2d(u, albedo_, &albedo_map_);
+        combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE, false, GL_SRC_ALPHA);
     }
     // The surface the pass's units make, weighted by destination alpha (N.L, or (N.H)^m).
     int add_colour(const PairStream& s) {
@@ -425,17 +481,20 @@ class Dot3Passes {
             glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
         }
     }
-    // Leaves unit `u` active, for the combiner set-up that follows.
-    void bind_2d(int u, GLuint tex) {
+    // Leaves unit `u` active, for the combiner set-up that follows. `map`: how the texture is
+    // read (its coordinate set and transform); null: TEXCOORD_0 as it is (the white texture).
+    void bind_2d(int u, GLuint tex, const TextureMapping* map = nullptr) {
         set_unit(u, GL_TEXTURE_2D, have_uvs_);
         if (have_uvs_) {
             ctx_.bind_array_buffer(a_.vertex_buffer);
-            glTexCoordPointer(2, GL_FLOAT, 0, a_.uvs);
+            glTexCoordPointer(2, GL_FLOAT, 0, a_.texcoords(map ? map->texcoord : 0));
         }
+        ctx_.texture_matrix(u, map);
         glBindTexture(GL_TEXTURE_2D, tex);
     }
     void bind_cube(int u, const void* vectors) {
         set_unit(u, GL_TEXTURE_CUBE_MAP, true);
+        ctx_.texture_matrix(u, nullptr);
         ctx_.bind_array_buffer(stream_buffer_);
         glTexCoordPointer(3, GL_FLOAT, 0, vectors);
         ctx_.count(Feature::TextureCubeMap);
@@ -472,7 +531,12 @@ class Dot3Passes {
     bool lay_depth_ = true;
     bool rgb_written_ = false;
     bool colours_on_ = false;
+    bool blend_ = false;   // AlphaMode::Blend
+    float weight_ = 1.0f;  // the material's alpha under BLEND, else 1
     GLuint normal_ = 0, albedo_ = 0, spec_ = 0;
+    TextureMapping albedo_map_;
+    const TextureMapping* normal_map_ = nullptr;
+    const TextureMapping* spec_map_ = nullptr;
     std::vector<Unit> units_;
 };
 
@@ -500,8 +564,11 @@ class Dot3Tier final : public TierModule {
         Dot3Passes passes(ctx, t, shared_);
         ctx.alpha_scratch = true;  // N.L and (N.H)^m go through destination alpha
         int n = 0;
+        const bool blend = t.desc.alpha_mode == AlphaMode::Blend;
         if (t.desc.alpha_mode == AlphaMode::Mask) {
             n += passes.coverage_pass();
+        } else if (blend) {
+            n += passes.attenuate_pass();
         }
         if (const GLuint ambient = ctx.ambient_map(t.gl, t.desc, t.frame.ambient)) {
             n += passes.ambient_pass(ambient);
@@ -519,7 +586,9 @@ class Dot3Tier final : public TierModule {
             passes.stream_buffer_ = s.buffer;
             const LightDesc& l = t.frame.lights[t.item.lights[k]];
             if (t.diffuse) {
-                n += units >= 4 ? passes.diffuse_one_pass(s, l) : passes.diffuse_two_passes(s, l);
+                // One pass blends by the self-shadow; BLEND needs that weight for coverage.
+                n += units >= 4 && !blend ? passes.diffuse_one_pass(s, l)
+                                          : passes.diffuse_two_passes(s, l);
             }
             if (t.specular) {
                 n += passes.specular_passes(s, l, ex);

@@ -96,14 +96,20 @@ int ambient_pass(TierContext& ctx, const TierItem& t) {
         return 0;
     }
     const MeshArrays& a = t.arrays;
+    const TextureMapping mapping = ambient_emissive_mapping(t.desc);
     glEnable(GL_TEXTURE_2D);
     glBindTexture(GL_TEXTURE_2D, map);
-    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+    // BLEND: weighted by the coverage (the map's alpha x the material's), added to what the lit
+    // pass blended; otherwise added as it is.
+    const bool blend = t.desc.alpha_mode == AlphaMode::Blend;
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, blend ? GL_MODULATE : GL_REPLACE);
+    glColor4f(1.0f, 1.0f, 1.0f, blend ? t.desc.alpha : 1.0f);
     if (a.uvs) {
         glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-        glTexCoordPointer(2, GL_FLOAT, 0, a.uvs);
+        glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(mapping.texcoord));
+        ctx.texture_matrix(0, &mapping);
     }
-    ctx.state.blend(GL_ONE, GL_ONE);
+    ctx.state.blend(blend ? GL_SRC_ALPHA : GL_ONE, GL_ONE);
     ctx.state.depth(GL_EQUAL, false);
     ctx.draw_triangles(a, a.client_bytes(false, a.uvs != nullptr, false));
     if (a.uvs) {
@@ -111,6 +117,8 @@ int ambient_pass(TierContext& ctx, const TierItem& t) {
     }
     glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
     glDisable(GL_TEXTURE_2D);
+    glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
+    ctx.reset_texture_matrices();
     return 1;
 }
 
@@ -153,7 +161,7 @@ class GouraudTier final : public TierModule {
         glEnableClientState(GL_NORMAL_ARRAY);
         glNormalPointer(GL_FLOAT, 0, a.normals);
         // kd x ao where the material has an occlusion map (tangent/pbr.hpp).
-        const bool coverage = t.desc.alpha_mode == AlphaMode::Mask;
+        const bool coverage = t.desc.alpha_mode != AlphaMode::Opaque;
         const GLuint diffuse = (t.diffuse || coverage) && a.uvs ? ctx.diffuse_map(t.gl, t.desc) : 0;
         const bool textured = diffuse != 0;
         if (textured) {
@@ -161,13 +169,21 @@ class GouraudTier final : public TierModule {
             glBindTexture(GL_TEXTURE_2D, diffuse);
             glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
             glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-            glTexCoordPointer(2, GL_FLOAT, 0, a.uvs);
+            const TextureMapping mapping = TierContext::diffuse_map_mapping(t.desc);
+            glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(mapping.texcoord));
+            ctx.texture_matrix(0, &mapping);
         }
         // MASK: the lit fragment's alpha is the material's x the texture's (GL_MODULATE).
         const bool mask = t.desc.alpha_mode == AlphaMode::Mask;
         if (mask) {
             glEnable(GL_ALPHA_TEST);
             glAlphaFunc(GL_GEQUAL, t.desc.alpha_cutoff);
+        }
+        // BLEND: the lit colour over what is behind by its alpha (the material's diffuse alpha x
+        // the texture's, GL_MODULATE); the framebuffer's alpha is put back at the frame's end.
+        if (t.desc.alpha_mode == AlphaMode::Blend) {
+            ctx.state.blend(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+            ctx.alpha_scratch = true;
         }
         ctx.draw_triangles(a, a.client_bytes(true, textured, false));
         if (mask) {
@@ -176,6 +192,7 @@ class GouraudTier final : public TierModule {
         if (textured) {
             glDisableClientState(GL_TEXTURE_COORD_ARRAY);
             glDisable(GL_TEXTURE_2D);
+            ctx.reset_texture_matrices();
         }
         glDisableClientState(GL_NORMAL_ARRAY);
         glDisable(GL_LIGHTING);

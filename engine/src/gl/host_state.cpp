@@ -124,6 +124,9 @@ void HostState::save(const Capabilities& d, int units) {
             s.enabled_2d = glIsEnabled(GL_TEXTURE_2D) == GL_TRUE;
             s.enabled_cube = cube_map_ && glIsEnabled(GL_TEXTURE_CUBE_MAP) == GL_TRUE;
             s.coord_array = glIsEnabled(GL_TEXTURE_COORD_ARRAY) == GL_TRUE;
+            glGetFloatv(GL_TEXTURE_MATRIX, s.texture_matrix);
+            static constexpr float kIdentity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+            s.texture_identity = std::equal(s.texture_matrix, s.texture_matrix + 16, kIdentity);
         }
     }
     if (blend_separate_) {
@@ -175,12 +178,17 @@ void HostState::neutral() const {
     }
     for (std::size_t u = 0; u < units_.size(); ++u) {
         const Unit& s = units_[u];
-        if (!s.enabled_2d && !s.enabled_cube && !s.coord_array) {
+        if (!s.enabled_2d && !s.enabled_cube && !s.coord_array && s.texture_identity) {
             continue;
         }
         if (multitexture_) {
             glActiveTexture(GLenum(GL_TEXTURE0 + u));
             glClientActiveTexture(GLenum(GL_TEXTURE0 + u));
+        }
+        if (!s.texture_identity) {
+            glMatrixMode(GL_TEXTURE);
+            glLoadIdentity();
+            glMatrixMode(GL_MODELVIEW);
         }
         glDisable(GL_TEXTURE_2D);
         if (cube_map_) {
@@ -223,6 +231,10 @@ void HostState::restore() const {
                 set_enabled(GL_TEXTURE_CUBE_MAP, s.enabled_cube);
             }
             set_client_array(GL_TEXTURE_COORD_ARRAY, s.coord_array);
+            if (!s.texture_identity) {
+                glMatrixMode(GL_TEXTURE);
+                glLoadMatrixf(s.texture_matrix);
+            }
         }
     }
     if (multitexture_) {

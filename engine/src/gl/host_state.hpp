@@ -34,6 +34,10 @@ class HostState {
         bool enabled_2d = false;  // fixed-function texturing (compatibility)
         bool enabled_cube = false;
         bool coord_array = false;  // client state of the unit
+        // The unit's texture matrix (compatibility): the fixed-function tiers load KHR_texture
+        // transforms there and assume identity elsewhere.
+        float texture_matrix[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+        bool texture_identity = true;
     };
     bool compat_ = true;
     bool multitexture_ = false, cube_map_ = false, buffers_ = false, vertex_arrays_ = false;

@@ -4,13 +4,15 @@
 
 namespace tangent {
 
-std::size_t MeshArrays::client_bytes(bool with_normals, bool with_uvs, bool with_tangents) const {
+std::size_t MeshArrays::client_bytes(bool with_normals, bool with_uvs, bool with_tangents,
+                                     bool with_uvs1) const {
     if (in_buffers()) {
         return 0;
     }
     std::size_t per_vertex = 3;
     per_vertex += with_normals ? 3 : 0;
     per_vertex += with_uvs && uvs ? 2 : 0;
+    per_vertex += with_uvs1 && uvs1 ? 2 : 0;
     per_vertex += with_tangents ? 4 : 0;
     return vertex_count * per_vertex * sizeof(float) +
            std::size_t(index_count) * sizeof(std::uint32_t);
@@ -22,6 +24,7 @@ MeshArrays client_arrays(const Mesh& mesh) {
     a.normals = mesh.normals.data();
     a.uvs =
         mesh.uvs.size() == mesh.positions.size() && !mesh.uvs.empty() ? mesh.uvs.data() : nullptr;
+    a.uvs1 = a.uvs && mesh.uvs1.size() == mesh.positions.size() ? mesh.uvs1.data() : nullptr;
     a.tangents = mesh.tangents.data();
     a.indices = mesh.indices.data();
     a.index_count = GLsizei(mesh.indices.size());
@@ -54,10 +57,11 @@ MeshArrays MeshBufferCache::arrays(TierContext& ctx, const Mesh& mesh, std::uint
     if (!fresh) {
         return e.arrays;
     }
-    // One array buffer: positions | normals | uvs | tangents, each tightly packed.
+    // One array buffer: positions | normals | uvs | uvs1 | tangents, each tightly packed.
     const MeshArrays client = client_arrays(mesh);
     const std::size_t nv = mesh.positions.size();
-    const std::size_t vertex_bytes = nv * (3 + 3 + (client.uvs ? 2 : 0) + 4) * sizeof(float);
+    const std::size_t vertex_bytes =
+        nv * (3 + 3 + (client.uvs ? 2 : 0) + (client.uvs1 ? 2 : 0) + 4) * sizeof(float);
     const std::size_t index_bytes = mesh.indices.size() * sizeof(std::uint32_t);
     ctx.count(Feature::VertexBufferObject);
     glGenBuffers(1, &e.vertices);
@@ -75,6 +79,10 @@ MeshArrays MeshBufferCache::arrays(TierContext& ctx, const Mesh& mesh, std::uint
     if (client.uvs) {
         e.arrays.uvs = offset(at);
         at = put(at, mesh.uvs);
+    }
+    if (client.uvs1) {
+        e.arrays.uvs1 = offset(at);
+        at = put(at, mesh.uvs1);
     }
     e.arrays.tangents = offset(at);
     put(at, mesh.tangents);

@@ -29,7 +29,12 @@ constexpr unsigned kInstanced = 1u << 9;
 // occlusion map weighting the frame's ambient, an emissive colour and map.
 constexpr unsigned kSpecularTex = 1u << 10, kRoughnessTex = 1u << 11, kOcclusionTex = 1u << 12,
                    kEmissiveTex = 1u << 13, kAmbient = 1u << 14, kEmissive = 1u << 15,
-                   kAlphaMask = 1u << 16;  // glTF MASK: discard below the cutoff
+                   kAlphaMask = 1u << 16,  // glTF MASK: discard below the cutoff
+    kAlphaBlend = 1u << 22;                // glTF BLEND: the coverage as the output's alpha
+// A map read from TEXCOORD_1 (its mapping names set 1 and the mesh has it), one bit per map in
+// Maps order (diffuse, normal, specular, occlusion, emissive) from kUv1Shift up.
+constexpr unsigned kUv1Shift = 17;  // 5 bits
+constexpr int kMapCount = 5;
 constexpr GLuint kModelAttribute = 8;
 
 // What the vertex shader hands the fragment shader; compiled into both.
@@ -39,6 +44,7 @@ varying vec3 v_n;
 varying vec3 v_t;
 varying float v_w;
 varying vec2 v_uv;
+varying vec2 v_uv1;
 )";
 
 // POSITION, NORMAL, UV0, MVP and FRAG_COLOR come from the profile's prologue (kCompatVertex ...):
@@ -70,6 +76,7 @@ void main() {
 #endif
     v_w = a_tangent.w < 0.0 ? -1.0 : 1.0;
     v_uv = UV0;
+    v_uv1 = UV1;
 }
 )";
 
@@ -77,6 +84,7 @@ const char* kCompatVertex = R"(
 #define POSITION gl_Vertex
 #define NORMAL gl_Normal
 #define UV0 gl_MultiTexCoord0.xy
+#define UV1 gl_MultiTexCoord1.xy
 #define MVP gl_ModelViewProjectionMatrix
 )";
 const char* kCompatFragment = R"(
@@ -89,10 +97,12 @@ const char* kCoreVertex = R"(
 in vec4 a_position;
 in vec3 a_normal;
 in vec2 a_uv;
+in vec2 a_uv1;
 uniform mat4 u_mvp;
 #define POSITION a_position
 #define NORMAL a_normal
 #define UV0 a_uv
+#define UV1 a_uv1
 #define MVP u_mvp
 )";
 const char* kCoreFragment = R"(
@@ -104,7 +114,7 @@ out vec4 frag_color;
 
 // Attribute locations (bound before linking). 6 for the tangent keeps clear of the slots some
 // compatibility drivers alias to gl_Normal and gl_Color.
-constexpr GLuint kPositionAttribute = 0, kNormalAttribute = 2, kUvAttribute = 3;
+constexpr GLuint kPositionAttribute = 0, kNormalAttribute = 2, kUvAttribute = 3, kUv1Attribute = 4;
 
 // Eq. 3 per pixel with the conventions of tangent/lighting.hpp, in the object's baked space.
 const char* kFragmentShader = R"(
@@ -127,6 +137,18 @@ uniform vec3 u_emissive;
 uniform float u_occlusion_strength;
 uniform float u_alpha;
 uniform float u_alpha_cutoff;
+// Each map's texture transform (TextureMapping::row0, row1), in Maps order; *_SET is the
+// coordinate set it reads (variant_defines).
+uniform vec3 u_xf[10];
+vec2 xf(int k, vec2 uv) {
+    vec3 p = vec3(uv, 1.0);
+    return vec2(dot(u_xf[2 * k], p), dot(u_xf[2 * k + 1], p));
+}
+#define DIFFUSE_UV xf(0, DIFFUSE_SET)
+#define NORMAL_UV xf(1, NORMAL_SET)
+#define SPECULAR_UV xf(2, SPECULAR_SET)
+#define OCCLUSION_UV xf(3, OCCLUSION_SET)
+#define EMISSIVE_UV xf(4, EMISSIVE_SET)
 // tangent::shininess_from_roughness
 float shininess_of(float r) {
     float r4 = r * r * r * r;
@@ -139,7 +161,7 @@ void main() {
     vec3 t = v_t - ng * dot(ng, v_t);
     t = dot(t, t) > 0.0 ? normalize(t) : vec3(1.0, 0.0, 0.0);
     vec3 b = cross(ng, t) * v_w;
-    vec3 c = texture2D(u_normal_tex, v_uv).xyz * 255.0;
+    vec3 c = texture2D(u_normal_tex, NORMAL_UV).xyz * 255.0;
     vec3 tn = max((c - 128.0) / 127.0, -1.0);
     tn.xy *= u_normal_scale;
     float tl = length(tn);
@@ -154,14 +176,14 @@ void main() {
 #endif
     vec3 albedo = u_diffuse;
 #ifdef DIFFUSE_TEX
-    vec4 dt = texture2D(u_diffuse_tex, v_uv);
+    vec4 dt = texture2D(u_diffuse_tex, DIFFUSE_UV);
     albedo *= dt.rgb;
 #endif
-#ifdef ALPHA_MASK
     float coverage = u_alpha;
 #ifdef DIFFUSE_TEX
     coverage *= dt.a;
 #endif
+#ifdef ALPHA_MASK
     if (coverage < u_alpha_cutoff) {
         discard;
     }
@@ -169,7 +191,7 @@ void main() {
     vec3 ks = u_specular;
     float shininess = u_shininess;
 #ifdef SPECULAR_TEX
-    vec4 st = texture2D(u_specular_tex, v_uv);
+    vec4 st = texture2D(u_specular_tex, SPECULAR_UV);
     ks *= st.rgb;
 #ifdef ROUGHNESS_TEX
     shininess = shininess_of(st.a);
@@ -181,14 +203,14 @@ void main() {
 #ifdef AMBIENT
     float ao = 1.0;
 #ifdef OCCLUSION_TEX
-    ao = 1.0 + u_occlusion_strength * (texture2D(u_occlusion_tex, v_uv).r - 1.0);
+    ao = 1.0 + u_occlusion_strength * (texture2D(u_occlusion_tex, OCCLUSION_UV).r - 1.0);
 #endif
     col += u_ambient * albedo * ao;
 #endif
 #ifdef EMISSIVE
     vec3 e = u_emissive;
 #ifdef EMISSIVE_TEX
-    e *= texture2D(u_emissive_tex, v_uv).rgb;
+    e *= texture2D(u_emissive_tex, EMISSIVE_UV).rgb;
 #endif
     col += e;
 #endif
@@ -228,7 +250,11 @@ void main() {
         }
 #endif
     }
+#ifdef ALPHA_BLEND
+    FRAG_COLOR = vec4(col, clamp(coverage, 0.0, 1.0));
+#else
     FRAG_COLOR = vec4(col, 1.0);
+#endif
 }
 )";
 
@@ -330,11 +356,18 @@ std::string variant_defines(unsigned key, bool core) {
                                                      {kEmissiveTex, "EMISSIVE_TEX"},
                                                      {kAmbient, "AMBIENT"},
                                                      {kEmissive, "EMISSIVE"},
-                                                     {kAlphaMask, "ALPHA_MASK"}};
+                                                     {kAlphaMask, "ALPHA_MASK"},
+                                                     {kAlphaBlend, "ALPHA_BLEND"}};
     for (const auto& [bit, name] : bits) {
         if (key & bit) {
             defines += std::string("#define ") + name + "\n";
         }
+    }
+    const char* sets[kMapCount] = {"DIFFUSE_SET", "NORMAL_SET", "SPECULAR_SET", "OCCLUSION_SET",
+                                   "EMISSIVE_SET"};
+    for (int k = 0; k < kMapCount; ++k) {
+        defines += std::string("#define ") + sets[k] +
+                   (key & (1u << (kUv1Shift + unsigned(k))) ? " v_uv1\n" : " v_uv\n");
     }
     defines.append("#define LIGHTS ")
         .append(std::to_string((key >> kLightShift) & 15u))
@@ -365,14 +398,31 @@ enum Uniform : std::size_t {
     kSpotCone,
     kAlpha,
     kAlphaCutoff,
+    kTransforms,
     kUniformCount
 };
-static constexpr const char* kUniformNames[kUniformCount] = {
-    "u_light",       "u_light_color",        "u_eye",           "u_diffuse",      "u_specular",
-    "u_shininess",   "u_normal_scale",       "u_diffuse_tex",   "u_normal_tex",   "u_mvp",
-    "u_view_proj",   "u_specular_tex",       "u_occlusion_tex", "u_emissive_tex", "u_ambient",
-    "u_emissive",    "u_occlusion_strength", "u_spot",          "u_spot_cone",    "u_alpha",
-    "u_alpha_cutoff"};
+static constexpr const char* kUniformNames[kUniformCount] = {"u_light",
+                                                             "u_light_color",
+                                                             "u_eye",
+                                                             "u_diffuse",
+                                                             "u_specular",
+                                                             "u_shininess",
+                                                             "u_normal_scale",
+                                                             "u_diffuse_tex",
+                                                             "u_normal_tex",
+                                                             "u_mvp",
+                                                             "u_view_proj",
+                                                             "u_specular_tex",
+                                                             "u_occlusion_tex",
+                                                             "u_emissive_tex",
+                                                             "u_ambient",
+                                                             "u_emissive",
+                                                             "u_occlusion_strength",
+                                                             "u_spot",
+                                                             "u_spot_cone",
+                                                             "u_alpha",
+                                                             "u_alpha_cutoff",
+                                                             "u_xf"};
 struct Program {
     GLuint id = 0;
     std::array<GLint, kUniformCount> loc{};
@@ -385,6 +435,9 @@ struct Maps {
     bool ambient = false, emissive_on = false;
     int unit_diffuse = -1, unit_normal = -1, unit_specular = -1, unit_occlusion = -1,
         unit_emissive = -1;
+    unsigned uv1 = 0;  // maps read from TEXCOORD_1, as key bits (kUv1Shift)
+    // Each map's mapping, in Maps order.
+    std::array<const TextureMapping*, kMapCount> mapping{};
 };
 
 Maps maps_of(TierContext& ctx, const TierItem& t) {
@@ -403,12 +456,19 @@ Maps maps_of(TierContext& ctx, const TierItem& t) {
                      " texture units; a map is left out");
         }
     };
-    const bool mask = d.alpha_mode == AlphaMode::Mask;
+    const bool mask = d.alpha_mode != AlphaMode::Opaque;  // the coverage is needed
     take((t.diffuse || m.ambient || mask) && d.diffuse_texture && uv, m.diffuse, m.unit_diffuse);
     take(d.normal_map && uv, m.normal, m.unit_normal);
     take(t.specular && d.specular_texture && uv, m.specular, m.unit_specular);
     take(m.ambient && d.occlusion_texture && uv, m.occlusion, m.unit_occlusion);
     take(m.emissive_on && d.emissive_texture && uv, m.emissive, m.unit_emissive);
+    m.mapping = {&d.diffuse_uv, &d.normal_uv, &d.specular_uv, &d.occlusion_uv, &d.emissive_uv};
+    const bool on[kMapCount] = {m.diffuse, m.normal, m.specular, m.occlusion, m.emissive};
+    for (int k = 0; k < kMapCount; ++k) {
+        if (on[k] && m.mapping[std::size_t(k)]->texcoord == 1 && t.arrays.uvs1) {
+            m.uv1 |= 1u << (kUv1Shift + unsigned(k));
+        }
+    }
     return m;
 }
 
@@ -426,7 +486,8 @@ class PerPixelTier final : public TierModule {
         }
         set_uniforms(ctx, t, m, *prog);
         bind_textures(ctx, t, m);
-        draw_arrays(ctx, t.arrays);
+        blend_if_asked(ctx, t.desc);
+        draw_arrays(ctx, t.arrays, m.uv1 != 0);
         return {1, {}};
     }
 
@@ -443,8 +504,9 @@ class PerPixelTier final : public TierModule {
         }
         set_uniforms(ctx, t, m, *prog, true);
         bind_textures(ctx, t, m);
+        blend_if_asked(ctx, t.desc);
         const InstanceArray models = instance_data(ctx, run);
-        draw_arrays(ctx, t.arrays, &models, run.size());
+        draw_arrays(ctx, t.arrays, m.uv1 != 0, &models, run.size());
         return {1, {}};
     }
 
@@ -501,6 +563,16 @@ class PerPixelTier final : public TierModule {
     bool uses_normal_map() const override { return true; }
 
   private:
+    // BLEND: over what is behind, by the coverage the shader writes to alpha (depth written, as
+    // in the fixed-function tiers). The framebuffer's alpha is then garbage: the renderer puts it
+    // back to 1 at the end of the frame.
+    static void blend_if_asked(TierContext& ctx, const MaterialDesc& d) {
+        if (d.alpha_mode == AlphaMode::Blend) {
+            ctx.state.blend(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+            ctx.alpha_scratch = true;
+        }
+    }
+
     // The program of the item's variant (plus `extra` bits), bound; null when it did not build.
     const Program* use_program(TierContext& ctx, const TierItem& t, const Maps& m, unsigned extra,
                                std::string& error) {
@@ -512,7 +584,9 @@ class PerPixelTier final : public TierModule {
                              (m.specular ? kSpecularTex : 0u) | (rough ? kRoughnessTex : 0u) |
                              (m.occlusion ? kOcclusionTex : 0u) | (m.emissive ? kEmissiveTex : 0u) |
                              (m.ambient ? kAmbient : 0u) | (m.emissive_on ? kEmissive : 0u) |
-                             (t.desc.alpha_mode == AlphaMode::Mask ? kAlphaMask : 0u) | extra;
+                             (t.desc.alpha_mode == AlphaMode::Mask ? kAlphaMask : 0u) |
+                             (t.desc.alpha_mode == AlphaMode::Blend ? kAlphaBlend : 0u) | m.uv1 |
+                             extra;
         const Program* prog = program(ctx, key, error);
         if (prog && current_ != prog->id) {  // items come sorted: runs of one program
             ctx.count(Feature::Glsl);
@@ -621,6 +695,7 @@ class PerPixelTier final : public TierModule {
                 gl_.bind_attrib(prog, kPositionAttribute, "a_position");
                 gl_.bind_attrib(prog, kNormalAttribute, "a_normal");
                 gl_.bind_attrib(prog, kUvAttribute, "a_uv");
+                gl_.bind_attrib(prog, kUv1Attribute, "a_uv1");
             }
             gl_.link(prog);
             gl_.program_iv(prog, GL_LINK_STATUS, &ok);
@@ -692,6 +767,12 @@ class PerPixelTier final : public TierModule {
         gl_.uniform1f(p.loc[kOcclusionStrength], t.desc.occlusion_strength);
         gl_.uniform1f(p.loc[kAlpha], t.desc.alpha);
         gl_.uniform1f(p.loc[kAlphaCutoff], t.desc.alpha_cutoff);
+        glm::vec3 rows[2 * kMapCount];
+        for (std::size_t k = 0; k < std::size_t(kMapCount); ++k) {
+            rows[2 * k] = glm::vec3(m.mapping[k]->row0());
+            rows[2 * k + 1] = glm::vec3(m.mapping[k]->row1());
+        }
+        gl_.uniform3fv(p.loc[kTransforms], 2 * kMapCount, glm::value_ptr(rows[0]));
         const glm::mat4 view_proj(t.frame.camera.projection * t.frame.camera.view);
         if (world) {
             glUniformMatrix4fv(p.loc[kViewProj], 1, GL_FALSE, glm::value_ptr(view_proj));
@@ -707,14 +788,17 @@ class PerPixelTier final : public TierModule {
         // Upload first: an upload binds to the active unit and would replace a binding made
         // before it.
         const std::pair<int, GLuint> bound[] = {
-            {m.unit_diffuse, m.diffuse ? ctx.diffuse_texture(t.gl, *d.diffuse_texture) : 0},
-            {m.unit_normal, m.normal ? ctx.normal_texture(t.gl, *d.normal_map) : 0},
+            {m.unit_diffuse, m.diffuse ? ctx.diffuse_texture(t.gl, d) : 0},
+            {m.unit_normal, m.normal ? ctx.normal_texture(t.gl, d) : 0},
             {m.unit_specular,
-             m.specular ? ctx.color_texture(t.gl.specular_tex, *d.specular_texture) : 0},
-            {m.unit_occlusion,
-             m.occlusion ? ctx.color_texture(t.gl.occlusion_tex, *d.occlusion_texture) : 0},
+             m.specular ? ctx.color_texture(t.gl.specular_tex, *d.specular_texture, d.specular_uv)
+                        : 0},
+            {m.unit_occlusion, m.occlusion ? ctx.color_texture(t.gl.occlusion_tex,
+                                                               *d.occlusion_texture, d.occlusion_uv)
+                                           : 0},
             {m.unit_emissive,
-             m.emissive ? ctx.color_texture(t.gl.emissive_tex, *d.emissive_texture) : 0}};
+             m.emissive ? ctx.color_texture(t.gl.emissive_tex, *d.emissive_texture, d.emissive_uv)
+                        : 0}};
         for (const auto& [unit, tex] : bound) {
             if (unit >= 0) {
                 ctx.active_texture(unit);
@@ -725,11 +809,12 @@ class PerPixelTier final : public TierModule {
     }
 
     // `instances` > 0: an instanced draw, the model matrices at `models` (offset or address).
-    void draw_arrays(TierContext& ctx, const MeshArrays& a, const InstanceArray* models = nullptr,
-                     std::size_t instances = 0) {
+    // `uv1`: a map reads TEXCOORD_1 (client unit 1's coordinates on a compatibility profile).
+    void draw_arrays(TierContext& ctx, const MeshArrays& a, bool uv1,
+                     const InstanceArray* models = nullptr, std::size_t instances = 0) {
         if (core_profile_) {
-            bind_core_arrays(ctx, a);
-            draw(ctx, a, models, instances);
+            bind_core_arrays(ctx, a, uv1);
+            draw(ctx, a, uv1, models, instances);
             return;
         }
         ctx.bind_array_buffer(a.vertex_buffer);
@@ -739,11 +824,20 @@ class PerPixelTier final : public TierModule {
             glEnableClientState(GL_TEXTURE_COORD_ARRAY);
             glTexCoordPointer(2, GL_FLOAT, 0, a.uvs);
         }
+        if (uv1) {
+            ctx.client_active_texture(1);
+            glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+            glTexCoordPointer(2, GL_FLOAT, 0, a.uvs1);
+        }
         ctx.count(Feature::Glsl);
         gl_.enable_attrib(kTangentAttribute);
         gl_.attrib_pointer(kTangentAttribute, 4, GL_FLOAT, GL_FALSE, 0, a.tangents);
-        draw(ctx, a, models, instances);
+        draw(ctx, a, uv1, models, instances);
         gl_.disable_attrib(kTangentAttribute);
+        if (uv1) {
+            glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+            ctx.client_active_texture(0);
+        }
         if (a.uvs) {
             glDisableClientState(GL_TEXTURE_COORD_ARRAY);
         }
@@ -752,9 +846,9 @@ class PerPixelTier final : public TierModule {
 
     // The draw: one item, or `instances` with a model matrix each (attributes 8-11, divisor 1,
     // switched off again after it).
-    void draw(TierContext& ctx, const MeshArrays& a, const InstanceArray* models,
+    void draw(TierContext& ctx, const MeshArrays& a, bool uv1, const InstanceArray* models,
               std::size_t instances) {
-        const std::size_t client = a.client_bytes(true, a.uvs != nullptr, true);
+        const std::size_t client = a.client_bytes(true, a.uvs != nullptr, true, uv1);
         if (instances == 0) {
             ctx.draw_triangles(a, client);
             return;
@@ -778,7 +872,7 @@ class PerPixelTier final : public TierModule {
 
     // Core profile: the same attributes as generic arrays of our vertex array object, from the
     // mesh's buffers (the tier is unavailable on a core profile without them).
-    void bind_core_arrays(TierContext& ctx, const MeshArrays& a) {
+    void bind_core_arrays(TierContext& ctx, const MeshArrays& a, bool uv1) {
         if (!vao_) {
             glGenVertexArrays(1, &vao_);
         }
@@ -793,6 +887,7 @@ class PerPixelTier final : public TierModule {
         const Attribute attributes[] = {{kPositionAttribute, 3, a.positions, true},
                                         {kNormalAttribute, 3, a.normals, true},
                                         {kUvAttribute, 2, a.uvs, a.uvs != nullptr},
+                                        {kUv1Attribute, 2, a.uvs1, uv1},
                                         {kTangentAttribute, 4, a.tangents, true}};
         ctx.count(Feature::Glsl);
         for (const Attribute& at : attributes) {

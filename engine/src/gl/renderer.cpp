@@ -224,12 +224,17 @@ void Renderer::Impl::release_textures(MaterialEntry& m) {
 // An edit keeps the uploads of what it did not change; the bakes go when anything they read did.
 void Renderer::Impl::drop_changed_textures(MaterialEntry& e, const MaterialDesc& next) {
     const MaterialDesc& was = e.desc;
+    // A texture goes with its image or its mapping (the sampler is the texture object's state).
     const std::pair<bool, GLuint*> uploads[] = {
-        {next.diffuse_texture != was.diffuse_texture, &e.gl.diffuse_tex},
-        {next.normal_map != was.normal_map, &e.gl.normal_tex},
-        {next.specular_texture != was.specular_texture, &e.gl.specular_tex},
-        {next.occlusion_texture != was.occlusion_texture, &e.gl.occlusion_tex},
-        {next.emissive_texture != was.emissive_texture, &e.gl.emissive_tex}};
+        {next.diffuse_texture != was.diffuse_texture || next.diffuse_uv != was.diffuse_uv,
+         &e.gl.diffuse_tex},
+        {next.normal_map != was.normal_map || next.normal_uv != was.normal_uv, &e.gl.normal_tex},
+        {next.specular_texture != was.specular_texture || next.specular_uv != was.specular_uv,
+         &e.gl.specular_tex},
+        {next.occlusion_texture != was.occlusion_texture || next.occlusion_uv != was.occlusion_uv,
+         &e.gl.occlusion_tex},
+        {next.emissive_texture != was.emissive_texture || next.emissive_uv != was.emissive_uv,
+         &e.gl.emissive_tex}};
     bool any = false;
     for (const auto& [changed, tex] : uploads) {
         if (changed) {
@@ -447,6 +452,8 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     ctx.frame = frame;
     ctx.buffers = active.has(Feature::VertexBufferObject);
     ctx.texture_storage = active.has(Feature::TextureStorage);
+    ctx.mirrored_repeat = active.has(Feature::MirroredRepeat);
+    ctx.edge_clamp = active.has(Feature::TextureEdgeClamp);
     ctx.instancing =
         active.has(Feature::Instancing) &&
         desc.instance_runs.value_or(supported.renderer.find("llvmpipe") == std::string::npos);
@@ -519,18 +526,29 @@ void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
 
 // Drawn items in the order that changes the least state between them: by tier (programs and
 // fixed-function set-up), then material (textures, uniforms), then mesh (buffers); ties keep the
-// frame's order, so a frame draws the same way every time.
+// frame's order, so a frame draws the same way every time. BLEND items come after all the others,
+// back to front: by the eye-space z of their bounds' centres, farthest (most negative) first.
 void Renderer::Impl::sort_items(const FrameDesc& f, const std::vector<PreparedItem>& prepared) {
     order.clear();
+    blend_depth.assign(f.items.size(), 0.0);
     for (std::uint32_t i = 0; i < f.items.size(); ++i) {
-        if (prepared[i].draw) {
-            order.push_back(i);
+        if (!prepared[i].draw) {
+            continue;
+        }
+        order.push_back(i);
+        if (lookup(materials, f.items[i].material)->desc.alpha_mode == AlphaMode::Blend) {
+            const MeshEntry* me = lookup(meshes, f.items[i].mesh);
+            const Aabb& b = me->data->bounds;
+            const glm::dvec3 centre = b.valid ? (b.min + b.max) * 0.5 : glm::dvec3(0.0);
+            blend_depth[i] = (f.camera.view * f.items[i].world * glm::dvec4(centre, 1.0)).z;
         }
     }
     auto key = [&](std::uint32_t i) {
         const MaterialHandle m = f.items[i].material;
-        const int t = int(lookup(materials, m)->choice.tier);
-        return std::tuple(t, m.index, prepared[i].mesh_key);
+        const MaterialEntry& e = *lookup(materials, m);
+        const bool blend = e.desc.alpha_mode == AlphaMode::Blend;
+        return std::tuple(blend, blend ? blend_depth[i] : 0.0, int(e.choice.tier), m.index,
+                          prepared[i].mesh_key);
     };
     std::stable_sort(order.begin(), order.end(),
                      [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });

@@ -76,7 +76,8 @@ struct Renderer::Impl {
     HostState host;
     MeshBufferCache mesh_buffers;           // static vertex data, shared by every tier
     std::vector<PlannedItem> plan_scratch;  // reused every frame
-    std::vector<std::uint32_t> order;       // the items in drawing order (tier, material, mesh)
+    std::vector<std::uint32_t> order;       // the items in drawing order (sort_items)
+    std::vector<double> blend_depth;        // by item: a BLEND item's view depth (sort_items)
     std::vector<TierItem> run_scratch;      // the run draw_run hands its tier
     // The passes each item of the frame draws (global and material toggles), set by plan().
     struct ItemPasses {

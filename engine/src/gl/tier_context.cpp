@@ -160,20 +160,74 @@ GLuint new_texture() {
     return t;
 }
 
-void set_sampling(bool mipmapped) {
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
-                    mipmapped ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-}
-
 }  // namespace
 
 // Both uploads stream their mip chains, one level at a time: a 2048^2 map holds its own pixels plus
 // two smaller levels while it uploads, not a copy of the chain (a float normal chain is 4x the
 // 8-bit image). The levels equal color_mip_chain / normal_mip_chain's (TextureMathTest).
-GLuint TierContext::upload_color_texture(const Image8& img) {
+GLint TierContext::wrap_of(Wrap w) {
+    if (w == Wrap::MirroredRepeat) {
+        if (mirrored_repeat) {
+            count(Feature::MirroredRepeat);
+            return GL_MIRRORED_REPEAT;
+        }
+        note("mirrored_repeat missing: MIRRORED_REPEAT textures are drawn with REPEAT");
+        return GL_REPEAT;
+    }
+    if (w == Wrap::ClampToEdge) {
+        if (edge_clamp) {
+            count(Feature::TextureEdgeClamp);
+            return GL_CLAMP_TO_EDGE;
+        }
+        note(
+            "texture_edge_clamp missing: CLAMP_TO_EDGE textures are drawn with GL_CLAMP (the "
+            "border blends in at the edges)");
+        return GL_CLAMP;
+    }
+    return GL_REPEAT;
+}
+
+void TierContext::apply_sampling(const TextureMapping& t, bool mipmapped) {
+    const bool mips = mipmapped && t.mipmaps;
+    const GLint min = mips ? (t.nearest_min ? GL_NEAREST_MIPMAP_LINEAR : GL_LINEAR_MIPMAP_LINEAR)
+                           : (t.nearest_min ? GL_NEAREST : GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, min);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, t.nearest_mag ? GL_NEAREST : GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap_of(t.wrap_s));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap_of(t.wrap_t));
+}
+
+void TierContext::texture_matrix(int unit, const TextureMapping* t) {
+    const bool set = t && !t->identity();
+    if (std::size_t(unit) >= matrix_set_.size()) {
+        matrix_set_.resize(std::size_t(unit) + 1, false);
+    }
+    if (!set && !matrix_set_[std::size_t(unit)]) {
+        return;
+    }
+    glMatrixMode(GL_TEXTURE);
+    if (set) {
+        const glm::dvec3 r0 = t->row0(), r1 = t->row1();
+        const float m[16] = {float(r0.x), float(r1.x), 0, 0, float(r0.y), float(r1.y), 0, 0,
+                             0,           0,           1, 0, float(r0.z), float(r1.z), 0, 1};
+        glLoadMatrixf(m);
+    } else {
+        glLoadIdentity();
+    }
+    glMatrixMode(GL_MODELVIEW);
+    matrix_set_[std::size_t(unit)] = set;
+}
+
+void TierContext::reset_texture_matrices() {
+    for (std::size_t u = 0; u < matrix_set_.size(); ++u) {
+        if (matrix_set_[u]) {
+            active_texture(int(u));
+            texture_matrix(int(u), nullptr);
+        }
+    }
+}
+
+GLuint TierContext::upload_color_texture(const Image8& img, const TextureMapping& sampling) {
     const GLuint t = new_texture();
     if (texture_storage) {
         count(Feature::TextureStorage);
@@ -189,11 +243,11 @@ GLuint TierContext::upload_color_texture(const Image8& img) {
         above = &level;
     }
     held_texture(t, bytes);
-    set_sampling(img.width > 1 || img.height > 1);
+    apply_sampling(sampling, img.width > 1 || img.height > 1);
     return t;
 }
 
-GLuint TierContext::upload_normal_map(const Image8& img) {
+GLuint TierContext::upload_normal_map(const Image8& img, const TextureMapping& sampling) {
     // Mips of a normal map are renormalized averages, not averaged texels (texture_math.hpp).
     const Image8 grey = img.channels >= 3 ? Image8{} : rgb_channels(img);
     const Image8& src = img.channels >= 3 ? img : grey;
@@ -215,7 +269,7 @@ GLuint TierContext::upload_normal_map(const Image8& img) {
             level = normal_mip_next(level);
         }
     }
-    set_sampling(mipmapped);
+    apply_sampling(sampling, mipmapped);
     held_texture(t, bytes);
     return t;
 }
@@ -237,9 +291,9 @@ void TierContext::delete_texture(GLuint& t) {
     t = 0;
 }
 
-GLuint TierContext::color_texture(GLuint& slot, const Image8& img) {
+GLuint TierContext::color_texture(GLuint& slot, const Image8& img, const TextureMapping& sampling) {
     if (!slot) {
-        slot = upload_color_texture(img);
+        slot = upload_color_texture(img, sampling);
     }
     return slot;
 }
@@ -261,13 +315,17 @@ auto timed_bake(FrameStats& stats, F&& bake) {
 
 GLuint TierContext::diffuse_map(MaterialGl& m, const MaterialDesc& d) {
     if (!d.occlusion_texture) {
-        return d.diffuse_texture ? diffuse_texture(m, *d.diffuse_texture) : 0;
+        return d.diffuse_texture ? diffuse_texture(m, d) : 0;
     }
     if (!m.diffuse_ao_tex) {
         const auto img = timed_bake(*stats, [&] { return bake_diffuse_ao(d); });
-        m.diffuse_ao_tex = upload_color_texture(*img);
+        m.diffuse_ao_tex = upload_color_texture(*img, diffuse_ao_mapping(d));
     }
     return m.diffuse_ao_tex;
+}
+
+TextureMapping TierContext::diffuse_map_mapping(const MaterialDesc& d) {
+    return d.occlusion_texture ? diffuse_ao_mapping(d) : d.diffuse_uv;
 }
 
 GLuint TierContext::ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 ambient) {
@@ -279,21 +337,21 @@ GLuint TierContext::ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 
     }
     delete_texture(m.ambient_tex);
     const auto img = timed_bake(*stats, [&] { return bake_ambient_emissive(d, ambient); });
-    m.ambient_tex = upload_color_texture(*img);
+    m.ambient_tex = upload_color_texture(*img, ambient_emissive_mapping(d));
     m.ambient_of = ambient;
     return m.ambient_tex;
 }
 
-GLuint TierContext::diffuse_texture(MaterialGl& m, const Image8& img) {
-    if (!m.diffuse_tex) {
-        m.diffuse_tex = upload_color_texture(img);
+GLuint TierContext::diffuse_texture(MaterialGl& m, const MaterialDesc& d) {
+    if (!m.diffuse_tex && d.diffuse_texture) {
+        m.diffuse_tex = upload_color_texture(*d.diffuse_texture, d.diffuse_uv);
     }
     return m.diffuse_tex;
 }
 
-GLuint TierContext::normal_texture(MaterialGl& m, const Image8& img) {
-    if (!m.normal_tex) {
-        m.normal_tex = upload_normal_map(img);
+GLuint TierContext::normal_texture(MaterialGl& m, const MaterialDesc& d) {
+    if (!m.normal_tex && d.normal_map) {
+        m.normal_tex = upload_normal_map(*d.normal_map, d.normal_uv);
     }
     return m.normal_tex;
 }

@@ -81,27 +81,42 @@ class TierContext {
     // The host's logger (RendererDesc::log): lines go there instead of the queue.
     std::function<void(std::string_view)> sink;
 
-    GLuint upload_color_texture(const Image8& img);
-    GLuint upload_normal_map(const Image8& img);
+    // Uploads with the mapping's sampler (wrap and filters) set on the texture object.
+    GLuint upload_color_texture(const Image8& img, const TextureMapping& sampling = {});
+    GLuint upload_normal_map(const Image8& img, const TextureMapping& sampling = {});
     // Deletes a texture made by the uploads above (or any, 0 ignored) and zeroes the name.
     void delete_texture(GLuint& t);
     // Counts a texture made elsewhere (dot3's cube map) in texture_bytes until delete_texture.
     void held_texture(GLuint t, std::size_t bytes);
     // Texel bytes the textures made above hold, all levels, as handed to GL (FrameStats).
     std::size_t texture_bytes() const { return texture_bytes_; }
-    // The material's textures, uploaded on first use.
-    GLuint diffuse_texture(MaterialGl& m, const Image8& img);
-    GLuint normal_texture(MaterialGl& m, const Image8& img);
+    // The material's textures, uploaded on first use (Renderer::update_material drops one whose
+    // image or mapping changed).
+    GLuint diffuse_texture(MaterialGl& m, const MaterialDesc& d);
+    GLuint normal_texture(MaterialGl& m, const MaterialDesc& d);
     // A colour texture kept in `slot`, uploaded on first use.
-    GLuint color_texture(GLuint& slot, const Image8& img);
+    GLuint color_texture(GLuint& slot, const Image8& img, const TextureMapping& sampling);
     // The fixed-function tiers' diffuse map: kd x ao baked on first use (a bake, counted), else
-    // the diffuse texture; 0 when the material has neither.
+    // the diffuse texture; 0 when the material has neither. diffuse_map_mapping: how it is read.
     GLuint diffuse_map(MaterialGl& m, const MaterialDesc& d);
+    static TextureMapping diffuse_map_mapping(const MaterialDesc& d);
     // The ambient-and-emissive pass's map for the frame's ambient, rebaked when it changes; 0
-    // when the material has neither term.
+    // when the material has neither term. Read through ambient_emissive_mapping (tangent/pbr.hpp).
     GLuint ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 ambient);
 
+    // Fixed function: the active unit `unit`'s texture matrix set to the mapping's transform
+    // (identity for null), sent only when it differs from what the unit has; the matrix mode is
+    // GL_MODELVIEW after it. reset_texture_matrices puts every unit changed back to identity (each
+    // fixed-function item's draw ends with it, so the cube-map units and the host see identity).
+    void texture_matrix(int unit, const TextureMapping* t);
+    void reset_texture_matrices();
+    bool mirrored_repeat = false;  // Feature::MirroredRepeat
+    bool edge_clamp = true;        // Feature::TextureEdgeClamp
+
   private:
+    void apply_sampling(const TextureMapping& t, bool mipmapped);
+    GLint wrap_of(Wrap w);
+    std::vector<bool> matrix_set_;  // by unit: a non-identity texture matrix is loaded
     std::unordered_map<GLuint, std::size_t> texture_sizes_;
     std::size_t texture_bytes_ = 0;
     static constexpr GLuint kUnknown = ~GLuint(0);

@@ -25,7 +25,7 @@ std::string base64_encode(unsigned char const* bytes, unsigned int len);
 namespace tangent {
 namespace {
 
-// Extensions whose absence changes nothing we draw wrongly; anything else listed in
+// Extensions the importer reads (KHR_texture_transform: mapping_of); anything else listed in
 // extensionsRequired is refused.
 const std::set<std::string> kSupportedExtensions = {
     "KHR_lights_punctual", "KHR_materials_specular", "KHR_materials_pbrSpecularGlossiness",
@@ -302,9 +302,10 @@ class Reader {
     const std::string& path_;
 };
 
-// POSITION (required), NORMAL and TEXCOORD_0 (where present, counts checked against POSITION) and
-// the triangle list (indices checked against the vertex count, or 0..n-1 without indices) of one
-// primitive. Shared by the importer and tangent-tangents so both refuse the same files.
+// POSITION (required), NORMAL, TEXCOORD_0 and TEXCOORD_1 (where present, counts checked against
+// POSITION) and the triangle list (indices checked against the vertex count, or 0..n-1 without
+// indices) of one primitive. Shared by the importer and tangent-tangents so both refuse the same
+// files.
 Result<Mesh> read_triangles(Reader& reader, const tinygltf::Primitive& p, const std::string& path,
                             const std::string& what) {
     auto attr = [&](const char* name) {
@@ -351,6 +352,13 @@ Result<Mesh> read_triangles(Reader& reader, const tinygltf::Primitive& p, const 
     }
     for (std::size_t k = 0; k < uv->size() / 2; ++k) {
         mesh.uvs.emplace_back((*uv)[2 * k], (*uv)[2 * k + 1]);
+    }
+    auto uv1 = optional("TEXCOORD_1", 2);
+    if (!uv1) {
+        return Error{uv1.error()};
+    }
+    for (std::size_t k = 0; k < uv1->size() / 2; ++k) {
+        mesh.uvs1.emplace_back((*uv1)[2 * k], (*uv1)[2 * k + 1]);
     }
     if (p.indices >= 0) {
         auto idx = reader.indices(p.indices, what + " indices");
@@ -558,8 +566,116 @@ glm::vec3 emissive_colour(const tinygltf::Material& gm, const std::string& path,
     return glm::vec3(e);
 }
 
+// KHR_texture_transform's `name` (an array of 2 numbers) into `out`; a malformed or non-finite one
+// keeps the default, warned.
+void transform_pair(const tinygltf::Value& ext, const char* name, glm::vec2& out,
+                    const std::string& where, std::vector<std::string>& warnings) {
+    if (!ext.Has(name)) {
+        return;
+    }
+    const tinygltf::Value& v = ext.Get(name);
+    const bool ok = v.IsArray() && v.ArrayLen() == 2 && v.Get(0).IsNumber() &&
+                    v.Get(1).IsNumber() && std::isfinite(v.Get(0).GetNumberAsDouble()) &&
+                    std::isfinite(v.Get(1).GetNumberAsDouble()) &&
+                    std::abs(v.Get(0).GetNumberAsDouble()) < 1e30 &&
+                    std::abs(v.Get(1).GetNumberAsDouble()) < 1e30;
+    if (!ok) {
+        warnings.push_back(where + ": KHR_texture_transform " + name +
+                           " is not two finite numbers, using the default");
+        return;
+    }
+    out = {float(v.Get(0).GetNumberAsDouble()), float(v.Get(1).GetNumberAsDouble())};
+}
+
+// The texture's sampler: wrap modes and filters (glTF's GL enums); an unknown value takes the
+// default, warned.
+void apply_sampler(const tinygltf::Model& model, int texture, TextureMapping& t,
+                   const std::string& where, std::vector<std::string>& warnings) {
+    if (texture < 0 || std::size_t(texture) >= model.textures.size()) {
+        return;
+    }
+    const int s = model.textures[std::size_t(texture)].sampler;
+    if (s < 0 || std::size_t(s) >= model.samplers.size()) {
+        return;
+    }
+    const tinygltf::Sampler& sm = model.samplers[std::size_t(s)];
+    auto wrap = [&](int v, const char* name) {
+        switch (v) {
+            case TINYGLTF_TEXTURE_WRAP_REPEAT:
+                return Wrap::Repeat;
+            case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+                return Wrap::ClampToEdge;
+            case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+                return Wrap::MirroredRepeat;
+            default:
+                warnings.push_back(where + ": sampler " + std::to_string(s) + " " + name + " " +
+                                   std::to_string(v) + " unknown, using REPEAT");
+                return Wrap::Repeat;
+        }
+    };
+    t.wrap_s = wrap(sm.wrapS, "wrapS");
+    t.wrap_t = wrap(sm.wrapT, "wrapT");
+    t.nearest_mag = sm.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+    switch (sm.minFilter) {
+        case -1:
+            break;
+        case TINYGLTF_TEXTURE_FILTER_NEAREST:
+            t.nearest_min = true, t.mipmaps = false;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR:
+            t.mipmaps = false;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST:
+        case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR:
+            t.nearest_min = true;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST:
+        case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR:
+            break;
+        default:
+            warnings.push_back(where + ": sampler " + std::to_string(s) + " minFilter " +
+                               std::to_string(sm.minFilter) +
+                               " unknown, using LINEAR_MIPMAP_LINEAR");
+    }
+    if (sm.magFilter != -1 && sm.magFilter != TINYGLTF_TEXTURE_FILTER_NEAREST &&
+        sm.magFilter != TINYGLTF_TEXTURE_FILTER_LINEAR) {
+        warnings.push_back(where + ": sampler " + std::to_string(s) + " magFilter " +
+                           std::to_string(sm.magFilter) + " unknown, using LINEAR");
+    }
+}
+
+// How a textureInfo is read: its texCoord, KHR_texture_transform and the texture's sampler.
+template <class Info>
+TextureMapping mapping_of(const tinygltf::Model& model, const Info& info, const std::string& where,
+                          std::vector<std::string>& warnings) {
+    TextureMapping t;
+    t.texcoord = info.texCoord;
+    if (auto it = info.extensions.find("KHR_texture_transform"); it != info.extensions.end()) {
+        const tinygltf::Value& ext = it->second;
+        transform_pair(ext, "offset", t.offset, where, warnings);
+        transform_pair(ext, "scale", t.scale, where, warnings);
+        if (ext.Has("rotation")) {
+            const tinygltf::Value& r = ext.Get("rotation");
+            const double v = r.IsNumber() ? r.GetNumberAsDouble() : NAN;
+            if (std::isfinite(v) && std::abs(v) < 1e30) {
+                t.rotation = float(v);
+            } else {
+                warnings.push_back(where +
+                                   ": KHR_texture_transform rotation is not a finite number, "
+                                   "using 0");
+            }
+        }
+        if (ext.Has("texCoord") && ext.Get("texCoord").IsInt()) {
+            t.texcoord = ext.Get("texCoord").GetNumberAsInt();
+        }
+    }
+    apply_sampler(model, info.index, t, where, warnings);
+    sanitize_mapping(t, where, warnings);
+    return t;
+}
+
 // alphaMode, alphaCutoff and baseColorFactor's alpha (before resolve_pbr, which keeps the base
-// texture's alpha for MASK). BLEND is drawn opaque for now, with a warning.
+// texture's alpha for MASK and BLEND).
 void set_alpha_mode(const tinygltf::Material& gm, const std::string& path, const std::string& what,
                     MaterialDesc& d, std::vector<std::string>& warnings) {
     const auto& f = gm.pbrMetallicRoughness.baseColorFactor;
@@ -575,8 +691,7 @@ void set_alpha_mode(const tinygltf::Material& gm, const std::string& path, const
                                "using 0.5");
         }
     } else if (gm.alphaMode == "BLEND") {
-        warnings.push_back(path + ": " + what +
-                           ": alphaMode BLEND is drawn OPAQUE (not built yet)");
+        d.alpha_mode = AlphaMode::Blend;
     } else if (!gm.alphaMode.empty() && gm.alphaMode != "OPAQUE") {
         warnings.push_back(path + ": " + what + ": unknown alphaMode '" + gm.alphaMode +
                            "', drawn OPAQUE");
@@ -590,6 +705,9 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
     auto texture = [&](int index, const char* name, bool normal = false) {
         return texture_image(model, index, path, what + " " + name, warnings, normal, decoded);
     };
+    auto mapping = [&](const auto& info, const char* name) {
+        return mapping_of(model, info, path + ": " + what + " " + name, warnings);
+    };
     MaterialDesc d;
     d.name = gm.name.empty() ? "material " + std::to_string(i) : gm.name;
     const auto& pbr = gm.pbrMetallicRoughness;
@@ -600,6 +718,7 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
     set_alpha_mode(gm, path, what, d, warnings);
     if (apply_specular_glossiness(gm, d)) {
         d.diffuse_texture = texture(pbr.baseColorTexture.index, "baseColorTexture");
+        d.diffuse_uv = mapping(pbr.baseColorTexture, "baseColorTexture");
     } else {
         PbrInputs p;
         p.base_color = glm::vec3(base);
@@ -609,12 +728,23 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
         p.metal_rough_texture =
             texture(pbr.metallicRoughnessTexture.index, "metallicRoughnessTexture");
         p.specular = specular_extension(gm);
+        p.base_uv = mapping(pbr.baseColorTexture, "baseColorTexture");
+        p.metal_rough_uv = mapping(pbr.metallicRoughnessTexture, "metallicRoughnessTexture");
+        if (p.base_texture && p.metal_rough_texture &&
+            p.base_uv.texcoord != p.metal_rough_uv.texcoord) {
+            warnings.push_back(path + ": " + what +
+                               ": baseColorTexture and metallicRoughnessTexture use different "
+                               "texCoords; kd and ks are baked on the base colour's");
+        }
         d.pbr = std::move(p);
         resolve_pbr(d);
     }
     d.normal_map = texture(gm.normalTexture.index, "normalTexture", true);
     d.normal_scale = float(gm.normalTexture.scale);
+    d.normal_uv = mapping(gm.normalTexture, "normalTexture");
     d.occlusion_texture = texture(gm.occlusionTexture.index, "occlusionTexture");
+    d.occlusion_uv = mapping(gm.occlusionTexture, "occlusionTexture");
+    d.emissive_uv = mapping(gm.emissiveTexture, "emissiveTexture");
     d.occlusion_strength = float(std::clamp(gm.occlusionTexture.strength, 0.0, 1.0));
     d.emissive = emissive_colour(gm, path, what, warnings);
     d.emissive_texture = texture(gm.emissiveTexture.index, "emissiveTexture");

@@ -780,7 +780,8 @@ void Panel::Impl::capabilities(const Renderer& r, PanelEdits& edits) {
                        sup.version_string.c_str(), sup.max_texture_units);
     CapabilityMask mask = r.mask();
     bool changed = false;
-    // First, so they stay in view however many features the list below grows to.
+    // First, with the caps below, so they stay in view however many features the list after
+    // them grows to.
     if (ImGui::Button("No mask")) {
         changed = !mask.empty();
         mask = {};
@@ -797,6 +798,32 @@ void Panel::Impl::capabilities(const Renderer& r, PanelEdits& edits) {
         }
         remember("cap.preset." + p.name);
     }
+    int version = 0;
+    if (mask.max_gl_version) {
+        for (int k = 1; k < IM_ARRAYSIZE(kVersions); ++k) {
+            if (kVersions[k] == mask.max_gl_version->str()) {
+                version = k;
+            }
+        }
+    }
+    if (ImGui::Combo("Max GL version", &version, kVersions, IM_ARRAYSIZE(kVersions))) {
+        changed = true;
+        mask.max_gl_version = version == 0 ? std::nullopt : parse_version_value(kVersions[version]);
+    }
+    remember("cap.max_gl");
+    int units = mask.max_texture_units.value_or(0);
+    if (ImGui::SliderInt("Max texture units", &units, 0, std::max(1, sup.max_texture_units),
+                         units == 0 ? "no cap" : "%d")) {
+        changed = true;
+        mask.max_texture_units = units <= 0 ? std::nullopt : std::optional<int>(units);
+    }
+    remember("cap.units");
+    int technique = technique_index(mask.technique);
+    if (ImGui::Combo("Technique", &technique, kTechniques, IM_ARRAYSIZE(kTechniques))) {
+        changed = true;
+        mask.technique = technique_at(technique);
+    }
+    remember("cap.technique");
     ImGui::TextDisabled("feature: supported / active; tick to remove it (live fallback)");
     for (std::size_t i = 0; i < kFeatureCount; ++i) {
         const Feature f = Feature(i);
@@ -826,32 +853,6 @@ void Panel::Impl::capabilities(const Renderer& r, PanelEdits& edits) {
             act.has(f) ? ImVec4(0.5f, 0.9f, 0.5f, 1.0f) : ImVec4(0.9f, 0.5f, 0.4f, 1.0f), "%s / %s",
             sup.has(f) ? "yes" : "no", act.has(f) ? "active" : "off");
     }
-    int version = 0;
-    if (mask.max_gl_version) {
-        for (int k = 1; k < IM_ARRAYSIZE(kVersions); ++k) {
-            if (kVersions[k] == mask.max_gl_version->str()) {
-                version = k;
-            }
-        }
-    }
-    if (ImGui::Combo("Max GL version", &version, kVersions, IM_ARRAYSIZE(kVersions))) {
-        changed = true;
-        mask.max_gl_version = version == 0 ? std::nullopt : parse_version_value(kVersions[version]);
-    }
-    remember("cap.max_gl");
-    int units = mask.max_texture_units.value_or(0);
-    if (ImGui::SliderInt("Max texture units", &units, 0, std::max(1, sup.max_texture_units),
-                         units == 0 ? "no cap" : "%d")) {
-        changed = true;
-        mask.max_texture_units = units <= 0 ? std::nullopt : std::optional<int>(units);
-    }
-    remember("cap.units");
-    int technique = technique_index(mask.technique);
-    if (ImGui::Combo("Technique", &technique, kTechniques, IM_ARRAYSIZE(kTechniques))) {
-        changed = true;
-        mask.technique = technique_at(technique);
-    }
-    remember("cap.technique");
     if (changed) {
         edits.mask = mask;
     }

@@ -1,0 +1,196 @@
+// Textures as glTF reads them (TextureMapping): KHR_texture_transform, sampler wrap modes and
+// TEXCOORD_1, in every tier. Each test draws two meshes that must look the same, one through the
+// mapping and one with the mapping already applied to its coordinates, and checks that the
+// mapping changed something (so the equality is not two untextured planes).
+#include "headless_gl.hpp"
+
+#include <tangent/frame_reference.hpp>
+#include <tangent/mesh.hpp>
+#include <tangent/pbr.hpp>
+#include <tangent/scene.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+using tangent::Tier;
+using tangent::Wrap;
+
+namespace {
+
+constexpr int kW = 160, kH = 160;
+constexpr Tier kTiers[] = {Tier::PerPixel, Tier::Dot3, Tier::Gouraud};
+
+// 16x16: red along x, green along y, blue a 4x4-texel checker: every texel tells where it is.
+std::shared_ptr<const tangent::Image8> pattern() {
+    auto img = std::make_shared<tangent::Image8>();
+    img->width = img->height = 16;
+    img->channels = 3;
+    for (int y = 0; y < 16; ++y) {
+        for (int x = 0; x < 16; ++x) {
+            img->pixels.insert(img->pixels.end(),
+                               {std::uint8_t(x * 16 + 8), std::uint8_t(y * 16 + 8),
+                                std::uint8_t((x / 4 + y / 4) % 2 ? 230 : 20)});
+        }
+    }
+    return img;
+}
+
+tangent::MaterialDesc textured(const tangent::TextureMapping& map) {
+    tangent::MaterialDesc m;
+    m.name = "mapped";
+    m.diffuse = glm::vec3(1.0f);
+    m.diffuse_texture = pattern();
+    m.diffuse_uv = map;
+    return m;
+}
+
+struct Drawn {
+    tangent::Image8 image, reference;
+};
+
+// `mesh` facing +Z at the origin in `tier`, lit from and seen from (0, 0, 2.5).
+Drawn draw(Tier tier, tangent::Mesh mesh, const tangent::MaterialDesc& m) {
+    testutil::HeadlessGl gl({kW, kH});
+    EXPECT_TRUE(gl.ctx);
+    Drawn d;
+    if (!gl.ctx) {
+        return d;
+    }
+    tangent::CapabilityMask mask;
+    mask.technique = tier;
+    auto r = gl.renderer(mask);
+    const auto prepared = tangent::prepare_mesh(std::move(mesh), "mesh");
+    tangent::Scene scene;
+    EXPECT_TRUE(scene.set_mesh(scene.create_node({}, "mesh"), prepared, r->add_mesh(prepared),
+                               r->add_material(m)));
+    const tangent::NodeHandle lamp = scene.create_node({}, "lamp");
+    EXPECT_TRUE(scene.set_trs(lamp, {{0, 0, 2.5}, {1, 0, 0, 0}, {1, 1, 1}}));
+    EXPECT_TRUE(scene.set_light(lamp, tangent::SceneLight{}));
+    const tangent::NodeHandle eye = scene.create_node({}, "eye");
+    EXPECT_TRUE(scene.set_trs(eye, {{0, 0, 2.5}, {1, 0, 0, 0}, {1, 1, 1}}));
+    EXPECT_TRUE(scene.set_camera(eye, {}));
+    scene.update();
+    const tangent::FrameDesc& f = scene.frame(kW, kH);
+    r->render(f);
+    d.image = gl.ctx->read_pixels();
+    auto ref = tangent::render_frame_reference(
+        f, [&](tangent::MeshHandle h) { return r->mesh(h); },
+        [&](tangent::MaterialHandle h) { return r->material(h); });
+    EXPECT_TRUE(ref) << (ref ? "" : ref.error());
+    if (ref) {
+        d.reference = std::move(ref).value();
+    }
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+    return d;
+}
+
+double rmse(const tangent::Image8& a, const tangent::Image8& b) {
+    return tangent::compare_images(a, b).rmse;
+}
+
+// The plane with `f` applied to each vertex's coordinates.
+template <class F>
+tangent::Mesh plane_with_uvs(int divisions, F f) {
+    tangent::Mesh m = tangent::make_plane(2.0f, divisions);
+    for (glm::vec2& uv : m.uvs) {
+        uv = glm::vec2(f(glm::dvec2(uv)));
+    }
+    return m;
+}
+
+// Two draws that must agree, in every tier and in the reference; `apart` must not (the mapping
+// matters). Budgets: the fixed-function tiers interpolate the same per-vertex coordinates either
+// way (one 8-bit step of rounding); perpixel transforms per pixel what the other interpolates.
+void expect_same(const char* what, tangent::Mesh a_mesh, const tangent::MaterialDesc& a,
+                 tangent::Mesh b_mesh, const tangent::MaterialDesc& b, tangent::Mesh apart_mesh,
+                 const tangent::MaterialDesc& apart) {
+    for (Tier tier : kTiers) {
+        SCOPED_TRACE(std::string(what) + " in " + std::string(tangent::tier_name(tier)));
+        const Drawn da = draw(tier, a_mesh, a), db = draw(tier, b_mesh, b);
+        const Drawn dx = draw(tier, apart_mesh, apart);
+        std::printf(
+            "%s, %s: mapped vs applied %.4f, vs unmapped %.4f, references %.4f, "
+            "vs its reference %.4f\n",
+            what, std::string(tangent::tier_name(tier)).c_str(), rmse(da.image, db.image),
+            rmse(dx.image, db.image), rmse(da.reference, db.reference),
+            rmse(da.image, da.reference));
+        if (std::getenv("TANGENT_MAPPING_SHOTS")) {
+            const std::string base = std::string(std::getenv("TANGENT_MAPPING_SHOTS")) + "/" +
+                                     what + "_" + std::string(tangent::tier_name(tier));
+            EXPECT_TRUE(tangent::save_image(da.image, base + "_mapped.png"));
+            EXPECT_TRUE(tangent::save_image(db.image, base + "_applied.png"));
+            EXPECT_TRUE(tangent::save_image(da.reference, base + "_reference.png"));
+        }
+        EXPECT_LT(rmse(da.image, db.image), 0.01);
+        EXPECT_GT(rmse(dx.image, db.image), 0.05);
+        EXPECT_LT(rmse(da.reference, db.reference), 0.01);
+        if (tier == Tier::PerPixel) {  // the reference reads the mapping as the shader does
+            EXPECT_LT(rmse(da.image, da.reference), 0.02);
+        }
+    }
+}
+
+}  // namespace
+
+// KHR_texture_transform: offset, rotation and scale through the mapping render as the same
+// transform applied to the mesh's coordinates (REPEAT, the coordinates leaving [0, 1]).
+TEST(TextureMappingGLTest, ATextureTransformRendersAsPreTransformedCoordinates) {
+    tangent::TextureMapping map;
+    map.offset = {0.3f, -0.2f};
+    map.rotation = 0.5f;
+    map.scale = {1.5f, 0.75f};
+    expect_same("transform", tangent::make_plane(2.0f, 8), textured(map),
+                plane_with_uvs(8, [&](glm::dvec2 uv) { return map.apply(uv); }), textured({}),
+                tangent::make_plane(2.0f, 8), textured({}));
+}
+
+// CLAMP_TO_EDGE on coordinates from -1 to 2 renders as the coordinates clamped to [0, 1] per
+// vertex (the grid has vertices at 0 and 1, so the clamp is linear on every quad); REPEAT does
+// not.
+TEST(TextureMappingGLTest, ClampRendersAsClampedCoordinates) {
+    auto spread = [](glm::dvec2 uv) { return uv * 3.0 - 1.0; };
+    tangent::TextureMapping clamp;
+    clamp.wrap_s = clamp.wrap_t = Wrap::ClampToEdge;
+    expect_same("clamp", plane_with_uvs(3, spread), textured(clamp),
+                plane_with_uvs(3, [&](glm::dvec2 uv) { return glm::clamp(spread(uv), 0.0, 1.0); }),
+                textured(clamp), plane_with_uvs(3, spread), textured({}));
+}
+
+// MIRRORED_REPEAT on coordinates from -1 to 2 renders as the coordinates mirrored per vertex:
+// 1 - |u| on [-1, 0], u on [0, 1], 2 - u on [1, 2].
+TEST(TextureMappingGLTest, MirroredRepeatRendersAsMirroredCoordinates) {
+    auto spread = [](glm::dvec2 uv) { return uv * 3.0 - 1.0; };
+    auto mirror = [](double u) { return u < 0.0 ? -u : (u > 1.0 ? 2.0 - u : u); };
+    tangent::TextureMapping mirrored, clamp;
+    mirrored.wrap_s = mirrored.wrap_t = Wrap::MirroredRepeat;
+    clamp.wrap_s = clamp.wrap_t = Wrap::ClampToEdge;
+    expect_same("mirrored", plane_with_uvs(3, spread), textured(mirrored),
+                plane_with_uvs(3,
+                               [&](glm::dvec2 uv) {
+                                   const glm::dvec2 s = spread(uv);
+                                   return glm::dvec2(mirror(s.x), mirror(s.y));
+                               }),
+                textured(clamp), plane_with_uvs(3, spread), textured({}));
+}
+
+// A texture naming texCoord 1 reads TEXCOORD_1 (here the real coordinates, transformed, while
+// TEXCOORD_0 holds others): the same image as those coordinates in TEXCOORD_0.
+TEST(TextureMappingGLTest, ATextureOnTexcoord1ReadsTheSecondSet) {
+    tangent::TextureMapping set1;
+    set1.texcoord = 1;
+    set1.scale = {2.0f, 2.0f};
+    tangent::Mesh two = tangent::make_plane(2.0f, 8);
+    two.uvs1 = two.uvs;
+    for (glm::vec2& uv : two.uvs) {
+        uv = glm::vec2(uv.y, 1.0f - uv.x) * 0.5f;  // something else
+    }
+    tangent::TextureMapping set0 = set1;
+    set0.texcoord = 0;
+    tangent::Mesh swapped = two;
+    swapped.uvs1.clear();
+    expect_same("texcoord 1", two, textured(set1), tangent::make_plane(2.0f, 8), textured(set0),
+                swapped, textured(set0));
+}
