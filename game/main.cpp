@@ -377,8 +377,13 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
         for (std::size_t k = 0; k < last_items_.size() && k < stats_.item_passes.size(); ++k) {
             m.passes += last_items_[k].index == mh.index ? stats_.item_passes[k] : 0;
         }
-        r.materials.push_back(std::move(m));
         const tangent::MaterialDesc& d = *renderer_.material(mh);
+        if (d.pbr && d.resolved_from) {  // resolve_pbr's maps replaced the diffuse and specular
+            for (const auto* img : {d.diffuse_texture.get(), d.specular_texture.get()}) {
+                m.baked_bytes += img && img != (d.pbr->base_texture.get()) ? img->pixels.size() : 0;
+            }
+        }
+        r.materials.push_back(std::move(m));
         for (const auto* img :
              {d.diffuse_texture.get(), d.normal_map.get(), d.specular_texture.get(),
               d.occlusion_texture.get(), d.emissive_texture.get(),

@@ -71,6 +71,14 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     const std::size_t texels = 256 * 256;
     // Decoded as RGB: base, metal/rough, normal, occlusion, emissive; baked: kd (RGB), ks (RGBA).
     EXPECT_EQ(j["image_bytes"].get<std::size_t>(), texels * (5 * 3 + 3 + 4));
+    bool found = false;  // the asset's material: its baked kd (RGB) and ks (RGBA) maps
+    for (const auto& m : j["materials"]) {
+        if (m["baked_bytes"].get<std::size_t>() > 0) {
+            EXPECT_EQ(m["baked_bytes"].get<std::size_t>(), texels * (3 + 4)) << m.dump();
+            found = true;
+        }
+    }
+    EXPECT_TRUE(found) << j["materials"].dump();
     std::size_t chain = 0;  // texels of a full chain
     for (int s = 256; s >= 1; s /= 2) {
         chain += std::size_t(s) * std::size_t(s);

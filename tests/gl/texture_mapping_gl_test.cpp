@@ -1,7 +1,8 @@
 // Textures as glTF reads them (TextureMapping): KHR_texture_transform, sampler wrap modes and
-// TEXCOORD_1, in every tier. Each test draws two meshes that must look the same, one through the
-// mapping and one with the mapping already applied to its coordinates, and checks that the
-// mapping changed something (so the equality is not two untextured planes).
+// TEXCOORD_1, in every tier; and COLOR_0, which multiplies the base colour. Each test draws two
+// meshes that must look the same, one through the mapping and one with the mapping already applied
+// to its coordinates, and checks that the mapping changed something (so the equality is not two
+// untextured planes).
 #include "headless_gl.hpp"
 
 #include <tangent/frame_reference.hpp>
@@ -193,4 +194,36 @@ TEST(TextureMappingGLTest, ATextureOnTexcoord1ReadsTheSecondSet) {
     swapped.uvs1.clear();
     expect_same("texcoord 1", two, textured(set1), tangent::make_plane(2.0f, 8), textured(set0),
                 swapped, textured(set0));
+}
+
+// COLOR_0 multiplies the base colour: a constant vertex colour renders as the material's diffuse
+// multiplied by it, in every tier and the reference; a gradient matches the reference.
+TEST(TextureMappingGLTest, VertexColoursMultiplyTheBaseColour) {
+    const glm::vec4 c(0.9f, 0.5f, 0.2f, 1.0f);
+    tangent::Mesh coloured = tangent::make_plane(2.0f, 8);
+    coloured.colors.assign(coloured.positions.size(), c);
+    tangent::MaterialDesc scaled = textured({});
+    scaled.diffuse = glm::vec3(c);
+    tangent::Mesh gradient = tangent::make_plane(2.0f, 8);
+    for (const glm::vec3& p : gradient.positions) {
+        gradient.colors.emplace_back(0.5f + 0.5f * p.x, 0.5f - 0.5f * p.y, 0.6f, 1.0f);
+    }
+    for (Tier tier : kTiers) {
+        SCOPED_TRACE(std::string(tangent::tier_name(tier)));
+        const Drawn a = draw(tier, coloured, textured({}));
+        const Drawn b = draw(tier, tangent::make_plane(2.0f, 8), scaled);
+        const Drawn plain = draw(tier, tangent::make_plane(2.0f, 8), textured({}));
+        tangent::MaterialDesc white;  // untextured: the error is the colours' and lighting's
+        white.diffuse = glm::vec3(1.0f);
+        const Drawn g = draw(tier, gradient, white);
+        std::printf(
+            "COLOR_0, %s: constant vs scaled diffuse %.4f (vs none %.4f), gradient vs "
+            "reference %.4f\n",
+            std::string(tangent::tier_name(tier)).c_str(), rmse(a.image, b.image),
+            rmse(a.image, plain.image), rmse(g.image, g.reference));
+        EXPECT_LT(rmse(a.image, b.image), 0.01);
+        EXPECT_GT(rmse(a.image, plain.image), 0.05);
+        EXPECT_LT(rmse(a.reference, b.reference), 0.001);
+        EXPECT_LT(rmse(g.image, g.reference), 0.004);  // measured 0.0000, 0.0025, 0.0018
+    }
 }

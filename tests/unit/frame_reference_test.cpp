@@ -30,15 +30,15 @@ struct World {
         item.world = world;
         items.push_back(item);
     }
-    void finish(int w, int h) {
+    void finish(int w, int h, glm::dvec3 eye = {0.5, 0.4, 6}, glm::dvec3 at = glm::dvec3(0.0),
+                double fov_y = 0.8) {
         LightDesc l;
         l.position = {2.0, 3.0, 5.0};
         lights = {l};
         frame.width = w;
         frame.height = h;
-        frame.camera.view =
-            glm::lookAt(glm::dvec3(0.5, 0.4, 6), glm::dvec3(0), glm::dvec3(0, 1, 0));
-        frame.camera.projection = glm::perspective(0.8, double(w) / h, 0.1, 100.0);
+        frame.camera.view = glm::lookAt(eye, at, glm::dvec3(0, 1, 0));
+        frame.camera.projection = glm::perspective(fov_y, double(w) / h, 0.1, 100.0);
         frame.lights = lights;
         frame.items = items;
         frame.ambient = glm::vec3(0.1f);
@@ -156,4 +156,22 @@ TEST(FrameReferenceTest, AFiftyThousandTriangleModelIsInReach) {
     EXPECT_GT(c[0] + c[1] + c[2], 150);
     const std::uint8_t* corner = img->at(0, 0);
     EXPECT_EQ(corner[0], std::uint8_t(std::lround(w.frame.clear_color.r * 255.0)));
+}
+
+// A finely divided plane filling the view: no ray slips through the edges its triangles share
+// (single-precision candidates, re-tested in doubles, must not both be rejected).
+TEST(FrameReferenceTest, NoRaySlipsThroughSharedEdges) {
+    World w;
+    w.meshes[0] = prepare_mesh(make_plane(2.0f, 8));
+    MaterialDesc m;
+    m.diffuse = glm::vec3(1.0f);
+    w.materials[0] = m;
+    w.add(0, 0, glm::dmat4(1.0));
+    w.finish(160, 160, {0.0, 0.0, 2.5}, {0.0, 0.0, 0.0}, 0.6);  // head on: the pixel grid lines
+                                                                // up with the quads' edges
+    std::vector<std::int32_t> items;
+    const auto img = w.reference(false, &items);
+    ASSERT_TRUE(img) << img.error();
+    const std::size_t holes = std::size_t(std::count(items.begin(), items.end(), -1));
+    EXPECT_EQ(holes, 0u);
 }

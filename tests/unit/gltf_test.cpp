@@ -659,6 +659,7 @@ TEST(GltfTest, TextureTransformsSamplersAndTexcoord1Load) {
                     {{"wrapS", 33071}, {"wrapT", 33648}, {"magFilter", 9728}, {"minFilter", 9729}}};
                 auto& prim = j["meshes"][0]["primitives"][0];
                 prim["attributes"]["TEXCOORD_1"] = 2;
+                prim["attributes"]["COLOR_0"] = 1;
                 auto& m = j["materials"][0];
                 m["occlusionTexture"] = {{"index", 1}, {"texCoord", 1}};
                 m["emissiveTexture"] = {{"index", 1},
@@ -692,6 +693,8 @@ TEST(GltfTest, TextureTransformsSamplersAndTexcoord1Load) {
     const tangent::Mesh& mesh = g->primitives[0].mesh->mesh;
     ASSERT_EQ(mesh.uvs1.size(), mesh.positions.size());
     EXPECT_EQ(mesh.uvs1, mesh.uvs);
+    ASSERT_EQ(mesh.colors.size(), mesh.positions.size());  // COLOR_0: the normals' VEC3, alpha 1
+    EXPECT_EQ(mesh.colors[0], glm::vec4(0.0f, 0.0f, 1.0f, 1.0f));
 
     // Bad input: one warning naming the element, and the documented default.
     const struct {
@@ -728,5 +731,13 @@ TEST(GltfTest, TextureTransformsSamplersAndTexcoord1Load) {
     ASSERT_FALSE(short_uv1);
     EXPECT_NE(short_uv1.error().find("TEXCOORD_1 has 2 elements"), std::string::npos)
         << short_uv1.error();
+    auto short_colour = load([](nlohmann::json& j) {
+        j["accessors"].push_back(
+            {{"bufferView", 1}, {"componentType", 5126}, {"count", 2}, {"type", "VEC3"}});
+        j["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = 4;
+    });
+    ASSERT_FALSE(short_colour);
+    EXPECT_NE(short_colour.error().find("COLOR_0 has 2 elements"), std::string::npos)
+        << short_colour.error();
     fs::remove_all(d);
 }

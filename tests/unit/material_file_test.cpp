@@ -1,6 +1,7 @@
 // Material files: parsing with file:line:column errors, writing, the watcher's hot reload.
 #include <tangent/image.hpp>
 #include <tangent/material_file.hpp>
+#include <tangent/pbr.hpp>
 
 #include <gtest/gtest.h>
 
@@ -352,4 +353,41 @@ TEST(MaterialFileTest, GltfKeysEditTheMetalRoughInputs) {
     ASSERT_TRUE(again) << again.error();
     EXPECT_EQ(again->roughness, 0.5f);
     EXPECT_EQ(again->emissive, f->emissive);
+}
+
+// alpha_mode, alpha and alpha_cutoff: parsed, applied, written back; a glTF material switched to
+// BLEND keeps its base texture's alpha (resolved again); bad values are one error naming the key.
+TEST(MaterialFileTest, AlphaKeysSetTheModeAndItsCoverage) {
+    auto f = parse_material_file(
+        "{\"alpha_mode\": \"blend\", \"alpha\": 0.25, \"alpha_cutoff\": 0.75}", "a.json");
+    ASSERT_TRUE(f) << f.error();
+    MaterialDesc gltf = base_material();
+    auto rgba = std::make_shared<Image8>();
+    rgba->width = 2, rgba->height = 1, rgba->channels = 4;
+    rgba->pixels = {200, 100, 50, 0, 200, 100, 50, 255};
+    PbrInputs p;
+    p.base_texture = rgba;
+    p.metallic = 0.0f;
+    gltf.pbr = p;
+    resolve_pbr(gltf);
+    ASSERT_EQ(gltf.diffuse_texture->channels, 3);  // opaque: no coverage kept
+    std::vector<std::string> warnings;
+    const MaterialDesc m = apply_material_file(gltf, *f, ".", warnings);
+    EXPECT_TRUE(warnings.empty());
+    EXPECT_EQ(m.alpha_mode, AlphaMode::Blend);
+    EXPECT_EQ(m.alpha, 0.25f);
+    EXPECT_EQ(m.alpha_cutoff, 0.75f);
+    ASSERT_EQ(m.diffuse_texture->channels, 4);
+    EXPECT_EQ(m.diffuse_texture->at(0, 0)[3], 0);
+    EXPECT_EQ(m.diffuse_texture->at(1, 0)[3], 255);
+    auto again = parse_material_file(material_file_json(*f), "again.json");
+    ASSERT_TRUE(again) << again.error();
+    EXPECT_EQ(again->alpha_mode, AlphaMode::Blend);
+    EXPECT_EQ(again->alpha, 0.25f);
+    for (const char* bad :
+         {R"({"alpha_mode": "glass"})", R"({"alpha": 1.5})", R"({"alpha_cutoff": "half"})"}) {
+        auto b = parse_material_file(bad, "bad.json");
+        ASSERT_FALSE(b) << bad;
+        EXPECT_NE(b.error().find("bad.json:1:"), std::string::npos) << b.error();
+    }
 }

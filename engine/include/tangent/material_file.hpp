@@ -51,6 +51,9 @@ struct MaterialFile {
     std::optional<float> occlusion_strength;  // [0, 1]
     std::optional<float> metallic;            // [0, 1], glTF materials only
     std::optional<float> roughness;           // [0, 1], glTF materials only
+    std::optional<AlphaMode> alpha_mode;      // "opaque", "mask" or "blend"
+    std::optional<float> alpha;               // [0, 1]: multiplies the diffuse texture's alpha
+    std::optional<float> alpha_cutoff;        // [0, 1], MASK
     bool has_technique = false;               // "technique" present
     std::optional<Tier> technique;            // nullopt with has_technique: "auto"
 };

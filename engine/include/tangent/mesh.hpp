@@ -19,6 +19,8 @@ struct Mesh {
     std::vector<glm::vec3> normals;
     std::vector<glm::vec2> uvs;
     std::vector<glm::vec2> uvs1;  // TEXCOORD_1 (empty: none), for textures that name texCoord 1
+    // COLOR_0 (empty: none): linear RGBA multiplying the base colour (kd) and the coverage.
+    std::vector<glm::vec4> colors;
     std::vector<glm::vec4> tangents;
     std::vector<std::uint32_t> indices;  // triangle list
 

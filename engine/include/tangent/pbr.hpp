@@ -28,10 +28,12 @@ double shininess_from_roughness(double r);
 // shininess_from_roughness of the mean roughness over the texels. Returns the bytes baked.
 std::size_t resolve_pbr(MaterialDesc& m);
 
-// A surface point's texture coordinates: uv0 (TEXCOORD_0) and uv1 where the mesh has them.
+// A surface point's texture coordinates: uv0 (TEXCOORD_0) and uv1 where the mesh has them; and its
+// vertex colour (COLOR_0; 1 without), which multiplies kd and the coverage.
 struct SurfaceUv {
     glm::dvec2 uv0{0.0}, uv1{0.0};
     bool has0 = false, has1 = false;
+    glm::dvec4 color{1.0};
     // The set a mapping names (uv0 where the mesh lacks TEXCOORD_1, as the tiers draw it).
     glm::dvec2 of(const TextureMapping& t) const;
 };

@@ -24,6 +24,10 @@ struct ReportMaterial {
     Tier technique = Tier::Gouraud;
     std::string reason;
     int passes = 0;  // over the last frame's items drawn with it
+    // CPU bytes of the kd and ks maps resolve_pbr baked from a glTF material's textures (0 for a
+    // material with none); the fixed-function tiers' kd x ao and ambient bakes are in GL, counted
+    // in stats.texture_bytes.
+    std::size_t baked_bytes = 0;
 };
 
 struct ReportTiming {

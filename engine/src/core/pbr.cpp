@@ -315,6 +315,7 @@ MaterialSample sample_material(const MaterialDesc& m, const SurfaceUv& at) {
     s.ks = glm::dvec3(m.specular);
     s.m = sanitize_shininess(m.shininess);
     s.emissive = glm::dvec3(m.emissive);
+    s.kd *= glm::dvec3(at.color);  // COLOR_0 (ks left as it is: exact for dielectrics)
     if (!at.has0) {
         return s;
     }

@@ -203,6 +203,9 @@ void apply_splits(Mesh& m, bool have_uvs, std::vector<Split>& splits, TangentRep
         if (m.uvs1.size() == nvtx) {
             m.uvs1.push_back(m.uvs1[s.vertex]);
         }
+        if (m.colors.size() == nvtx) {
+            m.colors.push_back(m.colors[s.vertex]);
+        }
         m.tangents.push_back(s.tangent);
         for (auto [t, slot] : s.corners) {
             m.indices[3 * t + slot] = nvtx;
@@ -305,6 +308,9 @@ void generate_flat_normals(Mesh& m) {
             }
             if (m.uvs1.size() == nv) {
                 out.uvs1.push_back(m.uvs1[i]);
+            }
+            if (m.colors.size() == nv) {
+                out.colors.push_back(m.colors[i]);
             }
         }
     }

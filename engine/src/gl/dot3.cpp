@@ -95,24 +95,29 @@ struct PairStream {
     const void* l = nullptr;
     const void* h = nullptr;
     const void* colors = nullptr;
-    std::size_t bytes = 0;          // held in `buffer`
-    std::optional<BakedSpot> spot;  // the cone the colours were made for
+    std::size_t bytes = 0;                                  // held in `buffer`
+    std::optional<BakedSpot> spot;                          // the cone the colours were made for
+    const std::vector<glm::vec4>* vertex_colors = nullptr;  // the COLOR_0 they were made with
 };
 
 class PairStreams {
   public:
+    // `colors`: the mesh's COLOR_0 (null without), folded into the colours' RGB.
     const PairStream& get(TierContext& ctx, const PairVectors& p, std::uint64_t mesh_id,
-                          std::size_t nv, const std::optional<BakedSpot>& spot) {
+                          std::size_t nv, const std::optional<BakedSpot>& spot,
+                          const std::vector<glm::vec4>* colors) {
         PairStream& s = streams_[&p];
         s.last_frame = ctx.frame;
         s.mesh_id = mesh_id;
-        if (s.version == p.version && s.spot == spot && (s.buffer != 0) == ctx.buffers) {
+        if (s.version == p.version && s.spot == spot && s.vertex_colors == colors &&
+            (s.buffer != 0) == ctx.buffers) {
             return s;
         }
         s.version = p.version;
         s.spot = spot;
+        s.vertex_colors = colors;
         std::vector<std::uint8_t>& shadow = ctx.buffers ? scratch_ : s.shadow;
-        self_shadow(p, nv, shadow, spot);
+        self_shadow(p, nv, shadow, spot, colors);
         if (!ctx.buffers) {
             free(ctx, s);
             s.l = p.l.data();
@@ -146,8 +151,11 @@ class PairStreams {
     std::size_t bytes() const { return bytes_; }
 
   private:
+    // RGBA = the self-shadow (x the spot's falloff); with COLOR_0, RGB x its colour (the diffuse
+    // passes read RGB, the specular colour pass alpha only).
     static void self_shadow(const PairVectors& p, std::size_t nv, std::vector<std::uint8_t>& out,
-                            const std::optional<BakedSpot>& spot) {
+                            const std::optional<BakedSpot>& spot,
+                            const std::vector<glm::vec4>* colors) {
         out.resize(4 * nv);
         for (std::size_t v = 0; v < nv; ++v) {
             const float x = p.l[3 * v], y = p.l[3 * v + 1], z = p.l[3 * v + 2];
@@ -163,7 +171,13 @@ class PairStreams {
                             : 1.0;
                 ss *= float(a * a);
             }
-            std::fill_n(out.begin() + std::ptrdiff_t(4 * v), 4, std::uint8_t(ss * 255.0f + 0.5f));
+            std::uint8_t* o = out.data() + 4 * v;
+            std::fill_n(o, 4, std::uint8_t(ss * 255.0f + 0.5f));
+            if (colors && v < colors->size()) {
+                for (int c = 0; c < 3; ++c) {
+                    o[c] = std::uint8_t(ss * (*colors)[v][c] * 255.0f + 0.5f);
+                }
+            }
         }
     }
     void upload(TierContext& ctx, PairStream& s, const PairVectors& p,
@@ -300,15 +314,25 @@ class Dot3Passes {
         begin_pass();
         const TextureMapping mapping = ambient_emissive_mapping(t_.desc);
         bind_2d(0, map, &mapping);
+        // COLOR_0 multiplies the pass (its emissive part too: an approximation, README).
+        const bool coloured = a_.colors != nullptr;
+        combine_rgb(ctx_, coloured ? GL_MODULATE : GL_REPLACE, GL_TEXTURE, GL_PRIMARY_COLOR);
         if (blend_) {
-            combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
             combine_alpha(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
             glColor4f(1.0f, 1.0f, 1.0f, weight_);
-        } else {
-            combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
+        }
+        if (coloured) {
+            ctx_.bind_array_buffer(a_.vertex_buffer);
+            glEnableClientState(GL_COLOR_ARRAY);
+            glColorPointer(4, GL_FLOAT, 0, a_.colors);
+            colour_bytes_ = 4 * sizeof(float);
         }
         colour_blend(blend_ ? GL_SRC_ALPHA : GL_ONE);
         draw();
+        if (coloured) {
+            glDisableClientState(GL_COLOR_ARRAY);
+            colour_bytes_ = 0;
+        }
         return 1;
     }
 
@@ -366,7 +390,8 @@ class Dot3Passes {
         }
         begin_pass();
         bind_2d(0, spec_, spec_map_);
-        combine_rgb(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);  // ks map x self-shadow
+        // ks map x self-shadow (the stream's alpha: its RGB carries COLOR_0 for the diffuse).
+        combine_rgb(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR, false, GL_SRC_ALPHA);
         bind_2d(1, shared_.white);
         constant_colour(t_.desc.specular, l);
         weight_by_coverage(2);
@@ -511,7 +536,7 @@ class Dot3Passes {
                 client += (units_[u].target == GL_TEXTURE_CUBE_MAP ? 3 : 2) * sizeof(float);
             }
         }
-        client += colours_on_ ? 4 : 0;
+        client += colours_on_ ? 4 : colour_bytes_;
         const bool from_client = !a_.in_buffers();
         ctx_.state.depth(lay_depth_ ? GL_LESS : GL_EQUAL, lay_depth_);
         lay_depth_ = false;
@@ -531,8 +556,9 @@ class Dot3Passes {
     bool lay_depth_ = true;
     bool rgb_written_ = false;
     bool colours_on_ = false;
-    bool blend_ = false;   // AlphaMode::Blend
-    float weight_ = 1.0f;  // the material's alpha under BLEND, else 1
+    std::size_t colour_bytes_ = 0;  // per vertex, of a colour array other than the pair's
+    bool blend_ = false;            // AlphaMode::Blend
+    float weight_ = 1.0f;           // the material's alpha under BLEND, else 1
     GLuint normal_ = 0, albedo_ = 0, spec_ = 0;
     TextureMapping albedo_map_;
     const TextureMapping* normal_map_ = nullptr;
@@ -574,6 +600,8 @@ class Dot3Tier final : public TierModule {
             n += passes.ambient_pass(ambient);
         }
         const std::size_t nv = t.arrays.vertex_count;
+        const std::vector<glm::vec4>* colours =
+            t.arrays.colors && t.item.mesh->colors.size() == nv ? &t.item.mesh->colors : nullptr;
         for (std::size_t k = 0; k < t.item.lights.size() && k < t.item.vectors.size(); ++k) {
             const LightDesc& light = t.frame.lights[t.item.lights[k]];
             std::optional<BakedSpot> spot;
@@ -582,13 +610,15 @@ class Dot3Tier final : public TierModule {
                     glm::normalize(world_direction_to_baked(t.item.frame, -light.direction)),
                     spot_scale_offset(*light.spot), t.item.mesh};
             }
-            const PairStream& s = streams_.get(ctx, *t.item.vectors[k], t.item.mesh_id, nv, spot);
+            const PairStream& s =
+                streams_.get(ctx, *t.item.vectors[k], t.item.mesh_id, nv, spot, colours);
             passes.stream_buffer_ = s.buffer;
             const LightDesc& l = t.frame.lights[t.item.lights[k]];
             if (t.diffuse) {
-                // One pass blends by the self-shadow; BLEND needs that weight for coverage.
-                n += units >= 4 && !blend ? passes.diffuse_one_pass(s, l)
-                                          : passes.diffuse_two_passes(s, l);
+                // One pass blends by the self-shadow and ignores the colour stream's RGB; BLEND
+                // needs that weight for coverage, COLOR_0 that RGB.
+                n += units >= 4 && !blend && !colours ? passes.diffuse_one_pass(s, l)
+                                                      : passes.diffuse_two_passes(s, l);
             }
             if (t.specular) {
                 n += passes.specular_passes(s, l, ex);

@@ -37,7 +37,9 @@ void set_spot(GLenum light, const LightDesc& l, const glm::dmat4& view) {
 }
 
 // Light positions are given in eye space, computed in double.
-void set_lights(TierContext& ctx, const TierItem& t) {
+// With COLOR_0 the material's diffuse follows the vertex colour (GL_COLOR_MATERIAL), so the
+// material's diffuse colour moves into each light's: `kd_scale`.
+void set_lights(TierContext& ctx, const TierItem& t, glm::vec3 kd_scale) {
     glPushMatrix();
     glLoadIdentity();
     const auto& lights = t.item.lights;
@@ -57,10 +59,11 @@ void set_lights(TierContext& ctx, const TierItem& t) {
         const glm::vec4 p(l.kind == LightKind::Point ? view * glm::dvec4(l.position, 1.0)
                                                      : view * glm::dvec4(l.direction, 0.0));
         const glm::vec4 c(l.color * l.intensity, 1.0f);
+        const glm::vec4 cd(glm::vec3(c) * kd_scale, 1.0f);
         glEnable(light);
         glLightfv(light, GL_POSITION, glm::value_ptr(p));
         glLightfv(light, GL_AMBIENT, glm::value_ptr(kBlack));
-        glLightfv(light, GL_DIFFUSE, glm::value_ptr(t.diffuse ? c : kBlack));
+        glLightfv(light, GL_DIFFUSE, glm::value_ptr(t.diffuse ? cd : kBlack));
         glLightfv(light, GL_SPECULAR, glm::value_ptr(t.specular ? c : kBlack));
         set_spot(light, l, view);
         glLightf(light, GL_CONSTANT_ATTENUATION, 1.0f);
@@ -88,6 +91,19 @@ glm::vec3 mean_colour(std::optional<glm::vec3>& cache, const Image8* img) {
     return *cache;
 }
 
+// The mesh's COLOR_0 as the primary colour (on) or not (off); nothing without one.
+void vertex_colours(const MeshArrays& a, bool on) {
+    if (!a.colors) {
+        return;
+    }
+    if (on) {
+        glEnableClientState(GL_COLOR_ARRAY);
+        glColorPointer(4, GL_FLOAT, 0, a.colors);
+    } else {
+        glDisableClientState(GL_COLOR_ARRAY);
+    }
+}
+
 // The ambient-and-emissive term as a second pass where the material has one: its baked map,
 // added where the lit pass drew.
 int ambient_pass(TierContext& ctx, const TierItem& t) {
@@ -102,8 +118,10 @@ int ambient_pass(TierContext& ctx, const TierItem& t) {
     // BLEND: weighted by the coverage (the map's alpha x the material's), added to what the lit
     // pass blended; otherwise added as it is.
     const bool blend = t.desc.alpha_mode == AlphaMode::Blend;
-    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, blend ? GL_MODULATE : GL_REPLACE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, blend || a.colors ? GL_MODULATE : GL_REPLACE);
     glColor4f(1.0f, 1.0f, 1.0f, blend ? t.desc.alpha : 1.0f);
+    // COLOR_0 multiplies the whole pass (its emissive part too: an approximation, README).
+    vertex_colours(a, true);
     if (a.uvs) {
         glEnableClientState(GL_TEXTURE_COORD_ARRAY);
         glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(mapping.texcoord));
@@ -111,7 +129,8 @@ int ambient_pass(TierContext& ctx, const TierItem& t) {
     }
     ctx.state.blend(blend ? GL_SRC_ALPHA : GL_ONE, GL_ONE);
     ctx.state.depth(GL_EQUAL, false);
-    ctx.draw_triangles(a, a.client_bytes(false, a.uvs != nullptr, false));
+    ctx.draw_triangles(a, a.client_bytes(false, a.uvs != nullptr, false, false, true));
+    vertex_colours(a, false);
     if (a.uvs) {
         glDisableClientState(GL_TEXTURE_COORD_ARRAY);
     }
@@ -154,12 +173,17 @@ class GouraudTier final : public TierModule {
             // Specular after the texture, so the diffuse texture does not tint highlights.
             glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SEPARATE_SPECULAR_COLOR);
         }
-        set_lights(ctx, t);
-        set_material(ctx, t);
         const MeshArrays& a = t.arrays;
+        set_lights(ctx, t, a.colors ? t.desc.diffuse : glm::vec3(1.0f));
+        set_material(ctx, t);
         ctx.bind_array_buffer(a.vertex_buffer);
         glEnableClientState(GL_NORMAL_ARRAY);
         glNormalPointer(GL_FLOAT, 0, a.normals);
+        if (a.colors) {  // COLOR_0 as the material's diffuse (and alpha), per vertex
+            glColorMaterial(t.desc.double_sided ? GL_FRONT_AND_BACK : GL_FRONT, GL_DIFFUSE);
+            glEnable(GL_COLOR_MATERIAL);
+            vertex_colours(a, true);
+        }
         // kd x ao where the material has an occlusion map (tangent/pbr.hpp).
         const bool coverage = t.desc.alpha_mode != AlphaMode::Opaque;
         const GLuint diffuse = (t.diffuse || coverage) && a.uvs ? ctx.diffuse_map(t.gl, t.desc) : 0;
@@ -185,7 +209,12 @@ class GouraudTier final : public TierModule {
             ctx.state.blend(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
             ctx.alpha_scratch = true;
         }
-        ctx.draw_triangles(a, a.client_bytes(true, textured, false));
+        ctx.draw_triangles(a, a.client_bytes(true, textured, false, false, true));
+        if (a.colors) {
+            vertex_colours(a, false);
+            glDisable(GL_COLOR_MATERIAL);
+            glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
+        }
         if (mask) {
             glDisable(GL_ALPHA_TEST);
         }

@@ -5,7 +5,7 @@
 namespace tangent {
 
 std::size_t MeshArrays::client_bytes(bool with_normals, bool with_uvs, bool with_tangents,
-                                     bool with_uvs1) const {
+                                     bool with_uvs1, bool with_colors) const {
     if (in_buffers()) {
         return 0;
     }
@@ -13,6 +13,7 @@ std::size_t MeshArrays::client_bytes(bool with_normals, bool with_uvs, bool with
     per_vertex += with_normals ? 3 : 0;
     per_vertex += with_uvs && uvs ? 2 : 0;
     per_vertex += with_uvs1 && uvs1 ? 2 : 0;
+    per_vertex += with_colors && colors ? 4 : 0;
     per_vertex += with_tangents ? 4 : 0;
     return vertex_count * per_vertex * sizeof(float) +
            std::size_t(index_count) * sizeof(std::uint32_t);
@@ -25,6 +26,9 @@ MeshArrays client_arrays(const Mesh& mesh) {
     a.uvs =
         mesh.uvs.size() == mesh.positions.size() && !mesh.uvs.empty() ? mesh.uvs.data() : nullptr;
     a.uvs1 = a.uvs && mesh.uvs1.size() == mesh.positions.size() ? mesh.uvs1.data() : nullptr;
+    a.colors = mesh.colors.size() == mesh.positions.size() && !mesh.colors.empty()
+                   ? mesh.colors.data()
+                   : nullptr;
     a.tangents = mesh.tangents.data();
     a.indices = mesh.indices.data();
     a.index_count = GLsizei(mesh.indices.size());
@@ -57,11 +61,12 @@ MeshArrays MeshBufferCache::arrays(TierContext& ctx, const Mesh& mesh, std::uint
     if (!fresh) {
         return e.arrays;
     }
-    // One array buffer: positions | normals | uvs | uvs1 | tangents, each tightly packed.
+    // One array buffer: positions | normals | uvs | uvs1 | colors | tangents, each tightly packed.
     const MeshArrays client = client_arrays(mesh);
     const std::size_t nv = mesh.positions.size();
     const std::size_t vertex_bytes =
-        nv * (3 + 3 + (client.uvs ? 2 : 0) + (client.uvs1 ? 2 : 0) + 4) * sizeof(float);
+        nv * (3 + 3 + (client.uvs ? 2 : 0) + (client.uvs1 ? 2 : 0) + (client.colors ? 4 : 0) + 4) *
+        sizeof(float);
     const std::size_t index_bytes = mesh.indices.size() * sizeof(std::uint32_t);
     ctx.count(Feature::VertexBufferObject);
     glGenBuffers(1, &e.vertices);
@@ -83,6 +88,10 @@ MeshArrays MeshBufferCache::arrays(TierContext& ctx, const Mesh& mesh, std::uint
     if (client.uvs1) {
         e.arrays.uvs1 = offset(at);
         at = put(at, mesh.uvs1);
+    }
+    if (client.colors) {
+        e.arrays.colors = offset(at);
+        at = put(at, mesh.colors);
     }
     e.arrays.tangents = offset(at);
     put(at, mesh.tangents);

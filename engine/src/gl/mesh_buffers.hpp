@@ -18,15 +18,16 @@ class TierContext;
 
 // One mesh's arrays as gl*Pointer and glDrawElements take them: offsets into `vertex_buffer` and
 // `index_buffer`, or (both 0) addresses in the mesh. In buffers the positions sit at offset 0 (a
-// null pointer that is not missing); only `uvs` and `uvs1` can be absent, and then it is null in
-// both forms.
+// null pointer that is not missing); only `uvs`, `uvs1` and `colors` can be absent, and then it is
+// null in both forms.
 struct MeshArrays {
     GLuint vertex_buffer = 0;
     GLuint index_buffer = 0;
     const void* positions = nullptr;
     const void* normals = nullptr;
-    const void* uvs = nullptr;   // null when the mesh has no texture coordinates
-    const void* uvs1 = nullptr;  // TEXCOORD_1; null when the mesh has none
+    const void* uvs = nullptr;     // null when the mesh has no texture coordinates
+    const void* uvs1 = nullptr;    // TEXCOORD_1; null when the mesh has none
+    const void* colors = nullptr;  // COLOR_0 as 4 floats; null when the mesh has none
     const void* tangents = nullptr;
     const void* indices = nullptr;
     GLsizei index_count = 0;
@@ -34,7 +35,8 @@ struct MeshArrays {
     bool in_buffers() const { return vertex_buffer != 0; }
     // What one draw reading these attributes copies from client memory (0 from buffers): the
     // positions, the named attributes and the indices.
-    std::size_t client_bytes(bool normals, bool uvs, bool tangents, bool uvs1 = false) const;
+    std::size_t client_bytes(bool normals, bool uvs, bool tangents, bool uvs1 = false,
+                             bool colors = false) const;
     // The coordinate set a texture reads: uvs1 where it names texCoord 1 and the mesh has it, else
     // uvs (perpixel and the reference make the same choice).
     const void* texcoords(int set) const { return set == 1 && uvs1 ? uvs1 : uvs; }

@@ -28,9 +28,10 @@ constexpr unsigned kInstanced = 1u << 9;
 // The glTF material's extra terms (tangent/pbr.hpp): a specular map (its alpha the roughness), an
 // occlusion map weighting the frame's ambient, an emissive colour and map.
 constexpr unsigned kSpecularTex = 1u << 10, kRoughnessTex = 1u << 11, kOcclusionTex = 1u << 12,
-                   kEmissiveTex = 1u << 13, kAmbient = 1u << 14, kEmissive = 1u << 15,
-                   kAlphaMask = 1u << 16,  // glTF MASK: discard below the cutoff
-    kAlphaBlend = 1u << 22;                // glTF BLEND: the coverage as the output's alpha
+                   kEmissiveTex = 1u << 13, kAmbient = 1u << 14, kEmissive = 1u << 15;
+constexpr unsigned kAlphaMask = 1u << 16;    // glTF MASK: discard below the cutoff
+constexpr unsigned kAlphaBlend = 1u << 22;   // glTF BLEND: the coverage as the output's alpha
+constexpr unsigned kVertexColor = 1u << 23;  // COLOR_0 multiplies kd and the coverage
 // A map read from TEXCOORD_1 (its mapping names set 1 and the mesh has it), one bit per map in
 // Maps order (diffuse, normal, specular, occlusion, emissive) from kUv1Shift up.
 constexpr unsigned kUv1Shift = 17;  // 5 bits
@@ -45,6 +46,7 @@ varying vec3 v_t;
 varying float v_w;
 varying vec2 v_uv;
 varying vec2 v_uv1;
+varying vec4 v_color;
 )";
 
 // POSITION, NORMAL, UV0, MVP and FRAG_COLOR come from the profile's prologue (kCompatVertex ...):
@@ -77,6 +79,9 @@ void main() {
     v_w = a_tangent.w < 0.0 ? -1.0 : 1.0;
     v_uv = UV0;
     v_uv1 = UV1;
+#ifdef VERTEX_COLOR
+    v_color = COLOR;
+#endif
 }
 )";
 
@@ -85,6 +90,7 @@ const char* kCompatVertex = R"(
 #define NORMAL gl_Normal
 #define UV0 gl_MultiTexCoord0.xy
 #define UV1 gl_MultiTexCoord1.xy
+#define COLOR gl_Color
 #define MVP gl_ModelViewProjectionMatrix
 )";
 const char* kCompatFragment = R"(
@@ -98,11 +104,13 @@ in vec4 a_position;
 in vec3 a_normal;
 in vec2 a_uv;
 in vec2 a_uv1;
+in vec4 a_color;
 uniform mat4 u_mvp;
 #define POSITION a_position
 #define NORMAL a_normal
 #define UV0 a_uv
 #define UV1 a_uv1
+#define COLOR a_color
 #define MVP u_mvp
 )";
 const char* kCoreFragment = R"(
@@ -114,7 +122,8 @@ out vec4 frag_color;
 
 // Attribute locations (bound before linking). 6 for the tangent keeps clear of the slots some
 // compatibility drivers alias to gl_Normal and gl_Color.
-constexpr GLuint kPositionAttribute = 0, kNormalAttribute = 2, kUvAttribute = 3, kUv1Attribute = 4;
+constexpr GLuint kPositionAttribute = 0, kColorAttribute = 1, kNormalAttribute = 2,
+                 kUvAttribute = 3, kUv1Attribute = 4;
 
 // Eq. 3 per pixel with the conventions of tangent/lighting.hpp, in the object's baked space.
 const char* kFragmentShader = R"(
@@ -179,9 +188,15 @@ void main() {
     vec4 dt = texture2D(u_diffuse_tex, DIFFUSE_UV);
     albedo *= dt.rgb;
 #endif
+#ifdef VERTEX_COLOR
+    albedo *= v_color.rgb;
+#endif
     float coverage = u_alpha;
 #ifdef DIFFUSE_TEX
     coverage *= dt.a;
+#endif
+#ifdef VERTEX_COLOR
+    coverage *= v_color.a;
 #endif
 #ifdef ALPHA_MASK
     if (coverage < u_alpha_cutoff) {
@@ -357,7 +372,8 @@ std::string variant_defines(unsigned key, bool core) {
                                                      {kAmbient, "AMBIENT"},
                                                      {kEmissive, "EMISSIVE"},
                                                      {kAlphaMask, "ALPHA_MASK"},
-                                                     {kAlphaBlend, "ALPHA_BLEND"}};
+                                                     {kAlphaBlend, "ALPHA_BLEND"},
+                                                     {kVertexColor, "VERTEX_COLOR"}};
     for (const auto& [bit, name] : bits) {
         if (key & bit) {
             defines += std::string("#define ") + name + "\n";
@@ -585,8 +601,8 @@ class PerPixelTier final : public TierModule {
                              (m.occlusion ? kOcclusionTex : 0u) | (m.emissive ? kEmissiveTex : 0u) |
                              (m.ambient ? kAmbient : 0u) | (m.emissive_on ? kEmissive : 0u) |
                              (t.desc.alpha_mode == AlphaMode::Mask ? kAlphaMask : 0u) |
-                             (t.desc.alpha_mode == AlphaMode::Blend ? kAlphaBlend : 0u) | m.uv1 |
-                             extra;
+                             (t.desc.alpha_mode == AlphaMode::Blend ? kAlphaBlend : 0u) |
+                             (t.arrays.colors ? kVertexColor : 0u) | m.uv1 | extra;
         const Program* prog = program(ctx, key, error);
         if (prog && current_ != prog->id) {  // items come sorted: runs of one program
             ctx.count(Feature::Glsl);
@@ -696,6 +712,7 @@ class PerPixelTier final : public TierModule {
                 gl_.bind_attrib(prog, kNormalAttribute, "a_normal");
                 gl_.bind_attrib(prog, kUvAttribute, "a_uv");
                 gl_.bind_attrib(prog, kUv1Attribute, "a_uv1");
+                gl_.bind_attrib(prog, kColorAttribute, "a_color");
             }
             gl_.link(prog);
             gl_.program_iv(prog, GL_LINK_STATUS, &ok);
@@ -829,11 +846,18 @@ class PerPixelTier final : public TierModule {
             glEnableClientState(GL_TEXTURE_COORD_ARRAY);
             glTexCoordPointer(2, GL_FLOAT, 0, a.uvs1);
         }
+        if (a.colors) {
+            glEnableClientState(GL_COLOR_ARRAY);
+            glColorPointer(4, GL_FLOAT, 0, a.colors);
+        }
         ctx.count(Feature::Glsl);
         gl_.enable_attrib(kTangentAttribute);
         gl_.attrib_pointer(kTangentAttribute, 4, GL_FLOAT, GL_FALSE, 0, a.tangents);
         draw(ctx, a, uv1, models, instances);
         gl_.disable_attrib(kTangentAttribute);
+        if (a.colors) {
+            glDisableClientState(GL_COLOR_ARRAY);
+        }
         if (uv1) {
             glDisableClientState(GL_TEXTURE_COORD_ARRAY);
             ctx.client_active_texture(0);
@@ -848,7 +872,7 @@ class PerPixelTier final : public TierModule {
     // switched off again after it).
     void draw(TierContext& ctx, const MeshArrays& a, bool uv1, const InstanceArray* models,
               std::size_t instances) {
-        const std::size_t client = a.client_bytes(true, a.uvs != nullptr, true, uv1);
+        const std::size_t client = a.client_bytes(true, a.uvs != nullptr, true, uv1, true);
         if (instances == 0) {
             ctx.draw_triangles(a, client);
             return;
@@ -888,6 +912,7 @@ class PerPixelTier final : public TierModule {
                                         {kNormalAttribute, 3, a.normals, true},
                                         {kUvAttribute, 2, a.uvs, a.uvs != nullptr},
                                         {kUv1Attribute, 2, a.uvs1, uv1},
+                                        {kColorAttribute, 4, a.colors, a.colors != nullptr},
                                         {kTangentAttribute, 4, a.tangents, true}};
         ctx.count(Feature::Glsl);
         for (const Attribute& at : attributes) {

@@ -250,6 +250,14 @@ class Reader {
         return path_ + ": " + what + " (accessor " + std::to_string(accessor_index) + ")";
     }
 
+    // Components per element of accessor `index` (VEC3: 3), 0 when it is out of range.
+    int components(int index) const {
+        return index >= 0 && std::size_t(index) < m_.accessors.size()
+                   ? tinygltf::GetNumComponentsInType(
+                         std::uint32_t(m_.accessors[std::size_t(index)].type))
+                   : 0;
+    }
+
   private:
     Result<const tinygltf::Accessor*> accessor(int index, const std::string& what) {
         if (index < 0 || std::size_t(index) >= m_.accessors.size()) {
@@ -302,10 +310,10 @@ class Reader {
     const std::string& path_;
 };
 
-// POSITION (required), NORMAL, TEXCOORD_0 and TEXCOORD_1 (where present, counts checked against
-// POSITION) and the triangle list (indices checked against the vertex count, or 0..n-1 without
-// indices) of one primitive. Shared by the importer and tangent-tangents so both refuse the same
-// files.
+// POSITION (required), NORMAL, TEXCOORD_0, TEXCOORD_1 and COLOR_0 (where present, counts checked
+// against POSITION) and the triangle list (indices checked against the vertex count, or 0..n-1
+// without indices) of one primitive. Shared by the importer and tangent-tangents so both refuse the
+// same files.
 Result<Mesh> read_triangles(Reader& reader, const tinygltf::Primitive& p, const std::string& path,
                             const std::string& what) {
     auto attr = [&](const char* name) {
@@ -359,6 +367,17 @@ Result<Mesh> read_triangles(Reader& reader, const tinygltf::Primitive& p, const 
     }
     for (std::size_t k = 0; k < uv1->size() / 2; ++k) {
         mesh.uvs1.emplace_back((*uv1)[2 * k], (*uv1)[2 * k + 1]);
+    }
+    // COLOR_0: VEC3 (alpha 1) or VEC4, float or normalized unsigned byte/short.
+    const int cc = reader.components(attr("COLOR_0")) == 3 ? 3 : 4;
+    auto col = optional("COLOR_0", cc);
+    if (!col) {
+        return Error{col.error()};
+    }
+    for (std::size_t k = 0; k < col->size() / std::size_t(cc); ++k) {
+        const float* c = col->data() + std::size_t(cc) * k;
+        auto unit = [](float v) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 1.0f; };
+        mesh.colors.emplace_back(unit(c[0]), unit(c[1]), unit(c[2]), cc == 4 ? unit(c[3]) : 1.0f);
     }
     if (p.indices >= 0) {
         auto idx = reader.indices(p.indices, what + " indices");

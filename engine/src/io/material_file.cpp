@@ -161,6 +161,26 @@ std::size_t first_token(std::string_view text) {
 
 }  // namespace
 
+namespace {
+
+// The keys whose value is a number in [0, 1], and where each goes; null for any other key.
+std::optional<float>* unit_key(MaterialFile& f, const std::string& key) {
+    const std::pair<const char*, std::optional<float> MaterialFile::*> keys[] = {
+        {"occlusion_strength", &MaterialFile::occlusion_strength},
+        {"metallic", &MaterialFile::metallic},
+        {"roughness", &MaterialFile::roughness},
+        {"alpha", &MaterialFile::alpha},
+        {"alpha_cutoff", &MaterialFile::alpha_cutoff}};
+    for (const auto& [name, member] : keys) {
+        if (key == name) {
+            return &(f.*member);
+        }
+    }
+    return nullptr;
+}
+
+}  // namespace
+
 Result<MaterialFile> parse_material_file(std::string_view text, std::string_view path) {
     KeyPositions sax;
     sax.text = text;
@@ -211,13 +231,19 @@ Result<MaterialFile> parse_material_file(std::string_view text, std::string_view
                 c[i] = e.get<float>();
             }
             (key == "diffuse" ? f.diffuse : key == "specular" ? f.specular : f.emissive) = c;
-        } else if (key == "occlusion_strength" || key == "metallic" || key == "roughness") {
+        } else if (std::optional<float>* unit = unit_key(f, key)) {
             if (!v.is_number() || !(v.get<double>() >= 0.0 && v.get<double>() <= 1.0)) {
                 return fail(key, "must be a number in [0, 1]");
             }
-            (key == "occlusion_strength" ? f.occlusion_strength
-             : key == "metallic"         ? f.metallic
-                                         : f.roughness) = v.get<float>();
+            *unit = v.get<float>();
+        } else if (key == "alpha_mode") {
+            const std::string mode = v.is_string() ? v.get<std::string>() : "";
+            if (mode != "opaque" && mode != "mask" && mode != "blend") {
+                return fail(key, "must be one of opaque, mask, blend");
+            }
+            f.alpha_mode = mode == "mask"    ? AlphaMode::Mask
+                           : mode == "blend" ? AlphaMode::Blend
+                                             : AlphaMode::Opaque;
         } else if (key == "shininess" || key == "normal_scale") {
             if (!v.is_number() || !std::isfinite(v.get<double>()) ||
                 std::abs(v.get<double>()) > 1e30) {
@@ -259,7 +285,8 @@ Result<MaterialFile> parse_material_file(std::string_view text, std::string_view
                         "is not a material file key (known: tangent_material, name, diffuse, "
                         "diffuse_texture, specular, shininess, normal_map, normal_scale, "
                         "double_sided, diffuse_pass, specular_pass, technique, emissive, "
-                        "occlusion_strength, metallic, roughness)");
+                        "occlusion_strength, metallic, roughness, alpha_mode, alpha, "
+                        "alpha_cutoff)");
         }
     }
     return f;
@@ -322,6 +349,13 @@ std::string material_file_json(const MaterialFile& f) {
     put("occlusion_strength", f.occlusion_strength);
     put("metallic", f.metallic);
     put("roughness", f.roughness);
+    if (f.alpha_mode) {
+        j["alpha_mode"] = *f.alpha_mode == AlphaMode::Mask    ? "mask"
+                          : *f.alpha_mode == AlphaMode::Blend ? "blend"
+                                                              : "opaque";
+    }
+    put("alpha", f.alpha);
+    put("alpha_cutoff", f.alpha_cutoff);
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
@@ -354,9 +388,11 @@ Status write_material_file(const MaterialFile& file, const std::string& path) {
 namespace {
 
 // "metallic" / "roughness": the glTF inputs, resolved again (kd, ks and m from them) before the
-// file's "diffuse" and "specular", which then multiply the result.
-void apply_metal_rough(const MaterialFile& f, MaterialDesc& m, std::vector<std::string>& warnings) {
-    if (!f.metallic && !f.roughness) {
+// file's "diffuse" and "specular", which then multiply the result. `resolve`: resolve again anyway
+// (a new alpha mode).
+void apply_metal_rough(const MaterialFile& f, MaterialDesc& m, std::vector<std::string>& warnings,
+                       bool resolve) {
+    if (!f.metallic && !f.roughness && !(resolve && m.pbr)) {
         return;
     }
     if (!m.pbr) {
@@ -387,7 +423,12 @@ MaterialDesc apply_material_file(const MaterialDesc& base, const MaterialFile& f
     m.specular_enabled = f.specular_pass.value_or(m.specular_enabled);
     m.emissive = f.emissive.value_or(m.emissive);
     m.occlusion_strength = f.occlusion_strength.value_or(m.occlusion_strength);
-    apply_metal_rough(f, m, warnings);
+    m.alpha = f.alpha.value_or(m.alpha);
+    m.alpha_cutoff = f.alpha_cutoff.value_or(m.alpha_cutoff);
+    // kd keeps the base texture's alpha only for MASK and BLEND: a new mode resolves again.
+    const bool new_mode = f.alpha_mode && *f.alpha_mode != m.alpha_mode;
+    m.alpha_mode = f.alpha_mode.value_or(m.alpha_mode);
+    apply_metal_rough(f, m, warnings, new_mode);
     auto texture = [&](const std::optional<std::string>& rel, bool normal,
                        std::shared_ptr<const Image8>& slot) {
         if (!rel) {
@@ -538,6 +579,9 @@ Status MaterialWatcher::save(std::size_t index, const MaterialDesc& desc,
     f.technique = technique;
     f.emissive = desc.emissive;
     f.occlusion_strength = desc.occlusion_strength;
+    f.alpha_mode = desc.alpha_mode;
+    f.alpha = desc.alpha;
+    f.alpha_cutoff = desc.alpha_cutoff;
     if (desc.pbr) {  // kd, ks and m are resolved from these: they are what is saved
         f.metallic = desc.pbr->metallic;
         f.roughness = desc.pbr->roughness;

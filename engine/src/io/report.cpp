@@ -106,7 +106,8 @@ std::string run_report_json(const RunReport& in) {
         materials.push_back({{"name", m.name},
                              {"technique", tier_name(m.technique)},
                              {"reason", m.reason},
-                             {"passes", m.passes}});
+                             {"passes", m.passes},
+                             {"baked_bytes", m.baked_bytes}});
     }
     r["materials"] = materials;
     r["frame_ms"] = timing_value(in.frame_ms);

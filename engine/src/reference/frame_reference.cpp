@@ -110,12 +110,16 @@ SurfaceUv surface_uv(const Mesh& mesh, std::uint32_t i0, std::uint32_t i1, std::
     if (at.has1) {
         at.uv1 = lerp(mesh.uvs1);
     }
+    if (mesh.colors.size() == mesh.positions.size() && !mesh.colors.empty()) {
+        at.color = b0 * glm::dvec4(mesh.colors[i0]) + b1 * glm::dvec4(mesh.colors[i1]) +
+                   b2 * glm::dvec4(mesh.colors[i2]);
+    }
     return at;
 }
 
-// alpha x the diffuse texture's alpha: MASK's test and BLEND's weight.
+// alpha x the diffuse texture's alpha x COLOR_0's: MASK's test and BLEND's weight.
 double coverage_at(const MaterialDesc& m, const SurfaceUv& at) {
-    double a = std::clamp(double(m.alpha), 0.0, 1.0);
+    double a = std::clamp(double(m.alpha), 0.0, 1.0) * at.color.a;
     if (m.diffuse_texture && at.has0) {
         a *= sample_texture(*m.diffuse_texture, m.diffuse_uv, at.of(m.diffuse_uv)).a;
     }
@@ -137,8 +141,11 @@ bool covered(const WorldMesh& w, std::uint32_t t, double b1, double b2) {
 // The ray o + t d against triangle `t` of `w` (Moller-Trumbore, doubles): whether it hits a face
 // the material draws (back faces, as GL winds them, culled unless double-sided; a MASK texel below
 // the cutoff let through) beyond `beyond` and nearer than `nearest`, with the hit in `h`.
+// `slack` widens the triangle's barycentric bounds (the hit clamped back into it): Embree's
+// single-precision test is watertight along shared edges, this one in doubles need not agree on
+// which side of the edge a ray passes, and rejecting both would let the ray through the mesh.
 bool hit_triangle(const WorldMesh& w, std::uint32_t t, glm::dvec3 o, glm::dvec3 d, double beyond,
-                  double nearest, Hit& h) {
+                  double nearest, Hit& h, double slack = 0.0) {
     const auto& idx = w.mesh->indices;
     const glm::dvec3 &p0 = w.p[idx[t]], &p1 = w.p[idx[t + 1]], &p2 = w.p[idx[t + 2]];
     const glm::dvec3 e1 = p1 - p0, e2 = p2 - p0;
@@ -153,14 +160,17 @@ bool hit_triangle(const WorldMesh& w, std::uint32_t t, glm::dvec3 o, glm::dvec3 
     }
     const double id = 1.0 / det;
     const glm::dvec3 tv = o - p0;
-    const double b1 = glm::dot(tv, pv) * id;
-    if (b1 < 0.0 || b1 > 1.0) {
+    double b1 = glm::dot(tv, pv) * id;
+    if (b1 < -slack || b1 > 1.0 + slack) {
         return false;
     }
     const glm::dvec3 qv = glm::cross(tv, e1);
-    const double b2 = glm::dot(d, qv) * id;
-    if (b2 < 0.0 || b1 + b2 > 1.0) {
+    double b2 = glm::dot(d, qv) * id;
+    if (b2 < -slack || b1 + b2 > 1.0 + slack) {
         return false;
+    }
+    if (slack > 0.0) {
+        b1 = std::clamp(b1, 0.0, 1.0), b2 = std::clamp(b2, 0.0, 1.0 - b1);
     }
     const double dist = glm::dot(e2, qv) * id;
     if (!(dist > beyond + 1e-9 && dist < nearest && covered(w, t, b1, b2))) {
@@ -197,6 +207,9 @@ class EmbreeWorld {
     explicit EmbreeWorld(const std::vector<WorldMesh>& world) {
         device_ = rtcNewDevice("threads=1");
         scene_ = rtcNewScene(device_);
+        // Watertight: a ray through a shared edge hits one of its triangles (without it Embree
+        // may miss both, and the ray sees through the mesh).
+        rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
         for (std::size_t k = 0; k < world.size(); ++k) {
             add(world[k], unsigned(k));
         }
@@ -261,7 +274,7 @@ class EmbreeWorld {
         const auto* w = static_cast<const WorldMesh*>(args->geometryUserPtr);
         const std::uint32_t t = 3 * RTCHitN_primID(args->hit, args->N, 0);
         Hit h;
-        if (!hit_triangle(*w, t, q->o, q->d, q->beyond, q->best.dist, h)) {
+        if (!hit_triangle(*w, t, q->o, q->d, q->beyond, q->best.dist, h, 1e-4)) {
             args->valid[0] = 0;
             return;
         }

@@ -135,6 +135,7 @@ struct Panel::Impl {
                   PanelEdits& edits, bool& changed);
     void capabilities(const Renderer& r, PanelEdits& edits);
     bool gltf_inputs(MaterialDesc& m);
+    bool alpha_inputs(MaterialDesc& m);
     void lights(PanelState& state);
     void stats(const Renderer& r, const FrameStats& s, double frame_ms);
     void pick(const Renderer& r, const FrameDesc& drawn, PanelState& state);
@@ -769,6 +770,33 @@ bool Panel::Impl::gltf_inputs(MaterialDesc& m) {
     if (m.occlusion_texture) {
         changed |= ImGui::SliderFloat("Occlusion", &m.occlusion_strength, 0.0f, 1.0f, "%.2f");
         remember("material.occlusion_strength");
+    }
+    return alpha_inputs(m) || changed;
+}
+
+// alphaMode, the material's alpha and (MASK) the cutoff. A new mode resolves a glTF material again
+// (kd keeps the base texture's alpha only for MASK and BLEND).
+bool Panel::Impl::alpha_inputs(MaterialDesc& m) {
+    static const char* kModes[] = {"Opaque", "Mask", "Blend"};
+    int mode = int(m.alpha_mode);
+    bool changed = false;
+    if (ImGui::Combo("Alpha mode", &mode, kModes, IM_ARRAYSIZE(kModes))) {
+        m.alpha_mode = AlphaMode(mode);
+        if (m.pbr) {
+            m.resolved_from.reset();
+        }
+        changed = true;
+    }
+    remember("material.alpha_mode");
+    if (m.alpha_mode != AlphaMode::Opaque) {
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(80.0f);
+        changed |= ImGui::SliderFloat("Alpha", &m.alpha, 0.0f, 1.0f, "%.2f");
+        remember("material.alpha");
+    }
+    if (m.alpha_mode == AlphaMode::Mask) {
+        changed |= ImGui::SliderFloat("Cutoff", &m.alpha_cutoff, 0.0f, 1.0f, "%.2f");
+        remember("material.alpha_cutoff");
     }
     return changed;
 }
