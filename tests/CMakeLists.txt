@@ -50,13 +50,14 @@ if(NOT TANGENT_SANITIZE)
         gl/pbr_gl_test.cpp
         gl/texture_mapping_gl_test.cpp
         gl/alpha_blend_gl_test.cpp
+        gl/test_assets_gl_test.cpp
     )
     target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main Tangent::dep_epoxy Tangent::dep_oiio Tangent::dep_imgui
                                                    nlohmann_json::nlohmann_json tangent_warnings)
     target_compile_definitions(tangent-gl-tests PRIVATE
         TANGENT_BIN_DIR="${TANGENT_BIN_DIR}" TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(tangent-gl-tests tangent-glinfo tangent-demo tangent-shots tangent-accuracy tangent-matrix
-                     tangent-make-asset)
+                     tangent-make-asset tangent-make-test-assets)
     gtest_discover_tests(tangent-gl-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
 
     # Window tests need an X server: ctest runs them inside xvfb-run.

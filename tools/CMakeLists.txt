@@ -28,3 +28,6 @@ target_link_libraries(tangent-bricks PRIVATE Tangent::dep_oiio tangent_warnings)
 
 add_executable(tangent-make-asset make_asset.cpp)
 target_link_libraries(tangent-make-asset PRIVATE Tangent::engine nlohmann_json::nlohmann_json tangent_warnings)
+
+add_executable(tangent-make-test-assets make_test_assets.cpp)
+target_link_libraries(tangent-make-test-assets PRIVATE Tangent::engine nlohmann_json::nlohmann_json tangent_warnings)

@@ -133,15 +133,14 @@ Drawn draw(Tier tier, glm::vec3 ambient) {
 }  // namespace
 
 // Each tier against the reference of the same material: perpixel evaluates the mapping per pixel
-// (budget as for the paper's spheres); dot3 and gouraud draw their documented approximations
-// (kd x ao for direct light too, one m per material, gouraud's mean ks and per-vertex lighting),
-// held to budgets set from measurement with about 1.5x margin (measured 0.0083, 0.0377, 0.0441;
-// README, "glTF materials").
+// (budget as for the paper's spheres); dot3 and gouraud draw their documented approximations (one
+// m per material, gouraud's mean ks and per-vertex lighting), held to budgets set from measurement
+// with about 1.5x margin (measured 0.0083, 0.0255, 0.0366; README, "glTF materials").
 TEST(PbrGLTest, EveryTierMatchesTheReferenceOfTheSameMaterialWithinItsBudget) {
     const struct {
         Tier tier;
         double budget;
-    } cases[] = {{Tier::PerPixel, 0.012}, {Tier::Dot3, 0.056}, {Tier::Gouraud, 0.066}};
+    } cases[] = {{Tier::PerPixel, 0.012}, {Tier::Dot3, 0.038}, {Tier::Gouraud, 0.055}};
     for (const auto& c : cases) {
         const Drawn d = draw(c.tier, glm::vec3(0.2f));
         ASSERT_EQ(d.image.width, kW);
@@ -168,7 +167,7 @@ TEST(PbrGLTest, TheAssetKeepsItsColourInEveryTier) {
 TEST(PbrGLTest, BakesHappenOnceAndNeverOnASteadyFrame) {
     for (const Tier t : {Tier::Dot3, Tier::Gouraud}) {
         const Drawn d = draw(t, glm::vec3(0.2f));
-        EXPECT_EQ(d.first.bakes, 2) << tangent::tier_name(t);  // kd x ao, ambient + emissive
+        EXPECT_EQ(d.first.bakes, 1) << tangent::tier_name(t);  // ambient + emissive (ka kd ao + e)
         EXPECT_GT(d.first.bake_ms, 0.0);
         EXPECT_EQ(d.second.bakes, 0) << tangent::tier_name(t);
     }
@@ -191,7 +190,7 @@ TEST(PbrGLTest, EditsAndAmbientChangesRebakeOnlyWhatTheyChange) {
     scene.update();
     tangent::FrameDesc f = scene.frame(kW, kH);
     f.ambient = glm::vec3(0.2f);
-    EXPECT_EQ(r->render(f).bakes, 2);
+    EXPECT_EQ(r->render(f).bakes, 1);
     const tangent::MaterialHandle h = inst.materials.at(0);
     tangent::MaterialDesc same = *r->material(h);
     ASSERT_TRUE(r->update_material(h, same));
@@ -205,7 +204,7 @@ TEST(PbrGLTest, EditsAndAmbientChangesRebakeOnlyWhatTheyChange) {
     ASSERT_TRUE(r->update_material(h, edited));
     const tangent::MaterialDesc& now = *r->material(h);
     EXPECT_NE(now.diffuse_texture, kd_before);  // re-resolved
-    EXPECT_EQ(r->render(f).bakes, 2);
+    EXPECT_EQ(r->render(f).bakes, 1);
     // The reference sees the edit too: a metal panel's texel now has kd = base.
     EXPECT_GT(tangent::sample_material(now, {{0.0625, 0.0625}, {}, true, false}).kd.r, 0.5);
     EXPECT_TRUE(tangent::drain_gl_errors().empty());

@@ -108,10 +108,6 @@ TEST(PbrTest, OcclusionAndEmissiveBakesForTheFixedFunctionTiers) {
     m.occlusion_texture = image(2, 1, 1, {255, 51});
     m.occlusion_strength = 1.0f;
     EXPECT_FALSE(tangent::bake_ambient_emissive(m, glm::vec3(0.0f)));  // nothing to draw
-    const auto kd_ao = tangent::bake_diffuse_ao(m);
-    ASSERT_TRUE(kd_ao);
-    EXPECT_EQ(texel(*kd_ao, 0, 0), glm::ivec4(255, 255, 255, 255));  // the texture x ao
-    EXPECT_EQ(texel(*kd_ao, 1, 0), glm::ivec4(51, 0, 0, 255));
     m.emissive = {0.0f, 0.2f, 0.0f};
     const auto amb = tangent::bake_ambient_emissive(m, glm::vec3(0.4f));
     ASSERT_TRUE(amb);
@@ -119,7 +115,8 @@ TEST(PbrTest, OcclusionAndEmissiveBakesForTheFixedFunctionTiers) {
     EXPECT_EQ(texel(*amb, 0, 0), glm::ivec4(51, 102, 51, 255));
     EXPECT_EQ(texel(*amb, 1, 0), glm::ivec4(10, 51, 0, 255));
     m.occlusion_strength = 0.0f;  // strength 0: no occlusion
-    EXPECT_EQ(texel(*tangent::bake_diffuse_ao(m), 1, 0), glm::ivec4(255, 0, 0, 255));
+    EXPECT_EQ(texel(*tangent::bake_ambient_emissive(m, glm::vec3(0.4f)), 1, 0),
+              glm::ivec4(51, 51, 0, 255));
 }
 
 // The speed target: a 2048^2 bake (base and metal/rough) well under 100 ms here; the time is
@@ -134,6 +131,8 @@ TEST(PbrTest, ABakeOfTwo2048TexturesIsTimed) {
     p.base_texture = image(2048, 2048, 3, px);
     p.metal_rough_texture = image(2048, 2048, 3, std::move(px));
     m.pbr.emplace(p);
+    // Of the ~103 ms here, ~80 ms is the kernel's: first touches of the 29 MB output's fresh pages
+    // (instrumented: allocation 82 ms, the two-thread bake loop 20 ms).
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t bytes = tangent::resolve_pbr(m);
     const double ms =

@@ -56,16 +56,14 @@ glm::dvec4 sample_bilinear(const Image8& img, glm::dvec2 uv);
 // `img` read through mapping `t` at mesh coordinates `uv`: transform, wrap, magnification filter.
 glm::dvec4 sample_texture(const Image8& img, const TextureMapping& t, glm::dvec2 uv);
 
-// The fixed-function tiers' baked maps (they cannot sample five textures per pass):
-//  - the diffuse map with ao folded in, kd ao (ao then weights direct light too: an approximation
-//    the accuracy report measures); null when the material has no occlusion texture;
-//  - the ambient-and-emissive pass's map, ka kd ao + emissive, clamped to 8 bits (a BLEND
-//    material's coverage in alpha); null when both terms are black. Both in the texture space of
-//    the largest texture they read (1x1 for constants), the others read through their mappings as
-//    resolve_pbr reads them; the tiers draw each through the mapping below.
-std::shared_ptr<const Image8> bake_diffuse_ao(const MaterialDesc& m);
+// The fixed-function tiers' baked map (they cannot sample five textures per pass): the
+// ambient-and-emissive pass's, ka kd ao + emissive, clamped to 8 bits (a BLEND material's coverage
+// in alpha); null when both terms are black. In the texture space of the largest texture it reads
+// (1x1 for constants), the others read through their mappings as resolve_pbr reads them; the tiers
+// draw it through ambient_emissive_mapping. ao weights only this term, as in the reference: the
+// diffuse passes draw kd itself (folding kd x ao into them darkened direct light too: dot3's
+// RMSE on tangent-make-test-assets' crevice was 0.125, now 0.003).
 std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::vec3 ambient);
-TextureMapping diffuse_ao_mapping(const MaterialDesc& m);
 TextureMapping ambient_emissive_mapping(const MaterialDesc& m);
 // Whether the material has an ambient or emissive term under `ambient`.
 bool has_ambient_or_emissive(const MaterialDesc& m, glm::vec3 ambient);

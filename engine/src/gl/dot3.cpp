@@ -244,7 +244,7 @@ class Dot3Passes {
         have_uvs_ = a_.uvs != nullptr;
         normal_ = t.desc.normal_map ? ctx.normal_texture(t.gl, t.desc) : shared.flat_normal;
         normal_map_ = t.desc.normal_map ? &t.desc.normal_uv : nullptr;
-        // kd x ao where the material has an occlusion map, and its specular map (tangent/pbr.hpp),
+        // kd (the diffuse map) and the specular map (tangent/pbr.hpp),
         // each read through its mapping.
         const GLuint diffuse = have_uvs_ ? ctx.diffuse_map(t.gl, t.desc) : 0;
         albedo_ = diffuse ? diffuse : shared.white;

@@ -184,7 +184,7 @@ class GouraudTier final : public TierModule {
             glEnable(GL_COLOR_MATERIAL);
             vertex_colours(a, true);
         }
-        // kd x ao where the material has an occlusion map (tangent/pbr.hpp).
+        // kd: the diffuse map (ao weights only the ambient pass, tangent/pbr.hpp).
         const bool coverage = t.desc.alpha_mode != AlphaMode::Opaque;
         const GLuint diffuse = (t.diffuse || coverage) && a.uvs ? ctx.diffuse_map(t.gl, t.desc) : 0;
         const bool textured = diffuse != 0;

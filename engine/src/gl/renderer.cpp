@@ -216,7 +216,7 @@ MaterialHandle Renderer::add_material(MaterialDesc material) {
 
 void Renderer::Impl::release_textures(MaterialEntry& m) {
     for (GLuint* t : {&m.gl.diffuse_tex, &m.gl.normal_tex, &m.gl.specular_tex, &m.gl.occlusion_tex,
-                      &m.gl.emissive_tex, &m.gl.diffuse_ao_tex, &m.gl.ambient_tex}) {
+                      &m.gl.emissive_tex, &m.gl.ambient_tex}) {
         ctx.delete_texture(*t);
     }
 }
@@ -244,7 +244,6 @@ void Renderer::Impl::drop_changed_textures(MaterialEntry& e, const MaterialDesc&
     }
     if (any || next.diffuse != was.diffuse || next.emissive != was.emissive ||
         next.occlusion_strength != was.occlusion_strength) {
-        ctx.delete_texture(e.gl.diffuse_ao_tex);
         ctx.delete_texture(e.gl.ambient_tex);
         e.gl.mean_specular.reset();
     }

@@ -314,18 +314,11 @@ auto timed_bake(FrameStats& stats, F&& bake) {
 }  // namespace
 
 GLuint TierContext::diffuse_map(MaterialGl& m, const MaterialDesc& d) {
-    if (!d.occlusion_texture) {
-        return d.diffuse_texture ? diffuse_texture(m, d) : 0;
-    }
-    if (!m.diffuse_ao_tex) {
-        const auto img = timed_bake(*stats, [&] { return bake_diffuse_ao(d); });
-        m.diffuse_ao_tex = upload_color_texture(*img, diffuse_ao_mapping(d));
-    }
-    return m.diffuse_ao_tex;
+    return d.diffuse_texture ? diffuse_texture(m, d) : 0;
 }
 
 TextureMapping TierContext::diffuse_map_mapping(const MaterialDesc& d) {
-    return d.occlusion_texture ? diffuse_ao_mapping(d) : d.diffuse_uv;
+    return d.diffuse_uv;
 }
 
 GLuint TierContext::ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 ambient) {

@@ -30,9 +30,8 @@ struct MaterialGl {
     GLuint specular_tex = 0;   // MaterialDesc::specular_texture (alpha: roughness)
     GLuint occlusion_tex = 0;  // MaterialDesc::occlusion_texture
     GLuint emissive_tex = 0;   // MaterialDesc::emissive_texture
-    // The fixed-function tiers' bakes (tangent/pbr.hpp), made on first use after a load or edit:
-    GLuint diffuse_ao_tex = 0;  // kd x ao
-    GLuint ambient_tex = 0;     // ka kd ao + emissive, for `ambient_of`
+    // The fixed-function tiers' bake (tangent/pbr.hpp), made on first use after a load or edit:
+    GLuint ambient_tex = 0;  // ka kd ao + emissive, for `ambient_of`
     glm::vec3 ambient_of{-1.0f};
     std::optional<glm::vec3> mean_specular;  // of specular_texture (gouraud's one ks)
     std::string last_note;  // the tier's per-material line last said (the dot3 exponent)
@@ -96,8 +95,9 @@ class TierContext {
     GLuint normal_texture(MaterialGl& m, const MaterialDesc& d);
     // A colour texture kept in `slot`, uploaded on first use.
     GLuint color_texture(GLuint& slot, const Image8& img, const TextureMapping& sampling);
-    // The fixed-function tiers' diffuse map: kd x ao baked on first use (a bake, counted), else
-    // the diffuse texture; 0 when the material has neither. diffuse_map_mapping: how it is read.
+    // The fixed-function tiers' diffuse map: the diffuse texture (kd; ao weights only the ambient,
+    // in ambient_map's bake, as in the reference); 0 without one. diffuse_map_mapping: how it is
+    // read.
     GLuint diffuse_map(MaterialGl& m, const MaterialDesc& d);
     static TextureMapping diffuse_map_mapping(const MaterialDesc& d);
     // The ambient-and-emissive pass's map for the frame's ambient, rebaked when it changes; 0
