@@ -5,6 +5,8 @@
 // sizes.
 //   tangent-make-asset OUT_DIR [--size N] [--segments S]
 // Writes OUT_DIR/asset.gltf, asset.bin and five PNGs. Exit 0, or 2 with a message on bad flags.
+#include "paint.hpp"
+
 #include <tangent/image.hpp>
 #include <tangent/mesh.hpp>
 
@@ -72,23 +74,7 @@ bool parse(int argc, char** argv, Args& a) {
     return true;
 }
 
-// Fills a size x size image from f(u, v, rgb[3]) with u, v in [0, 1).
-Image8 paint(int size, int channels, const std::function<void(double, double, double*)>& f) {
-    Image8 img;
-    img.width = img.height = size;
-    img.channels = channels;
-    img.pixels.resize(std::size_t(size) * size * std::size_t(channels));
-    double c[3];
-    for (int y = 0; y < size; ++y) {
-        for (int x = 0; x < size; ++x) {
-            f((x + 0.5) / size, (y + 0.5) / size, c);
-            for (int k = 0; k < channels; ++k) {
-                img.at(x, y)[k] = std::uint8_t(std::lround(std::clamp(c[k], 0.0, 1.0) * 255.0));
-            }
-        }
-    }
-    return img;
-}
+using tools::paint;
 
 // Painted panels: each 1/8 x 1/8 cell is a metal or a painted dielectric, with a groove around it.
 struct Panels {

@@ -11,6 +11,8 @@
 //   spot       a floor lit by a spot light (inner and outer cone)
 //   tangent-make-test-assets OUT_DIR [--size N]
 // Exit 0, or 2 with a message on bad arguments.
+#include "paint.hpp"
+
 #include <tangent/image.hpp>
 #include <tangent/mesh.hpp>
 
@@ -34,22 +36,7 @@ using tangent::Mesh;
 
 constexpr double kPi = 3.14159265358979323846;
 
-Image8 paint(int size, int channels, const std::function<void(double, double, double*)>& f) {
-    Image8 img;
-    img.width = img.height = size;
-    img.channels = channels;
-    img.pixels.resize(std::size_t(size) * std::size_t(size) * std::size_t(channels));
-    double c[4] = {0, 0, 0, 1};
-    for (int y = 0; y < size; ++y) {
-        for (int x = 0; x < size; ++x) {
-            f((x + 0.5) / size, (y + 0.5) / size, c);
-            for (int k = 0; k < channels; ++k) {
-                img.at(x, y)[k] = std::uint8_t(std::lround(std::clamp(c[k], 0.0, 1.0) * 255.0));
-            }
-        }
-    }
-    return img;
-}
+using tools::paint;
 
 // One glTF document being built: binary data, meshes, textures, nodes.
 class Doc {

@@ -66,9 +66,7 @@ Drawn draw(Tier tier, const std::vector<Layer>& layers, glm::vec3 ambient = glm:
     if (!gl.ctx) {
         return d;
     }
-    tangent::CapabilityMask mask;
-    mask.technique = tier;
-    auto r = gl.renderer(mask);
+    auto r = gl.renderer_for(tier);
     tangent::Scene scene;
     for (const Layer& l : layers) {
         const auto plane = tangent::prepare_mesh(tangent::make_plane(l.size, 4), "plane");
@@ -87,21 +85,13 @@ Drawn draw(Tier tier, const std::vector<Layer>& layers, glm::vec3 ambient = glm:
     f.ambient = ambient;
     r->render(f);
     d.image = gl.ctx->read_pixels();
-    auto ref = tangent::render_frame_reference(
-        f, [&](tangent::MeshHandle h) { return r->mesh(h); },
-        [&](tangent::MaterialHandle h) { return r->material(h); });
-    EXPECT_TRUE(ref) << (ref ? "" : ref.error());
-    if (ref) {
-        d.reference = std::move(ref).value();
-    }
+    d.reference = testutil::reference_of(f, *r);
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
-    if (const char* dir = std::getenv("TANGENT_BLEND_SHOTS")) {
-        static int shot = 0;
-        const std::string base = std::string(dir) + "/blend_" + std::to_string(shot++) + "_" +
-                                 std::string(tangent::tier_name(tier));
-        EXPECT_TRUE(tangent::save_image(d.image, base + ".png"));
-        EXPECT_TRUE(tangent::save_image(d.reference, base + "_reference.png"));
-    }
+    static int shot = 0;
+    const std::string name =
+        "blend_" + std::to_string(shot++) + "_" + std::string(tangent::tier_name(tier));
+    testutil::save_if_asked("TANGENT_BLEND_SHOTS", name, d.image);
+    testutil::save_if_asked("TANGENT_BLEND_SHOTS", name + "_reference", d.reference);
     return d;
 }
 

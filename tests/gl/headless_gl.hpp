@@ -1,6 +1,7 @@
 #pragma once
 // A headless GL context for a test: created (a failure is a test failure, never a skip), its
 // capabilities probed and KHR_debug errors routed to drain_gl_errors().
+#include <tangent/frame_reference.hpp>
 #include <tangent/image.hpp>
 #include <tangent/platform.hpp>
 #include <tangent/renderer.hpp>
@@ -8,7 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <memory>
+#include <string>
 
 namespace testutil {
 
@@ -35,7 +38,31 @@ struct HeadlessGl {
         d.mask = std::move(mask);
         return renderer(d);
     }
+    // A renderer whose every material is drawn by `tier`.
+    std::unique_ptr<tangent::Renderer> renderer_for(tangent::Tier tier) const {
+        tangent::CapabilityMask mask;
+        mask.technique = tier;
+        return renderer(std::move(mask));
+    }
 };
+
+// The CPU reference of frame `f` as renderer `r` holds its meshes and materials; a failure is a
+// test failure (and an empty image).
+inline tangent::Image8 reference_of(const tangent::FrameDesc& f, const tangent::Renderer& r) {
+    auto ref = tangent::render_frame_reference(
+        f, [&](tangent::MeshHandle h) { return r.mesh(h); },
+        [&](tangent::MaterialHandle h) { return r.material(h); });
+    EXPECT_TRUE(ref) << (ref ? "" : ref.error());
+    return ref ? std::move(ref).value() : tangent::Image8{};
+}
+
+// Writes `img` as DIR/`name`.png when the environment variable `env` names a folder DIR: a test's
+// pictures, to look at.
+inline void save_if_asked(const char* env, const std::string& name, const tangent::Image8& img) {
+    if (const char* dir = std::getenv(env)) {
+        EXPECT_TRUE(tangent::save_image(img, std::string(dir) + "/" + name + ".png"));
+    }
+}
 
 // RMSE of sphere `i`'s screen rectangle against the reference.
 inline double sphere_error(const tangent::ThreeSphereScene& scene, const tangent::Image8& img,

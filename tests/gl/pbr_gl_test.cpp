@@ -61,15 +61,6 @@ struct Drawn {
     tangent::FrameStats first, second;
 };
 
-// The CPU reference of frame `f` as renderer `r` holds its meshes and materials.
-tangent::Image8 reference_of(const tangent::FrameDesc& f, const tangent::Renderer& r) {
-    auto ref = tangent::render_frame_reference(
-        f, [&](tangent::MeshHandle h) { return r.mesh(h); },
-        [&](tangent::MaterialHandle h) { return r.material(h); });
-    EXPECT_TRUE(ref) << (ref ? "" : ref.error());
-    return ref ? std::move(ref).value() : tangent::Image8{};
-}
-
 // A size x size plane of divisions^2 quads facing +Z at the origin, drawn in `tier` with material
 // `m`, lit by `light` at (0, 0, light_z) and seen from (0, 0, eye_z): the image and its reference.
 Drawn draw_plane(Tier tier, float size, int divisions, const tangent::MaterialDesc& m,
@@ -80,9 +71,7 @@ Drawn draw_plane(Tier tier, float size, int divisions, const tangent::MaterialDe
     if (!gl.ctx) {
         return d;
     }
-    tangent::CapabilityMask mask;
-    mask.technique = tier;
-    auto r = gl.renderer(mask);
+    auto r = gl.renderer_for(tier);
     const auto plane = tangent::prepare_mesh(tangent::make_plane(size, divisions), "plane");
     tangent::Scene scene;
     EXPECT_TRUE(scene.set_mesh(scene.create_node({}, "plane"), plane, r->add_mesh(plane),
@@ -97,7 +86,7 @@ Drawn draw_plane(Tier tier, float size, int divisions, const tangent::MaterialDe
     const tangent::FrameDesc& f = scene.frame(kW, kH);
     d.first = r->render(f);
     d.image = gl.ctx->read_pixels();
-    d.reference = reference_of(f, *r);
+    d.reference = testutil::reference_of(f, *r);
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
     return d;
 }
@@ -114,9 +103,7 @@ Drawn draw(Tier tier, glm::vec3 ambient) {
     if (!g) {
         return d;
     }
-    tangent::CapabilityMask mask;
-    mask.technique = tier;
-    auto r = gl.renderer(mask);
+    auto r = gl.renderer_for(tier);
     tangent::Scene scene;
     tangent::instantiate_gltf(*g, *r, scene);
     scene.update();
@@ -125,7 +112,7 @@ Drawn draw(Tier tier, glm::vec3 ambient) {
     d.first = r->render(f);
     d.second = r->render(f);
     d.image = gl.ctx->read_pixels();
-    d.reference = reference_of(f, *r);
+    d.reference = testutil::reference_of(f, *r);
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
     return d;
 }

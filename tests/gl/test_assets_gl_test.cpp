@@ -50,9 +50,7 @@ Drawn draw(const std::string& name, Tier tier, double t = 0.0) {
         return d;
     }
     d.warnings = g->warnings;
-    tangent::CapabilityMask mask;
-    mask.technique = tier;
-    auto r = gl.renderer(mask);
+    auto r = gl.renderer_for(tier);
     tangent::Scene scene;
     const tangent::GltfInstance inst = tangent::instantiate_gltf(*g, *r, scene);
     if (!g->animations.empty()) {
@@ -63,20 +61,11 @@ Drawn draw(const std::string& name, Tier tier, double t = 0.0) {
     f.ambient = glm::vec3(0.15f);
     r->render(f);
     d.image = gl.ctx->read_pixels();
-    auto ref = tangent::render_frame_reference(
-        f, [&](tangent::MeshHandle h) { return r->mesh(h); },
-        [&](tangent::MaterialHandle h) { return r->material(h); });
-    EXPECT_TRUE(ref) << (ref ? "" : ref.error());
-    if (ref) {
-        d.reference = std::move(ref).value();
-    }
+    d.reference = testutil::reference_of(f, *r);
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
-    if (const char* dir = std::getenv("TANGENT_ASSET_SHOTS")) {
-        const std::string base =
-            std::string(dir) + "/" + name + "_" + std::string(tangent::tier_name(tier));
-        EXPECT_TRUE(tangent::save_image(d.image, base + ".png"));
-        EXPECT_TRUE(tangent::save_image(d.reference, base + "_reference.png"));
-    }
+    const std::string shot = name + "_" + std::string(tangent::tier_name(tier));
+    testutil::save_if_asked("TANGENT_ASSET_SHOTS", shot, d.image);
+    testutil::save_if_asked("TANGENT_ASSET_SHOTS", shot + "_reference", d.reference);
     return d;
 }
 

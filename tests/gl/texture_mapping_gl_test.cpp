@@ -60,9 +60,7 @@ Drawn draw(Tier tier, tangent::Mesh mesh, const tangent::MaterialDesc& m) {
     if (!gl.ctx) {
         return d;
     }
-    tangent::CapabilityMask mask;
-    mask.technique = tier;
-    auto r = gl.renderer(mask);
+    auto r = gl.renderer_for(tier);
     const auto prepared = tangent::prepare_mesh(std::move(mesh), "mesh");
     tangent::Scene scene;
     EXPECT_TRUE(scene.set_mesh(scene.create_node({}, "mesh"), prepared, r->add_mesh(prepared),
@@ -77,13 +75,7 @@ Drawn draw(Tier tier, tangent::Mesh mesh, const tangent::MaterialDesc& m) {
     const tangent::FrameDesc& f = scene.frame(kW, kH);
     r->render(f);
     d.image = gl.ctx->read_pixels();
-    auto ref = tangent::render_frame_reference(
-        f, [&](tangent::MeshHandle h) { return r->mesh(h); },
-        [&](tangent::MaterialHandle h) { return r->material(h); });
-    EXPECT_TRUE(ref) << (ref ? "" : ref.error());
-    if (ref) {
-        d.reference = std::move(ref).value();
-    }
+    d.reference = testutil::reference_of(f, *r);
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
     return d;
 }
@@ -118,13 +110,10 @@ void expect_same(const char* what, tangent::Mesh a_mesh, const tangent::Material
             what, std::string(tangent::tier_name(tier)).c_str(), rmse(da.image, db.image),
             rmse(dx.image, db.image), rmse(da.reference, db.reference),
             rmse(da.image, da.reference));
-        if (std::getenv("TANGENT_MAPPING_SHOTS")) {
-            const std::string base = std::string(std::getenv("TANGENT_MAPPING_SHOTS")) + "/" +
-                                     what + "_" + std::string(tangent::tier_name(tier));
-            EXPECT_TRUE(tangent::save_image(da.image, base + "_mapped.png"));
-            EXPECT_TRUE(tangent::save_image(db.image, base + "_applied.png"));
-            EXPECT_TRUE(tangent::save_image(da.reference, base + "_reference.png"));
-        }
+        const std::string shot = what + std::string("_") + std::string(tangent::tier_name(tier));
+        testutil::save_if_asked("TANGENT_MAPPING_SHOTS", shot + "_mapped", da.image);
+        testutil::save_if_asked("TANGENT_MAPPING_SHOTS", shot + "_applied", db.image);
+        testutil::save_if_asked("TANGENT_MAPPING_SHOTS", shot + "_reference", da.reference);
         EXPECT_LT(rmse(da.image, db.image), 0.01);
         EXPECT_GT(rmse(dx.image, db.image), 0.05);
         EXPECT_LT(rmse(da.reference, db.reference), 0.01);
