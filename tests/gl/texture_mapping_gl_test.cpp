@@ -216,3 +216,40 @@ TEST(TextureMappingGLTest, VertexColoursMultiplyTheBaseColour) {
         EXPECT_LT(rmse(g.image, g.reference), 0.004);  // measured 0.0000, 0.0025, 0.0018
     }
 }
+
+// On a GL 1.1 driver (gouraud, one texture unit) a texture transform still renders as
+// pre-transformed coordinates, and nothing calls a multitexture entry point.
+TEST(TextureMappingGLTest, ATransformOnGl11NeedsNoMultitexture) {
+    tangent::TextureMapping map;
+    map.offset = {0.25f, 0.5f};
+    map.rotation = -0.3f;
+    map.scale = {2.0f, 1.5f};
+    testutil::HeadlessGl gl({kW, kH});
+    ASSERT_TRUE(gl.ctx);
+    auto preset = tangent::mask_preset("gl11", "test");
+    ASSERT_TRUE(preset) << preset.error();
+    std::vector<tangent::Image8> images;
+    for (const bool mapped : {true, false}) {
+        auto r = gl.renderer(*preset);
+        ASSERT_EQ(r->active().max_texture_units, 1);
+        const auto mesh = tangent::prepare_mesh(
+            mapped ? tangent::make_plane(2.0f, 8)
+                   : plane_with_uvs(8, [&](glm::dvec2 uv) { return map.apply(uv); }),
+            "mesh");
+        tangent::Scene scene;
+        ASSERT_TRUE(
+            scene.set_mesh(scene.create_node({}, "mesh"), mesh, r->add_mesh(mesh),
+                           r->add_material(textured(mapped ? map : tangent::TextureMapping{}))));
+        const tangent::NodeHandle eye = scene.create_node({}, "eye");
+        ASSERT_TRUE(scene.set_trs(eye, {{0, 0, 2.5}, {1, 0, 0, 0}, {1, 1, 1}}));
+        ASSERT_TRUE(scene.set_light(eye, tangent::SceneLight{}));
+        ASSERT_TRUE(scene.set_camera(eye, {}));
+        scene.update();
+        const tangent::FrameStats& s = r->render(scene.frame(kW, kH));
+        EXPECT_EQ(s.passes_per_tier[static_cast<std::size_t>(Tier::Gouraud)], 1);
+        EXPECT_EQ(s.feature_calls.of(tangent::Feature::Multitexture), 0u);
+        images.push_back(gl.ctx->read_pixels());
+    }
+    EXPECT_LT(rmse(images[0], images[1]), 0.01);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}

@@ -219,9 +219,13 @@ void TierContext::texture_matrix(int unit, const TextureMapping* t) {
 }
 
 void TierContext::reset_texture_matrices() {
+    // Without multitexture (GL 1.1) there is one unit, always the active one: no call to select it.
+    const bool units = active->has(Feature::Multitexture);
     for (std::size_t u = 0; u < matrix_set_.size(); ++u) {
         if (matrix_set_[u]) {
-            active_texture(int(u));
+            if (units) {
+                active_texture(int(u));
+            }
             texture_matrix(int(u), nullptr);
         }
     }
