@@ -5,6 +5,7 @@
 
 #include <glm/glm.hpp>
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,9 +45,8 @@ struct TextureMapping {
     bool operator==(const TextureMapping&) const = default;
     // Whether the transform is the identity (the sampler may still be anything).
     bool identity() const;
-    // Rows of the 2x3 affine matrix: uv' = (dot(row0, (u, v, 1)), dot(row1, (u, v, 1))).
-    glm::dvec3 row0() const;
-    glm::dvec3 row1() const;
+    // Rows of the 2x3 affine matrix: uv' = (dot(rows[0], (u, v, 1)), dot(rows[1], (u, v, 1))).
+    std::array<glm::dvec3, 2> rows() const;
     glm::dvec2 apply(glm::dvec2 uv) const;
     // Same transform (offset, rotation, scale and set), whatever the sampler.
     bool same_transform(const TextureMapping& o) const;

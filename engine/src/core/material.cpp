@@ -35,22 +35,19 @@ bool TextureMapping::identity() const {
     return offset == glm::vec2(0.0f) && rotation == 0.0f && scale == glm::vec2(1.0f);
 }
 
-glm::dvec3 TextureMapping::row0() const {
+std::array<glm::dvec3, 2> TextureMapping::rows() const {
     const double c = std::cos(double(rotation)), s = std::sin(double(rotation));
-    return {c * scale.x, s * scale.y, offset.x};
-}
-
-glm::dvec3 TextureMapping::row1() const {
-    const double c = std::cos(double(rotation)), s = std::sin(double(rotation));
-    return {-s * scale.x, c * scale.y, offset.y};
+    return {glm::dvec3(c * scale.x, s * scale.y, offset.x),
+            glm::dvec3(-s * scale.x, c * scale.y, offset.y)};
 }
 
 glm::dvec2 TextureMapping::apply(glm::dvec2 uv) const {
     if (identity()) {
         return uv;
     }
+    const auto [r0, r1] = rows();
     const glm::dvec3 p(uv, 1.0);
-    return {glm::dot(row0(), p), glm::dot(row1(), p)};
+    return {glm::dot(r0, p), glm::dot(r1, p)};
 }
 
 bool TextureMapping::same_transform(const TextureMapping& o) const {

@@ -49,7 +49,7 @@ struct BakeSpace {
             return;
         }
         w = s.img->width, h = s.img->height, lead = *s.map;
-        const glm::dvec3 r0 = lead.row0(), r1 = lead.row1();
+        const auto [r0, r1] = lead.rows();
         const glm::dmat2 a(r0.x, r1.x, r0.y, r1.y);  // columns
         const double det = glm::determinant(a);
         invertible = std::abs(det) > 1e-12;
@@ -61,8 +61,7 @@ struct BakeSpace {
         if (map.same_transform(lead) || !invertible) {
             return st;
         }
-        const glm::dvec3 r0 = lead.row0(), r1 = lead.row1();
-        return map.apply(inv * (st - glm::dvec2(r0.z, r1.z)));
+        return map.apply(inv * (st - glm::dvec2(lead.offset)));
     }
     // Whether `s` is read texel for texel.
     bool direct(const Source& s) const {
@@ -184,9 +183,6 @@ double bake_kd_ks(const PbrInputs& p, const BakeSpace& b, Image8& kd_map, Image8
         lut.metal[v] = std::clamp(float(v) / 255.0f * p.metallic, 0.0f, 1.0f);
         lut.rough[v] = std::clamp(float(v) / 255.0f * p.roughness, 0.0f, 1.0f);
     }
-    const auto& base_lut = lut.base;
-    const auto& metal_lut = lut.metal;
-    const auto& rough_lut = lut.rough;
     const Source bs{p.base_texture.get(), &p.base_uv};
     const Source ms{p.metal_rough_texture.get(), &p.metal_rough_uv};
     const bool base_direct = b.direct(bs), mr_direct = b.direct(ms);
@@ -200,9 +196,9 @@ double bake_kd_ks(const PbrInputs& p, const BakeSpace& b, Image8& kd_map, Image8
             if (base_direct) {
                 const std::uint8_t* t = bs.img->at(x, y);
                 const int c = bs.img->channels;
-                base[0] = base_lut[0][t[0]];
-                base[1] = base_lut[1][t[std::min(1, c - 1)]];
-                base[2] = base_lut[2][t[std::min(2, c - 1)]];
+                base[0] = lut.base[0][t[0]];
+                base[1] = lut.base[1][t[std::min(1, c - 1)]];
+                base[2] = lut.base[2][t[std::min(2, c - 1)]];
             } else if (bs) {
                 const glm::dvec4 t = texel_of(bs, x, y, b);
                 for (int c = 0; c < 3; ++c) {
@@ -214,8 +210,8 @@ double bake_kd_ks(const PbrInputs& p, const BakeSpace& b, Image8& kd_map, Image8
             if (mr_direct) {
                 const std::uint8_t* t = ms.img->at(x, y);
                 const int c = ms.img->channels;
-                metal = metal_lut[t[std::min(2, c - 1)]];
-                rough = rough_lut[t[std::min(1, c - 1)]];
+                metal = lut.metal[t[std::min(2, c - 1)]];
+                rough = lut.rough[t[std::min(1, c - 1)]];
             } else if (ms) {
                 const glm::dvec4 t = texel_of(ms, x, y, b);
                 metal = std::clamp(float(t.b) * p.metallic, 0.0f, 1.0f);

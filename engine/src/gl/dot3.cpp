@@ -244,11 +244,11 @@ class Dot3Passes {
         have_uvs_ = a_.uvs != nullptr;
         normal_ = t.desc.normal_map ? ctx.normal_texture(t.gl, t.desc) : shared.flat_normal;
         normal_map_ = t.desc.normal_map ? &t.desc.normal_uv : nullptr;
-        // kd (the diffuse map) and the specular map (tangent/pbr.hpp),
-        // each read through its mapping.
-        const GLuint diffuse = have_uvs_ ? ctx.diffuse_map(t.gl, t.desc) : 0;
-        albedo_ = diffuse ? diffuse : shared.white;
-        albedo_map_ = TierContext::diffuse_map_mapping(t.desc);
+        // kd (the diffuse texture) and the specular map (tangent/pbr.hpp), each read through its
+        // mapping; white (read as it is) without one.
+        const bool kd_map = t.desc.diffuse_texture && have_uvs_;
+        albedo_ = kd_map ? ctx.diffuse_texture(t.gl, t.desc) : shared.white;
+        albedo_map_ = kd_map ? &t.desc.diffuse_uv : nullptr;
         const bool spec_map = t.desc.specular_texture && have_uvs_;
         spec_ = spec_map ? ctx.color_texture(t.gl.specular_tex, *t.desc.specular_texture,
                                              t.desc.specular_uv)
@@ -274,9 +274,7 @@ class Dot3Passes {
     int coverage_pass() {
         begin_pass();
         const MaterialDesc& d = t_.desc;
-        const bool map = d.diffuse_texture && have_uvs_;
-        bind_2d(0, map ? ctx_.diffuse_texture(t_.gl, d) : shared_.white,
-                map ? &d.diffuse_uv : nullptr);
+        bind_2d(0, albedo_, albedo_map_);
         combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
         combine_alpha(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
         glColor4f(1.0f, 1.0f, 1.0f, d.alpha);
@@ -296,7 +294,7 @@ class Dot3Passes {
     // so they cannot leak into the blend, and the renderer puts alpha back to 1 after the frame.
     int attenuate_pass() {
         begin_pass();
-        bind_2d(0, albedo_, &albedo_map_);
+        bind_2d(0, albedo_, albedo_map_);
         combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
         combine_alpha(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
         glColor4f(1.0f, 1.0f, 1.0f, weight_);
@@ -342,7 +340,7 @@ class Dot3Passes {
         combine_alpha(ctx_, GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
         ctx_.active_texture(0);
         combine_alpha(ctx_, GL_REPLACE, GL_PRIMARY_COLOR, GL_PRIMARY_COLOR);
-        bind_2d(2, albedo_, &albedo_map_);
+        bind_2d(2, albedo_, albedo_map_);
         combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE);
         combine_alpha(ctx_, GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
         bind_2d(3, shared_.white);
@@ -362,7 +360,7 @@ class Dot3Passes {
         ctx_.state.color_mask(false, true);
         draw();
         begin_pass();
-        bind_2d(0, albedo_, &albedo_map_);
+        bind_2d(0, albedo_, albedo_map_);
         combine_rgb(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);  // x self-shadow
         bind_2d(1, shared_.white);
         constant_colour(t_.desc.diffuse, l);
@@ -438,7 +436,7 @@ class Dot3Passes {
                       " texture units blends by the material's alpha only, not its texture's");
             return;
         }
-        bind_2d(u, albedo_, &albedo_map_);
+        bind_2d(u, albedo_, albedo_map_);
         combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE, false, GL_SRC_ALPHA);
     }
     // The surface the pass's units make, weighted by destination alpha (N.L, or (N.H)^m).
@@ -560,7 +558,7 @@ class Dot3Passes {
     bool blend_ = false;            // AlphaMode::Blend
     float weight_ = 1.0f;           // the material's alpha under BLEND, else 1
     GLuint normal_ = 0, albedo_ = 0, spec_ = 0;
-    TextureMapping albedo_map_;
+    const TextureMapping* albedo_map_ = nullptr;
     const TextureMapping* normal_map_ = nullptr;
     const TextureMapping* spec_map_ = nullptr;
     std::vector<Unit> units_;

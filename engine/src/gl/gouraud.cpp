@@ -186,16 +186,16 @@ class GouraudTier final : public TierModule {
         }
         // kd: the diffuse map (ao weights only the ambient pass, tangent/pbr.hpp).
         const bool coverage = t.desc.alpha_mode != AlphaMode::Opaque;
-        const GLuint diffuse = (t.diffuse || coverage) && a.uvs ? ctx.diffuse_map(t.gl, t.desc) : 0;
+        const GLuint diffuse =
+            (t.diffuse || coverage) && a.uvs ? ctx.diffuse_texture(t.gl, t.desc) : 0;
         const bool textured = diffuse != 0;
         if (textured) {
             glEnable(GL_TEXTURE_2D);
             glBindTexture(GL_TEXTURE_2D, diffuse);
             glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
             glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-            const TextureMapping mapping = TierContext::diffuse_map_mapping(t.desc);
-            glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(mapping.texcoord));
-            ctx.texture_matrix(0, &mapping);
+            glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(t.desc.diffuse_uv.texcoord));
+            ctx.texture_matrix(0, &t.desc.diffuse_uv);
         }
         // MASK: the lit fragment's alpha is the material's x the texture's (GL_MODULATE).
         const bool mask = t.desc.alpha_mode == AlphaMode::Mask;

@@ -786,8 +786,9 @@ class PerPixelTier final : public TierModule {
         gl_.uniform1f(p.loc[kAlphaCutoff], t.desc.alpha_cutoff);
         glm::vec3 rows[2 * kMapCount];
         for (std::size_t k = 0; k < std::size_t(kMapCount); ++k) {
-            rows[2 * k] = glm::vec3(m.mapping[k]->row0());
-            rows[2 * k + 1] = glm::vec3(m.mapping[k]->row1());
+            const auto [r0, r1] = m.mapping[k]->rows();
+            rows[2 * k] = glm::vec3(r0);
+            rows[2 * k + 1] = glm::vec3(r1);
         }
         gl_.uniform3fv(p.loc[kTransforms], 2 * kMapCount, glm::value_ptr(rows[0]));
         const glm::mat4 view_proj(t.frame.camera.projection * t.frame.camera.view);

@@ -207,7 +207,7 @@ void TierContext::texture_matrix(int unit, const TextureMapping* t) {
     }
     glMatrixMode(GL_TEXTURE);
     if (set) {
-        const glm::dvec3 r0 = t->row0(), r1 = t->row1();
+        const auto [r0, r1] = t->rows();
         const float m[16] = {float(r0.x), float(r1.x), 0, 0, float(r0.y), float(r1.y), 0, 0,
                              0,           0,           1, 0, float(r0.z), float(r1.z), 0, 1};
         glLoadMatrixf(m);
@@ -316,14 +316,6 @@ auto timed_bake(FrameStats& stats, F&& bake) {
 }
 
 }  // namespace
-
-GLuint TierContext::diffuse_map(MaterialGl& m, const MaterialDesc& d) {
-    return d.diffuse_texture ? diffuse_texture(m, d) : 0;
-}
-
-TextureMapping TierContext::diffuse_map_mapping(const MaterialDesc& d) {
-    return d.diffuse_uv;
-}
 
 GLuint TierContext::ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 ambient) {
     if (!has_ambient_or_emissive(d, ambient)) {

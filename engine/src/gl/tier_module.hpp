@@ -90,16 +90,12 @@ class TierContext {
     // Texel bytes the textures made above hold, all levels, as handed to GL (FrameStats).
     std::size_t texture_bytes() const { return texture_bytes_; }
     // The material's textures, uploaded on first use (Renderer::update_material drops one whose
-    // image or mapping changed).
+    // image or mapping changed); 0 when the material has none. The fixed-function tiers' diffuse
+    // map is the diffuse texture itself: ao weights only ambient_map's bake, as in the reference.
     GLuint diffuse_texture(MaterialGl& m, const MaterialDesc& d);
     GLuint normal_texture(MaterialGl& m, const MaterialDesc& d);
     // A colour texture kept in `slot`, uploaded on first use.
     GLuint color_texture(GLuint& slot, const Image8& img, const TextureMapping& sampling);
-    // The fixed-function tiers' diffuse map: the diffuse texture (kd; ao weights only the ambient,
-    // in ambient_map's bake, as in the reference); 0 without one. diffuse_map_mapping: how it is
-    // read.
-    GLuint diffuse_map(MaterialGl& m, const MaterialDesc& d);
-    static TextureMapping diffuse_map_mapping(const MaterialDesc& d);
     // The ambient-and-emissive pass's map for the frame's ambient, rebaked when it changes; 0
     // when the material has neither term. Read through ambient_emissive_mapping (tangent/pbr.hpp).
     GLuint ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 ambient);

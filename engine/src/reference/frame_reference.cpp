@@ -27,7 +27,7 @@ struct WorldMesh {
     std::size_t item = 0;  // index in FrameDesc::items
 };
 
-// Bilinear sample with GL_REPEAT and texel centres at (i + 0.5) / w, channels 0..2 in [0, 1].
+// Whether the ray o + t d (inv_d = 1 / d) meets the box [lo, hi] for some t in [0, tmax].
 bool ray_box(glm::dvec3 o, glm::dvec3 inv_d, glm::dvec3 lo, glm::dvec3 hi, double tmax) {
     double t0 = 0.0, t1 = tmax;
     for (int a = 0; a < 3; ++a) {
