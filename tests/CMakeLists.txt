@@ -67,7 +67,10 @@ if(NOT TANGENT_SANITIZE)
     target_compile_definitions(tangent-window-tests PRIVATE TANGENT_BIN_DIR="${TANGENT_BIN_DIR}")
     add_dependencies(tangent-window-tests tangent-demo)
     find_program(XVFB_RUN xvfb-run REQUIRED)
-    add_test(NAME WindowGLTest COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+    # -noreset: by default Xvfb resets when its last client disconnects, and a client that
+    # connects during the reset gets "Failed to open display" (xorg/xserver#1102); a test that
+    # opens a window right after the demo subprocess closed its own lost its display that way.
+    add_test(NAME WindowGLTest COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24 -noreset"
                                        $<TARGET_FILE:tangent-window-tests>)
     # xvfb-run -a picks a free display number racily: two started at once can take the same one
     # and one test loses its X server. The tests that start one never run together.

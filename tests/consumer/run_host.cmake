@@ -9,7 +9,7 @@ foreach(profile compat core)
     if(profile STREQUAL "core")
         set(flag --core)
     endif()
-    execute_process(COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" ${WORK_DIR}/host/host
+    execute_process(COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24 -noreset" ${WORK_DIR}/host/host
                             ${SOURCE_DIR}/assets/scenes/mirrored_quads/scene.gltf ${flag}
                     RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
     message(STATUS "host (${profile}): ${out}${err}")
