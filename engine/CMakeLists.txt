@@ -1,6 +1,7 @@
 # Tangent's libraries (docs/architecture.md). Each links only what it uses, so a game that wants the
 # renderer alone does not find or link ImGui, GLFW, OpenImageIO or tinygltf:
-#   Tangent::core    pure CPU (GLM): capabilities, masks, tier choice, meshes, frames, kernels, scene
+#   Tangent::core    pure CPU (GLM, meshoptimizer for levels of detail): capabilities, masks, tier
+#                    choice, meshes, frames, kernels, scene
 #   Tangent::reference  core + Embree 3: the CPU reference of any frame, and picking
 #   Tangent::gl      core + libepoxy/EGL: probe, headless contexts, the renderer and its tiers
 #   Tangent::io      core + reference + tinygltf + OpenImageIO + nlohmann-json: files in, CPU data
@@ -38,6 +39,8 @@ tangent_library(tangent_core core
     src/core/frame_prep.cpp
     src/core/lighting.cpp
     src/core/mesh_shapes.cpp
+    src/core/mesh_lod.cpp
+    src/core/surface_distance.cpp
     src/core/tangent_frames.cpp
     src/core/texture_math.cpp
     src/core/scene.cpp
@@ -48,7 +51,7 @@ tangent_library(tangent_core core
     src/core/orbit_camera.cpp
     src/core/workarounds.cpp
 )
-target_link_libraries(tangent_core PUBLIC glm::glm PRIVATE Threads::Threads)
+target_link_libraries(tangent_core PUBLIC glm::glm PRIVATE Threads::Threads meshoptimizer::meshoptimizer)
 
 tangent_library(tangent_reference reference src/reference/frame_reference.cpp)
 target_include_directories(tangent_reference PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/core)

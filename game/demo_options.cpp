@@ -1,6 +1,8 @@
 #include "demo_options.hpp"
 
 #include <charconv>
+#include <cmath>
+#include <cstdlib>
 
 namespace demo {
 namespace {
@@ -35,6 +37,9 @@ const char* usage() {
            "  --no-diffuse            do not draw the diffuse passes\n"
            "  --no-specular           do not draw the specular passes\n"
            "  --ambient V|R,G,B       the scene ambient, each in [0, 1] (default 0: none)\n"
+           "  --lod-pixels V          levels of detail for perpixel items: the largest geometric\n"
+           "                          error drawn, in pixels (default 0: every item its full "
+           "mesh)\n"
            "  --animate               play the glTF scene's first animation, looped (60 frames a\n"
            "                          second headless; the panel's Lights tab plays and scrubs)\n"
            "  --screenshot PATH.png   write the last frame\n"
@@ -199,6 +204,15 @@ tangent::Status set_value(const std::string& flag, const std::string& s, Options
         o.mask = tangent::merge_masks(o.mask, *m);
     } else if (flag == "--ambient") {
         return set_ambient(s, o);
+    } else if (flag == "--lod-pixels") {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || *end != '\0' || !std::isfinite(v) || v < 0.0 || v > 100.0) {
+            return tangent::Error{
+                "--lod-pixels: '" + s +
+                "' is not a number of pixels in [0, 100] (0: no levels of detail)"};
+        }
+        o.lod_pixels = v;
     } else if (flag == "--profile") {
         auto p = tangent::parse_gl_profile(s, "--profile");
         if (!p) {
@@ -212,9 +226,10 @@ tangent::Status set_value(const std::string& flag, const std::string& s, Options
 }
 
 bool takes_value(const std::string& flag) {
-    for (const char* f : {"--frames", "--size", "--scene", "--technique", "--disable-ext",
-                          "--max-gl-version", "--max-texture-units", "--screenshot", "--report",
-                          "--materials", "--select", "--profile", "--emulate", "--ambient"}) {
+    for (const char* f :
+         {"--frames", "--size", "--scene", "--technique", "--disable-ext", "--max-gl-version",
+          "--max-texture-units", "--screenshot", "--report", "--materials", "--select", "--profile",
+          "--emulate", "--ambient", "--lod-pixels"}) {
         if (flag == f) {
             return true;
         }

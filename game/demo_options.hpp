@@ -24,6 +24,7 @@ struct Options {
     bool diffuse = true;        // --no-diffuse
     bool specular = true;       // --no-specular
     glm::vec3 ambient{0.0f};    // --ambient V or R,G,B: the scene ambient (FrameDesc::ambient)
+    double lod_pixels = 0.0;    // --lod-pixels V (RendererDesc::lod_pixels; 0: full meshes only)
     bool animate = false;       // --animate: play the glTF's first animation (looped)
     std::string screenshot;     // --screenshot PATH.png
     std::string report;         // --report PATH.json

@@ -359,10 +359,10 @@ void Demo::print_summary(const tangent::Capabilities& supported) const {
                 frame_ms_.size(), t.median, t.p95, warmup_frames(frame_ms_.size()),
                 supported.renderer.c_str());
     std::printf(
-        "draw_calls %d  bytes_uploaded %zu  buffer_bytes %zu  render cpu %.3f ms (in draw "
-        "calls %.3f, own %.2f us per draw)\n",
-        stats_.draw_calls, stats_.bytes_uploaded, stats_.buffer_bytes, stats_.cpu_ms,
-        stats_.draw_call_ms, stats_.own_us_per_draw());
+        "draw_calls %d  triangles %zu  lod_items %zu  bytes_uploaded %zu  buffer_bytes %zu  "
+        "render cpu %.3f ms (in draw calls %.3f, own %.2f us per draw)\n",
+        stats_.draw_calls, stats_.triangles, stats_.lod_items, stats_.bytes_uploaded,
+        stats_.buffer_bytes, stats_.cpu_ms, stats_.draw_call_ms, stats_.own_us_per_draw());
 }
 
 tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
@@ -469,9 +469,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     tangent::enable_gl_debug_output(supported);
     tangent::RendererDesc rd;
     rd.mask = opt.mask;
-    if (disabled(opt, tangent::kWorkaroundLlvmpipeSlowInstancing)) {
-        rd.instance_runs = true;
-    }
+    rd.lod_pixels = opt.lod_pixels;
     auto renderer = tangent::Renderer::create(supported, rd);
     if (!renderer) {
         std::cerr << "tangent-demo: " << renderer.error() << "\n";

@@ -3,6 +3,7 @@ include(GoogleTest)
 # Unit tests: pure CPU, no GL context ("FooTest").
 add_executable(tangent-unit-tests
     unit/capabilities_test.cpp
+    unit/mesh_lod_test.cpp
     unit/mask_test.cpp
     unit/tier_test.cpp
     unit/accuracy_test.cpp

@@ -42,12 +42,20 @@ TEST(DemoGLTest, ACrowdReportsDrawCallsUploadsAndTheWarmUp) {
         EXPECT_GT(j["first_frame_ms"].get<double>(), 0.0);
         EXPECT_GT(j["peak_rss_bytes"].get<double>(), 1e6);
         const auto& s = j["stats"];
-        EXPECT_GE(s["draw_calls"].get<int>(), 30) << tier;
+        if (std::string(tier) == "perpixel") {
+            EXPECT_EQ(s["draw_calls"].get<int>(), 3);  // one instanced run per material
+        } else {
+            EXPECT_GE(s["draw_calls"].get<int>(), 30) << tier;
+        }
         EXPECT_GT(s["buffer_bytes"].get<std::size_t>(), 0u);
         // The light orbits and 3 of the 30 nodes turn: dot3 streams the recomputed pairs' vectors
-        // every frame; the other tiers hand the driver nothing new after the first frame.
+        // every frame, perpixel the turned nodes' instance matrices; gouraud hands the driver
+        // nothing new after the first frame.
         const std::size_t uploaded = s["bytes_uploaded"];
-        EXPECT_EQ(uploaded > 0, std::string(tier) == "dot3") << uploaded;
+        EXPECT_EQ(uploaded > 0, std::string(tier) != "gouraud") << uploaded;
+        if (std::string(tier) == "perpixel") {
+            EXPECT_LE(uploaded, 30u * 16 * sizeof(float));
+        }
         EXPECT_TRUE(j["gl_errors"].empty());
     }
 }

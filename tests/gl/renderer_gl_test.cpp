@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <cmath>
+#include <limits>
 #include <memory>
 
 using tangent::Tier;
@@ -344,4 +346,17 @@ TEST(RendererGLTest, TextureBytesCountEveryLevelHeldAndDropWhatIsFreed) {
     r->set_mask({});
     EXPECT_EQ(r->render(frame).texture_bytes, diffuse + normal);
     EXPECT_GT(r->last_stats().feature_calls.of(tangent::Feature::TextureStorage), 0u);
+}
+
+// RendererDesc::lod_pixels must be a finite number >= 0: the error names it.
+TEST(RendererGLTest, ABadLodPixelsIsRefusedByName) {
+    testutil::HeadlessGl gl({64, 64});
+    ASSERT_TRUE(gl.ctx);
+    for (const double bad : {-0.5, std::nan(""), std::numeric_limits<double>::infinity()}) {
+        tangent::RendererDesc d;
+        d.lod_pixels = bad;
+        auto r = tangent::Renderer::create(tangent::probe_capabilities(), d);
+        ASSERT_FALSE(r) << bad;
+        EXPECT_NE(r.error().find("lod_pixels"), std::string::npos) << r.error();
+    }
 }

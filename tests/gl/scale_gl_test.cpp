@@ -82,7 +82,12 @@ TEST(ScaleGLTest, AStaticCrowdUploadsNothingAfterItsFirstFrameInEveryTier) {
             const tangent::FrameStats& s = c.frame();
             EXPECT_EQ(s.bytes_uploaded, 0u) << tangent::tier_name(t) << " frame " << f + 2;
             EXPECT_EQ(s.buffer_bytes, first.buffer_bytes) << tangent::tier_name(t);
-            EXPECT_GE(s.draw_calls, 100) << tangent::tier_name(t);  // llvmpipe: one per item
+            // Every item at least once; perpixel: one instanced run per material.
+            if (t == Tier::PerPixel) {
+                EXPECT_EQ(s.draw_calls, 3);
+            } else {
+                EXPECT_GE(s.draw_calls, 100) << tangent::tier_name(t);
+            }
         }
         EXPECT_GT(c.r->last_stats().feature_calls.of(Feature::VertexBufferObject), 0u);
         EXPECT_TRUE(tangent::drain_gl_errors().empty()) << tangent::tier_name(t);
@@ -98,8 +103,11 @@ TEST(ScaleGLTest, OneMovingNodeOfAThousandUploadsOnlyItsOwnVectors) {
         ASSERT_TRUE(c.turn(417));
         const tangent::FrameStats& s = c.frame();
         const std::size_t nv = c.vertices();
-        // dot3: its pair's L and H (3 floats each) and self-shadow colours (4 bytes) per vertex.
-        const std::size_t expected = t == Tier::Dot3 ? nv * (12 + 12 + 4) : 0;
+        // dot3: its pair's L and H (3 floats each) and self-shadow colours (4 bytes) per vertex;
+        // perpixel: its model matrix in its run's instance buffer.
+        const std::size_t expected = t == Tier::Dot3       ? nv * (12 + 12 + 4)
+                                     : t == Tier::PerPixel ? 16 * sizeof(float)
+                                                           : 0;
         EXPECT_EQ(s.bytes_uploaded, expected) << tangent::tier_name(t);
         EXPECT_EQ(s.pairs_recomputed, t == Tier::Dot3 ? 1u : 0u) << tangent::tier_name(t);
         EXPECT_EQ(c.frame().bytes_uploaded, 0u) << tangent::tier_name(t);  // still again
@@ -110,7 +118,9 @@ TEST(ScaleGLTest, OneMovingNodeOfAThousandUploadsOnlyItsOwnVectors) {
 // is the one the buffers give.
 TEST(ScaleGLTest, WithoutVertexBuffersEveryDrawHandsItsArraysAndNoBufferCallIsMade) {
     for (const Tier t : kTiers) {
-        Crowd with(50, forced(t));
+        tangent::RendererDesc full = forced(t);
+        full.lod_pixels = 0.0;  // every draw its full index list (the levels: the test below)
+        Crowd with(50, full);
         ASSERT_TRUE(with.r);
         with.frame();
         with.frame();
@@ -118,7 +128,9 @@ TEST(ScaleGLTest, WithoutVertexBuffersEveryDrawHandsItsArraysAndNoBufferCallIsMa
         with.r.reset();
         with.gl.ctx.reset();
 
-        Crowd without(50, forced(t, false));
+        tangent::RendererDesc no_buffers = forced(t, false);
+        no_buffers.lod_pixels = 0.0;
+        Crowd without(50, no_buffers);
         ASSERT_TRUE(without.r);
         EXPECT_FALSE(without.r->active().has(Feature::VertexBufferObject));
         without.frame();
@@ -143,7 +155,7 @@ TEST_P(InstancingGLTest, AnInstancedRunDrawsTheSameImageInOneCall) {
     int draws[2] = {};
     for (const bool instanced : {false, true}) {
         tangent::RendererDesc d = forced(Tier::PerPixel);
-        d.instance_runs = instanced;  // llvmpipe leaves it off by default (its workaround)
+        d.instance_runs = instanced;
         Crowd c(60, d, GetParam());
         ASSERT_TRUE(c.r);
         ASSERT_TRUE(c.r->active().has(Feature::Instancing));
@@ -155,14 +167,97 @@ TEST_P(InstancingGLTest, AnInstancedRunDrawsTheSameImageInOneCall) {
         EXPECT_EQ(s.feature_calls.of(Feature::Instancing) > 0, instanced);
         EXPECT_TRUE(tangent::drain_gl_errors().empty());
         if (instanced) {
-            // One node moves: its run's matrices are written again, nothing else.
+            // One node moves: its own matrix is written again, nothing else.
             ASSERT_TRUE(c.turn(7));
-            EXPECT_EQ(c.frame().bytes_uploaded, 20u * 16 * sizeof(float));  // 60 / 3 materials
+            EXPECT_EQ(c.frame().bytes_uploaded, 16 * sizeof(float));
+            // Two far apart in the same run (items 7 and 52, material 1 of 3): the span between.
+            ASSERT_TRUE(c.turn(7));
+            ASSERT_TRUE(c.turn(52));
+            EXPECT_EQ(c.frame().bytes_uploaded, (52 / 3 - 7 / 3 + 1) * 16 * sizeof(float));
         }
     }
     EXPECT_EQ(draws[0], 60);
     EXPECT_EQ(draws[1], 3);  // one run per material
     EXPECT_LT(tangent::compare_images(images[1], images[0]).rmse, 2e-3);
+}
+
+// Levels of detail (tangent/mesh_lod.hpp): a crowd far enough away draws its spheres' coarser level
+// in perpixel, within half a pixel of the full mesh, with no new buffer after the first frame and
+// the same picture from client arrays; the picture moves by little against the full meshes' and
+// the reference. Near (the camera moved in), the middle of the crowd draws full meshes again. The
+// fixed-function tiers, which light at the vertices, always draw the full mesh.
+struct LodRun {
+    tangent::Image8 image;
+    std::size_t triangles = 0, lod_items = 0;
+    double against_reference = 0.0;
+};
+
+static LodRun lod_run(Tier t, double lod_pixels, bool buffers) {
+    tangent::RendererDesc d = forced(t, buffers);
+    d.lod_pixels = lod_pixels;
+    Crowd c(400, d);
+    LodRun out;
+    if (!c.r) {
+        ADD_FAILURE() << "no context";
+        return out;
+    }
+    const tangent::PreparedMesh& mesh = *c.r->mesh(c.nodes.mesh);
+    EXPECT_EQ(c.r->mesh_lods(c.nodes.mesh).empty(), lod_pixels == 0.0);
+    c.frame();
+    const tangent::FrameStats s = c.frame();
+    if (buffers && t == Tier::PerPixel) {
+        EXPECT_EQ(s.bytes_uploaded, 0u);
+        // The levels' indices are 16-bit in the element buffer: the mesh's GPU copy stays within
+        // 1.2x the full mesh's vertex and index bytes (beside the run's instance matrices).
+        const std::size_t mesh_bytes =
+            mesh.mesh.positions.size() * 12 * sizeof(float) + mesh.mesh.indices.size() * 4;
+        EXPECT_LE(double(s.buffer_bytes - 400 * 16 * sizeof(float)), 1.2 * double(mesh_bytes));
+    }
+    out = {c.gl.ctx->read_pixels(), s.triangles, s.lod_items,
+           tangent::compare_images(c.gl.ctx->read_pixels(),
+                                   testutil::reference_of(c.scene.frame(kW, kH), *c.r))
+               .rmse};
+    if (lod_pixels > 0.0 && t == Tier::PerPixel) {
+        // The camera walks up to the grid: the spheres in front of it draw full meshes.
+        EXPECT_TRUE(
+            c.scene.set_matrix(c.nodes.camera, glm::translate(glm::dmat4(1.0), {0.0, 0.0, 6.0})));
+        EXPECT_LT(c.frame().lod_items, 400u);
+    }
+    EXPECT_TRUE(tangent::drain_gl_errors().empty()) << tangent::tier_name(t);
+    return out;
+}
+
+TEST(ScaleGLTest, AskedForLevelsFarItemsDrawACoarserOne) {
+    for (const Tier t : kTiers) {
+        const LodRun full = lod_run(t, 0.0, true), lod = lod_run(t, 0.5, true);
+        const LodRun client = lod_run(t, 0.5, false);
+        const bool levels = t == Tier::PerPixel;
+        EXPECT_EQ(full.lod_items, 0u);
+        EXPECT_EQ(lod.lod_items, levels ? 400u : 0u) << tangent::tier_name(t);
+        EXPECT_EQ(client.lod_items, lod.lod_items) << tangent::tier_name(t);
+        if (levels) {
+            EXPECT_LT(double(lod.triangles), 0.6 * double(full.triangles));
+        } else {
+            EXPECT_EQ(lod.triangles, full.triangles) << tangent::tier_name(t);
+        }
+        // Measured (perpixel, 320x180, spheres ~7 px across): 0.0138 between the two, 0.0193 and
+        // 0.0242 against the reference. The geometry is within 0.22 px; the rest is the shading
+        // re-interpolated across larger faces (normals, texture coordinates) on tiny, bumped,
+        // shiny spheres, which is why the levels are an opt-in.
+        const double moved = tangent::compare_images(lod.image, full.image).rmse;
+        EXPECT_LT(moved, levels ? 0.02 : 1e-9) << tangent::tier_name(t);
+        EXPECT_LT(tangent::compare_images(client.image, lod.image).rmse, 1e-3);
+        EXPECT_LT(lod.against_reference, full.against_reference * (levels ? 1.4 : 1.0) + 1e-6);
+        std::printf(
+            "%s: %zu -> %zu triangles, RMSE %.4f between them; against the reference "
+            "%.4f (full) %.4f (levels)\n",
+            tangent::tier_name(t).data(), full.triangles, lod.triangles, moved,
+            full.against_reference, lod.against_reference);
+        testutil::save_if_asked("TANGENT_LOD_DIR", std::string(tangent::tier_name(t)) + "_full",
+                                full.image);
+        testutil::save_if_asked("TANGENT_LOD_DIR", std::string(tangent::tier_name(t)) + "_lod",
+                                lod.image);
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Profiles, InstancingGLTest,

@@ -98,6 +98,10 @@ TEST(DemoOptionsTest, BadFlagsNameTheFlag) {
         {"--ambient", "0.1,0.2"},
         {"--ambient", "0.1,,0.2"},
         {"--ambient", "grey"},
+        {"--lod-pixels", "-1"},
+        {"--lod-pixels", "inf"},
+        {"--lod-pixels", "half"},
+        {"--lod-pixels", ""},
     };
     for (const auto& args : bad) {
         auto o = parse(args);
@@ -105,6 +109,12 @@ TEST(DemoOptionsTest, BadFlagsNameTheFlag) {
         const std::string flag = args[0].substr(0, args[0].find('='));
         EXPECT_NE(o.error().find(flag), std::string::npos) << o.error();
     }
+}
+
+TEST(DemoOptionsTest, LodPixelsDefaultOffAndParse) {
+    EXPECT_EQ(parse({})->lod_pixels, 0.0);
+    EXPECT_EQ(parse({"--lod-pixels", "0.5"})->lod_pixels, 0.5);
+    EXPECT_EQ(parse({"--lod-pixels=2"})->lod_pixels, 2.0);
 }
 
 TEST(DemoOptionsTest, CrowdScenesParse) {

@@ -110,6 +110,9 @@ struct FrameStats {
     std::size_t pairs_recomputed = 0;      // (item, light) pairs whose vectors were recomputed
     std::size_t pairs_reused = 0;          // ... kept from the previous frame
     int draw_calls = 0;                    // glDrawElements calls
+    std::size_t triangles = 0;  // ... and the triangles they drew, every pass and instance
+    // Items drawn at a coarser level of detail than their full mesh (RendererDesc::lod_pixels).
+    std::size_t lod_items = 0;
     // Vertex and index bytes handed to GL this frame: buffer uploads, and every client array a
     // draw read, in full (the driver copies them per draw).
     std::size_t bytes_uploaded = 0;

@@ -14,6 +14,7 @@
 #include <tangent/mask.hpp>
 #include <tangent/material.hpp>
 #include <tangent/mesh.hpp>
+#include <tangent/mesh_lod.hpp>
 #include <tangent/result.hpp>
 #include <tangent/tier.hpp>
 
@@ -40,9 +41,14 @@ struct RendererDesc {
     // as the last pass had it (a host that sets everything itself each frame saves ~100 glGet).
     bool restore_host_state = true;
     // perpixel draws a run of items that share mesh, material and lights as one instanced call
-    // where the driver has instancing. nullopt: on, except on llvmpipe, where it is slower
-    // (workaround llvmpipe-slow-instancing, tangent/workarounds.hpp); true/false: as said.
+    // where the driver has instancing. nullopt or true: on; false: one draw per item.
     std::optional<bool> instance_runs;
+    // Levels of detail (tangent/mesh_lod.hpp), an opt-in: each perpixel item draws the coarsest
+    // level of its mesh whose geometric error, projected at the item's nearest point, is at most
+    // this many pixels. 0 (the default): every item draws its full mesh. The bound is geometric:
+    // normals and texture coordinates are re-interpolated across a level's larger faces, so the
+    // shading moves by more (README, "Levels of detail", has the measured cost).
+    double lod_pixels = 0.0;
     // Where the renderer's lines go (tier choices, warnings, the dot3 exponent) as they are said,
     // for the host's own logger. Unset: they queue for take_log().
     std::function<void(std::string_view line)> log;
@@ -71,6 +77,9 @@ class Renderer {
     MeshHandle add_mesh(std::shared_ptr<const PreparedMesh> mesh);
     // The mesh as drawn (for picking and CPU references); nullptr for a stale handle.
     const PreparedMesh* mesh(MeshHandle h) const;
+    // Its levels of detail (tangent/mesh_lod.hpp), built when it was added, only where
+    // RendererDesc::lod_pixels > 0 (they cost about 5 us a triangle here); empty otherwise.
+    std::span<const MeshLod> mesh_lods(MeshHandle h) const;
     // Removes a mesh: its slot's generation is bumped, so the handle (and every copy of it) is
     // stale from now on; its data is released at once. A stale or invalid handle is an error.
     Status remove_mesh(MeshHandle h);

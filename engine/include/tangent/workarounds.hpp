@@ -26,7 +26,6 @@ std::span<const Workaround> known_workarounds();
 
 // The names the code that carries a workaround checks (rows of known_workarounds()).
 inline constexpr std::string_view kWorkaroundImguiLostKeyPress = "imgui-186-lost-key-press";
-inline constexpr std::string_view kWorkaroundLlvmpipeSlowInstancing = "llvmpipe-slow-instancing";
 inline constexpr std::string_view kWorkaroundLlvmpipeHeapTrim = "llvmpipe-heap-trim";
 
 // The host's half of llvmpipe-heap-trim, an opt-in for the process (a library does not change the

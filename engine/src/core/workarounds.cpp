@@ -13,19 +13,13 @@
 namespace tangent {
 
 std::span<const Workaround> known_workarounds() {
-    static const std::array<Workaround, 3> table = {{
+    static const std::array<Workaround, 2> table = {{
         {kWorkaroundImguiLostKeyPress,
          "Dear ImGui 1.86 keeps keys as state (io.KeysDown), so a key pressed and released within "
          "one glfwPollEvents (a slow frame, a scripted key) never reads as pressed: the panel "
          "counts GLFW's Escape and F1 press events itself",
          "engine/src/gl/imgui_gl.cpp; PanelDesc::latch_keys",
          "WindowGLTest.AKeyPressedAndReleasedBetweenTwoPollsIsNotLost"},
-        {kWorkaroundLlvmpipeSlowInstancing,
-         "llvmpipe runs vertex processing on the calling thread and an instanced draw there costs "
-         "more than the separate draws it replaces (crowd:1000 perpixel, 1280x720: 145 ms a frame "
-         "instanced against 87 ms in 1000 draws), so perpixel instances runs only on other drivers",
-         "engine/src/gl/renderer.cpp; RendererDesc::instance_runs",
-         "Profiles/InstancingGLTest.AnInstancedRunDrawsTheSameImageInOneCall/*"},
         {kWorkaroundLlvmpipeHeapTrim,
          "llvmpipe allocates each draw's vertex data on the heap and frees it; glibc then returns "
          "the top of the heap to the kernel, so every draw faults fresh pages in (a profile of "

@@ -2,6 +2,8 @@
 
 #include "tier_module.hpp"
 
+#include <algorithm>
+
 namespace tangent {
 
 std::size_t MeshArrays::client_bytes(bool with_normals, bool with_uvs, bool with_tangents,
@@ -16,10 +18,22 @@ std::size_t MeshArrays::client_bytes(bool with_normals, bool with_uvs, bool with
     per_vertex += with_colors && colors ? 4 : 0;
     per_vertex += with_tangents ? 4 : 0;
     return vertex_count * per_vertex * sizeof(float) +
-           std::size_t(index_count) * sizeof(std::uint32_t);
+           std::size_t(index_count) *
+               (index_type == GL_UNSIGNED_SHORT ? sizeof(std::uint16_t) : sizeof(std::uint32_t));
 }
 
-MeshArrays client_arrays(const Mesh& mesh) {
+MeshArrays MeshArrays::at_lod(int level) const {
+    MeshArrays a = *this;
+    if (level > 0 && lod_count > 0) {
+        const Indices& l = lods[std::size_t(std::min(level, lod_count) - 1)];
+        a.indices = l.indices;
+        a.index_count = l.count;
+        a.index_type = l.type;
+    }
+    return a;
+}
+
+MeshArrays client_arrays(const Mesh& mesh, std::span<const MeshLod> lods) {
     MeshArrays a;
     a.positions = mesh.positions.data();
     a.normals = mesh.normals.data();
@@ -33,6 +47,11 @@ MeshArrays client_arrays(const Mesh& mesh) {
     a.indices = mesh.indices.data();
     a.index_count = GLsizei(mesh.indices.size());
     a.vertex_count = mesh.positions.size();
+    a.lod_count = int(std::min(lods.size(), a.lods.size()));
+    for (int k = 0; k < a.lod_count; ++k) {
+        a.lods[std::size_t(k)] = {lods[std::size_t(k)].indices.data(),
+                                  GLsizei(lods[std::size_t(k)].indices.size())};
+    }
     return a;
 }
 
@@ -50,10 +69,11 @@ std::size_t put(std::size_t at, const std::vector<V>& v) {
 
 }  // namespace
 
-MeshArrays MeshBufferCache::arrays(TierContext& ctx, const Mesh& mesh, std::uint64_t key,
+MeshArrays MeshBufferCache::arrays(TierContext& ctx, const Mesh& mesh,
+                                   std::span<const MeshLod> lods, std::uint64_t key,
                                    std::uint64_t owner, bool buffers, std::uint64_t frame) {
     if (!buffers) {
-        return client_arrays(mesh);
+        return client_arrays(mesh, lods);
     }
     auto [it, fresh] = entries_.try_emplace(key);
     Entry& e = it->second;
@@ -62,12 +82,17 @@ MeshArrays MeshBufferCache::arrays(TierContext& ctx, const Mesh& mesh, std::uint
         return e.arrays;
     }
     // One array buffer: positions | normals | uvs | uvs1 | colors | tangents, each tightly packed.
-    const MeshArrays client = client_arrays(mesh);
+    const MeshArrays client = client_arrays(mesh, lods);
     const std::size_t nv = mesh.positions.size();
     const std::size_t vertex_bytes =
         nv * (3 + 3 + (client.uvs ? 2 : 0) + (client.uvs1 ? 2 : 0) + (client.colors ? 4 : 0) + 4) *
         sizeof(float);
-    const std::size_t index_bytes = mesh.indices.size() * sizeof(std::uint32_t);
+    const bool short_lods = nv <= 65536;
+    std::size_t index_bytes = mesh.indices.size() * sizeof(std::uint32_t);
+    for (int k = 0; k < client.lod_count; ++k) {
+        index_bytes += std::size_t(client.lods[std::size_t(k)].count) *
+                       (short_lods ? sizeof(std::uint16_t) : sizeof(std::uint32_t));
+    }
     ctx.count(Feature::VertexBufferObject);
     glGenBuffers(1, &e.vertices);
     glGenBuffers(1, &e.indices);
@@ -95,11 +120,24 @@ MeshArrays MeshBufferCache::arrays(TierContext& ctx, const Mesh& mesh, std::uint
     }
     e.arrays.tangents = offset(at);
     put(at, mesh.tangents);
-    e.arrays.indices = offset(0);
     // Filled through the array target: the element binding belongs to whichever vertex array
     // object is bound (none of ours yet on a core profile, where binding it there is an error).
+    // The full triangle list, then each level's.
     ctx.bind_array_buffer(e.indices);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(index_bytes), mesh.indices.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(index_bytes), nullptr, GL_STATIC_DRAW);
+    e.arrays.indices = offset(0);
+    at = put(0, mesh.indices);
+    for (int k = 0; k < client.lod_count; ++k) {
+        MeshArrays::Indices& l = e.arrays.lods[std::size_t(k)];
+        l.indices = offset(at);
+        if (short_lods) {
+            const std::vector<std::uint32_t>& wide = lods[std::size_t(k)].indices;
+            at = put(at, std::vector<std::uint16_t>(wide.begin(), wide.end()));
+            l.type = GL_UNSIGNED_SHORT;
+        } else {
+            at = put(at, lods[std::size_t(k)].indices);
+        }
+    }
     e.owner = owner;
     e.bytes = vertex_bytes + index_bytes;
     bytes_ += e.bytes;

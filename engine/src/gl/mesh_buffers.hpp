@@ -5,11 +5,14 @@
 // offsets; without them every draw hands it client arrays, which it copies in full. The tiers draw
 // through MeshArrays either way and never test which.
 #include <tangent/mesh.hpp>
+#include <tangent/mesh_lod.hpp>
 
 #include <epoxy/gl.h>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <unordered_map>
 
 namespace tangent {
@@ -31,7 +34,20 @@ struct MeshArrays {
     const void* tangents = nullptr;
     const void* indices = nullptr;
     GLsizei index_count = 0;
+    GLenum index_type = GL_UNSIGNED_INT;
     std::size_t vertex_count = 0;
+    // The mesh's levels of detail (tangent/mesh_lod.hpp): their triangle lists, after the full
+    // one in the element buffer (16-bit there when the mesh has at most 65,536 vertices), or their
+    // addresses (32-bit).
+    struct Indices {
+        const void* indices = nullptr;
+        GLsizei count = 0;
+        GLenum type = GL_UNSIGNED_INT;
+    };
+    std::array<Indices, kMaxLodLevels> lods{};
+    int lod_count = 0;
+    // The same arrays drawing level `level` (0: the full mesh; past the last: the last).
+    MeshArrays at_lod(int level) const;
     bool in_buffers() const { return vertex_buffer != 0; }
     // What one draw reading these attributes copies from client memory (0 from buffers): the
     // positions, the named attributes and the indices.
@@ -47,8 +63,9 @@ class MeshBufferCache {
   public:
     // The arrays of `mesh`, uploaded on first use when `buffers`; `owner` is the PreparedMesh it
     // came from (forget()). `frame` marks it used.
-    MeshArrays arrays(TierContext& ctx, const Mesh& mesh, std::uint64_t key, std::uint64_t owner,
-                      bool buffers, std::uint64_t frame);
+    // `lods` are the levels of the PreparedMesh `mesh` is (or was baked from).
+    MeshArrays arrays(TierContext& ctx, const Mesh& mesh, std::span<const MeshLod> lods,
+                      std::uint64_t key, std::uint64_t owner, bool buffers, std::uint64_t frame);
     // Frees the buffers of meshes not drawn for `keep_frames` frames (baked meshes of items gone).
     void evict(TierContext& ctx, std::uint64_t frame, int keep_frames);
     // Frees the buffers made from one PreparedMesh (a removed mesh, a level change) now.
@@ -72,7 +89,7 @@ class MeshBufferCache {
     std::size_t bytes_ = 0;
 };
 
-// Client-array pointers of `mesh` itself (no buffers).
-MeshArrays client_arrays(const Mesh& mesh);
+// Client-array pointers of `mesh` itself and of its levels (no buffers).
+MeshArrays client_arrays(const Mesh& mesh, std::span<const MeshLod> lods = {});
 
 }  // namespace tangent

@@ -637,14 +637,34 @@ class PerPixelTier final : public TierModule {
             glGenBuffers(1, &in.buffer);
         }
         ctx.bind_array_buffer(in.buffer);
-        if (scratch_ != in.data) {
+        if (scratch_.size() != in.data.size()) {
             ctx.count(Feature::VertexBufferObject);
             glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(scratch_.size() * sizeof(float)),
                          scratch_.data(), GL_DYNAMIC_DRAW);
             ctx.stats->bytes_uploaded += scratch_.size() * sizeof(float);
             in.data.swap(scratch_);
+        } else {
+            write_changed(ctx, in.data);
         }
         return {in.buffer, nullptr};  // offset 0
+    }
+
+    // Writes the matrices of scratch_ that differ from `held` (a run of the same size), as one
+    // span from the first changed to the last: one moved node costs its own 64 bytes.
+    void write_changed(TierContext& ctx, std::vector<float>& held) {
+        const auto first = std::mismatch(scratch_.begin(), scratch_.end(), held.begin()).first;
+        if (first == scratch_.end()) {
+            return;
+        }
+        const auto last = std::mismatch(scratch_.rbegin(), scratch_.rend(), held.rbegin()).first;
+        const std::size_t begin = std::size_t(first - scratch_.begin()) / 16 * 16;
+        const std::size_t end =
+            (scratch_.size() - std::size_t(last - scratch_.rbegin()) + 15) / 16 * 16;
+        ctx.count(Feature::VertexBufferObject);
+        glBufferSubData(GL_ARRAY_BUFFER, GLintptr(begin * sizeof(float)),
+                        GLsizeiptr((end - begin) * sizeof(float)), scratch_.data() + begin);
+        ctx.stats->bytes_uploaded += (end - begin) * sizeof(float);
+        held.swap(scratch_);
     }
 
     const Program* program(TierContext& ctx, unsigned key, std::string& error) {

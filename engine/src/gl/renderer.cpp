@@ -118,6 +118,10 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Capabilities& supported
         return Error{"renderer: cube_map_size " + std::to_string(desc.cube_map_size) +
                      " out of range 1..4096"};
     }
+    if (!std::isfinite(desc.lod_pixels) || desc.lod_pixels < 0.0) {
+        return Error{"renderer: lod_pixels " + std::to_string(desc.lod_pixels) +
+                     " must be a finite number >= 0 (0: no levels of detail)"};
+    }
     auto impl = std::make_unique<Impl>();
     impl->supported = supported;
     impl->desc = desc;
@@ -177,6 +181,9 @@ MeshHandle Renderer::add_mesh(std::shared_ptr<const PreparedMesh> mesh) {
         impl_->ctx.note(w);
     }
     MeshEntry e;
+    if (impl_->desc.lod_pixels > 0.0) {
+        e.lods = build_lods(mesh->mesh);
+    }
     e.data = std::move(mesh);
     const std::uint32_t i = place(impl_->meshes, impl_->free_meshes, std::move(e));
     ++impl_->live_meshes;
@@ -322,6 +329,11 @@ std::optional<Tier> Renderer::material_forced_tier(MaterialHandle h) const {
     return e ? e->forced : std::nullopt;
 }
 
+std::span<const MeshLod> Renderer::mesh_lods(MeshHandle h) const {
+    const MeshEntry* e = lookup(impl_->meshes, h);
+    return e ? std::span<const MeshLod>(e->lods) : std::span<const MeshLod>{};
+}
+
 const PreparedMesh* Renderer::mesh(MeshHandle h) const {
     const MeshEntry* e = lookup(impl_->meshes, h);
     return e ? e->data.get() : nullptr;
@@ -453,9 +465,7 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     ctx.texture_storage = active.has(Feature::TextureStorage);
     ctx.mirrored_repeat = active.has(Feature::MirroredRepeat);
     ctx.edge_clamp = active.has(Feature::TextureEdgeClamp);
-    ctx.instancing =
-        active.has(Feature::Instancing) &&
-        desc.instance_runs.value_or(supported.renderer.find("llvmpipe") == std::string::npos);
+    ctx.instancing = active.has(Feature::Instancing) && desc.instance_runs.value_or(true);
     ctx.begin_buffers(desc.restore_host_state, supported.has(Feature::VertexBufferObject));
     const Viewport v = frame_viewport(f);
     glViewport(v.x, v.y, v.width, v.height);
@@ -527,14 +537,37 @@ void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
 // fixed-function set-up), then material (textures, uniforms), then mesh (buffers); ties keep the
 // frame's order, so a frame draws the same way every time. BLEND items come after all the others,
 // back to front: by the eye-space z of their bounds' centres, farthest (most negative) first.
+// The level of detail item i draws (tangent/mesh_lod.hpp): from its mesh's bounding sphere, where
+// the camera sees it, and the viewport's height. Only perpixel items take one: the fixed-function
+// tiers light at the vertices (gouraud all of it, dot3 its light and half vectors), so fewer
+// vertices would change their lighting by more than the geometric bound.
+int Renderer::Impl::choose_lod(const FrameDesc& f, std::size_t i) const {
+    const MeshEntry& e = *lookup(meshes, f.items[i].mesh);
+    const PreparedMesh& m = *e.data;
+    if (e.lods.empty() || desc.lod_pixels <= 0.0 || !m.bounds.valid ||
+        lookup(materials, f.items[i].material)->choice.tier != Tier::PerPixel) {
+        return 0;
+    }
+    const glm::dvec3 centre = (m.bounds.min + m.bounds.max) * 0.5;
+    const double radius = glm::length(m.bounds.max - m.bounds.min) * 0.5;
+    // The bounds and the errors are in the mesh's own units, also where the item draws a baked
+    // copy.
+    const double px =
+        lod_pixels_per_unit(f.items[i].world, centre, radius, f.camera, frame_viewport(f).height);
+    return select_lod(e.lods, px, desc.lod_pixels);
+}
+
 void Renderer::Impl::sort_items(const FrameDesc& f, const std::vector<PreparedItem>& prepared) {
     order.clear();
     blend_depth.assign(f.items.size(), 0.0);
+    item_lod.assign(f.items.size(), 0);
     for (std::uint32_t i = 0; i < f.items.size(); ++i) {
         if (!prepared[i].draw) {
             continue;
         }
         order.push_back(i);
+        item_lod[i] = choose_lod(f, i);
+        stats.lod_items += item_lod[i] > 0 ? 1 : 0;
         if (lookup(materials, f.items[i].material)->desc.alpha_mode == AlphaMode::Blend) {
             const MeshEntry* me = lookup(meshes, f.items[i].mesh);
             const Aabb& b = me->data->bounds;
@@ -547,16 +580,18 @@ void Renderer::Impl::sort_items(const FrameDesc& f, const std::vector<PreparedIt
         const MaterialEntry& e = *lookup(materials, m);
         const bool blend = e.desc.alpha_mode == AlphaMode::Blend;
         return std::tuple(blend, blend ? blend_depth[i] : 0.0, int(e.choice.tier), m.index,
-                          prepared[i].mesh_key);
+                          prepared[i].mesh_key, item_lod[i]);
     };
     std::stable_sort(order.begin(), order.end(),
                      [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
 }
 
-MeshArrays Renderer::Impl::set_up_item(const FrameDesc& f, const PreparedItem& it,
+MeshArrays Renderer::Impl::set_up_item(const FrameDesc& f, std::size_t i, const PreparedItem& it,
                                        const MaterialEntry& mat) {
-    const MeshArrays arrays =
-        mesh_buffers.arrays(ctx, *it.mesh, it.mesh_key, it.mesh_id, ctx.buffers, frame);
+    const MeshArrays arrays = mesh_buffers
+                                  .arrays(ctx, *it.mesh, lookup(meshes, f.items[i].mesh)->lods,
+                                          it.mesh_key, it.mesh_id, ctx.buffers, frame)
+                                  .at_lod(item_lod[i]);
     if (!active.core_profile) {
         glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.view * it.model)));
         glEnableClientState(GL_VERTEX_ARRAY);
@@ -597,7 +632,7 @@ void Renderer::Impl::draw_item(const FrameDesc& f, std::size_t i, const Prepared
                                glm::dvec3 eye) {
     MaterialEntry& mat = *lookup(materials, f.items[i].material);
     const auto [diffuse, specular] = item_passes[i];
-    const MeshArrays arrays = set_up_item(f, it, mat);
+    const MeshArrays arrays = set_up_item(f, i, it, mat);
     const TierDrawn drawn =
         tier(mat.choice.tier)
             .draw(ctx, TierItem{it, arrays, mat.desc, mat.gl, f, eye, diffuse, specular});
@@ -622,7 +657,7 @@ std::size_t Renderer::Impl::run_end(const FrameDesc& f, const std::vector<Prepar
         const bool same =
             f.items[i].material.index == m.index &&
             f.items[i].material.generation == m.generation && b.mesh_key == a.mesh_key &&
-            b.frame.uniform && !b.frame.mirrored &&
+            item_lod[i] == item_lod[first] && b.frame.uniform && !b.frame.mirrored &&
             std::equal(a.lights.begin(), a.lights.end(), b.lights.begin(), b.lights.end()) &&
             item_passes[i].diffuse == item_passes[first].diffuse &&
             item_passes[i].specular == item_passes[first].specular;
@@ -638,7 +673,7 @@ void Renderer::Impl::draw_run(const FrameDesc& f, const std::vector<PreparedItem
     const std::uint32_t first = order[k];
     MaterialEntry& mat = *lookup(materials, f.items[first].material);
     const auto [diffuse, specular] = item_passes[first];
-    const MeshArrays arrays = set_up_item(f, prepared[first], mat);
+    const MeshArrays arrays = set_up_item(f, first, prepared[first], mat);
     run_scratch.clear();
     for (std::size_t r = k; r < end; ++r) {
         run_scratch.push_back(

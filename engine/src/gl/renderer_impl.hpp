@@ -21,6 +21,7 @@ namespace tangent {
 // Slots are reused after removal; a removal bumps the slot's generation, so old handles go stale.
 struct MeshEntry {
     std::shared_ptr<const PreparedMesh> data;
+    std::vector<MeshLod> lods;  // built when added, where RendererDesc::lod_pixels asks for them
     std::uint32_t generation = 1;
     bool alive = false;
 };
@@ -78,6 +79,7 @@ struct Renderer::Impl {
     std::vector<PlannedItem> plan_scratch;  // reused every frame
     std::vector<std::uint32_t> order;       // the items in drawing order (sort_items)
     std::vector<double> blend_depth;        // by item: a BLEND item's view depth (sort_items)
+    std::vector<int> item_lod;              // by item: the level of detail it draws (sort_items)
     std::vector<TierItem> run_scratch;      // the run draw_run hands its tier
     // The passes each item of the frame draws (global and material toggles), set by plan().
     struct ItemPasses {
@@ -100,7 +102,9 @@ struct Renderer::Impl {
     void draw_run(const FrameDesc& f, const std::vector<PreparedItem>& prepared, std::size_t k,
                   std::size_t end, glm::dvec3 eye);
     // What draw_item and draw_run share: the mesh's arrays, the positions, front face, culling.
-    MeshArrays set_up_item(const FrameDesc& f, const PreparedItem& it, const MaterialEntry& mat);
+    MeshArrays set_up_item(const FrameDesc& f, std::size_t i, const PreparedItem& it,
+                           const MaterialEntry& mat);
+    int choose_lod(const FrameDesc& f, std::size_t i) const;
     void finish_item(MaterialEntry& mat, const TierDrawn& drawn,
                      std::span<const std::uint32_t> items);
     void sort_items(const FrameDesc& f, const std::vector<PreparedItem>& prepared);

@@ -80,9 +80,10 @@ double ms_since(Clock::time_point t) {
 void TierContext::draw_triangles(const MeshArrays& a, std::size_t client_bytes) {
     bind_element_buffer(a.index_buffer);
     const auto t0 = Clock::now();
-    glDrawElements(GL_TRIANGLES, a.index_count, GL_UNSIGNED_INT, a.indices);
+    glDrawElements(GL_TRIANGLES, a.index_count, a.index_type, a.indices);
     stats->draw_call_ms += ms_since(t0);
     ++stats->draw_calls;
+    stats->triangles += std::size_t(a.index_count / 3);
     stats->bytes_uploaded += client_bytes;
 }
 
@@ -90,9 +91,10 @@ void TierContext::draw_instanced(const MeshArrays& a, GLsizei instances, std::si
     bind_element_buffer(a.index_buffer);
     count(Feature::Instancing);
     const auto t0 = Clock::now();
-    glDrawElementsInstanced(GL_TRIANGLES, a.index_count, GL_UNSIGNED_INT, a.indices, instances);
+    glDrawElementsInstanced(GL_TRIANGLES, a.index_count, a.index_type, a.indices, instances);
     stats->draw_call_ms += ms_since(t0);
     ++stats->draw_calls;
+    stats->triangles += std::size_t(a.index_count / 3) * std::size_t(instances);
     stats->bytes_uploaded += client_bytes;
 }
 

@@ -45,6 +45,8 @@ nlohmann::json stats_value(const FrameStats& stats) {
             {"pairs_recomputed", stats.pairs_recomputed},
             {"pairs_reused", stats.pairs_reused},
             {"draw_calls", stats.draw_calls},
+            {"triangles", stats.triangles},
+            {"lod_items", stats.lod_items},
             {"bytes_uploaded", stats.bytes_uploaded},
             {"buffer_bytes", stats.buffer_bytes},
             {"texture_bytes", stats.texture_bytes},

@@ -1,0 +1,58 @@
+#pragma once
+// Levels of detail (DESIGN §12): coarser triangle lists over a mesh's own vertices, made once when
+// the mesh is prepared (meshoptimizer's simplifier), and the choice per item and frame of the
+// coarsest one whose geometric error, projected at the item's nearest point, stays under a fraction
+// of a pixel. The renderer gives levels to perpixel items only (RendererDesc::lod_pixels). A level
+// shares the full mesh's vertex data (its buffers, its light vectors); only the triangles differ,
+// so a far item costs the driver fewer vertices and triangles and the image moves by less than the
+// bound at its silhouette.
+#include <tangent/frame.hpp>
+#include <tangent/mesh.hpp>
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace tangent {
+
+struct MeshLod {
+    std::vector<std::uint32_t> indices;  // a triangle list over the full mesh's vertices
+    // How far the level's surface strays from the full mesh's, in mesh units: a two-sided
+    // Hausdorff distance, sampled at every vertex of the full mesh and at the level's triangles'
+    // centroids and edge midpoints.
+    double error = 0.0;
+};
+
+// The simplifier keeps open borders where they are (so meshes that meet along a border show no
+// cracks at any level) and is asked for errors doubling from 1/128 of the mesh's extent up to a
+// quarter of it (a level that strays further ends the chain); a result becomes a level when it has
+// at most `ratio` of the previous level's triangles (the full mesh's for the first) and the levels'
+// indices stay within `max_index_fraction` of the full list's in number (the renderer keeps them
+// 16-bit where it can: then half the full list's bytes).
+struct LodDesc {
+    // Meshes with fewer triangles get no levels: too little to save for a draw's fixed cost.
+    std::size_t min_triangles = 128;
+    double ratio = 0.6;
+    double max_index_fraction = 1.0;
+};
+inline constexpr int kMaxLodLevels = 6;
+
+// The levels, finest first; empty when the mesh is too small, does not simplify, has vertex
+// colours (COLOR_0, which a level would re-interpolate across its larger faces) or a non-finite
+// position. Texture coordinates and normals are re-interpolated across a level's faces too; that is
+// what the tests' image comparisons measure. Each level has fewer triangles and a larger error than
+// the one before.
+std::vector<MeshLod> build_lods(const Mesh& mesh, const LodDesc& desc = {});
+
+// Pixels per mesh unit at the nearest point of a bounding sphere (`centre`, `radius` in mesh units,
+// `model` mesh -> world) seen by `camera` in a viewport `viewport_height` pixels high. 0 when the
+// camera is inside the sphere or any input is degenerate (non-finite, a zero-size view): then only
+// the full mesh will do.
+double lod_pixels_per_unit(const glm::dmat4& model, const glm::dvec3& centre, double radius,
+                           const CameraDesc& camera, int viewport_height);
+
+// The level to draw: 0 for the full mesh, k >= 1 for lods[k - 1], the coarsest whose error times
+// `pixels_per_unit` is at most `max_pixels`. max_pixels <= 0 (or pixels_per_unit <= 0): 0.
+int select_lod(std::span<const MeshLod> lods, double pixels_per_unit, double max_pixels);
+
+}  // namespace tangent

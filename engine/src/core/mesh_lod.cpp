@@ -1,0 +1,110 @@
+#include <tangent/mesh_lod.hpp>
+
+#include "surface_distance.hpp"
+
+#include <meshoptimizer.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace tangent {
+namespace {
+
+bool finite_positions(const Mesh& mesh) {
+    return std::all_of(mesh.positions.begin(), mesh.positions.end(), [](const glm::vec3& p) {
+        return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+    });
+}
+
+bool finite(const glm::dmat4& m) {
+    for (int c = 0; c < 4; ++c) {
+        for (int r = 0; r < 4; ++r) {
+            if (!std::isfinite(m[c][r])) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+std::vector<MeshLod> build_lods(const Mesh& mesh, const LodDesc& desc) {
+    std::vector<MeshLod> lods;
+    const std::size_t n = mesh.positions.size();
+    // COLOR_0 is left whole: a vertex's colour dropped is a colour re-interpolated across a face.
+    if (mesh.triangle_count() < desc.min_triangles || n == 0 || !mesh.colors.empty() ||
+        !finite_positions(mesh)) {
+        return lods;
+    }
+    const float* positions = &mesh.positions[0].x;
+    std::vector<std::uint32_t> out(mesh.indices.size());
+    std::size_t previous = mesh.indices.size();
+    std::size_t budget = std::size_t(double(mesh.indices.size()) * desc.max_index_fraction);
+    // A level further off than a quarter of the mesh's extent is no level; the measure stops there.
+    const double limit = 0.25 * double(meshopt_simplifyScale(positions, n, sizeof(glm::vec3)));
+    for (float target = 1.0f / 128.0f; target <= 0.25f && lods.size() < kMaxLodLevels;
+         target *= 2.0f) {
+        const std::size_t count =
+            meshopt_simplify(out.data(), mesh.indices.data(), mesh.indices.size(), positions, n,
+                             sizeof(glm::vec3), 0, target, meshopt_SimplifyLockBorder, nullptr);
+        if (count < 3 || double(count) > desc.ratio * double(previous) || count > budget) {
+            continue;
+        }
+        MeshLod lod;
+        lod.indices.assign(out.begin(), out.begin() + std::ptrdiff_t(count));
+        // Measured, not meshoptimizer's estimate (which it undershoots on curved surfaces).
+        lod.error = sampled_hausdorff(mesh.positions, mesh.indices, lod.indices, limit);
+        if (lod.error >= limit) {
+            break;  // coarser ones stray further
+        }
+        if (!lods.empty() && lod.error <= lods.back().error) {
+            lod.error = std::nextafter(lods.back().error, 1e300);  // errors grow down the chain
+        }
+        lods.push_back(std::move(lod));
+        previous = count;
+        budget -= count;
+    }
+    return lods;
+}
+
+double lod_pixels_per_unit(const glm::dmat4& model, const glm::dvec3& centre, double radius,
+                           const CameraDesc& camera, int viewport_height) {
+    if (viewport_height <= 0 || !finite(model) || !finite(camera.view) ||
+        !finite(camera.projection) || !std::isfinite(radius)) {
+        return 0.0;
+    }
+    const double scale =
+        std::max({glm::length(glm::dvec3(model[0])), glm::length(glm::dvec3(model[1])),
+                  glm::length(glm::dvec3(model[2]))});
+    const double per_world = std::abs(camera.projection[1][1]) * viewport_height * 0.5;
+    if (!(scale > 0.0) || !(per_world > 0.0)) {
+        return 0.0;
+    }
+    if (camera.projection[2][3] == 0.0) {  // orthographic: the same everywhere
+        return scale * per_world;
+    }
+    // Perspective: at the sphere's nearest depth (a distance along the view axis).
+    const glm::dvec3 eye = glm::dvec3(camera.view * model * glm::dvec4(centre, 1.0));
+    const double depth = -eye.z - radius * scale;
+    if (!(depth > 0.0)) {
+        return 0.0;
+    }
+    return scale * per_world / depth;
+}
+
+int select_lod(std::span<const MeshLod> lods, double pixels_per_unit, double max_pixels) {
+    if (!(max_pixels > 0.0) || !(pixels_per_unit > 0.0)) {
+        return 0;
+    }
+    int level = 0;
+    for (std::size_t k = 0; k < lods.size(); ++k) {
+        if (lods[k].error * pixels_per_unit > max_pixels) {
+            break;
+        }
+        level = int(k) + 1;
+    }
+    return level;
+}
+
+}  // namespace tangent

@@ -1,0 +1,156 @@
+// Levels of detail (tangent/mesh_lod.hpp): what build_lods makes of a mesh, how far an item's level
+// strays at most, and which level a camera picks.
+#include <tangent/frame_prep.hpp>
+#include <tangent/mesh_lod.hpp>
+
+#include "core/surface_distance.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace {
+
+tangent::CameraDesc perspective(double fovy, double distance) {
+    tangent::CameraDesc c;
+    c.view = glm::lookAt(glm::dvec3(0.0, 0.0, distance), glm::dvec3(0.0), glm::dvec3(0, 1, 0));
+    c.projection = glm::perspective(fovy, 16.0 / 9.0, 0.1, 1000.0);
+    return c;
+}
+
+// The largest distance from the unit sphere of any point of the level's triangles, sampled on a
+// barycentric grid (its vertices lie on the sphere; its flat faces cut inside it).
+double deviation_from_unit_sphere(const tangent::Mesh& m, const std::vector<std::uint32_t>& lod) {
+    double worst = 0.0;
+    for (std::size_t t = 0; t + 2 < lod.size(); t += 3) {
+        const glm::dvec3 a(m.positions[lod[t]]), b(m.positions[lod[t + 1]]),
+            c(m.positions[lod[t + 2]]);
+        for (int i = 0; i <= 8; ++i) {
+            for (int j = 0; i + j <= 8; ++j) {
+                const glm::dvec3 p = a + (b - a) * (i / 8.0) + (c - a) * (j / 8.0);
+                worst = std::max(worst, std::abs(1.0 - glm::length(p)));
+            }
+        }
+    }
+    return worst;
+}
+
+}  // namespace
+
+TEST(MeshLodTest, ASphereGetsCoarserLevelsWithinTheirBudget) {
+    const auto p = tangent::prepare_mesh(tangent::make_uv_sphere(1.0f, 24, 12));
+    const tangent::Mesh& m = p->mesh;
+    const std::vector<tangent::MeshLod> lods = tangent::build_lods(m);
+    ASSERT_FALSE(lods.empty());
+    const tangent::LodDesc desc;
+    std::size_t previous = m.indices.size(), total = 0;
+    double previous_error = 0.0;
+    for (const tangent::MeshLod& l : lods) {
+        ASSERT_EQ(l.indices.size() % 3, 0u);
+        EXPECT_LE(double(l.indices.size()), desc.ratio * double(previous));
+        EXPECT_GT(l.error, previous_error);
+        for (const std::uint32_t i : l.indices) {
+            ASSERT_LT(i, m.positions.size());
+        }
+        // The measured error bounds what the level's faces do (against the true sphere, less the
+        // full mesh's own sag below it), to within what sampling at 4 points a face can miss.
+        const double real = deviation_from_unit_sphere(m, l.indices);
+        const double full_sag = deviation_from_unit_sphere(m, m.indices);
+        EXPECT_LE(real - full_sag, 1.1 * l.error) << l.indices.size() / 3 << " triangles";
+        EXPECT_GE(real + full_sag, l.error) << l.indices.size() / 3 << " triangles";
+        previous = l.indices.size();
+        previous_error = l.error;
+        total += l.indices.size();
+    }
+    EXPECT_LE(double(total), desc.max_index_fraction * double(m.indices.size()));
+    EXPECT_LE(lods.size(), std::size_t(tangent::kMaxLodLevels));
+}
+
+TEST(MeshLodTest, SmallBrokenOrUnsimplifiableMeshesGetNoLevels) {
+    EXPECT_TRUE(tangent::build_lods(tangent::make_cube(1.0f)).empty());  // 12 triangles
+    tangent::Mesh nan = tangent::make_uv_sphere(1.0f, 24, 12);
+    nan.positions[5].y = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_TRUE(tangent::build_lods(nan).empty());
+    tangent::Mesh coloured = tangent::make_uv_sphere(1.0f, 24, 12);
+    EXPECT_FALSE(tangent::build_lods(coloured).empty());
+    coloured.colors.assign(coloured.positions.size(), glm::vec4(1.0f));
+    EXPECT_TRUE(tangent::build_lods(coloured).empty());
+    // A flat 32x32 grid loses its inside at no error, its border kept (128 edges).
+    const auto plane = tangent::build_lods(tangent::make_plane(2.0f, 32));
+    ASSERT_FALSE(plane.empty());
+    EXPECT_LE(plane.back().indices.size() / 3, 400u);
+    for (const tangent::MeshLod& l : plane) {
+        EXPECT_LE(l.error, 1e-5);
+    }
+    EXPECT_TRUE(tangent::build_lods(tangent::Mesh{}).empty());
+}
+
+TEST(MeshLodTest, PointTriangleDistanceInEveryRegion) {
+    const glm::dvec3 a(0, 0, 0), b(2, 0, 0), c(0, 2, 0);
+    using tangent::point_triangle_distance;
+    EXPECT_DOUBLE_EQ(point_triangle_distance({0.5, 0.5, 3}, a, b, c), 3.0);           // the face
+    EXPECT_DOUBLE_EQ(point_triangle_distance({-1, -1, 0}, a, b, c), std::sqrt(2.0));  // vertex a
+    EXPECT_DOUBLE_EQ(point_triangle_distance({3, -1, 0}, a, b, c), std::sqrt(2.0));   // vertex b
+    EXPECT_DOUBLE_EQ(point_triangle_distance({1, -2, 0}, a, b, c), 2.0);              // edge ab
+    EXPECT_DOUBLE_EQ(point_triangle_distance({-3, 1, 0}, a, b, c), 3.0);              // edge ac
+    EXPECT_NEAR(point_triangle_distance({2, 2, 0}, a, b, c), std::sqrt(2.0), 1e-12);  // edge bc
+    EXPECT_DOUBLE_EQ(point_triangle_distance({5, 0, 0}, a, a, a), 5.0);               // degenerate
+}
+
+TEST(MeshLodTest, TheGridFindsTheNearestTriangleAsABruteForceDoes) {
+    const tangent::Mesh m = tangent::make_torus(1.0f, 0.3f, 24, 12);
+    const tangent::TriangleGrid grid(m.positions, m.indices);
+    for (int k = 0; k < 200; ++k) {
+        const glm::dvec3 p(std::sin(k * 1.7) * 2.0, std::cos(k * 0.9) * 0.8, std::sin(k * 0.37));
+        double brute = 1e300;
+        for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+            brute = std::min(
+                brute, tangent::point_triangle_distance(p, glm::dvec3(m.positions[m.indices[t]]),
+                                                        glm::dvec3(m.positions[m.indices[t + 1]]),
+                                                        glm::dvec3(m.positions[m.indices[t + 2]])));
+        }
+        ASSERT_NEAR(grid.distance(p, 1e300), brute, 1e-12) << k;
+        ASSERT_EQ(grid.distance(p, 0.05), std::min(brute, 0.05)) << k;
+    }
+}
+
+TEST(MeshLodTest, PixelsPerUnitFollowTheCameraAndTheScale) {
+    const double fovy = 0.6;
+    const tangent::CameraDesc cam = perspective(fovy, 10.0);
+    const double px = tangent::lod_pixels_per_unit(glm::dmat4(1.0), glm::dvec3(0.0), 1.0, cam, 720);
+    // At the sphere's nearest depth, 9: 720 / (2 * 9 * tan(0.3)).
+    EXPECT_NEAR(px, 720.0 / (2.0 * 9.0 * std::tan(0.5 * fovy)), 1e-9);
+    const glm::dmat4 twice = glm::scale(glm::dmat4(1.0), glm::dvec3(2.0));
+    // Twice the size: twice the pixels per mesh unit, and nearer (depth 8).
+    EXPECT_NEAR(tangent::lod_pixels_per_unit(twice, glm::dvec3(0.0), 1.0, cam, 720),
+                2.0 * 720.0 / (2.0 * 8.0 * std::tan(0.5 * fovy)), 1e-9);
+    // The camera inside the bounds, a degenerate view or matrix: only the full mesh.
+    EXPECT_EQ(tangent::lod_pixels_per_unit(glm::dmat4(1.0), glm::dvec3(0.0), 20.0, cam, 720), 0.0);
+    EXPECT_EQ(tangent::lod_pixels_per_unit(glm::dmat4(1.0), glm::dvec3(0.0), 1.0, cam, 0), 0.0);
+    EXPECT_EQ(tangent::lod_pixels_per_unit(glm::dmat4(0.0), glm::dvec3(0.0), 1.0, cam, 720), 0.0);
+    glm::dmat4 nan(1.0);
+    nan[3][0] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(tangent::lod_pixels_per_unit(nan, glm::dvec3(0.0), 1.0, cam, 720), 0.0);
+    // Orthographic: the same at any distance.
+    tangent::CameraDesc ortho = cam;
+    ortho.projection = glm::ortho(-8.0, 8.0, -4.5, 4.5, 0.1, 100.0);
+    EXPECT_NEAR(tangent::lod_pixels_per_unit(glm::dmat4(1.0), glm::dvec3(0.0), 1.0, ortho, 720),
+                720.0 / 9.0, 1e-9);
+}
+
+TEST(MeshLodTest, TheCoarsestLevelWithinThePixelBoundIsChosen) {
+    std::vector<tangent::MeshLod> lods(3);
+    lods[0].error = 0.01;
+    lods[1].error = 0.05;
+    lods[2].error = 0.2;
+    EXPECT_EQ(tangent::select_lod(lods, 1000.0, 0.5), 0);  // 10 px even at the finest
+    EXPECT_EQ(tangent::select_lod(lods, 50.0, 0.5), 1);    // 0.5 px: just within
+    EXPECT_EQ(tangent::select_lod(lods, 9.0, 0.5), 2);     // 0.45 px
+    EXPECT_EQ(tangent::select_lod(lods, 2.0, 0.5), 3);     // 0.4 px at the coarsest
+    EXPECT_EQ(tangent::select_lod(lods, 2.0, 0.0), 0);     // levels off
+    EXPECT_EQ(tangent::select_lod(lods, 0.0, 0.5), 0);     // no pixel scale: full mesh
+    EXPECT_EQ(tangent::select_lod({}, 2.0, 0.5), 0);
+}
