@@ -209,6 +209,7 @@ class Demo {
     double angle_ = 0.0;
     Clock::time_point previous_ = Clock::now();
     std::vector<double> frame_ms_, panel_ms_;
+    std::vector<tangent::RunReport::MemorySample> memory_;  // after each tenth of a counted run
     tangent::FrameStats stats_;
     std::vector<tangent::MaterialHandle> last_items_;
     std::vector<std::string> gl_errors_;
@@ -299,6 +300,10 @@ void Demo::step(int f, bool last_frame) {
         gl_errors_.push_back("frame " + std::to_string(f) + ": " + e);
     }
     frame_ms_.push_back(ms_since(start));
+    if (opt_.frames && *opt_.frames >= 10 && (f + 1) % (*opt_.frames / 10) == 0) {
+        memory_.push_back(
+            {std::size_t(f + 1), status_bytes("RssAnon"), renderer_.live_gl_objects().total()});
+    }
 }
 
 // The panel draws over the frame; its edits are applied now, before the next frame.
@@ -401,6 +406,7 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
     r.peak_rss_bytes = status_bytes("VmHWM");
     r.rss_anon_bytes = status_bytes("RssAnon");
     r.rss_file_bytes = status_bytes("RssFile");
+    r.memory_samples = memory_;
     r.width = opt_.width;
     r.height = opt_.height;
     r.headless = headless_;

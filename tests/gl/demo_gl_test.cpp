@@ -41,6 +41,11 @@ TEST(DemoGLTest, ACrowdReportsDrawCallsUploadsAndTheWarmUp) {
         EXPECT_EQ(j["warmup_frames"], 2);
         EXPECT_GT(j["first_frame_ms"].get<double>(), 0.0);
         EXPECT_GT(j["peak_rss_bytes"].get<double>(), 1e6);
+        // A tenth of the 10 frames each: the soak's readings.
+        ASSERT_EQ(j["memory_samples"].size(), 10u);
+        EXPECT_EQ(j["memory_samples"][9]["frame"], 10);
+        EXPECT_GT(j["memory_samples"][9]["rss_anon_bytes"].get<double>(), 1e6);
+        EXPECT_GT(j["memory_samples"][9]["gl_objects"].get<int>(), 0);
         const auto& s = j["stats"];
         if (std::string(tier) == "perpixel") {
             EXPECT_EQ(s["draw_calls"].get<int>(), 3);  // one instanced run per material

@@ -70,6 +70,14 @@ struct RunReport {
     // file-backed (the mapped code of the libraries: LLVM for llvmpipe, OpenImageIO's plugins).
     std::size_t rss_anon_bytes = 0;
     std::size_t rss_file_bytes = 0;
+    // Over a run of a known length: anonymous resident memory and the renderer's live GL objects
+    // after each tenth of it (a soak reads whether they stay flat).
+    struct MemorySample {
+        std::size_t frame = 0;
+        std::size_t rss_anon_bytes = 0;
+        int gl_objects = 0;
+    };
+    std::vector<MemorySample> memory_samples;
     // CPU pixels of the materials' images (each shared image once): the decoded glTF inputs and
     // what resolve_pbr baked from them, kept for the reference renderer, the panel and live edits.
     std::size_t image_bytes = 0;
@@ -92,7 +100,8 @@ struct RunReport {
 };
 // {"gl": {vendor, renderer, version}, "capabilities": {"supported": {...}, "active": {...}},
 //  "materials": [...], "frame_ms": {median, p95}, "fps", "frames", "warmup_frames",
-//  "first_frame_ms", "peak_rss_bytes", "rss_anon_bytes", "rss_file_bytes", "image_bytes", "size",
+//  "first_frame_ms", "peak_rss_bytes", "rss_anon_bytes", "rss_file_bytes",
+//  "memory_samples": [{frame, rss_anon_bytes, gl_objects}], "image_bytes", "size",
 //  "headless", "panel",
 //  "panel_ms", "camera", "material_files", "material_reloads", "stats": {...}, "scene",
 //  "gl_errors", "workarounds": [{name, reason, enabled}], "accuracy": {rmse, psnr_db,

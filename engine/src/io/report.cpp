@@ -120,6 +120,13 @@ std::string run_report_json(const RunReport& in) {
     r["peak_rss_bytes"] = in.peak_rss_bytes;
     r["rss_anon_bytes"] = in.rss_anon_bytes;
     r["rss_file_bytes"] = in.rss_file_bytes;
+    nlohmann::json samples = nlohmann::json::array();
+    for (const RunReport::MemorySample& m : in.memory_samples) {
+        samples.push_back({{"frame", m.frame},
+                           {"rss_anon_bytes", m.rss_anon_bytes},
+                           {"gl_objects", m.gl_objects}});
+    }
+    r["memory_samples"] = samples;
     r["image_bytes"] = in.image_bytes;
     r["size"] = {{"width", in.width}, {"height", in.height}};
     r["headless"] = in.headless;
