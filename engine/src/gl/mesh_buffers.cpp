@@ -88,10 +88,10 @@ MeshArrays MeshBufferCache::arrays(TierContext& ctx, const Mesh& mesh,
         nv * (3 + 3 + (client.uvs ? 2 : 0) + (client.uvs1 ? 2 : 0) + (client.colors ? 4 : 0) + 4) *
         sizeof(float);
     const bool short_lods = nv <= 65536;
+    const std::size_t lod_index_size = short_lods ? sizeof(std::uint16_t) : sizeof(std::uint32_t);
     std::size_t index_bytes = mesh.indices.size() * sizeof(std::uint32_t);
     for (int k = 0; k < client.lod_count; ++k) {
-        index_bytes += std::size_t(client.lods[std::size_t(k)].count) *
-                       (short_lods ? sizeof(std::uint16_t) : sizeof(std::uint32_t));
+        index_bytes += std::size_t(client.lods[std::size_t(k)].count) * lod_index_size;
     }
     ctx.count(Feature::VertexBufferObject);
     glGenBuffers(1, &e.vertices);

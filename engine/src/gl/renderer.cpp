@@ -533,19 +533,15 @@ void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
     }
 }
 
-// Drawn items in the order that changes the least state between them: by tier (programs and
-// fixed-function set-up), then material (textures, uniforms), then mesh (buffers); ties keep the
-// frame's order, so a frame draws the same way every time. BLEND items come after all the others,
-// back to front: by the eye-space z of their bounds' centres, farthest (most negative) first.
 // The level of detail item i draws (tangent/mesh_lod.hpp): from its mesh's bounding sphere, where
 // the camera sees it, and the viewport's height. Only perpixel items take one: the fixed-function
 // tiers light at the vertices (gouraud all of it, dot3 its light and half vectors), so fewer
 // vertices would change their lighting by more than the geometric bound.
-int Renderer::Impl::choose_lod(const FrameDesc& f, std::size_t i) const {
-    const MeshEntry& e = *lookup(meshes, f.items[i].mesh);
+int Renderer::Impl::choose_lod(const FrameDesc& f, std::size_t i, const MeshEntry& e,
+                               const MaterialEntry& mat) const {
     const PreparedMesh& m = *e.data;
-    if (e.lods.empty() || desc.lod_pixels <= 0.0 || !m.bounds.valid ||
-        lookup(materials, f.items[i].material)->choice.tier != Tier::PerPixel) {
+    // Levels exist only where desc.lod_pixels > 0 (add_mesh).
+    if (e.lods.empty() || !m.bounds.valid || mat.choice.tier != Tier::PerPixel) {
         return 0;
     }
     const glm::dvec3 centre = (m.bounds.min + m.bounds.max) * 0.5;
@@ -557,6 +553,10 @@ int Renderer::Impl::choose_lod(const FrameDesc& f, std::size_t i) const {
     return select_lod(e.lods, px, desc.lod_pixels);
 }
 
+// Drawn items in the order that changes the least state between them: by tier (programs and
+// fixed-function set-up), then material (textures, uniforms), then mesh (buffers); ties keep the
+// frame's order, so a frame draws the same way every time. BLEND items come after all the others,
+// back to front: by the eye-space z of their bounds' centres, farthest (most negative) first.
 void Renderer::Impl::sort_items(const FrameDesc& f, const std::vector<PreparedItem>& prepared) {
     order.clear();
     blend_depth.assign(f.items.size(), 0.0);
@@ -566,11 +566,12 @@ void Renderer::Impl::sort_items(const FrameDesc& f, const std::vector<PreparedIt
             continue;
         }
         order.push_back(i);
-        item_lod[i] = choose_lod(f, i);
+        const MeshEntry& me = *lookup(meshes, f.items[i].mesh);
+        const MaterialEntry& mat = *lookup(materials, f.items[i].material);
+        item_lod[i] = choose_lod(f, i, me, mat);
         stats.lod_items += item_lod[i] > 0 ? 1 : 0;
-        if (lookup(materials, f.items[i].material)->desc.alpha_mode == AlphaMode::Blend) {
-            const MeshEntry* me = lookup(meshes, f.items[i].mesh);
-            const Aabb& b = me->data->bounds;
+        if (mat.desc.alpha_mode == AlphaMode::Blend) {
+            const Aabb& b = me.data->bounds;
             const glm::dvec3 centre = b.valid ? (b.min + b.max) * 0.5 : glm::dvec3(0.0);
             blend_depth[i] = (f.camera.view * f.items[i].world * glm::dvec4(centre, 1.0)).z;
         }

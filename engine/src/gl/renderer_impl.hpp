@@ -104,7 +104,8 @@ struct Renderer::Impl {
     // What draw_item and draw_run share: the mesh's arrays, the positions, front face, culling.
     MeshArrays set_up_item(const FrameDesc& f, std::size_t i, const PreparedItem& it,
                            const MaterialEntry& mat);
-    int choose_lod(const FrameDesc& f, std::size_t i) const;
+    int choose_lod(const FrameDesc& f, std::size_t i, const MeshEntry& e,
+                   const MaterialEntry& mat) const;
     void finish_item(MaterialEntry& mat, const TierDrawn& drawn,
                      std::span<const std::uint32_t> items);
     void sort_items(const FrameDesc& f, const std::vector<PreparedItem>& prepared);
