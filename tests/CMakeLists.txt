@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(tangent-unit-tests
     unit/capabilities_test.cpp
     unit/mesh_lod_test.cpp
+    unit/screen_rect_test.cpp
     unit/mask_test.cpp
     unit/tier_test.cpp
     unit/accuracy_test.cpp

@@ -72,6 +72,34 @@ TEST(ProbeGLTest, ContextCreationRejectsBadSize) {
     EXPECT_NE(ctx.error().find("0x32"), std::string::npos);
 }
 
+// No stencil unless asked: the renderer's depth-only clear of a packed depth-stencil buffer is a
+// read-modify-write of every pixel on llvmpipe (a plain store without the stencil).
+TEST(ProbeGLTest, ContextsHaveStencilOnlyWhenAsked) {
+    {
+        auto ctx = tangent::HeadlessContext::create({32, 32});
+        ASSERT_TRUE(ctx) << ctx.error();
+        GLint depth = 0, stencil = -1;
+        glGetIntegerv(GL_DEPTH_BITS, &depth);
+        glGetIntegerv(GL_STENCIL_BITS, &stencil);
+        EXPECT_GE(depth, 24);
+        EXPECT_EQ(stencil, 0);
+    }
+    tangent::HeadlessDesc d{32, 32};
+    d.stencil_bits = 8;
+    auto ctx = tangent::HeadlessContext::create(d);
+    ASSERT_TRUE(ctx) << ctx.error();
+    GLint stencil = 0;
+    glGetIntegerv(GL_STENCIL_BITS, &stencil);
+    EXPECT_EQ(stencil, 8);
+    for (const int bad : {-1, 9}) {
+        d.stencil_bits = bad;
+        auto refused = tangent::HeadlessContext::create(d);
+        ASSERT_FALSE(refused);
+        EXPECT_NE(refused.error().find("stencil_bits " + std::to_string(bad)), std::string::npos)
+            << refused.error();
+    }
+}
+
 TEST(ProbeGLTest, MesaOverride12WithoutDot3ReportsNoDot3) {
     const auto j =
         glinfo("MESA_GL_VERSION_OVERRIDE=1.2 MESA_EXTENSION_OVERRIDE=-GL_ARB_texture_env_dot3");

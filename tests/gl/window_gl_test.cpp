@@ -22,6 +22,9 @@ TEST(WindowGLTest, OpensAWindowWithAFullCompatibilityContext) {
     EXPECT_TRUE(caps.has(tangent::Feature::TextureEnvDot3));
     EXPECT_TRUE(caps.has(tangent::Feature::Glsl));
     EXPECT_EQ((*w)->framebuffer_width(), 200);
+    GLint stencil = -1;  // none unless asked (WindowDesc::stencil_bits)
+    glGetIntegerv(GL_STENCIL_BITS, &stencil);
+    EXPECT_EQ(stencil, 0);
     glClearColor(1.0f, 0.5f, 0.0f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     const tangent::Image8 img = (*w)->read_pixels();
@@ -33,6 +36,22 @@ TEST(WindowGLTest, OpensAWindowWithAFullCompatibilityContext) {
     (*w)->poll_events();
     EXPECT_FALSE((*w)->should_close());
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}
+
+TEST(WindowGLTest, AStencilBufferIsThereWhenAskedAndABadSizeIsRefused) {
+    tangent::WindowDesc d{64, 64, "tangent stencil test", false, false};
+    d.stencil_bits = 8;
+    {
+        auto w = tangent::Window::create(d);
+        ASSERT_TRUE(w) << w.error();
+        GLint stencil = 0;
+        glGetIntegerv(GL_STENCIL_BITS, &stencil);
+        EXPECT_EQ(stencil, 8);
+    }
+    d.stencil_bits = 16;
+    auto refused = tangent::Window::create(d);
+    ASSERT_FALSE(refused);
+    EXPECT_NE(refused.error().find("stencil_bits 16"), std::string::npos) << refused.error();
 }
 
 TEST(WindowGLTest, DemoRunsWindowedForAFixedFrameCount) {

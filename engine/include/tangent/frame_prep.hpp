@@ -22,6 +22,16 @@ struct Aabb {
     bool valid = false;
 };
 
+// The pixels of `viewport` that a mesh with `bounds` drawn under `world` can cover when `camera`
+// sees it: the box's eight corners projected, rounded out by a pixel, clipped to the viewport. An
+// empty rectangle (width or height 0) when the box is wholly off-screen; the whole viewport when it
+// cannot be told (a corner at or behind the eye plane, invalid bounds, a non-finite matrix).
+Viewport screen_rect(const Aabb& bounds, const glm::dmat4& world, const CameraDesc& camera,
+                     const Viewport& viewport);
+
+// The smallest rectangle holding both; an empty one adds nothing.
+Viewport rect_union(const Viewport& a, const Viewport& b);
+
 // A mesh ready for every tier: normals and tangents generated where missing (flat normals,
 // MikkTSpace-style tangents), imported frames sanitized, triangles with out-of-range indices
 // dropped, plus its light-vector streams, the vertices its triangles use and its bounds.

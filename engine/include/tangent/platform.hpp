@@ -21,6 +21,10 @@ struct HeadlessDesc {
     bool debug = true;  // ask for a debug context so KHR_debug reports errors
     GlProfile profile = GlProfile::Compatibility;
     GlVersion core_version{3, 3};  // the version asked for with GlProfile::Core (>= 3.2)
+    // The renderer never uses stencil. With a stencil buffer, the depth-only clear it does is a
+    // read-modify-write of every pixel on software drivers (llvmpipe packs Z24S8): 3 ms a frame
+    // at 1280x720 here. Ask for 8 when the host draws with stencil itself.
+    int stencil_bits = 0;
 };
 
 // An offscreen desktop-GL context through EGL (Mesa's surfaceless platform, a pbuffer as the
@@ -56,6 +60,7 @@ struct WindowDesc {
     bool vsync = false;
     GlProfile profile = GlProfile::Compatibility;
     GlVersion core_version{3, 3};  // with GlProfile::Core (>= 3.2)
+    int stencil_bits = 0;          // as HeadlessDesc::stencil_bits: 8 when the host draws with it
 };
 
 // A GLFW window with a compatibility- or core-profile context, current after create().

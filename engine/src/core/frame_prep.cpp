@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <unordered_map>
 
@@ -321,6 +322,55 @@ std::size_t FramePreparer::cached_pairs() const {
         n += st.pairs.size();
     }
     return n;
+}
+
+Viewport screen_rect(const Aabb& bounds, const glm::dmat4& world, const CameraDesc& camera,
+                     const Viewport& viewport) {
+    const glm::dmat4 mvp = camera.projection * camera.view * world;
+    if (!bounds.valid) {
+        return viewport;
+    }
+    glm::dvec2 lo(std::numeric_limits<double>::infinity());
+    glm::dvec2 hi(-std::numeric_limits<double>::infinity());
+    for (int c = 0; c < 8; ++c) {
+        const glm::dvec3 p((c & 1) ? bounds.max.x : bounds.min.x,
+                           (c & 2) ? bounds.max.y : bounds.min.y,
+                           (c & 4) ? bounds.max.z : bounds.min.z);
+        const glm::dvec4 clip = mvp * glm::dvec4(p, 1.0);
+        // Behind or at the eye plane the projection folds over: anything may be covered.
+        if (!(clip.w > 1e-9) || !std::isfinite(clip.x) || !std::isfinite(clip.y)) {
+            return viewport;
+        }
+        const glm::dvec2 ndc = glm::dvec2(clip) / clip.w;
+        lo = glm::min(lo, ndc);
+        hi = glm::max(hi, ndc);
+    }
+    auto to_px = [](double ndc, int origin, int size) { return origin + (ndc + 1.0) * 0.5 * size; };
+    const double x0 =
+        std::max(double(viewport.x), std::floor(to_px(lo.x, viewport.x, viewport.width)) - 1.0);
+    const double y0 =
+        std::max(double(viewport.y), std::floor(to_px(lo.y, viewport.y, viewport.height)) - 1.0);
+    const double x1 = std::min(double(viewport.x + viewport.width),
+                               std::ceil(to_px(hi.x, viewport.x, viewport.width)) + 1.0);
+    const double y1 = std::min(double(viewport.y + viewport.height),
+                               std::ceil(to_px(hi.y, viewport.y, viewport.height)) + 1.0);
+    if (!(x1 > x0) || !(y1 > y0)) {
+        return Viewport{viewport.x, viewport.y, 0, 0};
+    }
+    return Viewport{int(x0), int(y0), int(x1 - x0), int(y1 - y0)};
+}
+
+Viewport rect_union(const Viewport& a, const Viewport& b) {
+    if (a.width <= 0 || a.height <= 0) {
+        return b;
+    }
+    if (b.width <= 0 || b.height <= 0) {
+        return a;
+    }
+    const int x0 = std::min(a.x, b.x), y0 = std::min(a.y, b.y);
+    const int x1 = std::max(a.x + a.width, b.x + b.width);
+    const int y1 = std::max(a.y + a.height, b.y + b.height);
+    return Viewport{x0, y0, x1 - x0, y1 - y0};
 }
 
 }  // namespace tangent

@@ -61,6 +61,10 @@ Result<std::unique_ptr<HeadlessContext>> HeadlessContext::create(const HeadlessD
         return Error{"headless context: size " + std::to_string(desc.width) + "x" +
                      std::to_string(desc.height) + " is out of range (1..16384)"};
     }
+    if (desc.stencil_bits < 0 || desc.stencil_bits > 8) {
+        return Error{"headless context: stencil_bits " + std::to_string(desc.stencil_bits) +
+                     " is out of range (0..8)"};
+    }
     auto impl = std::make_unique<Impl>();
     // The context owns the display from here on, so every early return cleans up.
     std::unique_ptr<HeadlessContext> ctx(new HeadlessContext(std::move(impl)));
@@ -94,7 +98,7 @@ Result<std::unique_ptr<HeadlessContext>> HeadlessContext::create(const HeadlessD
                                      EGL_DEPTH_SIZE,
                                      24,
                                      EGL_STENCIL_SIZE,
-                                     8,
+                                     desc.stencil_bits,
                                      EGL_NONE};
     EGLConfig config = nullptr;
     EGLint count = 0;

@@ -32,6 +32,7 @@ constexpr unsigned kSpecularTex = 1u << 10, kRoughnessTex = 1u << 11, kOcclusion
 constexpr unsigned kAlphaMask = 1u << 16;    // glTF MASK: discard below the cutoff
 constexpr unsigned kAlphaBlend = 1u << 22;   // glTF BLEND: the coverage as the output's alpha
 constexpr unsigned kVertexColor = 1u << 23;  // COLOR_0 multiplies kd and the coverage
+constexpr unsigned kSpots = 1u << 24;        // some light of the item is a spot: its cone code
 // A map read from TEXCOORD_1 (its mapping names set 1 and the mesh has it), one bit per map in
 // Maps order (diffuse, normal, specular, occlusion, emissive) from kUv1Shift up.
 constexpr unsigned kUv1Shift = 17;  // 5 bits
@@ -173,9 +174,11 @@ void main() {
     vec3 c = texture2D(u_normal_tex, NORMAL_UV).xyz * 255.0;
     vec3 tn = max((c - 128.0) / 127.0, -1.0);
     tn.xy *= u_normal_scale;
-    float tl = length(tn);
-    tn = tl > 1e-6 ? tn / tl : vec3(0.0, 0.0, 1.0);
-    n = normalize(t * tn.x + b * tn.y + ng * tn.z);
+    // normalize(tn) first would change nothing: the sum is normalized, and a positive factor on
+    // tn does not move it. Too short (a zero texel, or a tangent along the normal): the normal.
+    vec3 m = t * tn.x + b * tn.y + ng * tn.z;
+    float ml = length(m);
+    n = ml > 1e-6 ? m / ml : ng;
 #endif
 #ifdef DOUBLE_SIDED
     if (!gl_FrontFacing) {
@@ -240,10 +243,12 @@ void main() {
             continue;
         }
         vec3 lc = u_light_color[i];
+#ifdef SPOTS
         if (u_spot[i].w > 0.5) {
             float a = clamp(dot(-l, u_spot[i].xyz) * u_spot_cone[i].x + u_spot_cone[i].y, 0.0, 1.0);
             lc *= a * a;
         }
+#endif
         float ndl = dot(n, l);
         if (ndl <= 0.0) {
             continue;
@@ -373,7 +378,8 @@ std::string variant_defines(unsigned key, bool core) {
                                                      {kEmissive, "EMISSIVE"},
                                                      {kAlphaMask, "ALPHA_MASK"},
                                                      {kAlphaBlend, "ALPHA_BLEND"},
-                                                     {kVertexColor, "VERTEX_COLOR"}};
+                                                     {kVertexColor, "VERTEX_COLOR"},
+                                                     {kSpots, "SPOTS"}};
     for (const auto& [bit, name] : bits) {
         if (key & bit) {
             defines += std::string("#define ") + name + "\n";
@@ -593,6 +599,10 @@ class PerPixelTier final : public TierModule {
     const Program* use_program(TierContext& ctx, const TierItem& t, const Maps& m, unsigned extra,
                                std::string& error) {
         const unsigned lights = unsigned(std::min<std::size_t>(t.item.lights.size(), kMaxLights));
+        bool spots = false;
+        for (std::size_t k = 0; k < lights; ++k) {
+            spots |= t.frame.lights[t.item.lights[k]].spot.has_value();
+        }
         const bool rough = m.specular && t.desc.roughness_in_specular_alpha;
         const unsigned key = (t.diffuse ? kDiffuse : 0u) | (t.specular ? kSpecular : 0u) |
                              (m.diffuse ? kDiffuseTex : 0u) | (m.normal ? kNormalMap : 0u) |
@@ -602,7 +612,8 @@ class PerPixelTier final : public TierModule {
                              (m.ambient ? kAmbient : 0u) | (m.emissive_on ? kEmissive : 0u) |
                              (t.desc.alpha_mode == AlphaMode::Mask ? kAlphaMask : 0u) |
                              (t.desc.alpha_mode == AlphaMode::Blend ? kAlphaBlend : 0u) |
-                             (t.arrays.colors ? kVertexColor : 0u) | m.uv1 | extra;
+                             (t.arrays.colors ? kVertexColor : 0u) | (spots ? kSpots : 0u) | m.uv1 |
+                             extra;
         const Program* prog = program(ctx, key, error);
         if (prog && current_ != prog->id) {  // items come sorted: runs of one program
             ctx.count(Feature::Glsl);

@@ -432,13 +432,16 @@ Viewport frame_viewport(const FrameDesc& f) {
     return f.viewport.value_or(Viewport{0, 0, f.width, f.height});
 }
 
-// Clears `bits` inside the frame's viewport only (glClear ignores the viewport, not the scissor).
-void clear_viewport(const FrameDesc& f, GLbitfield bits) {
-    const Viewport v = frame_viewport(f);
+// Clears `bits` inside `v` only (glClear ignores the viewport, not the scissor).
+void clear_rect(const Viewport& v, GLbitfield bits) {
     glScissor(v.x, v.y, v.width, v.height);
     glEnable(GL_SCISSOR_TEST);
     glClear(bits);
     glDisable(GL_SCISSOR_TEST);
+}
+
+void clear_viewport(const FrameDesc& f, GLbitfield bits) {
+    clear_rect(frame_viewport(f), bits);
 }
 
 }  // namespace
@@ -460,6 +463,7 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
         host.neutral();
     }
     ctx.alpha_scratch = false;
+    alpha_rect = Viewport{};
     ctx.frame = frame;
     ctx.buffers = active.has(Feature::VertexBufferObject);
     ctx.texture_storage = active.has(Feature::TextureStorage);
@@ -485,13 +489,15 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     }
 }
 
-void Renderer::Impl::end_frame(const FrameDesc& f) {
-    if (ctx.alpha_scratch) {
-        // Destination alpha held N.L and (N.H)^m between dot3's passes: opaque again, over the
-        // viewport, so a host that composites or captures with alpha sees 1.
+void Renderer::Impl::end_frame() {
+    if (alpha_rect.width > 0 && alpha_rect.height > 0) {
+        // Destination alpha held N.L and (N.H)^m between dot3's passes (or a BLEND item's
+        // coverage): opaque again where those items can be, so a host that composites or captures
+        // with alpha sees 1. An alpha-only clear is a read-modify-write of each pixel on software
+        // drivers (1.2 ms over 1280x720 here), so not over the whole viewport.
         ctx.state.color_mask(false, true);
         glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-        clear_viewport(f, GL_COLOR_BUFFER_BIT);
+        clear_rect(alpha_rect, GL_COLOR_BUFFER_BIT);
         ctx.state.reset();
     }
     glFrontFace(GL_CCW);
@@ -609,9 +615,17 @@ MeshArrays Renderer::Impl::set_up_item(const FrameDesc& f, std::size_t i, const 
     return arrays;
 }
 
-void Renderer::Impl::finish_item(MaterialEntry& mat, const TierDrawn& drawn,
+void Renderer::Impl::finish_item(const FrameDesc& f, MaterialEntry& mat, const TierDrawn& drawn,
                                  std::span<const std::uint32_t> items) {
     ctx.state.reset();
+    if (ctx.alpha_scratch) {  // set by this draw (begin_frame and the last finish_item clear it)
+        ctx.alpha_scratch = false;
+        for (const std::uint32_t i : items) {
+            alpha_rect =
+                rect_union(alpha_rect, screen_rect(lookup(meshes, f.items[i].mesh)->data->bounds,
+                                                   f.items[i].world, f.camera, frame_viewport(f)));
+        }
+    }
     if (!active.core_profile) {
         glDisableClientState(GL_VERTEX_ARRAY);
     }
@@ -638,7 +652,7 @@ void Renderer::Impl::draw_item(const FrameDesc& f, std::size_t i, const Prepared
         tier(mat.choice.tier)
             .draw(ctx, TierItem{it, arrays, mat.desc, mat.gl, f, eye, diffuse, specular});
     const std::uint32_t index = std::uint32_t(i);
-    finish_item(mat, drawn, std::span(&index, 1));
+    finish_item(f, mat, drawn, std::span(&index, 1));
 }
 
 std::size_t Renderer::Impl::run_end(const FrameDesc& f, const std::vector<PreparedItem>& prepared,
@@ -681,7 +695,7 @@ void Renderer::Impl::draw_run(const FrameDesc& f, const std::vector<PreparedItem
             TierItem{prepared[order[r]], arrays, mat.desc, mat.gl, f, eye, diffuse, specular});
     }
     const TierDrawn drawn = tier(mat.choice.tier).draw_run(ctx, run_scratch);
-    finish_item(mat, drawn, std::span(order).subspan(k, end - k));
+    finish_item(f, mat, drawn, std::span(order).subspan(k, end - k));
 }
 
 const FrameStats& Renderer::render(const FrameDesc& f) {
@@ -725,7 +739,7 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
             s.choose(m);
         }
     }
-    s.end_frame(f);
+    s.end_frame();
     s.timer.end();
     s.stats.gpu_ms = s.timer.last_ms();
     s.stats.cpu_ms =

@@ -81,6 +81,9 @@ struct Renderer::Impl {
     std::vector<double> blend_depth;        // by item: a BLEND item's view depth (sort_items)
     std::vector<int> item_lod;              // by item: the level of detail it draws (sort_items)
     std::vector<TierItem> run_scratch;      // the run draw_run hands its tier
+    // The pixels whose destination alpha a tier used as scratch this frame (the screen rectangles
+    // of those items); end_frame sets alpha back to 1 there only.
+    Viewport alpha_rect{};
     // The passes each item of the frame draws (global and material toggles), set by plan().
     struct ItemPasses {
         bool diffuse = false;
@@ -106,11 +109,11 @@ struct Renderer::Impl {
                            const MaterialEntry& mat);
     int choose_lod(const FrameDesc& f, std::size_t i, const MeshEntry& e,
                    const MaterialEntry& mat) const;
-    void finish_item(MaterialEntry& mat, const TierDrawn& drawn,
+    void finish_item(const FrameDesc& f, MaterialEntry& mat, const TierDrawn& drawn,
                      std::span<const std::uint32_t> items);
     void sort_items(const FrameDesc& f, const std::vector<PreparedItem>& prepared);
     void begin_frame(const FrameDesc& f);
-    void end_frame(const FrameDesc& f);
+    void end_frame();
 };
 
 }  // namespace tangent

@@ -5,6 +5,7 @@
 #include <GLFW/glfw3.h>
 
 #include <cstdlib>
+#include <string>
 
 namespace tangent {
 
@@ -35,6 +36,10 @@ bool display_available() {
 }
 
 Result<std::unique_ptr<Window>> Window::create(const WindowDesc& desc) {
+    if (desc.stencil_bits < 0 || desc.stencil_bits > 8) {
+        return Error{"window: stencil_bits " + std::to_string(desc.stencil_bits) +
+                     " is out of range (0..8)"};
+    }
     glfwSetErrorCallback(on_glfw_error);
     if (!glfwInit()) {
         return Error{"window: glfwInit failed: " + g_glfw_error};
@@ -56,6 +61,7 @@ Result<std::unique_ptr<Window>> Window::create(const WindowDesc& desc) {
     }
     glfwWindowHint(GLFW_VISIBLE, desc.visible ? GLFW_TRUE : GLFW_FALSE);
     glfwWindowHint(GLFW_DEPTH_BITS, 24);
+    glfwWindowHint(GLFW_STENCIL_BITS, desc.stencil_bits);
     glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, GLFW_TRUE);
     GLFWwindow* w = glfwCreateWindow(desc.width, desc.height, desc.title.c_str(), nullptr, nullptr);
     if (!w) {
