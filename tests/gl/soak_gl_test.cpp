@@ -10,15 +10,19 @@
 // about 50 KB in llvmpipe (measured: perpixel<->gouraud every 500 frames grows RSS 1.5% over 18,000
 // frames while our program and texture counts stay flat; dot3<->gouraud grows 0%), which is the
 // driver's, not the engine's.
+#include <tangent/crowd.hpp>
 #include <tangent/material_library.hpp>
 #include <tangent/panel.hpp>
 #include <tangent/platform.hpp>
 #include <tangent/three_spheres_draw.hpp>
+#include <tangent/workarounds.hpp>
 
 #include "memory.hpp"
 
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -174,4 +178,81 @@ TEST(SoakGLTest, TwentyThousandFramesWithTweaksMaskChangesAndReloadsStayFlat) {
     // the warm-up's by those; never above the bound.
     EXPECT_LE(r.live_gl_objects().textures, 9);
     EXPECT_LE(objects_after_warm_up.textures, 9);
+}
+
+// The scale soak (DESIGN §12): a 10,000-node crowd for 5,000 frames after a 500-frame warm-up, 1%
+// of its nodes turning every frame and the camera moving, in the tier a crowd draws in (perpixel,
+// its runs instanced). Small spheres (4 segments, 8 triangles) in a 64x64 framebuffer keep it to
+// about a minute: what could pile up is per node, per moved node and per frame (instance spans, the
+// scene's moved lists, the frame preparer's items), not per pixel or triangle. Resident memory may
+// not grow by more than 1%, the renderer's GL objects and buffer bytes stay as they were, no GL
+// error.
+TEST(SoakGLTest, ATenThousandNodeCrowdForFiveThousandFramesStaysFlat) {
+    constexpr int kSide = 64;
+    auto ctx = tangent::HeadlessContext::create({kSide, kSide, true});
+    ASSERT_TRUE(ctx) << ctx.error();
+    const tangent::Capabilities caps = tangent::probe_capabilities();
+    tangent::enable_gl_debug_output(caps);
+    // As a host on llvmpipe does (workaround llvmpipe-heap-trim): without it glibc hands the
+    // driver's per-frame binning memory back and faults it in again every frame, 120 ms a frame.
+    tangent::apply_llvmpipe_heap_trim(caps);
+    auto created = tangent::Renderer::create(caps, {});
+    ASSERT_TRUE(created);
+    tangent::Renderer& r = **created;
+    tangent::Scene scene;
+    tangent::CrowdDesc cd;
+    cd.count = 10000;
+    cd.moving_percent = 1.0;
+    cd.segments = 4;
+    cd.texture_width = 16;
+    const tangent::CrowdNodes crowd = tangent::add_crowd(r, scene, cd);
+    ASSERT_EQ(crowd.nodes.size(), 10000u);
+    ASSERT_EQ(crowd.moving.size(), 100u);
+    scene.update();  // world() is as of the last update
+    const glm::dmat4 start = scene.world(crowd.camera).value();
+    const int frames = 5500, warm_up = 500;
+    std::size_t rss_after_warm_up = 0, gl_errors = 0, buffer_bytes = 0, max_buffer_bytes = 0;
+    tangent::Renderer::GlObjects objects_after_warm_up;
+    bool objects_changed = false;
+    std::string trace;
+    for (int f = 0; f < frames; ++f) {
+        tangent::animate_crowd(scene, crowd, std::uint64_t(f));
+        // The camera backs off and comes in again (never nearer than at the start: all in view).
+        const double back = 0.2 * (1.0 - std::cos(0.01 * f)) * start[3][2];
+        ASSERT_TRUE(scene.set_matrix(crowd.camera,
+                                     glm::translate(glm::dmat4(1.0), {0.0, 0.0, back}) * start));
+        scene.update();
+        const tangent::FrameStats& st = r.render(scene.frame(kSide, kSide));
+        ASSERT_EQ(st.passes_per_tier[std::size_t(tangent::Tier::PerPixel)], 10000) << f;
+        (*ctx)->finish();
+        gl_errors += tangent::drain_gl_errors().size();
+        r.take_log();
+        const tangent::Renderer::GlObjects objects = r.live_gl_objects();
+        if (f == warm_up) {
+            rss_after_warm_up = testutil::trimmed_resident_bytes();
+            objects_after_warm_up = objects;
+            buffer_bytes = st.buffer_bytes;
+        }
+        if (f > warm_up) {
+            objects_changed |= objects.textures != objects_after_warm_up.textures ||
+                               objects.buffers != objects_after_warm_up.buffers ||
+                               objects.programs != objects_after_warm_up.programs;
+            max_buffer_bytes = std::max(max_buffer_bytes, st.buffer_bytes);
+        }
+        if (f % 1000 == 0) {
+            char point[48];
+            std::snprintf(point, sizeof point, " %d:%.1f", f,
+                          double(testutil::resident_bytes()) / 1048576.0);
+            trace.append(point);
+        }
+    }
+    const std::size_t rss_end = testutil::trimmed_resident_bytes();
+    const double growth = (double(rss_end) - double(rss_after_warm_up)) / double(rss_after_warm_up);
+    std::printf("crowd soak RSS MiB by frame:%s; after warm-up %.1f, at end %.1f (%+.3f%%)\n",
+                trace.c_str(), rss_after_warm_up / 1048576.0, rss_end / 1048576.0, growth * 100.0);
+    EXPECT_EQ(gl_errors, 0u);
+    EXPECT_FALSE(objects_changed);
+    EXPECT_EQ(max_buffer_bytes, buffer_bytes);
+    EXPECT_LE(growth, 0.01);
+    EXPECT_GE(growth, -0.01);
 }
