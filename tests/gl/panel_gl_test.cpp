@@ -175,6 +175,33 @@ TEST(PanelGLTest, SpecularToggleRemovesTheSpecularPassesFromTheNextFrame) {
     EXPECT_EQ(h.stats.item_passes[2], with_specular);
 }
 
+// The Stats tab's levels-of-detail slider sets Renderer::set_lod_pixels: a click in the middle of
+// the widget (its bar is the left two thirds, the label the rest) turns levels on and the meshes'
+// levels are built then; one at its left end turns them off.
+TEST(PanelGLTest, TheLevelsOfDetailSliderSetsTheRenderersBound) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    ASSERT_TRUE(h.click("tab.stats"));
+    h.step();
+    const auto slider = h.panel->widget("stats.lod_pixels");
+    ASSERT_TRUE(slider);
+    EXPECT_EQ(h.renderer->desc().lod_pixels, 0.0);
+    EXPECT_TRUE(h.renderer->mesh_lods(h.draw.mesh).empty());
+    h.click_at({slider->min.x + 0.5 * (slider->max.x - slider->min.x), slider->centre().y});
+    const double on = h.renderer->desc().lod_pixels;
+    EXPECT_GT(on, 1.0);
+    EXPECT_LT(on, 4.0);
+    EXPECT_FALSE(h.renderer->mesh_lods(h.draw.mesh).empty());
+    bool said = false;
+    for (const std::string& l : h.panel->take_log()) {
+        said |= l.find("levels of detail: at most") != std::string::npos;
+    }
+    EXPECT_TRUE(said);
+    h.click_at({slider->min.x + 1.0, slider->centre().y});
+    EXPECT_EQ(h.renderer->desc().lod_pixels, 0.0);
+    EXPECT_TRUE(h.errors.empty()) << h.errors.front();
+}
+
 TEST(PanelGLTest, RemovingDot3MovesDot3MaterialsToTheirFallback) {
     Harness h(dot3_mask());
     ASSERT_TRUE(h.panel);

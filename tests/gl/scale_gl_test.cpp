@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace {
 
 using tangent::Feature;
@@ -225,6 +227,43 @@ static LodRun lod_run(Tier t, double lod_pixels, bool buffers) {
     }
     EXPECT_TRUE(tangent::drain_gl_errors().empty()) << tangent::tier_name(t);
     return out;
+}
+
+// Renderer::set_lod_pixels, live: turned on after the meshes were added and drawn, the levels are
+// built then and the element buffer is made again with them; the picture is the one a renderer
+// created with the same bound draws. Off again, full meshes and the levels kept; a bad value
+// changes nothing.
+TEST(ScaleGLTest, LevelsOfDetailTurnOnAndOffLive) {
+    Crowd c(400, forced(Tier::PerPixel));
+    ASSERT_TRUE(c.r);
+    c.frame();
+    const tangent::FrameStats full = c.frame();
+    EXPECT_EQ(full.lod_items, 0u);
+    EXPECT_TRUE(c.r->mesh_lods(c.nodes.mesh).empty());
+    ASSERT_TRUE(c.r->set_lod_pixels(0.5));
+    EXPECT_FALSE(c.r->mesh_lods(c.nodes.mesh).empty());
+    EXPECT_EQ(c.r->desc().lod_pixels, 0.5);
+    const tangent::FrameStats on = c.frame();
+    EXPECT_EQ(on.lod_items, 400u);
+    EXPECT_LT(double(on.triangles), 0.6 * double(full.triangles));
+    EXPECT_GT(on.bytes_uploaded, 0u);  // the mesh's buffers again, with the levels' indices
+    EXPECT_EQ(c.frame().bytes_uploaded, 0u);
+    const tangent::Image8 live = c.gl.ctx->read_pixels();
+    for (const double bad : {-1.0, std::numeric_limits<double>::quiet_NaN()}) {
+        const tangent::Status st = c.r->set_lod_pixels(bad);
+        ASSERT_FALSE(st);
+        EXPECT_NE(st.error().find("lod_pixels"), std::string::npos) << st.error();
+        EXPECT_EQ(c.r->desc().lod_pixels, 0.5);
+    }
+    ASSERT_TRUE(c.r->set_lod_pixels(0.0));
+    const tangent::FrameStats off = c.frame();
+    EXPECT_EQ(off.lod_items, 0u);
+    EXPECT_EQ(off.triangles, full.triangles);
+    EXPECT_EQ(off.bytes_uploaded, 0u);
+    EXPECT_FALSE(c.r->mesh_lods(c.nodes.mesh).empty());
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+    // Last: lod_run makes its own context current.
+    EXPECT_LT(tangent::compare_images(live, lod_run(Tier::PerPixel, 0.5, true).image).rmse, 1e-6);
 }
 
 TEST(ScaleGLTest, AskedForLevelsFarItemsDrawACoarserOne) {

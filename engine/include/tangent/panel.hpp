@@ -62,6 +62,7 @@ struct PanelEdits {
     std::vector<std::pair<MaterialHandle, MaterialDesc>> materials;  // Renderer::update_material
     std::vector<std::pair<MaterialHandle, std::optional<Tier>>> forced_tiers;
     std::optional<CapabilityMask> mask;  // Renderer::set_mask
+    std::optional<double> lod_pixels;    // Renderer::set_lod_pixels (the Stats tab)
     struct TexturePath {
         MaterialHandle material;
         bool normal_map = false;
@@ -76,8 +77,9 @@ struct PanelEdits {
     bool empty() const;  // no renderer or file edit (the state may still differ)
 };
 
-// Applies `edits` in order (state, mask, forced tiers, materials, texture paths, saves); returns
-// one line per change or failure worth saying. `files` may be null (file edits are dropped).
+// Applies `edits` in order (state, mask, levels of detail, forced tiers, materials, texture paths,
+// saves); returns one line per change or failure worth saying. `files` may be null (file edits are
+// dropped).
 // With a `scene`, edited lights are written to its light nodes (colour, intensity, world
 // position) and `state.lights` is then read back from it, so the panel always shows the scene's
 // lights without the host copying them either way.

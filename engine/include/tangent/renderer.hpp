@@ -77,8 +77,8 @@ class Renderer {
     MeshHandle add_mesh(std::shared_ptr<const PreparedMesh> mesh);
     // The mesh as drawn (for picking and CPU references); nullptr for a stale handle.
     const PreparedMesh* mesh(MeshHandle h) const;
-    // Its levels of detail (tangent/mesh_lod.hpp), built when it was added, only where
-    // RendererDesc::lod_pixels > 0 (they cost about 5 us a triangle here); empty otherwise.
+    // Its levels of detail (tangent/mesh_lod.hpp), built when it was added or when lod_pixels
+    // first went above 0 (they cost about 5 us a triangle here); empty before.
     std::span<const MeshLod> mesh_lods(MeshHandle h) const;
     // Removes a mesh: its slot's generation is bumped, so the handle (and every copy of it) is
     // stale from now on; its data is released at once. A stale or invalid handle is an error.
@@ -106,8 +106,13 @@ class Renderer {
     std::size_t mesh_count() const;  // live meshes
 
     void set_mask(const CapabilityMask& mask);
+    // Levels of detail, live (RendererDesc::lod_pixels; the panel's Stats tab): above 0 builds the
+    // levels of every mesh that has none yet, once (about 5 us a triangle), and of meshes added
+    // later; 0 draws full meshes again and keeps the levels for the next time. Negative or not
+    // finite: an error naming the value, and nothing changes.
+    Status set_lod_pixels(double pixels);
     const CapabilityMask& mask() const;
-    const RendererDesc& desc() const;  // as created (its mask: mask())
+    const RendererDesc& desc() const;  // as created, lod_pixels as last set (its mask: mask())
     const Capabilities& supported() const;
     const Capabilities& active() const;
 

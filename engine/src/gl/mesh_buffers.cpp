@@ -79,7 +79,10 @@ MeshArrays MeshBufferCache::arrays(TierContext& ctx, const Mesh& mesh,
     Entry& e = it->second;
     e.last_frame = frame;
     if (!fresh) {
-        return e.arrays;
+        if (e.arrays.lod_count == int(std::min(lods.size(), e.arrays.lods.size()))) {
+            return e.arrays;
+        }
+        free_entry(ctx, e);  // levels built since it was uploaded (Renderer::set_lod_pixels)
     }
     // One array buffer: positions | normals | uvs | uvs1 | colors | tangents, each tightly packed.
     const MeshArrays client = client_arrays(mesh, lods);

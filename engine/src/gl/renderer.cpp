@@ -112,15 +112,26 @@ Renderer::~Renderer() {
     impl_->timer.destroy();
 }
 
+namespace {
+
+Status check_lod_pixels(double pixels) {
+    if (!std::isfinite(pixels) || pixels < 0.0) {
+        return Error{"renderer: lod_pixels " + std::to_string(pixels) +
+                     " must be a finite number >= 0 (0: no levels of detail)"};
+    }
+    return Ok{};
+}
+
+}  // namespace
+
 Result<std::unique_ptr<Renderer>> Renderer::create(const Capabilities& supported,
                                                    const RendererDesc& desc) {
     if (desc.cube_map_size < 1 || desc.cube_map_size > 4096) {
         return Error{"renderer: cube_map_size " + std::to_string(desc.cube_map_size) +
                      " out of range 1..4096"};
     }
-    if (!std::isfinite(desc.lod_pixels) || desc.lod_pixels < 0.0) {
-        return Error{"renderer: lod_pixels " + std::to_string(desc.lod_pixels) +
-                     " must be a finite number >= 0 (0: no levels of detail)"};
+    if (Status st = check_lod_pixels(desc.lod_pixels); !st) {
+        return Error{st.error()};
     }
     auto impl = std::make_unique<Impl>();
     impl->supported = supported;
@@ -183,6 +194,7 @@ MeshHandle Renderer::add_mesh(std::shared_ptr<const PreparedMesh> mesh) {
     MeshEntry e;
     if (impl_->desc.lod_pixels > 0.0) {
         e.lods = build_lods(mesh->mesh);
+        e.lods_built = true;
     }
     e.data = std::move(mesh);
     const std::uint32_t i = place(impl_->meshes, impl_->free_meshes, std::move(e));
@@ -409,6 +421,22 @@ std::size_t Renderer::cached_light_vector_pairs() const {
     return impl_->preparer.cached_pairs();
 }
 
+Status Renderer::set_lod_pixels(double pixels) {
+    if (Status st = check_lod_pixels(pixels); !st) {
+        return st;
+    }
+    impl_->desc.lod_pixels = pixels;
+    if (pixels > 0.0) {
+        for (MeshEntry& e : impl_->meshes) {
+            if (e.alive && !e.lods_built) {
+                e.lods = build_lods(e.data->mesh);  // its buffers follow on its next draw
+                e.lods_built = true;
+            }
+        }
+    }
+    return Ok{};
+}
+
 const RendererDesc& Renderer::desc() const {
     return impl_->desc;
 }
@@ -546,7 +574,7 @@ void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
 int Renderer::Impl::choose_lod(const FrameDesc& f, std::size_t i, const MeshEntry& e,
                                const MaterialEntry& mat) const {
     const PreparedMesh& m = *e.data;
-    // Levels exist only where desc.lod_pixels > 0 (add_mesh).
+    // Levels are built once lod_pixels > 0 and kept when it goes back to 0 (select_lod: none).
     if (e.lods.empty() || !m.bounds.valid || mat.choice.tier != Tier::PerPixel) {
         return 0;
     }

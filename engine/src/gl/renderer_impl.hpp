@@ -21,7 +21,8 @@ namespace tangent {
 // Slots are reused after removal; a removal bumps the slot's generation, so old handles go stale.
 struct MeshEntry {
     std::shared_ptr<const PreparedMesh> data;
-    std::vector<MeshLod> lods;  // built when added, where RendererDesc::lod_pixels asks for them
+    std::vector<MeshLod> lods;  // built once lod_pixels > 0 (add_mesh, set_lod_pixels)
+    bool lods_built = false;    // a mesh may have no level worth keeping
     std::uint32_t generation = 1;
     bool alive = false;
 };

@@ -137,7 +137,8 @@ struct Panel::Impl {
     bool gltf_inputs(MaterialDesc& m);
     bool alpha_inputs(MaterialDesc& m);
     void lights(PanelState& state);
-    void stats(const Renderer& r, const FrameStats& s, double frame_ms);
+    void stats(const Renderer& r, const FrameStats& s, double frame_ms, PanelEdits& edits);
+    void levels_of_detail(const Renderer& r, const FrameStats& s, PanelEdits& edits);
     void pick(const Renderer& r, const FrameDesc& drawn, PanelState& state);
     void keys(const ImGuiIO& io, PanelState& state);
     void feed_io(ImGuiIO& io, const FrameDesc& drawn);
@@ -392,7 +393,7 @@ void Panel::Impl::contents(const Renderer& r, const FrameDesc& drawn, const Fram
         const bool sta = ImGui::BeginTabItem("Stats");
         remember("tab.stats", false);
         if (sta) {
-            stats(r, st, frame_ms);
+            stats(r, st, frame_ms, edits);
             ImGui::EndTabItem();
         }
         // Measured only while the tab is open, and then only when the frame changed.
@@ -499,8 +500,8 @@ void Panel::note(std::vector<std::string> lines) {
 }
 
 bool PanelEdits::empty() const {
-    return materials.empty() && forced_tiers.empty() && !mask && texture_paths.empty() &&
-           save.empty() && !save_all;
+    return materials.empty() && forced_tiers.empty() && !mask && !lod_pixels &&
+           texture_paths.empty() && save.empty() && !save_all;
 }
 
 std::vector<PanelLight> panel_lights(const Scene& scene) {
@@ -546,6 +547,14 @@ std::vector<std::string> apply_panel_edits(const PanelEdits& edits, Renderer& re
     if (edits.mask) {
         renderer.set_mask(*edits.mask);
         said.push_back("mask: " + mask_text(*edits.mask) + " (every material re-picked)");
+    }
+    if (edits.lod_pixels) {
+        const Status st = renderer.set_lod_pixels(*edits.lod_pixels);
+        said.push_back(!st ? st.error()
+                       : *edits.lod_pixels > 0.0
+                           ? "levels of detail: at most " + std::to_string(*edits.lod_pixels) +
+                                 " px of geometric error (perpixel items)"
+                           : std::string("levels of detail: off"));
     }
     for (const auto& [h, tier] : edits.forced_tiers) {
         if (renderer.force_material_tier(h, tier) && renderer.material(h)) {
@@ -926,7 +935,24 @@ void Panel::Impl::lights(PanelState& state) {
     }
 }
 
-void Panel::Impl::stats(const Renderer& r, const FrameStats& s, double frame_ms) {
+// RendererDesc::lod_pixels, live: the bound, and what it changed in the last frame.
+void Panel::Impl::levels_of_detail(const Renderer& r, const FrameStats& s, PanelEdits& edits) {
+    float px = float(r.desc().lod_pixels);
+    if (ImGui::SliderFloat("Levels of detail", &px, 0.0f, 4.0f, px > 0.0f ? "%.2f px" : "off")) {
+        edits.lod_pixels = double(std::max(px, 0.0f));
+    }
+    remember("stats.lod_pixels");
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip(
+            "perpixel items draw the coarsest level of their mesh whose geometric error is at "
+            "most this many pixels; off: full meshes. The first move above 0 builds every mesh's "
+            "levels (about 5 us a triangle). Shading moves by more than the bound (README).");
+    }
+    ImGui::Text("triangles %zu, items at a coarser level %zu", s.triangles, s.lod_items);
+}
+
+void Panel::Impl::stats(const Renderer& r, const FrameStats& s, double frame_ms,
+                        PanelEdits& edits) {
     ImGui::Text("frame %.2f ms (%.0f fps)", frame_ms, frame_ms > 0.0 ? 1000.0 / frame_ms : 0.0);
     ImGui::Text("CPU: render %.3f ms, of which light vectors %.3f ms", s.cpu_ms, s.cpu_update_ms);
     if (s.gpu_ms >= 0.0) {
@@ -940,6 +966,7 @@ void Panel::Impl::stats(const Renderer& r, const FrameStats& s, double frame_ms)
     ImGui::Text("pairs recomputed %zu, reused %zu", s.pairs_recomputed, s.pairs_reused);
     const Renderer::GlObjects o = r.live_gl_objects();
     ImGui::Text("GL objects: %d textures, %d programs", o.textures, o.programs);
+    levels_of_detail(r, s, edits);
     for (const Workaround& w : known_workarounds()) {
         const bool on = w.name != kWorkaroundImguiLostKeyPress || desc.latch_keys;
         ImGui::TextWrapped("workaround %.*s: %s", int(w.name.size()), w.name.data(),
