@@ -322,6 +322,43 @@ TEST(HostStateGLTest, BackBufferAlphaIsOneAfterEveryTier) {
     }
 }
 
+// FrameClear::All clears the host's stencil too (to 0, inside the frame's viewport, whatever the
+// host's write mask); every other mode leaves it as the host wrote it. The host's stencil write
+// mask and clear value are as they were after render().
+TEST(HostStateGLTest, OnlyTheClearAllModeClearsTheStencilAndTheHostsStencilStateIsKept) {
+    tangent::HeadlessDesc d = Gl::desc(tangent::GlProfile::Compatibility);
+    d.stencil_bits = 8;
+    testutil::HeadlessGl gl(d);
+    ASSERT_TRUE(gl.ctx);
+    const tangent::ThreeSphereScene scene = tangent::make_three_sphere_scene();
+    auto r = gl.renderer();
+    const auto draw = tangent::add_three_spheres(*r, scene);
+    for (const auto clear : {tangent::FrameClear::ColorAndDepth, tangent::FrameClear::Depth,
+                             tangent::FrameClear::None, tangent::FrameClear::All}) {
+        glClearStencil(7);
+        glStencilMask(0xFF);
+        glClear(GL_STENCIL_BUFFER_BIT);
+        glStencilMask(0x0F);  // the host's own settings, which render() must not change
+        glClearStencil(3);
+        tangent::FrameDesc f = tangent::three_sphere_frame(scene, draw, kW, kH);
+        f.clear = clear;
+        r->render(f);
+        EXPECT_TRUE(tangent::drain_gl_errors().empty());
+        std::uint8_t corner = 0, centre = 0;
+        glPixelStorei(GL_PACK_ALIGNMENT, 1);
+        glReadPixels(2, 2, 1, 1, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, &corner);
+        glReadPixels(kW / 2, kH / 2, 1, 1, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, &centre);
+        const bool all = clear == tangent::FrameClear::All;
+        EXPECT_EQ(int(corner), all ? 0 : 7) << int(clear);
+        EXPECT_EQ(int(centre), all ? 0 : 7) << int(clear);
+        GLint mask = 0, value = 0;
+        glGetIntegerv(GL_STENCIL_WRITEMASK, &mask);
+        glGetIntegerv(GL_STENCIL_CLEAR_VALUE, &value);
+        EXPECT_EQ(mask & 0xFF, 0x0F) << int(clear);
+        EXPECT_EQ(value, 3) << int(clear);
+    }
+}
+
 TEST(HostStateGLTest, ViewportAndClearModesLeaveTheHostsPixelsOutsideAlone) {
     const tangent::ThreeSphereScene scene = tangent::make_three_sphere_scene();
     Gl gl(tangent::GlProfile::Compatibility);

@@ -65,8 +65,11 @@ struct DrawItem {
 };
 
 // What render() clears before drawing: colour and depth (it owns the frame), depth only (draw over
-// the host's picture, in front of nothing of it), or nothing (draw into the host's depth too).
-enum class FrameClear : std::uint8_t { ColorAndDepth, Depth, None };
+// the host's picture, in front of nothing of it), nothing (draw into the host's depth too), or
+// colour, depth and stencil (All: it owns the frame and the stencil too; on a packed depth-stencil
+// buffer the cheaper clear, as clearing depth alone keeps the stencil bits, a read-modify-write of
+// every pixel on software drivers; the host's stencil write mask and clear value are kept).
+enum class FrameClear : std::uint8_t { ColorAndDepth, Depth, None, All };
 
 // A rectangle of the framebuffer in GL's pixels (origin bottom-left).
 struct Viewport {

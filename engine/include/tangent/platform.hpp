@@ -22,8 +22,9 @@ struct HeadlessDesc {
     GlProfile profile = GlProfile::Compatibility;
     GlVersion core_version{3, 3};  // the version asked for with GlProfile::Core (>= 3.2)
     // The renderer never uses stencil. With a stencil buffer, the depth-only clear it does is a
-    // read-modify-write of every pixel on software drivers (llvmpipe packs Z24S8): 3 ms a frame
-    // at 1280x720 here. Ask for 8 when the host draws with stencil itself.
+    // read-modify-write of every pixel on software drivers (llvmpipe packs Z24S8): 1.2-1.5 ms a
+    // frame at 1280x720 here. Ask for 8 when the host draws with stencil itself (and render with
+    // FrameClear::All where the frame's stencil is the renderer's to clear).
     int stencil_bits = 0;
 };
 

@@ -472,6 +472,23 @@ void clear_viewport(const FrameDesc& f, GLbitfield bits) {
     clear_rect(frame_viewport(f), bits);
 }
 
+// The frame's clear; with `stencil` the stencil too, to 0 through a full write mask, the host's
+// mask and clear value put back (they are not in the state render() saves).
+void clear_frame(const FrameDesc& f, GLbitfield bits, bool stencil) {
+    if (!stencil) {
+        clear_viewport(f, bits);
+        return;
+    }
+    GLint mask = 0, value = 0;
+    glGetIntegerv(GL_STENCIL_WRITEMASK, &mask);
+    glGetIntegerv(GL_STENCIL_CLEAR_VALUE, &value);
+    glStencilMask(~0u);
+    glClearStencil(0);
+    clear_viewport(f, bits | GL_STENCIL_BUFFER_BIT);
+    glStencilMask(GLuint(mask));
+    glClearStencil(value);
+}
+
 }  // namespace
 
 void Renderer::Impl::begin_frame(const FrameDesc& f) {
@@ -505,9 +522,9 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     ctx.state.reset();  // colour and depth writes on, so the clear reaches both
     if (f.clear != FrameClear::None) {
         glClearColor(f.clear_color.x, f.clear_color.y, f.clear_color.z, 1.0f);
-        clear_viewport(f, f.clear == FrameClear::ColorAndDepth
-                              ? GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT
-                              : GL_DEPTH_BUFFER_BIT);
+        const bool colour = f.clear == FrameClear::ColorAndDepth || f.clear == FrameClear::All;
+        clear_frame(f, colour ? GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT : GL_DEPTH_BUFFER_BIT,
+                    f.clear == FrameClear::All);
     }
     glEnable(GL_DEPTH_TEST);
     if (!active.core_profile) {
