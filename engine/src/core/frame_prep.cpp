@@ -326,10 +326,10 @@ std::size_t FramePreparer::cached_pairs() const {
 
 Viewport screen_rect(const Aabb& bounds, const glm::dmat4& world, const CameraDesc& camera,
                      const Viewport& viewport) {
-    const glm::dmat4 mvp = camera.projection * camera.view * world;
     if (!bounds.valid) {
         return viewport;
     }
+    const glm::dmat4 mvp = camera.projection * camera.view * world;
     glm::dvec2 lo(std::numeric_limits<double>::infinity());
     glm::dvec2 hi(-std::numeric_limits<double>::infinity());
     for (int c = 0; c < 8; ++c) {

@@ -122,6 +122,14 @@ Status check_lod_pixels(double pixels) {
     return Ok{};
 }
 
+// A mesh's levels, built the first time lod_pixels > 0 meets it (add_mesh, set_lod_pixels).
+void ensure_lods(MeshEntry& e) {
+    if (!e.lods_built) {
+        e.lods = build_lods(e.data->mesh);
+        e.lods_built = true;
+    }
+}
+
 }  // namespace
 
 Result<std::unique_ptr<Renderer>> Renderer::create(const Capabilities& supported,
@@ -192,11 +200,10 @@ MeshHandle Renderer::add_mesh(std::shared_ptr<const PreparedMesh> mesh) {
         impl_->ctx.note(w);
     }
     MeshEntry e;
-    if (impl_->desc.lod_pixels > 0.0) {
-        e.lods = build_lods(mesh->mesh);
-        e.lods_built = true;
-    }
     e.data = std::move(mesh);
+    if (impl_->desc.lod_pixels > 0.0) {
+        ensure_lods(e);
+    }
     const std::uint32_t i = place(impl_->meshes, impl_->free_meshes, std::move(e));
     ++impl_->live_meshes;
     return {i, impl_->meshes[i].generation};
@@ -428,9 +435,8 @@ Status Renderer::set_lod_pixels(double pixels) {
     impl_->desc.lod_pixels = pixels;
     if (pixels > 0.0) {
         for (MeshEntry& e : impl_->meshes) {
-            if (e.alive && !e.lods_built) {
-                e.lods = build_lods(e.data->mesh);  // its buffers follow on its next draw
-                e.lods_built = true;
+            if (e.alive) {
+                ensure_lods(e);  // its buffers follow on its next draw
             }
         }
     }
@@ -665,10 +671,11 @@ void Renderer::Impl::finish_item(const FrameDesc& f, MaterialEntry& mat, const T
     ctx.state.reset();
     if (ctx.alpha_scratch) {  // set by this draw (begin_frame and the last finish_item clear it)
         ctx.alpha_scratch = false;
+        const Viewport v = frame_viewport(f);
         for (const std::uint32_t i : items) {
             alpha_rect =
                 rect_union(alpha_rect, screen_rect(lookup(meshes, f.items[i].mesh)->data->bounds,
-                                                   f.items[i].world, f.camera, frame_viewport(f)));
+                                                   f.items[i].world, f.camera, v));
         }
     }
     if (!active.core_profile) {
