@@ -40,6 +40,9 @@ const char* usage() {
            "  --lod-pixels V          levels of detail for perpixel items: the largest geometric\n"
            "                          error drawn, in pixels (default 0: every item its full "
            "mesh)\n"
+           "  --compress-textures     upload colour maps S3TC-compressed where the driver can "
+           "(less\n"
+           "                          memory; normal maps stay as they are)\n"
            "  --animate               play the glTF scene's first animation, looped (60 frames a\n"
            "                          second headless; the panel's Lights tab plays and scrubs)\n"
            "  --screenshot PATH.png   write the last frame\n"
@@ -77,6 +80,8 @@ bool set_switch(const std::string& flag, Options& o) {
         o.accuracy = true;
     } else if (flag == "--animate") {
         o.animate = true;
+    } else if (flag == "--compress-textures") {
+        o.compress_textures = true;
     } else if (flag == "--panel" || flag == "--no-panel") {
         o.panel = flag == "--panel";
     } else if (flag == "--help" || flag == "-h") {

@@ -20,17 +20,18 @@ struct Options {
     std::string scene;  // --scene PATH.gltf|glb|crowd:N[:M]; empty = built-in three spheres
     std::optional<tangent::CrowdDesc> crowd;  // --scene crowd:N[:M]
     tangent::CapabilityMask
-        mask;                   // --technique, --disable-ext, --max-gl-version, --max-texture-units
-    bool diffuse = true;        // --no-diffuse
-    bool specular = true;       // --no-specular
-    glm::vec3 ambient{0.0f};    // --ambient V or R,G,B: the scene ambient (FrameDesc::ambient)
-    double lod_pixels = 0.0;    // --lod-pixels V (RendererDesc::lod_pixels; 0: full meshes only)
-    bool animate = false;       // --animate: play the glTF's first animation (looped)
-    std::string screenshot;     // --screenshot PATH.png
-    std::string report;         // --report PATH.json
-    std::optional<bool> panel;  // --panel / --no-panel; default: on in a window, off headless
-    std::string materials;      // --materials DIR; empty = beside the scene / assets/materials
-    std::string select;         // --select NAME: the material the panel opens on
+        mask;                 // --technique, --disable-ext, --max-gl-version, --max-texture-units
+    bool diffuse = true;      // --no-diffuse
+    bool specular = true;     // --no-specular
+    glm::vec3 ambient{0.0f};  // --ambient V or R,G,B: the scene ambient (FrameDesc::ambient)
+    double lod_pixels = 0.0;  // --lod-pixels V (RendererDesc::lod_pixels; 0: full meshes only)
+    bool animate = false;     // --animate: play the glTF's first animation (looped)
+    bool compress_textures = false;  // --compress-textures (RendererDesc::compress_textures)
+    std::string screenshot;          // --screenshot PATH.png
+    std::string report;              // --report PATH.json
+    std::optional<bool> panel;       // --panel / --no-panel; default: on in a window, off headless
+    std::string materials;           // --materials DIR; empty = beside the scene / assets/materials
+    std::string select;              // --select NAME: the material the panel opens on
     std::vector<std::string> disabled_workarounds;  // TANGENT_DISABLE_WORKAROUNDS
     bool accuracy = false;  // --accuracy: the report's "accuracy" (the last frame vs its reference)
     // --profile compat|core (else TANGENT_GL_PROFILE): the context the demo asks for.

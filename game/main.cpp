@@ -476,6 +476,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     tangent::RendererDesc rd;
     rd.mask = opt.mask;
     rd.lod_pixels = opt.lod_pixels;
+    rd.compress_textures = opt.compress_textures;
     auto renderer = tangent::Renderer::create(supported, rd);
     if (!renderer) {
         std::cerr << "tangent-demo: " << renderer.error() << "\n";

@@ -41,6 +41,7 @@ struct Config {
     int max_passes = 8;
     bool diffuse = true;
     bool specular = true;
+    bool compress = false;  // RendererDesc::compress_textures
 };
 
 struct Measured {
@@ -80,7 +81,8 @@ double memory_kib(const Config& c, const std::string& tier) {
     const double tex = double(c.texture) * (c.texture / 2) * 3 * 4.0 / 3.0;  // RGB8 with mips
     const double verts = double(c.segments + 1) * (c.segments / 2 + 1);
     const double tris = double(c.segments) * 2 * (c.segments / 2 - 1);
-    double bytes = 3 * tex + verts * 48 + tris * 12;  // 3 diffuse textures; position, N, UV, T
+    const double diffuse = c.compress ? tex / 6.0 : tex;  // DXT1: half a byte a texel
+    double bytes = 3 * diffuse + verts * 48 + tris * 12;  // 3 diffuse textures; position, N, UV, T
     if (tier != "gouraud") {
         bytes += 2 * tex;  // two normal maps
     }
@@ -213,6 +215,11 @@ std::vector<Config> sphere_sweep(bool quick) {
         if (t == "dot3") {
             dot3_sweep(c, quick, out);
         }
+        for (const bool packed : {true, false}) {  // memory against accuracy and time
+            Config v = variant(c, "texture_compression", packed ? "s3tc" : "off");
+            v.compress = packed;
+            out.push_back(v);
+        }
         for (int k = 0; k < 2; ++k) {
             Config v = variant(c, "pass_toggles", k == 0 ? "no-diffuse" : "no-specular");
             v.diffuse = k == 1;
@@ -266,6 +273,7 @@ struct Bench {
         rd.mask.max_texture_units = c.units;
         rd.cube_map_size = c.cube;
         rd.max_specular_passes = c.max_passes;
+        rd.compress_textures = c.compress;
         return tangent::Renderer::create(caps, rd);
     }
     // Renders `frame_at(f)` for the timing frames; the medians of frame and CPU-update ms.

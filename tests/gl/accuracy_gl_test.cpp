@@ -70,6 +70,12 @@ TEST(AccuracyGLTest, QuickSweepHasTheContractColumnsAndTheExpectedOrderings) {
     // More spare units or passes approximate the exponent better.
     EXPECT_LT(rows.at("dot3 specular_passes:units=2+passes=8").rmse,
               rows.at("dot3 specular_passes:units=2+passes=1").rmse);
+    // S3TC colour maps are lossy: the bumped tiers draw further from the reference with them.
+    for (const std::string t : {"perpixel", "dot3"}) {
+        EXPECT_GT(rows.at(t + " texture_compression:s3tc").rmse,
+                  rows.at(t + " texture_compression:off").rmse)
+            << t;
+    }
     // The glTF scene against its per-pixel CPU evaluation: every tier measured, perpixel closest.
     for (const char* t : {"perpixel", "dot3", "gouraud"}) {
         EXPECT_TRUE(rows.count(std::string("quad ") + t + " baseline:default")) << t;

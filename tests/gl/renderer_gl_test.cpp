@@ -4,6 +4,7 @@
 #include <tangent/platform.hpp>
 #include <tangent/three_spheres_draw.hpp>
 
+#include <epoxy/gl.h>
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -346,6 +347,99 @@ TEST(RendererGLTest, TextureBytesCountEveryLevelHeldAndDropWhatIsFreed) {
     r->set_mask({});
     EXPECT_EQ(r->render(frame).texture_bytes, diffuse + normal);
     EXPECT_GT(r->last_stats().feature_calls.of(tangent::Feature::TextureStorage), 0u);
+}
+
+namespace {
+
+// Bytes of a full S3TC mip chain: 8 (DXT1, RGB) or 16 (DXT5, RGBA) bytes per 4x4 block per level.
+std::size_t s3tc_chain_bytes(int w, int h, int channels) {
+    std::size_t bytes = 0;
+    for (;;) {
+        bytes += std::size_t((w + 3) / 4) * std::size_t((h + 3) / 4) * (channels == 4 ? 16 : 8);
+        if (w == 1 && h == 1) {
+            return bytes;
+        }
+        w = std::max(1, w / 2), h = std::max(1, h / 2);
+    }
+}
+
+// How many of the context's live textures the driver holds S3TC-compressed (level 0).
+int s3tc_textures_held() {
+    int n = 0;
+    for (GLuint t = 1; t < 256; ++t) {
+        if (!glIsTexture(t)) {
+            continue;
+        }
+        GLint format = 0;
+        glGetTextureLevelParameteriv(t, 0, GL_TEXTURE_INTERNAL_FORMAT, &format);
+        n +=
+            format == GL_COMPRESSED_RGB_S3TC_DXT1_EXT || format == GL_COMPRESSED_RGBA_S3TC_DXT5_EXT;
+    }
+    return n;
+}
+
+}  // namespace
+
+// RendererDesc::compress_textures: in every tier the colour maps are held as S3TC (the driver
+// says so), texture_bytes counts their blocks, normal maps stay 8-bit, and the picture stays
+// within the compression's error of the uncompressed one. Masked off, nothing is compressed and
+// the log says why.
+TEST(RendererGLTest, CompressedColourMapsHoldTheirBlocksAndDrawCloseToTheUncompressed) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    for (Tier t : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
+        SCOPED_TRACE(tangent::tier_name(t));
+        tangent::RendererDesc plain;
+        plain.mask.technique = t;
+        tangent::Image8 want;
+        std::size_t plain_bytes = 0;
+        {
+            auto r = fx.renderer(plain);
+            const auto draw = tangent::add_three_spheres(*r, fx.scene);
+            plain_bytes =
+                r->render(tangent::three_sphere_frame(fx.scene, draw, kW, kH)).texture_bytes;
+            want = fx.ctx->read_pixels();
+            EXPECT_EQ(s3tc_textures_held(), 0);
+        }
+        tangent::RendererDesc packed = plain;
+        packed.compress_textures = true;
+        auto r = fx.renderer(packed);
+        const auto draw = tangent::add_three_spheres(*r, fx.scene);
+        std::size_t expected = 0, uncompressed = 0;
+        for (auto h : draw.materials) {
+            const tangent::MaterialDesc& d = *r->material(h);
+            if (const auto& k = d.diffuse_texture) {
+                expected += s3tc_chain_bytes(k->width, k->height, k->channels);
+                uncompressed += chain_bytes(k->width, k->height, k->channels == 4 ? 4 : 3);
+            }
+        }
+        ASSERT_GT(expected, 0u);
+        const tangent::FrameStats& s =
+            r->render(tangent::three_sphere_frame(fx.scene, draw, kW, kH));
+        const tangent::Image8 img = fx.ctx->read_pixels();
+        EXPECT_TRUE(tangent::drain_gl_errors().empty());
+        EXPECT_EQ(s.texture_bytes, plain_bytes - uncompressed + expected);  // normal maps as before
+        EXPECT_GT(s.feature_calls.of(tangent::Feature::TextureCompressionS3tc), 0u);
+        EXPECT_GT(s3tc_textures_held(), 0);
+        const double rmse = tangent::compare_images(img, want).rmse;
+        EXPECT_GT(rmse, 0.0);  // lossy: the driver did compress
+        EXPECT_LT(rmse, 0.01);
+    }
+    tangent::RendererDesc masked;
+    masked.compress_textures = true;
+    masked.mask.disabled_extensions = {"GL_EXT_texture_compression_s3tc"};
+    auto r = fx.renderer(masked);
+    const auto draw = tangent::add_three_spheres(*r, fx.scene);
+    const tangent::FrameStats& s = r->render(tangent::three_sphere_frame(fx.scene, draw, kW, kH));
+    EXPECT_EQ(s.feature_calls.of(tangent::Feature::TextureCompressionS3tc), 0u);
+    EXPECT_EQ(s3tc_textures_held(), 0);
+    bool said = false;
+    for (const std::string& line : r->take_log()) {
+        said |= line ==
+                "missing GL_EXT_texture_compression_s3tc (core in no GL version): textures are "
+                "uploaded uncompressed";
+    }
+    EXPECT_TRUE(said);
 }
 
 // RendererDesc::lod_pixels must be a finite number >= 0: the error names it.

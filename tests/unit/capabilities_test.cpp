@@ -163,3 +163,20 @@ TEST(CapabilitiesTest, VertexBuffersAreCoreInOneFiveOrTheArbExtension) {
     EXPECT_FALSE(tangent::apply_mask(gl15, old).has(Feature::VertexBufferObject));
     EXPECT_TRUE(tangent::apply_mask(arb, old).has(Feature::VertexBufferObject));
 }
+
+// S3TC is an extension in every GL version: present only where the driver lists it, and the reason
+// it is missing says so rather than naming a version.
+TEST(CapabilitiesTest, S3tcCompressionIsAnExtensionInEveryVersion) {
+    const auto gl46 =
+        tangent::capabilities_from_strings("v", "r", "4.6", "4.60", ExtensionSet{}, 8);
+    EXPECT_FALSE(gl46.has(Feature::TextureCompressionS3tc));
+    EXPECT_EQ(gl46.missing_reason(Feature::TextureCompressionS3tc),
+              "missing GL_EXT_texture_compression_s3tc (core in no GL version)");
+    const auto listed = tangent::capabilities_from_strings(
+        "v", "r", "1.1", "", ExtensionSet::from_string("GL_EXT_texture_compression_s3tc"), 1);
+    EXPECT_TRUE(listed.has(Feature::TextureCompressionS3tc));
+    EXPECT_EQ(tangent::feature_name(Feature::TextureCompressionS3tc), "texture_compression_s3tc");
+    tangent::CapabilityMask mask;
+    mask.disabled_extensions = {"GL_EXT_texture_compression_s3tc"};
+    EXPECT_FALSE(tangent::apply_mask(listed, mask).has(Feature::TextureCompressionS3tc));
+}

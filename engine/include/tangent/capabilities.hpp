@@ -76,14 +76,19 @@ enum class Feature : std::uint8_t {
     // GL_ARB_texture_mirrored_repeat, core in 1.4: glTF's MIRRORED_REPEAT wrap. Without it the
     // tiers draw REPEAT and say so.
     MirroredRepeat,
+    // GL_EXT_texture_compression_s3tc, core in no GL version (BC1-3): where
+    // RendererDesc::compress_textures asks for it, colour maps are uploaded as DXT1 (RGB) or DXT5
+    // (RGBA) and the driver compresses them, 1/8 and 1/4 of its RGBA copy.
+    TextureCompressionS3tc,
 };
-inline constexpr std::size_t kFeatureCount = 12;
+inline constexpr std::size_t kFeatureCount = 13;
 std::string_view feature_name(Feature f);  // "multitexture", ...
 // The extension names that provide a feature: all of them (the ARB trio for Glsl), or any one
 // where feature_any_extension() (edge clamp's EXT and SGIS names). The first is the canonical one.
 const std::vector<std::string_view>& feature_extensions(Feature f);
 bool feature_any_extension(Feature f);
-// The GL version in which the feature became core.
+// The GL version in which the feature became core; {0, 0} for one that is an extension in every
+// version (texture_compression_s3tc).
 GlVersion feature_core_version(Feature f);
 
 struct Capabilities {

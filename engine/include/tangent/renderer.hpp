@@ -49,6 +49,13 @@ struct RendererDesc {
     // normals and texture coordinates are re-interpolated across a level's larger faces, so the
     // shading moves by more (README, "Levels of detail", has the measured cost).
     double lod_pixels = 0.0;
+    // Texture compression, an opt-in: colour maps (kd, ks, emissive, occlusion and the
+    // fixed-function tiers' ambient bake) are uploaded as S3TC DXT1 (RGB) or DXT5 (RGBA), which the
+    // driver compresses, where it has texture_compression_s3tc; normal maps stay 8-bit RGB (their
+    // precision is the bump). A 2048^2 map then holds 2.8 or 5.6 MB of the driver's memory, not
+    // 22.4; the picture moves by the compression's error (README, "Memory of a heavy asset", has it
+    // measured). Without the feature the maps are uploaded as they are, and the log says so.
+    bool compress_textures = false;
     // Where the renderer's lines go (tier choices, warnings, the dot3 exponent) as they are said,
     // for the host's own logger. Unset: they queue for take_log().
     std::function<void(std::string_view line)> log;

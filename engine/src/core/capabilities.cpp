@@ -71,6 +71,7 @@ const std::array<FeatureInfo, kFeatureCount>& feature_table() {
         {"instancing", {"GL_ARB_draw_instanced", "GL_ARB_instanced_arrays"}, {3, 3}},
         {"texture_storage", {"GL_ARB_texture_storage"}, {4, 2}},
         {"mirrored_repeat", {"GL_ARB_texture_mirrored_repeat"}, {1, 4}},
+        {"texture_compression_s3tc", {"GL_EXT_texture_compression_s3tc"}, {0, 0}},
     }};
     return table;
 }
@@ -189,12 +190,13 @@ void compute_features(Capabilities& caps) {
             }
         }
         const bool listed = info.any ? listed_any : missing.empty();
-        const bool core = caps.gl_version >= info.core;
+        const bool never_core = info.core == GlVersion{};
+        const bool core = !never_core && caps.gl_version >= info.core;
         caps.features[i] = core || listed;
-        caps.why_missing[i] = caps.features[i]
-                                  ? std::string()
-                                  : "missing " + missing + " (GL " + caps.gl_version.str() + " < " +
-                                        info.core.str() + ")";
+        const std::string version =
+            never_core ? " (core in no GL version)"
+                       : " (GL " + caps.gl_version.str() + " < " + info.core.str() + ")";
+        caps.why_missing[i] = caps.features[i] ? std::string() : "missing " + missing + version;
     }
 }
 

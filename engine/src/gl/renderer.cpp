@@ -518,6 +518,11 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     ctx.frame = frame;
     ctx.buffers = active.has(Feature::VertexBufferObject);
     ctx.texture_storage = active.has(Feature::TextureStorage);
+    ctx.compress = desc.compress_textures && active.has(Feature::TextureCompressionS3tc);
+    if (desc.compress_textures && !ctx.compress) {
+        ctx.note(active.missing_reason(Feature::TextureCompressionS3tc) +
+                 ": textures are uploaded uncompressed");
+    }
     ctx.mirrored_repeat = active.has(Feature::MirroredRepeat);
     ctx.edge_clamp = active.has(Feature::TextureEdgeClamp);
     ctx.instancing = active.has(Feature::Instancing) && desc.instance_runs.value_or(true);

@@ -130,13 +130,32 @@ std::vector<std::string> TierContext::take_log() {
 
 namespace {
 
+// The internal format of a map: 8-bit RGB or RGBA, or (compressed) S3TC DXT1 or DXT5.
+GLenum internal_format(int channels, bool compressed) {
+    if (compressed) {
+        return channels == 4 ? GL_COMPRESSED_RGBA_S3TC_DXT5_EXT : GL_COMPRESSED_RGB_S3TC_DXT1_EXT;
+    }
+    return channels == 4 ? GL_RGBA8 : GL_RGB8;
+}
+
+// What a level holds in the driver: 8 (DXT1) or 16 (DXT5) bytes per 4x4 block, compressed;
+// otherwise the bytes handed to GL.
+std::size_t level_bytes(const Image8& l, bool compressed) {
+    if (!compressed) {
+        return l.pixels.size();
+    }
+    const std::size_t blocks = std::size_t((l.width + 3) / 4) * std::size_t((l.height + 3) / 4);
+    return blocks * (l.channels == 4 ? 16 : 8);
+}
+
 // Uploads one level. With ARB_texture_storage level 0 allocates the whole chain at once, immutable,
 // and each level is copied in; without it llvmpipe allocates level 0 alone and, when the texture is
 // first drawn, the full chain and copies the levels across (heaptrack: the driver's peak for two
-// 2048^2 maps 89 MB with glTexImage2D, 56 MB with storage).
-void upload_level(bool storage, int level, const Image8& l) {
+// 2048^2 maps 89 MB with glTexImage2D, 56 MB with storage). A compressed format is compressed by
+// the driver from the 8-bit level (GL_EXT_texture_compression_s3tc allows it for whole levels).
+void upload_level(bool storage, int level, const Image8& l, bool compressed) {
     const GLenum fmt = l.channels == 4 ? GL_RGBA : GL_RGB;
-    const GLenum internal = l.channels == 4 ? GL_RGBA8 : GL_RGB8;
+    const GLenum internal = internal_format(l.channels, compressed);
     if (!storage) {
         glTexImage2D(GL_TEXTURE_2D, level, GLint(internal), l.width, l.height, 0, fmt,
                      GL_UNSIGNED_BYTE, l.pixels.data());
@@ -238,14 +257,19 @@ GLuint TierContext::upload_color_texture(const Image8& img, const TextureMapping
     if (texture_storage) {
         count(Feature::TextureStorage);
     }
-    upload_level(texture_storage, 0, img);
-    std::size_t bytes = img.pixels.size();
+    // Compressed only where a level 0 has whole blocks to save (a 1x1 constant stays as it is).
+    const bool compressed = compress && img.width >= 4 && img.height >= 4;
+    if (compressed) {
+        count(Feature::TextureCompressionS3tc);
+    }
+    upload_level(texture_storage, 0, img, compressed);
+    std::size_t bytes = level_bytes(img, compressed);
     Image8 level;
     const Image8* above = &img;
     for (int i = 1; above->width > 1 || above->height > 1; ++i) {
         level = color_mip_next(*above);
-        upload_level(texture_storage, i, level);
-        bytes += level.pixels.size();
+        upload_level(texture_storage, i, level, compressed);
+        bytes += level_bytes(level, compressed);
         above = &level;
     }
     held_texture(t, bytes);
@@ -261,13 +285,13 @@ GLuint TierContext::upload_normal_map(const Image8& img, const TextureMapping& s
     if (texture_storage) {
         count(Feature::TextureStorage);
     }
-    upload_level(texture_storage, 0, renormalize_normal_map(src));
+    upload_level(texture_storage, 0, renormalize_normal_map(src), false);
     std::size_t bytes = std::size_t(src.width) * std::size_t(src.height) * 3;
     const bool mipmapped = src.width > 1 || src.height > 1;
     if (mipmapped) {
         NormalField level = normal_mip_next(src);
         for (int i = 1;; ++i) {
-            upload_level(texture_storage, i, encode_normal_map(level));
+            upload_level(texture_storage, i, encode_normal_map(level), false);
             bytes += level.normals.size() * 3;
             if (level.width == 1 && level.height == 1) {
                 break;

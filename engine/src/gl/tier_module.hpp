@@ -60,7 +60,9 @@ class TierContext {
     bool buffers = false;
     bool instancing = false;       // Feature::Instancing and RendererDesc::instance_runs
     bool texture_storage = false;  // Feature::TextureStorage: textures allocated once, immutable
-    std::uint64_t frame = 0;       // the renderer's frame counter
+    // RendererDesc::compress_textures and Feature::TextureCompressionS3tc: colour maps as S3TC.
+    bool compress = false;
+    std::uint64_t frame = 0;  // the renderer's frame counter
     void begin_buffers(bool known_zero, bool driver_has_buffers);
     void bind_array_buffer(GLuint b);
     void bind_element_buffer(GLuint b);
