@@ -73,6 +73,10 @@ std::size_t status_bytes(std::string_view key) {
     return 0;
 }
 
+// Resident memory when main() starts: the libraries mapped and their static initializers run
+// (OpenImageIO's closure alone is 122 MB here), before any context or asset.
+std::size_t startup_rss_bytes = 0;
+
 // Where the material files live: --materials, else beside a glTF scene, else the shipped
 // assets/materials (looked up from the working directory, then the source tree).
 std::filesystem::path materials_dir(const demo::Options& opt) {
@@ -375,6 +379,7 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
     r.supported = supported;
     r.active = renderer_.active();
     std::set<const tangent::Image8*> images;  // shared images counted once
+    std::set<const tangent::ImageSource*> sources;
     for (std::size_t i = 0; i < renderer_.material_count(); ++i) {
         const tangent::MaterialHandle mh = renderer_.material_at(i);
         tangent::ReportMaterial m{renderer_.material(mh)->name, renderer_.material_tier(mh)->tier,
@@ -398,12 +403,19 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
                 r.image_bytes += img->pixels.size();
             }
         }
+        for (const auto* src : {d.pbr ? d.pbr->base_source.get() : nullptr,
+                                d.pbr ? d.pbr->metal_rough_source.get() : nullptr}) {
+            if (src && sources.insert(src).second) {
+                r.image_source_bytes += src->encoded_bytes();
+            }
+        }
     }
     r.frame_ms = steady_timing(frame_ms_);
     r.frames = frame_ms_.size();
     r.warmup_frames = warmup_frames(frame_ms_.size());
     r.first_frame_ms = frame_ms_.empty() ? 0.0 : frame_ms_.front();
     r.peak_rss_bytes = status_bytes("VmHWM");
+    r.startup_rss_bytes = startup_rss_bytes;
     r.rss_anon_bytes = status_bytes("RssAnon");
     r.rss_file_bytes = status_bytes("RssFile");
     r.memory_samples = memory_;
@@ -518,6 +530,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    startup_rss_bytes = status_bytes("VmRSS");
     auto parsed = demo::parse_options(std::vector<std::string>(argv + 1, argv + argc));
     if (!parsed) {
         std::cerr << "tangent-demo: " << parsed.error() << "\n";

@@ -1,6 +1,7 @@
 #include "gltf_fixture.hpp"
 
 #include <tangent/gltf.hpp>
+#include <tangent/pbr.hpp>
 #include <tangent/scene.hpp>
 
 #include <gtest/gtest.h>
@@ -322,7 +323,12 @@ TEST(GltfTest, RgbaTexturesKeepTheirColourWhereAlphaIsZero) {
     auto g = tangent::load_gltf(path.string());
     ASSERT_TRUE(g) << g.error();
     ASSERT_TRUE(g->materials[0].pbr);
-    const auto& img = g->materials[0].pbr->base_texture;  // as decoded (kd is baked from it)
+    // Released once kd was baked from it; decoded again as it was.
+    EXPECT_FALSE(g->materials[0].pbr->base_texture);
+    ASSERT_TRUE(g->materials[0].pbr->base_source);
+    auto decoded = g->materials[0].pbr->base_source->decode();
+    ASSERT_TRUE(decoded) << decoded.error();
+    const auto& img = decoded.value();
     ASSERT_TRUE(img);
     ASSERT_EQ(img->channels, 4);  // kept for MASK; OPAQUE ignores it
     for (int x : {0, 7}) {
@@ -353,8 +359,51 @@ TEST(GltfTest, AnImageIsDecodedOnceHoweverManyTexturesNameIt) {
     ASSERT_TRUE(a);
     EXPECT_EQ(a.get(), g->materials[1].normal_map.get());
     ASSERT_TRUE(g->materials[1].pbr);
-    EXPECT_EQ(a.get(), g->materials[1].pbr->base_texture.get());  // as decoded, before the bake
+    EXPECT_FALSE(g->materials[1].pbr->base_texture);  // baked into kd, then released
     EXPECT_EQ(a->width, 4);
+    fs::remove_all(d);
+}
+
+// A loaded material keeps the kd and ks baked from its base colour and metal/rough textures and
+// the textures' encoded bytes, not the decoded textures: an edit of its glTF inputs decodes them
+// again (once: they stay for the next edit) and bakes what a material that never let them go
+// bakes.
+TEST(GltfTest, BakedFromTexturesAreReleasedAndDecodedAgainForAnEdit) {
+    const auto d = fx::dir("released");
+    auto path = fx::write(d, "scene", {}, [](nlohmann::json& j) {
+        auto& pbr = j["materials"][0]["pbrMetallicRoughness"];
+        pbr["baseColorTexture"] = {{"index", 0}};
+        pbr["metallicRoughnessTexture"] = {{"index", 0}};
+    });
+    auto g = tangent::load_gltf(path.string());
+    ASSERT_TRUE(g) << g.error();
+    tangent::MaterialDesc m = g->materials[0];
+    ASSERT_TRUE(m.pbr && m.resolved_from);
+    EXPECT_FALSE(m.pbr->base_texture);
+    EXPECT_FALSE(m.pbr->metal_rough_texture);
+    ASSERT_TRUE(m.pbr->base_source);
+    EXPECT_EQ(m.pbr->base_source, m.pbr->metal_rough_source);  // one image, one source
+    EXPECT_GT(m.pbr->base_source->encoded_bytes(), 0u);
+    EXPECT_TRUE(m.pbr == m.resolved_from);  // released, not edited
+    ASSERT_TRUE(m.diffuse_texture && m.specular_texture);
+    // What the same inputs bake when they were never released.
+    tangent::MaterialDesc kept = m;
+    auto img = m.pbr->base_source->decode();
+    ASSERT_TRUE(img) << img.error();
+    kept.pbr->base_texture = kept.pbr->metal_rough_texture = img.value();
+    kept.pbr->base_source = kept.pbr->metal_rough_source = nullptr;
+    for (tangent::MaterialDesc* x : {&m, &kept}) {
+        x->pbr->metallic = 0.3f;
+        x->pbr->roughness = 0.6f;
+        tangent::resolve_pbr(*x);
+    }
+    ASSERT_TRUE(m.pbr->base_texture);  // decoded again, and kept for the next edit
+    EXPECT_EQ(m.pbr->base_texture, m.pbr->metal_rough_texture);
+    EXPECT_EQ(m.pbr->base_texture->pixels, img.value()->pixels);
+    EXPECT_EQ(m.diffuse_texture->pixels, kept.diffuse_texture->pixels);
+    EXPECT_EQ(m.specular_texture->pixels, kept.specular_texture->pixels);
+    EXPECT_EQ(m.shininess, kept.shininess);
+    EXPECT_TRUE(m.pbr == m.resolved_from);
     fs::remove_all(d);
 }
 

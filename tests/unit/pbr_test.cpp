@@ -208,3 +208,44 @@ TEST(PbrTest, TheBakeReadsEachTextureThroughItsOwnTransform) {
         EXPECT_EQ(texel(*m.diffuse_texture, x, 0).r, metal ? 0 : 255) << x;
     }
 }
+
+namespace {
+
+// A source that cannot decode (a file changed under it, memory gone): counts its tries.
+class FailingSource final : public tangent::ImageSource {
+  public:
+    mutable int tries = 0;
+    tangent::Result<std::shared_ptr<const tangent::Image8>> decode() const override {
+        ++tries;
+        return tangent::Error{"gone"};
+    }
+    std::size_t encoded_bytes() const override { return 1; }
+};
+
+}  // namespace
+
+// release_pbr_textures lets go of the decoded inputs that have a source, in pbr and resolved_from
+// alike (the material does not read as edited); where a released input cannot be decoded again,
+// an edit keeps the maps baked before and counts as resolved, rather than baking a constant.
+TEST(PbrTest, ReleasedInputsThatCannotBeDecodedKeepTheBakedMaps) {
+    tangent::MaterialDesc m;
+    tangent::PbrInputs p;
+    p.base_texture = image(2, 1, 3, {255, 0, 0, 0, 255, 0});
+    m.pbr = p;
+    tangent::resolve_pbr(m);
+    EXPECT_EQ(tangent::release_pbr_textures(m), 0);  // no source: nothing to decode it again
+    EXPECT_TRUE(m.pbr->base_texture);
+    auto src = std::make_shared<FailingSource>();
+    m.pbr->base_source = src;
+    m.resolved_from->base_source = src;
+    EXPECT_EQ(tangent::release_pbr_textures(m), 1);
+    EXPECT_FALSE(m.pbr->base_texture);
+    EXPECT_TRUE(m.pbr == m.resolved_from);
+    const auto kd = m.diffuse_texture;
+    ASSERT_TRUE(kd);
+    m.pbr->metallic = 0.5f;  // an edit
+    EXPECT_EQ(tangent::resolve_pbr(m), 0u);
+    EXPECT_EQ(src->tries, 1);
+    EXPECT_EQ(m.diffuse_texture, kd);       // as baked before
+    EXPECT_TRUE(m.pbr == m.resolved_from);  // not retried every frame
+}

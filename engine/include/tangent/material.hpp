@@ -52,12 +52,26 @@ struct TextureMapping {
     bool same_transform(const TextureMapping& o) const;
 };
 
+// An image that can be decoded again. io's glTF loader keeps a base colour or metal/rough texture's
+// encoded bytes in one (PbrInputs below), so that a loaded material holds the kd and ks maps baked
+// from those textures but not the decoded textures too: resolve_pbr decodes them again only when
+// an edit of the glTF inputs needs a new bake.
+class ImageSource {
+  public:
+    virtual ~ImageSource() = default;
+    virtual Result<std::shared_ptr<const Image8>> decode() const = 0;
+    virtual std::size_t encoded_bytes() const = 0;  // what the source itself holds
+};
+
 struct PbrInputs {
     glm::vec3 base_color{1.0f};                         // baseColorFactor.rgb
     std::shared_ptr<const Image8> base_texture;         // baseColorTexture (RGB)
     float metallic = 1.0f;                              // metallicFactor
     float roughness = 1.0f;                             // roughnessFactor
     std::shared_ptr<const Image8> metal_rough_texture;  // G: roughness, B: metalness
+    // Where a texture above was released after its bake (release_pbr_textures, tangent/pbr.hpp):
+    // what decodes it again. A null texture with a source is a released one, not a constant.
+    std::shared_ptr<const ImageSource> base_source, metal_rough_source;
     // KHR_materials_specular or pbrSpecularGlossiness: ks itself instead of mix(0.04, base, metal).
     std::optional<glm::vec3> specular;
     TextureMapping base_uv, metal_rough_uv;  // how each texture is read

@@ -26,7 +26,15 @@ double shininess_from_roughness(double r);
 // differ; a texture on another texCoord is read as if it shared the lead's: load_gltf warns).
 // Constant inputs give constants, no texture. shininess, the one m of the fixed-function tiers, is
 // shininess_from_roughness of the mean roughness over the texels. Returns the bytes baked.
+// A released texture (a source, no texture: release_pbr_textures) is decoded first and kept in
+// m.pbr, so that the next edit bakes without decoding; if it cannot be decoded, the maps baked
+// before stay and the inputs count as resolved (the edit is not retried every frame).
 std::size_t resolve_pbr(MaterialDesc& m);
+// Drops the decoded base colour and metal/rough textures of m.pbr (and of m.resolved_from, so the
+// material does not read as edited) where each has a source to decode it again: the material then
+// holds its baked kd and ks maps and the encoded bytes, not the decoded inputs beside them. Returns
+// how many textures were released.
+int release_pbr_textures(MaterialDesc& m);
 
 // A surface point's texture coordinates: uv0 (TEXCOORD_0) and uv1 where the mesh has them; and its
 // vertex colour (COLOR_0; 1 without), which multiplies kd and the coverage.

@@ -66,6 +66,9 @@ struct RunReport {
     double first_frame_ms = 0.0;
     // Peak resident memory of the process so far (VmHWM), in bytes; 0 where unknown.
     std::size_t peak_rss_bytes = 0;
+    // Resident memory when the host's main() started (the libraries and their static
+    // initializers, before any context or asset); 0 where the host did not say.
+    std::size_t startup_rss_bytes = 0;
     // Resident memory when the report is made, split: anonymous (heap, the driver's textures) and
     // file-backed (the mapped code of the libraries: LLVM for llvmpipe, OpenImageIO's plugins).
     std::size_t rss_anon_bytes = 0;
@@ -78,9 +81,13 @@ struct RunReport {
         int gl_objects = 0;
     };
     std::vector<MemorySample> memory_samples;
-    // CPU pixels of the materials' images (each shared image once): the decoded glTF inputs and
-    // what resolve_pbr baked from them, kept for the reference renderer, the panel and live edits.
+    // CPU pixels of the materials' images (each shared image once): the decoded glTF maps and the
+    // kd and ks resolve_pbr baked, kept for the reference renderer, the panel and live edits (the
+    // base colour and metal/rough textures baked from are released once baked, and decoded again
+    // for an edit: tangent/pbr.hpp).
     std::size_t image_bytes = 0;
+    // The encoded bytes kept to decode those released textures again (ImageSource, each once).
+    std::size_t image_source_bytes = 0;
     int width = 0;
     int height = 0;
     bool headless = true;
@@ -100,8 +107,9 @@ struct RunReport {
 };
 // {"gl": {vendor, renderer, version}, "capabilities": {"supported": {...}, "active": {...}},
 //  "materials": [...], "frame_ms": {median, p95}, "fps", "frames", "warmup_frames",
-//  "first_frame_ms", "peak_rss_bytes", "rss_anon_bytes", "rss_file_bytes",
-//  "memory_samples": [{frame, rss_anon_bytes, gl_objects}], "image_bytes", "size",
+//  "first_frame_ms", "peak_rss_bytes", "startup_rss_bytes", "rss_anon_bytes", "rss_file_bytes",
+//  "memory_samples": [{frame, rss_anon_bytes, gl_objects}], "image_bytes",
+//  "image_source_bytes", "size",
 //  "headless", "panel",
 //  "panel_ms", "camera", "material_files", "material_reloads", "stats": {...}, "scene",
 //  "gl_errors", "workarounds": [{name, reason, enabled}], "accuracy": {rmse, psnr_db,

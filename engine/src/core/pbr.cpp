@@ -284,8 +284,54 @@ TextureMapping ambient_emissive_mapping(const MaterialDesc& m) {
     return lead ? *lead.map : TextureMapping{};
 }
 
+namespace {
+
+// Decodes the released textures of `p` back into it; false when one cannot be decoded.
+bool decode_released(PbrInputs& p) {
+    for (auto [img, src] : {std::pair{&p.base_texture, &p.base_source},
+                            std::pair{&p.metal_rough_texture, &p.metal_rough_source}}) {
+        if (*img || !*src) {
+            continue;
+        }
+        if (img == &p.metal_rough_texture && p.base_source == p.metal_rough_source) {
+            *img = p.base_texture;  // one image, decoded once
+            continue;
+        }
+        auto decoded = (*src)->decode();
+        if (!decoded) {
+            return false;
+        }
+        *img = std::move(decoded).value();
+    }
+    return true;
+}
+
+}  // namespace
+
+int release_pbr_textures(MaterialDesc& m) {
+    int released = 0;
+    for (std::optional<PbrInputs>* p : {&m.pbr, &m.resolved_from}) {
+        if (!*p) {
+            continue;
+        }
+        if ((*p)->base_source && (*p)->base_texture) {
+            (*p)->base_texture = nullptr;
+            released += p == &m.pbr;
+        }
+        if ((*p)->metal_rough_source && (*p)->metal_rough_texture) {
+            (*p)->metal_rough_texture = nullptr;
+            released += p == &m.pbr;
+        }
+    }
+    return released;
+}
+
 std::size_t resolve_pbr(MaterialDesc& m) {
     if (!m.pbr) {
+        return 0;
+    }
+    if (!decode_released(*m.pbr)) {
+        m.resolved_from = m.pbr;  // keep the maps baked before
         return 0;
     }
     m.resolved_from = m.pbr;

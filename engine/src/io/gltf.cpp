@@ -89,17 +89,19 @@ bool keep_encoded_image(tinygltf::Image* image, const int index, std::string* er
 }
 
 // Decodes an image kept by keep_encoded_image into RGB, or RGBA when it has alpha (straight alpha:
-// only MASK materials read it); grey is repeated (a grey image's alpha is dropped).
-Result<Image8> decode_rgb(const tinygltf::Image& img) {
-    auto* bytes = const_cast<unsigned char*>(img.image.data());
-    OIIO::Filesystem::IOMemReader reader(bytes, img.image.size());
-    OIIO::Filesystem::IOMemReader again(bytes, img.image.size());
-    auto in = open_encoded(img.mimeType, reader, again);
+// only MASK materials read it); grey is repeated (a grey image's alpha is dropped). `width` and
+// `height` are the header's, which the pixels must match.
+Result<Image8> decode_rgb(std::span<const unsigned char> encoded, const std::string& mime,
+                          int width, int height) {
+    auto* bytes = const_cast<unsigned char*>(encoded.data());
+    OIIO::Filesystem::IOMemReader reader(bytes, encoded.size());
+    OIIO::Filesystem::IOMemReader again(bytes, encoded.size());
+    auto in = open_encoded(mime, reader, again);
     if (!in) {
         return Error{"cannot decode (" + OIIO::geterror() + ")"};
     }
     const OIIO::ImageSpec spec = in->spec();
-    if (spec.width != img.width || spec.height != img.height) {
+    if (spec.width != width || spec.height != height) {
         return Error{"changed size while decoding"};
     }
     const int read = spec.nchannels >= 4 ? 4 : std::min(spec.nchannels, 3);
@@ -116,6 +118,27 @@ Result<Image8> decode_rgb(const tinygltf::Image& img) {
     }
     return rgb_channels(out);  // one or two channels: the first is grey
 }
+
+// A glTF image's encoded bytes, decoded again on demand (PbrInputs' sources): what a material
+// keeps of the textures its kd and ks maps were baked from.
+class EncodedImage final : public ImageSource {
+  public:
+    explicit EncodedImage(const tinygltf::Image& img)
+        : bytes_(img.image), mime_(img.mimeType), width_(img.width), height_(img.height) {}
+    Result<std::shared_ptr<const Image8>> decode() const override {
+        auto rgb = decode_rgb(bytes_, mime_, width_, height_);
+        if (!rgb) {
+            return Error{rgb.error()};
+        }
+        return std::make_shared<const Image8>(std::move(rgb).value());
+    }
+    std::size_t encoded_bytes() const override { return bytes_.size(); }
+
+  private:
+    std::vector<unsigned char> bytes_;
+    std::string mime_;
+    int width_, height_;
+};
 
 class Reader {
   public:
@@ -425,8 +448,11 @@ glm::dmat4 node_matrix(const tinygltf::Node& n) {
 }
 
 // Images decoded so far, by image index: a texture used by two materials, or as two maps, is
-// decoded once and shared.
-using DecodedImages = std::vector<std::shared_ptr<const Image8>>;
+// decoded once and shared; and the sources that decode one again (image_source), also shared.
+struct DecodedImages {
+    std::vector<std::shared_ptr<const Image8>> images;
+    std::vector<std::shared_ptr<const ImageSource>> sources;
+};
 
 std::shared_ptr<const Image8> texture_image(const tinygltf::Model& m, int texture,
                                             const std::string& path, const std::string& what,
@@ -457,14 +483,34 @@ std::shared_ptr<const Image8> texture_image(const tinygltf::Model& m, int textur
         return fallback("image " + std::to_string(source) + " has " +
                         std::to_string(img.component) + " channel(s); a normal map needs 3");
     }
-    decoded.resize(m.images.size());
-    std::shared_ptr<const Image8>& slot = decoded[std::size_t(source)];
+    decoded.images.resize(m.images.size());
+    std::shared_ptr<const Image8>& slot = decoded.images[std::size_t(source)];
     if (!slot) {
-        auto rgb = decode_rgb(img);
+        auto rgb = decode_rgb(img.image, img.mimeType, img.width, img.height);
         if (!rgb) {
             return fallback(name + ": " + rgb.error());
         }
         slot = std::make_shared<const Image8>(std::move(rgb).value());
+    }
+    return slot;
+}
+
+// What decodes texture `texture`'s image again: null where it did not decode (a fallback stands in
+// for it, and stays).
+std::shared_ptr<const ImageSource> image_source(const tinygltf::Model& m, int texture,
+                                                DecodedImages& decoded) {
+    if (texture < 0 || std::size_t(texture) >= m.textures.size()) {
+        return nullptr;
+    }
+    const int source = m.textures[std::size_t(texture)].source;
+    if (source < 0 || std::size_t(source) >= decoded.images.size() ||
+        !decoded.images[std::size_t(source)]) {
+        return nullptr;
+    }
+    decoded.sources.resize(m.images.size());
+    auto& slot = decoded.sources[std::size_t(source)];
+    if (!slot) {
+        slot = std::make_shared<const EncodedImage>(m.images[std::size_t(source)]);
     }
     return slot;
 }
@@ -755,8 +801,11 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
                                ": baseColorTexture and metallicRoughnessTexture use different "
                                "texCoords; kd and ks are baked on the base colour's");
         }
+        p.base_source = image_source(model, pbr.baseColorTexture.index, decoded);
+        p.metal_rough_source = image_source(model, pbr.metallicRoughnessTexture.index, decoded);
         d.pbr = std::move(p);
         resolve_pbr(d);
+        release_pbr_textures(d);  // kd and ks are baked; an edit decodes the inputs again
     }
     d.normal_map = texture(gm.normalTexture.index, "normalTexture", true);
     d.normal_scale = float(gm.normalTexture.scale);

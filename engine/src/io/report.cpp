@@ -118,6 +118,7 @@ std::string run_report_json(const RunReport& in) {
     r["warmup_frames"] = in.warmup_frames;
     r["first_frame_ms"] = in.first_frame_ms;
     r["peak_rss_bytes"] = in.peak_rss_bytes;
+    r["startup_rss_bytes"] = in.startup_rss_bytes;
     r["rss_anon_bytes"] = in.rss_anon_bytes;
     r["rss_file_bytes"] = in.rss_file_bytes;
     nlohmann::json samples = nlohmann::json::array();
@@ -128,6 +129,7 @@ std::string run_report_json(const RunReport& in) {
     }
     r["memory_samples"] = samples;
     r["image_bytes"] = in.image_bytes;
+    r["image_source_bytes"] = in.image_source_bytes;
     r["size"] = {{"width", in.width}, {"height", in.height}};
     r["headless"] = in.headless;
     r["panel"] = in.panel;
