@@ -104,6 +104,9 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     EXPECT_GT(anon, 1e6);
     EXPECT_GT(file, 1e6);
     EXPECT_LE(anon + file, j["peak_rss_bytes"].get<double>() * 1.001);
+    // What the libraries hold before main() does anything: far from nothing, less than the peak.
+    EXPECT_GT(j["startup_rss_bytes"].get<double>(), 1e6);
+    EXPECT_LT(j["startup_rss_bytes"].get<double>(), j["peak_rss_bytes"].get<double>());
     EXPECT_TRUE(j["gl_errors"].empty());
 }
 

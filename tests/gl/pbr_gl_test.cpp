@@ -186,11 +186,13 @@ TEST(PbrGLTest, EditsAndAmbientChangesRebakeOnlyWhatTheyChange) {
     EXPECT_EQ(r->render(f).bakes, 1);  // the ambient map only
     tangent::MaterialDesc edited = *r->material(h);
     ASSERT_TRUE(edited.pbr);
-    edited.pbr->metallic = 0.0f;  // every panel a dielectric now
+    EXPECT_FALSE(edited.pbr->base_texture);  // released at load: kd and ks were baked from it
+    edited.pbr->metallic = 0.0f;             // every panel a dielectric now
     const auto kd_before = edited.diffuse_texture;
     ASSERT_TRUE(r->update_material(h, edited));
     const tangent::MaterialDesc& now = *r->material(h);
     EXPECT_NE(now.diffuse_texture, kd_before);  // re-resolved
+    EXPECT_TRUE(now.pbr->base_texture);         // from the base colour decoded again
     EXPECT_EQ(r->render(f).bakes, 1);
     // The reference sees the edit too: a metal panel's texel now has kd = base.
     EXPECT_GT(tangent::sample_material(now, {{0.0625, 0.0625}, {}, true, false}).kd.r, 0.5);
