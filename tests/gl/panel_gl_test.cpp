@@ -202,6 +202,30 @@ TEST(PanelGLTest, TheLevelsOfDetailSliderSetsTheRenderersBound) {
     EXPECT_TRUE(h.errors.empty()) << h.errors.front();
 }
 
+TEST(PanelGLTest, TheCompressTexturesBoxSwitchesTheRenderersCompression) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    ASSERT_TRUE(h.click("tab.stats"));
+    h.step();
+    ASSERT_TRUE(h.panel->widget("stats.compress_textures"));
+    EXPECT_FALSE(h.renderer->desc().compress_textures);
+    const std::size_t plain = h.renderer->last_stats().texture_bytes;
+    ASSERT_TRUE(h.click("stats.compress_textures"));
+    h.step();
+    EXPECT_TRUE(h.renderer->desc().compress_textures);
+    EXPECT_LT(h.renderer->last_stats().texture_bytes, plain);
+    bool said = false;
+    for (const std::string& l : h.panel->take_log()) {
+        said |= l == "texture compression: colour maps as S3TC";
+    }
+    EXPECT_TRUE(said);
+    ASSERT_TRUE(h.click("stats.compress_textures"));
+    h.step();
+    EXPECT_FALSE(h.renderer->desc().compress_textures);
+    EXPECT_EQ(h.renderer->last_stats().texture_bytes, plain);
+    EXPECT_TRUE(h.errors.empty()) << h.errors.front();
+}
+
 TEST(PanelGLTest, RemovingDot3MovesDot3MaterialsToTheirFallback) {
     Harness h(dot3_mask());
     ASSERT_TRUE(h.panel);

@@ -442,6 +442,39 @@ TEST(RendererGLTest, CompressedColourMapsHoldTheirBlocksAndDrawCloseToTheUncompr
     EXPECT_TRUE(said);
 }
 
+// Renderer::set_compress_textures, live: on, every colour map is uploaded again as S3TC and the
+// picture is the one a renderer created compressed draws; off, uncompressed again, as at first.
+TEST(RendererGLTest, TextureCompressionTurnsOnAndOffLive) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    tangent::RendererDesc packed;
+    packed.compress_textures = true;
+    tangent::Image8 want;
+    std::size_t packed_bytes = 0;
+    {
+        auto r = fx.renderer(packed);
+        const auto draw = tangent::add_three_spheres(*r, fx.scene);
+        packed_bytes = r->render(tangent::three_sphere_frame(fx.scene, draw, kW, kH)).texture_bytes;
+        want = fx.ctx->read_pixels();
+    }
+    auto r = fx.renderer();
+    const auto draw = tangent::add_three_spheres(*r, fx.scene);
+    const auto frame = tangent::three_sphere_frame(fx.scene, draw, kW, kH);
+    const std::size_t plain_bytes = r->render(frame).texture_bytes;
+    const tangent::Image8 plain = fx.ctx->read_pixels();
+    EXPECT_EQ(s3tc_textures_held(), 0);
+    r->set_compress_textures(true);
+    EXPECT_TRUE(r->desc().compress_textures);
+    EXPECT_EQ(r->render(frame).texture_bytes, packed_bytes);
+    EXPECT_GT(s3tc_textures_held(), 0);
+    EXPECT_LT(tangent::compare_images(fx.ctx->read_pixels(), want).rmse, 1e-6);
+    r->set_compress_textures(false);
+    EXPECT_EQ(r->render(frame).texture_bytes, plain_bytes);
+    EXPECT_EQ(s3tc_textures_held(), 0);
+    EXPECT_LT(tangent::compare_images(fx.ctx->read_pixels(), plain).rmse, 1e-6);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}
+
 // RendererDesc::lod_pixels must be a finite number >= 0: the error names it.
 TEST(RendererGLTest, ABadLodPixelsIsRefusedByName) {
     testutil::HeadlessGl gl({64, 64});

@@ -61,8 +61,9 @@ struct PanelEdits {
     PanelState state;  // the shared state as edited: pass toggles, lights, selection, visibility
     std::vector<std::pair<MaterialHandle, MaterialDesc>> materials;  // Renderer::update_material
     std::vector<std::pair<MaterialHandle, std::optional<Tier>>> forced_tiers;
-    std::optional<CapabilityMask> mask;  // Renderer::set_mask
-    std::optional<double> lod_pixels;    // Renderer::set_lod_pixels (the Stats tab)
+    std::optional<CapabilityMask> mask;     // Renderer::set_mask
+    std::optional<double> lod_pixels;       // Renderer::set_lod_pixels (the Stats tab)
+    std::optional<bool> compress_textures;  // Renderer::set_compress_textures (the Stats tab)
     struct TexturePath {
         MaterialHandle material;
         bool normal_map = false;

@@ -118,6 +118,11 @@ class Renderer {
     // later; 0 draws full meshes again and keeps the levels for the next time. Negative or not
     // finite: an error naming the value, and nothing changes.
     Status set_lod_pixels(double pixels);
+    // Texture compression, live (RendererDesc::compress_textures; the panel's Stats tab): a change
+    // frees every material's textures, which are uploaded again, in the new form, when next drawn
+    // (the fixed-function tiers' ambient bake is baked again). Without texture_compression_s3tc
+    // the maps stay uncompressed and the log says so.
+    void set_compress_textures(bool on);
     const CapabilityMask& mask() const;
     const RendererDesc& desc() const;  // as created, lod_pixels as last set (its mask: mask())
     const Capabilities& supported() const;

@@ -428,6 +428,18 @@ std::size_t Renderer::cached_light_vector_pairs() const {
     return impl_->preparer.cached_pairs();
 }
 
+void Renderer::set_compress_textures(bool on) {
+    if (impl_->desc.compress_textures == on) {
+        return;
+    }
+    impl_->desc.compress_textures = on;
+    for (MaterialEntry& m : impl_->materials) {
+        if (m.alive) {
+            impl_->release_textures(m);
+        }
+    }
+}
+
 Status Renderer::set_lod_pixels(double pixels) {
     if (Status st = check_lod_pixels(pixels); !st) {
         return st;

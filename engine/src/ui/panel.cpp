@@ -139,6 +139,7 @@ struct Panel::Impl {
     void lights(PanelState& state);
     void stats(const Renderer& r, const FrameStats& s, double frame_ms, PanelEdits& edits);
     void levels_of_detail(const Renderer& r, const FrameStats& s, PanelEdits& edits);
+    void texture_compression(const Renderer& r, const FrameStats& s, PanelEdits& edits);
     void pick(const Renderer& r, const FrameDesc& drawn, PanelState& state);
     void keys(const ImGuiIO& io, PanelState& state);
     void feed_io(ImGuiIO& io, const FrameDesc& drawn);
@@ -501,7 +502,7 @@ void Panel::note(std::vector<std::string> lines) {
 
 bool PanelEdits::empty() const {
     return materials.empty() && forced_tiers.empty() && !mask && !lod_pixels &&
-           texture_paths.empty() && save.empty() && !save_all;
+           !compress_textures && texture_paths.empty() && save.empty() && !save_all;
 }
 
 std::vector<PanelLight> panel_lights(const Scene& scene) {
@@ -555,6 +556,15 @@ std::vector<std::string> apply_panel_edits(const PanelEdits& edits, Renderer& re
                            ? "levels of detail: at most " + std::to_string(*edits.lod_pixels) +
                                  " px of geometric error (perpixel items)"
                            : std::string("levels of detail: off"));
+    }
+    if (edits.compress_textures) {
+        renderer.set_compress_textures(*edits.compress_textures);
+        const bool can = renderer.active().has(Feature::TextureCompressionS3tc);
+        said.push_back(!*edits.compress_textures ? "texture compression: off"
+                       : can
+                           ? "texture compression: colour maps as S3TC"
+                           : "texture compression asked, but " +
+                                 renderer.active().missing_reason(Feature::TextureCompressionS3tc));
     }
     for (const auto& [h, tier] : edits.forced_tiers) {
         if (renderer.force_material_tier(h, tier) && renderer.material(h)) {
@@ -951,6 +961,25 @@ void Panel::Impl::levels_of_detail(const Renderer& r, const FrameStats& s, Panel
     ImGui::Text("triangles %zu, items at a coarser level %zu", s.triangles, s.lod_items);
 }
 
+// RendererDesc::compress_textures, live: the switch, and what the textures now hold.
+void Panel::Impl::texture_compression(const Renderer& r, const FrameStats& s, PanelEdits& edits) {
+    bool on = r.desc().compress_textures;
+    if (ImGui::Checkbox("Compress textures (S3TC)", &on)) {
+        edits.compress_textures = on;
+    }
+    remember("stats.compress_textures");
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip(
+            "colour maps uploaded as DXT1/DXT5, compressed by the driver: an eighth or a quarter "
+            "of the memory, a little less accuracy (tangent-accuracy's texture_compression rows); "
+            "normal maps stay as they are. Every texture is uploaded again.");
+    }
+    ImGui::Text("textures %.1f MB%s", double(s.texture_bytes) / 1e6,
+                on && !r.active().has(Feature::TextureCompressionS3tc)
+                    ? " (driver lacks texture_compression_s3tc: uncompressed)"
+                    : "");
+}
+
 void Panel::Impl::stats(const Renderer& r, const FrameStats& s, double frame_ms,
                         PanelEdits& edits) {
     ImGui::Text("frame %.2f ms (%.0f fps)", frame_ms, frame_ms > 0.0 ? 1000.0 / frame_ms : 0.0);
@@ -967,6 +996,7 @@ void Panel::Impl::stats(const Renderer& r, const FrameStats& s, double frame_ms,
     const Renderer::GlObjects o = r.live_gl_objects();
     ImGui::Text("GL objects: %d textures, %d programs", o.textures, o.programs);
     levels_of_detail(r, s, edits);
+    texture_compression(r, s, edits);
     for (const Workaround& w : known_workarounds()) {
         const bool on = w.name != kWorkaroundImguiLostKeyPress || desc.latch_keys;
         ImGui::TextWrapped("workaround %.*s: %s", int(w.name.size()), w.name.data(),
