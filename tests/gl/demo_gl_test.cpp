@@ -82,9 +82,9 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     std::ifstream in(json);
     const auto j = nlohmann::json::parse(in);
     const std::size_t texels = 256 * 256;
-    // Decoded as RGB: normal, occlusion, emissive; baked: kd (RGB), ks (RGBA). The base and
-    // metal/rough textures were released once baked; their encoded bytes stay (PNGs: less).
-    EXPECT_EQ(j["image_bytes"].get<std::size_t>(), texels * (3 * 3 + 3 + 4));
+    // Decoded: normal and emissive as RGB, occlusion grey; baked: kd (RGB), ks (RGBA). The base
+    // and metal/rough textures were released once baked; their encoded bytes stay (PNGs: less).
+    EXPECT_EQ(j["image_bytes"].get<std::size_t>(), texels * (2 * 3 + 1 + 3 + 4));
     EXPECT_GT(j["image_source_bytes"].get<std::size_t>(), 0u);
     EXPECT_LT(j["image_source_bytes"].get<std::size_t>(), texels * 2 * 3);
     bool found = false;  // the asset's material: its baked kd (RGB) and ks (RGBA) maps

@@ -364,6 +364,31 @@ TEST(GltfTest, AnImageIsDecodedOnceHoweverManyTexturesNameIt) {
     fs::remove_all(d);
 }
 
+// An occlusion map is kept as its first channel only (glTF reads R), a third of an RGB copy, even
+// where the same image is a colour map too (decoded once as each); sanitize keeps it.
+TEST(GltfTest, OcclusionIsKeptAsItsRedChannel) {
+    const auto d = fx::dir("grey-occlusion");
+    auto path = fx::write(d, "scene", {}, [](nlohmann::json& j) {
+        j["materials"][0]["occlusionTexture"] = {{"index", 0}};  // normal.png's R
+    });
+    auto g = tangent::load_gltf(path.string());
+    ASSERT_TRUE(g) << g.error();
+    tangent::MaterialDesc m = g->materials[0];
+    ASSERT_TRUE(m.occlusion_texture && m.normal_map);
+    EXPECT_EQ(m.occlusion_texture->channels, 1);
+    ASSERT_EQ(m.normal_map->channels, 3);
+    ASSERT_EQ(m.occlusion_texture->width, m.normal_map->width);
+    for (int y = 0; y < m.normal_map->height; ++y) {
+        for (int x = 0; x < m.normal_map->width; ++x) {
+            EXPECT_EQ(m.occlusion_texture->at(x, y)[0], m.normal_map->at(x, y)[0]) << x << "," << y;
+        }
+    }
+    const auto grey = m.occlusion_texture;
+    EXPECT_TRUE(tangent::sanitize_material(m).empty());
+    EXPECT_EQ(m.occlusion_texture, grey);
+    fs::remove_all(d);
+}
+
 // A loaded material keeps the kd and ks baked from its base colour and metal/rough textures and
 // the textures' encoded bytes, not the decoded textures: an edit of its glTF inputs decodes them
 // again (once: they stay for the next edit) and bakes what a material that never let them go

@@ -9,8 +9,11 @@ bool finite3(glm::vec3 v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-bool usable(const std::shared_ptr<const Image8>& img) {
-    return img && img->width > 0 && img->height > 0 && img->channels >= 3 && img->channels <= 4 &&
+// Whether the image has pixels for its shape, and 3 or 4 channels (1 too where `grey`: occlusion,
+// which only its first channel is read of).
+bool usable(const std::shared_ptr<const Image8>& img, bool grey = false) {
+    return img && img->width > 0 && img->height > 0 && img->channels >= (grey ? 1 : 3) &&
+           img->channels <= 4 && img->channels != 2 &&
            img->pixels.size() == std::size_t(img->width) * img->height * img->channels;
 }
 
@@ -125,7 +128,7 @@ std::vector<std::string> sanitize_material(MaterialDesc& m) {
     for (const auto& [tex, name] :
          {std::pair{&m.specular_texture, "specular"}, std::pair{&m.occlusion_texture, "occlusion"},
           std::pair{&m.emissive_texture, "emissive"}}) {
-        if (*tex && !usable(*tex)) {
+        if (*tex && !usable(*tex, tex == &m.occlusion_texture)) {
             w.push_back(who + name + " texture unusable, left out");
             *tex = nullptr;
         }

@@ -252,7 +252,11 @@ void TierContext::reset_texture_matrices() {
     }
 }
 
-GLuint TierContext::upload_color_texture(const Image8& img, const TextureMapping& sampling) {
+GLuint TierContext::upload_color_texture(const Image8& grey_or_colour,
+                                         const TextureMapping& sampling) {
+    // A grey map (occlusion, kept as one channel) goes up as RGB, its channel repeated.
+    const Image8 rgb = grey_or_colour.channels < 3 ? rgb_channels(grey_or_colour) : Image8{};
+    const Image8& img = grey_or_colour.channels < 3 ? rgb : grey_or_colour;
     const GLuint t = new_texture();
     if (texture_storage) {
         count(Feature::TextureStorage);

@@ -89,10 +89,11 @@ bool keep_encoded_image(tinygltf::Image* image, const int index, std::string* er
 }
 
 // Decodes an image kept by keep_encoded_image into RGB, or RGBA when it has alpha (straight alpha:
-// only MASK materials read it); grey is repeated (a grey image's alpha is dropped). `width` and
-// `height` are the header's, which the pixels must match.
+// only MASK materials read it); grey is repeated (a grey image's alpha is dropped). `red_only`:
+// its first channel alone (occlusion, glTF's R). `width` and `height` are the header's, which the
+// pixels must match.
 Result<Image8> decode_rgb(std::span<const unsigned char> encoded, const std::string& mime,
-                          int width, int height) {
+                          int width, int height, bool red_only = false) {
     auto* bytes = const_cast<unsigned char*>(encoded.data());
     OIIO::Filesystem::IOMemReader reader(bytes, encoded.size());
     OIIO::Filesystem::IOMemReader again(bytes, encoded.size());
@@ -104,7 +105,7 @@ Result<Image8> decode_rgb(std::span<const unsigned char> encoded, const std::str
     if (spec.width != width || spec.height != height) {
         return Error{"changed size while decoding"};
     }
-    const int read = spec.nchannels >= 4 ? 4 : std::min(spec.nchannels, 3);
+    const int read = red_only ? 1 : spec.nchannels >= 4 ? 4 : std::min(spec.nchannels, 3);
     Image8 out;
     out.width = spec.width;
     out.height = spec.height;
@@ -113,7 +114,7 @@ Result<Image8> decode_rgb(std::span<const unsigned char> encoded, const std::str
     if (!in->read_image(0, 0, 0, read, OIIO::TypeDesc::UINT8, out.pixels.data())) {
         return Error{in->geterror()};
     }
-    if (read >= 3) {
+    if (read >= 3 || red_only) {
         return out;
     }
     return rgb_channels(out);  // one or two channels: the first is grey
@@ -451,16 +452,22 @@ glm::dmat4 node_matrix(const tinygltf::Node& n) {
 // decoded once and shared; and the sources that decode one again (image_source), also shared.
 struct DecodedImages {
     std::vector<std::shared_ptr<const Image8>> images;
+    std::vector<std::shared_ptr<const Image8>> reds;  // first channel only (occlusion)
     std::vector<std::shared_ptr<const ImageSource>> sources;
 };
 
+// What a texture is decoded as: colour (RGB or RGBA), a normal map (3 channels needed) or grey
+// (its first channel: occlusion).
+enum class MapKind : std::uint8_t { Colour, Normal, Grey };
+
 std::shared_ptr<const Image8> texture_image(const tinygltf::Model& m, int texture,
                                             const std::string& path, const std::string& what,
-                                            std::vector<std::string>& warnings, bool normal,
+                                            std::vector<std::string>& warnings, MapKind kind,
                                             DecodedImages& decoded) {
     if (texture < 0) {
         return nullptr;
     }
+    const bool normal = kind == MapKind::Normal;
     auto fallback = [&](const std::string& why) {
         warnings.push_back(path + ": " + what + ": " + why + ", using " +
                            (normal ? "a flat normal map" : "the missing-texture checker"));
@@ -483,14 +490,15 @@ std::shared_ptr<const Image8> texture_image(const tinygltf::Model& m, int textur
         return fallback("image " + std::to_string(source) + " has " +
                         std::to_string(img.component) + " channel(s); a normal map needs 3");
     }
-    decoded.images.resize(m.images.size());
-    std::shared_ptr<const Image8>& slot = decoded.images[std::size_t(source)];
+    auto& cache = kind == MapKind::Grey ? decoded.reds : decoded.images;
+    cache.resize(m.images.size());
+    std::shared_ptr<const Image8>& slot = cache[std::size_t(source)];
     if (!slot) {
-        auto rgb = decode_rgb(img.image, img.mimeType, img.width, img.height);
-        if (!rgb) {
-            return fallback(name + ": " + rgb.error());
+        auto px = decode_rgb(img.image, img.mimeType, img.width, img.height, kind == MapKind::Grey);
+        if (!px) {
+            return fallback(name + ": " + px.error());
         }
-        slot = std::make_shared<const Image8>(std::move(rgb).value());
+        slot = std::make_shared<const Image8>(std::move(px).value());
     }
     return slot;
 }
@@ -767,8 +775,8 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
                               std::vector<std::string>& warnings, DecodedImages& decoded) {
     const tinygltf::Material& gm = model.materials[i];
     const std::string what = "material " + std::to_string(i) + " '" + gm.name + "'";
-    auto texture = [&](int index, const char* name, bool normal = false) {
-        return texture_image(model, index, path, what + " " + name, warnings, normal, decoded);
+    auto texture = [&](int index, const char* name, MapKind kind = MapKind::Colour) {
+        return texture_image(model, index, path, what + " " + name, warnings, kind, decoded);
     };
     auto mapping = [&](const auto& info, const char* name) {
         return mapping_of(model, info, path + ": " + what + " " + name, warnings);
@@ -807,10 +815,10 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
         resolve_pbr(d);
         release_pbr_textures(d);  // kd and ks are baked; an edit decodes the inputs again
     }
-    d.normal_map = texture(gm.normalTexture.index, "normalTexture", true);
+    d.normal_map = texture(gm.normalTexture.index, "normalTexture", MapKind::Normal);
     d.normal_scale = float(gm.normalTexture.scale);
     d.normal_uv = mapping(gm.normalTexture, "normalTexture");
-    d.occlusion_texture = texture(gm.occlusionTexture.index, "occlusionTexture");
+    d.occlusion_texture = texture(gm.occlusionTexture.index, "occlusionTexture", MapKind::Grey);
     d.occlusion_uv = mapping(gm.occlusionTexture, "occlusionTexture");
     d.emissive_uv = mapping(gm.emissiveTexture, "emissiveTexture");
     d.occlusion_strength = float(std::clamp(gm.occlusionTexture.strength, 0.0, 1.0));
