@@ -59,7 +59,7 @@ if(NOT TANGENT_SANITIZE)
     target_compile_definitions(tangent-gl-tests PRIVATE
         TANGENT_BIN_DIR="${TANGENT_BIN_DIR}" TANGENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(tangent-gl-tests tangent-glinfo tangent-demo tangent-shots tangent-accuracy tangent-matrix
-                     tangent-make-asset tangent-make-test-assets)
+                     tangent-make-asset tangent-make-test-assets tangent-lean-host)
     gtest_discover_tests(tangent-gl-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
 
     # Window tests need an X server: ctest runs them inside xvfb-run.

@@ -110,6 +110,25 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     EXPECT_TRUE(j["gl_errors"].empty());
 }
 
+// tangent-lean-host links the renderer alone (Tangent::gl): no image library, glTF loader, UI or
+// window comes with it, so next to nothing is resident when its main() starts (the demo, which
+// links OpenImageIO, starts at about 129 MB here). A layer that pulled one of them into the
+// renderer would show here. A bad flag is exit 2.
+TEST(DemoGLTest, TheRendererAloneStartsSmall) {
+    const auto r =
+        testutil::run(kClean, testutil::bin("tangent-lean-host") + " --frames 5 --size 160x90");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto j = nlohmann::json::parse(r.output);
+    EXPECT_GT(j["startup_rss_bytes"].get<double>(), 0.0);
+    EXPECT_LT(j["startup_rss_bytes"].get<double>(), 30e6);
+    EXPECT_GT(j["peak_rss_bytes"].get<double>(), j["startup_rss_bytes"].get<double>());
+    EXPECT_GT(j["frame_ms"].get<double>(), 0.0);
+    const auto bad =
+        testutil::run(kClean, testutil::bin("tangent-lean-host") + " --frames x", true);
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.output.find("--frames"), std::string::npos) << bad.output;
+}
+
 TEST(DemoGLTest, HeadlessRunWritesReportAndScreenshot) {
     const fs::path png = scratch("shot.png"), json = scratch("report.json");
     const auto r = testutil::run(kClean, testutil::bin("tangent-demo") +
