@@ -28,11 +28,13 @@ const char* kAllOff =
     "GL_ARB_multitexture,GL_ARB_texture_cube_map,GL_ARB_texture_env_combine,GL_ARB_texture_env_"
     "dot3,"
     "GL_ARB_shader_objects,GL_ARB_vertex_buffer_object,GL_ARB_texture_storage,"
-    "GL_ARB_texture_mirrored_repeat,GL_EXT_texture_compression_s3tc";
+    "GL_ARB_texture_mirrored_repeat,GL_EXT_texture_compression_s3tc,GL_ARB_texture_compression_"
+    "rgtc";
 const char* kMesaAllOff =
     "'-GL_ARB_multitexture -GL_ARB_texture_cube_map -GL_ARB_texture_env_combine "
     "-GL_ARB_texture_env_dot3 -GL_ARB_shader_objects -GL_ARB_vertex_buffer_object "
-    "-GL_ARB_texture_storage -GL_ARB_texture_mirrored_repeat -GL_EXT_texture_compression_s3tc'";
+    "-GL_ARB_texture_storage -GL_ARB_texture_mirrored_repeat -GL_EXT_texture_compression_s3tc "
+    "-GL_ARB_texture_compression_rgtc'";
 
 std::vector<Row> rows() {
     return {
@@ -55,7 +57,7 @@ std::vector<Row> rows() {
          "missing GL_ARB_multitexture (GL 1.1 < 1.3)",
          {"glsl", "multitexture", "texture_cube_map", "texture_env_combine", "texture_env_dot3",
           "vertex_buffer_object", "instancing", "texture_storage", "mirrored_repeat",
-          "texture_compression_s3tc"},
+          "texture_compression_s3tc", "texture_compression_rgtc"},
          1},
         // GL 1.4 with the ARB shader objects but no vertex buffers: perpixel on client arrays.
         {"mask_no_vertex_buffers",
@@ -101,7 +103,7 @@ std::vector<Row> rows() {
          "(GL 1.1 < 1.3)",
          {"glsl", "multitexture", "texture_cube_map", "texture_env_combine", "texture_env_dot3",
           "vertex_buffer_object", "instancing", "texture_storage", "mirrored_repeat",
-          "texture_compression_s3tc"},
+          "texture_compression_s3tc", "texture_compression_rgtc"},
          1},
         {"mesa_2_units",
          "MESA_GL_VERSION_OVERRIDE=1.3 MESA_EXTENSION_OVERRIDE=-GL_ARB_shader_objects "

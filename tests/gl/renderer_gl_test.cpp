@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <memory>
 
@@ -363,8 +365,8 @@ std::size_t s3tc_chain_bytes(int w, int h, int channels) {
     }
 }
 
-// How many of the context's live textures the driver holds S3TC-compressed (level 0).
-int s3tc_textures_held() {
+// How many of the context's live textures the driver holds in one of `formats` (level 0).
+int textures_held(std::initializer_list<GLint> formats) {
     int n = 0;
     for (GLuint t = 1; t < 256; ++t) {
         if (!glIsTexture(t)) {
@@ -372,10 +374,16 @@ int s3tc_textures_held() {
         }
         GLint format = 0;
         glGetTextureLevelParameteriv(t, 0, GL_TEXTURE_INTERNAL_FORMAT, &format);
-        n +=
-            format == GL_COMPRESSED_RGB_S3TC_DXT1_EXT || format == GL_COMPRESSED_RGBA_S3TC_DXT5_EXT;
+        n += std::find(formats.begin(), formats.end(), format) != formats.end();
     }
     return n;
+}
+
+int s3tc_textures_held() {
+    return textures_held({GL_COMPRESSED_RGB_S3TC_DXT1_EXT, GL_COMPRESSED_RGBA_S3TC_DXT5_EXT});
+}
+int rgtc_textures_held() {
+    return textures_held({GL_COMPRESSED_RG_RGTC2});
 }
 
 }  // namespace
@@ -405,6 +413,8 @@ TEST(RendererGLTest, CompressedColourMapsHoldTheirBlocksAndDrawCloseToTheUncompr
         packed.compress_textures = true;
         auto r = fx.renderer(packed);
         const auto draw = tangent::add_three_spheres(*r, fx.scene);
+        // perpixel rebuilds z: its normal maps go up as RGTC2 (16 bytes a block) too.
+        const bool rg = t == Tier::PerPixel;
         std::size_t expected = 0, uncompressed = 0;
         for (auto h : draw.materials) {
             const tangent::MaterialDesc& d = *r->material(h);
@@ -412,18 +422,36 @@ TEST(RendererGLTest, CompressedColourMapsHoldTheirBlocksAndDrawCloseToTheUncompr
                 expected += s3tc_chain_bytes(k->width, k->height, k->channels);
                 uncompressed += chain_bytes(k->width, k->height, k->channels == 4 ? 4 : 3);
             }
+            if (const auto& n = d.normal_map; n && rg) {
+                expected += s3tc_chain_bytes(n->width, n->height, 4);
+                uncompressed += chain_bytes(n->width, n->height, 3);
+            }
         }
         ASSERT_GT(expected, 0u);
         const tangent::FrameStats& s =
             r->render(tangent::three_sphere_frame(fx.scene, draw, kW, kH));
         const tangent::Image8 img = fx.ctx->read_pixels();
         EXPECT_TRUE(tangent::drain_gl_errors().empty());
-        EXPECT_EQ(s.texture_bytes, plain_bytes - uncompressed + expected);  // normal maps as before
+        EXPECT_EQ(s.texture_bytes, plain_bytes - uncompressed + expected);
         EXPECT_GT(s.feature_calls.of(tangent::Feature::TextureCompressionS3tc), 0u);
         EXPECT_GT(s3tc_textures_held(), 0);
+        EXPECT_EQ(s.feature_calls.of(tangent::Feature::TextureCompressionRgtc) > 0, rg);
+        EXPECT_EQ(rgtc_textures_held(), rg ? 2 : 0);  // the two bumped spheres' maps
         const double rmse = tangent::compare_images(img, want).rmse;
         EXPECT_GT(rmse, 0.0);  // lossy: the driver did compress
         EXPECT_LT(rmse, 0.01);
+    }
+    {  // without RGTC perpixel's normal maps stay 8-bit, its colour maps compressed
+        tangent::RendererDesc no_rgtc;
+        no_rgtc.compress_textures = true;
+        no_rgtc.mask.disabled_extensions = {"GL_ARB_texture_compression_rgtc"};
+        auto r = fx.renderer(no_rgtc);
+        const auto draw = tangent::add_three_spheres(*r, fx.scene);
+        const tangent::FrameStats& s =
+            r->render(tangent::three_sphere_frame(fx.scene, draw, kW, kH));
+        EXPECT_EQ(s.feature_calls.of(tangent::Feature::TextureCompressionRgtc), 0u);
+        EXPECT_EQ(rgtc_textures_held(), 0);
+        EXPECT_GT(s3tc_textures_held(), 0);
     }
     tangent::RendererDesc masked;
     masked.compress_textures = true;

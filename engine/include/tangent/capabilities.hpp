@@ -80,8 +80,11 @@ enum class Feature : std::uint8_t {
     // RendererDesc::compress_textures asks for it, colour maps are uploaded as DXT1 (RGB) or DXT5
     // (RGBA) and the driver compresses them, 1/8 and 1/4 of its RGBA copy.
     TextureCompressionS3tc,
+    // GL_ARB_texture_compression_rgtc, core in 3.0 (BC4-5): with compress_textures, perpixel's
+    // normal maps go up as RGTC2, their x and y (z rebuilt in the shader), 1/4 of the RGBA copy.
+    TextureCompressionRgtc,
 };
-inline constexpr std::size_t kFeatureCount = 13;
+inline constexpr std::size_t kFeatureCount = 14;
 std::string_view feature_name(Feature f);  // "multitexture", ...
 // The extension names that provide a feature: all of them (the ARB trio for Glsl), or any one
 // where feature_any_extension() (edge clamp's EXT and SGIS names). The first is the canonical one.

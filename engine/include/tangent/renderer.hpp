@@ -51,10 +51,11 @@ struct RendererDesc {
     double lod_pixels = 0.0;
     // Texture compression, an opt-in: colour maps (kd, ks, emissive, occlusion and the
     // fixed-function tiers' ambient bake) are uploaded as S3TC DXT1 (RGB) or DXT5 (RGBA), which the
-    // driver compresses, where it has texture_compression_s3tc; normal maps stay 8-bit RGB (their
-    // precision is the bump). A 2048^2 map then holds 2.8 or 5.6 MB of the driver's memory, not
-    // 22.4; the picture moves by the compression's error (README, "Memory of a heavy asset", has it
-    // measured). Without the feature the maps are uploaded as they are, and the log says so.
+    // driver compresses, where it has texture_compression_s3tc; perpixel's normal maps as RGTC2
+    // (x and y; it rebuilds z) where it has texture_compression_rgtc, the fixed-function tiers'
+    // stay 8-bit RGB. A 2048^2 map then holds 2.8 or 5.6 MB of the driver's memory, not 22.4;
+    // the picture moves by the compression's error (README, "Memory of a heavy asset", has it
+    // measured). Without a feature those maps are uploaded as they are (the log says so for S3TC).
     bool compress_textures = false;
     // Where the renderer's lines go (tier choices, warnings, the dot3 exponent) as they are said,
     // for the host's own logger. Unset: they queue for take_log().

@@ -72,6 +72,7 @@ const std::array<FeatureInfo, kFeatureCount>& feature_table() {
         {"texture_storage", {"GL_ARB_texture_storage"}, {4, 2}},
         {"mirrored_repeat", {"GL_ARB_texture_mirrored_repeat"}, {1, 4}},
         {"texture_compression_s3tc", {"GL_EXT_texture_compression_s3tc"}, {0, 0}},
+        {"texture_compression_rgtc", {"GL_ARB_texture_compression_rgtc"}, {3, 0}},
     }};
     return table;
 }

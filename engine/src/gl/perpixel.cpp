@@ -33,6 +33,7 @@ constexpr unsigned kAlphaMask = 1u << 16;    // glTF MASK: discard below the cut
 constexpr unsigned kAlphaBlend = 1u << 22;   // glTF BLEND: the coverage as the output's alpha
 constexpr unsigned kVertexColor = 1u << 23;  // COLOR_0 multiplies kd and the coverage
 constexpr unsigned kSpots = 1u << 24;        // some light of the item is a spot: its cone code
+constexpr unsigned kNormalRg = 1u << 25;     // the normal map holds x and y (RGTC2): z rebuilt
 // A map read from TEXCOORD_1 (its mapping names set 1 and the mesh has it), one bit per map in
 // Maps order (diffuse, normal, specular, occlusion, emissive) from kUv1Shift up.
 constexpr unsigned kUv1Shift = 17;  // 5 bits
@@ -171,8 +172,13 @@ void main() {
     vec3 t = v_t - ng * dot(ng, v_t);
     t = dot(t, t) > 0.0 ? normalize(t) : vec3(1.0, 0.0, 0.0);
     vec3 b = cross(ng, t) * v_w;
+#ifdef NORMAL_RG
+    vec2 xy = max((texture2D(u_normal_tex, NORMAL_UV).xy * 255.0 - 128.0) / 127.0, -1.0);
+    vec3 tn = vec3(xy, sqrt(max(1.0 - dot(xy, xy), 0.0)));
+#else
     vec3 c = texture2D(u_normal_tex, NORMAL_UV).xyz * 255.0;
     vec3 tn = max((c - 128.0) / 127.0, -1.0);
+#endif
     tn.xy *= u_normal_scale;
     // normalize(tn) first would change nothing: the sum is normalized, and a positive factor on
     // tn does not move it. Too short (a zero texel, or a tangent along the normal): the normal.
@@ -379,7 +385,8 @@ std::string variant_defines(unsigned key, bool core) {
                                                      {kAlphaMask, "ALPHA_MASK"},
                                                      {kAlphaBlend, "ALPHA_BLEND"},
                                                      {kVertexColor, "VERTEX_COLOR"},
-                                                     {kSpots, "SPOTS"}};
+                                                     {kSpots, "SPOTS"},
+                                                     {kNormalRg, "NORMAL_RG"}};
     for (const auto& [bit, name] : bits) {
         if (key & bit) {
             defines += std::string("#define ") + name + "\n";
@@ -613,7 +620,7 @@ class PerPixelTier final : public TierModule {
                              (t.desc.alpha_mode == AlphaMode::Mask ? kAlphaMask : 0u) |
                              (t.desc.alpha_mode == AlphaMode::Blend ? kAlphaBlend : 0u) |
                              (t.arrays.colors ? kVertexColor : 0u) | (spots ? kSpots : 0u) | m.uv1 |
-                             extra;
+                             (m.normal && ctx.compress_normals ? kNormalRg : 0u) | extra;
         const Program* prog = program(ctx, key, error);
         if (prog && current_ != prog->id) {  // items come sorted: runs of one program
             ctx.count(Feature::Glsl);
@@ -838,7 +845,7 @@ class PerPixelTier final : public TierModule {
         // before it.
         const std::pair<int, GLuint> bound[] = {
             {m.unit_diffuse, m.diffuse ? ctx.diffuse_texture(t.gl, d) : 0},
-            {m.unit_normal, m.normal ? ctx.normal_texture(t.gl, d) : 0},
+            {m.unit_normal, m.normal ? ctx.normal_texture(t.gl, d, ctx.compress_normals) : 0},
             {m.unit_specular,
              m.specular ? ctx.color_texture(t.gl.specular_tex, *d.specular_texture, d.specular_uv)
                         : 0},

@@ -531,6 +531,7 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     ctx.buffers = active.has(Feature::VertexBufferObject);
     ctx.texture_storage = active.has(Feature::TextureStorage);
     ctx.compress = desc.compress_textures && active.has(Feature::TextureCompressionS3tc);
+    ctx.compress_normals = desc.compress_textures && active.has(Feature::TextureCompressionRgtc);
     if (desc.compress_textures && !ctx.compress) {
         ctx.note(active.missing_reason(Feature::TextureCompressionS3tc) +
                  ": textures are uploaded uncompressed");

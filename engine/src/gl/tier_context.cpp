@@ -130,32 +130,41 @@ std::vector<std::string> TierContext::take_log() {
 
 namespace {
 
-// The internal format of a map: 8-bit RGB or RGBA, or (compressed) S3TC DXT1 or DXT5.
-GLenum internal_format(int channels, bool compressed) {
-    if (compressed) {
-        return channels == 4 ? GL_COMPRESSED_RGBA_S3TC_DXT5_EXT : GL_COMPRESSED_RGB_S3TC_DXT1_EXT;
+// How a map is held: as handed (8-bit RGB or RGBA), S3TC (DXT1 for RGB, DXT5 for RGBA) or RGTC2
+// (the first two channels: a normal map's x and y).
+enum class Packing : std::uint8_t { None, S3tc, Rgtc2 };
+
+GLenum internal_format(int channels, Packing p) {
+    switch (p) {
+        case Packing::S3tc:
+            return channels == 4 ? GL_COMPRESSED_RGBA_S3TC_DXT5_EXT
+                                 : GL_COMPRESSED_RGB_S3TC_DXT1_EXT;
+        case Packing::Rgtc2:
+            return GL_COMPRESSED_RG_RGTC2;
+        case Packing::None:
+            break;
     }
     return channels == 4 ? GL_RGBA8 : GL_RGB8;
 }
 
-// What a level holds in the driver: 8 (DXT1) or 16 (DXT5) bytes per 4x4 block, compressed;
-// otherwise the bytes handed to GL.
-std::size_t level_bytes(const Image8& l, bool compressed) {
-    if (!compressed) {
+// What a level holds in the driver: 8 (DXT1) or 16 (DXT5, RGTC2) bytes per 4x4 block,
+// compressed; otherwise the bytes handed to GL.
+std::size_t level_bytes(const Image8& l, Packing p) {
+    if (p == Packing::None) {
         return l.pixels.size();
     }
     const std::size_t blocks = std::size_t((l.width + 3) / 4) * std::size_t((l.height + 3) / 4);
-    return blocks * (l.channels == 4 ? 16 : 8);
+    return blocks * (p == Packing::S3tc && l.channels != 4 ? 8 : 16);
 }
 
 // Uploads one level. With ARB_texture_storage level 0 allocates the whole chain at once, immutable,
 // and each level is copied in; without it llvmpipe allocates level 0 alone and, when the texture is
 // first drawn, the full chain and copies the levels across (heaptrack: the driver's peak for two
 // 2048^2 maps 89 MB with glTexImage2D, 56 MB with storage). A compressed format is compressed by
-// the driver from the 8-bit level (GL_EXT_texture_compression_s3tc allows it for whole levels).
-void upload_level(bool storage, int level, const Image8& l, bool compressed) {
+// the driver from the 8-bit level (S3TC and RGTC allow it for whole levels; RGTC2 keeps R and G).
+void upload_level(bool storage, int level, const Image8& l, Packing packing) {
     const GLenum fmt = l.channels == 4 ? GL_RGBA : GL_RGB;
-    const GLenum internal = internal_format(l.channels, compressed);
+    const GLenum internal = internal_format(l.channels, packing);
     if (!storage) {
         glTexImage2D(GL_TEXTURE_2D, level, GLint(internal), l.width, l.height, 0, fmt,
                      GL_UNSIGNED_BYTE, l.pixels.data());
@@ -262,18 +271,19 @@ GLuint TierContext::upload_color_texture(const Image8& grey_or_colour,
         count(Feature::TextureStorage);
     }
     // Compressed only where a level 0 has whole blocks to save (a 1x1 constant stays as it is).
-    const bool compressed = compress && img.width >= 4 && img.height >= 4;
-    if (compressed) {
+    const Packing packing =
+        compress && img.width >= 4 && img.height >= 4 ? Packing::S3tc : Packing::None;
+    if (packing == Packing::S3tc) {
         count(Feature::TextureCompressionS3tc);
     }
-    upload_level(texture_storage, 0, img, compressed);
-    std::size_t bytes = level_bytes(img, compressed);
+    upload_level(texture_storage, 0, img, packing);
+    std::size_t bytes = level_bytes(img, packing);
     Image8 level;
     const Image8* above = &img;
     for (int i = 1; above->width > 1 || above->height > 1; ++i) {
         level = color_mip_next(*above);
-        upload_level(texture_storage, i, level, compressed);
-        bytes += level_bytes(level, compressed);
+        upload_level(texture_storage, i, level, packing);
+        bytes += level_bytes(level, packing);
         above = &level;
     }
     held_texture(t, bytes);
@@ -281,7 +291,7 @@ GLuint TierContext::upload_color_texture(const Image8& grey_or_colour,
     return t;
 }
 
-GLuint TierContext::upload_normal_map(const Image8& img, const TextureMapping& sampling) {
+GLuint TierContext::upload_normal_map(const Image8& img, const TextureMapping& sampling, bool rg) {
     // Mips of a normal map are renormalized averages, not averaged texels (texture_math.hpp).
     const Image8 grey = img.channels >= 3 ? Image8{} : rgb_channels(img);
     const Image8& src = img.channels >= 3 ? img : grey;
@@ -289,18 +299,25 @@ GLuint TierContext::upload_normal_map(const Image8& img, const TextureMapping& s
     if (texture_storage) {
         count(Feature::TextureStorage);
     }
-    upload_level(texture_storage, 0, renormalize_normal_map(src), false);
-    std::size_t bytes = std::size_t(src.width) * std::size_t(src.height) * 3;
+    // RGTC2 from the RGB levels: the driver keeps R and G (x and y), the shader rebuilds z.
+    const Packing packing = rg ? Packing::Rgtc2 : Packing::None;
+    if (rg) {
+        count(Feature::TextureCompressionRgtc);
+    }
+    Image8 level = renormalize_normal_map(src);
+    upload_level(texture_storage, 0, level, packing);
+    std::size_t bytes = level_bytes(level, packing);
     const bool mipmapped = src.width > 1 || src.height > 1;
     if (mipmapped) {
-        NormalField level = normal_mip_next(src);
+        NormalField field = normal_mip_next(src);
         for (int i = 1;; ++i) {
-            upload_level(texture_storage, i, encode_normal_map(level), false);
-            bytes += level.normals.size() * 3;
-            if (level.width == 1 && level.height == 1) {
+            level = encode_normal_map(field);
+            upload_level(texture_storage, i, level, packing);
+            bytes += level_bytes(level, packing);
+            if (field.width == 1 && field.height == 1) {
                 break;
             }
-            level = normal_mip_next(level);
+            field = normal_mip_next(field);
         }
     }
     apply_sampling(sampling, mipmapped);
@@ -368,9 +385,13 @@ GLuint TierContext::diffuse_texture(MaterialGl& m, const MaterialDesc& d) {
     return m.diffuse_tex;
 }
 
-GLuint TierContext::normal_texture(MaterialGl& m, const MaterialDesc& d) {
+GLuint TierContext::normal_texture(MaterialGl& m, const MaterialDesc& d, bool rg) {
+    if (m.normal_tex && m.normal_rg != rg) {
+        delete_texture(m.normal_tex);  // a tier change, or compression switched
+    }
     if (!m.normal_tex && d.normal_map) {
-        m.normal_tex = upload_normal_map(*d.normal_map, d.normal_uv);
+        m.normal_tex = upload_normal_map(*d.normal_map, d.normal_uv, rg);
+        m.normal_rg = rg;
     }
     return m.normal_tex;
 }

@@ -27,6 +27,7 @@ namespace tangent {
 struct MaterialGl {
     GLuint diffuse_tex = 0;
     GLuint normal_tex = 0;
+    bool normal_rg = false;    // normal_tex holds x and y alone (RGTC2: perpixel, compressed)
     GLuint specular_tex = 0;   // MaterialDesc::specular_texture (alpha: roughness)
     GLuint occlusion_tex = 0;  // MaterialDesc::occlusion_texture
     GLuint emissive_tex = 0;   // MaterialDesc::emissive_texture
@@ -62,6 +63,9 @@ class TierContext {
     bool texture_storage = false;  // Feature::TextureStorage: textures allocated once, immutable
     // RendererDesc::compress_textures and Feature::TextureCompressionS3tc: colour maps as S3TC.
     bool compress = false;
+    // RendererDesc::compress_textures and Feature::TextureCompressionRgtc: a tier that rebuilds z
+    // (perpixel) may have its normal maps as RGTC2.
+    bool compress_normals = false;
     std::uint64_t frame = 0;  // the renderer's frame counter
     void begin_buffers(bool known_zero, bool driver_has_buffers);
     void bind_array_buffer(GLuint b);
@@ -84,7 +88,8 @@ class TierContext {
 
     // Uploads with the mapping's sampler (wrap and filters) set on the texture object.
     GLuint upload_color_texture(const Image8& img, const TextureMapping& sampling = {});
-    GLuint upload_normal_map(const Image8& img, const TextureMapping& sampling = {});
+    GLuint upload_normal_map(const Image8& img, const TextureMapping& sampling = {},
+                             bool rg = false);
     // Deletes a texture made by the uploads above (or any, 0 ignored) and zeroes the name.
     void delete_texture(GLuint& t);
     // Counts a texture made elsewhere (dot3's cube map) in texture_bytes until delete_texture.
@@ -95,7 +100,9 @@ class TierContext {
     // image or mapping changed); 0 when the material has none. The fixed-function tiers' diffuse
     // map is the diffuse texture itself: ao weights only ambient_map's bake, as in the reference.
     GLuint diffuse_texture(MaterialGl& m, const MaterialDesc& d);
-    GLuint normal_texture(MaterialGl& m, const MaterialDesc& d);
+    // The material's normal map, uploaded on first use; `rg`: as RGTC2, x and y alone (a texture
+    // of the other kind is made again).
+    GLuint normal_texture(MaterialGl& m, const MaterialDesc& d, bool rg = false);
     // A colour texture kept in `slot`, uploaded on first use.
     GLuint color_texture(GLuint& slot, const Image8& img, const TextureMapping& sampling);
     // The ambient-and-emissive pass's map for the frame's ambient, rebaked when it changes; 0
