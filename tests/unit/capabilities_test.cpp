@@ -180,3 +180,19 @@ TEST(CapabilitiesTest, S3tcCompressionIsAnExtensionInEveryVersion) {
     mask.disabled_extensions = {"GL_EXT_texture_compression_s3tc"};
     EXPECT_FALSE(tangent::apply_mask(listed, mask).has(Feature::TextureCompressionS3tc));
 }
+
+// RGTC: core in 3.0, or the ARB extension before it; a mask removes it either way.
+TEST(CapabilitiesTest, RgtcCompressionIsCoreInThreeZeroOrTheArbExtension) {
+    const auto gl21 =
+        tangent::capabilities_from_strings("v", "r", "2.1", "1.20", ExtensionSet{}, 8);
+    EXPECT_FALSE(gl21.has(Feature::TextureCompressionRgtc));
+    EXPECT_EQ(gl21.missing_reason(Feature::TextureCompressionRgtc),
+              "missing GL_ARB_texture_compression_rgtc (GL 2.1 < 3.0)");
+    const auto gl30 =
+        tangent::capabilities_from_strings("v", "r", "3.0", "1.30", ExtensionSet{}, 8);
+    EXPECT_TRUE(gl30.has(Feature::TextureCompressionRgtc));
+    tangent::CapabilityMask mask;
+    mask.disabled_extensions = {"GL_ARB_texture_compression_rgtc"};
+    EXPECT_FALSE(tangent::apply_mask(gl30, mask).has(Feature::TextureCompressionRgtc));
+    EXPECT_EQ(tangent::feature_name(Feature::TextureCompressionRgtc), "texture_compression_rgtc");
+}
