@@ -74,7 +74,7 @@ std::size_t status_bytes(std::string_view key) {
 }
 
 // Resident memory when main() starts: the libraries mapped and their static initializers run
-// (OpenImageIO's closure alone is 122 MB here), before any context or asset.
+// (OpenImageIO's closure alone is 125 MB here), before any context or asset.
 std::size_t startup_rss_bytes = 0;
 
 // Where the material files live: --materials, else beside a glTF scene, else the shipped

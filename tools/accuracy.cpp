@@ -84,7 +84,8 @@ double memory_kib(const Config& c, const std::string& tier) {
     const double diffuse = c.compress ? tex / 6.0 : tex;  // DXT1: half a byte a texel
     double bytes = 3 * diffuse + verts * 48 + tris * 12;  // 3 diffuse textures; position, N, UV, T
     if (tier != "gouraud") {
-        bytes += 2 * tex;  // two normal maps
+        // Two normal maps; perpixel's compressed are RGTC2, a byte a texel.
+        bytes += 2 * (c.compress && tier == "perpixel" ? tex / 3.0 : tex);
     }
     if (tier == "dot3") {
         bytes += 6.0 * c.cube * c.cube * 3 + 3 * verts * (c.specular ? 24 : 12);  // cube, L (+H)
