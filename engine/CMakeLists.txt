@@ -50,6 +50,7 @@ tangent_library(tangent_core core
     src/core/transform.cpp
     src/core/orbit_camera.cpp
     src/core/workarounds.cpp
+    src/core/process_memory.cpp
 )
 target_link_libraries(tangent_core PUBLIC glm::glm PRIVATE Threads::Threads meshoptimizer::meshoptimizer)
 

@@ -11,6 +11,7 @@
 #include <tangent/orbit_camera.hpp>
 #include <tangent/panel.hpp>
 #include <tangent/platform.hpp>
+#include <tangent/process_memory.hpp>
 #include <tangent/report.hpp>
 #include <tangent/workarounds.hpp>
 
@@ -59,18 +60,6 @@ std::size_t warmup_frames(std::size_t frames) {
 tangent::ReportTiming steady_timing(const std::vector<double>& v) {
     const std::size_t skip = warmup_frames(v.size());
     return timing(std::vector<double>(v.begin() + std::ptrdiff_t(skip), v.end()));
-}
-
-// A "Key:   N kB" line of /proc/self/status in bytes (VmHWM, RssAnon, RssFile); 0 where none.
-std::size_t status_bytes(std::string_view key) {
-    std::ifstream in("/proc/self/status");
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.starts_with(key) && line.size() > key.size() && line[key.size()] == ':') {
-            return std::size_t(std::stoull(line.substr(key.size() + 1))) * 1024;
-        }
-    }
-    return 0;
 }
 
 // Resident memory when main() starts: the libraries mapped and their static initializers run
@@ -305,8 +294,8 @@ void Demo::step(int f, bool last_frame) {
     }
     frame_ms_.push_back(ms_since(start));
     if (opt_.frames && *opt_.frames >= 10 && (f + 1) % (*opt_.frames / 10) == 0) {
-        memory_.push_back(
-            {std::size_t(f + 1), status_bytes("RssAnon"), renderer_.live_gl_objects().total()});
+        memory_.push_back({std::size_t(f + 1), tangent::process_status_bytes("RssAnon"),
+                           renderer_.live_gl_objects().total()});
     }
 }
 
@@ -414,10 +403,10 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
     r.frames = frame_ms_.size();
     r.warmup_frames = warmup_frames(frame_ms_.size());
     r.first_frame_ms = frame_ms_.empty() ? 0.0 : frame_ms_.front();
-    r.peak_rss_bytes = status_bytes("VmHWM");
+    r.peak_rss_bytes = tangent::process_status_bytes("VmHWM");
     r.startup_rss_bytes = startup_rss_bytes;
-    r.rss_anon_bytes = status_bytes("RssAnon");
-    r.rss_file_bytes = status_bytes("RssFile");
+    r.rss_anon_bytes = tangent::process_status_bytes("RssAnon");
+    r.rss_file_bytes = tangent::process_status_bytes("RssFile");
     r.memory_samples = memory_;
     r.width = opt_.width;
     r.height = opt_.height;
@@ -530,7 +519,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    startup_rss_bytes = status_bytes("VmRSS");
+    startup_rss_bytes = tangent::process_status_bytes("VmRSS");
     auto parsed = demo::parse_options(std::vector<std::string>(argv + 1, argv + argc));
     if (!parsed) {
         std::cerr << "tangent-demo: " << parsed.error() << "\n";

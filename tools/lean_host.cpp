@@ -6,7 +6,10 @@
 //   tangent-lean-host [--frames N] [--size WxH]
 // Prints {"startup_rss_bytes", "peak_rss_bytes", "frame_ms"} and exits 0; 2 with a message on a
 // bad flag, 1 when no context or renderer can be made.
+#include "args.hpp"
+
 #include <tangent/platform.hpp>
+#include <tangent/process_memory.hpp>
 #include <tangent/renderer.hpp>
 #include <tangent/three_spheres_draw.hpp>
 #include <tangent/workarounds.hpp>
@@ -15,34 +18,10 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <string>
-#include <string_view>
 #include <vector>
 
 namespace {
-
-// A "Key:   N kB" line of /proc/self/status in bytes; 0 where none.
-std::size_t status_bytes(std::string_view key) {
-    std::ifstream in("/proc/self/status");
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.starts_with(key) && line.size() > key.size() && line[key.size()] == ':') {
-            return std::size_t(std::stoull(line.substr(key.size() + 1))) * 1024;
-        }
-    }
-    return 0;
-}
-
-bool parse_int(const char* text, int lo, int hi, int& out) {
-    char* end = nullptr;
-    const long v = std::strtol(text, &end, 10);
-    if (end == text || *end != '\0' || v < lo || v > hi) {
-        return false;
-    }
-    out = int(v);
-    return true;
-}
 
 struct Args {
     int frames = 30, width = 1280, height = 720;
@@ -52,7 +31,7 @@ bool parse(int argc, char** argv, Args& a) {
     for (int i = 1; i < argc; ++i) {
         const std::string flag = argv[i];
         if (flag == "--frames" && i + 1 < argc) {
-            if (!parse_int(argv[++i], 1, 100000, a.frames)) {
+            if (!tools::parse_int(argv[++i], 1, 100000, a.frames)) {
                 std::fprintf(stderr, "tangent-lean-host: --frames wants 1..100000, got '%s'\n",
                              argv[i]);
                 return false;
@@ -60,8 +39,9 @@ bool parse(int argc, char** argv, Args& a) {
         } else if (flag == "--size" && i + 1 < argc) {
             const std::string v = argv[++i];
             const auto x = v.find('x');
-            if (x == std::string::npos || !parse_int(v.substr(0, x).c_str(), 16, 8192, a.width) ||
-                !parse_int(v.substr(x + 1).c_str(), 16, 8192, a.height)) {
+            if (x == std::string::npos ||
+                !tools::parse_int(v.substr(0, x).c_str(), 16, 8192, a.width) ||
+                !tools::parse_int(v.substr(x + 1).c_str(), 16, 8192, a.height)) {
                 std::fprintf(stderr, "tangent-lean-host: --size wants WxH (16..8192), got '%s'\n",
                              v.c_str());
                 return false;
@@ -80,7 +60,7 @@ bool parse(int argc, char** argv, Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    const std::size_t startup = status_bytes("VmRSS");
+    const std::size_t startup = tangent::process_status_bytes("VmRSS");
     Args a;
     if (!parse(argc, argv, a)) {
         return 2;
@@ -113,6 +93,6 @@ int main(int argc, char** argv) {
     std::vector<double> steady(ms.begin() + std::ptrdiff_t(skip), ms.end());
     std::sort(steady.begin(), steady.end());
     std::printf("{\"startup_rss_bytes\": %zu, \"peak_rss_bytes\": %zu, \"frame_ms\": %.3f}\n",
-                startup, status_bytes("VmHWM"), steady[steady.size() / 2]);
+                startup, tangent::process_status_bytes("VmHWM"), steady[steady.size() / 2]);
     return 0;
 }

@@ -5,6 +5,7 @@
 // sizes.
 //   tangent-make-asset OUT_DIR [--size N] [--segments S]
 // Writes OUT_DIR/asset.gltf, asset.bin and five PNGs. Exit 0, or 2 with a message on bad flags.
+#include "args.hpp"
 #include "paint.hpp"
 
 #include <tangent/image.hpp>
@@ -33,28 +34,18 @@ struct Args {
     int segments = 128;
 };
 
-bool parse_int(const char* text, int lo, int hi, int& out) {
-    char* end = nullptr;
-    const long v = std::strtol(text, &end, 10);
-    if (end == text || *end != '\0' || v < lo || v > hi) {
-        return false;
-    }
-    out = int(v);
-    return true;
-}
-
 bool parse(int argc, char** argv, Args& a) {
     for (int i = 1; i < argc; ++i) {
         const std::string flag = argv[i];
         const bool has_value = i + 1 < argc;
         if (flag == "--size" && has_value) {
-            if (!parse_int(argv[++i], 4, 8192, a.size)) {
+            if (!tools::parse_int(argv[++i], 4, 8192, a.size)) {
                 std::fprintf(stderr, "tangent-make-asset: --size wants 4..8192, got '%s'\n",
                              argv[i]);
                 return false;
             }
         } else if (flag == "--segments" && has_value) {
-            if (!parse_int(argv[++i], 3, 2048, a.segments)) {
+            if (!tools::parse_int(argv[++i], 3, 2048, a.segments)) {
                 std::fprintf(stderr, "tangent-make-asset: --segments wants 3..2048, got '%s'\n",
                              argv[i]);
                 return false;

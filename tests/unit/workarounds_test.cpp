@@ -1,3 +1,4 @@
+#include <tangent/process_memory.hpp>
 #include <tangent/workarounds.hpp>
 
 #include <gtest/gtest.h>
@@ -62,4 +63,15 @@ TEST(WorkaroundsTest, HeapTrimAppliesOnlyOnLlvmpipe) {
 #else
     EXPECT_FALSE(tangent::apply_llvmpipe_heap_trim(llvmpipe));
 #endif
+}
+
+// process_status_bytes reads /proc/self/status lines in bytes: this process is resident, its peak
+// at least what it holds now; a key must match whole (VmRS is not VmRSS) and an unknown one is 0.
+TEST(ProcessMemoryTest, StatusLinesAreReadInBytesAndWholeKeysOnly) {
+    const std::size_t rss = tangent::process_status_bytes("VmRSS");
+    EXPECT_GT(rss, 1u << 20);
+    EXPECT_EQ(rss % 1024, 0u);
+    EXPECT_GE(tangent::process_status_bytes("VmHWM"), rss);
+    EXPECT_EQ(tangent::process_status_bytes("VmRS"), 0u);
+    EXPECT_EQ(tangent::process_status_bytes("NoSuchKey"), 0u);
 }
