@@ -100,6 +100,23 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
         chain += std::size_t(s) * std::size_t(s);
     }
     EXPECT_EQ(j["stats"]["texture_bytes"].get<std::size_t>(), chain * (3 + 3 + 4 + 3));
+    // --compress-textures: kd, emissive (DXT1: half a byte a texel), ks (DXT5) and the normal map
+    // (RGTC2: a byte each) in blocks; the CPU images as they were.
+    const fs::path packed = scratch("asset-packed.json");
+    const auto rc = testutil::run(
+        kClean, testutil::bin("tangent-demo") + " --headless --frames 5 --size 160x90 --scene " +
+                    (dir / "asset.gltf").string() +
+                    " --technique perpixel --compress-textures --report " + packed.string());
+    ASSERT_EQ(rc.exit_code, 0) << rc.output;
+    std::ifstream pin(packed);
+    const auto p = nlohmann::json::parse(pin);
+    std::size_t blocks = 0;  // 4x4 blocks of a full chain, a level smaller than a block as one
+    for (int s = 256; s >= 1; s /= 2) {
+        blocks += std::size_t((s + 3) / 4) * std::size_t((s + 3) / 4);
+    }
+    EXPECT_EQ(p["stats"]["texture_bytes"].get<std::size_t>(), blocks * (8 + 8 + 16 + 16));
+    EXPECT_EQ(p["image_bytes"], j["image_bytes"]);
+    EXPECT_TRUE(p["gl_errors"].empty());
     const double anon = j["rss_anon_bytes"], file = j["rss_file_bytes"];
     EXPECT_GT(anon, 1e6);
     EXPECT_GT(file, 1e6);

@@ -70,6 +70,17 @@ TEST(DemoOptionsTest, EveryFlagParses) {
     EXPECT_FALSE(parse({"--panel=yes"}));
 }
 
+// --compress-textures is a switch (RendererDesc::compress_textures), off unless given.
+TEST(DemoOptionsTest, CompressTexturesIsASwitchOffByDefault) {
+    EXPECT_FALSE(parse({})->compress_textures);
+    auto on = parse({"--compress-textures"});
+    ASSERT_TRUE(on) << on.error();
+    EXPECT_TRUE(on->compress_textures);
+    auto bad = parse({"--compress-textures=yes"});
+    ASSERT_FALSE(bad);
+    EXPECT_NE(bad.error().find("--compress-textures"), std::string::npos) << bad.error();
+}
+
 TEST(DemoOptionsTest, BadFlagsNameTheFlag) {
     const std::vector<std::vector<std::string>> bad = {
         {"--frames", "0"},
