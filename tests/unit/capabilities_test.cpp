@@ -141,23 +141,39 @@ TEST(CapabilitiesTest, EdgeClampComesFromEitherNameAndEveryCheckIsInTheTable) {
     EXPECT_FALSE(tangent::apply_mask(sgis, mask).has(Feature::TextureEdgeClamp));
 }
 
-// Vertex buffers: core in 1.5, or the ARB extension before it; a mask removes them only with the
-// extension disabled, core or not (as every feature: we emulate a driver that lacks it).
+namespace {
+
+// A feature core in GL `core` or its one extension before it: missing in `below` with both named
+// in the reason, present there with the extension listed and at `core` without it; a mask naming
+// the extension removes it either way (as every feature: we emulate a driver that lacks it).
+void expect_core_or_extension(Feature f, const char* ext, const char* below, const char* core) {
+    SCOPED_TRACE(ext);
+    const auto old = tangent::capabilities_from_strings("v", "r", below, "", ExtensionSet{}, 4);
+    EXPECT_FALSE(old.has(f));
+    EXPECT_EQ(old.missing_reason(f),
+              std::string("missing ") + ext + " (GL " + below + " < " + core + ")");
+    const auto listed =
+        tangent::capabilities_from_strings("v", "r", below, "", ExtensionSet::from_string(ext), 4);
+    EXPECT_TRUE(listed.has(f));
+    const auto at = tangent::capabilities_from_strings("v", "r", core, "", ExtensionSet{}, 4);
+    EXPECT_TRUE(at.has(f));
+    tangent::CapabilityMask mask;
+    mask.disabled_extensions = {ext};
+    EXPECT_FALSE(tangent::apply_mask(at, mask).has(f));
+    EXPECT_FALSE(tangent::apply_mask(listed, mask).has(f));
+}
+
+}  // namespace
+
+// Vertex buffers: core in 1.5, or the ARB extension before it; a version cap removes the core
+// feature but not the listed extension.
 TEST(CapabilitiesTest, VertexBuffersAreCoreInOneFiveOrTheArbExtension) {
-    const auto gl14 = tangent::capabilities_from_strings("v", "r", "1.4", "", ExtensionSet{}, 4);
-    EXPECT_FALSE(gl14.has(Feature::VertexBufferObject));
-    EXPECT_EQ(gl14.missing_reason(Feature::VertexBufferObject),
-              "missing GL_ARB_vertex_buffer_object (GL 1.4 < 1.5)");
+    expect_core_or_extension(Feature::VertexBufferObject, "GL_ARB_vertex_buffer_object", "1.4",
+                             "1.5");
+    EXPECT_EQ(tangent::feature_name(Feature::VertexBufferObject), "vertex_buffer_object");
     const auto arb = tangent::capabilities_from_strings(
         "v", "r", "1.4", "", ExtensionSet::from_string("GL_ARB_vertex_buffer_object"), 4);
-    EXPECT_TRUE(arb.has(Feature::VertexBufferObject));
     const auto gl15 = tangent::capabilities_from_strings("v", "r", "1.5", "", ExtensionSet{}, 4);
-    EXPECT_TRUE(gl15.has(Feature::VertexBufferObject));
-    EXPECT_EQ(tangent::feature_name(Feature::VertexBufferObject), "vertex_buffer_object");
-    tangent::CapabilityMask mask;
-    mask.disabled_extensions = {"GL_ARB_vertex_buffer_object"};
-    EXPECT_FALSE(tangent::apply_mask(gl15, mask).has(Feature::VertexBufferObject));
-    EXPECT_FALSE(tangent::apply_mask(arb, mask).has(Feature::VertexBufferObject));
     tangent::CapabilityMask old;
     old.max_gl_version = GlVersion{1, 4};
     EXPECT_FALSE(tangent::apply_mask(gl15, old).has(Feature::VertexBufferObject));
@@ -183,16 +199,7 @@ TEST(CapabilitiesTest, S3tcCompressionIsAnExtensionInEveryVersion) {
 
 // RGTC: core in 3.0, or the ARB extension before it; a mask removes it either way.
 TEST(CapabilitiesTest, RgtcCompressionIsCoreInThreeZeroOrTheArbExtension) {
-    const auto gl21 =
-        tangent::capabilities_from_strings("v", "r", "2.1", "1.20", ExtensionSet{}, 8);
-    EXPECT_FALSE(gl21.has(Feature::TextureCompressionRgtc));
-    EXPECT_EQ(gl21.missing_reason(Feature::TextureCompressionRgtc),
-              "missing GL_ARB_texture_compression_rgtc (GL 2.1 < 3.0)");
-    const auto gl30 =
-        tangent::capabilities_from_strings("v", "r", "3.0", "1.30", ExtensionSet{}, 8);
-    EXPECT_TRUE(gl30.has(Feature::TextureCompressionRgtc));
-    tangent::CapabilityMask mask;
-    mask.disabled_extensions = {"GL_ARB_texture_compression_rgtc"};
-    EXPECT_FALSE(tangent::apply_mask(gl30, mask).has(Feature::TextureCompressionRgtc));
+    expect_core_or_extension(Feature::TextureCompressionRgtc, "GL_ARB_texture_compression_rgtc",
+                             "2.1", "3.0");
     EXPECT_EQ(tangent::feature_name(Feature::TextureCompressionRgtc), "texture_compression_rgtc");
 }

@@ -2,9 +2,11 @@
 #include <tangent/pbr.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <initializer_list>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace tangent {
@@ -286,10 +288,15 @@ TextureMapping ambient_emissive_mapping(const MaterialDesc& m) {
 
 namespace {
 
+// The inputs' textures, each with the source that decodes it again.
+std::array<std::pair<std::shared_ptr<const Image8>*, const std::shared_ptr<const ImageSource>*>, 2>
+textures_and_sources(PbrInputs& p) {
+    return {{{&p.base_texture, &p.base_source}, {&p.metal_rough_texture, &p.metal_rough_source}}};
+}
+
 // Decodes the released textures of `p` back into it; false when one cannot be decoded.
 bool decode_released(PbrInputs& p) {
-    for (auto [img, src] : {std::pair{&p.base_texture, &p.base_source},
-                            std::pair{&p.metal_rough_texture, &p.metal_rough_source}}) {
+    for (auto [img, src] : textures_and_sources(p)) {
         if (*img || !*src) {
             continue;
         }
@@ -314,13 +321,11 @@ int release_pbr_textures(MaterialDesc& m) {
         if (!*p) {
             continue;
         }
-        if ((*p)->base_source && (*p)->base_texture) {
-            (*p)->base_texture = nullptr;
-            released += p == &m.pbr;
-        }
-        if ((*p)->metal_rough_source && (*p)->metal_rough_texture) {
-            (*p)->metal_rough_texture = nullptr;
-            released += p == &m.pbr;
+        for (auto [img, src] : textures_and_sources(**p)) {
+            if (*src && *img) {
+                *img = nullptr;
+                released += p == &m.pbr;
+            }
         }
     }
     return released;
@@ -330,11 +335,11 @@ std::size_t resolve_pbr(MaterialDesc& m) {
     if (!m.pbr) {
         return 0;
     }
-    if (!decode_released(*m.pbr)) {
-        m.resolved_from = m.pbr;  // keep the maps baked before
-        return 0;
-    }
+    const bool decoded = decode_released(*m.pbr);
     m.resolved_from = m.pbr;
+    if (!decoded) {
+        return 0;  // the maps baked before stay
+    }
     const PbrInputs& p = *m.pbr;
     const glm::dvec3 base_color(p.base_color);
     auto kd_ks = [&](glm::dvec3 base, double metal, glm::dvec3& kd, glm::dvec3& ks) {

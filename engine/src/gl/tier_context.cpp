@@ -181,6 +181,15 @@ void upload_level(bool storage, int level, const Image8& l, Packing packing) {
                     l.pixels.data());
 }
 
+// `img` with at least three channels: itself, or (a grey map) its channel repeated into `rgb`.
+const Image8& at_least_rgb(const Image8& img, Image8& rgb) {
+    if (img.channels >= 3) {
+        return img;
+    }
+    rgb = rgb_channels(img);
+    return rgb;
+}
+
 // Creates and binds a texture object; level 0 is uploaded by the caller.
 GLuint new_texture() {
     GLuint t = 0;
@@ -263,9 +272,8 @@ void TierContext::reset_texture_matrices() {
 
 GLuint TierContext::upload_color_texture(const Image8& grey_or_colour,
                                          const TextureMapping& sampling) {
-    // A grey map (occlusion, kept as one channel) goes up as RGB, its channel repeated.
-    const Image8 rgb = grey_or_colour.channels < 3 ? rgb_channels(grey_or_colour) : Image8{};
-    const Image8& img = grey_or_colour.channels < 3 ? rgb : grey_or_colour;
+    Image8 rgb;  // a grey map (occlusion, kept as one channel) goes up as RGB
+    const Image8& img = at_least_rgb(grey_or_colour, rgb);
     const GLuint t = new_texture();
     if (texture_storage) {
         count(Feature::TextureStorage);
@@ -293,8 +301,8 @@ GLuint TierContext::upload_color_texture(const Image8& grey_or_colour,
 
 GLuint TierContext::upload_normal_map(const Image8& img, const TextureMapping& sampling, bool rg) {
     // Mips of a normal map are renormalized averages, not averaged texels (texture_math.hpp).
-    const Image8 grey = img.channels >= 3 ? Image8{} : rgb_channels(img);
-    const Image8& src = img.channels >= 3 ? img : grey;
+    Image8 rgb;
+    const Image8& src = at_least_rgb(img, rgb);
     const GLuint t = new_texture();
     if (texture_storage) {
         count(Feature::TextureStorage);

@@ -970,9 +970,10 @@ void Panel::Impl::texture_compression(const Renderer& r, const FrameStats& s, Pa
     remember("stats.compress_textures");
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip(
-            "colour maps uploaded as DXT1/DXT5, compressed by the driver: an eighth or a quarter "
-            "of the memory, a little less accuracy (tangent-accuracy's texture_compression rows); "
-            "normal maps stay as they are. Every texture is uploaded again.");
+            "colour maps uploaded as DXT1/DXT5 and perpixel's normal maps as RGTC2, compressed by "
+            "the driver: an eighth or a quarter of the memory, a little less accuracy "
+            "(tangent-accuracy's texture_compression rows); the fixed-function tiers' normal maps "
+            "stay as they are. Every texture is uploaded again.");
     }
     ImGui::Text("textures %.1f MB%s", double(s.texture_bytes) / 1e6,
                 on && !r.active().has(Feature::TextureCompressionS3tc)
