@@ -478,6 +478,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     rd.mask = opt.mask;
     rd.lod_pixels = opt.lod_pixels;
     rd.compress_textures = opt.compress_textures;
+    rd.dot3_fused_specular = opt.dot3_fused_specular;
     auto renderer = tangent::Renderer::create(supported, rd);
     if (!renderer) {
         std::cerr << "tangent-demo: " << renderer.error() << "\n";

@@ -41,7 +41,8 @@ struct Config {
     int max_passes = 8;
     bool diffuse = true;
     bool specular = true;
-    bool compress = false;  // RendererDesc::compress_textures
+    bool compress = false;       // RendererDesc::compress_textures
+    bool fused_specular = true;  // RendererDesc::dot3_fused_specular
 };
 
 struct Measured {
@@ -166,7 +167,8 @@ Config variant(Config c, const char* knob, std::string name) {
     return c;
 }
 
-// dot3's own knobs: cube-map size, texture units, specular passes on 2 units.
+// dot3's own knobs: cube-map size, texture units, specular passes on 2 units, and on 8 the
+// specular in one pass (kept in the combiners) against the paper's alpha pass and colour pass.
 void dot3_sweep(const Config& c, bool quick, std::vector<Config>& out) {
     for (int n :
          quick ? std::vector<int>{8, 32, 128} : std::vector<int>{8, 16, 32, 64, 128, 256, 512}) {
@@ -183,6 +185,11 @@ void dot3_sweep(const Config& c, bool quick, std::vector<Config>& out) {
         Config v = variant(c, "specular_passes", "units=2+passes=" + std::to_string(p));
         v.units = 2;
         v.max_passes = p;
+        out.push_back(v);
+    }
+    for (const bool fused : {true, false}) {
+        Config v = variant(c, "specular_pass", fused ? "one-pass" : "alpha-then-colour");
+        v.fused_specular = fused;
         out.push_back(v);
     }
 }
@@ -275,6 +282,7 @@ struct Bench {
         rd.cube_map_size = c.cube;
         rd.max_specular_passes = c.max_passes;
         rd.compress_textures = c.compress;
+        rd.dot3_fused_specular = c.fused_specular;
         return tangent::Renderer::create(caps, rd);
     }
     // Renders `frame_at(f)` for the timing frames; the medians of frame and CPU-update ms.

@@ -70,6 +70,9 @@ TEST(AccuracyGLTest, QuickSweepHasTheContractColumnsAndTheExpectedOrderings) {
     // More spare units or passes approximate the exponent better.
     EXPECT_LT(rows.at("dot3 specular_passes:units=2+passes=8").rmse,
               rows.at("dot3 specular_passes:units=2+passes=1").rmse);
+    // The specular in one pass is no further from eq. 3 than through destination alpha.
+    EXPECT_LE(rows.at("dot3 specular_pass:one-pass").rmse,
+              rows.at("dot3 specular_pass:alpha-then-colour").rmse + 1e-4);
     // S3TC colour maps are lossy: the bumped tiers draw further from the reference with them.
     for (const std::string t : {"perpixel", "dot3"}) {
         EXPECT_GT(rows.at(t + " texture_compression:s3tc").rmse,

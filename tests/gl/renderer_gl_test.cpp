@@ -10,9 +10,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <initializer_list>
 #include <limits>
 #include <memory>
+#include <optional>
 
 using tangent::Tier;
 
@@ -70,8 +72,8 @@ TEST(RendererGLTest, PassTogglesRemovePassesAndHalfVectorWork) {
     tangent::FrameDesc f = tangent::three_sphere_frame(fx.scene, draw, kW, kH);
     const auto all = r->render(f);
     // Per sphere one diffuse pass, which lays depth too (no depth-only pass); the specular sphere
-    // adds N.H^m to alpha and its colour pass (8 units: m = 32 by squaring alone).
-    EXPECT_EQ(all.passes, 1 + 1 + 3);
+    // adds one specular pass (8 units: m = 32 by squaring alone, kept in the combiners).
+    EXPECT_EQ(all.passes, 1 + 1 + 2);
     EXPECT_GT(all.half_vectors_updated, 0u);
     f.specular = false;
     const auto no_spec = r->render(f);
@@ -80,13 +82,64 @@ TEST(RendererGLTest, PassTogglesRemovePassesAndHalfVectorWork) {
     f.specular = true;
     f.diffuse = false;
     const auto no_diffuse = r->render(f);
-    EXPECT_EQ(no_diffuse.passes, 2);  // only the specular sphere: alpha (laying depth), colour
+    EXPECT_EQ(no_diffuse.passes, 1);  // only the specular sphere: its specular pass lays depth
     f.diffuse = true;
     tangent::MaterialDesc d = *r->material(draw.materials[2]);
     d.specular_enabled = false;  // per material
     ASSERT_TRUE(r->update_material(draw.materials[2], d));
     EXPECT_EQ(r->render(f).passes, 3);
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}
+
+// Where the units hold the squarings and the colour (8 units, m = 32, no specular map), dot3's
+// specular is one pass kept in the combiners; otherwise, and when the host asks for the paper's
+// way, it goes through destination alpha. Both draw the same spheres.
+TEST(RendererGLTest, Dot3SpecularInOnePassDrawsWhatItsAlphaPassDraws) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    const tangent::Image8 ref = tangent::render_reference(fx.scene, kW, kH);
+    struct Drawn {
+        int passes = 0;
+        tangent::Image8 img;
+    };
+    auto draw_with = [&](bool fused, std::optional<int> units, bool spec_map) {
+        tangent::RendererDesc d;
+        d.mask.technique = Tier::Dot3;
+        d.mask.max_texture_units = units;
+        d.dot3_fused_specular = fused;
+        auto r = fx.renderer(d);
+        const auto draw = tangent::add_three_spheres(*r, fx.scene);
+        if (spec_map) {
+            tangent::MaterialDesc m = *r->material(draw.materials[2]);
+            tangent::Image8 white;
+            white.width = white.height = 4;
+            white.channels = 3;
+            white.pixels.assign(4 * 4 * 3, 255);
+            m.specular_texture = std::make_shared<const tangent::Image8>(white);
+            EXPECT_TRUE(r->update_material(draw.materials[2], m));
+        }
+        Drawn out;
+        out.passes = r->render(tangent::three_sphere_frame(fx.scene, draw, kW, kH)).passes;
+        out.img = fx.ctx->read_pixels();
+        EXPECT_TRUE(tangent::drain_gl_errors().empty());
+        return out;
+    };
+    const Drawn one = draw_with(true, std::nullopt, false);
+    const Drawn two = draw_with(false, std::nullopt, false);
+    EXPECT_EQ(one.passes, 1 + 1 + 2);
+    EXPECT_EQ(two.passes, 1 + 1 + 3);  // N.H^32 into alpha, then the colour by it
+    const double moved = tangent::compare_images(one.img, two.img).rmse;
+    EXPECT_LT(moved, 0.002);
+    // Kept in the combiners, (N.H)^32 skips destination alpha's 8 bits: no further from eq. 3.
+    const double e_one = sphere_error(fx.scene, one.img, ref, 2);
+    const double e_two = sphere_error(fx.scene, two.img, ref, 2);
+    EXPECT_LE(e_one, e_two + 1e-4) << e_one << " " << e_two;
+    // A specular map takes the unit the colour needs; 4 units need alpha passes for m = 32.
+    EXPECT_EQ(draw_with(true, std::nullopt, true).passes, 1 + 1 + 3);
+    EXPECT_EQ(draw_with(true, 4, false).passes, draw_with(false, 4, false).passes);
+    EXPECT_EQ(draw_with(true, 4, false).passes, 1 + 1 + 1 + 9);
+    std::printf("one-pass specular: rmse to two passes %.6f, sphere error %.6f vs %.6f\n", moved,
+                e_one, e_two);
 }
 
 TEST(RendererGLTest, NoSpecularMatchesTheDiffuseOnlyReference) {

@@ -76,11 +76,13 @@ TEST(SoakGLTest, TwentyThousandFramesWithTweaksMaskChangesAndReloadsStayFlat) {
     auto panel = tangent::Panel::create({});
     ASSERT_TRUE(panel) << panel.error();
     tangent::PanelState ui;
-    // 20,000 frames measured after a 10,000-frame warm-up: llvmpipe compiles and keeps a shader
+    // 20,000 frames measured after a 30,000-frame warm-up: llvmpipe compiles and keeps a shader
     // variant for each new combination of fixed-function state it meets (masks x toggles x
-    // textures from the files), which grows RSS by ~1% over the first ~10,000 frames and then
-    // stays flat (the trace printed below shows it).
-    const int frames = 30000, warm_up = 10000;
+    // textures from the files x dot3's exponent classes, each of which has its own one-pass
+    // specular), which grows RSS by ~2% until the random tweaks have met the last of them, at
+    // frame ~26,000 here, and then stays flat (the trace printed below shows it; 90,000 frames
+    // read +0.12% from frame 40,000 on).
+    const int frames = 50000, warm_up = 30000;
     std::string trace;
     std::size_t rss_after_warm_up = 0, raw_after_warm_up = 0, gl_errors = 0;
     tangent::Renderer::GlObjects objects_after_warm_up;

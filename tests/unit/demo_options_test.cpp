@@ -81,6 +81,16 @@ TEST(DemoOptionsTest, CompressTexturesIsASwitchOffByDefault) {
     EXPECT_NE(bad.error().find("--compress-textures"), std::string::npos) << bad.error();
 }
 
+TEST(DemoOptionsTest, Dot3AlphaSpecularIsASwitchOffByDefault) {
+    EXPECT_TRUE(parse({})->dot3_fused_specular);
+    auto on = parse({"--dot3-alpha-specular"});
+    ASSERT_TRUE(on) << on.error();
+    EXPECT_FALSE(on->dot3_fused_specular);
+    auto bad = parse({"--dot3-alpha-specular=1"});
+    ASSERT_FALSE(bad);
+    EXPECT_NE(bad.error().find("--dot3-alpha-specular"), std::string::npos) << bad.error();
+}
+
 TEST(DemoOptionsTest, BadFlagsNameTheFlag) {
     const std::vector<std::vector<std::string>> bad = {
         {"--frames", "0"},

@@ -150,6 +150,24 @@ TEST(TierChoiceTest, Dot3ExponentUsesSpareUnitsThenPasses) {
     EXPECT_EQ(e(5, 8).effective(), 4.0);  // 2^round(log2 5) = 4, 5 / 4 rounds to 1 pass
 }
 
+TEST(TierChoiceTest, Dot3SpecularFitsOnePassOnlyWhereTheUnitsHoldItAll) {
+    auto fits = [](double m, int units, bool map, bool blend) {
+        return tangent::dot3_specular_fits_one_pass(tangent::dot3_exponent(m, units, 8), units, map,
+                                                    blend);
+    };
+    EXPECT_TRUE(fits(32, 8, false, false));   // N.L's two units, 5 squarings, the colour
+    EXPECT_FALSE(fits(32, 8, true, false));   // a specular map is one unit more
+    EXPECT_TRUE(fits(16, 8, true, false));    // 4 squarings leave it room
+    EXPECT_FALSE(fits(32, 8, false, true));   // BLEND's coverage needs a unit too
+    EXPECT_FALSE(fits(32, 7, false, false));  // 5 squarings fill 7 units: no colour unit left
+    EXPECT_FALSE(fits(32, 4, false, false));  // 8 alpha passes: only destination alpha holds them
+    EXPECT_TRUE(fits(4, 5, false, false));    // 2 squarings and the colour on 5 units
+    EXPECT_FALSE(fits(4, 4, false, false));   // ... not on 4
+    EXPECT_TRUE(fits(2, 4, false, false));    // 1 squaring on 4
+    EXPECT_TRUE(fits(1, 3, false, false));    // m = 1: no squaring
+    EXPECT_FALSE(fits(1, 2, false, false));   // 2 units: no unit for the colour
+}
+
 TEST(TierChoiceTest, CoreProfileRunsOnlyPerpixelAndSaysWhy) {
     Capabilities core = caps("3.3 (Core Profile) Mesa", kAll, 16);
     core.core_profile = true;

@@ -36,6 +36,11 @@ struct RendererDesc {
     CapabilityMask mask;
     int cube_map_size = 128;      // normalization cube map face size (dot3)
     int max_specular_passes = 8;  // dot3: alpha passes allowed for the exponent
+    // dot3: where the units hold the squarings, the specular colour and map too (8 units, m = 32,
+    // no specular map), (N.H)^m stays in the combiners and is added in the same pass, weighted by
+    // the self-shadow as source alpha: one specular pass, not an alpha pass and a colour pass.
+    // False: always through destination alpha (the paper's way; for side-by-side measurement).
+    bool dot3_fused_specular = true;
     bool gpu_timing = true;  // FrameStats::gpu_ms through timer queries where the driver has them
     // Put the host's GL state back after render() (the contract below). False: the state is left
     // as the last pass had it (a host that sets everything itself each frame saves ~100 glGet).
@@ -69,6 +74,12 @@ struct Dot3Exponent {
     double effective() const { return double(1 << squarings) * passes; }
 };
 Dot3Exponent dot3_exponent(double shininess, int texture_units, int max_passes);
+// Whether dot3's specular term fits one pass (RendererDesc::dot3_fused_specular): a single alpha
+// pass (ex.passes == 1) whose units 0-1 (N.H), squarings, the specular map (when the material has
+// one) and the constant colour fit in `texture_units`. Blended materials keep the two passes (their
+// coverage needs a unit more).
+bool dot3_specular_fits_one_pass(const Dot3Exponent& ex, int texture_units, bool specular_map,
+                                 bool blend);
 
 class Renderer {
   public:

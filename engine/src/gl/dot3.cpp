@@ -11,6 +11,9 @@
 //    (MODULATE(PREVIOUS, PREVIOUS)), multiplied by itself in further alpha passes (ZERO,
 //    SRC_ALPHA), then the specular colour added with DST_ALPHA, ONE. The exponent becomes
 //    2^squarings x passes (dot3_exponent).
+//  - specular in one pass (specular_one_pass), where the squarings, the specular map and the
+//    colour fit the units (dot3_specular_fits_one_pass: m = 32 on 8 units): the same product kept
+//    in the combiners' RGB and added with SRC_ALPHA, ONE, the self-shadow as the source alpha.
 // Self-shadowing: the vertex colour carries clamp(8 Lz / |L|, 0, 1), Lz being the tangent-space
 // (geometric-normal) component, so a bump never lights a surface that faces away from the light.
 #include "tier_module.hpp"
@@ -36,6 +39,12 @@ Dot3Exponent dot3_exponent(double shininess, int texture_units, int max_passes) 
     e.passes =
         std::clamp(int(std::lround(m / double(1 << e.squarings))), 1, std::max(1, max_passes));
     return e;
+}
+
+bool dot3_specular_fits_one_pass(const Dot3Exponent& ex, int texture_units, bool specular_map,
+                                 bool blend) {
+    return ex.passes == 1 && !blend &&
+           2 + ex.squarings + (specular_map ? 1 : 0) + 1 <= texture_units;
 }
 
 namespace {
@@ -263,6 +272,7 @@ class Dot3Passes {
         begin_pass();
         ctx_.state.no_blend();
         ctx_.state.color_mask(true, true);
+        alpha_written_ = true;
         glColor4f(0.0f, 0.0f, 0.0f, 0.0f);
         draw();
         return 1;
@@ -276,7 +286,7 @@ class Dot3Passes {
         const MaterialDesc& d = t_.desc;
         bind_2d(0, albedo_, albedo_map_);
         combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
-        combine_alpha(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
+        alpha(GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
         glColor4f(1.0f, 1.0f, 1.0f, d.alpha);
         ctx_.state.no_blend();
         ctx_.state.color_mask(false, false);
@@ -296,7 +306,7 @@ class Dot3Passes {
         begin_pass();
         bind_2d(0, albedo_, albedo_map_);
         combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
-        combine_alpha(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
+        alpha(GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
         glColor4f(1.0f, 1.0f, 1.0f, weight_);
         ctx_.state.blend(GL_ZERO, GL_ONE_MINUS_SRC_ALPHA);
         ctx_.state.color_mask(true, false);
@@ -316,7 +326,7 @@ class Dot3Passes {
         const bool coloured = a_.colors != nullptr;
         combine_rgb(ctx_, coloured ? GL_MODULATE : GL_REPLACE, GL_TEXTURE, GL_PRIMARY_COLOR);
         if (blend_) {
-            combine_alpha(ctx_, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
+            alpha(GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
             glColor4f(1.0f, 1.0f, 1.0f, weight_);
         }
         if (coloured) {
@@ -337,15 +347,16 @@ class Dot3Passes {
     int diffuse_one_pass(const PairStream& s, const LightDesc& l) {
         begin_pass();
         normal_dot(s.l, GL_DOT3_RGB);
-        combine_alpha(ctx_, GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
+        alpha(GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
         ctx_.active_texture(0);
-        combine_alpha(ctx_, GL_REPLACE, GL_PRIMARY_COLOR, GL_PRIMARY_COLOR);
+        active_ = 0;
+        alpha(GL_REPLACE, GL_PRIMARY_COLOR, GL_PRIMARY_COLOR);
         bind_2d(2, albedo_, albedo_map_);
         combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE);
-        combine_alpha(ctx_, GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
+        alpha(GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
         bind_2d(3, shared_.white);
         constant_colour(t_.desc.diffuse, l);
-        combine_alpha(ctx_, GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
+        alpha(GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
         shadow_colours(s);
         colour_blend(GL_SRC_ALPHA);  // x self-shadow (the primary alpha)
         draw();
@@ -358,6 +369,7 @@ class Dot3Passes {
         normal_dot(s.l, GL_DOT3_RGBA);
         ctx_.state.no_blend();
         ctx_.state.color_mask(false, true);
+        alpha_written_ = true;
         draw();
         begin_pass();
         bind_2d(0, albedo_, albedo_map_);
@@ -375,9 +387,10 @@ class Dot3Passes {
         for (int u = 2; u < used; ++u) {
             bind_2d(u, shared_.white);
             combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_PREVIOUS);
-            combine_alpha(ctx_, GL_MODULATE, GL_PREVIOUS, GL_PREVIOUS);
+            alpha(GL_MODULATE, GL_PREVIOUS, GL_PREVIOUS);
         }
         ctx_.state.color_mask(false, true);
+        alpha_written_ = true;
         for (int k = 0; k < ex.passes; ++k) {
             if (k == 0) {
                 ctx_.state.no_blend();
@@ -396,6 +409,32 @@ class Dot3Passes {
         return ex.passes + add_colour(s);
     }
 
+    // (N.H)^(2^squarings) x the ks map x ks x the light's colour, all in the combiners' RGB, the
+    // self-shadow (the stream's alpha) as the source alpha: nothing goes through destination alpha.
+    int specular_one_pass(const PairStream& s, const LightDesc& l, const Dot3Exponent& ex) {
+        begin_pass();
+        normal_dot(s.h, GL_DOT3_RGB);
+        int u = 2;
+        for (; u < 2 + ex.squarings; ++u) {
+            bind_2d(u, shared_.white);
+            combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_PREVIOUS);
+        }
+        if (spec_map_) {
+            bind_2d(u++, spec_, spec_map_);
+            combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE);
+        }
+        bind_2d(u, shared_.white);
+        constant_colour(t_.desc.specular, l);
+        alpha(GL_REPLACE, GL_PRIMARY_COLOR, GL_PRIMARY_COLOR);
+        shadow_colours(s);
+        colour_blend(GL_SRC_ALPHA);
+        draw();
+        glDisableClientState(GL_COLOR_ARRAY);
+        return 1;
+    }
+    bool has_spec_map() const { return spec_map_ != nullptr; }
+    bool wrote_alpha() const { return alpha_written_; }
+
     void finish() {
         for (std::size_t u = 0; u < units_.size(); ++u) {
             release(int(u));
@@ -413,6 +452,14 @@ class Dot3Passes {
         combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
         bind_cube(1, vectors);
         combine_rgb(ctx_, dot, GL_PREVIOUS, GL_TEXTURE, true);
+    }
+    // The active unit's alpha combiner. One a pass leaves unset passes the previous alpha on
+    // (draw() sets it): the driver keys its programs on every enabled unit's combiners, so alpha
+    // left from earlier passes would make a program per history (the soak saw RSS grow without
+    // end when the one-pass specular began leaving its own).
+    void alpha(GLenum mode, GLenum src0, GLenum src1) {
+        combine_alpha(ctx_, mode, src0, src1);
+        units_[std::size_t(active_)].alpha_set = true;
     }
     // The active unit multiplies by the constant `c` x the light's colour.
     void constant_colour(glm::vec3 c, const LightDesc& l) {
@@ -464,11 +511,13 @@ class Dot3Passes {
     struct Unit {
         GLenum target = 0;
         bool coords = false;
-        bool bound = false;  // by the current pass
+        bool bound = false;      // by the current pass
+        bool alpha_set = false;  // its alpha combiner, by the current pass
     };
     void begin_pass() {
         for (Unit& u : units_) {
             u.bound = false;
+            u.alpha_set = false;
         }
         colours_on_ = false;
     }
@@ -476,6 +525,7 @@ class Dot3Passes {
     void set_unit(int u, GLenum target, bool coords) {
         Unit& s = units_[std::size_t(u)];
         ctx_.active_texture(u);
+        active_ = u;
         if (s.target != target && s.target != 0) {
             if (s.target == GL_TEXTURE_CUBE_MAP) {
                 ctx_.count(Feature::TextureCubeMap);
@@ -530,7 +580,14 @@ class Dot3Passes {
         for (std::size_t u = 0; u < units_.size(); ++u) {
             if (!units_[u].bound) {
                 release(int(u));
-            } else if (units_[u].coords) {
+                continue;
+            }
+            if (!units_[u].alpha_set) {
+                ctx_.active_texture(int(u));
+                active_ = int(u);
+                alpha(GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
+            }
+            if (units_[u].coords) {
                 client += (units_[u].target == GL_TEXTURE_CUBE_MAP ? 3 : 2) * sizeof(float);
             }
         }
@@ -552,7 +609,9 @@ class Dot3Passes {
     const Dot3Shared& shared_;
     bool have_uvs_ = false;
     bool lay_depth_ = true;
+    int active_ = 0;  // the active texture unit
     bool rgb_written_ = false;
+    bool alpha_written_ = false;  // some pass used destination alpha (the frame puts it back)
     bool colours_on_ = false;
     std::size_t colour_bytes_ = 0;  // per vertex, of a colour array other than the pair's
     bool blend_ = false;            // AlphaMode::Blend
@@ -586,7 +645,10 @@ class Dot3Tier final : public TierModule {
                              t.gl.last_note);
         }
         Dot3Passes passes(ctx, t, shared_);
-        ctx.alpha_scratch = true;  // N.L and (N.H)^m go through destination alpha
+        const bool one_specular_pass =
+            ctx.desc->dot3_fused_specular &&
+            dot3_specular_fits_one_pass(ex, units, passes.has_spec_map(),
+                                        t.desc.alpha_mode == AlphaMode::Blend);
         int n = 0;
         const bool blend = t.desc.alpha_mode == AlphaMode::Blend;
         if (t.desc.alpha_mode == AlphaMode::Mask) {
@@ -619,13 +681,17 @@ class Dot3Tier final : public TierModule {
                                                       : passes.diffuse_two_passes(s, l);
             }
             if (t.specular) {
-                n += passes.specular_passes(s, l, ex);
+                n += one_specular_pass ? passes.specular_one_pass(s, l, ex)
+                                       : passes.specular_passes(s, l, ex);
             }
         }
         if (!passes.drew_colour()) {
             n += passes.black_pass();
         }
         passes.finish();
+        if (passes.wrote_alpha()) {
+            ctx.alpha_scratch = true;  // N.L or (N.H)^m went through destination alpha
+        }
         return {n, {}};
     }
 
