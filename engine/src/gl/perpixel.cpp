@@ -37,6 +37,10 @@ constexpr unsigned kNormalRg = 1u << 25;     // the normal map holds x and y (RG
 // A map read from TEXCOORD_1 (its mapping names set 1 and the mesh has it), one bit per map in
 // Maps order (diffuse, normal, specular, occlusion, emissive) from kUv1Shift up.
 constexpr unsigned kUv1Shift = 17;  // 5 bits
+// A map whose texture transform is not the identity (KHR_texture_transform), one bit per map in
+// Maps order from kXfShift up: only those pay for the transform per pixel (8% of the paper scene's
+// frame on llvmpipe when every map took it).
+constexpr unsigned kXfShift = 26;  // 5 bits
 constexpr int kMapCount = 5;
 constexpr GLuint kModelAttribute = 8;
 
@@ -149,17 +153,13 @@ uniform float u_occlusion_strength;
 uniform float u_alpha;
 uniform float u_alpha_cutoff;
 // Each map's texture transform (TextureMapping::row0, row1), in Maps order; *_SET is the
-// coordinate set it reads (variant_defines).
+// coordinate set it reads, *_UV the set through the transform where the map has one
+// (variant_defines).
 uniform vec3 u_xf[10];
 vec2 xf(int k, vec2 uv) {
     vec3 p = vec3(uv, 1.0);
     return vec2(dot(u_xf[2 * k], p), dot(u_xf[2 * k + 1], p));
 }
-#define DIFFUSE_UV xf(0, DIFFUSE_SET)
-#define NORMAL_UV xf(1, NORMAL_SET)
-#define SPECULAR_UV xf(2, SPECULAR_SET)
-#define OCCLUSION_UV xf(3, OCCLUSION_SET)
-#define EMISSIVE_UV xf(4, EMISSIVE_SET)
 // tangent::shininess_from_roughness
 float shininess_of(float r) {
     float r4 = r * r * r * r;
@@ -392,11 +392,13 @@ std::string variant_defines(unsigned key, bool core) {
             defines += std::string("#define ") + name + "\n";
         }
     }
-    const char* sets[kMapCount] = {"DIFFUSE_SET", "NORMAL_SET", "SPECULAR_SET", "OCCLUSION_SET",
-                                   "EMISSIVE_SET"};
-    for (int k = 0; k < kMapCount; ++k) {
-        defines += std::string("#define ") + sets[k] +
-                   (key & (1u << (kUv1Shift + unsigned(k))) ? " v_uv1\n" : " v_uv\n");
+    const char* maps[kMapCount] = {"DIFFUSE", "NORMAL", "SPECULAR", "OCCLUSION", "EMISSIVE"};
+    for (unsigned k = 0; k < unsigned(kMapCount); ++k) {
+        const std::string set = std::string(maps[k]) + "_SET";
+        defines += "#define " + set + (key & (1u << (kUv1Shift + k)) ? " v_uv1\n" : " v_uv\n");
+        defines += std::string("#define ") + maps[k] + "_UV " +
+                   (key & (1u << (kXfShift + k)) ? "xf(" + std::to_string(k) + ", " + set + ")\n"
+                                                 : set + "\n");
     }
     defines.append("#define LIGHTS ")
         .append(std::to_string((key >> kLightShift) & 15u))
@@ -465,6 +467,7 @@ struct Maps {
     int unit_diffuse = -1, unit_normal = -1, unit_specular = -1, unit_occlusion = -1,
         unit_emissive = -1;
     unsigned uv1 = 0;  // maps read from TEXCOORD_1, as key bits (kUv1Shift)
+    unsigned xf = 0;   // maps with a texture transform, as key bits (kXfShift)
     // Each map's mapping, in Maps order.
     std::array<const TextureMapping*, kMapCount> mapping{};
 };
@@ -496,6 +499,9 @@ Maps maps_of(TierContext& ctx, const TierItem& t) {
     for (int k = 0; k < kMapCount; ++k) {
         if (on[k] && m.mapping[std::size_t(k)]->texcoord == 1 && t.arrays.uvs1) {
             m.uv1 |= 1u << (kUv1Shift + unsigned(k));
+        }
+        if (on[k] && !m.mapping[std::size_t(k)]->identity()) {
+            m.xf |= 1u << (kXfShift + unsigned(k));
         }
     }
     return m;
@@ -620,7 +626,7 @@ class PerPixelTier final : public TierModule {
                              (t.desc.alpha_mode == AlphaMode::Mask ? kAlphaMask : 0u) |
                              (t.desc.alpha_mode == AlphaMode::Blend ? kAlphaBlend : 0u) |
                              (t.arrays.colors ? kVertexColor : 0u) | (spots ? kSpots : 0u) | m.uv1 |
-                             (m.normal && ctx.compress_normals ? kNormalRg : 0u) | extra;
+                             m.xf | (m.normal && ctx.compress_normals ? kNormalRg : 0u) | extra;
         const Program* prog = program(ctx, key, error);
         if (prog && current_ != prog->id) {  // items come sorted: runs of one program
             ctx.count(Feature::Glsl);
