@@ -70,25 +70,24 @@ TEST(DemoOptionsTest, EveryFlagParses) {
     EXPECT_FALSE(parse({"--panel=yes"}));
 }
 
-// --compress-textures is a switch (RendererDesc::compress_textures), off unless given.
-TEST(DemoOptionsTest, CompressTexturesIsASwitchOffByDefault) {
-    EXPECT_FALSE(parse({})->compress_textures);
-    auto on = parse({"--compress-textures"});
+namespace {
+// A switch: `field` reads `off` unless `flag` is given, and a value after it is refused by name.
+void expect_switch(const std::string& flag, bool demo::Options::*field, bool off) {
+    EXPECT_EQ((*parse({})).*field, off) << flag;
+    auto on = parse({flag});
     ASSERT_TRUE(on) << on.error();
-    EXPECT_TRUE(on->compress_textures);
-    auto bad = parse({"--compress-textures=yes"});
-    ASSERT_FALSE(bad);
-    EXPECT_NE(bad.error().find("--compress-textures"), std::string::npos) << bad.error();
+    EXPECT_EQ((*on).*field, !off) << flag;
+    auto bad = parse({flag + "=yes"});
+    ASSERT_FALSE(bad) << flag;
+    EXPECT_NE(bad.error().find(flag), std::string::npos) << bad.error();
 }
+}  // namespace
 
-TEST(DemoOptionsTest, Dot3AlphaSpecularIsASwitchOffByDefault) {
-    EXPECT_TRUE(parse({})->dot3_fused_specular);
-    auto on = parse({"--dot3-alpha-specular"});
-    ASSERT_TRUE(on) << on.error();
-    EXPECT_FALSE(on->dot3_fused_specular);
-    auto bad = parse({"--dot3-alpha-specular=1"});
-    ASSERT_FALSE(bad);
-    EXPECT_NE(bad.error().find("--dot3-alpha-specular"), std::string::npos) << bad.error();
+// --compress-textures (RendererDesc::compress_textures) and --dot3-alpha-specular
+// (RendererDesc::dot3_fused_specular = false) are switches; neither is on unless given.
+TEST(DemoOptionsTest, CompressTexturesAndDot3AlphaSpecularAreSwitchesOffByDefault) {
+    expect_switch("--compress-textures", &demo::Options::compress_textures, false);
+    expect_switch("--dot3-alpha-specular", &demo::Options::dot3_fused_specular, true);
 }
 
 TEST(DemoOptionsTest, BadFlagsNameTheFlag) {
