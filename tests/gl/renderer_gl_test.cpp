@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <initializer_list>
 #include <limits>
 #include <memory>
@@ -138,8 +137,52 @@ TEST(RendererGLTest, Dot3SpecularInOnePassDrawsWhatItsAlphaPassDraws) {
     EXPECT_EQ(draw_with(true, std::nullopt, true).passes, 1 + 1 + 3);
     EXPECT_EQ(draw_with(true, 4, false).passes, draw_with(false, 4, false).passes);
     EXPECT_EQ(draw_with(true, 4, false).passes, 1 + 1 + 1 + 9);
-    std::printf("one-pass specular: rmse to two passes %.6f, sphere error %.6f vs %.6f\n", moved,
-                e_one, e_two);
+}
+
+// DESIGN §7's lighting hard cases through perpixel's shader, whose light loop has no branches
+// (selects, and divisions guarded so that what a select drops stays finite). Every exponent from 0
+// to infinity draws the specular sphere like the CPU reference: within the budget from m = 128 up;
+// for m = 0 and 1 the specular steps at the terminator (N.L > 0 gates it while N.H is still large),
+// where the 8-bit normal map moves the step by a pixel, so there the check is the mean error and
+// the share of pixels off by more than 0.1 (measured: 0.0042 and 0.6% for m = 0, 0.0047 and 0.8%
+// for m = 1, an RMSE of 0.040 and 0.018). A light exactly at a vertex (L = 0 there) draws what a
+// light a hair in front of it draws, and each sphere within the budget.
+TEST(RendererGLTest, PerpixelLightingHardCasesStayFiniteAndMatchTheReference) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    auto draw_scene = [&](const tangent::ThreeSphereScene& scene) {
+        auto r = fx.renderer_for(Tier::PerPixel);
+        const auto draw = tangent::add_three_spheres(*r, scene);
+        r->render(tangent::three_sphere_frame(scene, draw, kW, kH));
+        EXPECT_TRUE(tangent::drain_gl_errors().empty());
+        return fx.ctx->read_pixels();
+    };
+    const double inf = std::numeric_limits<double>::infinity();
+    for (const double m : {0.0, 1.0, 128.0, 1e4, 1e6, 1e30, inf}) {
+        tangent::ThreeSphereScene scene = fx.scene;
+        scene.spheres[2].shininess = m;
+        const tangent::Image8 img = draw_scene(scene);
+        const tangent::Image8 ref = tangent::render_reference(scene, kW, kH);
+        const auto r = tangent::sphere_screen_rect(scene, 2, kW, kH);
+        const auto e = tangent::compare_images(img, ref, 0.1, r.x0, r.y0, r.x1, r.y1);
+        EXPECT_LT(e.mean_abs, 0.006) << "m = " << m;
+        EXPECT_LT(e.share_over, 0.01) << "m = " << m;
+        if (m >= 128.0) {
+            EXPECT_LT(e.rmse, budgets::kPerPixel) << "m = " << m;
+        }
+    }
+    // The 64x32 sphere has a vertex at its centre + (0, 0, r), facing the eye (u = 0.75, v = 0.5).
+    tangent::ThreeSphereScene at = fx.scene;
+    const tangent::SceneSphere& s = at.spheres[2];
+    at.light_position = s.centre + glm::dvec3(0.0, 0.0, s.radius);
+    tangent::ThreeSphereScene near = at;
+    near.light_position.z += 1e-3;
+    const tangent::Image8 a = draw_scene(at);
+    EXPECT_LT(tangent::compare_images(a, draw_scene(near)).rmse, 0.002);
+    const tangent::Image8 ref = tangent::render_reference(at, kW, kH);
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_LT(sphere_error(at, a, ref, i), budgets::kPerPixel) << i;
+    }
 }
 
 TEST(RendererGLTest, NoSpecularMatchesTheDiffuseOnlyReference) {
