@@ -348,8 +348,7 @@ class Dot3Passes {
         begin_pass();
         normal_dot(s.l, GL_DOT3_RGB);
         alpha(GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
-        ctx_.active_texture(0);
-        active_ = 0;
+        activate(0);
         alpha(GL_REPLACE, GL_PRIMARY_COLOR, GL_PRIMARY_COLOR);
         bind_2d(2, albedo_, albedo_map_);
         combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE);
@@ -453,10 +452,10 @@ class Dot3Passes {
         bind_cube(1, vectors);
         combine_rgb(ctx_, dot, GL_PREVIOUS, GL_TEXTURE, true);
     }
-    // The active unit's alpha combiner. One a pass leaves unset passes the previous alpha on
-    // (draw() sets it): the driver keys its programs on every enabled unit's combiners, so alpha
-    // left from earlier passes would make a program per history (the soak saw RSS grow without
-    // end when the one-pass specular began leaving its own).
+    // The active unit's alpha combiner. A unit whose alpha a pass does not set passes the previous
+    // alpha on (draw() sets that): the driver keys its programs on every enabled unit's combiners,
+    // so alpha left from earlier passes would make a program per history (the soak saw RSS grow
+    // without end when the one-pass specular began leaving its own).
     void alpha(GLenum mode, GLenum src0, GLenum src1) {
         combine_alpha(ctx_, mode, src0, src1);
         units_[std::size_t(active_)].alpha_set = true;
@@ -514,6 +513,10 @@ class Dot3Passes {
         bool bound = false;      // by the current pass
         bool alpha_set = false;  // its alpha combiner, by the current pass
     };
+    void activate(int u) {
+        ctx_.active_texture(u);
+        active_ = u;
+    }
     void begin_pass() {
         for (Unit& u : units_) {
             u.bound = false;
@@ -524,8 +527,7 @@ class Dot3Passes {
     // Switches a unit's target and coordinates to `target` (0: none), its array to `coords`.
     void set_unit(int u, GLenum target, bool coords) {
         Unit& s = units_[std::size_t(u)];
-        ctx_.active_texture(u);
-        active_ = u;
+        activate(u);
         if (s.target != target && s.target != 0) {
             if (s.target == GL_TEXTURE_CUBE_MAP) {
                 ctx_.count(Feature::TextureCubeMap);
@@ -583,8 +585,7 @@ class Dot3Passes {
                 continue;
             }
             if (!units_[u].alpha_set) {
-                ctx_.active_texture(int(u));
-                active_ = int(u);
+                activate(int(u));
                 alpha(GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
             }
             if (units_[u].coords) {
@@ -645,12 +646,11 @@ class Dot3Tier final : public TierModule {
                              t.gl.last_note);
         }
         Dot3Passes passes(ctx, t, shared_);
+        const bool blend = t.desc.alpha_mode == AlphaMode::Blend;
         const bool one_specular_pass =
             ctx.desc->dot3_fused_specular &&
-            dot3_specular_fits_one_pass(ex, units, passes.has_spec_map(),
-                                        t.desc.alpha_mode == AlphaMode::Blend);
+            dot3_specular_fits_one_pass(ex, units, passes.has_spec_map(), blend);
         int n = 0;
-        const bool blend = t.desc.alpha_mode == AlphaMode::Blend;
         if (t.desc.alpha_mode == AlphaMode::Mask) {
             n += passes.coverage_pass();
         } else if (blend) {
