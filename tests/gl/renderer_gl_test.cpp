@@ -393,6 +393,12 @@ TEST(RendererGLTest, MaterialNoteComesFromItsTier) {
     EXPECT_EQ(r->material_note(draw.materials[0]), "");  // no specular
     EXPECT_EQ(r->material_note(draw.materials[2]),
               "dot3 specular exponent 32 approximated as 8 (0 squarings x 8 passes on 2 units)");
+    auto eight = fx.renderer_for(Tier::Dot3);
+    const tangent::ThreeSphereDraw on_eight =
+        tangent::add_three_spheres(*eight, fx.scene, {16, 64});
+    EXPECT_EQ(eight->material_note(on_eight.materials[2]),
+              "dot3 specular exponent 32 approximated as 32 (5 squarings x 1 passes on 8 units, in "
+              "one pass with its colour)");
     tangent::CapabilityMask gouraud;
     gouraud.technique = Tier::Gouraud;
     r->set_mask(gouraud);

@@ -115,7 +115,8 @@ class Renderer {
     Status force_material_tier(MaterialHandle h, std::optional<Tier> tier);
     const TierChoice* material_tier(MaterialHandle h) const;
     // What the material's tier approximates for it on this driver ("" when nothing), e.g. "dot3
-    // specular exponent 32 approximated as 16 (3 squarings x 2 passes on 4 units)".
+    // specular exponent 32 approximated as 16 (3 squarings x 2 passes on 4 units)"; where the term
+    // fits one pass (dot3_specular_fits_one_pass) it ends ", in one pass with its colour)".
     std::string material_note(MaterialHandle h) const;
     // The forced tier cap of a material (nullopt: follows the mask).
     std::optional<Tier> material_forced_tier(MaterialHandle h) const;

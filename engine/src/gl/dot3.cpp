@@ -727,10 +727,14 @@ class Dot3Tier final : public TierModule {
         const int units = ctx.active->max_texture_units;
         const Dot3Exponent ex =
             dot3_exponent(sanitize_shininess(d.shininess), units, ctx.desc->max_specular_passes);
+        const bool one_pass = ctx.desc->dot3_fused_specular &&
+                              dot3_specular_fits_one_pass(ex, units, d.specular_texture != nullptr,
+                                                          d.alpha_mode == AlphaMode::Blend);
         return "dot3 specular exponent " + std::to_string(int(std::lround(d.shininess))) +
                " approximated as " + std::to_string(int(ex.effective())) + " (" +
                std::to_string(ex.squarings) + " squarings x " + std::to_string(ex.passes) +
-               " passes on " + std::to_string(units) + " units)";
+               " passes on " + std::to_string(units) + " units" +
+               (one_pass ? ", in one pass with its colour" : "") + ")";
     }
 
   private:
