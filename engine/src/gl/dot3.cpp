@@ -380,14 +380,9 @@ class Dot3Passes {
     }
 
     int specular_passes(const PairStream& s, const LightDesc& l, const Dot3Exponent& ex) {
-        const int used = 2 + ex.squarings;
         begin_pass();
         normal_dot(s.h, GL_DOT3_RGBA);
-        for (int u = 2; u < used; ++u) {
-            bind_2d(u, shared_.white);
-            combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_PREVIOUS);
-            alpha(GL_MODULATE, GL_PREVIOUS, GL_PREVIOUS);
-        }
+        square(ex.squarings);
         ctx_.state.color_mask(false, true);
         alpha_written_ = true;
         for (int k = 0; k < ex.passes; ++k) {
@@ -413,11 +408,7 @@ class Dot3Passes {
     int specular_one_pass(const PairStream& s, const LightDesc& l, const Dot3Exponent& ex) {
         begin_pass();
         normal_dot(s.h, GL_DOT3_RGB);
-        int u = 2;
-        for (; u < 2 + ex.squarings; ++u) {
-            bind_2d(u, shared_.white);
-            combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_PREVIOUS);
-        }
+        int u = square(ex.squarings);
         if (spec_map_) {
             bind_2d(u++, spec_, spec_map_);
             combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE);
@@ -451,6 +442,17 @@ class Dot3Passes {
         combine_rgb(ctx_, GL_REPLACE, GL_TEXTURE, GL_TEXTURE);
         bind_cube(1, vectors);
         combine_rgb(ctx_, dot, GL_PREVIOUS, GL_TEXTURE, true);
+    }
+    // N.H squared `squarings` times, RGB and alpha, on the units after normal_dot's (each with the
+    // white texture); the first unit after them.
+    int square(int squarings) {
+        int u = 2;
+        for (; u < 2 + squarings; ++u) {
+            bind_2d(u, shared_.white);
+            combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_PREVIOUS);
+            alpha(GL_MODULATE, GL_PREVIOUS, GL_PREVIOUS);
+        }
+        return u;
     }
     // The active unit's alpha combiner. A unit whose alpha a pass does not set passes the previous
     // alpha on (draw() sets that): the driver keys its programs on every enabled unit's combiners,

@@ -223,6 +223,7 @@ void main() {
 #endif
     vec3 v = u_eye - v_pos;
     float vl = length(v);
+    vec3 vn = v / max(vl, 1e-30);  // the unit view vector (unused where vl is 0)
     vec3 col = vec3(0.0);
 #ifdef AMBIENT
     float ao = 1.0;
@@ -256,7 +257,7 @@ void main() {
         col += min(ndl, 1.0) * albedo * lc;
 #endif
 #ifdef SPECULAR
-        vec3 h = l + v / max(vl, 1e-30);
+        vec3 h = l + vn;
         float hl = length(h);
         float ndh = clamp(dot(n, h / max(hl, 1e-30)), 0.0, 1.0);
         float s = shininess == 0.0 ? 1.0 : pow(ndh, shininess);
