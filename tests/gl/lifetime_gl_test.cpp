@@ -278,7 +278,12 @@ TEST(LifetimeGLTest, LevelChangesInOneRendererLeaveGlObjectsMemoryMaskAndForcedT
     tangent::MaterialLibrary files;
     MemoryTrend memory;
     std::size_t bad_objects = 0, gl_errors = 0, frames = 0;
-    constexpr int kLevels = 200;  // A, B, A, B, ...: 100 changes each way
+    // A, B, A, B, ...: 200 changes each way. The first ~100 changes fill llvmpipe's caches: trimmed
+    // RSS climbs ~2% over them, then wanders +-1% with no upward trend (1,200 levels measured:
+    // medians 213.6 MiB over levels 100-600, 212.2 over 600-1,200). The warm window used to be
+    // levels 20-40, inside that climb, and read +1.06% once in CI; it now starts after the climb,
+    // and each window holds 40 samples.
+    constexpr int kLevels = 400, kWarmFrom = 120, kWindow = 40;
     for (int level = 0; level < kLevels; ++level) {
         const tangent::GltfScene& g = levels[level % 2];
         tangent::GltfInstance inst = tangent::instantiate_gltf(g, r, scene);
@@ -300,8 +305,8 @@ TEST(LifetimeGLTest, LevelChangesInOneRendererLeaveGlObjectsMemoryMaskAndForcedT
         EXPECT_EQ(files.size(), 1u);  // only the kept material's file is still watched
         (void)r.take_log();
         (void)files.take_log();
-        if ((level >= 20 && level < 40) || level >= kLevels - 20) {
-            memory.sample(level >= kLevels - 20);
+        if ((level >= kWarmFrom && level < kWarmFrom + kWindow) || level >= kLevels - kWindow) {
+            memory.sample(level >= kLevels - kWindow);
         }
     }
     EXPECT_EQ(r.mask().max_texture_units, 3);
