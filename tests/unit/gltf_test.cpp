@@ -339,6 +339,60 @@ TEST(GltfTest, RgbaTexturesKeepTheirColourWhereAlphaIsZero) {
     fs::remove_all(d);
 }
 
+// Texture files in 8 and 16 bits: an 8-bit one is read as it is stored (straight into the image,
+// not through a conversion), a 16-bit one is converted to 8 bits, each channel to the nearest of
+// 256 levels; a grey + alpha one becomes grey repeated into RGB.
+TEST(GltfTest, EightAndSixteenBitTexturesDecodeToTheirEightBitValues) {
+    const auto d = fx::dir("bit-depths");
+    const int w = 5, h = 3;
+    std::vector<std::uint16_t> wide(std::size_t(w) * h * 3);
+    std::vector<unsigned char> narrow(std::size_t(w) * h * 2);
+    for (std::size_t i = 0; i < wide.size(); ++i) {
+        wide[i] = std::uint16_t((i * 7919u + 13u) % 65536u);
+    }
+    for (std::size_t i = 0; i < narrow.size(); ++i) {
+        narrow[i] = static_cast<unsigned char>(i * 37u + 5u);
+    }
+    const auto write = [](const fs::path& p, int nch, OIIO::TypeDesc type, const void* px) {
+        auto out = OIIO::ImageOutput::create(p.string());
+        ASSERT_TRUE(out);
+        OIIO::ImageSpec spec(w, h, nch, type);
+        spec.attribute("oiio:UnassociatedAlpha", 1);  // PNG's straight alpha, written as it is
+        ASSERT_TRUE(out->open(p.string(), spec));
+        ASSERT_TRUE(out->write_image(type, px));
+        out->close();
+    };
+    write(d / "normal16.png", 3, OIIO::TypeDesc::UINT16, wide.data());
+    write(d / "grey_alpha.png", 2, OIIO::TypeDesc::UINT8, narrow.data());
+    auto path = fx::write(d, "scene", {}, [](nlohmann::json& j) {
+        j["images"][0]["uri"] = "normal16.png";
+        j["images"].push_back({{"uri", "grey_alpha.png"}});
+        j["textures"].push_back({{"source", 1}});
+        j["materials"][0]["emissiveTexture"] = {{"index", 1}};
+        j["materials"][0]["emissiveFactor"] = {1.0, 1.0, 1.0};
+    });
+    auto g = tangent::load_gltf(path.string());
+    ASSERT_TRUE(g) << g.error();
+    const auto& n = g->materials[0].normal_map;
+    const auto& e = g->materials[0].emissive_texture;
+    ASSERT_TRUE(n && e);
+    ASSERT_EQ(n->width, w);
+    ASSERT_EQ(n->channels, 3);
+    ASSERT_EQ(e->width, w);
+    ASSERT_EQ(e->channels, 3);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = std::size_t(y) * w + std::size_t(x);
+            for (int c = 0; c < 3; ++c) {
+                EXPECT_EQ(int(n->at(x, y)[c]), int(std::lround(wide[3 * i + c] / 257.0)))
+                    << x << "," << y << " channel " << c;
+                EXPECT_EQ(e->at(x, y)[c], narrow[2 * i]) << x << "," << y << " channel " << c;
+            }
+        }
+    }
+    fs::remove_all(d);
+}
+
 // An image several textures (and materials) name is decoded once and shared: the scene holds one
 // copy of each used image's pixels (an unused image that is missing costs only tinygltf's warning).
 TEST(GltfTest, AnImageIsDecodedOnceHoweverManyTexturesNameIt) {
