@@ -3,6 +3,7 @@
 #include <tangent/pbr.hpp>
 #include <tangent/tangent_frames.hpp>
 #include "gltf_files.hpp"
+#include "image_read.hpp"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -111,13 +112,7 @@ Result<Image8> decode_rgb(std::span<const unsigned char> encoded, const std::str
     out.height = spec.height;
     out.channels = read;
     out.pixels.resize(std::size_t(out.width) * out.height * std::size_t(read));
-    // An 8-bit file is read in its own format: asked for UINT8, OpenImageIO 2.4 reads through a
-    // 64 MiB chunk buffer and copies every row out of it (a 2048^2 RGB decode touched 12.6 MB of it
-    // besides the image); in its native format it reads straight into the image.
-    const bool native = spec.format == OIIO::TypeDesc::UINT8 && spec.channelformats.empty();
-    const OIIO::TypeDesc as =
-        native ? OIIO::TypeDesc(OIIO::TypeDesc::UNKNOWN) : OIIO::TypeDesc::UINT8;
-    if (!in->read_image(0, 0, 0, read, as, out.pixels.data())) {
+    if (!io::read_uint8(*in, read, out.pixels.data())) {
         return Error{in->geterror()};
     }
     if (read >= 3 || red_only) {

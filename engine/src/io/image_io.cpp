@@ -1,4 +1,5 @@
 #include <tangent/image.hpp>
+#include "image_read.hpp"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -38,7 +39,7 @@ Result<Image8> load_image8(const std::string& path) {
     img.height = spec.height;
     img.channels = spec.nchannels;
     img.pixels.resize(std::size_t(img.width) * img.height * img.channels);
-    if (!in->read_image(0, 0, 0, img.channels, OIIO::TypeDesc::UINT8, img.pixels.data())) {
+    if (!io::read_uint8(*in, img.channels, img.pixels.data())) {
         return Error{path + ": cannot decode image: " + in->geterror()};
     }
     return img;
