@@ -45,6 +45,7 @@ tangent_library(tangent_core core
     src/core/texture_math.cpp
     src/core/scene.cpp
     src/core/material.cpp
+    src/core/map_image.cpp
     src/core/pbr.cpp
     src/core/animation.cpp
     src/core/transform.cpp

@@ -42,6 +42,8 @@ const char* usage() {
            "mesh)\n"
            "  --compress-textures     upload colour maps S3TC- and perpixel's normal maps\n"
            "                          RGTC-compressed where the driver can (less memory)\n"
+           "  --keep-decoded-maps     keep every material map decoded on the CPU after its upload\n"
+           "                          (default: released, decoded again when read)\n"
            "  --dot3-alpha-specular   dot3's specular through destination alpha (an alpha pass\n"
            "                          and a colour pass) even where one pass would hold it\n"
            "  --animate               play the glTF scene's first animation, looped (60 frames a\n"
@@ -83,6 +85,8 @@ bool set_switch(const std::string& flag, Options& o) {
         o.animate = true;
     } else if (flag == "--compress-textures") {
         o.compress_textures = true;
+    } else if (flag == "--keep-decoded-maps") {
+        o.release_uploaded_images = false;
     } else if (flag == "--dot3-alpha-specular") {
         o.dot3_fused_specular = false;
     } else if (flag == "--panel" || flag == "--no-panel") {

@@ -26,13 +26,14 @@ struct Options {
     glm::vec3 ambient{0.0f};  // --ambient V or R,G,B: the scene ambient (FrameDesc::ambient)
     double lod_pixels = 0.0;  // --lod-pixels V (RendererDesc::lod_pixels; 0: full meshes only)
     bool animate = false;     // --animate: play the glTF's first animation (looped)
-    bool compress_textures = false;   // --compress-textures (RendererDesc::compress_textures)
-    bool dot3_fused_specular = true;  // --dot3-alpha-specular: false (RendererDesc's field)
-    std::string screenshot;           // --screenshot PATH.png
-    std::string report;               // --report PATH.json
-    std::optional<bool> panel;        // --panel / --no-panel; default: on in a window, off headless
-    std::string materials;  // --materials DIR; empty = beside the scene / assets/materials
-    std::string select;     // --select NAME: the material the panel opens on
+    bool compress_textures = false;       // --compress-textures (RendererDesc::compress_textures)
+    bool dot3_fused_specular = true;      // --dot3-alpha-specular: false (RendererDesc's field)
+    bool release_uploaded_images = true;  // --keep-decoded-maps: false (RendererDesc's field)
+    std::string screenshot;               // --screenshot PATH.png
+    std::string report;                   // --report PATH.json
+    std::optional<bool> panel;  // --panel / --no-panel; default: on in a window, off headless
+    std::string materials;      // --materials DIR; empty = beside the scene / assets/materials
+    std::string select;         // --select NAME: the material the panel opens on
     std::vector<std::string> disabled_workarounds;  // TANGENT_DISABLE_WORKAROUNDS
     bool accuracy = false;  // --accuracy: the report's "accuracy" (the last frame vs its reference)
     // --profile compat|core (else TANGENT_GL_PROFILE): the context the demo asks for.

@@ -368,7 +368,7 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
     r.supported = supported;
     r.active = renderer_.active();
     std::set<const tangent::Image8*> images;  // shared images counted once
-    std::set<const tangent::ImageSource*> sources;
+    std::set<const void*> sources;            // ImageSource::held_id
     for (std::size_t i = 0; i < renderer_.material_count(); ++i) {
         const tangent::MaterialHandle mh = renderer_.material_at(i);
         tangent::ReportMaterial m{renderer_.material(mh)->name, renderer_.material_tier(mh)->tier,
@@ -378,23 +378,29 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
         }
         const tangent::MaterialDesc& d = *renderer_.material(mh);
         if (d.pbr && d.resolved_from) {  // resolve_pbr's maps replaced the diffuse and specular
-            for (const auto* img : {d.diffuse_texture.get(), d.specular_texture.get()}) {
-                m.baked_bytes += img && img != (d.pbr->base_texture.get()) ? img->pixels.size() : 0;
+            for (const tangent::MapImage* img : {&d.diffuse_texture, &d.specular_texture}) {
+                m.baked_bytes += std::size_t(img->width()) * img->height() * img->channels();
             }
         }
         r.materials.push_back(std::move(m));
-        for (const auto* img :
-             {d.diffuse_texture.get(), d.normal_map.get(), d.specular_texture.get(),
-              d.occlusion_texture.get(), d.emissive_texture.get(),
-              d.pbr ? d.pbr->base_texture.get() : nullptr,
-              d.pbr ? d.pbr->metal_rough_texture.get() : nullptr}) {
+        std::vector<const tangent::Image8*> held;  // a map released after its upload holds none
+        std::vector<const tangent::ImageSource*> sourced;
+        for (const tangent::MapImage* map : d.maps()) {
+            held.push_back(map->resident());
+            sourced.push_back(map->source());
+        }
+        if (d.pbr) {
+            held.insert(held.end(), {d.pbr->base_texture.get(), d.pbr->metal_rough_texture.get()});
+            sourced.insert(sourced.end(),
+                           {d.pbr->base_source.get(), d.pbr->metal_rough_source.get()});
+        }
+        for (const auto* img : held) {
             if (img && images.insert(img).second) {
                 r.image_bytes += img->pixels.size();
             }
         }
-        for (const auto* src : {d.pbr ? d.pbr->base_source.get() : nullptr,
-                                d.pbr ? d.pbr->metal_rough_source.get() : nullptr}) {
-            if (src && sources.insert(src).second) {
+        for (const auto* src : sourced) {
+            if (src && sources.insert(src->held_id()).second) {
                 r.image_source_bytes += src->encoded_bytes();
             }
         }
@@ -478,6 +484,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     rd.mask = opt.mask;
     rd.lod_pixels = opt.lod_pixels;
     rd.compress_textures = opt.compress_textures;
+    rd.release_uploaded_images = opt.release_uploaded_images;
     rd.dot3_fused_specular = opt.dot3_fused_specular;
     auto renderer = tangent::Renderer::create(supported, rd);
     if (!renderer) {

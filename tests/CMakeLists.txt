@@ -14,6 +14,7 @@ add_executable(tangent-unit-tests
     unit/lighting_test.cpp
     unit/light_vectors_test.cpp
     unit/pbr_test.cpp
+    unit/map_image_test.cpp
     unit/frame_reference_test.cpp
     unit/animation_test.cpp
     unit/texture_math_test.cpp

@@ -66,9 +66,11 @@ TEST(DemoGLTest, ACrowdReportsDrawCallsUploadsAndTheWarmUp) {
 }
 
 // A game asset with five textures (tangent-make-asset): the report says what holds its memory. The
-// five images are decoded once each and kept with the kd and ks maps resolve_pbr baked from them;
-// the renderer's textures hold exactly the full mip chains of what perpixel samples without an
-// ambient (kd, normal, ks with roughness, emissive).
+// five images are decoded once each at load, two of them baked into kd and ks; once drawn, every
+// map is released (RendererDesc::release_uploaded_images: GL holds what was uploaded, and the
+// occlusion map, which perpixel does not read without an ambient, is not needed) and only the
+// encoded bytes stay. The renderer's textures hold exactly the full mip chains of what perpixel
+// samples without an ambient (kd, normal, ks with roughness, emissive).
 TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     const fs::path dir = scratch("asset"), json = scratch("asset.json");
     auto made = testutil::run(kClean, testutil::bin("tangent-make-asset") + " " + dir.string() +
@@ -82,12 +84,12 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     std::ifstream in(json);
     const auto j = nlohmann::json::parse(in);
     const std::size_t texels = 256 * 256;
-    // Decoded: normal and emissive as RGB, occlusion grey; baked: kd (RGB), ks (RGBA). The base
-    // and metal/rough textures were released once baked; their encoded bytes stay (PNGs: less).
-    EXPECT_EQ(j["image_bytes"].get<std::size_t>(), texels * (2 * 3 + 1 + 3 + 4));
+    // Nothing decoded is held after the frames; the five PNGs are (less than their pixels: base,
+    // metal/rough, normal and emissive RGB, occlusion grey), each once.
+    EXPECT_EQ(j["image_bytes"].get<std::size_t>(), 0u);
     EXPECT_GT(j["image_source_bytes"].get<std::size_t>(), 0u);
-    EXPECT_LT(j["image_source_bytes"].get<std::size_t>(), texels * 2 * 3);
-    bool found = false;  // the asset's material: its baked kd (RGB) and ks (RGBA) maps
+    EXPECT_LT(j["image_source_bytes"].get<std::size_t>(), texels * (4 * 3 + 1));
+    bool found = false;  // the asset's material: its baked kd (RGB) and ks (RGBA) maps, released
     for (const auto& m : j["materials"]) {
         if (m["baked_bytes"].get<std::size_t>() > 0) {
             EXPECT_EQ(m["baked_bytes"].get<std::size_t>(), texels * (3 + 4)) << m.dump();
@@ -101,7 +103,7 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     }
     EXPECT_EQ(j["stats"]["texture_bytes"].get<std::size_t>(), chain * (3 + 3 + 4 + 3));
     // --compress-textures: kd, emissive (DXT1: half a byte a texel), ks (DXT5) and the normal map
-    // (RGTC2: a byte each) in blocks; the CPU images as they were.
+    // (RGTC2: a byte each) in blocks; the CPU images released as before.
     const fs::path packed = scratch("asset-packed.json");
     const auto rc = testutil::run(
         kClean, testutil::bin("tangent-demo") + " --headless --frames 5 --size 160x90 --scene " +

@@ -284,3 +284,102 @@ TEST(PbrGLTest, AMaskMaterialCoversHalfThePixelsOfTheOpaqueOne) {
         EXPECT_NEAR(double(reference[1]) / reference[0], 0.5, 0.03) << name;
     }
 }
+
+namespace {
+
+// How many of the renderer's material maps hold decoded pixels now, and how many maps there are.
+std::pair<int, int> resident_maps(const tangent::Renderer& r) {
+    int held = 0, maps = 0;
+    for (std::size_t i = 0; i < r.material_count(); ++i) {
+        for (const tangent::MapImage* m : r.material(r.material_at(i))->maps()) {
+            maps += bool(*m);
+            held += m->resident() != nullptr;
+        }
+    }
+    return {held, maps};
+}
+
+// The asset drawn twice in `tier` with an ambient, by a renderer that releases uploaded maps or
+// keeps them: the image, its reference, and the maps held after the frames.
+struct Kept {
+    tangent::Image8 image, reference;
+    std::pair<int, int> held_after_frames;
+};
+
+Kept draw_asset(Tier tier, bool release) {
+    testutil::HeadlessGl gl({kW, kH});
+    EXPECT_TRUE(gl.ctx);
+    auto g = tangent::load_gltf((asset_dir() / "asset.gltf").string());
+    EXPECT_TRUE(g) << (g ? "" : g.error());
+    Kept k;
+    if (!gl.ctx || !g) {
+        return k;
+    }
+    tangent::RendererDesc desc;
+    desc.mask.technique = tier;
+    desc.release_uploaded_images = release;
+    auto r = gl.renderer(desc);
+    tangent::Scene scene;
+    tangent::instantiate_gltf(*g, *r, scene);
+    scene.update();
+    tangent::FrameDesc f = scene.frame(kW, kH);
+    f.ambient = glm::vec3(0.2f);
+    r->render(f);
+    r->render(f);
+    k.image = gl.ctx->read_pixels();
+    k.held_after_frames = resident_maps(*r);
+    k.reference = testutil::reference_of(f, *r);  // decodes the released maps again
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+    return k;
+}
+
+}  // namespace
+
+// RendererDesc::release_uploaded_images: once a frame has uploaded a glTF material's maps (the
+// decoded textures and resolve_pbr's kd and ks), none stays decoded on the CPU in any tier, and
+// the frame and its reference (which decodes them again from their sources, and bakes kd and ks
+// again) are exactly those of a renderer that keeps every map. Off, every map stays.
+TEST(PbrGLTest, UploadedMapsAreReleasedAndTheFrameAndReferenceAreThoseOfKeptMaps) {
+    for (const Tier t : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
+        const char* name = tangent::tier_name(t).data();
+        const Kept released = draw_asset(t, true), kept = draw_asset(t, false);
+        ASSERT_EQ(released.image.width, kW) << name;
+        EXPECT_EQ(released.held_after_frames.first, 0) << name;
+        EXPECT_EQ(released.held_after_frames.second, 5) << name;  // kd, normal, ks, ao, emissive
+        EXPECT_EQ(kept.held_after_frames.first, 5) << name;
+        EXPECT_EQ(tangent::compare_images(released.image, kept.image).rmse, 0.0) << name;
+        EXPECT_EQ(tangent::compare_images(released.reference, kept.reference).rmse, 0.0) << name;
+    }
+}
+
+// A released map is uploaded again from its source when GL needs it again: a tier change (the
+// fixed-function tiers upload kd, ks and the normal map their own way, and bake the ambient map
+// from kd, occlusion and emissive) draws what a renderer that started in that tier draws.
+TEST(PbrGLTest, ATierChangeUploadsReleasedMapsAgainFromTheirSources) {
+    const Kept fresh[] = {draw_asset(Tier::Dot3, true), draw_asset(Tier::Gouraud, true)};
+    testutil::HeadlessGl gl({kW, kH});
+    ASSERT_TRUE(gl.ctx);
+    auto g = tangent::load_gltf((asset_dir() / "asset.gltf").string());
+    ASSERT_TRUE(g) << g.error();
+    auto r = gl.renderer_for(Tier::PerPixel);
+    tangent::Scene scene;
+    tangent::instantiate_gltf(*g, *r, scene);
+    scene.update();
+    tangent::FrameDesc f = scene.frame(kW, kH);
+    f.ambient = glm::vec3(0.2f);
+    r->render(f);
+    EXPECT_EQ(resident_maps(*r).first, 0);
+    for (int i = 0; i < 2; ++i) {
+        tangent::CapabilityMask mask;
+        mask.technique = i == 0 ? Tier::Dot3 : Tier::Gouraud;
+        r->set_mask(mask);
+        r->render(f);
+        r->render(f);  // as draw_asset: dot3's stream of light vectors is warm on the second
+        const char* name = tangent::tier_name(*mask.technique).data();
+        EXPECT_EQ(resident_maps(*r).first, 0) << name;
+        const tangent::Image8 now = gl.ctx->read_pixels();
+        ASSERT_EQ(fresh[i].image.width, kW);
+        EXPECT_EQ(tangent::compare_images(now, fresh[i].image).rmse, 0.0) << name;
+    }
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}

@@ -83,11 +83,13 @@ void expect_switch(const std::string& flag, bool demo::Options::*field, bool off
 }
 }  // namespace
 
-// --compress-textures (RendererDesc::compress_textures) and --dot3-alpha-specular
-// (RendererDesc::dot3_fused_specular = false) are switches; neither is on unless given.
+// --compress-textures (RendererDesc::compress_textures), --dot3-alpha-specular
+// (RendererDesc::dot3_fused_specular = false) and --keep-decoded-maps
+// (RendererDesc::release_uploaded_images = false) are switches; none is on unless given.
 TEST(DemoOptionsTest, CompressTexturesAndDot3AlphaSpecularAreSwitchesOffByDefault) {
     expect_switch("--compress-textures", &demo::Options::compress_textures, false);
     expect_switch("--dot3-alpha-specular", &demo::Options::dot3_fused_specular, true);
+    expect_switch("--keep-decoded-maps", &demo::Options::release_uploaded_images, true);
 }
 
 TEST(DemoOptionsTest, BadFlagsNameTheFlag) {

@@ -486,6 +486,41 @@ TEST(GltfTest, BakedFromTexturesAreReleasedAndDecodedAgainForAnEdit) {
     fs::remove_all(d);
 }
 
+// Every map a glTF material loads with can be released (RendererDesc::release_uploaded_images
+// releases them once uploaded) and decodes again from the file's bytes to the same pixels: the
+// normal, occlusion (red only, the same image's bytes as the normal map: counted once) and
+// emissive maps, and resolve_pbr's kd and ks, baked again from the released inputs.
+TEST(GltfTest, EveryLoadedMapDecodesAgainToTheSamePixelsAfterARelease) {
+    const auto d = fx::dir("map-release");
+    auto path = fx::write(d, "scene", {}, [](nlohmann::json& j) {
+        auto& pbr = j["materials"][0]["pbrMetallicRoughness"];
+        pbr["baseColorTexture"] = {{"index", 0}};
+        pbr["metallicRoughnessTexture"] = {{"index", 0}};
+        j["materials"][0]["occlusionTexture"] = {{"index", 0}};
+        j["materials"][0]["emissiveTexture"] = {{"index", 0}};
+        j["materials"][0]["emissiveFactor"] = {1.0, 1.0, 1.0};
+    });
+    auto g = tangent::load_gltf(path.string());
+    ASSERT_TRUE(g) << g.error();
+    const tangent::MaterialDesc& m = g->materials[0];
+    for (const tangent::MapImage* map : m.maps()) {
+        ASSERT_TRUE(*map && map->source());
+        const std::vector<std::uint8_t> before = map->get()->pixels;
+        const int w = map->width(), channels = map->channels();
+        EXPECT_TRUE(map->release());
+        EXPECT_EQ(map->resident(), nullptr);
+        EXPECT_EQ(map->width(), w);
+        ASSERT_TRUE(map->get());
+        EXPECT_EQ(map->get()->pixels, before);
+        EXPECT_EQ(map->channels(), channels);
+        EXPECT_EQ(map->error(), "");
+    }
+    EXPECT_EQ(m.occlusion_texture.channels(), 1);
+    EXPECT_EQ(m.occlusion_texture.source()->held_id(), m.normal_map.source()->held_id());
+    EXPECT_FALSE(m.pbr->base_texture);  // the bake's own source decoded it, and let it go
+    fs::remove_all(d);
+}
+
 namespace {
 
 // d/assets/level/scene.gltf beside its normal.png, and d/outside/secret.png (a valid 4x4 PNG) that

@@ -1,6 +1,7 @@
 #pragma once
 // Materials: what a surface looks like, independent of the tier that draws it.
 #include <tangent/image.hpp>
+#include <tangent/map_image.hpp>
 #include <tangent/tier.hpp>
 
 #include <glm/glm.hpp>
@@ -52,17 +53,6 @@ struct TextureMapping {
     bool same_transform(const TextureMapping& o) const;
 };
 
-// An image that can be decoded again. io's glTF loader keeps a base colour or metal/rough texture's
-// encoded bytes in one (PbrInputs below), so that a loaded material holds the kd and ks maps baked
-// from those textures but not the decoded textures too: resolve_pbr decodes them again only when
-// an edit of the glTF inputs needs a new bake.
-class ImageSource {
-  public:
-    virtual ~ImageSource() = default;
-    virtual Result<std::shared_ptr<const Image8>> decode() const = 0;
-    virtual std::size_t encoded_bytes() const = 0;  // what the source itself holds
-};
-
 struct PbrInputs {
     glm::vec3 base_color{1.0f};                         // baseColorFactor.rgb
     std::shared_ptr<const Image8> base_texture;         // baseColorTexture (RGB)
@@ -78,25 +68,28 @@ struct PbrInputs {
     bool operator==(const PbrInputs&) const = default;
 };
 
+// Its maps are MapImages (tangent/map_image.hpp): read like shared pointers to an Image8, and where
+// they have a source (a glTF file's texture, resolve_pbr's bake) released by the renderer once
+// uploaded (RendererDesc::release_uploaded_images) and decoded again when read.
 struct MaterialDesc {
     std::string name = "material";
-    glm::vec3 diffuse{0.8f, 0.8f, 0.8f};            // multiplies the diffuse texture
-    std::shared_ptr<const Image8> diffuse_texture;  // none: the diffuse colour alone
-    glm::vec3 specular{0.0f, 0.0f, 0.0f};           // black: no specular pass at all
-    float shininess = 32.0f;                        // Blinn-Phong m (lighting.hpp conventions)
+    glm::vec3 diffuse{0.8f, 0.8f, 0.8f};   // multiplies the diffuse texture
+    MapImage diffuse_texture;              // none: the diffuse colour alone
+    glm::vec3 specular{0.0f, 0.0f, 0.0f};  // black: no specular pass at all
+    float shininess = 32.0f;               // Blinn-Phong m (lighting.hpp conventions)
     // Tangent-space normal map, OpenGL convention (green up), 128-centred 8-bit (texture_math.hpp).
-    std::shared_ptr<const Image8> normal_map;
+    MapImage normal_map;
     float normal_scale = 1.0f;  // glTF normalTexture.scale: x and y of the decoded normal scaled
     // Per texel specular colour: RGB multiplies `specular`; with roughness_in_specular_alpha its
     // alpha is the glTF roughness, from which perpixel and the reference take m per pixel
     // (shininess_from_roughness); the fixed-function tiers use `shininess` (resolve_pbr's rule).
-    std::shared_ptr<const Image8> specular_texture;
+    MapImage specular_texture;
     bool roughness_in_specular_alpha = false;
     // Ambient occlusion (red channel): ao = 1 + strength (o - 1) weights the frame's ambient.
-    std::shared_ptr<const Image8> occlusion_texture;
+    MapImage occlusion_texture;
     float occlusion_strength = 1.0f;
-    glm::vec3 emissive{0.0f};                        // multiplies emissive_texture (may exceed 1)
-    std::shared_ptr<const Image8> emissive_texture;  // none: the emissive colour alone
+    glm::vec3 emissive{0.0f};   // multiplies emissive_texture (may exceed 1)
+    MapImage emissive_texture;  // none: the emissive colour alone
     // The glTF source of diffuse, specular, shininess and the textures above, kept for edits:
     // resolve_pbr() rebuilds them from it.
     std::optional<PbrInputs> pbr;
@@ -115,6 +108,16 @@ struct MaterialDesc {
     // nothing is computed for it.
     bool diffuse_enabled = true;
     bool specular_enabled = true;
+
+    // The five maps: diffuse, normal, specular, occlusion, emissive.
+    std::array<MapImage*, 5> maps() {
+        return {&diffuse_texture, &normal_map, &specular_texture, &occlusion_texture,
+                &emissive_texture};
+    }
+    std::array<const MapImage*, 5> maps() const {
+        return {&diffuse_texture, &normal_map, &specular_texture, &occlusion_texture,
+                &emissive_texture};
+    }
 };
 
 // What a material uses, for tier choice: specular only with a non-black colour and the toggle on.

@@ -25,7 +25,9 @@ double shininess_from_roughness(double r);
 // is read at the texel centres through its own (exact within one tile when the two transforms
 // differ; a texture on another texCoord is read as if it shared the lead's: load_gltf warns).
 // Constant inputs give constants, no texture. shininess, the one m of the fixed-function tiers, is
-// shininess_from_roughness of the mean roughness over the texels. Returns the bytes baked.
+// shininess_from_roughness of the mean roughness over the texels. Returns the bytes baked. The kd
+// and ks maps carry a source (MapImage) that bakes them again from the inputs (decoding the
+// released ones), so a renderer may release them once uploaded.
 // A released texture (a source, no texture: release_pbr_textures) is decoded first and kept in
 // m.pbr, so that the next edit bakes without decoding; if it cannot be decoded, the maps baked
 // before stay and the inputs count as resolved (the edit is not retried every frame).

@@ -62,6 +62,12 @@ struct RendererDesc {
     // the picture moves by the compression's error (README, "Memory of a heavy asset", has it
     // measured). Without a feature those maps are uploaded as they are (the log says so for S3TC).
     bool compress_textures = false;
+    // A material map that has a source (MapImage: the glTF loader's textures, resolve_pbr's kd and
+    // ks) is released after the frame that uploaded it, or baked the ambient map from it: GL holds
+    // its texels, so the CPU copy goes, and what reads it later (the reference, the panel's
+    // accuracy tab, an ambient change's bake, a re-upload after a tier change) decodes it again,
+    // once. False: every map stays decoded (a host that reads them itself every frame).
+    bool release_uploaded_images = true;
     // Where the renderer's lines go (tier choices, warnings, the dot3 exponent) as they are said,
     // for the host's own logger. Unset: they queue for take_log().
     std::function<void(std::string_view line)> log;

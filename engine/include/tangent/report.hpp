@@ -24,9 +24,9 @@ struct ReportMaterial {
     Tier technique = Tier::Gouraud;
     std::string reason;
     int passes = 0;  // over the last frame's items drawn with it
-    // CPU bytes of the kd and ks maps resolve_pbr baked from a glTF material's textures (0 for a
-    // material with none); the fixed-function tiers' kd x ao and ambient bakes are in GL, counted
-    // in stats.texture_bytes.
+    // Bytes of the kd and ks maps resolve_pbr baked from a glTF material's textures, decoded (0 for
+    // a material with none), whether held now or released after their upload (image_bytes says
+    // what is held); the fixed-function tiers' ambient bakes are in GL, in stats.texture_bytes.
     std::size_t baked_bytes = 0;
 };
 
@@ -81,12 +81,13 @@ struct RunReport {
         int gl_objects = 0;
     };
     std::vector<MemorySample> memory_samples;
-    // CPU pixels of the materials' images (each shared image once): the decoded glTF maps and the
-    // kd and ks resolve_pbr baked, kept for the reference renderer, the panel and live edits (the
-    // base colour and metal/rough textures baked from are released once baked, and decoded again
-    // for an edit: tangent/pbr.hpp).
+    // CPU pixels of the materials' images held now (each shared image once): the decoded glTF maps
+    // and the kd and ks resolve_pbr baked. A map with a source is released once uploaded
+    // (RendererDesc::release_uploaded_images) and decoded again when read (the reference, the
+    // panel's accuracy tab, an edit); the base colour and metal/rough textures are released once
+    // baked (tangent/pbr.hpp). So after a frame this is 0 for a glTF scene the renderer drew.
     std::size_t image_bytes = 0;
-    // The encoded bytes kept to decode those released textures again (ImageSource, each once).
+    // The encoded bytes kept to decode those released images again (ImageSource, each once).
     std::size_t image_source_bytes = 0;
     int width = 0;
     int height = 0;

@@ -10,9 +10,15 @@ bool finite3(glm::vec3 v) {
 }
 
 // Whether the image has pixels for its shape, and 3 or 4 channels (1 too where `grey`: occlusion,
-// which only its first channel is read of).
-bool usable(const std::shared_ptr<const Image8>& img, bool grey = false) {
-    return img && img->width > 0 && img->height > 0 && img->channels >= (grey ? 1 : 3) &&
+// which only its first channel is read of). A released map (a source, no pixels held) is not
+// decoded to be checked: its source's decode is checked when it is read (a failed one gives the
+// missing-texture checker), so an edit of a material does not decode its maps again.
+bool usable(const MapImage& map, bool grey = false) {
+    const Image8* img = map.resident();
+    if (!img) {
+        return map && map.source();
+    }
+    return img->width > 0 && img->height > 0 && img->channels >= (grey ? 1 : 3) &&
            img->channels <= 4 && img->channels != 2 &&
            img->pixels.size() == std::size_t(img->width) * img->height * img->channels;
 }

@@ -282,8 +282,25 @@ glm::dvec4 sample_texture(const Image8& img, const TextureMapping& t, glm::dvec2
 }
 
 TextureMapping ambient_emissive_mapping(const MaterialDesc& m) {
-    const Source lead = lead_of({diffuse_source(m), occlusion_source(m), emissive_source(m)});
-    return lead ? *lead.map : TextureMapping{};
+    // lead_of's rule on the sizes the maps know without decoding (the tiers ask every frame, and a
+    // released map must not be decoded for it); a map never decoded is read for its size.
+    const std::pair<const MapImage*, const TextureMapping*> maps[] = {
+        {&m.diffuse_texture, &m.diffuse_uv},
+        {&m.occlusion_texture, &m.occlusion_uv},
+        {&m.emissive_texture, &m.emissive_uv}};
+    const TextureMapping* lead = nullptr;
+    double best = 0.0;
+    for (const auto& [map, mapping] : maps) {
+        if (!*map) {
+            continue;
+        }
+        const double area = map->width() > 0 ? double(map->width()) * map->height()
+                                             : double((*map)->width) * (*map)->height;
+        if (!lead || area > best) {
+            lead = mapping, best = area;
+        }
+    }
+    return lead ? *lead : TextureMapping{};
 }
 
 namespace {
@@ -331,6 +348,70 @@ int release_pbr_textures(MaterialDesc& m) {
     return released;
 }
 
+namespace {
+
+// kd and ks per texel of decoded inputs with at least one texture (resolve_pbr's rule).
+struct Baked {
+    Image8 kd, ks;
+    TextureMapping lead;
+    double mean_roughness = 0.0;
+};
+
+Baked bake_pbr(const PbrInputs& p, AlphaMode mode, Source lead) {
+    const BakeSpace b(lead);
+    const int w = b.w, h = b.h;
+    // MASK and BLEND keep the base texture's alpha (its coverage) in kd's alpha.
+    const bool alpha = mode != AlphaMode::Opaque && p.base_texture && p.base_texture->channels == 4;
+    Baked out{blank(w, h, alpha ? 4 : 3), blank(w, h, 4), b.lead, 0.0};
+    const double rough_sum = bake_kd_ks(p, b, out.kd, out.ks);
+    if (alpha) {
+        const Source bs{p.base_texture.get(), &p.base_uv};
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                out.kd.at(x, y)[3] = unorm8(texel_of(bs, x, y, b).a);
+            }
+        }
+    }
+    out.mean_roughness = rough_sum / (double(w) * h);
+    return out;
+}
+
+Source lead_of(const PbrInputs& p) {
+    return lead_of(
+        {{p.base_texture.get(), &p.base_uv}, {p.metal_rough_texture.get(), &p.metal_rough_uv}});
+}
+
+// What bakes a released kd or ks map again: the inputs, their decoded textures dropped where they
+// have a source (the map's source must not hold what release_pbr_textures lets go of).
+class BakedMap final : public ImageSource {
+  public:
+    BakedMap(const PbrInputs& inputs, AlphaMode mode, bool ks)
+        : inputs_(inputs), mode_(mode), ks_(ks) {
+        for (auto [img, src] : textures_and_sources(inputs_)) {
+            if (*src) {
+                *img = nullptr;
+            }
+        }
+    }
+    Result<std::shared_ptr<const Image8>> decode() const override {
+        PbrInputs p = inputs_;
+        const Source lead = decode_released(p) ? lead_of(p) : Source{};
+        if (!lead) {
+            return Error{"the glTF textures it was baked from did not decode"};
+        }
+        Baked b = bake_pbr(p, mode_, lead);
+        return std::make_shared<const Image8>(std::move(ks_ ? b.ks : b.kd));
+    }
+    std::size_t encoded_bytes() const override { return 0; }  // the inputs' sources hold them
+
+  private:
+    PbrInputs inputs_;
+    AlphaMode mode_;
+    bool ks_;
+};
+
+}  // namespace
+
 std::size_t resolve_pbr(MaterialDesc& m) {
     if (!m.pbr) {
         return 0;
@@ -341,43 +422,27 @@ std::size_t resolve_pbr(MaterialDesc& m) {
         return 0;  // the maps baked before stay
     }
     const PbrInputs& p = *m.pbr;
-    const glm::dvec3 base_color(p.base_color);
-    auto kd_ks = [&](glm::dvec3 base, double metal, glm::dvec3& kd, glm::dvec3& ks) {
-        kd = base * (1.0 - metal);
-        ks = p.specular ? glm::dvec3(*p.specular) : glm::mix(glm::dvec3(0.04), base, metal);
-    };
-    const Source lead = lead_of(
-        {{p.base_texture.get(), &p.base_uv}, {p.metal_rough_texture.get(), &p.metal_rough_uv}});
+    const Source lead = lead_of(p);
     if (!lead) {
-        glm::dvec3 kd, ks;
-        kd_ks(base_color, std::clamp(double(p.metallic), 0.0, 1.0), kd, ks);
-        m.diffuse = glm::vec3(kd), m.specular = glm::vec3(ks);
+        const double metal = std::clamp(double(p.metallic), 0.0, 1.0);
+        const glm::dvec3 base(p.base_color);
+        const glm::dvec3 ks =
+            p.specular ? glm::dvec3(*p.specular) : glm::mix(glm::dvec3(0.04), base, metal);
+        m.diffuse = glm::vec3(base * (1.0 - metal)), m.specular = glm::vec3(ks);
         m.diffuse_texture = m.specular_texture = nullptr;
         m.roughness_in_specular_alpha = false;
         m.shininess = float(shininess_from_roughness(p.roughness));
         return 0;
     }
-    const BakeSpace b(lead);
-    const int w = b.w, h = b.h;
-    // MASK and BLEND keep the base texture's alpha (its coverage) in kd's alpha.
-    const bool alpha =
-        m.alpha_mode != AlphaMode::Opaque && p.base_texture && p.base_texture->channels == 4;
-    Image8 kd_map = blank(w, h, alpha ? 4 : 3), ks_map = blank(w, h, 4);
-    const double rough_sum = bake_kd_ks(p, b, kd_map, ks_map);
-    if (alpha) {
-        const Source bs{p.base_texture.get(), &p.base_uv};
-        for (int y = 0; y < h; ++y) {
-            for (int x = 0; x < w; ++x) {
-                kd_map.at(x, y)[3] = unorm8(texel_of(bs, x, y, b).a);
-            }
-        }
-    }
+    Baked b = bake_pbr(p, m.alpha_mode, lead);
     m.diffuse_uv = m.specular_uv = b.lead;
     m.diffuse = m.specular = glm::vec3(1.0f);
-    m.diffuse_texture = std::make_shared<const Image8>(std::move(kd_map));
-    m.specular_texture = std::make_shared<const Image8>(std::move(ks_map));
+    m.diffuse_texture = MapImage(std::make_shared<const Image8>(std::move(b.kd)),
+                                 std::make_shared<const BakedMap>(p, m.alpha_mode, false));
+    m.specular_texture = MapImage(std::make_shared<const Image8>(std::move(b.ks)),
+                                  std::make_shared<const BakedMap>(p, m.alpha_mode, true));
     m.roughness_in_specular_alpha = p.metal_rough_texture != nullptr;
-    m.shininess = float(shininess_from_roughness(rough_sum / (double(w) * h)));
+    m.shininess = float(shininess_from_roughness(b.mean_roughness));
     return m.diffuse_texture->pixels.size() + m.specular_texture->pixels.size();
 }
 

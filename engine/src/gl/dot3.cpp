@@ -259,7 +259,7 @@ class Dot3Passes {
         albedo_ = kd_map ? ctx.diffuse_texture(t.gl, t.desc) : shared.white;
         albedo_map_ = kd_map ? &t.desc.diffuse_uv : nullptr;
         const bool spec_map = t.desc.specular_texture && have_uvs_;
-        spec_ = spec_map ? ctx.color_texture(t.gl.specular_tex, *t.desc.specular_texture,
+        spec_ = spec_map ? ctx.color_texture(t.gl.specular_tex, t.desc.specular_texture,
                                              t.desc.specular_uv)
                          : shared.white;
         spec_map_ = spec_map ? &t.desc.specular_uv : nullptr;

@@ -74,11 +74,13 @@ void set_lights(TierContext& ctx, const TierItem& t, glm::vec3 kd_scale) {
 }
 
 // The mean RGB of `img` (white without one), worked out once and kept in `cache`.
-glm::vec3 mean_colour(std::optional<glm::vec3>& cache, const Image8* img) {
-    if (!img) {
+glm::vec3 mean_colour(std::optional<glm::vec3>& cache, const MapImage& map, TierContext& ctx) {
+    if (!map) {
         return glm::vec3(1.0f);
     }
     if (!cache) {
+        const std::shared_ptr<const Image8> img = map.pixels();  // held through the release below
+        ctx.uploaded(map);
         glm::dvec3 sum(0.0);
         const std::size_t n = std::size_t(img->width) * std::size_t(img->height);
         for (std::size_t i = 0; i < n; ++i) {
@@ -148,7 +150,7 @@ void set_material(TierContext& ctx, const TierItem& t) {
     glMaterialfv(face, GL_EMISSION, glm::value_ptr(kBlack));
     glMaterialfv(face, GL_DIFFUSE, glm::value_ptr(glm::vec4(d.diffuse, d.alpha)));
     // A specular map cannot modulate per-vertex highlights: its mean colour does (README).
-    const glm::vec3 ks = d.specular * mean_colour(t.gl.mean_specular, d.specular_texture.get());
+    const glm::vec3 ks = d.specular * mean_colour(t.gl.mean_specular, d.specular_texture, ctx);
     glMaterialfv(face, GL_SPECULAR, glm::value_ptr(t.specular ? glm::vec4(ks, 1.0f) : kBlack));
     float shininess = float(sanitize_shininess(d.shininess));
     if (shininess > 128.0f) {

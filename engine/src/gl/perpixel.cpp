@@ -841,13 +841,13 @@ class PerPixelTier final : public TierModule {
             {m.unit_diffuse, m.diffuse ? ctx.diffuse_texture(t.gl, d) : 0},
             {m.unit_normal, m.normal ? ctx.normal_texture(t.gl, d, ctx.compress_normals) : 0},
             {m.unit_specular,
-             m.specular ? ctx.color_texture(t.gl.specular_tex, *d.specular_texture, d.specular_uv)
+             m.specular ? ctx.color_texture(t.gl.specular_tex, d.specular_texture, d.specular_uv)
                         : 0},
             {m.unit_occlusion, m.occlusion ? ctx.color_texture(t.gl.occlusion_tex,
-                                                               *d.occlusion_texture, d.occlusion_uv)
+                                                               d.occlusion_texture, d.occlusion_uv)
                                            : 0},
             {m.unit_emissive,
-             m.emissive ? ctx.color_texture(t.gl.emissive_tex, *d.emissive_texture, d.emissive_uv)
+             m.emissive ? ctx.color_texture(t.gl.emissive_tex, d.emissive_texture, d.emissive_uv)
                         : 0}};
         for (const auto& [unit, tex] : bound) {
             if (unit >= 0) {

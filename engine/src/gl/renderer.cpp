@@ -268,6 +268,7 @@ void Renderer::Impl::drop_changed_textures(MaterialEntry& e, const MaterialDesc&
             any = true;
         }
     }
+    e.maps_released = e.maps_released && !any;
     if (any || next.diffuse != was.diffuse || next.emissive != was.emissive ||
         next.occlusion_strength != was.occlusion_strength) {
         ctx.delete_texture(e.gl.ambient_tex);
@@ -532,6 +533,7 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     ctx.texture_storage = active.has(Feature::TextureStorage);
     ctx.compress = desc.compress_textures && active.has(Feature::TextureCompressionS3tc);
     ctx.compress_normals = desc.compress_textures && active.has(Feature::TextureCompressionRgtc);
+    ctx.release_images = desc.release_uploaded_images;
     if (desc.compress_textures && !ctx.compress) {
         ctx.note(active.missing_reason(Feature::TextureCompressionS3tc) +
                  ": textures are uploaded uncompressed");
@@ -555,6 +557,12 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
         glMatrixMode(GL_PROJECTION);
         glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.projection)));
         glMatrixMode(GL_MODELVIEW);
+    }
+}
+
+void Renderer::Impl::release_uploaded() {
+    for (const MapImage& img : ctx.take_uploaded()) {
+        img.release();
     }
 }
 
@@ -687,6 +695,14 @@ MeshArrays Renderer::Impl::set_up_item(const FrameDesc& f, std::size_t i, const 
 void Renderer::Impl::finish_item(const FrameDesc& f, MaterialEntry& mat, const TierDrawn& drawn,
                                  std::span<const std::uint32_t> items) {
     ctx.state.reset();
+    if (!mat.maps_released && desc.release_uploaded_images) {
+        // What the tier uploaded went as it was uploaded; this lets go of what it does not read
+        // (an occlusion map without ambient light, say) until something does.
+        for (const MapImage* map : mat.desc.maps()) {
+            map->release();
+        }
+        mat.maps_released = true;
+    }
     if (ctx.alpha_scratch) {  // set by this draw (begin_frame and the last finish_item clear it)
         ctx.alpha_scratch = false;
         const Viewport v = frame_viewport(f);
@@ -802,6 +818,7 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
         } else {
             s.draw_item(f, s.order[k], prepared[s.order[k]], eye_world);
         }
+        s.release_uploaded();
         k = end;
     }
     for (MaterialEntry& m : s.materials) {

@@ -37,6 +37,9 @@ struct MaterialEntry {
     // A tier that could not draw it (its shader did not build) and why: it is capped below that.
     std::optional<Tier> failed_tier;
     std::string failure;
+    // Its maps were released after its first draw (the ones its tier did not upload too): set
+    // again by an edit that changes a map.
+    bool maps_released = false;
 };
 
 // GL_TIME_ELAPSED queries in a ring, read back only when available (never a stall).
@@ -115,6 +118,8 @@ struct Renderer::Impl {
     void sort_items(const FrameDesc& f, const std::vector<PreparedItem>& prepared);
     void begin_frame(const FrameDesc& f);
     void end_frame();
+    // Releases the maps the item just drawn read and left for its end (TierContext::uploaded).
+    void release_uploaded();
 };
 
 }  // namespace tangent

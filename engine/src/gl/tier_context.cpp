@@ -350,11 +350,24 @@ void TierContext::delete_texture(GLuint& t) {
     t = 0;
 }
 
-GLuint TierContext::color_texture(GLuint& slot, const Image8& img, const TextureMapping& sampling) {
-    if (!slot) {
-        slot = upload_color_texture(img, sampling);
+GLuint TierContext::color_texture(GLuint& slot, const MapImage& img,
+                                  const TextureMapping& sampling) {
+    if (!slot && img) {
+        slot = upload_color_texture(*img, sampling);
+        uploaded(img);
     }
     return slot;
+}
+
+void TierContext::uploaded(const MapImage& img, bool after_item) {
+    if (!release_images || !img.source()) {
+        return;
+    }
+    if (after_item) {
+        uploaded_.push_back(img);
+    } else {
+        img.release();
+    }
 }
 
 namespace {
@@ -382,6 +395,9 @@ GLuint TierContext::ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 
     delete_texture(m.ambient_tex);
     const auto img = timed_bake(*stats, [&] { return bake_ambient_emissive(d, ambient); });
     m.ambient_tex = upload_color_texture(*img, ambient_emissive_mapping(d));
+    for (const MapImage* read : {&d.diffuse_texture, &d.occlusion_texture, &d.emissive_texture}) {
+        uploaded(*read, true);
+    }
     m.ambient_of = ambient;
     return m.ambient_tex;
 }
@@ -389,6 +405,7 @@ GLuint TierContext::ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 
 GLuint TierContext::diffuse_texture(MaterialGl& m, const MaterialDesc& d) {
     if (!m.diffuse_tex && d.diffuse_texture) {
         m.diffuse_tex = upload_color_texture(*d.diffuse_texture, d.diffuse_uv);
+        uploaded(d.diffuse_texture, true);
     }
     return m.diffuse_tex;
 }
@@ -400,6 +417,7 @@ GLuint TierContext::normal_texture(MaterialGl& m, const MaterialDesc& d, bool rg
     if (!m.normal_tex && d.normal_map) {
         m.normal_tex = upload_normal_map(*d.normal_map, d.normal_uv, rg);
         m.normal_rg = rg;
+        uploaded(d.normal_map);
     }
     return m.normal_tex;
 }

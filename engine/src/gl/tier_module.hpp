@@ -19,6 +19,7 @@
 #include <span>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace tangent {
@@ -104,7 +105,15 @@ class TierContext {
     // of the other kind is made again).
     GLuint normal_texture(MaterialGl& m, const MaterialDesc& d, bool rg = false);
     // A colour texture kept in `slot`, uploaded on first use.
-    GLuint color_texture(GLuint& slot, const Image8& img, const TextureMapping& sampling);
+    GLuint color_texture(GLuint& slot, const MapImage& img, const TextureMapping& sampling);
+    // A map read for an upload (or a bake): released (RendererDesc::release_uploaded_images), so
+    // that the CPU copy of what GL holds goes and a later read decodes it again from its source;
+    // at once, or where the item may read it again (the diffuse map, which the fixed-function
+    // tiers' ambient bake reads too, and the bake's inputs) after the item is drawn. So a scene's
+    // first frame holds at most one item's diffuse map decoded beside GL's copies, not every map.
+    void uploaded(const MapImage& img, bool after_item = false);
+    bool release_images = true;  // RendererDesc::release_uploaded_images
+    std::vector<MapImage> take_uploaded() { return std::exchange(uploaded_, {}); }
     // The ambient-and-emissive pass's map for the frame's ambient, rebaked when it changes; 0
     // when the material has neither term. Read through ambient_emissive_mapping (tangent/pbr.hpp).
     GLuint ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 ambient);
@@ -121,6 +130,7 @@ class TierContext {
   private:
     void apply_sampling(const TextureMapping& t, bool mipmapped);
     GLint wrap_of(Wrap w);
+    std::vector<MapImage> uploaded_;
     std::vector<bool> matrix_set_;  // by unit: a non-identity texture matrix is loaded
     std::unordered_map<GLuint, std::size_t> texture_sizes_;
     std::size_t texture_bytes_ = 0;

@@ -10,6 +10,20 @@
 
 namespace tangent {
 
+namespace {
+
+// The material with its maps held by the copy (MapImage::pinned): the reference reads them on a
+// worker thread while the renderer may release the material's own.
+MaterialDesc pinned(const MaterialDesc& m) {
+    MaterialDesc p = m;
+    for (MapImage* map : p.maps()) {
+        *map = map->pinned();
+    }
+    return p;
+}
+
+}  // namespace
+
 std::shared_ptr<FrameSnapshot> FrameSnapshot::take(
     const FrameDesc& f, const std::function<const PreparedMesh*(MeshHandle)>& meshes,
     const std::function<const MaterialDesc*(MaterialHandle)>& materials) {
@@ -29,7 +43,7 @@ std::shared_ptr<FrameSnapshot> FrameSnapshot::take(
         }
         if (!s->material(item.material)) {
             if (const MaterialDesc* m = materials(item.material)) {
-                s->materials.emplace_back(item.material, *m);
+                s->materials.emplace_back(item.material, pinned(*m));
             }
         }
     }

@@ -121,25 +121,35 @@ Result<Image8> decode_rgb(std::span<const unsigned char> encoded, const std::str
     return rgb_channels(out);  // one or two channels: the first is grey
 }
 
-// A glTF image's encoded bytes, decoded again on demand (PbrInputs' sources): what a material
-// keeps of the textures its kd and ks maps were baked from.
+// A glTF image's encoded bytes, decoded again on demand: the source of a material map
+// (MapImage), and of PbrInputs' textures, so that what the renderer has uploaded, and what kd and
+// ks were baked from, need not stay decoded. `red_only`: decoded as occlusion is (decode_rgb), the
+// bytes shared with the colour source of the same image.
 class EncodedImage final : public ImageSource {
   public:
     explicit EncodedImage(const tinygltf::Image& img)
-        : bytes_(img.image), mime_(img.mimeType), width_(img.width), height_(img.height) {}
+        : bytes_(std::make_shared<const std::vector<unsigned char>>(img.image)),
+          mime_(img.mimeType),
+          width_(img.width),
+          height_(img.height) {}
+    EncodedImage(const EncodedImage& colour, bool red_only) : EncodedImage(colour) {
+        red_only_ = red_only;
+    }
     Result<std::shared_ptr<const Image8>> decode() const override {
-        auto rgb = decode_rgb(bytes_, mime_, width_, height_);
+        auto rgb = decode_rgb(*bytes_, mime_, width_, height_, red_only_);
         if (!rgb) {
             return Error{rgb.error()};
         }
         return std::make_shared<const Image8>(std::move(rgb).value());
     }
-    std::size_t encoded_bytes() const override { return bytes_.size(); }
+    std::size_t encoded_bytes() const override { return bytes_->size(); }
+    const void* held_id() const override { return bytes_.get(); }  // both variants: one image
 
   private:
-    std::vector<unsigned char> bytes_;
+    std::shared_ptr<const std::vector<unsigned char>> bytes_;
     std::string mime_;
     int width_, height_;
+    bool red_only_ = false;
 };
 
 class Reader {
@@ -450,26 +460,36 @@ glm::dmat4 node_matrix(const tinygltf::Node& n) {
 }
 
 // Images decoded so far, by image index: a texture used by two materials, or as two maps, is
-// decoded once and shared; and the sources that decode one again (image_source), also shared.
+// decoded once and shared (one MapImage: releasing it releases it for both), with its source.
 struct DecodedImages {
-    std::vector<std::shared_ptr<const Image8>> images;
-    std::vector<std::shared_ptr<const Image8>> reds;  // first channel only (occlusion)
-    std::vector<std::shared_ptr<const ImageSource>> sources;
+    std::vector<MapImage> images;
+    std::vector<MapImage> reds;  // first channel only (occlusion)
+    std::vector<std::shared_ptr<const EncodedImage>> sources;
 };
 
 // What a texture is decoded as: colour (RGB or RGBA), a normal map (3 channels needed) or grey
 // (its first channel: occlusion).
 enum class MapKind : std::uint8_t { Colour, Normal, Grey };
 
-std::shared_ptr<const Image8> texture_image(const tinygltf::Model& m, int texture,
-                                            const std::string& path, const std::string& what,
-                                            std::vector<std::string>& warnings, MapKind kind,
-                                            DecodedImages& decoded) {
+// Image `index`'s source (made once); its red-only variant where `red`.
+std::shared_ptr<const EncodedImage> encoded_source(const tinygltf::Model& m, std::size_t index,
+                                                   bool red, DecodedImages& decoded) {
+    decoded.sources.resize(m.images.size());
+    auto& slot = decoded.sources[index];
+    if (!slot) {
+        slot = std::make_shared<const EncodedImage>(m.images[index]);
+    }
+    return red ? std::make_shared<const EncodedImage>(*slot, true) : slot;
+}
+
+MapImage texture_image(const tinygltf::Model& m, int texture, const std::string& path,
+                       const std::string& what, std::vector<std::string>& warnings, MapKind kind,
+                       DecodedImages& decoded) {
     if (texture < 0) {
         return nullptr;
     }
     const bool normal = kind == MapKind::Normal;
-    auto fallback = [&](const std::string& why) {
+    auto fallback = [&](const std::string& why) -> MapImage {
         warnings.push_back(path + ": " + what + ": " + why + ", using " +
                            (normal ? "a flat normal map" : "the missing-texture checker"));
         return normal ? flat_normal_map() : missing_texture_checker();
@@ -491,15 +511,17 @@ std::shared_ptr<const Image8> texture_image(const tinygltf::Model& m, int textur
         return fallback("image " + std::to_string(source) + " has " +
                         std::to_string(img.component) + " channel(s); a normal map needs 3");
     }
-    auto& cache = kind == MapKind::Grey ? decoded.reds : decoded.images;
+    const bool red = kind == MapKind::Grey;
+    auto& cache = red ? decoded.reds : decoded.images;
     cache.resize(m.images.size());
-    std::shared_ptr<const Image8>& slot = cache[std::size_t(source)];
+    MapImage& slot = cache[std::size_t(source)];
     if (!slot) {
-        auto px = decode_rgb(img.image, img.mimeType, img.width, img.height, kind == MapKind::Grey);
+        auto px = decode_rgb(img.image, img.mimeType, img.width, img.height, red);
         if (!px) {
             return fallback(name + ": " + px.error());
         }
-        slot = std::make_shared<const Image8>(std::move(px).value());
+        slot = MapImage(std::make_shared<const Image8>(std::move(px).value()),
+                        encoded_source(m, std::size_t(source), red, decoded));
     }
     return slot;
 }
@@ -516,12 +538,7 @@ std::shared_ptr<const ImageSource> image_source(const tinygltf::Model& m, int te
         !decoded.images[std::size_t(source)]) {
         return nullptr;
     }
-    decoded.sources.resize(m.images.size());
-    auto& slot = decoded.sources[std::size_t(source)];
-    if (!slot) {
-        slot = std::make_shared<const EncodedImage>(m.images[std::size_t(source)]);
-    }
-    return slot;
+    return encoded_source(m, std::size_t(source), false, decoded);
 }
 
 }  // namespace
@@ -796,11 +813,11 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
     } else {
         PbrInputs p;
         p.base_color = glm::vec3(base);
-        p.base_texture = texture(pbr.baseColorTexture.index, "baseColorTexture");
+        p.base_texture = texture(pbr.baseColorTexture.index, "baseColorTexture").pixels();
         p.metallic = float(std::clamp(pbr.metallicFactor, 0.0, 1.0));
         p.roughness = float(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
         p.metal_rough_texture =
-            texture(pbr.metallicRoughnessTexture.index, "metallicRoughnessTexture");
+            texture(pbr.metallicRoughnessTexture.index, "metallicRoughnessTexture").pixels();
         p.specular = specular_extension(gm);
         p.base_uv = mapping(pbr.baseColorTexture, "baseColorTexture");
         p.metal_rough_uv = mapping(pbr.metallicRoughnessTexture, "metallicRoughnessTexture");

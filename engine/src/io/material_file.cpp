@@ -429,8 +429,7 @@ MaterialDesc apply_material_file(const MaterialDesc& base, const MaterialFile& f
     const bool new_mode = f.alpha_mode && *f.alpha_mode != m.alpha_mode;
     m.alpha_mode = f.alpha_mode.value_or(m.alpha_mode);
     apply_metal_rough(f, m, warnings, new_mode);
-    auto texture = [&](const std::optional<std::string>& rel, bool normal,
-                       std::shared_ptr<const Image8>& slot) {
+    auto texture = [&](const std::optional<std::string>& rel, bool normal, MapImage& slot) {
         if (!rel) {
             return;
         }
@@ -590,8 +589,7 @@ Status MaterialWatcher::save(std::size_t index, const MaterialDesc& desc,
     }
     // A texture is written as a path when one is known, as "" when the material has none, and
     // left out (the scene's own, e.g. embedded in a glb) otherwise.
-    auto texture = [](const std::shared_ptr<const Image8>& now,
-                      const std::shared_ptr<const Image8>& base,
+    auto texture = [](const MapImage& now, const MapImage& base,
                       const std::string& known) -> std::optional<std::string> {
         if (!now) {
             return base ? std::optional<std::string>("") : std::nullopt;

@@ -42,8 +42,8 @@ void add_material(Hash& h, const Renderer& r, MaterialHandle m) {
     h.add(d->diffuse_enabled);
     h.add(d->specular_enabled);
     h.add(d->double_sided);
-    h.add(d->diffuse_texture.get());
-    h.add(d->normal_map.get());
+    h.add(d->diffuse_texture.id());
+    h.add(d->normal_map.id());
     h.add(r.material_tier(m)->tier);
 }
 

@@ -717,7 +717,7 @@ void Panel::Impl::textures(MaterialHandle h, MaterialDesc& m, const MaterialLibr
         const char* id;
         bool normal;
         std::map<std::uint32_t, std::string>* buffers;
-        std::shared_ptr<const Image8>* texture;
+        MapImage* texture;
     };
     const Slot slots[] = {
         {"Diffuse texture", "diffuse_texture", false, &diffuse_path, &m.diffuse_texture},
@@ -731,9 +731,9 @@ void Panel::Impl::textures(MaterialHandle h, MaterialDesc& m, const MaterialLibr
                 it->second = (std::filesystem::path(b->path).parent_path() / known).string();
             }
         }
-        const std::shared_ptr<const Image8>& tex = *slot.texture;
+        const MapImage& tex = *slot.texture;  // its size, without decoding a released map
         const std::string what =
-            tex ? std::to_string(tex->width) + "x" + std::to_string(tex->height) : "none";
+            tex ? std::to_string(tex.width()) + "x" + std::to_string(tex.height()) : "none";
         ImGui::Text("%s: %s", slot.label, what.c_str());
         ImGui::SetNextItemWidth(200.0f);
         const bool enter =
