@@ -1,5 +1,7 @@
-// libFuzzer target: the image loaders (colour and height map) on arbitrary bytes, as PNG.
+// libFuzzer target: the image loaders (colour, a map from its kept bytes, and height map) on
+// arbitrary bytes, as PNG.
 #include <tangent/image.hpp>
+#include <tangent/map_image.hpp>
 #include <tangent/texture_io.hpp>
 #include <tangent/texture_math.hpp>
 
@@ -16,6 +18,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     if (auto img = tangent::load_image8(path); img && img->channels >= 3) {
         (void)tangent::decode_normal_map(*img, 1.0f);
+    }
+    if (auto m = tangent::load_map_image(path); m && m->release()) {
+        (void)m->get();  // the kept bytes decoded again from memory
     }
     if (auto h = tangent::load_height_map(path); h && h->width * h->height <= 1 << 20) {
         (void)tangent::height_to_normals(*h, {});

@@ -202,6 +202,41 @@ TEST(MaterialFileTest, TexturesLoadRelativeToTheFileAndMissingOnesBecomeDefaults
     fs::remove_all(dir);
 }
 
+// A material file's texture keeps the file's bytes as its source (load_map_image): released once
+// uploaded, it decodes those bytes again, the same pixels, even after the file on disk changed (a
+// reload, not a decode, picks that up). A missing or broken file is one error naming it.
+TEST(MaterialFileTest, AFileTextureDecodesTheBytesItWasReadFromAfterARelease) {
+    const fs::path dir = scratch("texture-bytes");
+    Image8 img;
+    img.width = 4;
+    img.height = 2;
+    img.channels = 3;
+    img.pixels.assign(4 * 2 * 3, 200);
+    ASSERT_TRUE(save_image(img, (dir / "albedo.png").string()));
+    auto f = parse_material_file(R"({"diffuse_texture": "albedo.png"})", "m.json");
+    ASSERT_TRUE(f);
+    std::vector<std::string> warnings;
+    const MaterialDesc m = apply_material_file(base_material(), *f, dir, warnings);
+    EXPECT_TRUE(warnings.empty());
+    ASSERT_TRUE(m.diffuse_texture.source());
+    EXPECT_EQ(m.diffuse_texture.source()->encoded_bytes(), fs::file_size(dir / "albedo.png"));
+    img.pixels.assign(4 * 2 * 3, 10);
+    ASSERT_TRUE(save_image(img, (dir / "albedo.png").string()));
+    EXPECT_TRUE(m.diffuse_texture.release());
+    ASSERT_TRUE(m.diffuse_texture.get());
+    EXPECT_EQ(m.diffuse_texture->pixels, std::vector<std::uint8_t>(4 * 2 * 3, 200));
+    EXPECT_EQ(m.diffuse_texture.error(), "");
+
+    auto gone = load_map_image((dir / "gone.png").string());
+    ASSERT_FALSE(gone);
+    EXPECT_NE(gone.error().find("gone.png"), std::string::npos) << gone.error();
+    std::ofstream(dir / "junk.png") << "not a png";
+    auto junk = load_map_image((dir / "junk.png").string());
+    ASSERT_FALSE(junk);
+    EXPECT_NE(junk.error().find("junk.png"), std::string::npos) << junk.error();
+    fs::remove_all(dir);
+}
+
 TEST(MaterialFileTest, StemsAreFileNames) {
     EXPECT_EQ(material_file_stem("bump_specular"), "bump_specular");
     EXPECT_EQ(material_file_stem("bump+spec"), "bump_spec");

@@ -73,4 +73,10 @@ class MapImage {
     std::shared_ptr<State> state_;
 };
 
+// io: an image file as a map whose source is the file's bytes, read once: a release and the next
+// read decode those bytes, not the file as it is on disk by then (a material file's hot reload, not
+// a decode, is what picks up an edited texture). A format OpenImageIO cannot decode from memory is
+// read from the file and kept decoded (no source). Errors as load_image8's.
+Result<MapImage> load_map_image(const std::string& path);
+
 }  // namespace tangent

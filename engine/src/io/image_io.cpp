@@ -1,11 +1,17 @@
 #include <tangent/image.hpp>
+#include <tangent/map_image.hpp>
 #include "image_read.hpp"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
+#include <OpenImageIO/filesystem.h>
+
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
 namespace tangent {
 
@@ -22,12 +28,11 @@ Status save_image(const Image8& image, const std::string& path) {
     return Ok{};
 }
 
-Result<Image8> load_image8(const std::string& path) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) {
-        return Error{path + ": cannot read image: " + OIIO::geterror()};
-    }
-    const OIIO::ImageSpec& spec = in->spec();
+namespace {
+
+// The whole of an opened image as 8-bit channels; errors name `path`.
+Result<Image8> read_opened(OIIO::ImageInput& in, const std::string& path) {
+    const OIIO::ImageSpec& spec = in.spec();
     if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1 || spec.nchannels > 4 ||
         spec.width > 16384 || spec.height > 16384) {
         return Error{path + ": unsupported image size " + std::to_string(spec.width) + "x" +
@@ -39,10 +44,76 @@ Result<Image8> load_image8(const std::string& path) {
     img.height = spec.height;
     img.channels = spec.nchannels;
     img.pixels.resize(std::size_t(img.width) * img.height * img.channels);
-    if (!io::read_uint8(*in, img.channels, img.pixels.data())) {
-        return Error{path + ": cannot decode image: " + in->geterror()};
+    if (!io::read_uint8(in, img.channels, img.pixels.data())) {
+        return Error{path + ": cannot decode image: " + in.geterror()};
     }
     return img;
+}
+
+// The bytes the file `path` held, opened through a memory proxy; the format from its extension
+// (the name handed to OpenImageIO names no file, so nothing is read from disk). Null where the
+// format cannot be read from memory.
+std::unique_ptr<OIIO::ImageInput> open_bytes(const std::string& path,
+                                             OIIO::Filesystem::IOMemReader& reader) {
+    OIIO::Filesystem::IOProxy* proxy = &reader;
+    OIIO::ImageSpec config;
+    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+    const std::string name = "tangent-memory" + std::filesystem::path(path).extension().string();
+    return OIIO::ImageInput::open(name, &config, &reader);
+}
+
+// A file's bytes as a map's source (load_map_image).
+class FileBytes final : public ImageSource {
+  public:
+    FileBytes(std::vector<unsigned char> bytes, std::string path)
+        : bytes_(std::move(bytes)), path_(std::move(path)) {}
+    Result<std::shared_ptr<const Image8>> decode() const override {
+        OIIO::Filesystem::IOMemReader reader(const_cast<unsigned char*>(bytes_.data()),
+                                             bytes_.size());
+        auto in = open_bytes(path_, reader);
+        if (!in) {
+            return Error{path_ + ": cannot read image: " + OIIO::geterror()};
+        }
+        auto img = read_opened(*in, path_);
+        if (!img) {
+            return Error{img.error()};
+        }
+        return std::make_shared<const Image8>(std::move(img).value());
+    }
+    std::size_t encoded_bytes() const override { return bytes_.size(); }
+
+  private:
+    std::vector<unsigned char> bytes_;
+    std::string path_;
+};
+
+}  // namespace
+
+Result<Image8> load_image8(const std::string& path) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) {
+        return Error{path + ": cannot read image: " + OIIO::geterror()};
+    }
+    return read_opened(*in, path);
+}
+
+Result<MapImage> load_map_image(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(f)),
+                                     std::istreambuf_iterator<char>());
+    if (!f.eof() && !f) {
+        bytes.clear();  // unreadable: load_image8 says why
+    }
+    auto source = std::make_shared<const FileBytes>(std::move(bytes), path);
+    auto decoded = source->decode();
+    if (decoded) {
+        return MapImage(std::move(decoded).value(), std::move(source));
+    }
+    auto img = load_image8(path);  // no file, or a format that cannot be read from memory
+    if (!img) {
+        return Error{img.error()};
+    }
+    return MapImage(std::make_shared<const Image8>(std::move(img).value()));
 }
 
 namespace {

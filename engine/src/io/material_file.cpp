@@ -439,14 +439,14 @@ MaterialDesc apply_material_file(const MaterialDesc& base, const MaterialFile& f
         }
         const std::filesystem::path p =
             std::filesystem::path(*rel).is_absolute() ? std::filesystem::path(*rel) : dir / *rel;
-        auto img = load_image8(p.string());
+        auto img = load_map_image(p.string());  // its bytes kept: released once uploaded
         if (!img) {
             warnings.push_back(img.error() + (normal ? "; using a flat normal map"
                                                      : "; using the missing-texture checker"));
             slot = normal ? flat_normal_map() : missing_texture_checker();
             return;
         }
-        slot = std::make_shared<const Image8>(std::move(img).value());
+        slot = std::move(img).value();
     };
     texture(f.diffuse_texture, false, m.diffuse_texture);
     texture(f.normal_map, true, m.normal_map);

@@ -749,14 +749,14 @@ void Panel::Impl::textures(MaterialHandle h, MaterialDesc& m, const MaterialLibr
         }
         remember(std::string("material.") + slot.id + ".clear");
         if ((enter || load) && !it->second.empty()) {
-            auto img = load_image8(it->second);
+            auto img = load_map_image(it->second);
             if (!img) {
                 say(img.error() + " (material unchanged)");
-            } else if (img->channels < 3) {
-                say(it->second + ": " + std::to_string(img->channels) +
+            } else if (img->channels() < 3) {
+                say(it->second + ": " + std::to_string(img->channels()) +
                     " channel(s); a texture needs RGB (material unchanged)");
             } else {
-                *slot.texture = std::make_shared<const Image8>(std::move(img).value());
+                *slot.texture = std::move(img).value();
                 if (files) {
                     edits.texture_paths.push_back({h, slot.normal, it->second});
                 }
