@@ -91,6 +91,27 @@ Drawn draw_plane(Tier tier, float size, int divisions, const tangent::MaterialDe
     return d;
 }
 
+// The asset's scene instantiated in `r`, and its frame at kW x kH with `ambient` (its spans point
+// into the scene).
+struct AssetFrame {
+    tangent::Scene scene;
+    tangent::FrameDesc frame;
+};
+
+std::unique_ptr<AssetFrame> asset_frame(tangent::Renderer& r, glm::vec3 ambient) {
+    auto g = tangent::load_gltf((asset_dir() / "asset.gltf").string());
+    EXPECT_TRUE(g) << (g ? "" : g.error());
+    if (!g) {
+        return nullptr;
+    }
+    auto a = std::make_unique<AssetFrame>();
+    tangent::instantiate_gltf(*g, r, a->scene);
+    a->scene.update();
+    a->frame = a->scene.frame(kW, kH);
+    a->frame.ambient = ambient;
+    return a;
+}
+
 Drawn draw(Tier tier, glm::vec3 ambient) {
     testutil::HeadlessGl gl({kW, kH});
     EXPECT_TRUE(gl.ctx);
@@ -98,17 +119,12 @@ Drawn draw(Tier tier, glm::vec3 ambient) {
     if (!gl.ctx) {
         return d;
     }
-    auto g = tangent::load_gltf((asset_dir() / "asset.gltf").string());
-    EXPECT_TRUE(g) << (g ? "" : g.error());
-    if (!g) {
+    auto r = gl.renderer_for(tier);
+    const auto a = asset_frame(*r, ambient);
+    if (!a) {
         return d;
     }
-    auto r = gl.renderer_for(tier);
-    tangent::Scene scene;
-    tangent::instantiate_gltf(*g, *r, scene);
-    scene.update();
-    tangent::FrameDesc f = scene.frame(kW, kH);
-    f.ambient = ambient;
+    const tangent::FrameDesc& f = a->frame;
     d.first = r->render(f);
     d.second = r->render(f);
     d.image = gl.ctx->read_pixels();
@@ -309,21 +325,19 @@ struct Kept {
 Kept draw_asset(Tier tier, bool release) {
     testutil::HeadlessGl gl({kW, kH});
     EXPECT_TRUE(gl.ctx);
-    auto g = tangent::load_gltf((asset_dir() / "asset.gltf").string());
-    EXPECT_TRUE(g) << (g ? "" : g.error());
     Kept k;
-    if (!gl.ctx || !g) {
+    if (!gl.ctx) {
         return k;
     }
     tangent::RendererDesc desc;
     desc.mask.technique = tier;
     desc.release_uploaded_images = release;
     auto r = gl.renderer(desc);
-    tangent::Scene scene;
-    tangent::instantiate_gltf(*g, *r, scene);
-    scene.update();
-    tangent::FrameDesc f = scene.frame(kW, kH);
-    f.ambient = glm::vec3(0.2f);
+    const auto a = asset_frame(*r, glm::vec3(0.2f));
+    if (!a) {
+        return k;
+    }
+    const tangent::FrameDesc& f = a->frame;
     r->render(f);
     r->render(f);
     k.image = gl.ctx->read_pixels();
@@ -359,14 +373,10 @@ TEST(PbrGLTest, ATierChangeUploadsReleasedMapsAgainFromTheirSources) {
     const Kept fresh[] = {draw_asset(Tier::Dot3, true), draw_asset(Tier::Gouraud, true)};
     testutil::HeadlessGl gl({kW, kH});
     ASSERT_TRUE(gl.ctx);
-    auto g = tangent::load_gltf((asset_dir() / "asset.gltf").string());
-    ASSERT_TRUE(g) << g.error();
     auto r = gl.renderer_for(Tier::PerPixel);
-    tangent::Scene scene;
-    tangent::instantiate_gltf(*g, *r, scene);
-    scene.update();
-    tangent::FrameDesc f = scene.frame(kW, kH);
-    f.ambient = glm::vec3(0.2f);
+    const auto a = asset_frame(*r, glm::vec3(0.2f));
+    ASSERT_TRUE(a);
+    const tangent::FrameDesc& f = a->frame;
     r->render(f);
     EXPECT_EQ(resident_maps(*r).first, 0);
     for (int i = 0; i < 2; ++i) {

@@ -33,6 +33,16 @@ void touch_later(const fs::path& p, int seconds) {
     fs::last_write_time(p, fs::last_write_time(p) + std::chrono::seconds(seconds));
 }
 
+// Writes a 4x2 RGB PNG of value `v` at `p`.
+void write_flat_png(const fs::path& p, std::uint8_t v) {
+    Image8 img;
+    img.width = 4;
+    img.height = 2;
+    img.channels = 3;
+    img.pixels.assign(4 * 2 * 3, v);
+    ASSERT_TRUE(save_image(img, p.string()));
+}
+
 MaterialDesc base_material() {
     MaterialDesc m;
     m.name = "brick";
@@ -176,12 +186,7 @@ TEST(MaterialFileTest, WriteThenReadRoundTrips) {
 
 TEST(MaterialFileTest, TexturesLoadRelativeToTheFileAndMissingOnesBecomeDefaults) {
     const fs::path dir = scratch("textures");
-    Image8 img;
-    img.width = 4;
-    img.height = 2;
-    img.channels = 3;
-    img.pixels.assign(4 * 2 * 3, 200);
-    ASSERT_TRUE(save_image(img, (dir / "albedo.png").string()));
+    write_flat_png(dir / "albedo.png", 200);
     auto f = parse_material_file(R"({"diffuse_texture": "albedo.png", "normal_map": "gone.png"})",
                                  "m.json");
     ASSERT_TRUE(f);
@@ -207,12 +212,7 @@ TEST(MaterialFileTest, TexturesLoadRelativeToTheFileAndMissingOnesBecomeDefaults
 // reload, not a decode, picks that up). A missing or broken file is one error naming it.
 TEST(MaterialFileTest, AFileTextureDecodesTheBytesItWasReadFromAfterARelease) {
     const fs::path dir = scratch("texture-bytes");
-    Image8 img;
-    img.width = 4;
-    img.height = 2;
-    img.channels = 3;
-    img.pixels.assign(4 * 2 * 3, 200);
-    ASSERT_TRUE(save_image(img, (dir / "albedo.png").string()));
+    write_flat_png(dir / "albedo.png", 200);
     auto f = parse_material_file(R"({"diffuse_texture": "albedo.png"})", "m.json");
     ASSERT_TRUE(f);
     std::vector<std::string> warnings;
@@ -220,8 +220,7 @@ TEST(MaterialFileTest, AFileTextureDecodesTheBytesItWasReadFromAfterARelease) {
     EXPECT_TRUE(warnings.empty());
     ASSERT_TRUE(m.diffuse_texture.source());
     EXPECT_EQ(m.diffuse_texture.source()->encoded_bytes(), fs::file_size(dir / "albedo.png"));
-    img.pixels.assign(4 * 2 * 3, 10);
-    ASSERT_TRUE(save_image(img, (dir / "albedo.png").string()));
+    write_flat_png(dir / "albedo.png", 10);
     EXPECT_TRUE(m.diffuse_texture.release());
     ASSERT_TRUE(m.diffuse_texture.get());
     EXPECT_EQ(m.diffuse_texture->pixels, std::vector<std::uint8_t>(4 * 2 * 3, 200));
