@@ -838,7 +838,7 @@ class PerPixelTier final : public TierModule {
         // Upload first: an upload binds to the active unit and would replace a binding made
         // before it.
         const std::pair<int, GLuint> bound[] = {
-            {m.unit_diffuse, m.diffuse ? ctx.diffuse_texture(t.gl, d) : 0},
+            {m.unit_diffuse, m.diffuse ? ctx.diffuse_texture(t.gl, d, false) : 0},
             {m.unit_normal, m.normal ? ctx.normal_texture(t.gl, d, ctx.compress_normals) : 0},
             {m.unit_specular,
              m.specular ? ctx.color_texture(t.gl.specular_tex, d.specular_texture, d.specular_uv)

@@ -315,6 +315,7 @@ GLuint TierContext::upload_normal_map(const Image8& img, const TextureMapping& s
     Image8 level = renormalize_normal_map(src);
     upload_level(texture_storage, 0, level, packing);
     std::size_t bytes = level_bytes(level, packing);
+    level = Image8{};  // level 0 goes before level 1 is made (12.6 MB each at 2048^2)
     const bool mipmapped = src.width > 1 || src.height > 1;
     if (mipmapped) {
         NormalField field = normal_mip_next(src);
@@ -402,10 +403,10 @@ GLuint TierContext::ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 
     return m.ambient_tex;
 }
 
-GLuint TierContext::diffuse_texture(MaterialGl& m, const MaterialDesc& d) {
+GLuint TierContext::diffuse_texture(MaterialGl& m, const MaterialDesc& d, bool baked_from) {
     if (!m.diffuse_tex && d.diffuse_texture) {
         m.diffuse_tex = upload_color_texture(*d.diffuse_texture, d.diffuse_uv);
-        uploaded(d.diffuse_texture, true);
+        uploaded(d.diffuse_texture, baked_from);
     }
     return m.diffuse_tex;
 }

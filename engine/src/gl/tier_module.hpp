@@ -100,7 +100,9 @@ class TierContext {
     // The material's textures, uploaded on first use (Renderer::update_material drops one whose
     // image or mapping changed); 0 when the material has none. The fixed-function tiers' diffuse
     // map is the diffuse texture itself: ao weights only ambient_map's bake, as in the reference.
-    GLuint diffuse_texture(MaterialGl& m, const MaterialDesc& d);
+    // `baked_from`: the tier's ambient bake (ambient_map) may read the diffuse map too, so its
+    // release waits for the item's end.
+    GLuint diffuse_texture(MaterialGl& m, const MaterialDesc& d, bool baked_from = true);
     // The material's normal map, uploaded on first use; `rg`: as RGTC2, x and y alone (a texture
     // of the other kind is made again).
     GLuint normal_texture(MaterialGl& m, const MaterialDesc& d, bool rg = false);
