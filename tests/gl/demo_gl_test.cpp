@@ -119,6 +119,24 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     EXPECT_EQ(p["stats"]["texture_bytes"].get<std::size_t>(), blocks * (8 + 8 + 16 + 16));
     EXPECT_EQ(p["image_bytes"], j["image_bytes"]);
     EXPECT_TRUE(p["gl_errors"].empty());
+    // The panel drawn over the frames reads no map back (it shows sizes without decoding):
+    // still none held. --keep-decoded-maps keeps all five, each once.
+    for (const char* flags : {" --panel", " --keep-decoded-maps"}) {
+        const fs::path other = scratch("asset-other.json");
+        const auto ro =
+            testutil::run(kClean, testutil::bin("tangent-demo") +
+                                      " --headless --frames 5 --size 640x360 --scene " +
+                                      (dir / "asset.gltf").string() +
+                                      " --technique perpixel --report " + other.string() + flags);
+        ASSERT_EQ(ro.exit_code, 0) << ro.output;
+        std::ifstream oin(other);
+        const auto o = nlohmann::json::parse(oin);
+        const bool keep = std::string(flags) == " --keep-decoded-maps";
+        // Kept: normal and emissive RGB, occlusion grey, kd RGB, ks RGBA.
+        EXPECT_EQ(o["image_bytes"].get<std::size_t>(), keep ? texels * (3 + 3 + 1 + 3 + 4) : 0u)
+            << flags;
+        EXPECT_EQ(o["panel"].get<bool>(), !keep) << flags;
+    }
     const double anon = j["rss_anon_bytes"], file = j["rss_file_bytes"];
     EXPECT_GT(anon, 1e6);
     EXPECT_GT(file, 1e6);
