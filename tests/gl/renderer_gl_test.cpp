@@ -617,3 +617,43 @@ TEST(RendererGLTest, ABadLodPixelsIsRefusedByName) {
         EXPECT_NE(r.error().find("lod_pixels"), std::string::npos) << r.error();
     }
 }
+
+namespace {
+
+// A source whose bytes are gone (what a host's own ImageSource may meet).
+struct GoneSource final : tangent::ImageSource {
+    tangent::Result<std::shared_ptr<const tangent::Image8>> decode() const override {
+        return tangent::Error{"its bytes are gone"};
+    }
+    std::size_t encoded_bytes() const override { return 0; }
+};
+
+}  // namespace
+
+// A map whose source cannot decode it is drawn with the missing-texture checker in every tier and
+// the renderer says so once, naming the material and the map; nothing errs.
+TEST(RendererGLTest, AMapThatCannotBeDecodedIsTheCheckerAndSaidOnce) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    for (Tier t : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
+        tangent::CapabilityMask m;
+        m.technique = t;
+        auto r = fx.renderer(m);
+        const auto draw = tangent::add_three_spheres(*r, fx.scene);
+        tangent::MaterialDesc d = *r->material(draw.materials[0]);
+        d.diffuse_texture = tangent::MapImage::from_source(std::make_shared<GoneSource>());
+        ASSERT_TRUE(r->update_material(draw.materials[0], d));
+        const auto frame = tangent::three_sphere_frame(fx.scene, draw, kW, kH);
+        r->take_log();
+        r->render(frame);
+        r->render(frame);
+        const auto log = r->take_log();
+        const std::string want = "material '" + d.name +
+                                 "': diffuse texture could not be decoded (its bytes are gone), "
+                                 "drawn with the missing-texture checker";
+        EXPECT_EQ(std::count(log.begin(), log.end(), want), 1) << tangent::tier_name(t);
+        EXPECT_EQ(r->material(draw.materials[0])->diffuse_texture.get(),
+                  tangent::missing_texture_checker().get());
+        EXPECT_TRUE(tangent::drain_gl_errors().empty()) << tangent::tier_name(t);
+    }
+}

@@ -566,6 +566,21 @@ void Renderer::Impl::release_uploaded() {
     }
 }
 
+void Renderer::Impl::report_failed_decodes(const MaterialEntry& mat) {
+    static constexpr const char* kNames[] = {"diffuse texture", "normal map", "specular texture",
+                                             "occlusion texture", "emissive texture"};
+    for (const auto& [id, why] : ctx.take_failed_decodes()) {
+        const auto maps = mat.desc.maps();
+        std::size_t k = 0;
+        while (k < maps.size() && maps[k]->id() != id) {
+            ++k;
+        }
+        ctx.note("material '" + mat.desc.name +
+                 "': " + (k < maps.size() ? kNames[k] : "a texture") + " could not be decoded (" +
+                 why + "), drawn with the missing-texture checker");
+    }
+}
+
 void Renderer::Impl::end_frame() {
     if (alpha_rect.width > 0 && alpha_rect.height > 0) {
         // Destination alpha held N.L and (N.H)^m between dot3's passes (or a BLEND item's
@@ -695,6 +710,7 @@ MeshArrays Renderer::Impl::set_up_item(const FrameDesc& f, std::size_t i, const 
 void Renderer::Impl::finish_item(const FrameDesc& f, MaterialEntry& mat, const TierDrawn& drawn,
                                  std::span<const std::uint32_t> items) {
     ctx.state.reset();
+    report_failed_decodes(mat);
     if (!mat.maps_released && desc.release_uploaded_images) {
         // What the tier uploaded went as it was uploaded; this lets go of what it does not read
         // (an occlusion map without ambient light, say) until something does.

@@ -120,6 +120,8 @@ struct Renderer::Impl {
     void end_frame();
     // Releases the maps the item just drawn read and left for its end (TierContext::uploaded).
     void release_uploaded();
+    // Says which of the item's maps could not be decoded (TierContext::take_failed_decodes).
+    void report_failed_decodes(const MaterialEntry& mat);
 };
 
 }  // namespace tangent

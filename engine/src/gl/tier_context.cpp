@@ -361,7 +361,13 @@ GLuint TierContext::color_texture(GLuint& slot, const MapImage& img,
 }
 
 void TierContext::uploaded(const MapImage& img, bool after_item) {
-    if (!release_images || !img.source()) {
+    if (!img.source()) {
+        return;
+    }
+    if (std::string why = img.error(); !why.empty()) {
+        failed_decodes_.emplace_back(img.id(), std::move(why));
+    }
+    if (!release_images) {
         return;
     }
     if (after_item) {

@@ -116,6 +116,11 @@ class TierContext {
     void uploaded(const MapImage& img, bool after_item = false);
     bool release_images = true;  // RendererDesc::release_uploaded_images
     std::vector<MapImage> take_uploaded() { return std::exchange(uploaded_, {}); }
+    // The maps among those uploaded whose source failed to decode (MapImage::id, error()): they
+    // were drawn with the missing-texture checker; the renderer says so, naming the material.
+    std::vector<std::pair<const void*, std::string>> take_failed_decodes() {
+        return std::exchange(failed_decodes_, {});
+    }
     // The ambient-and-emissive pass's map for the frame's ambient, rebaked when it changes; 0
     // when the material has neither term. Read through ambient_emissive_mapping (tangent/pbr.hpp).
     GLuint ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 ambient);
@@ -133,6 +138,7 @@ class TierContext {
     void apply_sampling(const TextureMapping& t, bool mipmapped);
     GLint wrap_of(Wrap w);
     std::vector<MapImage> uploaded_;
+    std::vector<std::pair<const void*, std::string>> failed_decodes_;
     std::vector<bool> matrix_set_;  // by unit: a non-identity texture matrix is loaded
     std::unordered_map<GLuint, std::size_t> texture_sizes_;
     std::size_t texture_bytes_ = 0;
