@@ -16,6 +16,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         for (const auto& p : r->primitives) {
             n += p.mesh->mesh.vertex_count();
         }
+        // Maps decode when first read (an upload): read each, as the renderer would.
+        for (const auto& m : r->materials) {
+            for (const tangent::MapImage* map : m.maps()) {
+                n += map->get() ? map->get()->pixels.size() : 0;
+            }
+        }
         (void)n;
     } else if (r.error().rfind("fuzz.gltf: ", 0) != 0) {
         std::abort();  // every error names its input

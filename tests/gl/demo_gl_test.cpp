@@ -66,11 +66,12 @@ TEST(DemoGLTest, ACrowdReportsDrawCallsUploadsAndTheWarmUp) {
 }
 
 // A game asset with five textures (tangent-make-asset): the report says what holds its memory. The
-// five images are decoded once each at load, two of them baked into kd and ks; once drawn, every
-// map is released (RendererDesc::release_uploaded_images: GL holds what was uploaded, and the
-// occlusion map, which perpixel does not read without an ambient, is not needed) and only the
-// encoded bytes stay. The renderer's textures hold exactly the full mip chains of what perpixel
-// samples without an ambient (kd, normal, ks with roughness, emissive).
+// base colour and metal/rough images are decoded at load and baked into kd and ks; the others are
+// decoded when first read (an upload); once drawn, every map is released
+// (RendererDesc::release_uploaded_images: GL holds what was uploaded; the occlusion map, which
+// perpixel does not read without an ambient, is never decoded) and only the encoded bytes stay. The
+// renderer's textures hold exactly the full mip chains of what perpixel samples without an ambient
+// (kd, normal, ks with roughness, emissive).
 TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     const fs::path dir = scratch("asset"), json = scratch("asset.json");
     auto made = testutil::run(kClean, testutil::bin("tangent-make-asset") + " " + dir.string() +
@@ -120,7 +121,8 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     EXPECT_EQ(p["image_bytes"], j["image_bytes"]);
     EXPECT_TRUE(p["gl_errors"].empty());
     // The panel drawn over the frames reads no map back (it shows sizes without decoding):
-    // still none held. --keep-decoded-maps keeps all five, each once.
+    // still none held. --keep-decoded-maps keeps the four perpixel read, each once: the occlusion
+    // map is read only with an ambient, and a map nothing reads is never decoded.
     for (const char* flags : {" --panel", " --keep-decoded-maps"}) {
         const fs::path other = scratch("asset-other.json");
         const auto ro =
@@ -132,8 +134,8 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
         std::ifstream oin(other);
         const auto o = nlohmann::json::parse(oin);
         const bool keep = std::string(flags) == " --keep-decoded-maps";
-        // Kept: normal and emissive RGB, occlusion grey, kd RGB, ks RGBA.
-        EXPECT_EQ(o["image_bytes"].get<std::size_t>(), keep ? texels * (3 + 3 + 1 + 3 + 4) : 0u)
+        // Kept: normal and emissive RGB, kd RGB, ks RGBA.
+        EXPECT_EQ(o["image_bytes"].get<std::size_t>(), keep ? texels * (3 + 3 + 3 + 4) : 0u)
             << flags;
         EXPECT_EQ(o["panel"].get<bool>(), !keep) << flags;
     }

@@ -360,7 +360,8 @@ TEST(PbrGLTest, UploadedMapsAreReleasedAndTheFrameAndReferenceAreThoseOfKeptMaps
         ASSERT_EQ(released.image.width, kW) << name;
         EXPECT_EQ(released.held_after_frames.first, 0) << name;
         EXPECT_EQ(released.held_after_frames.second, 5) << name;  // kd, normal, ks, ao, emissive
-        EXPECT_EQ(kept.held_after_frames.first, 5) << name;
+        // Kept: what the tier read (a map no tier reads is never decoded: gouraud's normal map).
+        EXPECT_EQ(kept.held_after_frames.first, t == Tier::Gouraud ? 4 : 5) << name;
         EXPECT_EQ(tangent::compare_images(released.image, kept.image).rmse, 0.0) << name;
         EXPECT_EQ(tangent::compare_images(released.reference, kept.reference).rmse, 0.0) << name;
     }

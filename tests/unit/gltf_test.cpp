@@ -521,6 +521,34 @@ TEST(GltfTest, EveryLoadedMapDecodesAgainToTheSamePixelsAfterARelease) {
     fs::remove_all(d);
 }
 
+// A map is decoded when first read, not at load: the header gives its size. A body that does not
+// decode then is the map's fallback (a flat normal map here) with the reason naming the image;
+// nothing fails at load, and the renderer says it when it draws it.
+TEST(GltfTest, MapsDecodeWhenFirstReadAndABrokenBodyIsTheirFallback) {
+    const auto d = fx::dir("lazy-maps");
+    auto path = fx::write(d, "scene");
+    const auto png = d / "normal.png";
+    const auto size = fs::file_size(png);
+    auto g = tangent::load_gltf(path.string());
+    ASSERT_TRUE(g) << g.error();
+    const tangent::MapImage& n = g->materials[0].normal_map;
+    EXPECT_EQ(n.resident(), nullptr);
+    EXPECT_GT(n.width(), 0);
+    const int w = n.width();
+    ASSERT_TRUE(n.get());
+    EXPECT_EQ(n->width, w);
+    EXPECT_EQ(n.error(), "");
+    // The same file with its image data cut short: the header reads, the body does not.
+    fs::resize_file(png, size - 24);
+    auto cut = tangent::load_gltf(path.string());
+    ASSERT_TRUE(cut) << cut.error();
+    EXPECT_TRUE(cut->warnings.empty()) << cut->warnings.front();
+    const tangent::MapImage& broken = cut->materials[0].normal_map;
+    EXPECT_EQ(broken.get(), tangent::flat_normal_map().get());
+    EXPECT_NE(broken.error().find("image 0 ('normal.png')"), std::string::npos) << broken.error();
+    fs::remove_all(d);
+}
+
 namespace {
 
 // d/assets/level/scene.gltf beside its normal.png, and d/outside/secret.png (a valid 4x4 PNG) that

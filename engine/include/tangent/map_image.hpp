@@ -39,8 +39,12 @@ class MapImage {
     MapImage(std::shared_ptr<Image8> pixels)         // NOLINT: pixels alone
         : MapImage(std::shared_ptr<const Image8>(std::move(pixels))) {}
     MapImage(std::shared_ptr<const Image8> pixels, std::shared_ptr<const ImageSource> source);
-    // A released map from its source alone: decoded on first read.
-    static MapImage from_source(std::shared_ptr<const ImageSource> source);
+    // A released map from its source alone: decoded on first read. The size and channels where
+    // known (a file's header), so that they read without decoding; `fallback` stands in where the
+    // source fails (the missing-texture checker without one; a normal map wants a flat one).
+    static MapImage from_source(std::shared_ptr<const ImageSource> source, int width = 0,
+                                int height = 0, int channels = 0,
+                                std::shared_ptr<const Image8> fallback = nullptr);
 
     explicit operator bool() const { return state_ != nullptr; }
     const Image8* get() const;  // null for no map; decodes a released one

@@ -8,6 +8,7 @@ namespace tangent {
 
 struct MapImage::State {
     std::shared_ptr<const ImageSource> source;
+    std::shared_ptr<const Image8> fallback;  // null: the missing-texture checker
     const Image8* made_of = nullptr;  // the pixels it was made of (equality of source-less maps)
     mutable std::mutex mutex;
     mutable std::shared_ptr<const Image8> pixels;
@@ -38,8 +39,16 @@ MapImage::MapImage(std::shared_ptr<const Image8> pixels,
     state_->hold(std::move(pixels));
 }
 
-MapImage MapImage::from_source(std::shared_ptr<const ImageSource> source) {
-    return MapImage(nullptr, std::move(source));
+MapImage MapImage::from_source(std::shared_ptr<const ImageSource> source, int width, int height,
+                               int channels, std::shared_ptr<const Image8> fallback) {
+    MapImage m(nullptr, std::move(source));
+    if (m.state_) {
+        m.state_->width.store(width);
+        m.state_->height.store(height);
+        m.state_->channels.store(channels);
+        m.state_->fallback = std::move(fallback);
+    }
+    return m;
 }
 
 const Image8* MapImage::get() const {
@@ -56,7 +65,7 @@ const Image8* MapImage::get() const {
             state_->hold(std::move(decoded).value());
             state_->error.clear();
         } else {
-            state_->hold(missing_texture_checker());
+            state_->hold(state_->fallback ? state_->fallback : missing_texture_checker());
             state_->error = decoded ? "the source gave no image" : decoded.error();
         }
     }

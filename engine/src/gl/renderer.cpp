@@ -575,9 +575,10 @@ void Renderer::Impl::report_failed_decodes(const MaterialEntry& mat) {
         while (k < maps.size() && maps[k]->id() != id) {
             ++k;
         }
-        ctx.note("material '" + mat.desc.name +
-                 "': " + (k < maps.size() ? kNames[k] : "a texture") + " could not be decoded (" +
-                 why + "), drawn with the missing-texture checker");
+        const bool flat = k < maps.size() && maps[k]->get() == flat_normal_map().get();
+        ctx.note("material '" + mat.desc.name + "': " +
+                 (k < maps.size() ? kNames[k] : "a texture") + " could not be decoded (" + why +
+                 "), drawn with " + (flat ? "a flat normal map" : "the missing-texture checker"));
     }
 }
 

@@ -127,9 +127,11 @@ Result<Image8> decode_rgb(std::span<const unsigned char> encoded, const std::str
 // bytes shared with the colour source of the same image.
 class EncodedImage final : public ImageSource {
   public:
-    explicit EncodedImage(const tinygltf::Image& img)
+    // `name` names the image in a decode's error (decode_rgb's reason after it).
+    EncodedImage(const tinygltf::Image& img, std::string name)
         : bytes_(std::make_shared<const std::vector<unsigned char>>(img.image)),
           mime_(img.mimeType),
+          name_(std::move(name)),
           width_(img.width),
           height_(img.height) {}
     EncodedImage(const EncodedImage& colour, bool red_only) : EncodedImage(colour) {
@@ -138,7 +140,7 @@ class EncodedImage final : public ImageSource {
     Result<std::shared_ptr<const Image8>> decode() const override {
         auto rgb = decode_rgb(*bytes_, mime_, width_, height_, red_only_);
         if (!rgb) {
-            return Error{rgb.error()};
+            return Error{name_ + ": " + rgb.error()};
         }
         return std::make_shared<const Image8>(std::move(rgb).value());
     }
@@ -147,7 +149,7 @@ class EncodedImage final : public ImageSource {
 
   private:
     std::shared_ptr<const std::vector<unsigned char>> bytes_;
-    std::string mime_;
+    std::string mime_, name_;
     int width_, height_;
     bool red_only_ = false;
 };
@@ -459,8 +461,8 @@ glm::dmat4 node_matrix(const tinygltf::Node& n) {
     return node_trs(n).matrix();
 }
 
-// Images decoded so far, by image index: a texture used by two materials, or as two maps, is
-// decoded once and shared (one MapImage: releasing it releases it for both), with its source.
+// The maps made so far, by image index: a texture used by two materials, or as two maps, is one
+// MapImage (decoded once, released for both), with its source.
 struct DecodedImages {
     std::vector<MapImage> images;
     std::vector<MapImage> reds;  // first channel only (occlusion)
@@ -477,7 +479,10 @@ std::shared_ptr<const EncodedImage> encoded_source(const tinygltf::Model& m, std
     decoded.sources.resize(m.images.size());
     auto& slot = decoded.sources[index];
     if (!slot) {
-        slot = std::make_shared<const EncodedImage>(m.images[index]);
+        const tinygltf::Image& img = m.images[index];
+        slot = std::make_shared<const EncodedImage>(
+            img,
+            "image " + std::to_string(index) + (img.uri.empty() ? "" : " ('" + img.uri + "')"));
     }
     return red ? std::make_shared<const EncodedImage>(*slot, true) : slot;
 }
@@ -516,12 +521,16 @@ MapImage texture_image(const tinygltf::Model& m, int texture, const std::string&
     cache.resize(m.images.size());
     MapImage& slot = cache[std::size_t(source)];
     if (!slot) {
-        auto px = decode_rgb(img.image, img.mimeType, img.width, img.height, red);
-        if (!px) {
-            return fallback(name + ": " + px.error());
-        }
-        slot = MapImage(std::make_shared<const Image8>(std::move(px).value()),
-                        encoded_source(m, std::size_t(source), red, decoded));
+        // Not decoded here: the header gave its size (keep_encoded_image), and the first read
+        // decodes it (an upload, which releases it after). A body that does not decode then is the
+        // fallback, which the renderer says when it draws it (convert_material, for the inputs it
+        // bakes from).
+        slot = MapImage::from_source(encoded_source(m, std::size_t(source), red, decoded),
+                                     img.width, img.height,
+                                     red                  ? 1
+                                     : img.component >= 4 ? 4
+                                                          : 3,
+                                     normal ? flat_normal_map() : nullptr);
     }
     return slot;
 }
@@ -535,7 +544,8 @@ std::shared_ptr<const ImageSource> image_source(const tinygltf::Model& m, int te
     }
     const int source = m.textures[std::size_t(texture)].source;
     if (source < 0 || std::size_t(source) >= decoded.images.size() ||
-        !decoded.images[std::size_t(source)]) {
+        !decoded.images[std::size_t(source)] ||
+        !decoded.images[std::size_t(source)].error().empty()) {
         return nullptr;
     }
     return encoded_source(m, std::size_t(source), false, decoded);
@@ -799,6 +809,16 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
     auto mapping = [&](const auto& info, const char* name) {
         return mapping_of(model, info, path + ": " + what + " " + name, warnings);
     };
+    // An input kd and ks are baked from, decoded now: one that does not decode is the checker,
+    // said here (the maps the renderer decodes are said when drawn).
+    auto baked_from = [&](const MapImage& map, const char* name) {
+        auto px = map.pixels();
+        if (const std::string why = map.error(); !why.empty()) {
+            warnings.push_back(path + ": " + what + " " + name + ": " + why +
+                               ", using the missing-texture checker");
+        }
+        return px;
+    };
     MaterialDesc d;
     d.name = gm.name.empty() ? "material " + std::to_string(i) : gm.name;
     const auto& pbr = gm.pbrMetallicRoughness;
@@ -813,11 +833,13 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
     } else {
         PbrInputs p;
         p.base_color = glm::vec3(base);
-        p.base_texture = texture(pbr.baseColorTexture.index, "baseColorTexture").pixels();
+        p.base_texture =
+            baked_from(texture(pbr.baseColorTexture.index, "baseColorTexture"), "baseColorTexture");
         p.metallic = float(std::clamp(pbr.metallicFactor, 0.0, 1.0));
         p.roughness = float(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
         p.metal_rough_texture =
-            texture(pbr.metallicRoughnessTexture.index, "metallicRoughnessTexture").pixels();
+            baked_from(texture(pbr.metallicRoughnessTexture.index, "metallicRoughnessTexture"),
+                       "metallicRoughnessTexture");
         p.specular = specular_extension(gm);
         p.base_uv = mapping(pbr.baseColorTexture, "baseColorTexture");
         p.metal_rough_uv = mapping(pbr.metallicRoughnessTexture, "metallicRoughnessTexture");
