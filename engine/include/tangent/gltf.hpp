@@ -1,7 +1,10 @@
 #pragma once
 // glTF 2.0 scenes (.gltf with embedded or external buffers and images, or .glb) through tinygltf,
 // images decoded by OpenImageIO. Bad input is one clear error naming the file and the element;
-// what can be replaced by a visible default (a missing image) is, with a warning.
+// what can be replaced by a visible default (a missing image) is, with a warning. A material's
+// maps are read from their headers and decoded when first read (MapImage, tangent/map_image.hpp):
+// an image whose body does not decode then is its map's fallback, which the renderer says when it
+// draws it; only the base colour and metal/rough textures kd and ks are baked from decode here.
 //
 // Mapping to Blinn-Phong (tangent/material.hpp):
 //  - diffuse = baseColorFactor.rgb (x (1 - metallic) for metals), texture = baseColorTexture;
