@@ -712,6 +712,7 @@ void Renderer::Impl::finish_item(const FrameDesc& f, MaterialEntry& mat, const T
                                  std::span<const std::uint32_t> items) {
     ctx.state.reset();
     report_failed_decodes(mat);
+    release_uploaded();
     if (!mat.maps_released && desc.release_uploaded_images) {
         // What the tier uploaded went as it was uploaded; this lets go of what it does not read
         // (an occlusion map without ambient light, say) until something does.
@@ -835,7 +836,6 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
         } else {
             s.draw_item(f, s.order[k], prepared[s.order[k]], eye_world);
         }
-        s.release_uploaded();
         k = end;
     }
     for (MaterialEntry& m : s.materials) {

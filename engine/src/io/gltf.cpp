@@ -473,16 +473,19 @@ struct DecodedImages {
 // (its first channel: occlusion).
 enum class MapKind : std::uint8_t { Colour, Normal, Grey };
 
+// How errors and warnings name image `index`: its index, and its URI where it has one.
+std::string image_name(const tinygltf::Model& m, std::size_t index) {
+    const std::string& uri = m.images[index].uri;
+    return "image " + std::to_string(index) + (uri.empty() ? "" : " ('" + uri + "')");
+}
+
 // Image `index`'s source (made once); its red-only variant where `red`.
 std::shared_ptr<const EncodedImage> encoded_source(const tinygltf::Model& m, std::size_t index,
                                                    bool red, DecodedImages& decoded) {
     decoded.sources.resize(m.images.size());
     auto& slot = decoded.sources[index];
     if (!slot) {
-        const tinygltf::Image& img = m.images[index];
-        slot = std::make_shared<const EncodedImage>(
-            img,
-            "image " + std::to_string(index) + (img.uri.empty() ? "" : " ('" + img.uri + "')"));
+        slot = std::make_shared<const EncodedImage>(m.images[index], image_name(m, index));
     }
     return red ? std::make_shared<const EncodedImage>(*slot, true) : slot;
 }
@@ -507,8 +510,7 @@ MapImage texture_image(const tinygltf::Model& m, int texture, const std::string&
         return fallback("texture " + std::to_string(texture) + " has no image");
     }
     const tinygltf::Image& img = m.images[std::size_t(source)];
-    const std::string name =
-        "image " + std::to_string(source) + (img.uri.empty() ? "" : " ('" + img.uri + "')");
+    const std::string name = image_name(m, std::size_t(source));
     if (img.image.empty() || img.width < 1 || img.height < 1 || img.component < 1) {
         return fallback(name + " is missing or unreadable");
     }
