@@ -65,6 +65,7 @@ tangent::ReportTiming steady_timing(const std::vector<double>& v) {
 // Resident memory when main() starts: the libraries mapped and their static initializers run
 // (OpenImageIO's closure alone is 125 MB here), before any context or asset.
 std::size_t startup_rss_bytes = 0;
+std::size_t loaded_rss_bytes = 0;  // once the --scene file is loaded (before any context)
 
 // Where the material files live: --materials, else beside a glTF scene, else the shipped
 // assets/materials (looked up from the working directory, then the source tree).
@@ -411,6 +412,7 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
     r.first_frame_ms = frame_ms_.empty() ? 0.0 : frame_ms_.front();
     r.peak_rss_bytes = tangent::process_status_bytes("VmHWM");
     r.startup_rss_bytes = startup_rss_bytes;
+    r.loaded_rss_bytes = loaded_rss_bytes;
     r.rss_anon_bytes = tangent::process_status_bytes("RssAnon");
     r.rss_file_bytes = tangent::process_status_bytes("RssFile");
     r.memory_samples = memory_;
@@ -562,7 +564,9 @@ int main(int argc, char** argv) {
             std::cerr << "tangent-demo: --scene: " << gltf.error() << "\n";
             return 1;
         }
+        loaded_rss_bytes = tangent::process_status_bytes("VmRSS");
         return run(opt, &gltf.value());
     }
+    loaded_rss_bytes = tangent::process_status_bytes("VmRSS");
     return run(opt, nullptr);
 }

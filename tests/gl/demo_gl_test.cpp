@@ -66,8 +66,9 @@ TEST(DemoGLTest, ACrowdReportsDrawCallsUploadsAndTheWarmUp) {
 }
 
 // A game asset with five textures (tangent-make-asset): the report says what holds its memory. The
-// base colour and metal/rough images are decoded at load and baked into kd and ks; the others are
-// decoded when first read (an upload); once drawn, every map is released
+// base colour and metal/rough images are decoded at load for the bake's size and roughness and let
+// go; kd and ks are baked from them, and the other maps decoded, when first read (an upload); once
+// drawn, every map is released
 // (RendererDesc::release_uploaded_images: GL holds what was uploaded; the occlusion map, which
 // perpixel does not read without an ambient, is never decoded) and only the encoded bytes stay. The
 // renderer's textures hold exactly the full mip chains of what perpixel samples without an ambient
@@ -146,6 +147,9 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     // What the libraries hold before main() does anything: far from nothing, less than the peak.
     EXPECT_GT(j["startup_rss_bytes"].get<double>(), 1e6);
     EXPECT_LT(j["startup_rss_bytes"].get<double>(), j["peak_rss_bytes"].get<double>());
+    // Once loaded, before the context: between the two.
+    EXPECT_GE(j["loaded_rss_bytes"].get<double>(), j["startup_rss_bytes"].get<double>());
+    EXPECT_LT(j["loaded_rss_bytes"].get<double>(), j["peak_rss_bytes"].get<double>());
     EXPECT_TRUE(j["gl_errors"].empty());
 }
 

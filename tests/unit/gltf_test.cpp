@@ -465,6 +465,13 @@ TEST(GltfTest, BakedFromTexturesAreReleasedAndDecodedAgainForAnEdit) {
     EXPECT_GT(m.pbr->base_source->encoded_bytes(), 0u);
     EXPECT_TRUE(m.pbr == m.resolved_from);  // released, not edited
     ASSERT_TRUE(m.diffuse_texture && m.specular_texture);
+    // kd and ks are baked when first read (the upload), not at load: their size is known.
+    EXPECT_FALSE(m.diffuse_texture.resident());
+    EXPECT_FALSE(m.specular_texture.resident());
+    EXPECT_GT(m.diffuse_texture.width(), 0);
+    // The base colour image is the normal map too: decoded at load for the bake's roughness, it is
+    // not left decoded in the map that shares it.
+    EXPECT_FALSE(m.normal_map.resident());
     // What the same inputs bake when they were never released.
     tangent::MaterialDesc kept = m;
     auto img = m.pbr->base_source->decode();

@@ -249,3 +249,106 @@ TEST(PbrTest, ReleasedInputsThatCannotBeDecodedKeepTheBakedMaps) {
     EXPECT_EQ(m.diffuse_texture, kd);       // as baked before
     EXPECT_TRUE(m.pbr == m.resolved_from);  // not retried every frame
 }
+
+namespace {
+
+// A source of fixed pixels that counts its decodes.
+class CountingSource final : public tangent::ImageSource {
+  public:
+    explicit CountingSource(std::shared_ptr<const tangent::Image8> img) : img_(std::move(img)) {}
+    mutable int decodes = 0;
+    tangent::Result<std::shared_ptr<const tangent::Image8>> decode() const override {
+        ++decodes;
+        return img_;
+    }
+    std::size_t encoded_bytes() const override { return 1; }
+
+  private:
+    std::shared_ptr<const tangent::Image8> img_;
+};
+
+std::vector<std::uint8_t> pattern(std::size_t n, unsigned mul) {
+    std::vector<std::uint8_t> px(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        px[i] = std::uint8_t((i * mul) ^ (i >> 3));
+    }
+    return px;
+}
+
+}  // namespace
+
+// The glTF loader's bake (PbrBakeTime::OnFirstRead): shininess and the maps' sizes at once, no
+// pixels until a read, then the pixels an eager bake makes; in every layout bake_kd_ks has (both
+// textures texel for texel, a metal/rough map of another size or transform, none, a BLEND base
+// with its coverage in kd's alpha).
+TEST(PbrTest, ABakeOnFirstReadHasTheShininessAndPixelsOfABakeNow) {
+    struct Case {
+        const char* name;
+        int mr_w;  // 0: no metal/rough texture
+        bool mr_scaled, blend;
+    };
+    for (const Case c : {Case{"texel for texel", 16, false, false},
+                         Case{"smaller mr", 4, false, false}, Case{"scaled mr", 16, true, false},
+                         Case{"no mr", 0, false, false}, Case{"blend", 16, false, true}}) {
+        tangent::PbrInputs p;
+        p.base_texture = image(16, 8, c.blend ? 4 : 3, pattern(16 * 8 * (c.blend ? 4 : 3), 37));
+        if (c.mr_w) {
+            p.metal_rough_texture = image(c.mr_w, 8, 3, pattern(std::size_t(c.mr_w) * 8 * 3, 91));
+        }
+        p.metal_rough_uv.scale = c.mr_scaled ? glm::vec2(2.0f, 1.0f) : glm::vec2(1.0f);
+        p.roughness = 0.7f, p.metallic = 0.8f;
+        tangent::MaterialDesc now, later;
+        now.alpha_mode = later.alpha_mode =
+            c.blend ? tangent::AlphaMode::Blend : tangent::AlphaMode::Opaque;
+        now.pbr = later.pbr = p;
+        const std::size_t bytes_now = tangent::resolve_pbr(now);
+        const std::size_t bytes_later =
+            tangent::resolve_pbr(later, tangent::PbrBakeTime::OnFirstRead);
+        EXPECT_EQ(bytes_later, bytes_now) << c.name;
+        EXPECT_EQ(later.shininess, now.shininess) << c.name;  // the same sum, bit for bit
+        EXPECT_EQ(later.roughness_in_specular_alpha, now.roughness_in_specular_alpha) << c.name;
+        ASSERT_TRUE(later.diffuse_texture && later.specular_texture) << c.name;
+        EXPECT_FALSE(later.diffuse_texture.resident()) << c.name;
+        EXPECT_FALSE(later.specular_texture.resident()) << c.name;
+        EXPECT_EQ(later.diffuse_texture.width(), now.diffuse_texture->width) << c.name;
+        EXPECT_EQ(later.diffuse_texture.height(), now.diffuse_texture->height) << c.name;
+        EXPECT_EQ(later.diffuse_texture.channels(), now.diffuse_texture->channels) << c.name;
+        EXPECT_EQ(later.specular_texture.channels(), 4) << c.name;
+        EXPECT_EQ(later.diffuse_texture->pixels, now.diffuse_texture->pixels) << c.name;
+        EXPECT_EQ(later.specular_texture->pixels, now.specular_texture->pixels) << c.name;
+        EXPECT_EQ(later.diffuse_uv, now.diffuse_uv) << c.name;
+    }
+}
+
+// kd and ks are baked as a pair: reading kd and then ks decodes the released inputs once; a ks map
+// released before its first read lets go of its half (the next read bakes again).
+TEST(PbrTest, KdAndKsBakedOnFirstReadAreBakedOnceAsAPair) {
+    tangent::PbrInputs p;
+    p.base_texture = image(8, 8, 3, pattern(8 * 8 * 3, 13));
+    p.metal_rough_texture = image(8, 8, 3, pattern(8 * 8 * 3, 29));
+    auto base_src = std::make_shared<CountingSource>(p.base_texture);
+    auto mr_src = std::make_shared<CountingSource>(p.metal_rough_texture);
+    p.base_source = base_src, p.metal_rough_source = mr_src;
+    tangent::MaterialDesc m;
+    m.pbr = p;
+    tangent::resolve_pbr(m, tangent::PbrBakeTime::OnFirstRead);
+    EXPECT_EQ(tangent::release_pbr_textures(m), 2);
+    EXPECT_EQ(base_src->decodes, 0);
+    const std::vector<std::uint8_t> kd = m.diffuse_texture->pixels;
+    EXPECT_EQ(base_src->decodes, 1);
+    EXPECT_EQ(mr_src->decodes, 1);
+    EXPECT_TRUE(m.specular_texture.release() == false);  // never read: nothing held by the map
+    const std::vector<std::uint8_t> ks = m.specular_texture->pixels;
+    EXPECT_EQ(base_src->decodes, 2);  // its half was let go with the release: baked again
+    m.diffuse_texture.release();
+    m.specular_texture.release();
+    EXPECT_EQ(m.diffuse_texture->pixels, kd);
+    EXPECT_EQ(m.specular_texture->pixels, ks);
+    EXPECT_EQ(base_src->decodes, 3);  // kd then ks: one bake
+    EXPECT_EQ(mr_src->decodes, 3);
+    m.diffuse_texture.release();
+    m.specular_texture.release();
+    EXPECT_EQ(m.specular_texture->pixels, ks);  // ks first, then kd: one bake too
+    EXPECT_EQ(m.diffuse_texture->pixels, kd);
+    EXPECT_EQ(base_src->decodes, 4);
+}

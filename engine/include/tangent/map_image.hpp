@@ -20,6 +20,10 @@ class ImageSource {
     // Sources that give the same id share what they hold (count it once): one image's bytes
     // decoded two ways, say.
     virtual const void* held_id() const { return this; }
+    // The map was released (MapImage::release, whether or not it held pixels): a source that keeps
+    // a decode ready for the map's next read lets go of it (resolve_pbr's kd and ks are baked as a
+    // pair, and the one not read yet waits for its read).
+    virtual void released() const {}
 };
 
 // A map's image, read like a shared pointer to it: `if (m.normal_map)`, `m.normal_map->width`,
@@ -54,7 +58,8 @@ class MapImage {
     // The pixels held now, never decoding: null for no map or a released one.
     const Image8* resident() const;
     const ImageSource* source() const;
-    // Drops the pixels where the source can decode them again; whether it dropped any.
+    // Drops the pixels where the source can decode them again, and tells the source
+    // (ImageSource::released); whether it dropped any.
     bool release() const;
     // The image's size and channels without decoding it: known once it has been decoded (or was
     // made from pixels); 0 for a map made from a source and never read.

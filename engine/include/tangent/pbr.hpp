@@ -25,13 +25,19 @@ double shininess_from_roughness(double r);
 // is read at the texel centres through its own (exact within one tile when the two transforms
 // differ; a texture on another texCoord is read as if it shared the lead's: load_gltf warns).
 // Constant inputs give constants, no texture. shininess, the one m of the fixed-function tiers, is
-// shininess_from_roughness of the mean roughness over the texels. Returns the bytes baked. The kd
-// and ks maps carry a source (MapImage) that bakes them again from the inputs (decoding the
+// shininess_from_roughness of the mean roughness over the texels. Returns the bytes of kd and ks.
+// The kd and ks maps carry a source (MapImage) that bakes them again from the inputs (decoding the
 // released ones), so a renderer may release them once uploaded.
 // A released texture (a source, no texture: release_pbr_textures) is decoded first and kept in
 // m.pbr, so that the next edit bakes without decoding; if it cannot be decoded, the maps baked
 // before stay and the inputs count as resolved (the edit is not retried every frame).
-std::size_t resolve_pbr(MaterialDesc& m);
+// When: Now bakes kd and ks at once (an edit, whose inputs are decoded and stay so); OnFirstRead
+// (the glTF loader) sets `shininess` from the inputs' roughness alone and leaves kd and ks to their
+// source, of the bake's size, baked as a pair when either is first read (the renderer's upload), so
+// that a level's materials do not all hold their bakes between the load and the first frame. The
+// maps' pixels are the same either way.
+enum class PbrBakeTime { Now, OnFirstRead };
+std::size_t resolve_pbr(MaterialDesc& m, PbrBakeTime when = PbrBakeTime::Now);
 // Drops the decoded base colour and metal/rough textures of m.pbr (and of m.resolved_from, so the
 // material does not read as edited) where each has a source to decode it again: the material then
 // holds its baked kd and ks maps and the encoded bytes, not the decoded inputs beside them. Returns

@@ -69,6 +69,9 @@ struct RunReport {
     // Resident memory when the host's main() started (the libraries and their static
     // initializers, before any context or asset); 0 where the host did not say.
     std::size_t startup_rss_bytes = 0;
+    // Resident memory once the host loaded its scene, before its first frame (0 where it did not
+    // say): what the level's CPU copies hold between its load and its uploads.
+    std::size_t loaded_rss_bytes = 0;
     // Resident memory when the report is made, split: anonymous (heap, the driver's textures) and
     // file-backed (the mapped code of the libraries: LLVM for llvmpipe, OpenImageIO's plugins).
     std::size_t rss_anon_bytes = 0;
@@ -108,7 +111,8 @@ struct RunReport {
 };
 // {"gl": {vendor, renderer, version}, "capabilities": {"supported": {...}, "active": {...}},
 //  "materials": [...], "frame_ms": {median, p95}, "fps", "frames", "warmup_frames",
-//  "first_frame_ms", "peak_rss_bytes", "startup_rss_bytes", "rss_anon_bytes", "rss_file_bytes",
+//  "first_frame_ms", "peak_rss_bytes", "startup_rss_bytes", "loaded_rss_bytes", "rss_anon_bytes",
+//  "rss_file_bytes",
 //  "memory_samples": [{frame, rss_anon_bytes, gl_objects}], "image_bytes",
 //  "image_source_bytes", "size",
 //  "headless", "panel",

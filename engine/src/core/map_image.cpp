@@ -93,6 +93,7 @@ bool MapImage::release() const {
         return false;
     }
     std::lock_guard lock(state_->mutex);
+    state_->source->released();
     if (!state_->pixels) {
         return false;
     }

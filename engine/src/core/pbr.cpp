@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <initializer_list>
+#include <mutex>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -381,38 +383,120 @@ Source lead_of(const PbrInputs& p) {
         {{p.base_texture.get(), &p.base_uv}, {p.metal_rough_texture.get(), &p.metal_rough_uv}});
 }
 
-// What bakes a released kd or ks map again: the inputs, their decoded textures dropped where they
-// have a source (the map's source must not hold what release_pbr_textures lets go of).
-class BakedMap final : public ImageSource {
+// kd and ks baked as a pair from the inputs, their decoded textures dropped where they have a
+// source (the maps' source must not hold what release_pbr_textures lets go of): the first read of
+// either bakes both, and the other waits for its own read or its map's release, so a renderer that
+// uploads kd and then ks bakes once.
+class PbrBake {
   public:
-    BakedMap(const PbrInputs& inputs, AlphaMode mode, bool ks)
-        : inputs_(inputs), mode_(mode), ks_(ks) {
+    PbrBake(const PbrInputs& inputs, AlphaMode mode) : inputs_(inputs), mode_(mode) {
         for (auto [img, src] : textures_and_sources(inputs_)) {
             if (*src) {
                 *img = nullptr;
             }
         }
     }
-    Result<std::shared_ptr<const Image8>> decode() const override {
+    Result<std::shared_ptr<const Image8>> take(bool ks) const {
+        std::lock_guard lock(mutex_);
+        if (std::shared_ptr<const Image8> ready = std::move(ready_[ks])) {
+            return ready;
+        }
+
         PbrInputs p = inputs_;
         const Source lead = decode_released(p) ? lead_of(p) : Source{};
         if (!lead) {
             return Error{"the glTF textures it was baked from did not decode"};
         }
         Baked b = bake_pbr(p, mode_, lead);
-        return std::make_shared<const Image8>(std::move(ks_ ? b.ks : b.kd));
+        auto kd = std::make_shared<const Image8>(std::move(b.kd));
+        auto ks_map = std::make_shared<const Image8>(std::move(b.ks));
+        ready_[!ks] = ks ? kd : ks_map;
+        return ks ? ks_map : kd;
     }
-    std::size_t encoded_bytes() const override { return 0; }  // the inputs' sources hold them
+    void drop(bool ks) const {
+        std::lock_guard lock(mutex_);
+
+        ready_[ks].reset();
+    }
 
   private:
     PbrInputs inputs_;
     AlphaMode mode_;
+    mutable std::mutex mutex_;
+    mutable std::shared_ptr<const Image8> ready_[2];  // [0] kd, [1] ks: baked, not read yet
+};
+
+// The kd or ks map's source: its half of the pair.
+class BakedMap final : public ImageSource {
+  public:
+    BakedMap(std::shared_ptr<const PbrBake> bake, bool ks) : bake_(std::move(bake)), ks_(ks) {}
+    Result<std::shared_ptr<const Image8>> decode() const override { return bake_->take(ks_); }
+    std::size_t encoded_bytes() const override { return 0; }  // the inputs' sources hold them
+    void released() const override { bake_->drop(ks_); }
+
+  private:
+    std::shared_ptr<const PbrBake> bake_;
     bool ks_;
 };
 
+// Sum of the roughness over the bake's texels, as bake_kd_ks sums it, without baking: the
+// fixed-function tiers' one exponent, known before the maps are made.
+double roughness_sum(const PbrInputs& p, const BakeSpace& b) {
+    float lut[256];
+    for (int v = 0; v < 256; ++v) {
+        lut[v] = std::clamp(float(v) / 255.0f * p.roughness, 0.0f, 1.0f);
+    }
+    const Source bs{p.base_texture.get(), &p.base_uv};
+    const Source ms{p.metal_rough_texture.get(), &p.metal_rough_uv};
+    const bool mr_direct = b.direct(ms);
+    const int m_rough = ms ? std::min(1, ms.img->channels - 1) : 0;
+    if (b.direct(bs) && mr_direct) {  // bake_direct's sum: the stored bytes
+        std::uint64_t bytes = 0;
+        for (std::size_t i = 0, n = std::size_t(b.w) * std::size_t(b.h); i < n; ++i) {
+            bytes += byte_of(lut[ms.img->pixels[i * std::size_t(ms.img->channels) + m_rough]]);
+        }
+        return double(bytes) / 255.0;
+    }
+    double sum = 0.0;
+    for (int y = 0; y < b.h; ++y) {
+        for (int x = 0; x < b.w; ++x) {
+            float rough = std::clamp(p.roughness, 0.0f, 1.0f);
+            if (mr_direct) {
+                rough = lut[ms.img->at(x, y)[m_rough]];
+            } else if (ms) {
+                rough = std::clamp(float(texel_of(ms, x, y, b).g) * p.roughness, 0.0f, 1.0f);
+            }
+            sum += rough;
+        }
+    }
+    return sum;
+}
+
+// Where resolve_pbr puts the bake: kd and ks given (eager), or from the pair's source alone, of the
+// bake's size.
+void set_baked_maps(MaterialDesc& m, const PbrInputs& p, const BakeSpace& b, Baked* baked) {
+    auto bake = std::make_shared<const PbrBake>(p, m.alpha_mode);
+    auto kd_src = std::make_shared<const BakedMap>(bake, false);
+    auto ks_src = std::make_shared<const BakedMap>(bake, true);
+    m.diffuse_uv = m.specular_uv = b.lead;
+    m.diffuse = m.specular = glm::vec3(1.0f);
+    if (baked) {
+        m.diffuse_texture =
+            MapImage(std::make_shared<const Image8>(std::move(baked->kd)), std::move(kd_src));
+        m.specular_texture =
+            MapImage(std::make_shared<const Image8>(std::move(baked->ks)), std::move(ks_src));
+    } else {
+        const bool alpha = m.alpha_mode != AlphaMode::Opaque && p.base_texture &&
+                           p.base_texture->channels == 4;  // as bake_pbr
+        m.diffuse_texture = MapImage::from_source(std::move(kd_src), b.w, b.h, alpha ? 4 : 3);
+        m.specular_texture = MapImage::from_source(std::move(ks_src), b.w, b.h, 4);
+    }
+    m.roughness_in_specular_alpha = p.metal_rough_texture != nullptr;
+}
+
 }  // namespace
 
-std::size_t resolve_pbr(MaterialDesc& m) {
+std::size_t resolve_pbr(MaterialDesc& m, PbrBakeTime when) {
     if (!m.pbr) {
         return 0;
     }
@@ -434,16 +518,18 @@ std::size_t resolve_pbr(MaterialDesc& m) {
         m.shininess = float(shininess_from_roughness(p.roughness));
         return 0;
     }
-    Baked b = bake_pbr(p, m.alpha_mode, lead);
-    m.diffuse_uv = m.specular_uv = b.lead;
-    m.diffuse = m.specular = glm::vec3(1.0f);
-    m.diffuse_texture = MapImage(std::make_shared<const Image8>(std::move(b.kd)),
-                                 std::make_shared<const BakedMap>(p, m.alpha_mode, false));
-    m.specular_texture = MapImage(std::make_shared<const Image8>(std::move(b.ks)),
-                                  std::make_shared<const BakedMap>(p, m.alpha_mode, true));
-    m.roughness_in_specular_alpha = p.metal_rough_texture != nullptr;
-    m.shininess = float(shininess_from_roughness(b.mean_roughness));
-    return m.diffuse_texture->pixels.size() + m.specular_texture->pixels.size();
+    const BakeSpace space(lead);
+    if (when == PbrBakeTime::OnFirstRead) {
+        m.shininess =
+            float(shininess_from_roughness(roughness_sum(p, space) / (double(space.w) * space.h)));
+        set_baked_maps(m, p, space, nullptr);
+    } else {
+        Baked b = bake_pbr(p, m.alpha_mode, lead);
+        m.shininess = float(shininess_from_roughness(b.mean_roughness));
+        set_baked_maps(m, p, space, &b);
+    }
+    return std::size_t(m.diffuse_texture.width()) * std::size_t(m.diffuse_texture.height()) *
+           std::size_t(m.diffuse_texture.channels() + m.specular_texture.channels());
 }
 
 glm::dvec2 SurfaceUv::of(const TextureMapping& t) const {

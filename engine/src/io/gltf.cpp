@@ -835,13 +835,13 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
     } else {
         PbrInputs p;
         p.base_color = glm::vec3(base);
-        p.base_texture =
-            baked_from(texture(pbr.baseColorTexture.index, "baseColorTexture"), "baseColorTexture");
+        const MapImage base_map = texture(pbr.baseColorTexture.index, "baseColorTexture");
+        const MapImage mr_map =
+            texture(pbr.metallicRoughnessTexture.index, "metallicRoughnessTexture");
+        p.base_texture = baked_from(base_map, "baseColorTexture");
         p.metallic = float(std::clamp(pbr.metallicFactor, 0.0, 1.0));
         p.roughness = float(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
-        p.metal_rough_texture =
-            baked_from(texture(pbr.metallicRoughnessTexture.index, "metallicRoughnessTexture"),
-                       "metallicRoughnessTexture");
+        p.metal_rough_texture = baked_from(mr_map, "metallicRoughnessTexture");
         p.specular = specular_extension(gm);
         p.base_uv = mapping(pbr.baseColorTexture, "baseColorTexture");
         p.metal_rough_uv = mapping(pbr.metallicRoughnessTexture, "metallicRoughnessTexture");
@@ -854,8 +854,12 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
         p.base_source = image_source(model, pbr.baseColorTexture.index, decoded);
         p.metal_rough_source = image_source(model, pbr.metallicRoughnessTexture.index, decoded);
         d.pbr = std::move(p);
-        resolve_pbr(d);
-        release_pbr_textures(d);  // kd and ks are baked; an edit decodes the inputs again
+        resolve_pbr(d, PbrBakeTime::OnFirstRead);  // kd and ks baked when first read
+        release_pbr_textures(d);                   // their bake and an edit decode the inputs again
+        // Decoded for the bake's size and roughness alone: not held through the rest of the load
+        // (a level's every base colour and metal/rough map side by side).
+        base_map.release();
+        mr_map.release();
     }
     d.normal_map = texture(gm.normalTexture.index, "normalTexture", MapKind::Normal);
     d.normal_scale = float(gm.normalTexture.scale);

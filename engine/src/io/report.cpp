@@ -119,6 +119,7 @@ std::string run_report_json(const RunReport& in) {
     r["first_frame_ms"] = in.first_frame_ms;
     r["peak_rss_bytes"] = in.peak_rss_bytes;
     r["startup_rss_bytes"] = in.startup_rss_bytes;
+    r["loaded_rss_bytes"] = in.loaded_rss_bytes;
     r["rss_anon_bytes"] = in.rss_anon_bytes;
     r["rss_file_bytes"] = in.rss_file_bytes;
     nlohmann::json samples = nlohmann::json::array();
