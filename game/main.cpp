@@ -66,6 +66,7 @@ tangent::ReportTiming steady_timing(const std::vector<double>& v) {
 // (OpenImageIO's closure alone is 125 MB here), before any context or asset.
 std::size_t startup_rss_bytes = 0;
 std::size_t loaded_rss_bytes = 0;  // once the --scene file is loaded (before any context)
+bool heap_trim_applied = false;    // apply_llvmpipe_heap_trim: return the heap after uploads
 
 // Where the material files live: --materials, else beside a glTF scene, else the shipped
 // assets/materials (looked up from the working directory, then the source tree).
@@ -268,7 +269,11 @@ void Demo::step(int f, bool last_frame) {
         panel_->set_tier_comparison(tangent::compare_tiers(renderer_, frame));
         compare_pending_ = false;
     }
+    const std::size_t texture_bytes = stats_.texture_bytes;
     stats_ = renderer_.render(frame);
+    if (heap_trim_applied && stats_.texture_bytes != texture_bytes) {
+        tangent::return_freed_heap();  // what the uploads decoded and freed, kept by the trim
+    }
     // --accuracy: the last frame (every 120th in a window run until closed) against its reference.
     if (opt_.accuracy && (opt_.frames ? last_frame : f % 120 == 0)) {
         measure_accuracy(frame);
@@ -479,7 +484,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     }
     const tangent::Capabilities supported = tangent::probe_capabilities();
     if (!disabled(opt, tangent::kWorkaroundLlvmpipeHeapTrim)) {
-        tangent::apply_llvmpipe_heap_trim(supported);
+        heap_trim_applied = tangent::apply_llvmpipe_heap_trim(supported);
     }
     tangent::enable_gl_debug_output(supported);
     tangent::RendererDesc rd;

@@ -7,7 +7,10 @@
 #include <malloc.h>
 #endif
 
+#include <algorithm>
+#include <memory>
 #include <set>
+#include <vector>
 
 // Every runtime workaround has a name, a reason, a place and the test that triggers it; names are
 // unique, and the switch accepts only known names, with an error naming the variable and the name.
@@ -62,6 +65,32 @@ TEST(WorkaroundsTest, HeapTrimAppliesOnlyOnLlvmpipe) {
     EXPECT_EQ(tangent::apply_llvmpipe_heap_trim(llvmpipe), takes);
 #else
     EXPECT_FALSE(tangent::apply_llvmpipe_heap_trim(llvmpipe));
+#endif
+}
+
+// Freed heap that the trim keeps (here 40 MB of 1 KB blocks below one that is still held, so the
+// top of the heap cannot shrink) goes back to the kernel: resident memory falls by most of it.
+TEST(WorkaroundsTest, ReturningTheFreedHeapGivesItsPagesBack) {
+#if defined(__GLIBC__)
+    if (mallopt(M_TRIM_THRESHOLD, 64 << 20) != 1) {
+        EXPECT_FALSE(tangent::return_freed_heap());  // a sanitizer's allocator: nothing to give
+        return;
+    }
+    std::vector<std::unique_ptr<char[]>> blocks;
+    for (int i = 0; i < 40000; ++i) {
+        blocks.emplace_back(new char[1000]);
+        std::fill_n(blocks.back().get(), 1000, char(i));
+    }
+    auto held = std::make_unique<char[]>(1000);  // above them: the top stays in use
+    held[0] = 1;
+    blocks.clear();
+    const double freed = double(tangent::process_status_bytes("RssAnon"));
+    EXPECT_TRUE(tangent::return_freed_heap());
+    const double after = double(tangent::process_status_bytes("RssAnon"));
+    EXPECT_LT(after, freed - 30e6) << freed << " -> " << after;
+    EXPECT_EQ(held[0], 1);
+#else
+    EXPECT_FALSE(tangent::return_freed_heap());
 #endif
 }
 

@@ -33,6 +33,12 @@ inline constexpr std::string_view kWorkaroundLlvmpipeHeapTrim = "llvmpipe-heap-t
 // 64 MiB of freed heap instead of returning it, so the driver's per-draw allocations stop faulting
 // in fresh pages. Returns whether it applied (false on other drivers and without glibc).
 bool apply_llvmpipe_heap_trim(const Capabilities& supported);
+// Where that kept heap is the freed decode and upload buffers of a level's textures rather than
+// the driver's per-draw churn, it is tens of MB held for nothing: a host that applied the trim
+// calls this after a frame that uploaded textures (the demo: after a frame whose
+// FrameStats::texture_bytes changed) to return the heap's free pages to the kernel (glibc's
+// malloc_trim; a few ms, never on a steady frame). Returns whether any were returned.
+bool return_freed_heap();
 
 // A comma-separated list of workaround names; an unknown or empty name is an error naming
 // `source` and the name.

@@ -25,7 +25,8 @@ std::span<const Workaround> known_workarounds() {
          "the top of the heap to the kernel, so every draw faults fresh pages in (a profile of "
          "crowd:1000 at 64x36: a third of the time in page faults, 102 ms a frame); keeping 64 "
          "MiB of freed heap (M_TRIM_THRESHOLD) gives 35 ms",
-         "engine/src/core/workarounds.cpp; apply_llvmpipe_heap_trim() (the demo calls it)",
+         "engine/src/core/workarounds.cpp; apply_llvmpipe_heap_trim() (the demo calls it, and "
+         "return_freed_heap() after a frame that uploaded textures)",
          "WorkaroundsTest.HeapTrimAppliesOnlyOnLlvmpipe"},
     }};
     return table;
@@ -37,6 +38,14 @@ bool apply_llvmpipe_heap_trim(const Capabilities& supported) {
     }
 #if defined(__GLIBC__)
     return mallopt(M_TRIM_THRESHOLD, 64 << 20) == 1;
+#else
+    return false;
+#endif
+}
+
+bool return_freed_heap() {
+#if defined(__GLIBC__)
+    return malloc_trim(0) == 1;
 #else
     return false;
 #endif
