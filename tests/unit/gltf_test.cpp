@@ -553,6 +553,18 @@ TEST(GltfTest, MapsDecodeWhenFirstReadAndABrokenBodyIsTheirFallback) {
     const tangent::MapImage& broken = cut->materials[0].normal_map;
     EXPECT_EQ(broken.get(), tangent::flat_normal_map().get());
     EXPECT_NE(broken.error().find("image 0 ('normal.png')"), std::string::npos) << broken.error();
+    // The cut image as a colour map too, read first (the base colour is converted before the normal
+    // map): each use keeps its own fallback, the checker for colour and a flat normal map.
+    path = fx::write(d, "scene", {}, [](nlohmann::json& j) {
+        j["materials"][0]["emissiveTexture"] = {{"index", 0}};
+        j["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
+    });
+    fs::resize_file(png, size - 24);
+    auto both = tangent::load_gltf(path.string());
+    ASSERT_TRUE(both) << both.error();
+    const tangent::MaterialDesc& m = both->materials[0];
+    EXPECT_EQ(m.normal_map.get(), tangent::flat_normal_map().get());
+    EXPECT_EQ(m.emissive_texture.get(), tangent::missing_texture_checker().get());
     fs::remove_all(d);
 }
 

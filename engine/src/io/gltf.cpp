@@ -461,10 +461,13 @@ glm::dmat4 node_matrix(const tinygltf::Node& n) {
     return node_trs(n).matrix();
 }
 
-// The maps made so far, by image index: a texture used by two materials, or as two maps, is one
-// MapImage (decoded once, released for both), with its source.
+// The maps made so far, by image index and kind: a texture used by two materials, or as two maps
+// of one kind, is one MapImage (decoded once, released for both), with its source. An image used
+// as a colour map and as a normal map is two (each with its own fallback where its body does not
+// decode: the checker, a flat normal map), decoded for each when read; its bytes are held once.
 struct DecodedImages {
     std::vector<MapImage> images;
+    std::vector<MapImage> normals;
     std::vector<MapImage> reds;  // first channel only (occlusion)
     std::vector<std::shared_ptr<const EncodedImage>> sources;
 };
@@ -519,7 +522,7 @@ MapImage texture_image(const tinygltf::Model& m, int texture, const std::string&
                         std::to_string(img.component) + " channel(s); a normal map needs 3");
     }
     const bool red = kind == MapKind::Grey;
-    auto& cache = red ? decoded.reds : decoded.images;
+    auto& cache = red ? decoded.reds : normal ? decoded.normals : decoded.images;
     cache.resize(m.images.size());
     MapImage& slot = cache[std::size_t(source)];
     if (!slot) {
