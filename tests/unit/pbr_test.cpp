@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <thread>
 
 namespace {
 
@@ -351,4 +352,15 @@ TEST(PbrTest, KdAndKsBakedOnFirstReadAreBakedOnceAsAPair) {
     EXPECT_EQ(m.specular_texture->pixels, ks);  // ks first, then kd: one bake too
     EXPECT_EQ(m.diffuse_texture->pixels, kd);
     EXPECT_EQ(base_src->decodes, 4);
+    // Read at once from two threads (the renderer and the reference's worker): still one bake.
+    m.diffuse_texture.release();
+    m.specular_texture.release();
+    std::shared_ptr<const tangent::Image8> read_kd, read_ks;
+    std::thread other([&] { read_ks = m.specular_texture.pixels(); });
+    read_kd = m.diffuse_texture.pixels();
+    other.join();
+    ASSERT_TRUE(read_kd && read_ks);
+    EXPECT_EQ(read_kd->pixels, kd);
+    EXPECT_EQ(read_ks->pixels, ks);
+    EXPECT_EQ(base_src->decodes, 5);
 }
