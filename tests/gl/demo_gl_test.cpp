@@ -1,3 +1,4 @@
+#include "scratch.hpp"
 #include "subprocess.hpp"
 
 #include <tangent/image.hpp>
@@ -16,9 +17,7 @@ namespace {
 const std::string& kClean = testutil::kCleanEnv;
 
 fs::path scratch(const char* name) {
-    fs::path p = fs::temp_directory_path() / ("tangent-demo-test-" + std::to_string(getpid()));
-    fs::create_directories(p);
-    return p / name;
+    return testutil::scratch_folder("tangent-demo-test") / name;
 }
 }  // namespace
 

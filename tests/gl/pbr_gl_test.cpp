@@ -3,6 +3,7 @@
 // emissive lamps) drawn by each tier against the CPU reference of the same material, with a scene
 // ambient. Not a plaster cast: the tiers keep the base colour's saturation.
 #include "headless_gl.hpp"
+#include "scratch.hpp"
 #include "subprocess.hpp"
 
 #include <tangent/frame_prep.hpp>
@@ -26,8 +27,7 @@ constexpr int kW = 320, kH = 180;
 
 const fs::path& asset_dir() {
     static const fs::path dir = [] {
-        const fs::path d =
-            fs::temp_directory_path() / ("tangent-pbr-test-" + std::to_string(getpid()));
+        const fs::path d = testutil::scratch_folder("tangent-pbr-test");
         const auto r = testutil::run("", testutil::bin("tangent-make-asset") + " " + d.string() +
                                              " --size 128 --segments 48");
         EXPECT_EQ(r.exit_code, 0) << r.output;

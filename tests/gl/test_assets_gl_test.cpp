@@ -3,6 +3,7 @@
 // hierarchy, a spot light), loaded as a game would and drawn in every tier against the CPU
 // reference of the same frame. GltfValidatorTest runs the Khronos validator on them.
 #include "headless_gl.hpp"
+#include "scratch.hpp"
 #include "subprocess.hpp"
 
 #include <tangent/frame_reference.hpp>
@@ -24,8 +25,7 @@ constexpr int kW = 160, kH = 120;
 
 const fs::path& assets() {
     static const fs::path dir = [] {
-        const fs::path d =
-            fs::temp_directory_path() / ("tangent-test-assets-" + std::to_string(getpid()));
+        const fs::path d = testutil::scratch_folder("tangent-test-assets");
         const auto r =
             testutil::run("", testutil::bin("tangent-make-test-assets") + " " + d.string());
         EXPECT_EQ(r.exit_code, 0) << r.output;
