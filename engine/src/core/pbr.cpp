@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <initializer_list>
 #include <mutex>
 #include <thread>
@@ -128,6 +127,19 @@ struct Luts {
     float base[3][256], metal[256], rough[256];
 };
 
+// The factors folded into each byte value of the inputs' textures.
+Luts luts_of(const PbrInputs& p) {
+    Luts lut;
+    for (int v = 0; v < 256; ++v) {
+        for (int c = 0; c < 3; ++c) {
+            lut.base[c][v] = float(v) / 255.0f * p.base_color[c];
+        }
+        lut.metal[v] = std::clamp(float(v) / 255.0f * p.metallic, 0.0f, 1.0f);
+        lut.rough[v] = std::clamp(float(v) / 255.0f * p.roughness, 0.0f, 1.0f);
+    }
+    return lut;
+}
+
 // Texels [first, last) of bake_direct; returns the sum of their roughness bytes.
 std::uint64_t bake_direct_range(const PbrInputs& p, const Image8& bt, const Image8& mt,
                                 Image8& kd_map, Image8& ks_map, const Luts& lut, std::size_t first,
@@ -179,14 +191,7 @@ double bake_direct(const PbrInputs& p, const Image8& bt, const Image8& mt, Image
 // roughness. Where a texture lines up with the bake its bytes are read through tables (both:
 // bake_direct); otherwise it is sampled at the texel centres (texel_of).
 double bake_kd_ks(const PbrInputs& p, const BakeSpace& b, Image8& kd_map, Image8& ks_map) {
-    Luts lut;
-    for (int v = 0; v < 256; ++v) {
-        for (int c = 0; c < 3; ++c) {
-            lut.base[c][v] = float(v) / 255.0f * p.base_color[c];
-        }
-        lut.metal[v] = std::clamp(float(v) / 255.0f * p.metallic, 0.0f, 1.0f);
-        lut.rough[v] = std::clamp(float(v) / 255.0f * p.roughness, 0.0f, 1.0f);
-    }
+    const Luts lut = luts_of(p);
     const Source bs{p.base_texture.get(), &p.base_uv};
     const Source ms{p.metal_rough_texture.get(), &p.metal_rough_uv};
     const bool base_direct = b.direct(bs), mr_direct = b.direct(ms);
@@ -359,11 +364,15 @@ struct Baked {
     double mean_roughness = 0.0;
 };
 
+// MASK and BLEND keep the base texture's alpha (its coverage) in kd's alpha.
+bool kd_has_alpha(const PbrInputs& p, AlphaMode mode) {
+    return mode != AlphaMode::Opaque && p.base_texture && p.base_texture->channels == 4;
+}
+
 Baked bake_pbr(const PbrInputs& p, AlphaMode mode, Source lead) {
     const BakeSpace b(lead);
     const int w = b.w, h = b.h;
-    // MASK and BLEND keep the base texture's alpha (its coverage) in kd's alpha.
-    const bool alpha = mode != AlphaMode::Opaque && p.base_texture && p.base_texture->channels == 4;
+    const bool alpha = kd_has_alpha(p, mode);
     Baked out{blank(w, h, alpha ? 4 : 3), blank(w, h, 4), b.lead, 0.0};
     const double rough_sum = bake_kd_ks(p, b, out.kd, out.ks);
     if (alpha) {
@@ -401,7 +410,6 @@ class PbrBake {
         if (std::shared_ptr<const Image8> ready = std::move(ready_[ks])) {
             return ready;
         }
-
         PbrInputs p = inputs_;
         const Source lead = decode_released(p) ? lead_of(p) : Source{};
         if (!lead) {
@@ -415,7 +423,6 @@ class PbrBake {
     }
     void drop(bool ks) const {
         std::lock_guard lock(mutex_);
-
         ready_[ks].reset();
     }
 
@@ -442,10 +449,8 @@ class BakedMap final : public ImageSource {
 // Sum of the roughness over the bake's texels, as bake_kd_ks sums it, without baking: the
 // fixed-function tiers' one exponent, known before the maps are made.
 double roughness_sum(const PbrInputs& p, const BakeSpace& b) {
-    float lut[256];
-    for (int v = 0; v < 256; ++v) {
-        lut[v] = std::clamp(float(v) / 255.0f * p.roughness, 0.0f, 1.0f);
-    }
+    const Luts luts = luts_of(p);
+    const float* lut = luts.rough;
     const Source bs{p.base_texture.get(), &p.base_uv};
     const Source ms{p.metal_rough_texture.get(), &p.metal_rough_uv};
     const bool mr_direct = b.direct(ms);
@@ -486,9 +491,8 @@ void set_baked_maps(MaterialDesc& m, const PbrInputs& p, const BakeSpace& b, Bak
         m.specular_texture =
             MapImage(std::make_shared<const Image8>(std::move(baked->ks)), std::move(ks_src));
     } else {
-        const bool alpha = m.alpha_mode != AlphaMode::Opaque && p.base_texture &&
-                           p.base_texture->channels == 4;  // as bake_pbr
-        m.diffuse_texture = MapImage::from_source(std::move(kd_src), b.w, b.h, alpha ? 4 : 3);
+        m.diffuse_texture = MapImage::from_source(std::move(kd_src), b.w, b.h,
+                                                  kd_has_alpha(p, m.alpha_mode) ? 4 : 3);
         m.specular_texture = MapImage::from_source(std::move(ks_src), b.w, b.h, 4);
     }
     m.roughness_in_specular_alpha = p.metal_rough_texture != nullptr;
