@@ -268,6 +268,29 @@ class CountingSource final : public tangent::ImageSource {
     std::shared_ptr<const tangent::Image8> img_;
 };
 
+// A source that decodes afresh, as the glTF loader's does, and remembers the buffer of its last
+// owned decode (to tell whether a bake wrote over it).
+class FreshSource final : public tangent::ImageSource {
+  public:
+    explicit FreshSource(std::shared_ptr<const tangent::Image8> img) : img_(std::move(img)) {}
+    mutable const std::uint8_t* last_owned = nullptr;
+    tangent::Result<std::shared_ptr<const tangent::Image8>> decode() const override {
+        return std::make_shared<const tangent::Image8>(*img_);
+    }
+    tangent::Result<tangent::Image8> decode_owned(bool rgba) const override {
+        tangent::Image8 img = *img_;
+        if (rgba) {
+            tangent::add_opaque_alpha(img);
+        }
+        last_owned = img.pixels.data();
+        return img;
+    }
+    std::size_t encoded_bytes() const override { return 1; }
+
+  private:
+    std::shared_ptr<const tangent::Image8> img_;
+};
+
 std::vector<std::uint8_t> pattern(std::size_t n, unsigned mul) {
     std::vector<std::uint8_t> px(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -319,6 +342,79 @@ TEST(PbrTest, ABakeOnFirstReadHasTheShininessAndPixelsOfABakeNow) {
         EXPECT_EQ(later.specular_texture->pixels, now.specular_texture->pixels) << c.name;
         EXPECT_EQ(later.diffuse_uv, now.diffuse_uv) << c.name;
     }
+}
+
+// Where the inputs are the bake's own decodes and line up with it, kd is written over the base
+// colour and ks over the metal/rough texture (decoded with an alpha for the roughness): the maps
+// are those buffers, not copies, and their texels are a bake's from held inputs, byte for byte.
+// Where they do not line up (a smaller or scaled metal/rough map, one image for both, an RGBA base
+// under an opaque material) the bake writes new maps, and its texels are the same too.
+TEST(PbrTest, KdAndKsAreBakedOverTheirOwnDecodesWhereTheyLineUp) {
+    struct Case {
+        const char* name;
+        int base_channels, mr_w, mr_channels;
+        bool mr_scaled, blend, one_image, kd_over, ks_over;
+    };
+    for (const Case c : {Case{"texel for texel", 3, 16, 3, false, false, false, true, true},
+                         Case{"rgba metal/rough", 3, 16, 4, false, false, false, true, true},
+                         Case{"blend", 4, 16, 3, false, true, false, true, true},
+                         Case{"rgba base, opaque", 4, 16, 3, false, false, false, false, true},
+                         Case{"smaller mr", 3, 4, 3, false, false, false, true, false},
+                         Case{"scaled mr", 3, 16, 3, true, false, false, true, false},
+                         Case{"one image", 3, 16, 3, false, false, true, false, false}}) {
+        tangent::PbrInputs p;
+        p.base_texture = image(16, 8, c.base_channels, pattern(16 * 8 * c.base_channels, 37));
+        p.metal_rough_texture = c.one_image
+                                    ? p.base_texture
+                                    : image(c.mr_w, 8, c.mr_channels,
+                                            pattern(std::size_t(c.mr_w) * 8 * c.mr_channels, 91));
+        p.metal_rough_uv.scale = c.mr_scaled ? glm::vec2(2.0f, 1.0f) : glm::vec2(1.0f);
+        p.roughness = 0.7f, p.metallic = 0.8f;
+        tangent::MaterialDesc held, own;
+        held.alpha_mode = own.alpha_mode =
+            c.blend ? tangent::AlphaMode::Blend : tangent::AlphaMode::Opaque;
+        held.pbr = p;
+        tangent::resolve_pbr(held);
+        auto base_src = std::make_shared<FreshSource>(p.base_texture);
+        auto mr_src = c.one_image ? base_src : std::make_shared<FreshSource>(p.metal_rough_texture);
+        p.base_source = base_src, p.metal_rough_source = mr_src;
+        own.pbr = p;
+        tangent::resolve_pbr(own, tangent::PbrBakeTime::OnFirstRead);
+        tangent::release_pbr_textures(own);
+        const std::shared_ptr<const tangent::Image8> kd = own.diffuse_texture.pixels();
+        const std::shared_ptr<const tangent::Image8> ks = own.specular_texture.pixels();
+        ASSERT_TRUE(kd && ks) << c.name;
+        EXPECT_EQ(kd->pixels, held.diffuse_texture->pixels) << c.name;
+        EXPECT_EQ(ks->pixels, held.specular_texture->pixels) << c.name;
+        EXPECT_EQ(kd->channels, held.diffuse_texture->channels) << c.name;
+        EXPECT_EQ(ks->channels, 4) << c.name;
+        EXPECT_EQ(kd->pixels.data() == base_src->last_owned, c.kd_over) << c.name;
+        if (!c.one_image) {
+            EXPECT_EQ(ks->pixels.data() == mr_src->last_owned, c.ks_over) << c.name;
+        }
+    }
+}
+
+// An RGB image gains an opaque alpha in its own buffer when the buffer has room for it.
+TEST(PbrTest, AnOpaqueAlphaIsAddedInTheImagesOwnBuffer) {
+    tangent::Image8 img;
+    img.width = 3, img.height = 2, img.channels = 3;
+    img.pixels = pattern(3 * 2 * 3, 7);
+    img.pixels.reserve(3 * 2 * 4);
+    const std::vector<std::uint8_t> rgb = img.pixels;
+    const std::uint8_t* buffer = img.pixels.data();
+    tangent::add_opaque_alpha(img);
+    ASSERT_EQ(img.channels, 4);
+    EXPECT_EQ(img.pixels.data(), buffer);
+    for (std::size_t i = 0; i < 6; ++i) {
+        for (std::size_t c = 0; c < 3; ++c) {
+            EXPECT_EQ(img.pixels[4 * i + c], rgb[3 * i + c]) << i;
+        }
+        EXPECT_EQ(img.pixels[4 * i + 3], 255) << i;
+    }
+    tangent::add_opaque_alpha(img);  // RGBA already: left as it is
+    EXPECT_EQ(img.channels, 4);
+    EXPECT_EQ(img.pixels.size(), 24u);
 }
 
 // kd and ks are baked as a pair: reading kd and then ks decodes the released inputs once; a ks map

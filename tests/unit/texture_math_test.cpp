@@ -305,6 +305,53 @@ TEST(ColorMipChainTest, MatchesOpenImageIOBoxResizeAndKeepsTheMean) {
     EXPECT_EQ(oc[2].pixels[0], (oc[1].pixels[0] + oc[1].pixels[1] + 1) / 2);
 }
 
+// upload_normal_map hands the driver its chain in bands (stream_normal_mip_chain): put back
+// together, the bands are the whole chain's encoded levels byte for byte, each level's bands in
+// order, full but for its last, on odd sizes, a row or a column of 1, and bands of 1, 4 and 64
+// rows.
+TEST(TextureMathTest, StreamedNormalBandsAreTheWholeChainsLevels) {
+    std::mt19937 rng(5);
+    for (const auto& [w, h, ch] : {std::tuple{33, 17, 3}, std::tuple{8, 8, 4}, std::tuple{1, 5, 3},
+                                   std::tuple{70, 1, 3}, std::tuple{130, 66, 3}}) {
+        tangent::Image8 img;
+        img.width = w, img.height = h, img.channels = ch;
+        img.pixels.resize(std::size_t(w) * h * std::size_t(ch));
+        for (std::uint8_t& p : img.pixels) {
+            p = std::uint8_t(rng() & 255);
+        }
+        std::vector<std::vector<std::uint8_t>> want{tangent::renormalize_normal_map(img).pixels};
+        const std::vector<tangent::NormalField> chain =
+            tangent::normal_mip_chain(tangent::decode_normal_map(img));
+        for (std::size_t i = 1; i < chain.size(); ++i) {
+            want.push_back(tangent::encode_normal_map(chain[i]).pixels);
+        }
+        for (const int band_rows : {1, 4, 64}) {
+            std::vector<std::vector<std::uint8_t>> got(chain.size());
+            std::vector<int> next_row(chain.size(), 0);
+            tangent::stream_normal_mip_chain(img, band_rows, [&](const tangent::NormalBand& b) {
+                ASSERT_LT(std::size_t(b.level), chain.size());
+                ASSERT_EQ(b.width, chain[std::size_t(b.level)].width);
+                ASSERT_EQ(b.height, chain[std::size_t(b.level)].height);
+                ASSERT_EQ(b.y, next_row[std::size_t(b.level)]) << "bands out of order";
+                ASSERT_TRUE(b.rows == band_rows || b.y + b.rows == b.height) << "a short band";
+                next_row[std::size_t(b.level)] += b.rows;
+                got[std::size_t(b.level)].insert(got[std::size_t(b.level)].end(), b.rgb,
+                                                 b.rgb + std::size_t(b.rows) * b.width * 3);
+            });
+            for (std::size_t i = 0; i < chain.size(); ++i) {
+                EXPECT_EQ(got[i], want[i])
+                    << w << "x" << h << " level " << i << ", bands of " << band_rows;
+            }
+        }
+    }
+    tangent::Image8 grey;
+    grey.width = grey.height = 4, grey.channels = 1;
+    grey.pixels.assign(16, 128);
+    int bands = 0;
+    tangent::stream_normal_mip_chain(grey, 4, [&](const tangent::NormalBand&) { ++bands; });
+    EXPECT_EQ(bands, 0) << "a one-channel image is no normal map";
+}
+
 // The uploader streams its mip chains a level at a time (engine/src/gl/tier_context.cpp); each
 // streamed piece must equal what the whole-chain functions give, texel for texel, on odd sizes and
 // on an RGBA normal map (alpha ignored) too.

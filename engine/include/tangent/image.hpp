@@ -37,6 +37,9 @@ std::vector<Image8> color_mip_chain(const Image8& level0);
 // The image as 3 channels: the first three of a colour image, a grey one's channel repeated (a
 // grey-alpha image's alpha dropped). Pure CPU (core), for io's decoder and the renderer alike.
 Image8 rgb_channels(const Image8& image);
+// Gives an RGB image an opaque alpha (255) in its own buffer, from the last texel back: no second
+// copy where the buffer's capacity already holds four channels. Other channel counts are left.
+void add_opaque_alpha(Image8& image);
 // One level of that chain: color_mip_next(l) is color_mip_chain(l)[1] (for uploads that stream).
 Image8 color_mip_next(const Image8& level);
 

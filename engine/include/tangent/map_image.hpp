@@ -16,6 +16,11 @@ class ImageSource {
   public:
     virtual ~ImageSource() = default;
     virtual Result<std::shared_ptr<const Image8>> decode() const = 0;
+    // A decode that is the caller's alone, to write over (resolve_pbr bakes kd over the base colour
+    // and ks over the metal/rough texture it reads). `rgba`: an RGB image comes with an opaque
+    // alpha (add_opaque_alpha), room for ks's roughness. By default a copy of decode()'s; a source
+    // that decodes afresh each time gives its decode without the copy.
+    virtual Result<Image8> decode_owned(bool rgba) const;
     virtual std::size_t encoded_bytes() const = 0;  // what the source itself holds
     // Sources that give the same id share what they hold (count it once): one image's bytes
     // decoded two ways, say.

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace tangent {
@@ -80,6 +81,22 @@ std::vector<NormalField> normal_mip_chain(const NormalField& level0, bool keep_l
 NormalField normal_mip_next(const NormalField& level, bool keep_length = false);
 NormalField normal_mip_next(const Image8& level0);
 Image8 renormalize_normal_map(const Image8& image);
+
+// One band of rows of a level of a streamed normal-map chain: rows [y, y + rows) of the level's
+// width x height texels, 3 bytes each (RGB, Centre128), row after row.
+struct NormalBand {
+    int level = 0, width = 0, height = 0;
+    int y = 0, rows = 0;
+    const std::uint8_t* rgb = nullptr;
+};
+// The whole encoded chain, a band at a time, for an uploader that hands the driver bands: level 0
+// is renormalize_normal_map(level0) and level k + 1 is encode_normal_map(normal_mip_next(level k's
+// normals)), byte for byte, but no level is ever held whole: a band of each level's bytes and one
+// row of its normals (the even row waiting for the odd one below it). Each level's bands come top
+// to bottom, band_rows rows each (its last band may be shorter); the levels interleave. Nothing
+// comes for an image of fewer than 3 channels or no texels.
+void stream_normal_mip_chain(const Image8& level0, int band_rows,
+                             const std::function<void(const NormalBand&)>& band);
 
 // Cube maps follow GL's layout: faces in the order +X, -X, +Y, -Y, +Z, -Z; texel (i, j) of a face
 // is column i, row j, with row 0 the first row uploaded (t near 0).

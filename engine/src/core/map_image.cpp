@@ -26,6 +26,18 @@ struct MapImage::State {
     }
 };
 
+Result<Image8> ImageSource::decode_owned(bool rgba) const {
+    auto shared = decode();
+    if (!shared) {
+        return Error{shared.error()};
+    }
+    Image8 img = **shared;
+    if (rgba) {
+        add_opaque_alpha(img);
+    }
+    return img;
+}
+
 MapImage::MapImage(std::shared_ptr<const Image8> pixels) : MapImage(std::move(pixels), nullptr) {}
 
 MapImage::MapImage(std::shared_ptr<const Image8> pixels,

@@ -369,19 +369,40 @@ bool kd_has_alpha(const PbrInputs& p, AlphaMode mode) {
     return mode != AlphaMode::Opaque && p.base_texture && p.base_texture->channels == 4;
 }
 
-Baked bake_pbr(const PbrInputs& p, AlphaMode mode, Source lead) {
+// `kd_over` and `ks_over`: the base and metal/rough textures themselves where they are this bake's
+// own (decoded for it alone), for kd and ks to be written over them where that can be done texel by
+// texel: the texture read texel for texel, with the map's channels (kd's alpha, where it has one,
+// then stays as it is), and not one image for both. A 2048^2 pair is 25 MB the bake need not hold
+// twice.
+Baked bake_pbr(const PbrInputs& p, AlphaMode mode, Source lead, Image8* kd_over = nullptr,
+               Image8* ks_over = nullptr) {
     const BakeSpace b(lead);
     const int w = b.w, h = b.h;
     const bool alpha = kd_has_alpha(p, mode);
-    Baked out{blank(w, h, alpha ? 4 : 3), blank(w, h, 4), b.lead, 0.0};
-    const double rough_sum = bake_kd_ks(p, b, out.kd, out.ks);
-    if (alpha) {
-        const Source bs{p.base_texture.get(), &p.base_uv};
+    const Source bs{p.base_texture.get(), &p.base_uv};
+    const Source ms{p.metal_rough_texture.get(), &p.metal_rough_uv};
+    const bool two_images = p.metal_rough_texture != p.base_texture;
+    auto over = [&](Image8* own, const Source& s, int channels) {
+        return own && own == s.img && b.direct(s) && own->channels == channels && two_images;
+    };
+    const bool kd_in_place = over(kd_over, bs, alpha ? 4 : 3), ks_in_place = over(ks_over, ms, 4);
+    Baked out{kd_in_place ? Image8{} : blank(w, h, alpha ? 4 : 3),
+              ks_in_place ? Image8{} : blank(w, h, 4), b.lead, 0.0};
+    Image8& kd = kd_in_place ? *kd_over : out.kd;
+    Image8& ks = ks_in_place ? *ks_over : out.ks;
+    const double rough_sum = bake_kd_ks(p, b, kd, ks);
+    if (alpha && !kd_in_place) {
         for (int y = 0; y < h; ++y) {
             for (int x = 0; x < w; ++x) {
-                out.kd.at(x, y)[3] = unorm8(texel_of(bs, x, y, b).a);
+                kd.at(x, y)[3] = unorm8(texel_of(bs, x, y, b).a);
             }
         }
+    }
+    if (kd_in_place) {
+        out.kd = std::move(*kd_over);
+    }
+    if (ks_in_place) {
+        out.ks = std::move(*ks_over);
     }
     out.mean_roughness = rough_sum / (double(w) * h);
     return out;
@@ -390,6 +411,27 @@ Baked bake_pbr(const PbrInputs& p, AlphaMode mode, Source lead) {
 Source lead_of(const PbrInputs& p) {
     return lead_of(
         {{p.base_texture.get(), &p.base_uv}, {p.metal_rough_texture.get(), &p.metal_rough_uv}});
+}
+
+// The released base colour and metal/rough textures of `p` decoded into it as images of the
+// caller's own, for kd and ks to be baked over (bake_pbr; metal/rough with an alpha, ks's
+// roughness); null for one the inputs hold (it is theirs), that does not decode (decode_released
+// tries again and fails), or that is the base's image too (decode_released shares the base's).
+std::array<std::shared_ptr<Image8>, 2> decode_own(PbrInputs& p) {
+    std::array<std::shared_ptr<Image8>, 2> own;
+    const bool one_image = p.base_source == p.metal_rough_source;
+    for (std::size_t k = 0; k < 2; ++k) {
+        auto [img, src] = textures_and_sources(p)[k];
+        if (*img || !*src || (k == 1 && one_image)) {
+            continue;
+        }
+        auto decoded = (*src)->decode_owned(k == 1);
+        if (decoded) {
+            own[k] = std::make_shared<Image8>(std::move(decoded).value());
+            *img = own[k];
+        }
+    }
+    return own;
 }
 
 // kd and ks baked as a pair from the inputs, their decoded textures dropped where they have a
@@ -411,11 +453,12 @@ class PbrBake {
             return ready;
         }
         PbrInputs p = inputs_;
+        const auto [base, metal_rough] = decode_own(p);
         const Source lead = decode_released(p) ? lead_of(p) : Source{};
         if (!lead) {
             return Error{"the glTF textures it was baked from did not decode"};
         }
-        Baked b = bake_pbr(p, mode_, lead);
+        Baked b = bake_pbr(p, mode_, lead, base.get(), metal_rough.get());
         auto kd = std::make_shared<const Image8>(std::move(b.kd));
         auto ks_map = std::make_shared<const Image8>(std::move(b.ks));
         ready_[!ks] = ks ? kd : ks_map;

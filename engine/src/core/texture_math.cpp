@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <utility>
 
 namespace tangent {
@@ -115,6 +116,22 @@ NormalField decode_normal_map(const Image8& img, float scale, SnormCentre centre
 
 namespace {
 
+// The 2x2 box filter of one normal texel of the next level, renormalized unless keep_length: the
+// four texels in the order (x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1).
+glm::vec3 half_texel(glm::vec3 a0, glm::vec3 a1, glm::vec3 b0, glm::vec3 b1, bool keep_length) {
+    glm::dvec3 sum(0.0);
+    for (const glm::vec3 t : {a0, a1, b0, b1}) {
+        sum += glm::dvec3(t);
+    }
+    const glm::dvec3 avg = sum * 0.25;
+    const double len = glm::length(avg);
+    glm::vec3 n = unit_or_flat(avg);
+    if (keep_length && len > 1e-12) {
+        n *= float(std::min(len, 1.0));
+    }
+    return n;
+}
+
 // One 2x2 box-filtered normal level from a source of w x h unit normals read through `at(x, y)`
 // (the last row/column repeats on odd sizes), renormalized unless keep_length.
 template <class At>
@@ -124,20 +141,11 @@ NormalField half_normals(int w, int h, const At& at, bool keep_length) {
     dst.height = std::max(1, h / 2);
     dst.normals.resize(std::size_t(dst.width) * dst.height);
     for (int y = 0; y < dst.height; ++y) {
+        const int y0 = std::min(2 * y, h - 1), y1 = std::min(2 * y + 1, h - 1);
         for (int x = 0; x < dst.width; ++x) {
-            glm::dvec3 sum(0.0);
-            for (int dy = 0; dy < 2; ++dy) {
-                for (int dx = 0; dx < 2; ++dx) {
-                    sum += glm::dvec3(at(std::min(2 * x + dx, w - 1), std::min(2 * y + dy, h - 1)));
-                }
-            }
-            const glm::dvec3 avg = sum * 0.25;
-            const double len = glm::length(avg);
-            glm::vec3 n = unit_or_flat(avg);
-            if (keep_length && len > 1e-12) {
-                n *= float(std::min(len, 1.0));
-            }
-            dst.normals[std::size_t(y) * dst.width + x] = n;
+            const int x0 = std::min(2 * x, w - 1), x1 = std::min(2 * x + 1, w - 1);
+            dst.normals[std::size_t(y) * dst.width + x] =
+                half_texel(at(x0, y0), at(x1, y0), at(x0, y1), at(x1, y1), keep_length);
         }
     }
     return dst;
@@ -182,6 +190,96 @@ Image8 renormalize_normal_map(const Image8& img) {
         }
     }
     return out;
+}
+
+namespace {
+
+// stream_normal_mip_chain's levels: each takes its normals a row at a time, encodes them into its
+// band (handed on when full or at the level's last row) and halves each pair of rows into the next
+// level's row.
+class NormalChainStream {
+  public:
+    NormalChainStream(int w, int h, int band_rows,
+                      const std::function<void(const NormalBand&)>& out)
+        : band_rows_(band_rows), out_(out) {
+        for (;;) {
+            levels_.push_back(Level{w, h, 0, {}, {}});
+            if (w == 1 && h == 1) {
+                break;
+            }
+            w = std::max(1, w / 2), h = std::max(1, h / 2);
+        }
+    }
+
+    // Row y of level k's normals; rows come in order.
+    void push(std::size_t k, int y, std::vector<glm::vec3> row) {
+        Level& l = levels_[k];
+        if (l.band.empty()) {
+            l.band.resize(std::size_t(std::min(band_rows_, l.height)) * std::size_t(l.width) * 3);
+        }
+        std::uint8_t* dst = l.band.data() + std::size_t(y - l.band_y) * std::size_t(l.width) * 3;
+        for (const glm::vec3& n : row) {
+            for (int c = 0; c < 3; ++c) {
+                *dst++ = encode_snorm8(n[c], SnormCentre::Centre128);
+            }
+        }
+        if (y + 1 - l.band_y == band_rows_ || y + 1 == l.height) {
+            out_(NormalBand{int(k), l.width, l.height, l.band_y, y + 1 - l.band_y, l.band.data()});
+            l.band_y = y + 1;
+        }
+        if (k + 1 == levels_.size()) {
+            return;
+        }
+        // half_normals' rows: 2y and 2y + 1 (the one row twice for a height of 1; an odd height's
+        // last row is read by none).
+        if (l.height > 1 && y % 2 == 0) {
+            l.above = std::move(row);
+            return;
+        }
+        const std::vector<glm::vec3>& a = l.height > 1 ? l.above : row;
+        push(k + 1, l.height > 1 ? y / 2 : 0, half_row(a, row, levels_[k + 1].width));
+    }
+
+  private:
+    struct Level {
+        int width = 0, height = 0;
+        int band_y = 0;  // the first row of the band being filled
+        std::vector<std::uint8_t> band;
+        std::vector<glm::vec3> above;  // an even row, waiting for the odd one
+    };
+
+    static std::vector<glm::vec3> half_row(const std::vector<glm::vec3>& a,
+                                           const std::vector<glm::vec3>& b, int width) {
+        const int w = int(a.size());
+        std::vector<glm::vec3> out(static_cast<std::size_t>(width));
+        for (int x = 0; x < width; ++x) {
+            const std::size_t x0 = std::size_t(std::min(2 * x, w - 1));
+            const std::size_t x1 = std::size_t(std::min(2 * x + 1, w - 1));
+            out[std::size_t(x)] = half_texel(a[x0], a[x1], b[x0], b[x1], false);
+        }
+        return out;
+    }
+
+    int band_rows_;
+    const std::function<void(const NormalBand&)>& out_;
+    std::vector<Level> levels_;
+};
+
+}  // namespace
+
+void stream_normal_mip_chain(const Image8& level0, int band_rows,
+                             const std::function<void(const NormalBand&)>& band) {
+    if (level0.channels < 3 || level0.width < 1 || level0.height < 1) {
+        return;
+    }
+    NormalChainStream stream(level0.width, level0.height, std::max(1, band_rows), band);
+    for (int y = 0; y < level0.height; ++y) {
+        std::vector<glm::vec3> row(static_cast<std::size_t>(level0.width));
+        for (int x = 0; x < level0.width; ++x) {
+            row[std::size_t(x)] = decode_texel(level0.at(x, y), 1.0, SnormCentre::Centre128);
+        }
+        stream.push(0, y, std::move(row));
+    }
 }
 
 std::vector<NormalField> normal_mip_chain(const NormalField& level0, bool keep_length) {
@@ -325,6 +423,21 @@ Image8 rgb_channels(const Image8& img) {
         }
     }
     return out;
+}
+
+void add_opaque_alpha(Image8& img) {
+    if (img.channels != 3) {
+        return;
+    }
+    const std::size_t n = std::size_t(img.width) * std::size_t(img.height);
+    img.pixels.resize(n * 4);
+    for (std::size_t i = n; i-- > 0;) {  // texel i's 4 bytes start at or after its 3 (4i >= 3i)
+        const std::uint8_t r = img.pixels[3 * i], g = img.pixels[3 * i + 1],
+                           b = img.pixels[3 * i + 2];
+        img.pixels[4 * i] = r, img.pixels[4 * i + 1] = g, img.pixels[4 * i + 2] = b;
+        img.pixels[4 * i + 3] = 255;
+    }
+    img.channels = 4;
 }
 
 std::vector<Image8> color_mip_chain(const Image8& level0) {

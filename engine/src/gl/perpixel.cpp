@@ -836,13 +836,22 @@ class PerPixelTier final : public TierModule {
     void bind_textures(TierContext& ctx, const TierItem& t, const Maps& m) {
         const MaterialDesc& d = t.desc;
         // Upload first: an upload binds to the active unit and would replace a binding made
-        // before it.
+        // before it. A glTF material's ks was baked with its kd and waits, held (16.8 MB at
+        // 2048^2), for its own upload: compressed, its texture is a third of that, so it goes up
+        // before the normal map is decoded; uncompressed, its texture (with mips) is more than its
+        // pixels, and it goes up after.
+        const GLuint kd = m.diffuse ? ctx.diffuse_texture(t.gl, d, false) : 0;
+        auto specular = [&] {
+            return m.specular
+                       ? ctx.color_texture(t.gl.specular_tex, d.specular_texture, d.specular_uv)
+                       : 0;
+        };
+        const GLuint ks_early = ctx.compress ? specular() : 0;
+        const GLuint normal = m.normal ? ctx.normal_texture(t.gl, d, ctx.compress_normals) : 0;
         const std::pair<int, GLuint> bound[] = {
-            {m.unit_diffuse, m.diffuse ? ctx.diffuse_texture(t.gl, d, false) : 0},
-            {m.unit_normal, m.normal ? ctx.normal_texture(t.gl, d, ctx.compress_normals) : 0},
-            {m.unit_specular,
-             m.specular ? ctx.color_texture(t.gl.specular_tex, d.specular_texture, d.specular_uv)
-                        : 0},
+            {m.unit_diffuse, kd},
+            {m.unit_normal, normal},
+            {m.unit_specular, ctx.compress ? ks_early : specular()},
             {m.unit_occlusion, m.occlusion ? ctx.color_texture(t.gl.occlusion_tex,
                                                                d.occlusion_texture, d.occlusion_uv)
                                            : 0},

@@ -147,38 +147,59 @@ GLenum internal_format(int channels, Packing p) {
     return channels == 4 ? GL_RGBA8 : GL_RGB8;
 }
 
-// What a level holds in the driver: 8 (DXT1) or 16 (DXT5, RGTC2) bytes per 4x4 block,
-// compressed; otherwise the bytes handed to GL.
-std::size_t level_bytes(const Image8& l, Packing p) {
+// What a level of w x h texels holds in the driver: 8 (DXT1) or 16 (DXT5, RGTC2) bytes per 4x4
+// block, compressed; otherwise the bytes handed to GL.
+std::size_t level_bytes(int w, int h, int channels, Packing p) {
     if (p == Packing::None) {
-        return l.pixels.size();
+        return std::size_t(w) * std::size_t(h) * std::size_t(channels);
     }
-    const std::size_t blocks = std::size_t((l.width + 3) / 4) * std::size_t((l.height + 3) / 4);
-    return blocks * (p == Packing::S3tc && l.channels != 4 ? 8 : 16);
+    const std::size_t blocks = std::size_t((w + 3) / 4) * std::size_t((h + 3) / 4);
+    return blocks * (p == Packing::S3tc && channels != 4 ? 8 : 16);
+}
+std::size_t level_bytes(const Image8& l, Packing p) {
+    return level_bytes(l.width, l.height, l.channels, p);
 }
 
-// Uploads one level. With ARB_texture_storage level 0 allocates the whole chain at once, immutable,
-// and each level is copied in; without it llvmpipe allocates level 0 alone and, when the texture is
-// first drawn, the full chain and copies the levels across (heaptrack: the driver's peak for two
-// 2048^2 maps 89 MB with glTexImage2D, 56 MB with storage). A compressed format is compressed by
-// the driver from the 8-bit level (S3TC and RGTC allow it for whole levels; RGTC2 keeps R and G).
-void upload_level(bool storage, int level, const Image8& l, Packing packing) {
-    const GLenum fmt = l.channels == 4 ? GL_RGBA : GL_RGB;
-    const GLenum internal = internal_format(l.channels, packing);
+// Rows per glTexSubImage2D call: the driver converts (and compresses) what one call hands it in a
+// buffer of its own, as big as the call's rows (heaptrack, a 2048^2 RGTC2 normal map: 8.4 MB for a
+// whole level), so a band bounds it. A multiple of 4, the compressed formats' block height: a band
+// starts on a block and is whole blocks tall, or ends at the level's last row.
+constexpr int kBandRows = 64;
+
+// Makes room for level `level` of w x h texels, without pixels. With ARB_texture_storage level 0
+// allocates the whole chain at once, immutable, and each level is copied in; without it llvmpipe
+// allocates level 0 alone and, when the texture is first drawn, the full chain and copies the
+// levels across (heaptrack: the driver's peak for two 2048^2 maps 89 MB with glTexImage2D, 56 MB
+// with storage). A compressed format is compressed by the driver from the 8-bit rows (S3TC and
+// RGTC allow it for bands of whole blocks; RGTC2 keeps R and G).
+void allocate_level(bool storage, int level, int w, int h, int channels, Packing packing) {
+    const GLenum internal = internal_format(channels, packing);
     if (!storage) {
-        glTexImage2D(GL_TEXTURE_2D, level, GLint(internal), l.width, l.height, 0, fmt,
-                     GL_UNSIGNED_BYTE, l.pixels.data());
+        glTexImage2D(GL_TEXTURE_2D, level, GLint(internal), w, h, 0,
+                     channels == 4 ? GL_RGBA : GL_RGB, GL_UNSIGNED_BYTE, nullptr);
         return;
     }
     if (level == 0) {
         int levels = 1;
-        for (int size = std::max(l.width, l.height); size > 1; size /= 2) {
+        for (int size = std::max(w, h); size > 1; size /= 2) {
             ++levels;
         }
-        glTexStorage2D(GL_TEXTURE_2D, levels, internal, l.width, l.height);
+        glTexStorage2D(GL_TEXTURE_2D, levels, internal, w, h);
     }
-    glTexSubImage2D(GL_TEXTURE_2D, level, 0, 0, l.width, l.height, fmt, GL_UNSIGNED_BYTE,
-                    l.pixels.data());
+}
+
+// Rows [y, y + rows) of a level `w` texels wide, tightly packed.
+void upload_rows(int level, int y, int w, int rows, int channels, const std::uint8_t* bytes) {
+    glTexSubImage2D(GL_TEXTURE_2D, level, 0, y, w, rows, channels == 4 ? GL_RGBA : GL_RGB,
+                    GL_UNSIGNED_BYTE, bytes);
+}
+
+// Uploads one level, kBandRows rows per call.
+void upload_level(bool storage, int level, const Image8& l, Packing packing) {
+    allocate_level(storage, level, l.width, l.height, l.channels, packing);
+    for (int y = 0; y < l.height; y += kBandRows) {
+        upload_rows(level, y, l.width, std::min(kBandRows, l.height - y), l.channels, l.at(0, y));
+    }
 }
 
 // `img` with at least three channels: itself, or (a grey map) its channel repeated into `rgb`.
@@ -201,9 +222,10 @@ GLuint new_texture() {
 
 }  // namespace
 
-// Both uploads stream their mip chains, one level at a time: a 2048^2 map holds its own pixels plus
-// two smaller levels while it uploads, not a copy of the chain (a float normal chain is 4x the
-// 8-bit image). The levels equal color_mip_chain / normal_mip_chain's (TextureMathTest).
+// Both uploads stream their mip chains: a colour map a level at a time (a 2048^2 map holds its own
+// pixels plus two smaller levels while it uploads, not a copy of the chain), a normal map a band
+// of rows at a time (its float levels are 4x the 8-bit image). The levels equal color_mip_chain /
+// normal_mip_chain's (TextureMathTest).
 GLint TierContext::wrap_of(Wrap w) {
     if (w == Wrap::MirroredRepeat) {
         if (mirrored_repeat) {
@@ -300,7 +322,9 @@ GLuint TierContext::upload_color_texture(const Image8& grey_or_colour,
 }
 
 GLuint TierContext::upload_normal_map(const Image8& img, const TextureMapping& sampling, bool rg) {
-    // Mips of a normal map are renormalized averages, not averaged texels (texture_math.hpp).
+    // Mips of a normal map are renormalized averages, not averaged texels (texture_math.hpp), made
+    // and handed over a band at a time: level 0's renormalized copy and level 1's normals (12.6 MB
+    // each at 2048^2) are never held whole.
     Image8 rgb;
     const Image8& src = at_least_rgb(img, rgb);
     const GLuint t = new_texture();
@@ -312,24 +336,21 @@ GLuint TierContext::upload_normal_map(const Image8& img, const TextureMapping& s
     if (rg) {
         count(Feature::TextureCompressionRgtc);
     }
-    Image8 level = renormalize_normal_map(src);
-    upload_level(texture_storage, 0, level, packing);
-    std::size_t bytes = level_bytes(level, packing);
-    level = Image8{};  // level 0 goes before level 1 is made (12.6 MB each at 2048^2)
-    const bool mipmapped = src.width > 1 || src.height > 1;
-    if (mipmapped) {
-        NormalField field = normal_mip_next(src);
-        for (int i = 1;; ++i) {
-            level = encode_normal_map(field);
-            upload_level(texture_storage, i, level, packing);
-            bytes += level_bytes(level, packing);
-            if (field.width == 1 && field.height == 1) {
-                break;
-            }
-            field = normal_mip_next(field);
+    for (int level = 0, w = src.width, h = src.height;; ++level) {
+        allocate_level(texture_storage, level, w, h, 3, packing);
+        if (w == 1 && h == 1) {
+            break;
         }
+        w = std::max(1, w / 2), h = std::max(1, h / 2);
     }
-    apply_sampling(sampling, mipmapped);
+    std::size_t bytes = 0;
+    stream_normal_mip_chain(src, kBandRows, [&](const NormalBand& b) {
+        upload_rows(b.level, b.y, b.width, b.rows, 3, b.rgb);
+        if (b.y == 0) {
+            bytes += level_bytes(b.width, b.height, 3, packing);
+        }
+    });
+    apply_sampling(sampling, src.width > 1 || src.height > 1);
     held_texture(t, bytes);
     return t;
 }

@@ -92,9 +92,10 @@ bool keep_encoded_image(tinygltf::Image* image, const int index, std::string* er
 // Decodes an image kept by keep_encoded_image into RGB, or RGBA when it has alpha (straight alpha:
 // only MASK materials read it); grey is repeated (a grey image's alpha is dropped). `red_only`:
 // its first channel alone (occlusion, glTF's R). `width` and `height` are the header's, which the
-// pixels must match.
+// pixels must match. `rgba`: RGB comes with an opaque alpha, added in the decode's own buffer
+// (ImageSource::decode_owned).
 Result<Image8> decode_rgb(std::span<const unsigned char> encoded, const std::string& mime,
-                          int width, int height, bool red_only = false) {
+                          int width, int height, bool red_only = false, bool rgba = false) {
     auto* bytes = const_cast<unsigned char*>(encoded.data());
     OIIO::Filesystem::IOMemReader reader(bytes, encoded.size());
     OIIO::Filesystem::IOMemReader again(bytes, encoded.size());
@@ -111,14 +112,21 @@ Result<Image8> decode_rgb(std::span<const unsigned char> encoded, const std::str
     out.width = spec.width;
     out.height = spec.height;
     out.channels = read;
-    out.pixels.resize(std::size_t(out.width) * out.height * std::size_t(read));
+    const std::size_t texels = std::size_t(out.width) * std::size_t(out.height);
+    if (rgba) {
+        out.pixels.reserve(texels * 4);
+    }
+    out.pixels.resize(texels * std::size_t(read));
     if (!io::read_uint8(*in, read, out.pixels.data())) {
         return Error{in->geterror()};
     }
-    if (read >= 3 || red_only) {
-        return out;
+    if (read < 3 && !red_only) {
+        out = rgb_channels(out);  // one or two channels: the first is grey
     }
-    return rgb_channels(out);  // one or two channels: the first is grey
+    if (rgba && !red_only) {
+        add_opaque_alpha(out);
+    }
+    return out;
 }
 
 // A glTF image's encoded bytes, decoded again on demand: the source of a material map
@@ -138,11 +146,18 @@ class EncodedImage final : public ImageSource {
         red_only_ = red_only;
     }
     Result<std::shared_ptr<const Image8>> decode() const override {
-        auto rgb = decode_rgb(*bytes_, mime_, width_, height_, red_only_);
+        auto rgb = decode_owned(false);
+        if (!rgb) {
+            return Error{rgb.error()};
+        }
+        return std::make_shared<const Image8>(std::move(rgb).value());
+    }
+    Result<Image8> decode_owned(bool rgba) const override {
+        auto rgb = decode_rgb(*bytes_, mime_, width_, height_, red_only_, rgba);
         if (!rgb) {
             return Error{name_ + ": " + rgb.error()};
         }
-        return std::make_shared<const Image8>(std::move(rgb).value());
+        return rgb;
     }
     std::size_t encoded_bytes() const override { return bytes_->size(); }
     const void* held_id() const override { return bytes_.get(); }  // both variants: one image

@@ -31,7 +31,9 @@ Status save_image(const Image8& image, const std::string& path) {
 namespace {
 
 // The whole of an opened image as 8-bit channels; errors name `path`.
-Result<Image8> read_opened(OIIO::ImageInput& in, const std::string& path) {
+// `room_for_alpha`: the buffer's capacity holds four channels (add_opaque_alpha in place).
+Result<Image8> read_opened(OIIO::ImageInput& in, const std::string& path,
+                           bool room_for_alpha = false) {
     const OIIO::ImageSpec& spec = in.spec();
     if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1 || spec.nchannels > 4 ||
         spec.width > 16384 || spec.height > 16384) {
@@ -43,7 +45,11 @@ Result<Image8> read_opened(OIIO::ImageInput& in, const std::string& path) {
     img.width = spec.width;
     img.height = spec.height;
     img.channels = spec.nchannels;
-    img.pixels.resize(std::size_t(img.width) * img.height * img.channels);
+    const std::size_t texels = std::size_t(img.width) * std::size_t(img.height);
+    if (room_for_alpha) {
+        img.pixels.reserve(texels * 4);
+    }
+    img.pixels.resize(texels * std::size_t(img.channels));
     if (!io::read_uint8(in, img.channels, img.pixels.data())) {
         return Error{path + ": cannot decode image: " + in.geterror()};
     }
@@ -68,17 +74,24 @@ class FileBytes final : public ImageSource {
     FileBytes(std::vector<unsigned char> bytes, std::string path)
         : bytes_(std::move(bytes)), path_(std::move(path)) {}
     Result<std::shared_ptr<const Image8>> decode() const override {
+        auto img = decode_owned(false);
+        if (!img) {
+            return Error{img.error()};
+        }
+        return std::make_shared<const Image8>(std::move(img).value());
+    }
+    Result<Image8> decode_owned(bool rgba) const override {
         OIIO::Filesystem::IOMemReader reader(const_cast<unsigned char*>(bytes_.data()),
                                              bytes_.size());
         auto in = open_bytes(path_, reader);
         if (!in) {
             return Error{path_ + ": cannot read image: " + OIIO::geterror()};
         }
-        auto img = read_opened(*in, path_);
-        if (!img) {
-            return Error{img.error()};
+        auto img = read_opened(*in, path_, rgba);
+        if (img && rgba) {
+            add_opaque_alpha(*img);
         }
-        return std::make_shared<const Image8>(std::move(img).value());
+        return img;
     }
     std::size_t encoded_bytes() const override { return bytes_.size(); }
 
