@@ -489,6 +489,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
     tangent::enable_gl_debug_output(supported);
     tangent::RendererDesc rd;
     rd.mask = opt.mask;
+    rd.return_heap_after_uploads = heap_trim_applied;
     rd.lod_pixels = opt.lod_pixels;
     rd.compress_textures = opt.compress_textures;
     rd.release_uploaded_images = opt.release_uploaded_images;

@@ -320,9 +320,10 @@ std::pair<int, int> resident_maps(const tangent::Renderer& r) {
 struct Kept {
     tangent::Image8 image, reference;
     std::pair<int, int> held_after_frames;
+    tangent::FrameStats first, second;
 };
 
-Kept draw_asset(Tier tier, bool release) {
+Kept draw_asset(Tier tier, bool release, bool return_heap = false) {
     testutil::HeadlessGl gl({kW, kH});
     EXPECT_TRUE(gl.ctx);
     Kept k;
@@ -332,14 +333,15 @@ Kept draw_asset(Tier tier, bool release) {
     tangent::RendererDesc desc;
     desc.mask.technique = tier;
     desc.release_uploaded_images = release;
+    desc.return_heap_after_uploads = return_heap;
     auto r = gl.renderer(desc);
     const auto a = asset_frame(*r, glm::vec3(0.2f));
     if (!a) {
         return k;
     }
     const tangent::FrameDesc& f = a->frame;
-    r->render(f);
-    r->render(f);
+    k.first = r->render(f);
+    k.second = r->render(f);
     k.image = gl.ctx->read_pixels();
     k.held_after_frames = resident_maps(*r);
     k.reference = testutil::reference_of(f, *r);  // decodes the released maps again
@@ -365,6 +367,26 @@ TEST(PbrGLTest, UploadedMapsAreReleasedAndTheFrameAndReferenceAreThoseOfKeptMaps
         EXPECT_EQ(tangent::compare_images(released.image, kept.image).rmse, 0.0) << name;
         EXPECT_EQ(tangent::compare_images(released.reference, kept.reference).rmse, 0.0) << name;
     }
+}
+
+// RendererDesc::return_heap_after_uploads: the heap goes back to the kernel once after each upload
+// that released its map (perpixel: all five; dot3: the normal map and ks; gouraud: ks, read for its
+// mean; kd, occlusion and emissive, which the fixed-function tiers' ambient bake reads, go when the
+// item is drawn), never on a steady frame, never unasked, and the frame is the same.
+TEST(PbrGLTest, TheHeapGoesBackAfterEachUploadThatReleasedAMapAndOnlyThen) {
+    for (const Tier t : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
+        const char* name = tangent::tier_name(t).data();
+        const Kept trimmed = draw_asset(t, true, true), plain = draw_asset(t, true);
+        ASSERT_EQ(trimmed.image.width, kW) << name;
+        const int released_after_upload = t == Tier::PerPixel ? 5 : t == Tier::Dot3 ? 2 : 1;
+        EXPECT_EQ(trimmed.first.heap_returns, released_after_upload) << name;
+        EXPECT_EQ(trimmed.second.heap_returns, 0) << name;
+        EXPECT_EQ(plain.first.heap_returns, 0) << name;
+        EXPECT_EQ(trimmed.held_after_frames, plain.held_after_frames) << name;
+        EXPECT_EQ(tangent::compare_images(trimmed.image, plain.image).rmse, 0.0) << name;
+    }
+    const Kept kept = draw_asset(Tier::PerPixel, false, true);
+    EXPECT_EQ(kept.first.heap_returns, 0) << "nothing released, nothing to return";
 }
 
 // A released map is uploaded again from its source when GL needs it again: a tier change (the

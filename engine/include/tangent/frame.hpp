@@ -127,6 +127,10 @@ struct FrameStats {
     // material's load or edit, or an ambient change: 0 on a steady frame) and the CPU time of it.
     int bakes = 0;
     double bake_ms = 0.0;
+    // Times the freed heap was handed back to the kernel this frame (RendererDesc::
+    // return_heap_after_uploads: once after each upload that released its decoded map; 0 on a
+    // steady frame).
+    int heap_returns = 0;
     double cpu_ms = 0.0;         // all of render() on the CPU
     double cpu_update_ms = 0.0;  // of which preparing the frame (light vectors, baked meshes)
     // ... and inside the driver's draw calls (glDrawElements*, where llvmpipe does its vertex work

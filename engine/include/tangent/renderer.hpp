@@ -68,6 +68,14 @@ struct RendererDesc {
     // accuracy tab, an ambient change's bake, a re-upload after a tier change) decodes it again,
     // once. False: every map stays decoded (a host that reads them itself every frame).
     bool release_uploaded_images = true;
+    // For a host that applied apply_llvmpipe_heap_trim (workarounds.hpp), whose kept heap would
+    // otherwise hold the freed buffers of a frame's uploads while that frame's draws compile their
+    // shaders (llvmpipe compiles at the first draw: LLVM's code paged in, its working memory):
+    // after each upload that released its decoded map, the freed heap goes back to the kernel
+    // (return_freed_heap; FrameStats::heap_returns counts them). The demo's heavy asset peaked 8 MB
+    // lower with it (README, "Memory of a heavy asset"). Off by default: a library does not trim
+    // the host's allocator unasked.
+    bool return_heap_after_uploads = false;
     // Where the renderer's lines go (tier choices, warnings, the dot3 exponent) as they are said,
     // for the host's own logger. Unset: they queue for take_log().
     std::function<void(std::string_view line)> log;

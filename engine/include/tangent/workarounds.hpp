@@ -37,7 +37,9 @@ bool apply_llvmpipe_heap_trim(const Capabilities& supported);
 // the driver's per-draw churn, it is tens of MB held for nothing: a host that applied the trim
 // calls this after a frame that uploaded textures (the demo: after a frame whose
 // FrameStats::texture_bytes changed) to return the heap's free pages to the kernel (glibc's
-// malloc_trim; a few ms, never on a steady frame). Returns whether any were returned.
+// malloc_trim; a few ms, never on a steady frame), and sets RendererDesc::
+// return_heap_after_uploads for the renderer to call it after each upload inside the frame, before
+// the frame's first draws compile their shaders. Returns whether any were returned.
 bool return_freed_heap();
 
 // A comma-separated list of workaround names; an unknown or empty name is an error naming

@@ -25,8 +25,9 @@ std::span<const Workaround> known_workarounds() {
          "the top of the heap to the kernel, so every draw faults fresh pages in (a profile of "
          "crowd:1000 at 64x36: a third of the time in page faults, 102 ms a frame); keeping 64 "
          "MiB of freed heap (M_TRIM_THRESHOLD) gives 35 ms",
-         "engine/src/core/workarounds.cpp; apply_llvmpipe_heap_trim() (the demo calls it, and "
-         "return_freed_heap() after a frame that uploaded textures)",
+         "engine/src/core/workarounds.cpp; apply_llvmpipe_heap_trim() (the demo calls it, sets "
+         "RendererDesc::return_heap_after_uploads, and calls return_freed_heap() after a frame "
+         "that uploaded textures)",
          "WorkaroundsTest.HeapTrimAppliesOnlyOnLlvmpipe"},
     }};
     return table;

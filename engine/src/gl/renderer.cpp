@@ -534,6 +534,7 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     ctx.compress = desc.compress_textures && active.has(Feature::TextureCompressionS3tc);
     ctx.compress_normals = desc.compress_textures && active.has(Feature::TextureCompressionRgtc);
     ctx.release_images = desc.release_uploaded_images;
+    ctx.return_heap = desc.return_heap_after_uploads;
     if (desc.compress_textures && !ctx.compress) {
         ctx.note(active.missing_reason(Feature::TextureCompressionS3tc) +
                  ": textures are uploaded uncompressed");

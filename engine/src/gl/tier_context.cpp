@@ -3,6 +3,7 @@
 
 #include <tangent/pbr.hpp>
 #include <tangent/texture_math.hpp>
+#include <tangent/workarounds.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -393,8 +394,12 @@ void TierContext::uploaded(const MapImage& img, bool after_item) {
     }
     if (after_item) {
         uploaded_.push_back(img);
-    } else {
-        img.release();
+        return;
+    }
+    img.release();
+    if (return_heap) {
+        return_freed_heap();
+        stats->heap_returns += 1;
     }
 }
 

@@ -115,6 +115,7 @@ class TierContext {
     // first frame holds at most one item's diffuse map decoded beside GL's copies, not every map.
     void uploaded(const MapImage& img, bool after_item = false);
     bool release_images = true;  // RendererDesc::release_uploaded_images
+    bool return_heap = false;    // RendererDesc::return_heap_after_uploads
     std::vector<MapImage> take_uploaded() { return std::exchange(uploaded_, {}); }
     // The maps among those uploaded whose source failed to decode (MapImage::id, error()): they
     // were drawn with the missing-texture checker; the renderer says so, naming the material.

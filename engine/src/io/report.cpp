@@ -52,6 +52,7 @@ nlohmann::json stats_value(const FrameStats& stats) {
             {"texture_bytes", stats.texture_bytes},
             {"bakes", stats.bakes},
             {"bake_ms", stats.bake_ms},
+            {"heap_returns", stats.heap_returns},
             {"cpu_ms", stats.cpu_ms},
             {"gpu_ms", stats.gpu_ms},
             {"cpu_update_ms", stats.cpu_update_ms},
