@@ -395,6 +395,43 @@ TEST(PbrTest, KdAndKsAreBakedOverTheirOwnDecodesWhereTheyLineUp) {
     }
 }
 
+// bake_ambient_emissive(own_emissive): a released emissive map is decoded for the bake alone, and
+// the ambient map is written over that decode where it lines up (the map is that buffer); its
+// texels are those of a bake that reads the map, byte for byte, where it lines up or not (a
+// smaller emissive, an RGBA one under an opaque material, a BLEND kd's coverage), and a held map
+// is read as it is.
+TEST(PbrTest, TheAmbientMapIsBakedOverTheEmissivesOwnDecodeWhereItLinesUp) {
+    struct Case {
+        const char* name;
+        int e_w, e_channels;
+        bool blend, held, over;
+    };
+    for (const Case c :
+         {Case{"lines up", 16, 3, false, false, true}, Case{"blend", 16, 3, true, false, true},
+          Case{"smaller emissive", 8, 3, false, false, false},
+          Case{"rgba emissive, opaque", 16, 4, false, false, false},
+          Case{"held", 16, 3, false, true, false}}) {
+        tangent::MaterialDesc m;
+        m.alpha_mode = c.blend ? tangent::AlphaMode::Blend : tangent::AlphaMode::Opaque;
+        m.diffuse_texture = image(16, 8, c.blend ? 4 : 3, pattern(16 * 8 * (c.blend ? 4 : 3), 37));
+        m.occlusion_texture = image(16, 8, 1, pattern(16 * 8, 53));
+        m.occlusion_strength = 0.8f;
+        m.emissive = glm::vec3(0.6f, 0.3f, 0.9f);
+        const auto e =
+            image(c.e_w, 8, c.e_channels, pattern(std::size_t(c.e_w) * 8 * c.e_channels, 71));
+        auto src = std::make_shared<FreshSource>(e);
+        m.emissive_texture =
+            c.held ? tangent::MapImage(e, src) : tangent::MapImage::from_source(src);
+        const auto own = tangent::bake_ambient_emissive(m, glm::vec3(0.3f), true);
+        m.emissive_texture = tangent::MapImage(e);
+        const auto read = tangent::bake_ambient_emissive(m, glm::vec3(0.3f), false);
+        ASSERT_TRUE(own && read) << c.name;
+        EXPECT_EQ(own->channels, read->channels) << c.name;
+        EXPECT_EQ(own->pixels, read->pixels) << c.name;
+        EXPECT_EQ(own->pixels.data() == src->last_owned, c.over) << c.name;
+    }
+}
+
 // An RGB image gains an opaque alpha in its own buffer when the buffer has room for it.
 TEST(PbrTest, AnOpaqueAlphaIsAddedInTheImagesOwnBuffer) {
     tangent::Image8 img;

@@ -78,8 +78,12 @@ glm::dvec4 sample_texture(const Image8& img, const TextureMapping& t, glm::dvec2
 // (1x1 for constants), the others read through their mappings as resolve_pbr reads them; the tiers
 // draw it through ambient_emissive_mapping. ao weights only this term, as in the reference: the
 // diffuse passes draw kd itself (folding kd x ao into them darkened direct light too: dot3's
-// RMSE on tangent-make-test-assets' crevice was 0.125, now 0.003).
-std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::vec3 ambient);
+// RMSE on tangent-make-test-assets' crevice was 0.125, now 0.003). `own_emissive`: a released
+// emissive map is decoded for the bake alone, not into the map, and the bake is written over that
+// decode where it lines up (12.6 MB not held twice at 2048^2): for a caller that would release the
+// map after the bake anyway (the renderer with RendererDesc::release_uploaded_images).
+std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::vec3 ambient,
+                                                    bool own_emissive = false);
 TextureMapping ambient_emissive_mapping(const MaterialDesc& m);
 // Whether the material has an ambient or emissive term under `ambient`.
 bool has_ambient_or_emissive(const MaterialDesc& m, glm::vec3 ambient);

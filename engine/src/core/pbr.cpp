@@ -6,6 +6,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -621,16 +622,40 @@ bool has_ambient_or_emissive(const MaterialDesc& m, glm::vec3 ambient) {
     return ambient_on || glm::any(glm::greaterThan(m.emissive, glm::vec3(0.0f)));
 }
 
-std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::vec3 ambient) {
+namespace {
+
+// A decode of `map` that is the caller's own, where the map holds no pixels now and its source
+// decodes (the map's own read, with its fallback and its error, is left for a failure).
+std::optional<Image8> own_decode(const MapImage& map, bool rgba) {
+    if (!map || map.resident() || !map.source()) {
+        return std::nullopt;
+    }
+    auto decoded = map.source()->decode_owned(rgba);
+    if (!decoded) {
+        return std::nullopt;
+    }
+    return std::move(decoded).value();
+}
+
+}  // namespace
+
+std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::vec3 ambient,
+                                                    bool own_emissive) {
     if (!has_ambient_or_emissive(m, ambient)) {
         return nullptr;
     }
-    const Source kd_src = diffuse_source(m), ao_src = occlusion_source(m),
-                 e_src = emissive_source(m);
-    const BakeSpace b(lead_of({kd_src, ao_src, e_src}));
+    const Source kd_src = diffuse_source(m), ao_src = occlusion_source(m);
     // BLEND: the coverage rides along in alpha (the pass's blend weight).
     const bool alpha = m.alpha_mode == AlphaMode::Blend && kd_src && kd_src.img->channels == 4;
-    Image8 out = blank(b.w, b.h, alpha ? 4 : 3);
+    // own_emissive: where it lines up the ambient map is written over the emissive's own decode,
+    // texel by texel, each read before its write.
+    std::optional<Image8> e_own =
+        own_emissive ? own_decode(m.emissive_texture, alpha) : std::nullopt;
+    const Source e_src = e_own ? Source{&*e_own, &m.emissive_uv} : emissive_source(m);
+    const BakeSpace b(lead_of({kd_src, ao_src, e_src}));
+    const bool over = e_own && b.direct(e_src) && e_own->channels == (alpha ? 4 : 3);
+    Image8 out = over ? Image8{} : blank(b.w, b.h, alpha ? 4 : 3);
+    Image8& dst = over ? *e_own : out;
     for (int y = 0; y < b.h; ++y) {
         for (int x = 0; x < b.w; ++x) {
             glm::dvec3 kd(m.diffuse), e(m.emissive);
@@ -639,7 +664,7 @@ std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::
                 const glm::dvec4 t = texel_of(kd_src, x, y, b);
                 kd *= glm::dvec3(t);
                 if (alpha) {
-                    out.at(x, y)[3] = unorm8(t.a);
+                    dst.at(x, y)[3] = unorm8(t.a);  // the emissive's own alpha is never read
                 }
             }
             if (ao_src) {
@@ -648,10 +673,10 @@ std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::
             if (e_src) {
                 e *= glm::dvec3(texel_of(e_src, x, y, b));
             }
-            store(out, x, y, glm::dvec3(ambient) * kd * ao + e);
+            store(dst, x, y, glm::dvec3(ambient) * kd * ao + e);
         }
     }
-    return std::make_shared<const Image8>(std::move(out));
+    return std::make_shared<const Image8>(std::move(dst));
 }
 
 }  // namespace tangent

@@ -426,11 +426,14 @@ GLuint TierContext::ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 
         return m.ambient_tex;
     }
     delete_texture(m.ambient_tex);
-    const auto img = timed_bake(*stats, [&] { return bake_ambient_emissive(d, ambient); });
+    const auto img =
+        timed_bake(*stats, [&] { return bake_ambient_emissive(d, ambient, release_images); });
+    // What the bake read goes before the bake's upload (the tiers read occlusion and emissive for
+    // it alone); kd once its own texture is up, else after the item, whose lit pass uploads it.
+    uploaded(d.occlusion_texture);
+    uploaded(d.emissive_texture);
+    uploaded(d.diffuse_texture, !m.diffuse_tex);
     m.ambient_tex = upload_color_texture(*img, ambient_emissive_mapping(d));
-    for (const MapImage* read : {&d.diffuse_texture, &d.occlusion_texture, &d.emissive_texture}) {
-        uploaded(*read, true);
-    }
     m.ambient_of = ambient;
     return m.ambient_tex;
 }
