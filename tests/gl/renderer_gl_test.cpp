@@ -2,6 +2,7 @@
 #include "headless_gl.hpp"
 
 #include <tangent/platform.hpp>
+#include <tangent/texture_math.hpp>
 #include <tangent/three_spheres_draw.hpp>
 
 #include <epoxy/gl.h>
@@ -14,6 +15,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <random>
 
 using tangent::Tier;
 
@@ -489,6 +491,94 @@ int rgtc_textures_held() {
 }
 
 }  // namespace
+
+namespace {
+
+// The texels of every level of the live texture whose level 0 is w x h, as GL holds them (read
+// back as RGB); empty where there is none.
+std::vector<std::vector<std::uint8_t>> levels_of(int w, int h) {
+    for (GLuint t = 1; t < 256; ++t) {
+        GLint tw = 0, th = 0;
+        if (!glIsTexture(t)) {
+            continue;
+        }
+        glGetTextureLevelParameteriv(t, 0, GL_TEXTURE_WIDTH, &tw);
+        glGetTextureLevelParameteriv(t, 0, GL_TEXTURE_HEIGHT, &th);
+        if (tw != w || th != h) {
+            continue;
+        }
+        std::vector<std::vector<std::uint8_t>> levels;
+        glPixelStorei(GL_PACK_ALIGNMENT, 1);
+        for (int k = 0;; ++k) {
+            GLint lw = 0, lh = 0;
+            glGetTextureLevelParameteriv(t, k, GL_TEXTURE_WIDTH, &lw);
+            glGetTextureLevelParameteriv(t, k, GL_TEXTURE_HEIGHT, &lh);
+            if (lw < 1 || lh < 1) {
+                break;
+            }
+            std::vector<std::uint8_t> px(std::size_t(lw) * std::size_t(lh) * 3);
+            glGetTextureImage(t, k, GL_RGB, GL_UNSIGNED_BYTE, GLsizei(px.size()), px.data());
+            levels.push_back(std::move(px));
+            if (lw == 1 && lh == 1) {
+                break;
+            }
+        }
+        return levels;
+    }
+    return {};
+}
+
+tangent::Image8 noise_rgb(int w, int h, unsigned seed) {
+    std::mt19937 rng(seed);
+    tangent::Image8 img;
+    img.width = w, img.height = h, img.channels = 3;
+    img.pixels.resize(std::size_t(w) * std::size_t(h) * 3);
+    for (std::uint8_t& p : img.pixels) {
+        p = std::uint8_t(rng() & 255);
+    }
+    return img;
+}
+
+}  // namespace
+
+// Every level GL holds is the CPU chain's, byte for byte: a normal map handed over a band of rows
+// at a time as its levels are made (stream_normal_mip_chain), a colour map's levels in bands of
+// rows, on sizes whose last band is short and whose levels are odd, with ARB_texture_storage (the
+// chain allocated at once) and without it (each level allocated, then filled).
+TEST(RendererGLTest, UploadedLevelsAreTheCpuChainsByteForByte) {
+    Fixture fx;
+    ASSERT_TRUE(fx.ctx);
+    const tangent::Image8 normal = noise_rgb(133, 70, 3), colour = noise_rgb(70, 133, 4);
+    std::vector<std::vector<std::uint8_t>> want_normal{
+        tangent::renormalize_normal_map(normal).pixels};
+    const auto chain = tangent::normal_mip_chain(tangent::decode_normal_map(normal));
+    for (std::size_t i = 1; i < chain.size(); ++i) {
+        want_normal.push_back(tangent::encode_normal_map(chain[i]).pixels);
+    }
+    std::vector<std::vector<std::uint8_t>> want_colour;
+    for (const tangent::Image8& level : tangent::color_mip_chain(colour)) {
+        want_colour.push_back(level.pixels);
+    }
+    for (const bool storage : {true, false}) {
+        SCOPED_TRACE(storage ? "texture_storage" : "no texture_storage");
+        tangent::RendererDesc desc;
+        desc.mask.technique = Tier::PerPixel;
+        if (!storage) {
+            desc.mask.disabled_extensions = {"GL_ARB_texture_storage"};
+        }
+        auto r = fx.renderer(desc);
+        ASSERT_EQ(r->active().has(tangent::Feature::TextureStorage), storage);
+        const auto draw = tangent::add_three_spheres(*r, fx.scene);
+        tangent::MaterialDesc m = *r->material(draw.materials[0]);
+        m.normal_map = tangent::MapImage(std::make_shared<const tangent::Image8>(normal));
+        m.diffuse_texture = tangent::MapImage(std::make_shared<const tangent::Image8>(colour));
+        ASSERT_TRUE(r->update_material(draw.materials[0], m));
+        r->render(tangent::three_sphere_frame(fx.scene, draw, kW, kH));
+        EXPECT_TRUE(tangent::drain_gl_errors().empty());
+        EXPECT_EQ(levels_of(133, 70), want_normal);
+        EXPECT_EQ(levels_of(70, 133), want_colour);
+    }
+}
 
 // RendererDesc::compress_textures: in every tier the colour maps are held as S3TC (the driver
 // says so), texture_bytes counts their blocks, normal maps stay 8-bit, and the picture stays
