@@ -414,21 +414,34 @@ Source lead_of(const PbrInputs& p) {
         {{p.base_texture.get(), &p.base_uv}, {p.metal_rough_texture.get(), &p.metal_rough_uv}});
 }
 
+// A decode from `src` that is the caller's own, to bake over, where nothing holds the pixels now
+// (`held`) and the source decodes; nothing otherwise (the caller's usual read, with its fallback
+// and its error, follows a failure).
+std::optional<Image8> own_decode(bool held, const ImageSource* src, bool rgba) {
+    if (held || !src) {
+        return std::nullopt;
+    }
+    auto decoded = src->decode_owned(rgba);
+    if (!decoded) {
+        return std::nullopt;
+    }
+    return std::move(decoded).value();
+}
+
 // The released base colour and metal/rough textures of `p` decoded into it as images of the
 // caller's own, for kd and ks to be baked over (bake_pbr; metal/rough with an alpha, ks's
 // roughness); null for one the inputs hold (it is theirs), that does not decode (decode_released
 // tries again and fails), or that is the base's image too (decode_released shares the base's).
-std::array<std::shared_ptr<Image8>, 2> decode_own(PbrInputs& p) {
+std::array<std::shared_ptr<Image8>, 2> decode_own_inputs(PbrInputs& p) {
     std::array<std::shared_ptr<Image8>, 2> own;
     const bool one_image = p.base_source == p.metal_rough_source;
     for (std::size_t k = 0; k < 2; ++k) {
         auto [img, src] = textures_and_sources(p)[k];
-        if (*img || !*src || (k == 1 && one_image)) {
+        if (k == 1 && one_image) {
             continue;
         }
-        auto decoded = (*src)->decode_owned(k == 1);
-        if (decoded) {
-            own[k] = std::make_shared<Image8>(std::move(decoded).value());
+        if (std::optional<Image8> decoded = own_decode(*img != nullptr, src->get(), k == 1)) {
+            own[k] = std::make_shared<Image8>(std::move(*decoded));
             *img = own[k];
         }
     }
@@ -454,7 +467,7 @@ class PbrBake {
             return ready;
         }
         PbrInputs p = inputs_;
-        const auto [base, metal_rough] = decode_own(p);
+        const auto [base, metal_rough] = decode_own_inputs(p);
         const Source lead = decode_released(p) ? lead_of(p) : Source{};
         if (!lead) {
             return Error{"the glTF textures it was baked from did not decode"};
@@ -622,23 +635,6 @@ bool has_ambient_or_emissive(const MaterialDesc& m, glm::vec3 ambient) {
     return ambient_on || glm::any(glm::greaterThan(m.emissive, glm::vec3(0.0f)));
 }
 
-namespace {
-
-// A decode of `map` that is the caller's own, where the map holds no pixels now and its source
-// decodes (the map's own read, with its fallback and its error, is left for a failure).
-std::optional<Image8> own_decode(const MapImage& map, bool rgba) {
-    if (!map || map.resident() || !map.source()) {
-        return std::nullopt;
-    }
-    auto decoded = map.source()->decode_owned(rgba);
-    if (!decoded) {
-        return std::nullopt;
-    }
-    return std::move(decoded).value();
-}
-
-}  // namespace
-
 std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::vec3 ambient,
                                                     bool own_emissive) {
     if (!has_ambient_or_emissive(m, ambient)) {
@@ -649,8 +645,10 @@ std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::
     const bool alpha = m.alpha_mode == AlphaMode::Blend && kd_src && kd_src.img->channels == 4;
     // own_emissive: where it lines up the ambient map is written over the emissive's own decode,
     // texel by texel, each read before its write.
-    std::optional<Image8> e_own =
-        own_emissive ? own_decode(m.emissive_texture, alpha) : std::nullopt;
+    std::optional<Image8> e_own = own_emissive
+                                      ? own_decode(m.emissive_texture.resident() != nullptr,
+                                                   m.emissive_texture.source(), alpha)
+                                      : std::nullopt;
     const Source e_src = e_own ? Source{&*e_own, &m.emissive_uv} : emissive_source(m);
     const BakeSpace b(lead_of({kd_src, ao_src, e_src}));
     const bool over = e_own && b.direct(e_src) && e_own->channels == (alpha ? 4 : 3);

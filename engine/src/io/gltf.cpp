@@ -146,11 +146,7 @@ class EncodedImage final : public ImageSource {
         red_only_ = red_only;
     }
     Result<std::shared_ptr<const Image8>> decode() const override {
-        auto rgb = decode_owned(false);
-        if (!rgb) {
-            return Error{rgb.error()};
-        }
-        return std::make_shared<const Image8>(std::move(rgb).value());
+        return io::shared_decode(decode_owned(false));
     }
     Result<Image8> decode_owned(bool rgba) const override {
         auto rgb = decode_rgb(*bytes_, mime_, width_, height_, red_only_, rgba);

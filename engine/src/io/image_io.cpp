@@ -74,11 +74,7 @@ class FileBytes final : public ImageSource {
     FileBytes(std::vector<unsigned char> bytes, std::string path)
         : bytes_(std::move(bytes)), path_(std::move(path)) {}
     Result<std::shared_ptr<const Image8>> decode() const override {
-        auto img = decode_owned(false);
-        if (!img) {
-            return Error{img.error()};
-        }
-        return std::make_shared<const Image8>(std::move(img).value());
+        return io::shared_decode(decode_owned(false));
     }
     Result<Image8> decode_owned(bool rgba) const override {
         OIIO::Filesystem::IOMemReader reader(const_cast<unsigned char*>(bytes_.data()),

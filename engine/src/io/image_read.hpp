@@ -1,6 +1,11 @@
 #pragma once
 // io's one way to read a whole image as 8-bit channels [0, chend) through OpenImageIO.
+#include <tangent/image.hpp>
+#include <tangent/result.hpp>
+
 #include <OpenImageIO/imageio.h>
+
+#include <memory>
 
 namespace tangent::io {
 
@@ -13,6 +18,14 @@ inline bool read_uint8(OIIO::ImageInput& in, int chend, void* out) {
     const OIIO::TypeDesc as =
         native ? OIIO::TypeDesc(OIIO::TypeDesc::UNKNOWN) : OIIO::TypeDesc(OIIO::TypeDesc::UINT8);
     return in.read_image(0, 0, 0, chend, as, out);
+}
+
+// An io source's decode() from its decode_owned(): the same pixels, shared.
+inline Result<std::shared_ptr<const Image8>> shared_decode(Result<Image8> img) {
+    if (!img) {
+        return Error{img.error()};
+    }
+    return std::make_shared<const Image8>(std::move(img).value());
 }
 
 }  // namespace tangent::io
