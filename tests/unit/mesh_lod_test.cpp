@@ -114,6 +114,74 @@ TEST(MeshLodTest, TheGridFindsTheNearestTriangleAsABruteForceDoes) {
         }
         ASSERT_NEAR(grid.distance(p, 1e300), brute, 1e-12) << k;
         ASSERT_EQ(grid.distance(p, 0.05), std::min(brute, 0.05)) << k;
+        // Asked for no more than a point within `enough`: the exact distance beyond it, and some
+        // triangle's distance at most `enough` within it.
+        const double got = grid.distance(p, 1e300, 0.2);
+        if (brute > 0.2) {
+            ASSERT_NEAR(got, brute, 1e-12) << k;
+        } else {
+            ASSERT_LE(got, 0.2) << k;
+            ASSERT_GE(got, brute - 1e-12) << k;
+        }
+    }
+}
+
+// The Hausdorff measure stops each point's search at the worst distance so far (it cannot raise the
+// maximum); that changes nothing in the result, which equals the brute-force two-sided measure.
+TEST(MeshLodTest, TheSampledHausdorffDistanceIsTheBruteForceOne) {
+    const tangent::Mesh m = tangent::make_torus(1.0f, 0.3f, 24, 12);
+    const std::vector<tangent::MeshLod> lods = tangent::build_lods(m);
+    ASSERT_FALSE(lods.empty());
+    const std::vector<std::uint32_t>& coarse = lods.back().indices;
+    const auto nearest = [&](const glm::dvec3& p, const std::vector<std::uint32_t>& list) {
+        double best = 1e300;
+        for (std::size_t t = 0; t + 2 < list.size(); t += 3) {
+            best = std::min(best,
+                            tangent::point_triangle_distance(p, glm::dvec3(m.positions[list[t]]),
+                                                             glm::dvec3(m.positions[list[t + 1]]),
+                                                             glm::dvec3(m.positions[list[t + 2]])));
+        }
+        return best;
+    };
+    double brute = 0.0;
+    for (const std::uint32_t i : m.indices) {
+        brute = std::max(brute, nearest(glm::dvec3(m.positions[i]), coarse));
+    }
+    for (std::size_t t = 0; t + 2 < coarse.size(); t += 3) {
+        const glm::dvec3 p(m.positions[coarse[t]]), q(m.positions[coarse[t + 1]]),
+            r(m.positions[coarse[t + 2]]);
+        for (const glm::dvec3& s :
+             {(p + q + r) / 3.0, (p + q) * 0.5, (q + r) * 0.5, (r + p) * 0.5}) {
+            brute = std::max(brute, nearest(s, m.indices));
+        }
+    }
+    ASSERT_GT(brute, 0.01);
+    EXPECT_DOUBLE_EQ(lods.back().error, brute);
+    EXPECT_NEAR(tangent::sampled_hausdorff(m.positions, m.indices, coarse, 1e300), brute, 1e-12);
+    EXPECT_EQ(tangent::sampled_hausdorff(m.positions, m.indices, coarse, 0.5 * brute), 0.5 * brute);
+}
+
+// A simplified level can fold a triangle over; back-face culling would show it as a hole, so no
+// level keeps one (the 24x12 sphere's 126-triangle level had two, and the torus's 230 two).
+TEST(MeshLodTest, NoLevelFoldsATriangleOver) {
+    for (const tangent::Mesh& m :
+         {tangent::prepare_mesh(tangent::make_uv_sphere(1.0f, 24, 12))->mesh,
+          tangent::prepare_mesh(tangent::make_uv_sphere(1.0f, 64, 32))->mesh,
+          tangent::make_torus(1.0f, 0.3f, 48, 24)}) {
+        const std::vector<tangent::MeshLod> lods = tangent::build_lods(m);
+        ASSERT_FALSE(lods.empty());
+        for (const tangent::MeshLod& l : lods) {
+            for (std::size_t t = 0; t + 2 < l.indices.size(); t += 3) {
+                const glm::dvec3 a(m.positions[l.indices[t]]), b(m.positions[l.indices[t + 1]]),
+                    c(m.positions[l.indices[t + 2]]);
+                const glm::dvec3 face = glm::normalize(glm::cross(b - a, c - a));
+                const glm::dvec3 n = glm::normalize(glm::dvec3(m.normals[l.indices[t]]) +
+                                                    glm::dvec3(m.normals[l.indices[t + 1]]) +
+                                                    glm::dvec3(m.normals[l.indices[t + 2]]));
+                ASSERT_GE(glm::dot(face, n), -0.1)
+                    << m.triangle_count() << " triangles, level of " << l.indices.size() / 3;
+            }
+        }
     }
 }
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 namespace tangent {
 namespace {
@@ -22,6 +23,27 @@ bool finite(const glm::dmat4& m) {
             if (!std::isfinite(m[c][r])) {
                 return false;
             }
+        }
+    }
+    return true;
+}
+
+// Whether every triangle faces the way its corners' normals do, to within a little past edge-on:
+// the simplifier can fold a triangle over (the 24x12 sphere's 126-triangle level had two), which
+// back-face culling shows as a hole. One left standing edge-on is a sliver, and kept.
+bool faces_outward(const Mesh& m, std::span<const std::uint32_t> indices) {
+    if (m.normals.size() != m.positions.size()) {
+        return true;
+    }
+    for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+        const glm::dvec3 a(m.positions[indices[t]]), b(m.positions[indices[t + 1]]),
+            c(m.positions[indices[t + 2]]);
+        const glm::dvec3 face = glm::cross(b - a, c - a);
+        const glm::dvec3 n = glm::dvec3(m.normals[indices[t]]) +
+                             glm::dvec3(m.normals[indices[t + 1]]) +
+                             glm::dvec3(m.normals[indices[t + 2]]);
+        if (glm::dot(face, n) < -0.1 * glm::length(face) * glm::length(n)) {
+            return false;
         }
     }
     return true;
@@ -48,7 +70,8 @@ std::vector<MeshLod> build_lods(const Mesh& mesh, const LodDesc& desc) {
         const std::size_t count =
             meshopt_simplify(out.data(), mesh.indices.data(), mesh.indices.size(), positions, n,
                              sizeof(glm::vec3), 0, target, meshopt_SimplifyLockBorder, nullptr);
-        if (count < 3 || double(count) > desc.ratio * double(previous) || count > budget) {
+        if (count < 3 || double(count) > desc.ratio * double(previous) || count > budget ||
+            !faces_outward(mesh, std::span(out).first(count))) {
             continue;
         }
         MeshLod lod;

@@ -92,11 +92,12 @@ glm::ivec3 TriangleGrid::cell_of(const glm::dvec3& p) const {
     return glm::clamp(glm::ivec3(glm::floor(f)), glm::ivec3(0), size_ - 1);
 }
 
-double TriangleGrid::nearest_in(const glm::ivec3& c, const glm::dvec3& p, double best) const {
+double TriangleGrid::nearest_in(const glm::ivec3& c, const glm::dvec3& p, double best,
+                                double enough) const {
     const std::size_t cell =
         (std::size_t(c.z) * std::size_t(size_.y) + std::size_t(c.y)) * std::size_t(size_.x) +
         std::size_t(c.x);
-    for (std::uint32_t k = first_[cell]; k < first_[cell + 1]; ++k) {
+    for (std::uint32_t k = first_[cell]; k < first_[cell + 1] && best > enough; ++k) {
         const std::uint32_t t = triangles_[k];
         best = std::min(best, point_triangle_distance(p, glm::dvec3(positions_[indices_[3 * t]]),
                                                       glm::dvec3(positions_[indices_[3 * t + 1]]),
@@ -105,7 +106,7 @@ double TriangleGrid::nearest_in(const glm::ivec3& c, const glm::dvec3& p, double
     return best;
 }
 
-double TriangleGrid::distance(const glm::dvec3& p, double limit) const {
+double TriangleGrid::distance(const glm::dvec3& p, double limit, double enough) const {
     double best = limit;
     if (first_.empty()) {
         return best;
@@ -116,7 +117,7 @@ double TriangleGrid::distance(const glm::dvec3& p, double limit) const {
         int(std::min(double(std::max({size_.x, size_.y, size_.z})), limit / step + 2.0));
     // Shell by shell (cells at Chebyshev distance r from p's): anything beyond shell r is at least
     // r cell widths away, so a nearer triangle already found ends the search.
-    for (int r = 0; r <= rings && !(best <= double(r - 1) * step); ++r) {
+    for (int r = 0; r <= rings && !(best <= double(r - 1) * step) && best > enough; ++r) {
         const glm::ivec3 lo = glm::max(home - r, glm::ivec3(0));
         const glm::ivec3 hi = glm::min(home + r, size_ - 1);
         for (int z = lo.z; z <= hi.z; ++z) {
@@ -125,7 +126,7 @@ double TriangleGrid::distance(const glm::dvec3& p, double limit) const {
                     const glm::ivec3 c(x, y, z);
                     if (glm::max(glm::abs(c - home).x,
                                  glm::max(glm::abs(c - home).y, glm::abs(c - home).z)) == r) {
-                        best = nearest_in(c, p, best);
+                        best = nearest_in(c, p, best, enough);
                     }
                 }
             }
@@ -142,14 +143,14 @@ double sampled_hausdorff(std::span<const glm::vec3> positions, std::span<const s
     for (const std::uint32_t i : a) {
         if (!seen[i]) {
             seen[i] = true;
-            worst = std::max(worst, to_b.distance(glm::dvec3(positions[i]), limit));
+            worst = std::max(worst, to_b.distance(glm::dvec3(positions[i]), limit, worst));
         }
     }
     for (std::size_t t = 0; t + 2 < b.size(); t += 3) {
         const glm::dvec3 p(positions[b[t]]), q(positions[b[t + 1]]), r(positions[b[t + 2]]);
         for (const glm::dvec3& s :
              {(p + q + r) / 3.0, (p + q) * 0.5, (q + r) * 0.5, (r + p) * 0.5}) {
-            worst = std::max(worst, to_a.distance(s, limit));
+            worst = std::max(worst, to_a.distance(s, limit, worst));
         }
     }
     return worst;

@@ -14,12 +14,14 @@ class TriangleGrid {
   public:
     TriangleGrid(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices);
     // The distance from `p` to the nearest triangle, or `limit` when none is nearer (the search
-    // stops there: a far point costs no more than a near one).
-    double distance(const glm::dvec3& p, double limit) const;
+    // stops there: a far point costs no more than a near one). With `enough`, the search also stops
+    // at the first triangle at most that far, and returns its distance: a maximum over points needs
+    // no point's exact distance below the maximum so far.
+    double distance(const glm::dvec3& p, double limit, double enough = -1.0) const;
 
   private:
     glm::ivec3 cell_of(const glm::dvec3& p) const;
-    double nearest_in(const glm::ivec3& c, const glm::dvec3& p, double best) const;
+    double nearest_in(const glm::ivec3& c, const glm::dvec3& p, double best, double enough) const;
     std::span<const glm::vec3> positions_;
     std::span<const std::uint32_t> indices_;
     glm::dvec3 origin_{0.0}, cell_{1.0};
