@@ -370,15 +370,16 @@ TEST(PbrGLTest, UploadedMapsAreReleasedAndTheFrameAndReferenceAreThoseOfKeptMaps
 }
 
 // RendererDesc::return_heap_after_uploads: the heap goes back to the kernel once after each upload
-// (or bake) that released its map (perpixel: all five; dot3: the normal map, ks, and kd, occlusion
-// and emissive once the ambient map is baked; gouraud: the same but its normal map, which it does
+// (or bake) whose release dropped its map's pixels (perpixel: all five; dot3: the normal map, ks,
+// and kd and occlusion once the ambient map is baked, not the emissive map, whose pixels the bake
+// decoded for itself and its map never held; gouraud: the same but its normal map, which it does
 // not read), never on a steady frame, never unasked, and the frame is the same.
 TEST(PbrGLTest, TheHeapGoesBackAfterEachUploadThatReleasedAMapAndOnlyThen) {
     for (const Tier t : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
         const char* name = tangent::tier_name(t).data();
         const Kept trimmed = draw_asset(t, true, true), plain = draw_asset(t, true);
         ASSERT_EQ(trimmed.image.width, kW) << name;
-        const int released_after_upload = t == Tier::PerPixel ? 5 : t == Tier::Dot3 ? 5 : 4;
+        const int released_after_upload = t == Tier::PerPixel ? 5 : t == Tier::Dot3 ? 4 : 3;
         EXPECT_EQ(trimmed.first.heap_returns, released_after_upload) << name;
         EXPECT_EQ(trimmed.second.heap_returns, 0) << name;
         EXPECT_EQ(plain.first.heap_returns, 0) << name;

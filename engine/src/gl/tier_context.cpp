@@ -396,8 +396,9 @@ void TierContext::uploaded(const MapImage& img, bool after_item) {
         uploaded_.push_back(img);
         return;
     }
-    img.release();
-    if (return_heap) {
+    // Only a release that dropped pixels gives the heap anything to return (a map the ambient bake
+    // decoded for itself was never held by its map).
+    if (img.release() && return_heap) {
         return_freed_heap();
         stats->heap_returns += 1;
     }
