@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <limits>
 
 namespace {
@@ -219,7 +220,7 @@ static LodRun lod_run(Tier t, double lod_pixels, bool buffers) {
            tangent::compare_images(c.gl.ctx->read_pixels(),
                                    testutil::reference_of(c.scene.frame(kW, kH), *c.r))
                .rmse};
-    if (lod_pixels > 0.0 && t == Tier::PerPixel) {
+    if (lod_pixels > 0.0 && t != Tier::Gouraud) {
         // The camera walks up to the grid: the spheres in front of it draw full meshes.
         EXPECT_TRUE(
             c.scene.set_matrix(c.nodes.camera, glm::translate(glm::dmat4(1.0), {0.0, 0.0, 6.0})));
@@ -270,7 +271,7 @@ TEST(ScaleGLTest, AskedForLevelsFarItemsDrawACoarserOne) {
     for (const Tier t : kTiers) {
         const LodRun full = lod_run(t, 0.0, true), lod = lod_run(t, 0.5, true);
         const LodRun client = lod_run(t, 0.5, false);
-        const bool levels = t == Tier::PerPixel;
+        const bool levels = t != Tier::Gouraud;
         EXPECT_EQ(full.lod_items, 0u);
         EXPECT_EQ(lod.lod_items, levels ? 400u : 0u) << tangent::tier_name(t);
         EXPECT_EQ(client.lod_items, lod.lod_items) << tangent::tier_name(t);
@@ -279,10 +280,12 @@ TEST(ScaleGLTest, AskedForLevelsFarItemsDrawACoarserOne) {
         } else {
             EXPECT_EQ(lod.triangles, full.triangles) << tangent::tier_name(t);
         }
-        // Measured (perpixel, 320x180, spheres ~7 px across): 0.0138 between the two, 0.0193 and
-        // 0.0242 against the reference. The geometry is within 0.22 px; the rest is the shading
-        // re-interpolated across larger faces (normals, texture coordinates) on tiny, bumped,
-        // shiny spheres, which is why the levels are an opt-in.
+        // Measured (320x180, spheres ~7 px across): perpixel 0.0138 between the two, 0.0193 and
+        // 0.0242 against the reference; dot3 0.0170, 0.0214 and 0.0269. The geometry is within
+        // 0.22 px; the rest is the shading re-interpolated across larger faces (normals, texture
+        // coordinates, dot3's light and half vectors) on tiny, bumped, shiny spheres, which is why
+        // the levels are an opt-in. Gouraud, lit at the vertices, would move by 0.0239 and reach
+        // 0.0343 (1.43x): it takes none.
         const double moved = tangent::compare_images(lod.image, full.image).rmse;
         EXPECT_LT(moved, levels ? 0.02 : 1e-9) << tangent::tier_name(t);
         EXPECT_LT(tangent::compare_images(client.image, lod.image).rmse, 1e-3);
@@ -296,6 +299,55 @@ TEST(ScaleGLTest, AskedForLevelsFarItemsDrawACoarserOne) {
                                 full.image);
         testutil::save_if_asked("TANGENT_LOD_DIR", std::string(tangent::tier_name(t)) + "_lod",
                                 lod.image);
+    }
+}
+
+// dot3 lights at the vertices what perpixel lights per pixel: the light and half vectors, and a
+// spot's falloff. Its items take a level only where those would not move on larger faces: no spot
+// reaches the item, and the eye and every point light are at least 10 of its bounding radii away
+// (tangent::vertex_lighting_allows_lod). perpixel items take theirs in every case.
+TEST(ScaleGLTest, Dot3ItemsKeepTheirFullMeshWhereASpotOrANearLightReachesThem) {
+    const auto lod_items = [](Tier t, const std::function<void(Crowd&)>& change) {
+        tangent::RendererDesc d = forced(t);
+        d.lod_pixels = 0.5;
+        Crowd c(400, d);
+        if (!c.r) {
+            ADD_FAILURE() << "no context";
+            return std::size_t(0);
+        }
+        change(c);
+        return c.frame().lod_items;
+    };
+    const auto none = [](Crowd&) {};
+    const auto spot = [](Crowd& c) {
+        tangent::SceneLight l;
+        l.spot = tangent::SpotCone{0.0, 3.0};
+        EXPECT_TRUE(c.scene.set_light(c.nodes.light, l));
+    };
+    // The light 2 units in front of the first sphere: the spheres within 10 radii (the unit
+    // sphere's bounds: sqrt(3)) of it keep their full meshes, the rest take a level.
+    std::size_t near = 0;
+    const auto near_light = [&near](Crowd& c) {
+        c.scene.update();  // world() reads the last update's matrices
+        const glm::dvec3 first(c.scene.world(c.nodes.nodes[0]).value()[3]);
+        const glm::dvec3 light = first + glm::dvec3(0.0, 0.0, 2.0);
+        EXPECT_TRUE(c.scene.set_matrix(c.nodes.light, glm::translate(glm::dmat4(1.0), light)));
+        near = 0;
+        for (const tangent::NodeHandle n : c.nodes.nodes) {
+            near += glm::length(glm::dvec3(c.scene.world(n).value()[3]) - light) <
+                    10.0 * std::sqrt(3.0);
+        }
+    };
+    EXPECT_EQ(lod_items(Tier::Dot3, none), 400u);
+    EXPECT_EQ(lod_items(Tier::Dot3, spot), 0u);
+    const std::size_t near_lod_items = lod_items(Tier::Dot3, near_light);
+    EXPECT_EQ(near_lod_items, 400u - near);
+    EXPECT_GT(near, 10u);
+    EXPECT_LT(near, 100u);
+    for (const auto& change : {std::function<void(Crowd&)>(none), std::function<void(Crowd&)>(spot),
+                               std::function<void(Crowd&)>(near_light)}) {
+        EXPECT_EQ(lod_items(Tier::PerPixel, change), 400u);
+        EXPECT_EQ(lod_items(Tier::Gouraud, change), 0u);
     }
 }
 

@@ -222,3 +222,40 @@ TEST(MeshLodTest, TheCoarsestLevelWithinThePixelBoundIsChosen) {
     EXPECT_EQ(tangent::select_lod(lods, 0.0, 0.5), 0);     // no pixel scale: full mesh
     EXPECT_EQ(tangent::select_lod({}, 2.0, 0.5), 0);
 }
+
+// dot3's rule for levels: the eye and every point light reaching the item at least 10 bounding
+// radii away, and no spot reaching it; a light that does not reach the item does not count.
+TEST(MeshLodTest, VertexLightingAllowsALevelOnlyWhereTheLightsAndTheEyeAreFar) {
+    using tangent::LightDesc;
+    const glm::dvec3 centre(1.0, 2.0, 3.0), far_eye = centre + glm::dvec3(0.0, 0.0, 10.0);
+    const double r = 1.0;
+    LightDesc point;
+    point.position = centre + glm::dvec3(10.0, 0.0, 0.0);
+    LightDesc near_point = point;
+    near_point.position = centre + glm::dvec3(9.9, 0.0, 0.0);
+    LightDesc directional;
+    directional.kind = tangent::LightKind::Directional;
+    directional.position = centre;  // not read
+    LightDesc spot = point;
+    spot.position = centre + glm::dvec3(0.0, 1000.0, 0.0);
+    spot.spot = tangent::SpotCone{};
+    tangent::DrawItem all;
+    const auto allows = [&](std::vector<LightDesc> lights, const tangent::DrawItem& item,
+                            glm::dvec3 eye, double radius) {
+        return tangent::vertex_lighting_allows_lod(centre, radius, eye, lights, item);
+    };
+    EXPECT_TRUE(allows({}, all, far_eye, r));
+    EXPECT_TRUE(allows({point, directional}, all, far_eye, r));
+    EXPECT_FALSE(allows({point}, all, centre + glm::dvec3(0.0, 0.0, 9.9), r));  // the eye
+    EXPECT_FALSE(allows({point, near_point}, all, far_eye, r));
+    EXPECT_TRUE(allows({point, near_point}, all, far_eye, 0.98));
+    EXPECT_FALSE(allows({spot}, all, far_eye, r));
+    EXPECT_FALSE(allows({point}, all, far_eye, std::numeric_limits<double>::infinity()));
+    // Only the lights that reach it: not the near one, nor the spot.
+    const std::uint32_t first_only[] = {0};
+    tangent::DrawItem some;
+    some.all_lights = false;
+    some.lights = first_only;
+    EXPECT_TRUE(allows({point, near_point, spot}, some, far_eye, r));
+    EXPECT_FALSE(allows({near_point, point}, some, far_eye, r));
+}

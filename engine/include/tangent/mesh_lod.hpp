@@ -2,7 +2,8 @@
 // Levels of detail (DESIGN §12): coarser triangle lists over a mesh's own vertices, made once when
 // the mesh is prepared (meshoptimizer's simplifier), and the choice per item and frame of the
 // coarsest one whose geometric error, projected at the item's nearest point, stays under a fraction
-// of a pixel. The renderer gives levels to perpixel items only (RendererDesc::lod_pixels). A level
+// of a pixel. The renderer gives levels to perpixel items, and to dot3 items whose lights and eye
+// are far (vertex_lighting_allows_lod), never to gouraud's (RendererDesc::lod_pixels). A level
 // shares the full mesh's vertex data (its buffers, its light vectors); only the triangles differ,
 // so a far item costs the driver fewer vertices and triangles and the image moves by less than the
 // bound at its silhouette.
@@ -50,6 +51,18 @@ std::vector<MeshLod> build_lods(const Mesh& mesh, const LodDesc& desc = {});
 // the full mesh will do.
 double lod_pixels_per_unit(const glm::dmat4& model, const glm::dvec3& centre, double radius,
                            const CameraDesc& camera, int viewport_height);
+
+// Whether an item whose per-vertex lighting is interpolated (dot3's light and half vectors) may
+// draw a level: its bounding sphere (world `centre`, `radius`) subtends at most
+// kVertexLitLodAngle from the eye and from every point light that reaches it, and no spot does.
+// Then the unit vectors to the light and the eye turn by at most that across the item, so a larger
+// face interpolates what the full mesh's do, as perpixel's normals are (ScaleGLTest measures both
+// pictures); a spot's falloff, taken per vertex, and a near light's highlight would move. Gouraud,
+// which lights all of it at the vertices, takes no level (it moved its picture past that test's
+// bound).
+inline constexpr double kVertexLitLodAngle = 0.1;  // radians (r / distance)
+bool vertex_lighting_allows_lod(const glm::dvec3& centre, double radius, const glm::dvec3& eye,
+                                std::span<const LightDesc> lights, const DrawItem& item);
 
 // The level to draw: 0 for the full mesh, k >= 1 for lods[k - 1], the coarsest whose error times
 // `pixels_per_unit` is at most `max_pixels`. max_pixels <= 0 (or pixels_per_unit <= 0): 0.

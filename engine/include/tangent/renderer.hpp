@@ -48,9 +48,10 @@ struct RendererDesc {
     // perpixel draws a run of items that share mesh, material and lights as one instanced call
     // where the driver has instancing. nullopt or true: on; false: one draw per item.
     std::optional<bool> instance_runs;
-    // Levels of detail (tangent/mesh_lod.hpp), an opt-in: each perpixel item draws the coarsest
-    // level of its mesh whose geometric error, projected at the item's nearest point, is at most
-    // this many pixels. 0 (the default): every item draws its full mesh. The bound is geometric:
+    // Levels of detail (tangent/mesh_lod.hpp), an opt-in: each perpixel item, and each dot3 item
+    // whose lights and eye are far (vertex_lighting_allows_lod), draws the coarsest level of its
+    // mesh whose geometric error, projected at the item's nearest point, is at most this many
+    // pixels. 0 (the default): every item draws its full mesh. The bound is geometric:
     // normals and texture coordinates are re-interpolated across a level's larger faces, so the
     // shading moves by more (README, "Levels of detail", has the measured cost).
     double lod_pixels = 0.0;

@@ -116,6 +116,28 @@ double lod_pixels_per_unit(const glm::dmat4& model, const glm::dvec3& centre, do
     return scale * per_world / depth;
 }
 
+bool vertex_lighting_allows_lod(const glm::dvec3& centre, double radius, const glm::dvec3& eye,
+                                std::span<const LightDesc> lights, const DrawItem& item) {
+    const auto far = [&](const glm::dvec3& from) {
+        const double d = glm::length(from - centre);
+        return std::isfinite(d) && radius <= kVertexLitLodAngle * d;
+    };
+    if (!std::isfinite(radius) || !far(eye)) {
+        return false;
+    }
+    const auto reaches = [&](std::uint32_t k) {
+        return item.all_lights ||
+               std::find(item.lights.begin(), item.lights.end(), k) != item.lights.end();
+    };
+    for (std::uint32_t k = 0; k < lights.size(); ++k) {
+        const LightDesc& l = lights[k];
+        if (reaches(k) && (l.spot || (l.kind == LightKind::Point && !far(l.position)))) {
+            return false;
+        }
+    }
+    return true;
+}
+
 int select_lod(std::span<const MeshLod> lods, double pixels_per_unit, double max_pixels) {
     if (!(max_pixels > 0.0) || !(pixels_per_unit > 0.0)) {
         return 0;

@@ -634,22 +634,33 @@ void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
 }
 
 // The level of detail item i draws (tangent/mesh_lod.hpp): from its mesh's bounding sphere, where
-// the camera sees it, and the viewport's height. Only perpixel items take one: the fixed-function
-// tiers light at the vertices (gouraud all of it, dot3 its light and half vectors), so fewer
-// vertices would change their lighting by more than the geometric bound.
+// the camera sees it, and the viewport's height. perpixel items take one; dot3 items where their
+// interpolated light and half vectors would not move (vertex_lighting_allows_lod); gouraud items,
+// lit wholly at the vertices, none.
 int Renderer::Impl::choose_lod(const FrameDesc& f, std::size_t i, const MeshEntry& e,
                                const MaterialEntry& mat) const {
     const PreparedMesh& m = *e.data;
     // Levels are built once lod_pixels > 0 and kept when it goes back to 0 (select_lod: none).
-    if (e.lods.empty() || !m.bounds.valid || mat.choice.tier != Tier::PerPixel) {
+    if (e.lods.empty() || !m.bounds.valid || mat.choice.tier == Tier::Gouraud) {
         return 0;
     }
     const glm::dvec3 centre = (m.bounds.min + m.bounds.max) * 0.5;
     const double radius = glm::length(m.bounds.max - m.bounds.min) * 0.5;
+    const glm::dmat4& world = f.items[i].world;
+    if (mat.choice.tier == Tier::Dot3) {
+        const double scale =
+            std::max({glm::length(glm::dvec3(world[0])), glm::length(glm::dvec3(world[1])),
+                      glm::length(glm::dvec3(world[2]))});
+        const glm::dvec3 eye(glm::inverse(f.camera.view)[3]);
+        if (!vertex_lighting_allows_lod(glm::dvec3(world * glm::dvec4(centre, 1.0)), radius * scale,
+                                        eye, f.lights, f.items[i])) {
+            return 0;
+        }
+    }
     // The bounds and the errors are in the mesh's own units, also where the item draws a baked
     // copy.
     const double px =
-        lod_pixels_per_unit(f.items[i].world, centre, radius, f.camera, frame_viewport(f).height);
+        lod_pixels_per_unit(world, centre, radius, f.camera, frame_viewport(f).height);
     return select_lod(e.lods, px, desc.lod_pixels);
 }
 

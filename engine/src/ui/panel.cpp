@@ -554,7 +554,7 @@ std::vector<std::string> apply_panel_edits(const PanelEdits& edits, Renderer& re
         said.push_back(!st ? st.error()
                        : *edits.lod_pixels > 0.0
                            ? "levels of detail: at most " + std::to_string(*edits.lod_pixels) +
-                                 " px of geometric error (perpixel items)"
+                                 " px of geometric error (perpixel and dot3 items)"
                            : std::string("levels of detail: off"));
     }
     if (edits.compress_textures) {
@@ -954,9 +954,10 @@ void Panel::Impl::levels_of_detail(const Renderer& r, const FrameStats& s, Panel
     remember("stats.lod_pixels");
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip(
-            "perpixel items draw the coarsest level of their mesh whose geometric error is at "
-            "most this many pixels; off: full meshes. The first move above 0 builds every mesh's "
-            "levels (about 5 us a triangle). Shading moves by more than the bound (README).");
+            "perpixel items (and dot3 items whose lights and eye are far) draw the coarsest level "
+            "of their mesh whose geometric error is at most this many pixels; off: full meshes. "
+            "The first move above 0 builds every mesh's levels (about 3 us a triangle). Shading "
+            "moves by more than the bound (README).");
     }
     ImGui::Text("triangles %zu, items at a coarser level %zu", s.triangles, s.lod_items);
 }
