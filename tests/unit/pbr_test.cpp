@@ -497,3 +497,25 @@ TEST(PbrTest, KdAndKsBakedOnFirstReadAreBakedOnceAsAPair) {
     EXPECT_EQ(read_ks->pixels, ks);
     EXPECT_EQ(base_src->decodes, 5);
 }
+
+// The fixed-function tiers draw the ambient map through the mapping of the largest of the maps it
+// was baked from (kd, occlusion, emissive), the first of equals, read for its size without a decode
+// where the map knows it; no map: the identity.
+TEST(PbrTest, TheAmbientMapIsDrawnThroughTheLargestOfItsInputsMappings) {
+    const auto grey = [](int w, int h) {
+        return image(w, h, 3, std::vector<std::uint8_t>(std::size_t(w) * std::size_t(h) * 3, 128));
+    };
+    tangent::MaterialDesc m;
+    EXPECT_EQ(tangent::ambient_emissive_mapping(m), tangent::TextureMapping{});
+    m.diffuse_uv.offset = {0.25f, 0.0f};
+    m.occlusion_uv.offset = {0.5f, 0.0f};
+    m.emissive_uv.offset = {0.75f, 0.0f};
+    m.occlusion_texture = grey(8, 8);
+    EXPECT_EQ(tangent::ambient_emissive_mapping(m), m.occlusion_uv);
+    m.diffuse_texture = grey(4, 16);  // as large: the first of equals
+    EXPECT_EQ(tangent::ambient_emissive_mapping(m), m.diffuse_uv);
+    m.emissive_texture = grey(16, 8);
+    EXPECT_EQ(tangent::ambient_emissive_mapping(m), m.emissive_uv);
+    m.diffuse_texture = grey(32, 32);
+    EXPECT_EQ(tangent::ambient_emissive_mapping(m), m.diffuse_uv);
+}

@@ -26,16 +26,27 @@ struct Source {
     explicit operator bool() const { return img != nullptr; }
 };
 
-// The largest of the sources (the first of equals): the bake is made in its texture space.
-Source lead_of(std::initializer_list<Source> sources) {
-    Source best;
-    for (const Source& s : sources) {
-        if (s && (!best || double(s.img->width) * s.img->height >
-                               double(best.img->width) * best.img->height)) {
-            best = s;
+// The lead of a bake: of the candidates `area` gives a texel count (>= 0; absent ones < 0), the
+// largest, the first of equals; `end` when none is there.
+template <class It, class Area>
+It first_largest(It begin, It end, Area area) {
+    It best = end;
+    double best_area = 0.0;
+    for (It it = begin; it != end; ++it) {
+        const double a = area(*it);
+        if (a >= 0.0 && (best == end || a > best_area)) {
+            best = it, best_area = a;
         }
     }
     return best;
+}
+
+// The largest of the sources (the first of equals): the bake is made in its texture space.
+Source lead_of(std::initializer_list<Source> sources) {
+    const auto it = first_largest(sources.begin(), sources.end(), [](const Source& s) {
+        return s ? double(s.img->width) * s.img->height : -1.0;
+    });
+    return it == sources.end() ? Source{} : *it;
 }
 
 // A bake: w x h texels in the texture space of `lead` (its transformed coordinates); another
@@ -292,23 +303,19 @@ glm::dvec4 sample_texture(const Image8& img, const TextureMapping& t, glm::dvec2
 TextureMapping ambient_emissive_mapping(const MaterialDesc& m) {
     // lead_of's rule on the sizes the maps know without decoding (the tiers ask every frame, and a
     // released map must not be decoded for it); a map never decoded is read for its size.
-    const std::pair<const MapImage*, const TextureMapping*> maps[] = {
-        {&m.diffuse_texture, &m.diffuse_uv},
-        {&m.occlusion_texture, &m.occlusion_uv},
-        {&m.emissive_texture, &m.emissive_uv}};
-    const TextureMapping* lead = nullptr;
-    double best = 0.0;
-    for (const auto& [map, mapping] : maps) {
-        if (!*map) {
-            continue;
+    using Map = std::pair<const MapImage*, const TextureMapping*>;
+    const Map maps[] = {{&m.diffuse_texture, &m.diffuse_uv},
+                        {&m.occlusion_texture, &m.occlusion_uv},
+                        {&m.emissive_texture, &m.emissive_uv}};
+    const Map* lead = first_largest(std::begin(maps), std::end(maps), [](const Map& e) {
+        const MapImage& map = *e.first;
+        if (!map) {
+            return -1.0;
         }
-        const double area = map->width() > 0 ? double(map->width()) * map->height()
-                                             : double((*map)->width) * (*map)->height;
-        if (!lead || area > best) {
-            lead = mapping, best = area;
-        }
-    }
-    return lead ? *lead : TextureMapping{};
+        return map.width() > 0 ? double(map.width()) * map.height()
+                               : double(map->width) * map->height;
+    });
+    return lead == std::end(maps) ? TextureMapping{} : *lead->second;
 }
 
 namespace {
