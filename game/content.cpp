@@ -11,7 +11,11 @@ namespace demo {
 void Content::load(tangent::Renderer& renderer, const Options& opt,
                    const tangent::GltfScene* gltf) {
     if (opt.crowd) {
-        load_crowd(renderer, *opt.crowd);
+        // Asked for levels from the start: the sphere carries its own, as a game's asset would
+        // (otherwise they would be 50% more vertices for dot3's light vectors, unused).
+        tangent::CrowdDesc crowd = *opt.crowd;
+        crowd.authored_lods = opt.lod_pixels > 0.0;
+        load_crowd(renderer, crowd);
         return;
     }
     if (!gltf) {

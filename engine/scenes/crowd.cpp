@@ -58,8 +58,16 @@ Result<CrowdDesc> parse_crowd(std::string_view spec) {
 
 CrowdNodes add_crowd(Renderer& renderer, Scene& scene, const CrowdDesc& desc) {
     CrowdNodes c;
-    auto mesh = prepare_mesh(make_uv_sphere(1.0f, desc.segments, std::max(2, desc.segments / 2)),
-                             "crowd sphere");
+    const auto sphere = [](int segments) {
+        return make_uv_sphere(1.0f, std::max(3, segments), std::max(2, segments / 2));
+    };
+    std::vector<Mesh> levels;
+    for (const int d : {2, 3, 4}) {
+        if (desc.authored_lods && desc.segments / d >= 6) {
+            levels.push_back(sphere(desc.segments / d));
+        }
+    }
+    auto mesh = prepare_mesh_with_lods(sphere(desc.segments), std::move(levels), "crowd sphere");
     c.mesh = renderer.add_mesh(mesh);
     const SceneSphere base = make_three_sphere_scene().spheres[2];  // bump_specular
     const glm::dvec3 tints[3] = {{0.85, 0.55, 0.45}, {0.5, 0.75, 0.5}, {0.55, 0.6, 0.9}};

@@ -38,7 +38,8 @@ struct Crowd {
     tangent::CrowdNodes nodes;
 
     Crowd(int n, tangent::RendererDesc desc,
-          tangent::GlProfile profile = tangent::GlProfile::Compatibility)
+          tangent::GlProfile profile = tangent::GlProfile::Compatibility,
+          bool authored_lods = false, int segments = 24)
         : gl(context(profile)) {
         if (!gl.ctx) {
             return;
@@ -47,6 +48,8 @@ struct Crowd {
         tangent::CrowdDesc cd;
         cd.count = n;
         cd.texture_width = 32;
+        cd.authored_lods = authored_lods;
+        cd.segments = segments;
         nodes = tangent::add_crowd(*r, scene, cd);
     }
     const tangent::FrameStats& frame() {
@@ -195,10 +198,10 @@ struct LodRun {
     double against_reference = 0.0;
 };
 
-static LodRun lod_run(Tier t, double lod_pixels, bool buffers) {
+static LodRun lod_run(Tier t, double lod_pixels, bool buffers, bool authored = false) {
     tangent::RendererDesc d = forced(t, buffers);
     d.lod_pixels = lod_pixels;
-    Crowd c(400, d);
+    Crowd c(400, d, tangent::GlProfile::Compatibility, authored);
     LodRun out;
     if (!c.r) {
         ADD_FAILURE() << "no context";
@@ -299,6 +302,47 @@ TEST(ScaleGLTest, AskedForLevelsFarItemsDrawACoarserOne) {
                                 full.image);
         testutil::save_if_asked("TANGENT_LOD_DIR", std::string(tangent::tier_name(t)) + "_lod",
                                 lod.image);
+    }
+}
+
+// A sphere that carries its own levels (CrowdDesc::authored_lods: spheres of 12, 8 and 6 segments,
+// as a game's asset carries them) draws them where the bound allows, measured as simplified ones
+// are (0.065, 0.124 and 0.25 of the radius off): every sphere under a quarter of a pixel draws the
+// 12-segment sphere and under half a pixel the 8-segment one, the very picture of a crowd whose
+// sphere is that one, in both tiers that take levels and from client arrays too. The bound is
+// geometric: the 12-segment level moves the picture by RMSE 0.0202 (perpixel) and 0.0229 (dot3),
+// the 8-segment one by 0.0346 and 0.0398, where the simplified 224-triangle level moved it 0.0138.
+TEST(ScaleGLTest, AuthoredLevelsDrawTheMeshesTheyWereMadeFrom) {
+    const auto plain = [](Tier t, int segments) {  // the crowd with the coarser sphere alone
+        Crowd d(400, forced(t), tangent::GlProfile::Compatibility, false, segments);
+        if (!d.r) {
+            return tangent::Image8{};
+        }
+        d.frame();
+        d.frame();
+        return d.gl.ctx->read_pixels();
+    };
+    for (const Tier t : kTiers) {
+        const LodRun full = lod_run(t, 0.0, true, true), quarter = lod_run(t, 0.25, true, true);
+        const LodRun client = lod_run(t, 0.25, false, true), half = lod_run(t, 0.5, true, true);
+        const bool levels = t != Tier::Gouraud;
+        const std::size_t passes = t == Tier::Dot3 ? 2 : 1;
+        EXPECT_EQ(quarter.lod_items, levels ? 400u : 0u) << tangent::tier_name(t);
+        EXPECT_EQ(quarter.triangles, passes * 400 * (levels ? 120 : 528)) << tangent::tier_name(t);
+        EXPECT_EQ(half.triangles, passes * 400 * (levels ? 48 : 528)) << tangent::tier_name(t);
+        if (levels) {
+            EXPECT_EQ(tangent::compare_images(quarter.image, plain(t, 12)).rmse, 0.0)
+                << tangent::tier_name(t);
+            EXPECT_EQ(tangent::compare_images(half.image, plain(t, 8)).rmse, 0.0)
+                << tangent::tier_name(t);
+        } else {
+            EXPECT_EQ(tangent::compare_images(quarter.image, full.image).rmse, 0.0);
+        }
+        EXPECT_LT(tangent::compare_images(client.image, quarter.image).rmse, 1e-3);
+        std::printf("%s, authored levels: %zu -> %zu and %zu triangles, RMSE %.4f and %.4f\n",
+                    tangent::tier_name(t).data(), full.triangles, quarter.triangles, half.triangles,
+                    tangent::compare_images(quarter.image, full.image).rmse,
+                    tangent::compare_images(half.image, full.image).rmse);
     }
 }
 

@@ -259,3 +259,95 @@ TEST(MeshLodTest, VertexLightingAllowsALevelOnlyWhereTheLightsAndTheEyeAreFar) {
     EXPECT_TRUE(allows({point, near_point, spot}, some, far_eye, r));
     EXPECT_FALSE(allows({near_point, point}, some, far_eye, r));
 }
+
+// Authored levels (prepare_mesh_with_lods): each level's vertices after the full mesh's, its
+// triangles offset to them, the light vectors' vertices covering them; build_lods measures them as
+// it measures simplified ones and keeps those that are coarser than the one before.
+TEST(MeshLodTest, AuthoredLevelsAreAppendedAndMeasured) {
+    const tangent::Mesh full = tangent::make_uv_sphere(1.0f, 24, 12);
+    std::vector<tangent::Mesh> levels = {tangent::make_uv_sphere(1.0f, 12, 6),
+                                         tangent::make_uv_sphere(1.0f, 12, 6),  // not coarser
+                                         tangent::make_uv_sphere(1.0f, 6, 3)};
+    const auto p = tangent::prepare_mesh_with_lods(full, levels, "sphere");
+    const tangent::Mesh& m = p->mesh;
+    EXPECT_TRUE(p->warnings.empty());
+    ASSERT_EQ(m.lods.size(), 3u);
+    std::size_t at = full.positions.size();
+    for (std::size_t k = 0; k < levels.size(); ++k) {
+        const tangent::Mesh alone = tangent::prepare_mesh(levels[k])->mesh;  // as it is prepared
+        ASSERT_EQ(m.lods[k].size(), levels[k].indices.size());
+        for (std::size_t i = 0; i < m.lods[k].size(); ++i) {
+            ASSERT_EQ(m.lods[k][i], at + levels[k].indices[i]);
+        }
+        for (std::size_t v = 0; v < levels[k].positions.size(); ++v) {
+            ASSERT_EQ(m.positions[at + v], levels[k].positions[v]);
+            ASSERT_EQ(m.uvs[at + v], levels[k].uvs[v]);
+            ASSERT_EQ(m.normals[at + v], alone.normals[v]);
+            ASSERT_EQ(m.tangents[at + v], alone.tangents[v]);
+        }
+        at += levels[k].positions.size();
+    }
+    EXPECT_EQ(m.positions.size(), at);
+    EXPECT_EQ(m.normals.size(), at);
+    EXPECT_EQ(m.indices, full.indices);
+    // The light vectors' vertices: those the full mesh's triangles and the levels' use.
+    std::vector<std::uint32_t> used = m.indices;
+    for (const auto& l : m.lods) {
+        used.insert(used.end(), l.begin(), l.end());
+    }
+    EXPECT_EQ(p->referenced, tangent::referenced_ranges(used, m.positions.size()));
+    EXPECT_NE(p->referenced, tangent::referenced_ranges(m.indices, m.positions.size()));
+    EXPECT_GT(p->referenced.back().end, full.positions.size() + levels[0].positions.size());
+    const std::vector<tangent::MeshLod> lods = tangent::build_lods(m);
+    ASSERT_EQ(lods.size(), 2u);  // the second 12-segment sphere is no coarser than the first
+    EXPECT_EQ(lods[0].indices, m.lods[0]);
+    EXPECT_EQ(lods[1].indices, m.lods[2]);
+    for (const tangent::MeshLod& l : lods) {
+        EXPECT_EQ(l.error, tangent::sampled_hausdorff(m.positions, m.indices, l.indices, 0.5));
+    }
+    EXPECT_NEAR(lods[0].error, 0.065, 0.001);  // the 12-segment sphere's flat faces
+    EXPECT_GT(lods[1].error, lods[0].error);
+    // The levels are the author's even with colours (simplified ones are not made then).
+    tangent::Mesh coloured = full;
+    coloured.colors.assign(coloured.positions.size(), glm::vec4(0.5f));
+    const auto c = tangent::prepare_mesh_with_lods(coloured, {levels[0]}, "coloured");
+    EXPECT_EQ(tangent::build_lods(c->mesh).size(), 1u);
+}
+
+// What the full mesh has and a level lacks is filled, what only the level has is dropped; a bad
+// level says what was wrong with it; levels over vertices that flat normals split are dropped.
+TEST(MeshLodTest, AuthoredLevelsKeepTheFullMeshsAttributesAndSayWhatWasWrong) {
+    tangent::Mesh full = tangent::make_uv_sphere(1.0f, 24, 12);
+    full.uvs1 = full.uvs;
+    full.colors.assign(full.positions.size(), glm::vec4(0.25f));
+    tangent::Mesh level = tangent::make_uv_sphere(1.0f, 12, 6);
+    tangent::Mesh broken = tangent::make_uv_sphere(1.0f, 6, 3);
+    broken.indices[3] = 100000;  // one triangle out of range
+    tangent::Mesh empty;
+    const auto p = tangent::prepare_mesh_with_lods(full, {level, broken, empty}, "asset");
+    const tangent::Mesh& m = p->mesh;
+    const std::size_t n = m.positions.size();
+    EXPECT_EQ(m.uvs1.size(), n);
+    EXPECT_EQ(m.colors.size(), n);
+    EXPECT_EQ(m.uvs1[full.positions.size()], glm::vec2(0.0f));
+    EXPECT_EQ(m.colors[full.positions.size()], glm::vec4(1.0f));
+    ASSERT_EQ(m.lods.size(), 2u);
+    EXPECT_EQ(m.lods[1].size(), broken.indices.size() - 3);
+    ASSERT_EQ(p->warnings.size(), 2u);
+    EXPECT_EQ(p->warnings[0],
+              "asset level of detail 2: dropped 1 triangle(s) with out-of-range "
+              "indices");
+    EXPECT_EQ(p->warnings[1], "asset level of detail 3: no triangle, left out");
+    // Only the level has colours: dropped, the mesh stays without.
+    tangent::Mesh bare = tangent::make_uv_sphere(1.0f, 24, 12);
+    level.colors.assign(level.positions.size(), glm::vec4(1.0f));
+    EXPECT_TRUE(tangent::prepare_mesh_with_lods(bare, {level}, "bare")->mesh.colors.empty());
+    // A mesh handed to prepare_mesh with levels but no normals: the flat normals split the
+    // vertices, so the levels go, said.
+    tangent::Mesh no_normals = tangent::prepare_mesh_with_lods(bare, {level}, "x")->mesh;
+    no_normals.normals.clear();
+    const auto q = tangent::prepare_mesh(no_normals, "unlit");
+    EXPECT_TRUE(q->mesh.lods.empty());
+    ASSERT_EQ(q->warnings.size(), 1u);
+    EXPECT_NE(q->warnings[0].find("levels of detail were dropped"), std::string::npos);
+}

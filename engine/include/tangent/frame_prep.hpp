@@ -44,6 +44,14 @@ struct PreparedMesh {
     std::uint64_t id = 0;  // unique in the process
 };
 std::shared_ptr<const PreparedMesh> prepare_mesh(Mesh mesh, const std::string& name = "mesh");
+// The same with `levels` as its authored levels of detail (Mesh::lods), finest first: each is
+// prepared as a mesh alone (its own normals and tangents where it has none), then its vertices are
+// appended after the full mesh's and its triangles become the next level. An attribute the full
+// mesh has and a level lacks is filled (texture coordinates 0, colours white); one only the level
+// has is dropped. A level with no triangle left is left out (said in the warnings); the full
+// mesh's own `lods` are replaced.
+std::shared_ptr<const PreparedMesh> prepare_mesh_with_lods(Mesh mesh, std::vector<Mesh> levels,
+                                                           const std::string& name = "mesh");
 
 // Last computed vectors of one (item, light) pair and what they were computed from.
 struct PairVectors {

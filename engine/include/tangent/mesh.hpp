@@ -23,6 +23,11 @@ struct Mesh {
     std::vector<glm::vec4> colors;
     std::vector<glm::vec4> tangents;
     std::vector<std::uint32_t> indices;  // triangle list
+    // Levels of detail authored with the mesh (glTF MSFT_lod, a generator's coarser copies),
+    // finest first: triangle lists over these same vertex arrays, where each level's own vertices
+    // follow the full mesh's (prepare_mesh_with_lods puts them there). Empty: the renderer
+    // simplifies the mesh itself where levels are asked for (tangent/mesh_lod.hpp).
+    std::vector<std::vector<std::uint32_t>> lods;
 
     std::size_t vertex_count() const { return positions.size(); }
     std::size_t triangle_count() const { return indices.size() / 3; }

@@ -17,7 +17,8 @@
 namespace tangent {
 
 struct MeshLod {
-    std::vector<std::uint32_t> indices;  // a triangle list over the full mesh's vertices
+    // A triangle list over the mesh's vertices (an authored level's own among them: Mesh::lods).
+    std::vector<std::uint32_t> indices;
     // How far the level's surface strays from the full mesh's, in mesh units: a two-sided
     // Hausdorff distance, sampled at every vertex of the full mesh and at the level's triangles'
     // centroids and edge midpoints.
@@ -38,11 +39,13 @@ struct LodDesc {
 };
 inline constexpr int kMaxLodLevels = 6;
 
-// The levels, finest first; empty when the mesh is too small, does not simplify, has vertex
-// colours (COLOR_0, which a level would re-interpolate across its larger faces) or a non-finite
-// position. Texture coordinates and normals are re-interpolated across a level's faces too; that is
-// what the tests' image comparisons measure. Each level has fewer triangles and a larger error than
-// the one before.
+// The levels, finest first. A mesh that carries its own (Mesh::lods) gets those, measured the same
+// way, each kept where it has fewer triangles than the one before, folds no triangle over and
+// strays less than a quarter of the extent. Otherwise simplified ones: none when the mesh is too
+// small, does not simplify, has vertex colours (COLOR_0, which a level would re-interpolate across
+// its larger faces) or a non-finite position. Texture coordinates and normals are re-interpolated
+// across a level's faces too; that is what the tests' image comparisons measure. Each level has
+// fewer triangles and a larger error than the one before.
 std::vector<MeshLod> build_lods(const Mesh& mesh, const LodDesc& desc = {});
 
 // Pixels per mesh unit at the nearest point of a bounding sphere (`centre`, `radius` in mesh units,

@@ -10,36 +10,68 @@
 
 namespace tangent {
 
-std::shared_ptr<const PreparedMesh> prepare_mesh(Mesh mesh, const std::string& name) {
-    static std::atomic<std::uint64_t> next_id{1};
-    auto p = std::make_shared<PreparedMesh>();
-    const std::size_t n = mesh.positions.size();
+namespace {
+
+// Drops the triangles of `indices` with an index >= n, and a trailing part-triangle; how many
+// triangles went.
+std::size_t keep_whole_triangles(std::vector<std::uint32_t>& indices, std::size_t n) {
     std::vector<std::uint32_t> good;
-    good.reserve(mesh.indices.size());
-    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-        if (mesh.indices[t] < n && mesh.indices[t + 1] < n && mesh.indices[t + 2] < n) {
-            good.insert(good.end(), mesh.indices.begin() + std::ptrdiff_t(t),
-                        mesh.indices.begin() + std::ptrdiff_t(t) + 3);
+    good.reserve(indices.size());
+    for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+        if (indices[t] < n && indices[t + 1] < n && indices[t + 2] < n) {
+            good.insert(good.end(), indices.begin() + std::ptrdiff_t(t),
+                        indices.begin() + std::ptrdiff_t(t) + 3);
         }
     }
-    const std::size_t dropped = mesh.indices.size() / 3 - good.size() / 3;
-    if (dropped > 0) {
-        p->warnings.push_back(name + ": dropped " + std::to_string(dropped) +
-                              " triangle(s) with out-of-range indices");
+    const std::size_t dropped = indices.size() / 3 - good.size() / 3;
+    indices = std::move(good);
+    return dropped;
+}
+
+// prepare_mesh's work on the mesh itself: whole triangles in range, normals and tangents where
+// missing, sanitized frames. Generating normals splits the vertices (flat shading), so authored
+// levels over the old ones go then, said.
+void prepare_geometry(Mesh& mesh, const std::string& name, std::vector<std::string>& warnings) {
+    const std::size_t n = mesh.positions.size(), trailing = mesh.indices.size() % 3;
+    if (const std::size_t dropped = keep_whole_triangles(mesh.indices, n); dropped > 0) {
+        warnings.push_back(name + ": dropped " + std::to_string(dropped) +
+                           " triangle(s) with out-of-range indices");
     }
-    if (mesh.indices.size() % 3 != 0) {
-        p->warnings.push_back(name + ": ignored " + std::to_string(mesh.indices.size() % 3) +
-                              " trailing index(es) that make no triangle");
+    if (trailing != 0) {
+        warnings.push_back(name + ": ignored " + std::to_string(trailing) +
+                           " trailing index(es) that make no triangle");
     }
-    mesh.indices = std::move(good);
+    for (std::size_t k = 0; k < mesh.lods.size(); ++k) {
+        if (const std::size_t dropped = keep_whole_triangles(mesh.lods[k], n); dropped > 0) {
+            warnings.push_back(name + ": level of detail " + std::to_string(k + 1) + ": dropped " +
+                               std::to_string(dropped) + " triangle(s) with out-of-range indices");
+        }
+    }
     if (mesh.normals.size() != n) {
+        if (!mesh.lods.empty()) {
+            warnings.push_back(name +
+                               ": its levels of detail were dropped: it has no normals, "
+                               "and flat ones split its vertices");
+            mesh.lods.clear();
+        }
         generate_flat_normals(mesh);
     }
     if (mesh.tangents.size() != mesh.positions.size()) {
         generate_tangents(mesh);
     }
     sanitize_frames(mesh);
-    p->referenced = referenced_ranges(mesh.indices, mesh.positions.size());
+}
+
+std::shared_ptr<PreparedMesh> finish_prepared(Mesh mesh, std::vector<std::string> warnings) {
+    static std::atomic<std::uint64_t> next_id{1};
+    auto p = std::make_shared<PreparedMesh>();
+    p->warnings = std::move(warnings);
+    // The vertices the light vectors are computed for: the full mesh's and its levels'.
+    std::vector<std::uint32_t> used = mesh.indices;
+    for (const std::vector<std::uint32_t>& l : mesh.lods) {
+        used.insert(used.end(), l.begin(), l.end());
+    }
+    p->referenced = referenced_ranges(used, mesh.positions.size());
     for (const glm::vec3& v : mesh.positions) {
         const glm::dvec3 d(v);
         if (!p->bounds.valid) {
@@ -53,6 +85,64 @@ std::shared_ptr<const PreparedMesh> prepare_mesh(Mesh mesh, const std::string& n
     p->mesh = std::move(mesh);
     p->id = next_id++;
     return p;
+}
+
+// Appends `from`'s attribute `a` to `to`'s, or fills it with `fill` where `from` lacks it; an
+// attribute `to` does not have stays absent.
+template <class T>
+void append_attribute(std::vector<T>& to, std::size_t to_vertices, const std::vector<T>& from,
+                      std::size_t from_vertices, const T& fill) {
+    if (to.size() != to_vertices) {
+        return;
+    }
+    if (from.size() == from_vertices) {
+        to.insert(to.end(), from.begin(), from.end());
+    } else {
+        to.insert(to.end(), from_vertices, fill);
+    }
+}
+
+// `level`'s vertices after `mesh`'s, its triangles the next of mesh.lods.
+void append_level(Mesh& mesh, const Mesh& level) {
+    const std::size_t n = mesh.positions.size(), m = level.positions.size();
+    append_attribute(mesh.normals, n, level.normals, m, glm::vec3(0.0f, 0.0f, 1.0f));
+    append_attribute(mesh.uvs, n, level.uvs, m, glm::vec2(0.0f));
+    append_attribute(mesh.uvs1, n, level.uvs1, m, glm::vec2(0.0f));
+    append_attribute(mesh.colors, n, level.colors, m, glm::vec4(1.0f));
+    append_attribute(mesh.tangents, n, level.tangents, m, glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
+    mesh.positions.insert(mesh.positions.end(), level.positions.begin(), level.positions.end());
+    std::vector<std::uint32_t>& indices = mesh.lods.emplace_back();
+    indices.reserve(level.indices.size());
+    for (const std::uint32_t i : level.indices) {
+        indices.push_back(std::uint32_t(n) + i);
+    }
+}
+
+}  // namespace
+
+std::shared_ptr<const PreparedMesh> prepare_mesh(Mesh mesh, const std::string& name) {
+    std::vector<std::string> warnings;
+    prepare_geometry(mesh, name, warnings);
+    return finish_prepared(std::move(mesh), std::move(warnings));
+}
+
+std::shared_ptr<const PreparedMesh> prepare_mesh_with_lods(Mesh mesh, std::vector<Mesh> levels,
+                                                           const std::string& name) {
+    std::vector<std::string> warnings;
+    mesh.lods.clear();
+    prepare_geometry(mesh, name, warnings);
+    for (std::size_t k = 0; k < levels.size(); ++k) {
+        Mesh& level = levels[k];
+        level.lods.clear();
+        const std::string what = name + " level of detail " + std::to_string(k + 1);
+        prepare_geometry(level, what, warnings);
+        if (level.indices.empty()) {
+            warnings.push_back(what + ": no triangle, left out");
+            continue;
+        }
+        append_level(mesh, level);
+    }
+    return finish_prepared(std::move(mesh), std::move(warnings));
 }
 
 // Per item: its object frame and baked mesh, and the pairs computed for it, kept across frames.

@@ -49,11 +49,42 @@ bool faces_outward(const Mesh& m, std::span<const std::uint32_t> indices) {
     return true;
 }
 
+// The authored levels (Mesh::lods) that are levels: each measured against the full mesh as a
+// simplified one is, and kept where it has fewer triangles than the level before, folds no triangle
+// over and strays less than `limit`; the errors grow down the chain. Their count, budget and
+// colours are the author's.
+std::vector<MeshLod> authored_lods(const Mesh& mesh, double limit) {
+    std::vector<MeshLod> lods;
+    std::size_t previous = mesh.indices.size();
+    for (const std::vector<std::uint32_t>& level : mesh.lods) {
+        if (lods.size() >= std::size_t(kMaxLodLevels)) {
+            break;
+        }
+        if (level.size() < 3 || level.size() >= previous || !faces_outward(mesh, level)) {
+            continue;
+        }
+        MeshLod lod{level, sampled_hausdorff(mesh.positions, mesh.indices, level, limit)};
+        if (lod.error >= limit) {
+            break;
+        }
+        if (!lods.empty() && lod.error <= lods.back().error) {
+            lod.error = std::nextafter(lods.back().error, 1e300);
+        }
+        previous = level.size();
+        lods.push_back(std::move(lod));
+    }
+    return lods;
+}
+
 }  // namespace
 
 std::vector<MeshLod> build_lods(const Mesh& mesh, const LodDesc& desc) {
     std::vector<MeshLod> lods;
     const std::size_t n = mesh.positions.size();
+    if (!mesh.lods.empty() && !mesh.indices.empty() && finite_positions(mesh)) {
+        return authored_lods(
+            mesh, 0.25 * double(meshopt_simplifyScale(&mesh.positions[0].x, n, sizeof(glm::vec3))));
+    }
     // COLOR_0 is left whole: a vertex's colour dropped is a colour re-interpolated across a face.
     if (mesh.triangle_count() < desc.min_triangles || n == 0 || !mesh.colors.empty() ||
         !finite_positions(mesh)) {

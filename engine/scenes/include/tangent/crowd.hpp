@@ -18,6 +18,10 @@ struct CrowdDesc {
     double moving_percent = 0.0;  // of the nodes, turning each frame (animate_crowd)
     int segments = 24;            // around the equator (rings = segments / 2)
     int texture_width = 256;      // per material (height = width / 2)
+    // The sphere with authored levels of detail (Mesh::lods), as a game's asset carries them:
+    // spheres of a half, a third and a quarter of the segments. Without, a renderer asked for
+    // levels simplifies the sphere itself.
+    bool authored_lods = false;
 };
 inline constexpr int kMaxCrowd = 1'000'000;
 
