@@ -79,6 +79,7 @@ tangent_library(tangent_io io
     src/io/texture_io.cpp
     src/io/gltf.cpp
     src/io/gltf_files.cpp
+    src/io/gltf_lod.cpp
     src/io/material_file.cpp
     src/io/material_library.cpp
     src/io/accuracy.cpp

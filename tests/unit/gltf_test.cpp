@@ -951,3 +951,49 @@ TEST(GltfTest, TextureTransformsSamplersAndTexcoord1Load) {
         << short_colour.error();
     fs::remove_all(d);
 }
+
+// MSFT_lod: node 0 names node 4, whose mesh is the quad's left half (2 of its 4 triangles), as its
+// coarser copy. Node 0 draws a primitive carrying it as an authored level (its own vertices after
+// the quad's), node 4 draws nothing, node 3 (the same mesh, no MSFT_lod) the plain quad, and no
+// primitive is left that no node draws; ids that name no other node with a mesh are said and
+// ignored.
+TEST(GltfTest, MsftLodNodesBecomeTheLevelsOfDetailOfTheNodeThatNamesThem) {
+    const auto d = fx::dir("msft-lod");
+    const auto path = fx::write(d, "lod", {}, [](nlohmann::json& j) {
+        j["accessors"].push_back(
+            {{"bufferView", 3}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}});
+        j["meshes"].push_back(
+            {{"name", "half"},
+             {"primitives",
+              {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}}},
+                {"indices", 4},
+                {"material", 0}}}}});
+        j["nodes"].push_back({{"name", "quad, coarser"}, {"mesh", 1}});
+        j["nodes"][0]["extensions"]["MSFT_lod"] = {{"ids", {4, 99, 1}}};  // 1: the lamp
+        j["extensionsUsed"].push_back("MSFT_lod");
+    });
+    auto g = tangent::load_gltf(path.string());
+    ASSERT_TRUE(g) << g.error();
+    ASSERT_EQ(g->nodes.size(), 5u);
+    EXPECT_TRUE(g->nodes[4].primitives.empty());
+    ASSERT_EQ(g->nodes[0].primitives.size(), 1u);
+    ASSERT_EQ(g->nodes[3].primitives.size(), 1u);
+    ASSERT_EQ(g->primitives.size(), 2u);
+    const tangent::Mesh& plain = g->primitives[std::size_t(g->nodes[3].primitives[0])].mesh->mesh;
+    const tangent::Mesh& with = g->primitives[std::size_t(g->nodes[0].primitives[0])].mesh->mesh;
+    EXPECT_TRUE(plain.lods.empty());
+    ASSERT_EQ(with.lods.size(), 1u);
+    EXPECT_EQ(with.indices, plain.indices);
+    ASSERT_EQ(with.lods[0].size(), 6u);
+    for (std::size_t k = 0; k < 6; ++k) {
+        const std::uint32_t v = with.lods[0][k];
+        ASSERT_GE(v, plain.vertex_count());
+        EXPECT_EQ(with.positions[v], plain.positions[plain.indices[k]]) << k;
+    }
+    EXPECT_EQ(g->primitives[std::size_t(g->nodes[0].primitives[0])].material, 0);
+    ASSERT_EQ(g->warnings.size(), 2u);
+    EXPECT_EQ(g->warnings[0],
+              path.string() + ": node 0: MSFT_lod: id 99 is not another node; ignored");
+    EXPECT_EQ(g->warnings[1], path.string() + ": node 0: MSFT_lod: node 1 has no mesh; ignored");
+    fs::remove_all(d);
+}

@@ -3,6 +3,7 @@
 #include <tangent/pbr.hpp>
 #include <tangent/tangent_frames.hpp>
 #include "gltf_files.hpp"
+#include "gltf_lod.hpp"
 #include "image_read.hpp"
 
 #include <OpenImageIO/filesystem.h>
@@ -28,9 +29,12 @@ namespace {
 
 // Extensions the importer reads (KHR_texture_transform: mapping_of); anything else listed in
 // extensionsRequired is refused.
-const std::set<std::string> kSupportedExtensions = {
-    "KHR_lights_punctual", "KHR_materials_specular", "KHR_materials_pbrSpecularGlossiness",
-    "KHR_materials_emissive_strength", "KHR_texture_transform"};
+const std::set<std::string> kSupportedExtensions = {"KHR_lights_punctual",
+                                                    "KHR_materials_specular",
+                                                    "KHR_materials_pbrSpecularGlossiness",
+                                                    "KHR_materials_emissive_strength",
+                                                    "KHR_texture_transform",
+                                                    "MSFT_lod"};
 
 std::unique_ptr<OIIO::ImageInput> open_encoded(const std::string& mime,
                                                OIIO::Filesystem::IOMemReader& reader,
@@ -1234,6 +1238,7 @@ Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool 
     if (auto st = check_cycles(out); !st) {
         return Error{st.error()};
     }
+    apply_msft_lod(model, out);
     if (auto st = convert_animations(model, out); !st) {
         return Error{st.error()};
     }
