@@ -995,5 +995,19 @@ TEST(GltfTest, MsftLodNodesBecomeTheLevelsOfDetailOfTheNodeThatNamesThem) {
     EXPECT_EQ(g->warnings[0],
               path.string() + ": node 0: MSFT_lod: id 99 is not another node; ignored");
     EXPECT_EQ(g->warnings[1], path.string() + ": node 0: MSFT_lod: node 1 has no mesh; ignored");
+    // Two nodes naming each other: both still draw, each with the other as its level.
+    const auto both = fx::write(d, "cycle", {}, [](nlohmann::json& j) {
+        j["nodes"][0]["extensions"]["MSFT_lod"] = {{"ids", {3}}};
+        j["nodes"][3]["extensions"]["MSFT_lod"] = {{"ids", {0}}};
+    });
+    auto c = tangent::load_gltf(both.string());
+    ASSERT_TRUE(c) << c.error();
+    for (const int n : {0, 3}) {
+        ASSERT_EQ(c->nodes[std::size_t(n)].primitives.size(), 1u) << n;
+        EXPECT_EQ(c->primitives[std::size_t(c->nodes[std::size_t(n)].primitives[0])]
+                      .mesh->mesh.lods.size(),
+                  1u)
+            << n;
+    }
     fs::remove_all(d);
 }

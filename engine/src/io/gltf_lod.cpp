@@ -70,10 +70,11 @@ void drop_undrawn_primitives(GltfScene& out) {
 
 void apply_msft_lod(const tinygltf::Model& model, GltfScene& out) {
     std::map<std::vector<int>, int> made;  // base primitive and its levels' -> the one with levels
-    std::vector<bool> is_level(out.nodes.size(), false);
+    std::vector<bool> is_level(out.nodes.size(), false), is_base(out.nodes.size(), false);
     bool any = false;
     for (std::size_t i = 0; i < out.nodes.size() && i < model.nodes.size(); ++i) {
         const std::vector<int> levels = level_nodes(model, i, out, out.warnings);
+        is_base[i] = !levels.empty();
         for (std::size_t k = 0; k < out.nodes[i].primitives.size() && !levels.empty(); ++k) {
             const int base = out.nodes[i].primitives[k];
             std::vector<int> key{base};
@@ -112,8 +113,10 @@ void apply_msft_lod(const tinygltf::Model& model, GltfScene& out) {
         }
     }
     for (std::size_t i = 0; i < out.nodes.size(); ++i) {
-        if (is_level[i]) {
-            out.nodes[i].primitives.clear();  // drawn as a level of the node that names it
+        // Drawn as a level of the node that names it, unless it names levels itself (two nodes
+        // naming each other both draw).
+        if (is_level[i] && !is_base[i]) {
+            out.nodes[i].primitives.clear();
         }
     }
     if (any) {
