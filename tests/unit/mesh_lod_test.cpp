@@ -350,4 +350,15 @@ TEST(MeshLodTest, AuthoredLevelsKeepTheFullMeshsAttributesAndSayWhatWasWrong) {
     EXPECT_TRUE(q->mesh.lods.empty());
     ASSERT_EQ(q->warnings.size(), 1u);
     EXPECT_NE(q->warnings[0].find("levels of detail were dropped"), std::string::npos);
+    // ... and without tangents (generated ones split vertices at mirrored seams).
+    tangent::Mesh no_tangents = tangent::prepare_mesh_with_lods(bare, {level}, "y")->mesh;
+    no_tangents.tangents.clear();
+    const auto t = tangent::prepare_mesh(no_tangents, "untangented");
+    EXPECT_TRUE(t->mesh.lods.empty());
+    ASSERT_EQ(t->warnings.size(), 1u);
+    EXPECT_NE(t->warnings[0].find("no tangents"), std::string::npos);
+    // With both, a prepared mesh prepared again keeps its levels.
+    const auto again = tangent::prepare_mesh(tangent::prepare_mesh_with_lods(bare, {level})->mesh);
+    EXPECT_EQ(again->mesh.lods.size(), 1u);
+    EXPECT_TRUE(again->warnings.empty());
 }

@@ -57,6 +57,12 @@ void prepare_geometry(Mesh& mesh, const std::string& name, std::vector<std::stri
         generate_flat_normals(mesh);
     }
     if (mesh.tangents.size() != mesh.positions.size()) {
+        if (!mesh.lods.empty()) {  // (prepare_mesh_with_lods gives each level its own first)
+            warnings.push_back(name +
+                               ": its levels of detail were dropped: it has no tangents, and "
+                               "generated ones split its vertices at mirrored seams");
+            mesh.lods.clear();
+        }
         generate_tangents(mesh);
     }
     sanitize_frames(mesh);
