@@ -305,6 +305,48 @@ TEST(ColorMipChainTest, MatchesOpenImageIOBoxResizeAndKeepsTheMean) {
     EXPECT_EQ(oc[2].pixels[0], (oc[1].pixels[0] + oc[1].pixels[1] + 1) / 2);
 }
 
+// Each texel of the next level is the rounded mean ((sum + n/2) / n) of the texels it covers: 2x2,
+// and on an odd side the last one takes three. Even sides take a faster loop; both are this.
+TEST(ColorMipChainTest, EachTexelIsTheRoundedMeanOfTheTexelsItCovers) {
+    std::mt19937 rng(11);
+    for (const auto& [w, h] : {std::pair{8, 6}, std::pair{7, 6}, std::pair{8, 5}, std::pair{5, 3},
+                               std::pair{2, 2}, std::pair{1, 4}, std::pair{6, 1}}) {
+        for (int channels = 1; channels <= 4; ++channels) {
+            tangent::Image8 img;
+            img.width = w, img.height = h, img.channels = channels;
+            img.pixels.resize(std::size_t(w) * std::size_t(h) * std::size_t(channels));
+            for (std::uint8_t& p : img.pixels) {
+                p = std::uint8_t(rng() & 255);
+            }
+            const tangent::Image8 next = tangent::color_mip_next(img);
+            const int ow = std::max(1, w / 2), oh = std::max(1, h / 2);
+            ASSERT_EQ(next.width, ow);
+            ASSERT_EQ(next.height, oh);
+            const auto cover = [](int o, int out, int in) {  // [first, end) of the source
+                const int first = std::min(2 * o, in - 1);
+                return std::pair{first, o == out - 1 ? in : std::min(2 * o + 2, in)};
+            };
+            for (int y = 0; y < oh; ++y) {
+                for (int x = 0; x < ow; ++x) {
+                    const auto [x0, x1] = cover(x, ow, w);
+                    const auto [y0, y1] = cover(y, oh, h);
+                    const int n = (x1 - x0) * (y1 - y0);
+                    for (int c = 0; c < channels; ++c) {
+                        int sum = 0;
+                        for (int sy = y0; sy < y1; ++sy) {
+                            for (int sx = x0; sx < x1; ++sx) {
+                                sum += img.at(sx, sy)[c];
+                            }
+                        }
+                        ASSERT_EQ(next.at(x, y)[c], (sum + n / 2) / n)
+                            << w << "x" << h << " channels " << channels << " at " << x << "," << y;
+                    }
+                }
+            }
+        }
+    }
+}
+
 // upload_normal_map hands the driver its chain in bands (stream_normal_mip_chain): put back
 // together, the bands are the whole chain's encoded levels byte for byte, each level's bands in
 // order, full but for its last, on odd sizes, a row or a column of 1, and bands of 1, 4 and 64

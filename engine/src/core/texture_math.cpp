@@ -380,12 +380,38 @@ float dot3_combine(const std::uint8_t a[3], const std::uint8_t b[3]) {
 
 // One box-filtered level: output texel (x, y) averages the source texels that fall in it, 2x2 for
 // even sizes, 3 wide (or tall) for the last texel of an odd size, so no source texel is dropped.
+namespace {
+
+// color_mip_next where both sides are even: every texel the mean of a 2x2 block, rounded as the
+// general loop rounds ((sum + 2) / 4), without its per-texel spans and division.
+void halve_even(const Image8& src, Image8& out) {
+    const std::size_t c = std::size_t(src.channels), row = std::size_t(src.width) * c;
+    for (int y = 0; y < out.height; ++y) {
+        const std::uint8_t* a = src.pixels.data() + std::size_t(2 * y) * row;
+        const std::uint8_t* b = a + row;
+        std::uint8_t* o = out.pixels.data() + std::size_t(y) * std::size_t(out.width) * c;
+        for (int x = 0; x < out.width; ++x, a += 2 * c, b += 2 * c, o += c) {
+            for (std::size_t k = 0; k < c; ++k) {
+                o[k] = std::uint8_t((a[k] + a[c + k] + b[k] + b[c + k] + 2) >> 2);
+            }
+        }
+    }
+}
+
+}  // namespace
+
 Image8 color_mip_next(const Image8& src) {
     Image8 out;
     out.width = std::max(1, src.width / 2);
     out.height = std::max(1, src.height / 2);
     out.channels = src.channels;
     out.pixels.resize(std::size_t(out.width) * out.height * out.channels);
+    if (src.width % 2 == 0 && src.height % 2 == 0 && src.channels > 0 &&
+        src.pixels.size() ==
+            std::size_t(src.width) * std::size_t(src.height) * std::size_t(src.channels)) {
+        halve_even(src, out);
+        return out;
+    }
     auto span = [](int o, int out_size, int src_size) {
         const int x0 = std::min(2 * o, src_size - 1);
         const int x1 = o == out_size - 1 ? src_size : std::min(2 * o + 2, src_size);
