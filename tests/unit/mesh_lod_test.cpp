@@ -239,10 +239,12 @@ TEST(MeshLodTest, VertexLightingAllowsALevelOnlyWhereTheLightsAndTheEyeAreFar) {
     LightDesc spot = point;
     spot.position = centre + glm::dvec3(0.0, 1000.0, 0.0);
     spot.spot = tangent::SpotCone{};
-    tangent::DrawItem all;
-    const auto allows = [&](std::vector<LightDesc> lights, const tangent::DrawItem& item,
+    const std::uint32_t every[] = {0, 1, 2};
+    const std::span<const std::uint32_t> all(every);
+    const auto allows = [&](std::vector<LightDesc> lights, std::span<const std::uint32_t> reaching,
                             glm::dvec3 eye, double radius) {
-        return tangent::vertex_lighting_allows_lod(centre, radius, eye, lights, item);
+        return tangent::vertex_lighting_allows_lod(
+            centre, radius, eye, lights, reaching.first(std::min(reaching.size(), lights.size())));
     };
     EXPECT_TRUE(allows({}, all, far_eye, r));
     EXPECT_TRUE(allows({point, directional}, all, far_eye, r));
@@ -253,11 +255,13 @@ TEST(MeshLodTest, VertexLightingAllowsALevelOnlyWhereTheLightsAndTheEyeAreFar) {
     EXPECT_FALSE(allows({point}, all, far_eye, std::numeric_limits<double>::infinity()));
     // Only the lights that reach it: not the near one, nor the spot.
     const std::uint32_t first_only[] = {0};
-    tangent::DrawItem some;
-    some.all_lights = false;
-    some.lights = first_only;
+    const std::span<const std::uint32_t> some(first_only);
     EXPECT_TRUE(allows({point, near_point, spot}, some, far_eye, r));
     EXPECT_FALSE(allows({near_point, point}, some, far_eye, r));
+    // An index past the lights names none.
+    const std::uint32_t past[] = {5};
+    EXPECT_TRUE(tangent::vertex_lighting_allows_lod(centre, r, far_eye,
+                                                    std::vector<LightDesc>{near_point}, past));
 }
 
 // Authored levels (prepare_mesh_with_lods): each level's vertices after the full mesh's, its
@@ -342,21 +346,21 @@ TEST(MeshLodTest, AuthoredLevelsKeepTheFullMeshsAttributesAndSayWhatWasWrong) {
     tangent::Mesh bare = tangent::make_uv_sphere(1.0f, 24, 12);
     level.colors.assign(level.positions.size(), glm::vec4(1.0f));
     EXPECT_TRUE(tangent::prepare_mesh_with_lods(bare, {level}, "bare")->mesh.colors.empty());
-    // A mesh handed to prepare_mesh with levels but no normals: the flat normals split the
-    // vertices, so the levels go, said.
-    tangent::Mesh no_normals = tangent::prepare_mesh_with_lods(bare, {level}, "x")->mesh;
-    no_normals.normals.clear();
-    const auto q = tangent::prepare_mesh(no_normals, "unlit");
-    EXPECT_TRUE(q->mesh.lods.empty());
-    ASSERT_EQ(q->warnings.size(), 1u);
-    EXPECT_NE(q->warnings[0].find("levels of detail were dropped"), std::string::npos);
-    // ... and without tangents (generated ones split vertices at mirrored seams).
-    tangent::Mesh no_tangents = tangent::prepare_mesh_with_lods(bare, {level}, "y")->mesh;
-    no_tangents.tangents.clear();
-    const auto t = tangent::prepare_mesh(no_tangents, "untangented");
-    EXPECT_TRUE(t->mesh.lods.empty());
-    ASSERT_EQ(t->warnings.size(), 1u);
-    EXPECT_NE(t->warnings[0].find("no tangents"), std::string::npos);
+    // A mesh handed to prepare_mesh with levels but no normals (flat ones split its vertices) or
+    // no tangents (generated ones split them at mirrored seams): the levels go, said.
+    const std::pair<void (*)(tangent::Mesh&), const char*> missing[] = {
+        {[](tangent::Mesh& m) { m.normals.clear(); }, "dropped: it has no normals"},
+        {[](tangent::Mesh& m) { m.tangents.clear(); }, "dropped: it has no tangents"}};
+    for (const auto& [strip, why] : missing) {
+        tangent::Mesh stripped = tangent::prepare_mesh_with_lods(bare, {level}, "x")->mesh;
+        strip(stripped);
+        const auto q = tangent::prepare_mesh(stripped, "stripped");
+        EXPECT_TRUE(q->mesh.lods.empty()) << why;
+        ASSERT_EQ(q->warnings.size(), 1u) << why;
+        EXPECT_NE(q->warnings[0].find(std::string("levels of detail were ") + why),
+                  std::string::npos)
+            << q->warnings[0];
+    }
     // With both, a prepared mesh prepared again keeps its levels.
     const auto again = tangent::prepare_mesh(tangent::prepare_mesh_with_lods(bare, {level})->mesh);
     EXPECT_EQ(again->mesh.lods.size(), 1u);

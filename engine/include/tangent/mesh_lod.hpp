@@ -54,6 +54,8 @@ std::vector<MeshLod> build_lods(const Mesh& mesh, const LodDesc& desc = {});
 // the full mesh will do.
 double lod_pixels_per_unit(const glm::dmat4& model, const glm::dvec3& centre, double radius,
                            const CameraDesc& camera, int viewport_height);
+// The longest of `model`'s three axes: how much it scales a bounding sphere's radius.
+double max_axis_scale(const glm::dmat4& model);
 
 // Whether an item whose per-vertex lighting is interpolated (dot3's light and half vectors) may
 // draw a level: its bounding sphere (world `centre`, `radius`) subtends at most
@@ -63,9 +65,12 @@ double lod_pixels_per_unit(const glm::dmat4& model, const glm::dvec3& centre, do
 // pictures); a spot's falloff, taken per vertex, and a near light's highlight would move. Gouraud,
 // which lights all of it at the vertices, takes no level (it moved its picture past that test's
 // bound).
+// `reaching`: the indices into `lights` of those that reach the item (PreparedItem::lights; one
+// past the end names none).
 inline constexpr double kVertexLitLodAngle = 0.1;  // radians (r / distance)
 bool vertex_lighting_allows_lod(const glm::dvec3& centre, double radius, const glm::dvec3& eye,
-                                std::span<const LightDesc> lights, const DrawItem& item);
+                                std::span<const LightDesc> lights,
+                                std::span<const std::uint32_t> reaching);
 
 // The level to draw: 0 for the full mesh, k >= 1 for lods[k - 1], the coarsest whose error times
 // `pixels_per_unit` is at most `max_pixels`. max_pixels <= 0 (or pixels_per_unit <= 0): 0.

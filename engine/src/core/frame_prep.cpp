@@ -28,6 +28,15 @@ std::size_t keep_whole_triangles(std::vector<std::uint32_t>& indices, std::size_
     return dropped;
 }
 
+// Authored levels index the vertices as they are; what splits them drops the levels, said.
+void drop_lods(Mesh& mesh, const std::string& name, const char* why,
+               std::vector<std::string>& warnings) {
+    if (!mesh.lods.empty()) {
+        warnings.push_back(name + ": its levels of detail were dropped: " + why);
+        mesh.lods.clear();
+    }
+}
+
 // prepare_mesh's work on the mesh itself: whole triangles in range, normals and tangents where
 // missing, sanitized frames. Generating normals splits the vertices (flat shading), so authored
 // levels over the old ones go then, said.
@@ -48,21 +57,14 @@ void prepare_geometry(Mesh& mesh, const std::string& name, std::vector<std::stri
         }
     }
     if (mesh.normals.size() != n) {
-        if (!mesh.lods.empty()) {
-            warnings.push_back(name +
-                               ": its levels of detail were dropped: it has no normals, "
-                               "and flat ones split its vertices");
-            mesh.lods.clear();
-        }
+        drop_lods(mesh, name, "it has no normals, and flat ones split its vertices", warnings);
         generate_flat_normals(mesh);
     }
     if (mesh.tangents.size() != mesh.positions.size()) {
-        if (!mesh.lods.empty()) {  // (prepare_mesh_with_lods gives each level its own first)
-            warnings.push_back(name +
-                               ": its levels of detail were dropped: it has no tangents, and "
-                               "generated ones split its vertices at mirrored seams");
-            mesh.lods.clear();
-        }
+        // (prepare_mesh_with_lods gives each level its own first.)
+        drop_lods(mesh, name,
+                  "it has no tangents, and generated ones split its vertices at mirrored seams",
+                  warnings);
         generate_tangents(mesh);
     }
     sanitize_frames(mesh);

@@ -128,9 +128,7 @@ double lod_pixels_per_unit(const glm::dmat4& model, const glm::dvec3& centre, do
         !finite(camera.projection) || !std::isfinite(radius)) {
         return 0.0;
     }
-    const double scale =
-        std::max({glm::length(glm::dvec3(model[0])), glm::length(glm::dvec3(model[1])),
-                  glm::length(glm::dvec3(model[2]))});
+    const double scale = max_axis_scale(model);
     const double per_world = std::abs(camera.projection[1][1]) * viewport_height * 0.5;
     if (!(scale > 0.0) || !(per_world > 0.0)) {
         return 0.0;
@@ -147,8 +145,14 @@ double lod_pixels_per_unit(const glm::dmat4& model, const glm::dvec3& centre, do
     return scale * per_world / depth;
 }
 
+double max_axis_scale(const glm::dmat4& model) {
+    return std::max({glm::length(glm::dvec3(model[0])), glm::length(glm::dvec3(model[1])),
+                     glm::length(glm::dvec3(model[2]))});
+}
+
 bool vertex_lighting_allows_lod(const glm::dvec3& centre, double radius, const glm::dvec3& eye,
-                                std::span<const LightDesc> lights, const DrawItem& item) {
+                                std::span<const LightDesc> lights,
+                                std::span<const std::uint32_t> reaching) {
     const auto far = [&](const glm::dvec3& from) {
         const double d = glm::length(from - centre);
         return std::isfinite(d) && radius <= kVertexLitLodAngle * d;
@@ -156,17 +160,13 @@ bool vertex_lighting_allows_lod(const glm::dvec3& centre, double radius, const g
     if (!std::isfinite(radius) || !far(eye)) {
         return false;
     }
-    const auto reaches = [&](std::uint32_t k) {
-        return item.all_lights ||
-               std::find(item.lights.begin(), item.lights.end(), k) != item.lights.end();
-    };
-    for (std::uint32_t k = 0; k < lights.size(); ++k) {
-        const LightDesc& l = lights[k];
-        if (reaches(k) && (l.spot || (l.kind == LightKind::Point && !far(l.position)))) {
-            return false;
+    return std::none_of(reaching.begin(), reaching.end(), [&](std::uint32_t k) {
+        if (k >= lights.size()) {
+            return false;  // names no light
         }
-    }
-    return true;
+        const LightDesc& l = lights[k];
+        return l.spot || (l.kind == LightKind::Point && !far(l.position));
+    });
 }
 
 int select_lod(std::span<const MeshLod> lods, double pixels_per_unit, double max_pixels) {

@@ -378,8 +378,6 @@ float dot3_combine(const std::uint8_t a[3], const std::uint8_t b[3]) {
     return std::min(1.0f, float(sum) / (255.0f * 255.0f));
 }
 
-// One box-filtered level: output texel (x, y) averages the source texels that fall in it, 2x2 for
-// even sizes, 3 wide (or tall) for the last texel of an odd size, so no source texel is dropped.
 namespace {
 
 // color_mip_next where both sides are even: every texel the mean of a 2x2 block, rounded as the
@@ -400,6 +398,8 @@ void halve_even(const Image8& src, Image8& out) {
 
 }  // namespace
 
+// One box-filtered level: output texel (x, y) averages the source texels that fall in it, 2x2 for
+// even sizes, 3 wide (or tall) for the last texel of an odd size, so no source texel is dropped.
 Image8 color_mip_next(const Image8& src) {
     Image8 out;
     out.width = std::max(1, src.width / 2);

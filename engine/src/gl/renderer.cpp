@@ -637,8 +637,8 @@ void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
 // the camera sees it, and the viewport's height. perpixel items take one; dot3 items where their
 // interpolated light and half vectors would not move (vertex_lighting_allows_lod); gouraud items,
 // lit wholly at the vertices, none.
-int Renderer::Impl::choose_lod(const FrameDesc& f, std::size_t i, const MeshEntry& e,
-                               const MaterialEntry& mat) const {
+int Renderer::Impl::choose_lod(const FrameDesc& f, std::size_t i, const PreparedItem& it,
+                               const MeshEntry& e, const MaterialEntry& mat, glm::dvec3 eye) const {
     const PreparedMesh& m = *e.data;
     // Levels are built once lod_pixels > 0 and kept when it goes back to 0 (select_lod: none).
     if (e.lods.empty() || !m.bounds.valid || mat.choice.tier == Tier::Gouraud) {
@@ -647,15 +647,10 @@ int Renderer::Impl::choose_lod(const FrameDesc& f, std::size_t i, const MeshEntr
     const glm::dvec3 centre = (m.bounds.min + m.bounds.max) * 0.5;
     const double radius = glm::length(m.bounds.max - m.bounds.min) * 0.5;
     const glm::dmat4& world = f.items[i].world;
-    if (mat.choice.tier == Tier::Dot3) {
-        const double scale =
-            std::max({glm::length(glm::dvec3(world[0])), glm::length(glm::dvec3(world[1])),
-                      glm::length(glm::dvec3(world[2]))});
-        const glm::dvec3 eye(glm::inverse(f.camera.view)[3]);
-        if (!vertex_lighting_allows_lod(glm::dvec3(world * glm::dvec4(centre, 1.0)), radius * scale,
-                                        eye, f.lights, f.items[i])) {
-            return 0;
-        }
+    if (mat.choice.tier == Tier::Dot3 &&
+        !vertex_lighting_allows_lod(glm::dvec3(world * glm::dvec4(centre, 1.0)),
+                                    radius * max_axis_scale(world), eye, f.lights, it.lights)) {
+        return 0;
     }
     // The bounds and the errors are in the mesh's own units, also where the item draws a baked
     // copy.
@@ -668,7 +663,8 @@ int Renderer::Impl::choose_lod(const FrameDesc& f, std::size_t i, const MeshEntr
 // fixed-function set-up), then material (textures, uniforms), then mesh (buffers); ties keep the
 // frame's order, so a frame draws the same way every time. BLEND items come after all the others,
 // back to front: by the eye-space z of their bounds' centres, farthest (most negative) first.
-void Renderer::Impl::sort_items(const FrameDesc& f, const std::vector<PreparedItem>& prepared) {
+void Renderer::Impl::sort_items(const FrameDesc& f, const std::vector<PreparedItem>& prepared,
+                                glm::dvec3 eye) {
     order.clear();
     blend_depth.assign(f.items.size(), 0.0);
     item_lod.assign(f.items.size(), 0);
@@ -679,7 +675,7 @@ void Renderer::Impl::sort_items(const FrameDesc& f, const std::vector<PreparedIt
         order.push_back(i);
         const MeshEntry& me = *lookup(meshes, f.items[i].mesh);
         const MaterialEntry& mat = *lookup(materials, f.items[i].material);
-        item_lod[i] = choose_lod(f, i, me, mat);
+        item_lod[i] = choose_lod(f, i, prepared[i], me, mat, eye);
         stats.lod_items += item_lod[i] > 0 ? 1 : 0;
         if (mat.desc.alpha_mode == AlphaMode::Blend) {
             const Aabb& b = me.data->bounds;
@@ -840,7 +836,7 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
                        ": stale or invalid mesh/material handle, skipped");
         }
     }
-    s.sort_items(f, prepared);
+    s.sort_items(f, prepared, eye_world);
     for (std::size_t k = 0; k < s.order.size();) {
         const std::size_t end = s.run_end(f, prepared, k);
         if (end - k > 1) {

@@ -111,11 +111,11 @@ struct Renderer::Impl {
     // What draw_item and draw_run share: the mesh's arrays, the positions, front face, culling.
     MeshArrays set_up_item(const FrameDesc& f, std::size_t i, const PreparedItem& it,
                            const MaterialEntry& mat);
-    int choose_lod(const FrameDesc& f, std::size_t i, const MeshEntry& e,
-                   const MaterialEntry& mat) const;
+    int choose_lod(const FrameDesc& f, std::size_t i, const PreparedItem& it, const MeshEntry& e,
+                   const MaterialEntry& mat, glm::dvec3 eye) const;
     void finish_item(const FrameDesc& f, MaterialEntry& mat, const TierDrawn& drawn,
                      std::span<const std::uint32_t> items);
-    void sort_items(const FrameDesc& f, const std::vector<PreparedItem>& prepared);
+    void sort_items(const FrameDesc& f, const std::vector<PreparedItem>& prepared, glm::dvec3 eye);
     void begin_frame(const FrameDesc& f);
     void end_frame();
     // Releases the maps the item just drawn read and left for its end (TierContext::uploaded).
