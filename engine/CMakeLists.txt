@@ -78,6 +78,8 @@ tangent_library(tangent_io io
     src/io/report.cpp
     src/io/texture_io.cpp
     src/io/gltf.cpp
+    src/io/gltf_bytes.cpp
+    src/io/gltf_images.cpp
     src/io/gltf_files.cpp
     src/io/gltf_lod.cpp
     src/io/material_file.cpp

@@ -22,6 +22,7 @@
 #include <tangent/result.hpp>
 #include <tangent/scene.hpp>
 
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -54,15 +55,38 @@ struct GltfScene {
     // ("weights") channels are left out with a warning.
     std::vector<Animation> animations;
     std::vector<std::string> warnings;
+    // What the file counted against GltfBudgets::decoded_bytes (images and accessor uses).
+    std::uint64_t decoded_bytes = 0;
 };
 
 // A file reads only what belongs to it: by default an external buffer or image whose URI leaves
 // the asset's folder (a ".." escape, percent-encoded or not, an absolute path, a file: or other
 // scheme, a symlink out) is refused with one error naming the element and the URI, and nothing
 // outside is read.
+//
+// What one file's numbers may make Tangent allocate (a mod, a download: a 60-byte PNG header can
+// ask for a 1 GiB decode). A file past any budget is refused with one error naming the element
+// that passed it and the budget, before the allocation. Beside these, an image side stays at most
+// 16384 and an accessor at most 2^28 elements. The defaults suit a game's own levels; a game that
+// loads untrusted content can lower them, one that ships huge levels raise them.
+struct GltfBudgets {
+    // Everything decoded from the file: each image at width x height x 4 (RGBA8) bytes, whether a
+    // material uses it or not, and each use of an accessor (by a primitive's attributes and
+    // indices, a morph target, an animation sampler, a skin) at 4 bytes a component.
+    std::uint64_t decoded_bytes = std::uint64_t(1) << 30;
+    // Keyframes over all animation samplers: each sampler's input and output element counts.
+    std::uint64_t animation_samples = std::uint64_t(1) << 24;
+    std::uint64_t nodes = std::uint64_t(1) << 20;
+    // Joints over all skins.
+    std::uint64_t skin_joints = std::uint64_t(1) << 16;
+    // Elements over every primitive's morph targets (each target's attributes' counts).
+    std::uint64_t morph_target_elements = std::uint64_t(1) << 24;
+};
+
 struct GltfLoadOptions {
     // Folders besides the asset's own that its URIs may also read (a game's shared textures).
     std::vector<std::string> trusted_roots;
+    GltfBudgets budgets;
 };
 
 Result<GltfScene> load_gltf(const std::string& path, const GltfLoadOptions& options = {});

@@ -2,7 +2,9 @@
 
 #include <tangent/pbr.hpp>
 #include <tangent/tangent_frames.hpp>
+#include "gltf_bytes.hpp"
 #include "gltf_files.hpp"
+#include "gltf_images.hpp"
 #include "gltf_lod.hpp"
 #include "image_read.hpp"
 
@@ -16,6 +18,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -27,6 +30,9 @@ std::string base64_encode(unsigned char const* bytes, unsigned int len);
 namespace tangent {
 namespace {
 
+using io::EncodedImage;
+
+
 // Extensions the importer reads (KHR_texture_transform: mapping_of); anything else listed in
 // extensionsRequired is refused.
 const std::set<std::string> kSupportedExtensions = {"KHR_lights_punctual",
@@ -35,139 +41,6 @@ const std::set<std::string> kSupportedExtensions = {"KHR_lights_punctual",
                                                     "KHR_materials_emissive_strength",
                                                     "KHR_texture_transform",
                                                     "MSFT_lod"};
-
-std::unique_ptr<OIIO::ImageInput> open_encoded(const std::string& mime,
-                                               OIIO::Filesystem::IOMemReader& reader,
-                                               OIIO::Filesystem::IOMemReader& again) {
-    // glTF colours are straight alpha: ask for it, or OpenImageIO premultiplies on read.
-    // A config replaces the one OpenImageIO would make to carry the proxy, so it carries it too.
-    auto config = [](OIIO::Filesystem::IOProxy* proxy) {
-        OIIO::ImageSpec c;
-        c.attribute("oiio:UnassociatedAlpha", 1);
-        c.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-        return c;
-    };
-    const std::string hint = mime == "image/jpeg" ? "image.jpg" : "image.png";
-    const OIIO::ImageSpec first = config(&reader);
-    auto in = OIIO::ImageInput::open(hint, &first, &reader);
-    if (!in) {
-        // The hint only orders the readers tried; try the other one explicitly.
-        const OIIO::ImageSpec second = config(&again);
-        in = OIIO::ImageInput::open(hint == "image.png" ? "image.jpg" : "image.png", &second,
-                                    &again);
-    }
-    return in;
-}
-
-// tinygltf hands every image's file bytes here. We read the header only and keep the encoded bytes
-// (a PNG is a fraction of its pixels), so the model never holds decoded copies of images no
-// material uses; decode_rgb decodes one when a material needs it, straight into the Image8 the
-// scene keeps. `component` is the header's channel count; `image` holds the encoded bytes.
-bool keep_encoded_image(tinygltf::Image* image, const int index, std::string* err,
-                        std::string* /*warn*/, int /*req_w*/, int /*req_h*/,
-                        const unsigned char* bytes, int size, void* /*user*/) {
-    OIIO::Filesystem::IOMemReader reader(const_cast<unsigned char*>(bytes), std::size_t(size));
-    OIIO::Filesystem::IOMemReader again(const_cast<unsigned char*>(bytes), std::size_t(size));
-    auto in = open_encoded(image->mimeType, reader, again);
-    if (!in) {
-        if (err) {
-            *err += "image " + std::to_string(index) + ": cannot decode (" + OIIO::geterror() + ")";
-        }
-        return false;
-    }
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384 ||
-        spec.nchannels < 1) {
-        if (err) {
-            *err += "image " + std::to_string(index) + ": unsupported size " +
-                    std::to_string(spec.width) + "x" + std::to_string(spec.height);
-        }
-        return false;
-    }
-    image->width = spec.width;
-    image->height = spec.height;
-    image->component = std::min(spec.nchannels, 4);
-    image->bits = 8;
-    image->pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-    image->image.assign(bytes, bytes + size);
-    return true;
-}
-
-// Decodes an image kept by keep_encoded_image into RGB, or RGBA when it has alpha (straight alpha:
-// only MASK materials read it); grey is repeated (a grey image's alpha is dropped). `red_only`:
-// its first channel alone (occlusion, glTF's R). `width` and `height` are the header's, which the
-// pixels must match. `rgba`: RGB comes with an opaque alpha, added in the decode's own buffer
-// (ImageSource::decode_owned).
-Result<Image8> decode_rgb(std::span<const unsigned char> encoded, const std::string& mime,
-                          int width, int height, bool red_only = false, bool rgba = false) {
-    auto* bytes = const_cast<unsigned char*>(encoded.data());
-    OIIO::Filesystem::IOMemReader reader(bytes, encoded.size());
-    OIIO::Filesystem::IOMemReader again(bytes, encoded.size());
-    auto in = open_encoded(mime, reader, again);
-    if (!in) {
-        return Error{"cannot decode (" + OIIO::geterror() + ")"};
-    }
-    const OIIO::ImageSpec spec = in->spec();
-    if (spec.width != width || spec.height != height) {
-        return Error{"changed size while decoding"};
-    }
-    const int read = red_only ? 1 : spec.nchannels >= 4 ? 4 : std::min(spec.nchannels, 3);
-    Image8 out;
-    out.width = spec.width;
-    out.height = spec.height;
-    out.channels = read;
-    const std::size_t texels = std::size_t(out.width) * std::size_t(out.height);
-    if (rgba) {
-        out.pixels.reserve(texels * 4);
-    }
-    out.pixels.resize(texels * std::size_t(read));
-    if (!io::read_uint8(*in, read, out.pixels.data())) {
-        return Error{in->geterror()};
-    }
-    if (read < 3 && !red_only) {
-        out = rgb_channels(out);  // one or two channels: the first is grey
-    }
-    if (rgba && !red_only) {
-        add_opaque_alpha(out);
-    }
-    return out;
-}
-
-// A glTF image's encoded bytes, decoded again on demand: the source of a material map
-// (MapImage), and of PbrInputs' textures, so that what the renderer has uploaded, and what kd and
-// ks were baked from, need not stay decoded. `red_only`: decoded as occlusion is (decode_rgb), the
-// bytes shared with the colour source of the same image.
-class EncodedImage final : public ImageSource {
-  public:
-    // `name` names the image in a decode's error (decode_rgb's reason after it).
-    EncodedImage(const tinygltf::Image& img, std::string name)
-        : bytes_(std::make_shared<const std::vector<unsigned char>>(img.image)),
-          mime_(img.mimeType),
-          name_(std::move(name)),
-          width_(img.width),
-          height_(img.height) {}
-    EncodedImage(const EncodedImage& colour, bool red_only) : EncodedImage(colour) {
-        red_only_ = red_only;
-    }
-    Result<std::shared_ptr<const Image8>> decode() const override {
-        return io::shared_decode(decode_owned(false));
-    }
-    Result<Image8> decode_owned(bool rgba) const override {
-        auto rgb = decode_rgb(*bytes_, mime_, width_, height_, red_only_, rgba);
-        if (!rgb) {
-            return Error{name_ + ": " + rgb.error()};
-        }
-        return rgb;
-    }
-    std::size_t encoded_bytes() const override { return bytes_->size(); }
-    const void* held_id() const override { return bytes_.get(); }  // both variants: one image
-
-  private:
-    std::shared_ptr<const std::vector<unsigned char>> bytes_;
-    std::string mime_, name_;
-    int width_, height_;
-    bool red_only_ = false;
-};
 
 class Reader {
   public:
@@ -578,42 +451,99 @@ Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool 
                           const std::string& err, const std::string& warn, const GltfFiles& files);
 }  // namespace
 
-Result<GltfScene> load_gltf(const std::string& path, const GltfLoadOptions& options) {
-    GltfFiles files =
-        confine_to(std::filesystem::path(path).parent_path().string(), options.trusted_roots);
+namespace {
+
+// tinygltf's outcome on bytes the pre-pass passed.
+struct Parsed {
+    bool ok = false;
+    std::string err, warn;
+};
+
+// `bytes` through the pre-pass (check_gltf_bytes), then through tinygltf into `model`; `loader`
+// carries the caller's file callbacks. `images`: where to count the decoded-bytes budget with
+// keep_encoded_image as the image callback (null: the caller set its own).
+Result<Parsed> parse(tinygltf::TinyGLTF& loader, tinygltf::Model& model,
+                     std::span<const std::uint8_t> bytes, bool glb, const std::string& name,
+                     const std::string& base_dir, const GltfBudgets& budgets,
+                     io::ImageLoad* images) {
+    if (bytes.size() > std::size_t(UINT32_MAX)) {
+        return Error{name + ": larger than 4 GiB"};
+    }
+    auto checked = io::check_gltf_bytes(bytes, glb, name, budgets);
+    if (!checked) {
+        return Error{checked.error()};
+    }
+    if (images) {
+        *images = {&model, checked->accessor_bytes, budgets.decoded_bytes};
+        loader.SetImageLoader(io::keep_encoded_image, images);
+    }
+    Parsed p;
+    p.ok = glb ? loader.LoadBinaryFromMemory(&model, &p.err, &p.warn, bytes.data(),
+                                             unsigned(bytes.size()), base_dir)
+               : loader.LoadASCIIFromString(&model, &p.err, &p.warn,
+                                            reinterpret_cast<const char*>(bytes.data()),
+                                            unsigned(bytes.size()), base_dir);
+    return p;
+}
+
+Result<std::vector<std::uint8_t>> read_file(const std::string& path) {
+    std::ifstream f(path, std::ios::binary | std::ios::ate);
+    if (!f) {
+        return Error{path + ": cannot be opened"};
+    }
+    const std::streamoff size = f.tellg();
+    if (size < 0 || std::uint64_t(size) > UINT32_MAX) {
+        return Error{path + ": " + (size < 0 ? "cannot be read" : "larger than 4 GiB")};
+    }
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+    f.seekg(0);
+    if (!f.read(reinterpret_cast<char*>(bytes.data()), size)) {
+        return Error{path + ": cannot be read"};
+    }
+    return bytes;
+}
+
+bool has_glb_extension(const std::string& path) {
+    return path.size() >= 4 &&
+           (path.substr(path.size() - 4) == ".glb" || path.substr(path.size() - 4) == ".GLB");
+}
+
+Result<GltfScene> load(std::span<const std::uint8_t> bytes, bool glb, const std::string& name,
+                       const std::string& base_dir, const GltfLoadOptions& options) {
+    GltfFiles files = confine_to(base_dir, options.trusted_roots);
     tinygltf::TinyGLTF loader;
     loader.SetFsCallbacks(confined_fs(files));
-    loader.SetImageLoader(keep_encoded_image, nullptr);
     tinygltf::Model model;
-    std::string err, warn;
-    const bool glb = path.size() >= 4 && (path.substr(path.size() - 4) == ".glb" ||
-                                          path.substr(path.size() - 4) == ".GLB");
-    const bool ok = glb ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                        : loader.LoadASCIIFromFile(&model, &err, &warn, path);
-    return convert(path, model, ok, err, warn, files);
+    io::ImageLoad images;
+    auto parsed = parse(loader, model, bytes, glb, name, base_dir, options.budgets, &images);
+    if (!parsed) {
+        return Error{parsed.error()};
+    }
+    auto scene = convert(name, model, parsed->ok, parsed->err, parsed->warn, files);
+    if (scene) {
+        scene->decoded_bytes = images.decoded;
+    }
+    return scene;
+}
+
+}  // namespace
+
+Result<GltfScene> load_gltf(const std::string& path, const GltfLoadOptions& options) {
+    auto bytes = read_file(path);
+    if (!bytes) {
+        return Error{bytes.error()};
+    }
+    return load(*bytes, has_glb_extension(path), path,
+                std::filesystem::path(path).parent_path().string(), options);
 }
 
 Result<GltfScene> load_gltf_from_memory(std::span<const std::uint8_t> bytes,
                                         const std::string& name, const std::string& base_dir,
                                         const GltfLoadOptions& options) {
-    if (bytes.size() > std::size_t(UINT32_MAX)) {
-        return Error{name + ": larger than 4 GiB"};
-    }
-    GltfFiles files = confine_to(base_dir, options.trusted_roots);
-    tinygltf::TinyGLTF loader;
-    loader.SetFsCallbacks(confined_fs(files));
-    loader.SetImageLoader(keep_encoded_image, nullptr);
-    tinygltf::Model model;
-    std::string err, warn;
     // A .glb starts with the magic "glTF"; anything else is read as JSON.
     const bool glb = bytes.size() >= 4 && bytes[0] == 'g' && bytes[1] == 'l' && bytes[2] == 'T' &&
                      bytes[3] == 'F';
-    const bool ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
-                                                      unsigned(bytes.size()), base_dir)
-                        : loader.LoadASCIIFromString(&model, &err, &warn,
-                                                     reinterpret_cast<const char*>(bytes.data()),
-                                                     unsigned(bytes.size()), base_dir);
-    return convert(name, model, ok, err, warn, files);
+    return load(bytes, glb, name, base_dir, options);
 }
 
 namespace {
@@ -1420,20 +1350,27 @@ void copy_external_images(const tinygltf::Model& model, const std::string& in,
 
 Result<std::vector<std::string>> write_gltf_tangents(const std::string& in, const std::string& out,
                                                      bool force) {
-    GltfFiles files = confine_to(std::filesystem::path(in).parent_path().string(), {});
+    const std::string base_dir = std::filesystem::path(in).parent_path().string();
+    GltfFiles files = confine_to(base_dir, {});
     tinygltf::TinyGLTF io;
     io.SetFsCallbacks(confined_fs(files));
     io.SetImageLoader(keep_image_bytes, nullptr);
     io.SetImageWriter(keep_image_uri, nullptr);
     tinygltf::Model model;
-    std::string err, warn;
-    const bool ok = ends_with(in, ".glb") ? io.LoadBinaryFromFile(&model, &err, &warn, in)
-                                          : io.LoadASCIIFromFile(&model, &err, &warn, in);
+    auto bytes = read_file(in);
+    if (!bytes) {
+        return Error{bytes.error()};
+    }
+    auto parsed = parse(io, model, *bytes, ends_with(in, ".glb"), in, base_dir, {}, nullptr);
+    if (!parsed) {
+        return Error{parsed.error()};
+    }
     if (auto st = check_uris(model, in, files); !st) {
         return Error{st.error()};
     }
-    if (!ok) {
-        return Error{in + ": " + (err.empty() ? std::string("not a readable glTF file") : err)};
+    if (!parsed->ok) {
+        return Error{in + ": " +
+                     (parsed->err.empty() ? std::string("not a readable glTF file") : parsed->err)};
     }
     std::vector<std::string> log;
     Reader reader(model, in);

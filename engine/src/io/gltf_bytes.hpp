@@ -1,0 +1,42 @@
+#pragma once
+// The pre-pass over a glTF file's bytes, run before tinygltf reads anything. tinygltf 2.7 hands
+// its image callback `&buffer.data[view.byteOffset]` and the view's length without checking the
+// view against its buffer, and accepts a GLB whose BIN chunk runs 8 bytes past the file; so every
+// size a file declares is checked here against the bytes it really has:
+//  - the GLB container: header, JSON chunk, BIN chunk (its 8-byte header counted);
+//  - every buffer against the bytes present: the BIN chunk, its data URI's payload (an external
+//    file's size stays tinygltf's check, which wants it exact);
+//  - every bufferView against its buffer's declared byteLength, in 64-bit arithmetic checked for
+//    overflow;
+//  - the budgets (GltfBudgets) the JSON's counts can be held to before anything is allocated.
+// Each finding is one error naming the element (buffers[i], bufferViews[j]) and the numbers.
+// Accessors are checked against their views where they are read (the importer's Reader).
+#include <tangent/gltf.hpp>
+#include <tangent/result.hpp>
+
+#include <cstdint>
+#include <span>
+#include <string>
+
+namespace tangent::io {
+
+struct GltfBytes {
+    bool glb = false;
+    std::uint64_t bin_size = 0;  // the GLB BIN chunk's payload; 0: none
+    // Decoded bytes the file's accessor uses ask for (GltfBudgets::decoded_bytes): each use of an
+    // accessor by a primitive, morph target, animation sampler or skin at 4 bytes a component.
+    std::uint64_t accessor_bytes = 0;
+};
+
+// `glb`: the bytes are a binary glTF (else JSON). `name` starts every error.
+Result<GltfBytes> check_gltf_bytes(std::span<const std::uint8_t> bytes, bool glb,
+                                   const std::string& name, const GltfBudgets& budgets);
+
+// a + b and a * b, or nullopt-like false where they overflow 64 bits.
+bool add_overflows(std::uint64_t a, std::uint64_t b, std::uint64_t* sum);
+bool mul_overflows(std::uint64_t a, std::uint64_t b, std::uint64_t* product);
+
+// "1.5 MiB", "64 MiB", "1 GiB", "512 bytes": a byte count as a reader takes it in.
+std::string bytes_text(std::uint64_t bytes);
+
+}  // namespace tangent::io

@@ -1,0 +1,316 @@
+// Untrusted glTF files (mods, downloads): a file's declared sizes never make the importer read
+// outside its bytes, and its numbers never make it allocate past GltfBudgets. Every crash input a
+// fuzzer finds gets its regression test here, the input built by the test itself.
+#include <tangent/gltf.hpp>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace {
+
+using nlohmann::json;
+using Bytes = std::vector<std::uint8_t>;
+
+void append(Bytes& to, const void* p, std::size_t n) {
+    const auto* b = static_cast<const std::uint8_t*>(p);
+    to.insert(to.end(), b, b + n);
+    while (to.size() % 4) {
+        to.push_back(0);
+    }
+}
+
+// A 4x4 RGB PNG, encoded by OpenImageIO into memory.
+Bytes png_bytes() {
+    std::vector<unsigned char> px(4 * 4 * 3, 200);
+    std::vector<unsigned char> file;
+    OIIO::Filesystem::IOVecOutput vec(file);
+    auto out = OIIO::ImageOutput::create("x.png");
+    OIIO::ImageSpec spec(4, 4, 3, OIIO::TypeDesc::UINT8);
+    OIIO::Filesystem::IOProxy* proxy = &vec;
+    spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+    EXPECT_TRUE(out && out->open("x.png", spec));
+    out->write_image(OIIO::TypeDesc::UINT8, px.data());
+    out->close();
+    return Bytes(file.begin(), file.end());
+}
+
+// A textured triangle whose PNG lives in bufferView 1, and an animated node: the shape of the
+// files the fuzzer found the out-of-bounds read with.
+struct Asset {
+    json doc;
+    Bytes bin;
+
+    Asset() {
+        const float pos[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+        const float uv[] = {0, 0, 1, 0, 0, 1};
+        const float times[] = {0, 1};
+        const float moves[] = {0, 0, 0, 1, 0, 0};
+        auto view = [&](const void* p, std::size_t n) {
+            const std::size_t off = bin.size();
+            append(bin, p, n);
+            doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", off}, {"byteLength", n}});
+            return doc["bufferViews"].size() - 1;
+        };
+        auto accessor = [&](std::size_t v, int count, const char* type) {
+            doc["accessors"].push_back(
+                {{"bufferView", v}, {"componentType", 5126}, {"count", count}, {"type", type}});
+        };
+        doc["asset"] = {{"version", "2.0"}};
+        accessor(view(pos, sizeof pos), 3, "VEC3");
+        const Bytes png = png_bytes();
+        doc["images"] = {{{"bufferView", view(png.data(), png.size())}, {"mimeType", "image/png"}}};
+        accessor(view(uv, sizeof uv), 3, "VEC2");
+        accessor(view(times, sizeof times), 2, "SCALAR");
+        doc["accessors"][2]["min"] = {0.0};
+        doc["accessors"][2]["max"] = {1.0};
+        accessor(view(moves, sizeof moves), 2, "VEC3");
+        doc["textures"] = {{{"source", 0}}};
+        doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0.0}}}}};
+        doc["meshes"] = {
+            {{"primitives",
+              {{{"attributes", {{"POSITION", 0}, {"TEXCOORD_0", 1}}}, {"material", 0}}}}}};
+        doc["nodes"] = {{{"mesh", 0}}, {{"name", "mover"}}};
+        doc["scenes"] = {{{"nodes", {0, 1}}}};
+        doc["animations"] = {
+            {{"samplers", {{{"input", 2}, {"output", 3}}}},
+             {"channels", {{{"sampler", 0}, {"target", {{"node", 1}, {"path", "translation"}}}}}}}};
+        doc["buffers"] = {{{"byteLength", bin.size()}}};
+    }
+    const json& image_view() const { return doc["bufferViews"][1]; }
+};
+
+// `doc` and `bin` as a .glb: header, JSON chunk, BIN chunk (whose declared length may differ from
+// the bytes that follow it: `bin_extra`).
+Bytes glb(const json& doc, const Bytes& bin, int bin_extra = 0) {
+    std::string text = doc.dump();
+    while (text.size() % 4) {
+        text += ' ';
+    }
+    Bytes out(12, 0);
+    auto u32 = [&](std::uint32_t v) { append(out, &v, 4); };
+    u32(std::uint32_t(text.size()));
+    u32(0x4E4F534Au);
+    out.insert(out.end(), text.begin(), text.end());
+    u32(std::uint32_t(int(bin.size()) + bin_extra));
+    u32(0x004E4942u);
+    out.insert(out.end(), bin.begin(), bin.end());
+    const std::uint32_t header[] = {0x46546C67u, 2, std::uint32_t(out.size())};
+    std::memcpy(out.data(), header, sizeof header);
+    return out;
+}
+
+// `doc` as a .gltf whose buffer 0 is a data URI of `bin`.
+Bytes gltf(json doc, const Bytes& bin) {
+    doc["buffers"][0]["uri"] =
+        "data:application/octet-stream;base64," +
+        OIIO::Strutil::base64_encode(std::string_view(reinterpret_cast<const char*>(bin.data()),
+                                                      bin.size()));
+    const std::string text = doc.dump();
+    return Bytes(text.begin(), text.end());
+}
+
+tangent::Result<tangent::GltfScene> load(const Bytes& b, const tangent::GltfBudgets& budgets = {}) {
+    tangent::GltfLoadOptions options;
+    options.budgets = budgets;
+    return tangent::load_gltf_from_memory(b, "mod.glb", "/nonexistent-tangent-mod", options);
+}
+
+std::string error_of(const Bytes& b, const tangent::GltfBudgets& budgets = {}) {
+    auto r = load(b, budgets);
+    return r ? std::string("(loaded)") : r.error();
+}
+
+}  // namespace
+
+TEST(UntrustedGltfTest, TheFixtureLoadsAndItsImageDecodes) {
+    const Asset a;
+    for (const Bytes& file : {glb(a.doc, a.bin), gltf(a.doc, a.bin)}) {
+        auto r = load(file);
+        ASSERT_TRUE(r) << r.error();
+        ASSERT_EQ(r->materials.size(), 1u);
+        const tangent::Image8* img = r->materials[0].diffuse_texture.get();
+        ASSERT_NE(img, nullptr);
+        EXPECT_EQ(img->width, 4);
+        EXPECT_EQ(img->pixels[0], 200);
+    }
+}
+
+// The fuzzer's finding: buffers[0].byteLength short of the end of the image's bufferView, the BIN
+// chunk as it was. tinygltf 2.7 handed the image callback the view's range past the buffer (a
+// heap-buffer-overflow read under ASan; libpng fed the heap bytes after it in a release build).
+TEST(UntrustedGltfTest, AnImageViewPastItsBufferIsRefusedNamingBoth) {
+    const Asset a;
+    const std::uint64_t end = a.image_view()["byteOffset"].get<std::uint64_t>() +
+                              a.image_view()["byteLength"].get<std::uint64_t>();
+    const std::uint64_t view_length = a.image_view()["byteLength"];
+    for (std::uint64_t shortfall : {std::uint64_t(1), view_length / 2, view_length}) {
+        json doc = a.doc;
+        doc["buffers"][0]["byteLength"] = end - shortfall;
+        // The .glb keeps its BIN chunk as it was; the .gltf's data URI holds just byteLength.
+        const Bytes held(a.bin.begin(), a.bin.begin() + std::ptrdiff_t(end - shortfall));
+        for (const Bytes& file : {glb(doc, a.bin), gltf(doc, held)}) {
+            const std::string e = error_of(file);
+            EXPECT_NE(e.find("mod.glb: bufferViews[1]: byteOffset"), std::string::npos) << e;
+            EXPECT_NE(e.find("is past buffers[0]'s byteLength " + std::to_string(end - shortfall)),
+                      std::string::npos)
+                << e;
+        }
+    }
+}
+
+TEST(UntrustedGltfTest, AViewWhoseEndOverflowsIsRefused) {
+    Asset a;
+    a.doc["bufferViews"][1]["byteOffset"] = UINT64_MAX;
+    const std::string e = error_of(glb(a.doc, a.bin));
+    EXPECT_NE(e.find("bufferViews[1]: byteOffset 18446744073709551615 + byteLength"),
+              std::string::npos)
+        << e;
+}
+
+TEST(UntrustedGltfTest, ABufferPastTheBinChunkIsRefused) {
+    Asset a;
+    a.doc["buffers"][0]["byteLength"] = a.bin.size() + 4;
+    a.doc["bufferViews"][1]["byteLength"] = a.image_view()["byteLength"].get<int>() + 4;
+    const std::string e = error_of(glb(a.doc, a.bin));
+    EXPECT_NE(e.find("buffers[0]: byteLength " + std::to_string(a.bin.size() + 4) +
+                     " is past the BIN chunk's " + std::to_string(a.bin.size()) + " bytes"),
+              std::string::npos)
+        << e;
+}
+
+// tinygltf 2.7 checks a BIN chunk's length against the file without its 8-byte chunk header, so a
+// chunk that says it is 8 bytes longer than what follows read 8 bytes past the file.
+TEST(UntrustedGltfTest, ABinChunkRunningPastTheFileIsRefused) {
+    Asset a;
+    a.doc["buffers"][0]["byteLength"] = a.bin.size() + 8;
+    const std::string e = error_of(glb(a.doc, a.bin, 8));
+    EXPECT_NE(e.find("mod.glb: Invalid glTF binary: the BIN chunk's " +
+                     std::to_string(a.bin.size() + 8) + " bytes end at byte"),
+              std::string::npos)
+        << e;
+}
+
+TEST(UntrustedGltfTest, ADataUriShorterThanItsByteLengthIsRefused) {
+    Asset a;
+    Bytes shorter(a.bin.begin(), a.bin.end() - 3);
+    const std::string e = error_of(gltf(a.doc, shorter));
+    EXPECT_NE(e.find("buffers[0]: its data URI holds " + std::to_string(shorter.size()) +
+                     " bytes, not the byteLength " + std::to_string(a.bin.size())),
+              std::string::npos)
+        << e;
+}
+
+TEST(UntrustedGltfTest, AZeroLengthBufferIsRefused) {
+    Asset a;
+    a.doc["buffers"][0]["byteLength"] = 0;  // tinygltf 2.7 would throw out of data.at(0)
+    const std::string e = error_of(glb(a.doc, a.bin));
+    EXPECT_NE(e.find("buffers[0]: byteLength is missing or not a positive integer"),
+              std::string::npos)
+        << e;
+}
+
+namespace {
+
+// The standard CRC-32 of PNG chunks.
+std::uint32_t crc32(const std::uint8_t* p, std::size_t n) {
+    std::uint32_t c = 0xFFFFFFFFu;
+    for (std::size_t i = 0; i < n; ++i) {
+        c ^= p[i];
+        for (int k = 0; k < 8; ++k) {
+            c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+        }
+    }
+    return ~c;
+}
+
+// A 4x4 PNG whose header says `side` x `side` (its IHDR CRC made right): a tiny file asking for a
+// big decode.
+Bytes png_claiming(std::uint32_t side) {
+    Bytes png = png_bytes();
+    const std::uint8_t be[4] = {std::uint8_t(side >> 24), std::uint8_t(side >> 16),
+                                std::uint8_t(side >> 8), std::uint8_t(side)};
+    std::memcpy(&png[16], be, 4);
+    std::memcpy(&png[20], be, 4);
+    const std::uint32_t crc = crc32(&png[12], 17);
+    const std::uint8_t crc_be[4] = {std::uint8_t(crc >> 24), std::uint8_t(crc >> 16),
+                                    std::uint8_t(crc >> 8), std::uint8_t(crc)};
+    std::memcpy(&png[29], crc_be, 4);
+    return png;
+}
+
+}  // namespace
+
+TEST(UntrustedGltfTest, ATinyPngAskingForAGibibyteIsRefusedByTheDefaultBudget) {
+    Asset a;
+    const Bytes big = png_claiming(16384);  // 16384^2 x 4 = 1 GiB, plus the mesh's accessors
+    Bytes bin = a.bin;
+    const std::size_t off = bin.size();
+    append(bin, big.data(), big.size());
+    a.doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", off}, {"byteLength", big.size()}});
+    a.doc["images"][0]["bufferView"] = a.doc["bufferViews"].size() - 1;
+    a.doc["buffers"][0]["byteLength"] = bin.size();
+    const std::string e = error_of(glb(a.doc, bin));
+    EXPECT_NE(e.find("image 0: 16384x16384 brings the file's decoded bytes to 1.0 GiB, over the "
+                     "budget of 1 GiB (GltfBudgets::decoded_bytes)"),
+              std::string::npos)
+        << e;
+}
+
+// Each budget at its edge: the file's own count loads, one less refuses it by name.
+TEST(UntrustedGltfTest, EachBudgetLoadsAtItsEdgeAndRefusesOneBelow) {
+    Asset a;
+    a.doc["skins"] = {{{"joints", {1, 0}}}};
+    a.doc["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", 0}}};
+    a.doc["meshes"][0]["weights"] = {0.0};
+    const Bytes file = glb(a.doc, a.bin);
+    auto full = load(file);
+    ASSERT_TRUE(full) << full.error();
+    // POSITION, TEXCOORD_0, the target's POSITION, the sampler's input and output; the image.
+    const std::uint64_t decoded = (9 + 6 + 9 + 2 + 6) * 4 + 4 * 4 * 4;
+    EXPECT_EQ(full->decoded_bytes, decoded);
+    struct Edge {
+        std::uint64_t tangent::GltfBudgets::*budget;
+        std::uint64_t count;
+        const char* says;
+    };
+    const Edge edges[] = {
+        {&tangent::GltfBudgets::decoded_bytes, decoded,
+         "image 0: 4x4 brings the file's decoded bytes to 192 bytes, over the budget of 191 "
+         "bytes (GltfBudgets::decoded_bytes)"},
+        {&tangent::GltfBudgets::nodes, 2,
+         "nodes brings the file's nodes to 2, over the budget of 1 (GltfBudgets::nodes)"},
+        {&tangent::GltfBudgets::skin_joints, 2,
+         "skins[0]'s joints brings the file's skin joints to 2, over the budget of 1"},
+        {&tangent::GltfBudgets::morph_target_elements, 3,
+         "meshes[0].primitives[0].targets[0] POSITION brings the file's morph-target elements to "
+         "3, over the budget of 2 (GltfBudgets::morph_target_elements)"},
+        {&tangent::GltfBudgets::animation_samples, 4,
+         "animations[0].samplers[0] output brings the file's animation samples to 4, over the "
+         "budget of 3 (GltfBudgets::animation_samples)"},
+    };
+    for (const Edge& edge : edges) {
+        tangent::GltfBudgets at;
+        at.*edge.budget = edge.count;
+        auto r = load(file, at);
+        EXPECT_TRUE(r) << r.error();
+        tangent::GltfBudgets below;
+        below.*edge.budget = edge.count - 1;
+        const std::string e = error_of(file, below);
+        EXPECT_NE(e.find(std::string("mod.glb: ") + edge.says), std::string::npos) << e;
+    }
+    // Accessor uses alone over the budget: refused before tinygltf reads a byte.
+    tangent::GltfBudgets tiny;
+    tiny.decoded_bytes = 40;
+    const std::string e = error_of(file, tiny);
+    EXPECT_NE(e.find("meshes[0].primitives[0] TEXCOORD_0 (accessor 1) brings the file's decoded "
+                     "bytes to 60 bytes, over the budget of 40 bytes"),
+              std::string::npos)
+        << e;
+}
