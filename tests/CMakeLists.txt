@@ -124,6 +124,11 @@ if(TANGENT_BUILD_TOOLS AND NOT TANGENT_SANITIZE)
     add_test(NAME GltfValidatorTest
              COMMAND ${PROJECT_SOURCE_DIR}/tools/validate-written-gltf ${TANGENT_BIN_DIR})
     set_tests_properties(GltfValidatorTest PROPERTIES LABELS unit)
+    # The glTF fuzz seeds (tests/fuzz/corpus/gltf/made-*) are what tools/make-fuzz-corpus makes
+    # (tangent-make-test-assets, tools/gltf-variants, gltfpack, draco_transcoder): byte for byte.
+    add_test(NAME FuzzCorpusTest COMMAND ${PROJECT_SOURCE_DIR}/tools/make-fuzz-corpus --check)
+    set_tests_properties(FuzzCorpusTest PROPERTIES LABELS unit ENVIRONMENT
+                         "TANGENT_MAKE_TEST_ASSETS=${TANGENT_BIN_DIR}/tangent-make-test-assets")
 endif()
 
 # No function in engine/, game/ or tools/ over 120 lines (DESIGN §3).

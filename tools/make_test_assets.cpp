@@ -9,6 +9,8 @@
 //   hierarchy  a parent and a child cube, animated (rotation LINEAR, translation STEP, scale
 //              CUBICSPLINE)
 //   spot       a floor lit by a spot light (inner and outer cone)
+//   skin       a column skinned to two joints (JOINTS_0, WEIGHTS_0, inverse bind matrices), bending
+//   morph      a quad with two morph targets (one a sparse accessor), its weights animated
 //   tangent-make-test-assets OUT_DIR [--size N]
 // Exit 0, or 2 with a message on bad arguments.
 #include "paint.hpp"
@@ -18,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -152,10 +155,15 @@ class Doc {
         }
         j_["bufferViews"].push_back(view);
         const bool index = std::is_same_v<T, std::uint32_t>;
-        // A flat float vector holds `type`'s components per element (VEC4: 4).
-        const std::size_t per = std::is_same_v<T, float> ? std::size_t(type[3] - '0') : 1;
+        const bool u16 = std::is_same_v<T, std::uint16_t>;
+        // A flat float (or uint16) vector holds `type`'s components per element (VEC4: 4).
+        const std::size_t per = std::strcmp(type, "MAT4") == 0    ? 16
+                                : std::is_same_v<T, float> || u16 ? std::size_t(type[3] - '0')
+                                                                  : 1;
         json a = {{"bufferView", j_["bufferViews"].size() - 1},
-                  {"componentType", index ? 5125 : 5126},
+                  {"componentType", index ? 5125
+                                    : u16 ? 5123
+                                          : 5126},
                   {"count", data.size() / (std::strcmp(type, "SCALAR") == 0 ? 1 : per)},
                   {"type", type}};
         if constexpr (std::is_same_v<T, glm::vec3>) {
@@ -404,6 +412,120 @@ void spot(Doc& d, int size) {
     d.camera({0.0f, 2.6f, 3.0f}, rotation(-0.7, {1, 0, 0}));
 }
 
+// A column of four stacked quads skinned to two joints (JOINTS_0 as unsigned shorts, WEIGHTS_0
+// blending across the middle), inverse bind matrices, the upper joint bending (LINEAR).
+void skin(Doc& d, int) {
+    const int mat = d.material({{"name", "skin"},
+                                {"pbrMetallicRoughness",
+                                 {{"baseColorFactor", {0.8, 0.6, 0.5, 1.0}},
+                                  {"metallicFactor", 0.0},
+                                  {"roughnessFactor", 0.7}}}});
+    Mesh m = tangent::make_plane(1.0f, 1);
+    std::vector<glm::vec3> pos;
+    std::vector<glm::vec2> uv;
+    std::vector<std::uint16_t> joints;
+    std::vector<float> weights;
+    for (int row = 0; row <= 4; ++row) {
+        for (int col = 0; col <= 1; ++col) {
+            const float y = float(row) * 0.5f;
+            pos.emplace_back(float(col) * 0.5f - 0.25f, y, 0.0f);
+            uv.emplace_back(float(col), float(row) / 4.0f);
+            const float upper = std::clamp((y - 0.5f) / 1.0f, 0.0f, 1.0f);
+            joints.insert(joints.end(), {0, std::uint16_t(upper > 0.0f ? 1 : 0), 0, 0});
+            weights.insert(weights.end(), {1.0f - upper, upper, 0.0f, 0.0f});
+        }
+    }
+    m.positions = pos;
+    m.uvs = uv;
+    m.normals.assign(pos.size(), glm::vec3(0, 0, 1));
+    m.tangents.assign(pos.size(), glm::vec4(1, 0, 0, 1));
+    m.indices.clear();
+    for (std::uint32_t row = 0; row < 4; ++row) {
+        const std::uint32_t a = row * 2, b = a + 1, c = a + 2, e = a + 3;
+        m.indices.insert(m.indices.end(), {a, b, c, b, e, c});
+    }
+    const int mesh = d.mesh(m, mat);
+    d.doc()["meshes"][std::size_t(mesh)]["primitives"][0]["attributes"]["JOINTS_0"] =
+        d.accessor(joints, "VEC4", false);
+    d.doc()["meshes"][std::size_t(mesh)]["primitives"][0]["attributes"]["WEIGHTS_0"] =
+        d.accessor(weights, "VEC4", false);
+    const int upper = d.node({{"name", "upper"}, {"translation", {0, 1.0, 0}}}, false);
+    const int root = d.node({{"name", "root"}, {"children", {upper}}});
+    // Inverse bind matrices (column-major): the root at the origin, the upper joint at y = 1.
+    const std::vector<float> ibm = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0,  0, 1,
+                                    1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1};
+    d.doc()["skins"] = {{{"joints", {root, upper}},
+                         {"skeleton", root},
+                         {"inverseBindMatrices", d.accessor(ibm, "MAT4", false, 0)}}};
+    d.node({{"name", "column"}, {"mesh", mesh}, {"skin", 0}});
+    std::vector<float> rot;
+    for (double a : {0.0, 0.6, 0.0}) {
+        const json q = rotation(a, {0, 0, 1});
+        for (int k = 0; k < 4; ++k) {
+            rot.push_back(q[std::size_t(k)].get<float>());
+        }
+    }
+    d.doc()["animations"] = {
+        {{"name", "bend"},
+         {"samplers",
+          {{{"input", d.accessor(std::vector<float>{0.0f, 1.0f, 2.0f}, "SCALAR", true, 0)},
+            {"output", d.accessor(rot, "VEC4", false, 0)},
+            {"interpolation", "LINEAR"}}}},
+         {"channels", {{{"sampler", 0}, {"target", {{"node", upper}, {"path", "rotation"}}}}}}}};
+    d.point_light({1.0f, 2.0f, 3.0f}, 1.5);
+    d.camera({0.0f, 1.0f, 4.0f});
+}
+
+// A quad with two morph targets: the first raises its top edge (a plain accessor), the second
+// pushes one corner out through a sparse accessor (no buffer view: zeros, one value replaced);
+// the weights animate (LINEAR).
+void morph(Doc& d, int) {
+    const int mat = d.material({{"name", "morph"},
+                                {"pbrMetallicRoughness",
+                                 {{"baseColorFactor", {0.5, 0.7, 0.9, 1.0}},
+                                  {"metallicFactor", 0.0},
+                                  {"roughnessFactor", 0.4}}}});
+    const Mesh m = tangent::make_plane(2.0f, 1);
+    const int mesh = d.mesh(m, mat);
+    std::vector<glm::vec3> raise(m.positions.size(), glm::vec3(0));
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+        if (m.positions[i].y > 0.0f) {
+            raise[i] = glm::vec3(0, 0.5f, 0);
+        }
+    }
+    const int raised = d.accessor(raise, "VEC3", true);
+    const std::vector<std::uint32_t> at = {0};
+    const std::vector<glm::vec3> corner = {{0.0f, 0.0f, 0.8f}};
+    const int idx = d.accessor(at, "SCALAR", false, 0);
+    const int val = d.accessor(corner, "VEC3", false, 0);
+    auto& accessors = d.doc()["accessors"];
+    const json sparse = {
+        {"componentType", 5126},
+        {"count", m.positions.size()},
+        {"type", "VEC3"},
+        {"min", {0.0, 0.0, 0.0}},
+        {"max", {0.0, 0.0, 0.8}},
+        {"sparse",
+         {{"count", 1},
+          {"indices",
+           {{"bufferView", accessors[std::size_t(idx)]["bufferView"]}, {"componentType", 5125}}},
+          {"values", {{"bufferView", accessors[std::size_t(val)]["bufferView"]}}}}}};
+    accessors.push_back(sparse);
+    auto& mj = d.doc()["meshes"][std::size_t(mesh)];
+    mj["primitives"][0]["targets"] = {{{"POSITION", raised}}, {{"POSITION", accessors.size() - 1}}};
+    mj["weights"] = {0.5, 0.0};
+    const int node = d.node({{"name", "morphing"}, {"mesh", mesh}});
+    d.doc()["animations"] = {
+        {{"name", "breathe"},
+         {"samplers",
+          {{{"input", d.accessor(std::vector<float>{0.0f, 1.0f}, "SCALAR", true, 0)},
+            {"output", d.accessor(std::vector<float>{0.0f, 0.0f, 1.0f, 1.0f}, "SCALAR", false, 0)},
+            {"interpolation", "LINEAR"}}}},
+         {"channels", {{{"sampler", 0}, {"target", {{"node", node}, {"path", "weights"}}}}}}}};
+    d.point_light({1.0f, 1.5f, 3.0f}, 1.5);
+    d.camera({0.0f, 0.0f, 4.0f});
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -433,8 +555,9 @@ int main(int argc, char** argv) {
         return 2;
     }
     const std::pair<const char*, void (*)(Doc&, int)> kinds[] = {
-        {"spheres", spheres}, {"crevice", crevice},     {"foliage", foliage}, {"pane", pane},
-        {"tile", tile},       {"hierarchy", hierarchy}, {"spot", spot}};
+        {"spheres", spheres}, {"crevice", crevice}, {"foliage", foliage},
+        {"pane", pane},       {"tile", tile},       {"hierarchy", hierarchy},
+        {"spot", spot},       {"skin", skin},       {"morph", morph}};
     for (const auto& [name, make] : kinds) {
         const fs::path dir = out / name;
         std::error_code ec;

@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cstring>
+#include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -72,7 +74,8 @@ struct Asset {
         doc["accessors"][2]["max"] = {1.0};
         accessor(view(moves, sizeof moves), 2, "VEC3");
         doc["textures"] = {{{"source", 0}}};
-        doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0.0}}}}};
+        doc["materials"] = {{{"pbrMetallicRoughness",
+                              {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0.0}}}}};
         doc["meshes"] = {
             {{"primitives",
               {{{"attributes", {{"POSITION", 0}, {"TEXCOORD_0", 1}}}, {"material", 0}}}}}};
@@ -108,10 +111,9 @@ Bytes glb(const json& doc, const Bytes& bin, int bin_extra = 0) {
 
 // `doc` as a .gltf whose buffer 0 is a data URI of `bin`.
 Bytes gltf(json doc, const Bytes& bin) {
-    doc["buffers"][0]["uri"] =
-        "data:application/octet-stream;base64," +
-        OIIO::Strutil::base64_encode(std::string_view(reinterpret_cast<const char*>(bin.data()),
-                                                      bin.size()));
+    doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," +
+                               OIIO::Strutil::base64_encode(std::string_view(
+                                   reinterpret_cast<const char*>(bin.data()), bin.size()));
     const std::string text = doc.dump();
     return Bytes(text.begin(), text.end());
 }
@@ -119,7 +121,11 @@ Bytes gltf(json doc, const Bytes& bin) {
 tangent::Result<tangent::GltfScene> load(const Bytes& b, const tangent::GltfBudgets& budgets = {}) {
     tangent::GltfLoadOptions options;
     options.budgets = budgets;
-    return tangent::load_gltf_from_memory(b, "mod.glb", "/nonexistent-tangent-mod", options);
+    // An allocation of exactly the file's size, so that ASan sees a read one byte past it.
+    const std::unique_ptr<std::uint8_t[]> exact(new std::uint8_t[b.size()]);
+    std::memcpy(exact.get(), b.data(), b.size());
+    return tangent::load_gltf_from_memory({exact.get(), b.size()}, "mod.glb",
+                                          "/nonexistent-tangent-mod", options);
 }
 
 std::string error_of(const Bytes& b, const tangent::GltfBudgets& budgets = {}) {
@@ -209,9 +215,10 @@ TEST(UntrustedGltfTest, ADataUriShorterThanItsByteLengthIsRefused) {
 
 TEST(UntrustedGltfTest, AZeroLengthBufferIsRefused) {
     Asset a;
-    a.doc["buffers"][0]["byteLength"] = 0;  // tinygltf 2.7 would throw out of data.at(0)
+    // No view uses it: tinygltf 2.7 threw std::out_of_range out of buffer.data.at(0).
+    a.doc["buffers"].push_back({{"byteLength", 0}});
     const std::string e = error_of(glb(a.doc, a.bin));
-    EXPECT_NE(e.find("buffers[0]: byteLength is missing or not a positive integer"),
+    EXPECT_NE(e.find("buffers[1]: byteLength is missing or not a positive integer"),
               std::string::npos)
         << e;
 }
@@ -253,7 +260,8 @@ TEST(UntrustedGltfTest, ATinyPngAskingForAGibibyteIsRefusedByTheDefaultBudget) {
     Bytes bin = a.bin;
     const std::size_t off = bin.size();
     append(bin, big.data(), big.size());
-    a.doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", off}, {"byteLength", big.size()}});
+    a.doc["bufferViews"].push_back(
+        {{"buffer", 0}, {"byteOffset", off}, {"byteLength", big.size()}});
     a.doc["images"][0]["bufferView"] = a.doc["bufferViews"].size() - 1;
     a.doc["buffers"][0]["byteLength"] = bin.size();
     const std::string e = error_of(glb(a.doc, bin));
@@ -313,4 +321,45 @@ TEST(UntrustedGltfTest, EachBudgetLoadsAtItsEdgeAndRefusesOneBelow) {
                      "bytes to 60 bytes, over the budget of 40 bytes"),
               std::string::npos)
         << e;
+}
+
+TEST(UntrustedGltfTest, AnAccessorWhoseEndOverflowsIsRefused) {
+    Asset a;
+    a.doc["accessors"][0]["byteOffset"] = UINT64_MAX - 4;
+    const std::string e = error_of(glb(a.doc, a.bin));
+    EXPECT_NE(e.find("POSITION (accessor 0): 3 elements need more than 2^64 bytes, buffer view 0 "
+                     "has 36"),
+              std::string::npos)
+        << e;
+}
+
+// The fuzz seeds (tools/make-fuzz-corpus and the hand-written ones), run through the importer here
+// too, so that the unit tests under ASan read each: the made packagings load; each pipeline
+// variant whose extension Tangent does not implement yet is refused naming it.
+TEST(UntrustedGltfTest, EverySeedLoadsOrNamesWhatItLacks) {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::path(TANGENT_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / "gltf";
+    int made = 0;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        const std::string file = e.path().filename().string();
+        auto r = tangent::load_gltf(e.path().string());
+        const bool pipeline = file.find("-gltfpack") != std::string::npos ||
+                              file.find("-meshopt") != std::string::npos ||
+                              file.find("-draco") != std::string::npos;
+        made += file.rfind("made-", 0) == 0;
+        if (file.rfind("made-", 0) != 0) {  // hand-written: some name files they leave out
+            EXPECT_TRUE(r || r.error().rfind(e.path().string() + ": ", 0) == 0) << r.error();
+            continue;
+        }
+        if (!pipeline) {
+            EXPECT_TRUE(r) << r.error();
+            continue;
+        }
+        ASSERT_FALSE(r) << file;
+        const char* says = file.find("-draco") != std::string::npos
+                               ? "requires the unsupported extension KHR_draco_mesh_compression"
+                               : "requires the unsupported extension KHR_mesh_quantization";
+        EXPECT_NE(r.error().find(says), std::string::npos) << r.error();
+    }
+    EXPECT_GE(made, 20);
 }

@@ -32,16 +32,6 @@ namespace {
 
 using io::EncodedImage;
 
-
-// Extensions the importer reads (KHR_texture_transform: mapping_of); anything else listed in
-// extensionsRequired is refused.
-const std::set<std::string> kSupportedExtensions = {"KHR_lights_punctual",
-                                                    "KHR_materials_specular",
-                                                    "KHR_materials_pbrSpecularGlossiness",
-                                                    "KHR_materials_emissive_strength",
-                                                    "KHR_texture_transform",
-                                                    "MSFT_lod"};
-
 class Reader {
   public:
     Reader(const tinygltf::Model& m, const std::string& path) : m_(m), path_(path) {}
@@ -220,11 +210,16 @@ class Reader {
                          std::to_string(buf.data.size()) + " bytes)"};
         }
         if (acc.count > 0) {
-            const std::size_t need = acc.byteOffset + stride * (acc.count - 1) + elem;
-            if (acc.byteOffset > bv.byteLength || need > bv.byteLength || acc.count > (1u << 28)) {
+            // byteOffset + stride x (count - 1) + elem, every step checked for overflow.
+            std::uint64_t need = 0;
+            const bool overflows = io::mul_overflows(stride, acc.count - 1, &need) ||
+                                   io::add_overflows(need, elem, &need) ||
+                                   io::add_overflows(need, acc.byteOffset, &need);
+            if (overflows || need > bv.byteLength || acc.count > (1u << 28)) {
                 return Error{where(what, index) + ": " + std::to_string(acc.count) +
-                             " elements need " + std::to_string(need) + " bytes, buffer view " +
-                             std::to_string(acc.bufferView) + " has " +
+                             " elements need " +
+                             (overflows ? std::string("more than 2^64") : std::to_string(need)) +
+                             " bytes, buffer view " + std::to_string(acc.bufferView) + " has " +
                              std::to_string(bv.byteLength)};
             }
         }
@@ -459,17 +454,18 @@ struct Parsed {
     std::string err, warn;
 };
 
-// `bytes` through the pre-pass (check_gltf_bytes), then through tinygltf into `model`; `loader`
-// carries the caller's file callbacks. `images`: where to count the decoded-bytes budget with
+// `bytes` through the pre-pass (check_gltf_bytes; `required_extensions`: refusing those Tangent
+// does not implement), then through tinygltf into `model`; `loader` carries the caller's file
+// callbacks. `images`: where to count the decoded-bytes budget with
 // keep_encoded_image as the image callback (null: the caller set its own).
 Result<Parsed> parse(tinygltf::TinyGLTF& loader, tinygltf::Model& model,
                      std::span<const std::uint8_t> bytes, bool glb, const std::string& name,
-                     const std::string& base_dir, const GltfBudgets& budgets,
-                     io::ImageLoad* images) {
+                     const std::string& base_dir, const GltfBudgets& budgets, io::ImageLoad* images,
+                     bool required_extensions = true) {
     if (bytes.size() > std::size_t(UINT32_MAX)) {
         return Error{name + ": larger than 4 GiB"};
     }
-    auto checked = io::check_gltf_bytes(bytes, glb, name, budgets);
+    auto checked = io::check_gltf_bytes(bytes, glb, name, budgets, required_extensions);
     if (!checked) {
         return Error{checked.error()};
     }
@@ -478,11 +474,15 @@ Result<Parsed> parse(tinygltf::TinyGLTF& loader, tinygltf::Model& model,
         loader.SetImageLoader(io::keep_encoded_image, images);
     }
     Parsed p;
-    p.ok = glb ? loader.LoadBinaryFromMemory(&model, &p.err, &p.warn, bytes.data(),
-                                             unsigned(bytes.size()), base_dir)
-               : loader.LoadASCIIFromString(&model, &p.err, &p.warn,
-                                            reinterpret_cast<const char*>(bytes.data()),
-                                            unsigned(bytes.size()), base_dir);
+    try {  // tinygltf 2.7 can throw (data.at(0) of an empty buffer); nothing escapes to the game
+        p.ok = glb ? loader.LoadBinaryFromMemory(&model, &p.err, &p.warn, bytes.data(),
+                                                 unsigned(bytes.size()), base_dir)
+                   : loader.LoadASCIIFromString(&model, &p.err, &p.warn,
+                                                reinterpret_cast<const char*>(bytes.data()),
+                                                unsigned(bytes.size()), base_dir);
+    } catch (const std::exception& e) {
+        return Error{name + ": not a readable glTF file (" + e.what() + ")"};
+    }
     return p;
 }
 
@@ -1145,11 +1145,6 @@ Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool 
     if (!warn.empty()) {
         out.warnings.push_back(path + ": " + warn);
     }
-    for (const std::string& ext : model.extensionsRequired) {
-        if (!kSupportedExtensions.count(ext)) {
-            return Error{path + ": requires the unsupported extension " + ext};
-        }
-    }
     DecodedImages decoded;
     for (std::size_t i = 0; i < model.materials.size(); ++i) {
         out.materials.push_back(convert_material(model, i, path, out.warnings, decoded));
@@ -1361,7 +1356,8 @@ Result<std::vector<std::string>> write_gltf_tangents(const std::string& in, cons
     if (!bytes) {
         return Error{bytes.error()};
     }
-    auto parsed = parse(io, model, *bytes, ends_with(in, ".glb"), in, base_dir, {}, nullptr);
+    // Rewriting tangents needs no extension understood: what it does not read it writes back.
+    auto parsed = parse(io, model, *bytes, ends_with(in, ".glb"), in, base_dir, {}, nullptr, false);
     if (!parsed) {
         return Error{parsed.error()};
     }

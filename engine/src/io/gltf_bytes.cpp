@@ -34,9 +34,37 @@ std::string bytes_text(std::uint64_t bytes) {
     return text;
 }
 
+bool implemented_extension(const std::string& name) {
+    static const char* const kExtensions[] = {"KHR_lights_punctual",
+                                              "KHR_materials_specular",
+                                              "KHR_materials_pbrSpecularGlossiness",
+                                              "KHR_materials_emissive_strength",
+                                              "KHR_texture_transform",
+                                              "MSFT_lod"};
+    for (const char* e : kExtensions) {
+        if (name == e) {
+            return true;
+        }
+    }
+    return false;
+}
+
 namespace {
 
 using nlohmann::json;
+
+Status check_required(const json& doc, const std::string& name) {
+    auto it = doc.find("extensionsRequired");
+    if (it == doc.end() || !it->is_array()) {
+        return Ok{};
+    }
+    for (const json& e : *it) {
+        if (e.is_string() && !implemented_extension(e.get<std::string>())) {
+            return Error{name + ": requires the unsupported extension " + e.get<std::string>()};
+        }
+    }
+    return Ok{};
+}
 
 std::uint32_t le32(const std::uint8_t* p) {
     return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
@@ -149,7 +177,8 @@ Status check_buffers(const json& buffers, bool glb, std::uint64_t bin_size, cons
         }
         lengths.push_back(*length);
         auto uri = b.find("uri");
-        const bool has_uri = uri != b.end() && uri->is_string() && !uri->get_ref<const std::string&>().empty();
+        const bool has_uri =
+            uri != b.end() && uri->is_string() && !uri->get_ref<const std::string&>().empty();
         if (!has_uri && glb && *length > bin_size) {
             return Error{what + ": byteLength " + std::to_string(*length) + " is past the " +
                          (bin_size ? "BIN chunk's " + std::to_string(bin_size) + " bytes"
@@ -192,7 +221,6 @@ Status check_views(const json& views, const std::vector<std::uint64_t>& lengths,
     return Ok{};
 }
 
-
 // Calls fn(i, element) for each object in the array o[key] (nothing where it is absent or not an
 // array: tinygltf refuses or skips such members itself).
 template <class F>
@@ -210,7 +238,8 @@ void each(const json& o, const char* key, F&& fn) {
 
 std::uint64_t components_of(const std::string& type) {
     static const std::pair<const char*, std::uint64_t> kTypes[] = {
-        {"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}, {"MAT2", 4}, {"MAT3", 9}, {"MAT4", 16}};
+        {"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4},
+        {"MAT2", 4},   {"MAT3", 9}, {"MAT4", 16}};
     for (const auto& [name, n] : kTypes) {
         if (type == name) {
             return n;
@@ -340,14 +369,13 @@ class BudgetCounter {
         }
     }
 
-    Error over(const std::string& what, std::uint64_t total, std::uint64_t budget,
-               const char* kind, const char* field) const {
+    Error over(const std::string& what, std::uint64_t total, std::uint64_t budget, const char* kind,
+               const char* field) const {
         const bool in_bytes = std::strcmp(kind, "decoded bytes") == 0;
         return Error{name_ + ": " + what + " brings the file's " + kind + " to " +
                      (in_bytes ? bytes_text(total) : std::to_string(total)) +
                      ", over the budget of " +
-                     (in_bytes ? bytes_text(budget) : std::to_string(budget)) + " (" + field +
-                     ")"};
+                     (in_bytes ? bytes_text(budget) : std::to_string(budget)) + " (" + field + ")"};
     }
 
     const json& doc_;
@@ -361,7 +389,8 @@ class BudgetCounter {
 }  // namespace
 
 Result<GltfBytes> check_gltf_bytes(std::span<const std::uint8_t> bytes, bool glb,
-                                   const std::string& name, const GltfBudgets& budgets) {
+                                   const std::string& name, const GltfBudgets& budgets,
+                                   bool required_extensions) {
     GltfBytes out;
     out.glb = glb;
     std::span<const std::uint8_t> text = bytes;
@@ -381,6 +410,9 @@ Result<GltfBytes> check_gltf_bytes(std::span<const std::uint8_t> bytes, bool glb
     }
     if (!doc.is_object()) {
         return out;  // tinygltf refuses it, and reads nothing
+    }
+    if (auto st = required_extensions ? check_required(doc, name) : Status(Ok{}); !st) {
+        return Error{st.error()};
     }
     auto buffers = objects(doc, "buffers", name);
     auto views = objects(doc, "bufferViews", name);

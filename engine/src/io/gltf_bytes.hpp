@@ -3,6 +3,7 @@
 // its image callback `&buffer.data[view.byteOffset]` and the view's length without checking the
 // view against its buffer, and accepts a GLB whose BIN chunk runs 8 bytes past the file; so every
 // size a file declares is checked here against the bytes it really has:
+//  - the extensions the file requires;
 //  - the GLB container: header, JSON chunk, BIN chunk (its 8-byte header counted);
 //  - every buffer against the bytes present: the BIN chunk, its data URI's payload (an external
 //    file's size stays tinygltf's check, which wants it exact);
@@ -29,8 +30,15 @@ struct GltfBytes {
 };
 
 // `glb`: the bytes are a binary glTF (else JSON). `name` starts every error.
+// `required_extensions`: an extensionsRequired name Tangent does not implement (kExtensions) is
+// an error naming it, before anything else is checked (a Draco or meshopt file says so, not what
+// its undecoded buffers lack).
 Result<GltfBytes> check_gltf_bytes(std::span<const std::uint8_t> bytes, bool glb,
-                                   const std::string& name, const GltfBudgets& budgets);
+                                   const std::string& name, const GltfBudgets& budgets,
+                                   bool required_extensions = true);
+
+// The glTF extensions the importer implements (KHR_texture_transform: mapping_of).
+bool implemented_extension(const std::string& name);
 
 // a + b and a * b, or nullopt-like false where they overflow 64 bits.
 bool add_overflows(std::uint64_t a, std::uint64_t b, std::uint64_t* sum);

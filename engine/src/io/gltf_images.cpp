@@ -68,8 +68,8 @@ bool keep_encoded_image(tinygltf::Image* image, const int index, std::string* er
                         std::string* /*warn*/, int /*req_w*/, int /*req_h*/,
                         const unsigned char* bytes, int size, void* user) {
     auto& load = *static_cast<ImageLoad*>(user);
-    if (size < 0 || (image->bufferView >= 0 &&
-                     !within_buffers(*load.model, bytes, std::size_t(size)))) {
+    if (size < 0 ||
+        (image->bufferView >= 0 && !within_buffers(*load.model, bytes, std::size_t(size)))) {
         return refuse(err, index, "its bufferView lies outside its buffer");
     }
     OIIO::Filesystem::IOMemReader reader(const_cast<unsigned char*>(bytes), std::size_t(size));
@@ -81,9 +81,9 @@ bool keep_encoded_image(tinygltf::Image* image, const int index, std::string* er
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384 ||
         spec.nchannels < 1) {
-        return refuse(err, index,
-                      "unsupported size " + std::to_string(spec.width) + "x" +
-                          std::to_string(spec.height));
+        return refuse(
+            err, index,
+            "unsupported size " + std::to_string(spec.width) + "x" + std::to_string(spec.height));
     }
     const std::uint64_t decoded = std::uint64_t(spec.width) * std::uint64_t(spec.height) * 4;
     if (add_overflows(load.decoded, decoded, &load.decoded) || load.decoded > load.budget) {
