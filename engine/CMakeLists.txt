@@ -47,6 +47,7 @@ tangent_library(tangent_core core
     src/core/material.cpp
     src/core/map_image.cpp
     src/core/pbr.cpp
+    src/core/environment.cpp
     src/core/animation.cpp
     src/core/transform.cpp
     src/core/orbit_camera.cpp

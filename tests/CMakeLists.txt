@@ -24,6 +24,7 @@ add_executable(tangent-unit-tests
     unit/gltf_test.cpp
     unit/bad_input_test.cpp
     unit/untrusted_gltf_test.cpp
+    unit/environment_test.cpp
     unit/material_file_test.cpp
     unit/orbit_camera_test.cpp
     unit/workarounds_test.cpp
