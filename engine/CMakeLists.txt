@@ -64,6 +64,7 @@ tangent_library(tangent_gl gl
     src/gl/gl_util.cpp
     src/gl/headless_context.cpp
     src/gl/renderer.cpp
+    src/gl/environment_gl.cpp
     src/gl/tier_context.cpp
     src/gl/gl_state.cpp
     src/gl/gouraud.cpp

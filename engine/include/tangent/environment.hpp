@@ -102,6 +102,26 @@ struct PrefilteredEnvironment {
 // texel of level k (at most 1024).
 PrefilteredEnvironment prefilter_environment(const EnvironmentCube& cube, int levels,
                                              int samples = 16);
+// An environment ready to light with (Renderer::add_environment makes one on a worker thread; the
+// CPU reference reads the same): its irradiance and its reflection chain, and what they cost.
+struct PreparedEnvironment {
+    std::string name;
+    ShIrradiance irradiance;
+    PrefilteredEnvironment reflection;
+    double sh_ms = 0.0;
+    double prefilter_ms = 0.0;
+};
+inline constexpr int kEnvironmentLevels = 6;
+PreparedEnvironment prepare_environment(const EnvironmentCube& cube, std::string name,
+                                        int levels = kEnvironmentLevels);
+
+// What a surface reflects of a prepared environment (the material model of DESIGN §14, per
+// light-independent term): kd E(n) + F(ks, n.v) R(r, m), all in the environment's frame, n and v
+// unit, r the reflection of v about n; F is Schlick's with ks at normal incidence. Times the
+// frame's intensity and the occlusion by the caller.
+glm::vec3 environment_term(const PreparedEnvironment& env, glm::vec3 n, glm::vec3 v, glm::vec3 kd,
+                           glm::vec3 ks, float m);
+
 // The same lobe average at one direction, summed over every texel of `cube` (the reference).
 glm::vec3 integrate_phong_lobe(const EnvironmentCube& cube, glm::vec3 dir, float phong_exponent);
 

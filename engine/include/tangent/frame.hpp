@@ -23,6 +23,12 @@ struct MaterialHandle {
     std::uint32_t index = UINT32_MAX;
     std::uint32_t generation = 0;
 };
+// An environment (Renderer::add_environment); the default names none.
+struct EnvironmentHandle {
+    std::uint32_t index = UINT32_MAX;
+    std::uint32_t generation = 0;
+    bool valid() const { return index != UINT32_MAX; }
+};
 
 // A spot light's cone (KHR_lights_punctual), radians, 0 <= inner <= outer <= pi/2: a point light
 // that shines along -direction, full inside `inner`, fading to 0 at `outer` (spot_attenuation).
@@ -91,6 +97,13 @@ struct FrameDesc {
     // The scene ambient ka (glTF has none; the demo and the panel set it): each pixel adds
     // ao ka kd (tangent/pbr.hpp). Black: no ambient term, no pass for it.
     glm::vec3 ambient{0.0f};
+    // What surrounds the scene (tangent/environment.hpp): each pixel adds
+    // ao intensity (kd E(n) + F(ks) R(r, m)), the environment turned `rotation` radians about +Y.
+    // None (the default): no term, no work for it. One still being prepared is drawn as the
+    // environment last drawn was (none before the first is ready).
+    EnvironmentHandle environment;
+    float environment_intensity = 1.0f;
+    float environment_rotation = 0.0f;
     FrameClear clear = FrameClear::ColorAndDepth;
     // Where to draw (and clear: the clear is scissored to it); nullopt: the whole framebuffer.
     std::optional<Viewport> viewport;
@@ -113,6 +126,7 @@ struct FrameStats {
     std::size_t pairs_recomputed = 0;      // (item, light) pairs whose vectors were recomputed
     std::size_t pairs_reused = 0;          // ... kept from the previous frame
     int draw_calls = 0;                    // glDrawElements calls
+    std::size_t environment_items = 0;     // items drawn with the environment term
     std::size_t triangles = 0;  // ... and the triangles they drew, every pass and instance
     // Items drawn at a coarser level of detail than their full mesh (RendererDesc::lod_pixels).
     std::size_t lod_items = 0;

@@ -5,6 +5,7 @@
 // mapping at level 0 (tangent/pbr.hpp), eq. 3 in double precision (tangent/lighting.hpp), BLEND
 // surfaces composited front to back. Rays go through an Embree 3 BVH (the `reference` component,
 // Tangent::reference), so real assets are in reach; the brute-force loop stays as its oracle.
+#include <tangent/environment.hpp>
 #include <tangent/frame.hpp>
 #include <tangent/frame_prep.hpp>
 #include <tangent/image.hpp>
@@ -29,6 +30,10 @@ struct FrameReferenceDesc {
     // When set, filled with the index (in frame.items) of the item each pixel shows, -1 for the
     // background, row by row from the top: what per-material errors are measured over.
     std::vector<std::int32_t>* hit_items = nullptr;
+    // The frame's environment as prepared (Renderer::environment(frame.environment)): each pixel
+    // adds ao intensity (kd E(n) + F(ks) R(r, m)) from its SH and its reflection chain, the terms
+    // the renderer draws (their own errors are EnvironmentTest's). Null: none.
+    const PreparedEnvironment* environment = nullptr;
 };
 
 Result<Image8> render_frame_reference(

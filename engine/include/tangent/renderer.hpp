@@ -8,6 +8,7 @@
 // use held (the normalization cube map, shader programs).
 #include <tangent/capabilities.hpp>
 #include <tangent/debug.hpp>
+#include <tangent/environment.hpp>
 #include <tangent/frame.hpp>
 #include <tangent/frame_prep.hpp>
 #include <tangent/light_vectors.hpp>
@@ -139,6 +140,18 @@ class Renderer {
     std::size_t material_count() const;
     MaterialHandle material_at(std::size_t i) const;
     std::size_t mesh_count() const;  // live meshes
+
+    // Environments (tangent/environment.hpp): `cube` is prepared (SH irradiance, the prefiltered
+    // reflection chain) on a worker thread, and a frame naming it draws it once that is done (the
+    // environment drawn before it until then). Handles go stale on removal, as meshes' do.
+    // Drawn by perpixel (the fixed-function tiers do not draw it yet: they say so in the log).
+    EnvironmentHandle add_environment(std::shared_ptr<const EnvironmentCube> cube,
+                                      std::string name);
+    Status remove_environment(EnvironmentHandle h);
+    // The prepared environment, nullptr while it is being prepared or for a stale handle.
+    const PreparedEnvironment* environment(EnvironmentHandle h) const;
+    // Blocks until `h` is prepared (a headless run that wants its first frame lit).
+    void wait_for_environment(EnvironmentHandle h);
 
     void set_mask(const CapabilityMask& mask);
     // Levels of detail, live (RendererDesc::lod_pixels; the panel's Stats tab): above 0 builds the

@@ -1,6 +1,7 @@
 #include <tangent/environment.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <thread>
 
@@ -386,6 +387,27 @@ glm::vec3 integrate_phong_lobe(const EnvironmentCube& cube, glm::vec3 dir, float
         }
     }
     return glm::vec3(sum * double(phong + 1.0f) / (2.0 * double(kPi)));
+}
+
+PreparedEnvironment prepare_environment(const EnvironmentCube& cube, std::string name, int levels) {
+    using clock = std::chrono::steady_clock;
+    PreparedEnvironment out;
+    out.name = std::move(name);
+    const auto t0 = clock::now();
+    out.irradiance = project_irradiance(cube);
+    const auto t1 = clock::now();
+    out.reflection = prefilter_environment(cube, levels);
+    out.sh_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    out.prefilter_ms = std::chrono::duration<double, std::milli>(clock::now() - t1).count();
+    return out;
+}
+
+glm::vec3 environment_term(const PreparedEnvironment& env, glm::vec3 n, glm::vec3 v, glm::vec3 kd,
+                           glm::vec3 ks, float m) {
+    const float c = std::clamp(glm::dot(n, v), 0.0f, 1.0f);
+    const glm::vec3 f = ks + (glm::vec3(1.0f) - ks) * std::pow(1.0f - c, 5.0f);
+    const glm::vec3 r = 2.0f * glm::dot(n, v) * n - v;
+    return kd * env.irradiance.at(n) + f * env.reflection.sample(r, m);
 }
 
 }  // namespace tangent

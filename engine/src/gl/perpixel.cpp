@@ -42,6 +42,9 @@ constexpr unsigned kUv1Shift = 17;  // 5 bits
 // frame on llvmpipe when every map took it).
 constexpr unsigned kXfShift = 26;  // 5 bits
 constexpr int kMapCount = 5;
+// The frame's environment (TierContext::environment): SH irradiance and the prefiltered
+// reflection chain, on the unit after the maps.
+constexpr unsigned kEnvironment = 1u << 31;
 constexpr GLuint kModelAttribute = 8;
 
 // What the vertex shader hands the fragment shader; compiled into both.
@@ -156,6 +159,20 @@ uniform float u_alpha_cutoff;
 // coordinate set it reads, *_UV the set through the transform where the map has one
 // (variant_defines).
 uniform vec3 u_xf[10];
+#ifdef ENVIRONMENT
+uniform vec3 u_sh[9];          // tangent::ShIrradiance times the frame's intensity
+uniform samplerCube u_env;     // the prefiltered chain: mip k for m = 4096 / 4^k
+uniform float u_env_last;      // its last mip
+uniform float u_env_intensity;
+uniform mat3 u_env_frame;      // baked directions (and normals) into the environment's frame
+vec3 sh_irradiance(vec3 d) {
+    vec3 e = u_sh[0] * 0.282095 + u_sh[1] * (0.488603 * d.y) + u_sh[2] * (0.488603 * d.z) +
+             u_sh[3] * (0.488603 * d.x) + u_sh[4] * (1.092548 * d.x * d.y) +
+             u_sh[5] * (1.092548 * d.y * d.z) + u_sh[6] * (0.315392 * (3.0 * d.z * d.z - 1.0)) +
+             u_sh[7] * (1.092548 * d.x * d.z) + u_sh[8] * (0.546274 * (d.x * d.x - d.y * d.y));
+    return max(e, vec3(0.0));
+}
+#endif
 vec2 xf(int k, vec2 uv) {
     vec3 p = vec3(uv, 1.0);
     return vec2(dot(u_xf[2 * k], p), dot(u_xf[2 * k + 1], p));
@@ -231,6 +248,27 @@ void main() {
     ao = 1.0 + u_occlusion_strength * (texture2D(u_occlusion_tex, OCCLUSION_UV).r - 1.0);
 #endif
     col += u_ambient * albedo * ao;
+#endif
+#ifdef ENVIRONMENT
+    {
+        // tangent::environment_term: kd E(n) + F(ks, n.v) R(r, m), times ao and the intensity.
+        float eao = 1.0;
+#ifdef OCCLUSION_TEX
+        eao = 1.0 + u_occlusion_strength * (texture2D(u_occlusion_tex, OCCLUSION_UV).r - 1.0);
+#endif
+        vec3 ne = normalize(u_env_frame * n);
+        vec3 ve = normalize(u_env_frame * vn);
+        float c = clamp(dot(ne, ve), 0.0, 1.0);
+        vec3 fr = ks + (vec3(1.0) - ks) * pow(1.0 - c, 5.0);
+        float level = clamp(log2(4096.0 / max(shininess, 1e-3)) * 0.5, 0.0, u_env_last);
+        vec3 r = 2.0 * dot(ne, ve) * ne - ve;
+#ifdef DIFFUSE
+        col += eao * albedo * sh_irradiance(ne);
+#endif
+#ifdef SPECULAR
+        col += eao * fr * u_env_intensity * ENV_LOD(r, level).rgb;
+#endif
+    }
 #endif
 #ifdef EMISSIVE
     vec3 e = u_emissive;
@@ -356,8 +394,22 @@ GlslApi glsl_api(bool core) {
             glVertexAttribPointerARB};
 }
 
-std::string variant_defines(unsigned key, bool core) {
+// `shader_lod`: a GLSL 1.10 program may use textureCubeLod (GL_ARB_shader_texture_lod); without
+// it the environment's level goes through textureCube's bias, on top of the level the driver
+// picks (close where a pixel covers less than a texel of the chain's top level).
+std::string variant_defines(unsigned key, bool core, bool shader_lod) {
     std::string defines = core ? "#version 150\n" : "#version 110\n";
+    if (key & kEnvironment) {
+        if (core) {
+            defines += "#define ENV_LOD(d, l) textureLod(u_env, d, l)\n";
+        } else if (shader_lod) {
+            defines +=
+                "#extension GL_ARB_shader_texture_lod : require\n"
+                "#define ENV_LOD(d, l) textureCubeLod(u_env, d, l)\n";
+        } else {
+            defines += "#define ENV_LOD(d, l) textureCube(u_env, d, l)\n";
+        }
+    }
     const std::pair<unsigned, const char*> bits[] = {{kDiffuse, "DIFFUSE"},
                                                      {kSpecular, "SPECULAR"},
                                                      {kDiffuseTex, "DIFFUSE_TEX"},
@@ -374,7 +426,8 @@ std::string variant_defines(unsigned key, bool core) {
                                                      {kAlphaBlend, "ALPHA_BLEND"},
                                                      {kVertexColor, "VERTEX_COLOR"},
                                                      {kSpots, "SPOTS"},
-                                                     {kNormalRg, "NORMAL_RG"}};
+                                                     {kNormalRg, "NORMAL_RG"},
+                                                     {kEnvironment, "ENVIRONMENT"}};
     for (const auto& [bit, name] : bits) {
         if (key & bit) {
             defines += std::string("#define ") + name + "\n";
@@ -418,6 +471,11 @@ enum Uniform : std::size_t {
     kAlpha,
     kAlphaCutoff,
     kTransforms,
+    kSh,
+    kEnvSampler,
+    kEnvLast,
+    kEnvIntensity,
+    kEnvFrame,
     kUniformCount
 };
 static constexpr const char* kUniformNames[kUniformCount] = {"u_light",
@@ -441,7 +499,12 @@ static constexpr const char* kUniformNames[kUniformCount] = {"u_light",
                                                              "u_spot_cone",
                                                              "u_alpha",
                                                              "u_alpha_cutoff",
-                                                             "u_xf"};
+                                                             "u_xf",
+                                                             "u_sh",
+                                                             "u_env",
+                                                             "u_env_last",
+                                                             "u_env_intensity",
+                                                             "u_env_frame"};
 struct Program {
     GLuint id = 0;
     std::array<GLint, kUniformCount> loc{};
@@ -451,7 +514,8 @@ struct Program {
 // normal, specular, occlusion, emissive; what does not fit the unit count is left out (noted).
 struct Maps {
     bool diffuse = false, normal = false, specular = false, occlusion = false, emissive = false;
-    bool ambient = false, emissive_on = false;
+    bool ambient = false, emissive_on = false, environment = false;
+    int unit_environment = -1;
     int unit_diffuse = -1, unit_normal = -1, unit_specular = -1, unit_occlusion = -1,
         unit_emissive = -1;
     unsigned uv1 = 0;  // maps read from TEXCOORD_1, as key bits (kUv1Shift)
@@ -466,6 +530,7 @@ Maps maps_of(TierContext& ctx, const TierItem& t) {
     Maps m;
     m.ambient = glm::any(glm::greaterThan(t.frame.ambient, glm::vec3(0.0f)));
     m.emissive_on = glm::any(glm::greaterThan(d.emissive, glm::vec3(0.0f)));
+    const bool env = ctx.environment != nullptr;
     const int units = std::max(1, ctx.active->max_texture_units);
     int next = 0;
     auto take = [&](bool wanted, bool& on, int& unit) {
@@ -477,11 +542,13 @@ Maps maps_of(TierContext& ctx, const TierItem& t) {
         }
     };
     const bool mask = d.alpha_mode != AlphaMode::Opaque;  // the coverage is needed
-    take((t.diffuse || m.ambient || mask) && d.diffuse_texture && uv, m.diffuse, m.unit_diffuse);
+    take((t.diffuse || m.ambient || env || mask) && d.diffuse_texture && uv, m.diffuse,
+         m.unit_diffuse);
     take(d.normal_map && uv, m.normal, m.unit_normal);
-    take(t.specular && d.specular_texture && uv, m.specular, m.unit_specular);
-    take(m.ambient && d.occlusion_texture && uv, m.occlusion, m.unit_occlusion);
+    take((t.specular || env) && d.specular_texture && uv, m.specular, m.unit_specular);
+    take((m.ambient || env) && d.occlusion_texture && uv, m.occlusion, m.unit_occlusion);
     take(m.emissive_on && d.emissive_texture && uv, m.emissive, m.unit_emissive);
+    take(env, m.environment, m.unit_environment);
     m.mapping = {&d.diffuse_uv, &d.normal_uv, &d.specular_uv, &d.occlusion_uv, &d.emissive_uv};
     const bool on[kMapCount] = {m.diffuse, m.normal, m.specular, m.occlusion, m.emissive};
     for (int k = 0; k < kMapCount; ++k) {
@@ -498,7 +565,9 @@ Maps maps_of(TierContext& ctx, const TierItem& t) {
 class PerPixelTier final : public TierModule {
   public:
     // `gl2`: GL >= 2.0 (core entry point names); `core_profile`: GLSL 1.50 on buffers.
-    PerPixelTier(bool gl2, bool core_profile) : gl_(glsl_api(gl2)), core_profile_(core_profile) {}
+    // `shader_lod`: GL_ARB_shader_texture_lod (variant_defines).
+    PerPixelTier(bool gl2, bool core_profile, bool shader_lod)
+        : gl_(glsl_api(gl2)), core_profile_(core_profile), shader_lod_(shader_lod) {}
 
     TierDrawn draw(TierContext& ctx, const TierItem& t) override {
         std::string error;
@@ -527,6 +596,9 @@ class PerPixelTier final : public TierModule {
         }
         set_uniforms(ctx, t, m, *prog, true);
         bind_textures(ctx, t, m);
+        if (m.environment) {
+            ctx.stats->environment_items += run.size() - 1;  // bind_textures counted one
+        }
         blend_if_asked(ctx, t.desc);
         const InstanceArray models = instance_data(ctx, run);
         draw_arrays(ctx, t.arrays, m.uv1 != 0, &models, run.size());
@@ -614,7 +686,8 @@ class PerPixelTier final : public TierModule {
                              (t.desc.alpha_mode == AlphaMode::Mask ? kAlphaMask : 0u) |
                              (t.desc.alpha_mode == AlphaMode::Blend ? kAlphaBlend : 0u) |
                              (t.arrays.colors ? kVertexColor : 0u) | (spots ? kSpots : 0u) | m.uv1 |
-                             m.xf | (m.normal && ctx.compress_normals ? kNormalRg : 0u) | extra;
+                             m.xf | (m.normal && ctx.compress_normals ? kNormalRg : 0u) |
+                             (m.environment ? kEnvironment : 0u) | extra;
         const Program* prog = program(ctx, key, error);
         if (prog && current_ != prog->id) {  // items come sorted: runs of one program
             ctx.count(Feature::Glsl);
@@ -688,7 +761,7 @@ class PerPixelTier final : public TierModule {
             return nullptr;
         }
         Program p;
-        p.id = build(ctx, variant_defines(key, core_profile_), error);
+        p.id = build(ctx, variant_defines(key, core_profile_, shader_lod_), error);
         if (!p.id) {
             failed_.insert(key);
             return nullptr;
@@ -823,6 +896,9 @@ class PerPixelTier final : public TierModule {
             rows[2 * k + 1] = glm::vec3(r1);
         }
         gl_.uniform3fv(p.loc[kTransforms], 2 * kMapCount, glm::value_ptr(rows[0]));
+        if (m.environment) {
+            set_environment(*ctx.environment, of, m, p);
+        }
         const glm::mat4 view_proj(t.frame.camera.projection * t.frame.camera.view);
         if (world) {
             glUniformMatrix4fv(p.loc[kViewProj], 1, GL_FALSE, glm::value_ptr(view_proj));
@@ -830,6 +906,17 @@ class PerPixelTier final : public TierModule {
             const glm::mat4 mvp(glm::dmat4(view_proj) * t.item.model);
             glUniformMatrix4fv(p.loc[kMvp], 1, GL_FALSE, glm::value_ptr(mvp));
         }
+    }
+
+    // The environment's uniforms: baked directions into its frame (R, then its rotation).
+    void set_environment(const FrameEnvironment& env, const ObjectFrame& of, const Maps& m,
+                         const Program& p) {
+        const glm::mat3 frame = env.from_world * glm::mat3(of.rotation);
+        gl_.uniform3fv(p.loc[kSh], 9, glm::value_ptr(env.sh[0]));
+        gl_.uniform1i(p.loc[kEnvSampler], m.unit_environment);
+        gl_.uniform1f(p.loc[kEnvLast], env.last_level);
+        gl_.uniform1f(p.loc[kEnvIntensity], env.intensity);
+        glUniformMatrix3fv(p.loc[kEnvFrame], 1, GL_FALSE, glm::value_ptr(frame));
     }
 
     // Each map on its unit (maps_of), as set_uniforms told the samplers; unit 0 active after.
@@ -863,6 +950,11 @@ class PerPixelTier final : public TierModule {
                 ctx.active_texture(unit);
                 glBindTexture(GL_TEXTURE_2D, tex);
             }
+        }
+        if (m.environment) {
+            ctx.active_texture(m.unit_environment);
+            glBindTexture(GL_TEXTURE_CUBE_MAP, ctx.environment->texture);
+            ++ctx.stats->environment_items;
         }
         ctx.active_texture(0);
     }
@@ -969,6 +1061,7 @@ class PerPixelTier final : public TierModule {
 
     GlslApi gl_;
     bool core_profile_ = false;
+    bool shader_lod_ = false;
     struct Instances {
         GLuint buffer = 0;
         std::vector<float> data;  // as last written
@@ -985,8 +1078,8 @@ class PerPixelTier final : public TierModule {
 }  // namespace
 
 std::unique_ptr<TierModule> make_perpixel_tier(const Capabilities& active) {
-    return std::make_unique<PerPixelTier>(active.gl_version >= GlVersion{2, 0},
-                                          active.core_profile);
+    return std::make_unique<PerPixelTier>(active.gl_version >= GlVersion{2, 0}, active.core_profile,
+                                          active.extensions.has("GL_ARB_shader_texture_lod"));
 }
 
 }  // namespace tangent

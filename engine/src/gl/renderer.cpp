@@ -102,6 +102,7 @@ void GpuTimer::end() {
 Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 Renderer::~Renderer() {
+    impl_->release_environments();
     for (MaterialEntry& m : impl_->materials) {
         impl_->release_textures(m);
     }
@@ -419,6 +420,9 @@ Renderer::GlObjects Renderer::live_gl_objects() const {
         o.vertex_arrays += h.vertex_arrays;
     }
     o.buffers += impl_->mesh_buffers.buffers();
+    for (const EnvironmentEntry& e : impl_->environments) {
+        o.textures += e.texture ? 1 : 0;
+    }
     return o;
 }
 
@@ -522,7 +526,8 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     }
     timer.begin();
     if (desc.restore_host_state) {
-        const int units = active.core_profile ? 2 : std::min(supported.max_texture_units, 16);
+        // Core: the units perpixel binds (its five maps and the environment's cube map).
+        const int units = active.core_profile ? 6 : std::min(supported.max_texture_units, 16);
         host.save(supported, units);
         host.neutral();
     }
@@ -760,6 +765,10 @@ void Renderer::Impl::draw_item(const FrameDesc& f, std::size_t i, const Prepared
     MaterialEntry& mat = *lookup(materials, f.items[i].material);
     const auto [diffuse, specular] = item_passes[i];
     const MeshArrays arrays = set_up_item(f, i, it, mat);
+    if (ctx.environment && mat.choice.tier != Tier::PerPixel) {
+        ctx.note("material '" + mat.desc.name + "': " + std::string(tier_name(mat.choice.tier)) +
+                 " does not draw the environment yet (perpixel does); drawn without it");
+    }
     const TierDrawn drawn =
         tier(mat.choice.tier)
             .draw(ctx, TierItem{it, arrays, mat.desc, mat.gl, f, eye, diffuse, specular});
@@ -814,6 +823,7 @@ const FrameStats& Renderer::render(const FrameDesc& f) {
     Impl& s = *impl_;
     const auto t0 = std::chrono::steady_clock::now();
     s.begin_frame(f);
+    s.resolve_environment(f);
     const glm::dvec3 eye_world = glm::dvec3(glm::inverse(f.camera.view)[3]);
 
     // CPU half: object frames, baked meshes, light vectors where the tier needs them.

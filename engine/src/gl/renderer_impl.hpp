@@ -11,6 +11,7 @@
 #include <epoxy/gl.h>
 
 #include <array>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -60,7 +61,23 @@ class GpuTimer {
     double last_ms_ = -1.0;
 };
 
+// An environment: prepared on a worker thread (`pending`), then uploaded once as a cube map.
+struct EnvironmentEntry {
+    std::future<std::shared_ptr<const PreparedEnvironment>> pending;
+    std::shared_ptr<const PreparedEnvironment> ready;
+    GLuint texture = 0;
+    std::uint32_t generation = 1;
+    bool alive = false;
+};
+
 struct Renderer::Impl {
+    std::vector<EnvironmentEntry> environments;
+    std::optional<std::uint32_t> shown_environment;  // the slot the last lit frame drew
+    FrameEnvironment frame_environment;
+    // The frame's environment into ctx.environment (null: none), uploading it when it is ready.
+    void resolve_environment(const FrameDesc& f);
+    EnvironmentEntry* environment_entry(EnvironmentHandle h);
+    void release_environments();
     Capabilities supported;
     Capabilities active;
     CapabilityMask mask;

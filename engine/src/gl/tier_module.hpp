@@ -39,10 +39,23 @@ struct MaterialGl {
     std::string last_note;  // the tier's per-material line last said (the dot3 exponent)
 };
 
+// The frame's environment as the tiers draw it (FrameDesc::environment, once prepared): its
+// reflection chain as one cube map (level k its mip k), its SH irradiance times the frame's
+// intensity, and the rotation of world directions into the environment's frame.
+struct FrameEnvironment {
+    GLuint texture = 0;
+    std::array<glm::vec3, 9> sh{};
+    float intensity = 1.0f;
+    float last_level = 0.0f;
+    glm::mat3 from_world{1.0f};
+};
+
 // What the renderer lends the tiers: the active capabilities, its description, counted entry
 // points, the log, texture uploads and the GL state helper.
 class TierContext {
   public:
+    // This frame's environment; null where the frame names none (or none is prepared yet).
+    const FrameEnvironment* environment = nullptr;
     const Capabilities* active = nullptr;
     const RendererDesc* desc = nullptr;
     FrameStats* stats = nullptr;

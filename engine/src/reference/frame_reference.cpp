@@ -7,6 +7,7 @@
 #include "reference_common.hpp"
 
 #include <embree3/rtcore.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -285,6 +286,25 @@ class EmbreeWorld {
     RTCScene scene_ = nullptr;
 };
 
+// The environment's term at a surface of world normal n, seen along unit v (towards the eye):
+// ao intensity (kd E(n) + F(ks) R(r, m)), directions turned into the environment's frame.
+glm::dvec3 environment_at(const PreparedEnvironment& env, const FrameDesc& f, glm::dvec3 n,
+                          glm::dvec3 v, const MaterialSample& ms, bool diffuse, bool specular) {
+    const glm::mat3 into(
+        glm::rotate(glm::mat4(1.0f), -f.environment_rotation, glm::vec3(0.0f, 1.0f, 0.0f)));
+    const glm::vec3 ne = glm::normalize(into * glm::vec3(n)),
+                    ve = glm::normalize(into * glm::vec3(v));
+    glm::dvec3 col(0.0);
+    if (diffuse) {
+        col += ms.kd * glm::dvec3(env.irradiance.at(ne));
+    }
+    if (specular) {  // kd 0: the reflection alone
+        col += glm::dvec3(
+            environment_term(env, ne, ve, glm::vec3(0.0f), glm::vec3(ms.ks), float(ms.m)));
+    }
+    return col * ms.ao * double(f.environment_intensity);
+}
+
 // The colour of the surface at hit `found` of the ray o + t d, and its coverage (1 unless BLEND).
 struct Shaded {
     glm::dvec3 colour{0.0};
@@ -331,6 +351,12 @@ Shaded shade(const FrameDesc& f, const FrameReferenceDesc& desc, const Hit& foun
     }
     const MaterialSample ms = sample_material(m, at);
     glm::dvec3 col = ms.emissive + glm::dvec3(f.ambient) * ms.kd * ms.ao;
+    if (desc.environment) {
+        // The reflection as the renderer plans it: where the material has a specular term at all.
+        col += environment_at(*desc.environment, f, n, glm::normalize(eye - p), ms,
+                              desc.diffuse && m.diffuse_enabled,
+                              desc.specular && material_needs(m).specular);
+    }
     for (std::uint32_t j : hit->lights) {
         if (j >= f.lights.size()) {
             continue;

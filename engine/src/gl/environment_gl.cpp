@@ -1,0 +1,155 @@
+// Renderer environments (Renderer::add_environment): prepared on a worker thread, uploaded once as
+// a cube map whose mip k is the prefiltered level k, resolved per frame into the FrameEnvironment
+// the tiers read.
+#include "renderer_impl.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+
+namespace tangent {
+
+namespace {
+
+// The chain as one mipmapped cube map: level k is mip k, (size >> k) wide. A level the chain holds
+// larger (kept at kMinLevelSize) is box-averaged down to its mip's size: the widest lobes are the
+// smoothest, and their 4^2 and 2^2 texels hold them where GL samples between texel centres.
+GLuint upload_chain(const PrefilteredEnvironment& pre) {
+    GLuint id = 0;
+    glGenTextures(1, &id);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, id);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    const int top = pre.levels[0].size;
+    for (std::size_t k = 0; k < pre.levels.size(); ++k) {
+        EnvironmentCube level = pre.levels[k];
+        while (level.size > std::max(top >> k, 1)) {
+            level = downsample_cube(level);
+        }
+        for (int f = 0; f < 6; ++f) {
+            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), GLint(k), GL_RGB16F,
+                         level.size, level.size, 0, GL_RGB, GL_FLOAT,
+                         level.faces[std::size_t(f)].data());
+        }
+    }
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_BASE_LEVEL, 0);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, GLint(pre.levels.size()) - 1);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R}) {
+        glTexParameteri(GL_TEXTURE_CUBE_MAP, wrap, GL_CLAMP_TO_EDGE);
+    }
+    glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
+    return id;
+}
+
+}  // namespace
+
+EnvironmentHandle Renderer::add_environment(std::shared_ptr<const EnvironmentCube> cube,
+                                            std::string name) {
+    Impl& s = *impl_;
+    std::uint32_t slot = 0;
+    while (slot < s.environments.size() && s.environments[slot].alive) {
+        ++slot;
+    }
+    if (slot == s.environments.size()) {
+        s.environments.emplace_back();
+    }
+    EnvironmentEntry& e = s.environments[slot];
+    e.alive = true;
+    e.pending = std::async(std::launch::async, [cube = std::move(cube), name = std::move(name)] {
+        return std::make_shared<const PreparedEnvironment>(prepare_environment(*cube, name));
+    });
+    return {slot, e.generation};
+}
+
+EnvironmentEntry* Renderer::Impl::environment_entry(EnvironmentHandle h) {
+    if (h.index >= environments.size() || !environments[h.index].alive ||
+        environments[h.index].generation != h.generation) {
+        return nullptr;
+    }
+    return &environments[h.index];
+}
+
+Status Renderer::remove_environment(EnvironmentHandle h) {
+    EnvironmentEntry* e = impl_->environment_entry(h);
+    if (!e) {
+        return Error{"renderer: remove_environment: stale or invalid environment handle"};
+    }
+    if (e->pending.valid()) {
+        e->pending.wait();
+    }
+    if (e->texture) {
+        glDeleteTextures(1, &e->texture);
+    }
+    const std::uint32_t generation = e->generation + 1;
+    *e = EnvironmentEntry{};
+    e->generation = generation;
+    if (impl_->shown_environment == h.index) {
+        impl_->shown_environment.reset();
+    }
+    return Ok{};
+}
+
+const PreparedEnvironment* Renderer::environment(EnvironmentHandle h) const {
+    EnvironmentEntry* e = impl_->environment_entry(h);
+    if (e && !e->ready && e->pending.valid() &&
+        e->pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+        e->ready = e->pending.get();
+    }
+    return e ? e->ready.get() : nullptr;
+}
+
+void Renderer::wait_for_environment(EnvironmentHandle h) {
+    EnvironmentEntry* e = impl_->environment_entry(h);
+    if (e && !e->ready && e->pending.valid()) {
+        e->ready = e->pending.get();
+    }
+}
+
+void Renderer::Impl::resolve_environment(const FrameDesc& f) {
+    ctx.environment = nullptr;
+    EnvironmentEntry* e = environment_entry(f.environment);
+    if (!e) {
+        if (f.environment.valid()) {
+            ctx.note("frame: stale or invalid environment handle, drawn without one");
+        }
+        return;
+    }
+    if (!e->ready && e->pending.valid() &&
+        e->pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+        e->ready = e->pending.get();
+    }
+    if (e->ready) {
+        shown_environment = f.environment.index;
+    } else if (!shown_environment || !environments[*shown_environment].ready) {
+        return;  // nothing prepared yet: no term this frame
+    }
+    EnvironmentEntry& shown = environments[*shown_environment];
+    if (!shown.texture) {
+        shown.texture = upload_chain(shown.ready->reflection);
+    }
+    FrameEnvironment& fe = frame_environment;
+    fe.texture = shown.texture;
+    fe.intensity = f.environment_intensity;
+    for (std::size_t i = 0; i < 9; ++i) {
+        fe.sh[i] = shown.ready->irradiance.coefficients[i] * f.environment_intensity;
+    }
+    fe.last_level = float(shown.ready->reflection.levels.size() - 1);
+    // Turning the environment by +rotation about +Y turns world directions by -rotation into it.
+    fe.from_world = glm::mat3(glm::rotate(glm::mat4(1.0f), -f.environment_rotation, {0, 1, 0}));
+    ctx.environment = &fe;
+}
+
+void Renderer::Impl::release_environments() {
+    for (EnvironmentEntry& e : environments) {
+        if (e.pending.valid()) {
+            e.pending.wait();
+        }
+        if (e.texture) {
+            glDeleteTextures(1, &e.texture);
+            e.texture = 0;
+        }
+    }
+}
+
+}  // namespace tangent

@@ -1,0 +1,168 @@
+// Environment lighting in the renderer (FrameDesc::environment, Renderer::add_environment): a metal
+// sphere, black under a point light alone (kd = 0: only a highlight), lit by the studio; perpixel
+// against the CPU reference of the same frame; a frame without an environment does no work for
+// it; removal and stale handles.
+#include "headless_gl.hpp"
+
+#include <tangent/environment.hpp>
+#include <tangent/frame_reference.hpp>
+#include <tangent/mesh.hpp>
+#include <tangent/renderer.hpp>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace {
+
+constexpr int kW = 160, kH = 120;
+
+struct Frame {
+    std::vector<tangent::DrawItem> items;
+    std::vector<tangent::LightDesc> lights;
+    tangent::FrameDesc desc;
+};
+
+// A sphere at the origin seen from +Z, `material` on it, one point light up and to the right.
+Frame sphere_frame(tangent::Renderer& r, const tangent::MaterialDesc& material) {
+    Frame f;
+    tangent::DrawItem item;
+    item.mesh = r.add_mesh(tangent::make_uv_sphere(1.0f, 48, 24));
+    item.material = r.add_material(material);
+    f.items.push_back(item);
+    tangent::LightDesc light;
+    light.position = {3.0, 3.0, 4.0};
+    f.lights.push_back(light);
+    f.desc.width = kW;
+    f.desc.height = kH;
+    f.desc.camera.view = glm::lookAt(glm::dvec3(0, 0, 3.2), glm::dvec3(0), glm::dvec3(0, 1, 0));
+    f.desc.camera.projection = glm::perspective(0.8, double(kW) / kH, 0.1, 20.0);
+    f.desc.items = f.items;
+    f.desc.lights = f.lights;
+    return f;
+}
+
+tangent::MaterialDesc metal() {
+    tangent::MaterialDesc m;
+    m.name = "metal";
+    m.diffuse = glm::vec3(0.0f);  // kd = base (1 - metal): none
+    m.specular = glm::vec3(0.9f, 0.8f, 0.6f);
+    m.shininess = 200.0f;
+    return m;
+}
+
+double mean_luminance(const tangent::Image8& img) {
+    double sum = 0.0;
+    for (int y = 0; y < img.height; ++y) {
+        for (int x = 0; x < img.width; ++x) {
+            const std::uint8_t* p = img.at(x, y);
+            sum += (0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]) / 255.0;
+        }
+    }
+    return sum / (double(img.width) * img.height);
+}
+
+}  // namespace
+
+TEST(EnvironmentGLTest, TheStudioLightsAMetalThatAPointLightLeavesBlack) {
+    testutil::HeadlessGl gl({kW, kH});
+    ASSERT_TRUE(gl.ctx);
+    auto r = gl.renderer_for(tangent::Tier::PerPixel);
+    Frame f = sphere_frame(*r, metal());
+    f.desc.clear_color = glm::vec3(0.0f);
+    const tangent::FrameStats dark = r->render(f.desc);
+    EXPECT_EQ(dark.environment_items, 0u);
+    const tangent::Image8 without = gl.ctx->read_pixels();
+
+    const auto studio =
+        std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(64));
+    const tangent::EnvironmentHandle env = r->add_environment(studio, "studio");
+    r->wait_for_environment(env);
+    const tangent::PreparedEnvironment* prepared = r->environment(env);
+    ASSERT_NE(prepared, nullptr);
+    EXPECT_EQ(prepared->name, "studio");
+    f.desc.environment = env;
+    const tangent::FrameStats lit = r->render(f.desc);
+    EXPECT_EQ(lit.environment_items, 1u);
+    const tangent::Image8 with = gl.ctx->read_pixels();
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+    testutil::save_if_asked("TANGENT_TEST_SHOTS", "environment_metal", with);
+
+    tangent::FrameReferenceDesc rd;
+    rd.environment = prepared;
+    auto ref = tangent::render_frame_reference(
+        f.desc, [&](tangent::MeshHandle h) { return r->mesh(h); },
+        [&](tangent::MaterialHandle h) { return r->material(h); }, rd);
+    ASSERT_TRUE(ref) << ref.error();
+    testutil::save_if_asked("TANGENT_TEST_SHOTS", "environment_metal_reference", *ref);
+    const double rmse = tangent::compare_images(with, *ref).rmse;
+    std::printf(
+        "metal sphere under the studio: mean luminance %.3f (without %.3f), RMSE against "
+        "the reference %.4f\n",
+        mean_luminance(with), mean_luminance(without), rmse);
+    EXPECT_GT(mean_luminance(with), 4.0 * mean_luminance(without));
+    EXPECT_LT(rmse, 0.03);
+}
+
+TEST(EnvironmentGLTest, ADiffuseSphereTakesTheIrradianceAndTurnsWithTheEnvironment) {
+    testutil::HeadlessGl gl({kW, kH});
+    ASSERT_TRUE(gl.ctx);
+    auto r = gl.renderer_for(tangent::Tier::PerPixel);
+    tangent::MaterialDesc white;
+    white.name = "white";
+    white.diffuse = glm::vec3(1.0f);
+    white.specular = glm::vec3(0.0f);
+    Frame f = sphere_frame(*r, white);
+    f.lights.clear();
+    f.desc.lights = f.lights;
+    const tangent::EnvironmentHandle env = r->add_environment(
+        std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(32)),
+        "studio");
+    r->wait_for_environment(env);
+    f.desc.environment = env;
+    tangent::FrameReferenceDesc rd;
+    rd.environment = r->environment(env);
+    std::vector<tangent::Image8> turned;
+    for (float turn : {0.0f, 2.0f}) {
+        f.desc.environment_rotation = turn;
+        r->render(f.desc);
+        const tangent::Image8 img = gl.ctx->read_pixels();
+        turned.push_back(img);
+        auto ref = tangent::render_frame_reference(
+            f.desc, [&](tangent::MeshHandle h) { return r->mesh(h); },
+            [&](tangent::MaterialHandle h) { return r->material(h); }, rd);
+        ASSERT_TRUE(ref) << ref.error();
+        const double rmse = tangent::compare_images(img, *ref).rmse;
+        std::printf("white sphere, environment turned %.1f rad: RMSE %.4f\n", turn, rmse);
+        EXPECT_LT(rmse, 0.01) << turn;
+    }
+    // The key light moved round the sphere: the two pictures differ.
+    EXPECT_GT(tangent::compare_images(turned[0], turned[1]).rmse, 0.02);
+    testutil::save_if_asked("TANGENT_TEST_SHOTS", "environment_white", turned[0]);
+}
+
+TEST(EnvironmentGLTest, RemovingAnEnvironmentReleasesItAndItsHandleGoesStale) {
+    testutil::HeadlessGl gl({kW, kH});
+    ASSERT_TRUE(gl.ctx);
+    auto r = gl.renderer_for(tangent::Tier::PerPixel);
+    Frame f = sphere_frame(*r, metal());
+    const int before = r->live_gl_objects().textures;
+    const tangent::EnvironmentHandle env = r->add_environment(
+        std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(16)),
+        "studio");
+    r->wait_for_environment(env);
+    f.desc.environment = env;
+    r->render(f.desc);
+    EXPECT_EQ(r->live_gl_objects().textures, before + 1);
+    EXPECT_TRUE(r->remove_environment(env));
+    EXPECT_EQ(r->live_gl_objects().textures, before);
+    EXPECT_FALSE(r->remove_environment(env));
+    EXPECT_EQ(r->environment(env), nullptr);
+    const tangent::FrameStats s = r->render(f.desc);  // a stale handle: drawn without, said once
+    EXPECT_EQ(s.environment_items, 0u);
+    bool said = false;
+    for (const std::string& line : r->take_log()) {
+        said |= line.find("stale or invalid environment handle") != std::string::npos;
+    }
+    EXPECT_TRUE(said);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}
