@@ -37,6 +37,10 @@ const char* usage() {
            "  --no-diffuse            do not draw the diffuse passes\n"
            "  --no-specular           do not draw the specular passes\n"
            "  --ambient V|R,G,B       the scene ambient, each in [0, 1] (default 0: none)\n"
+           "  --environment E         studio|none|PATH: what surrounds the scene (an\n"
+           "                          equirectangular .hdr/.exr/.png, 2:1); default none\n"
+           "  --environment-intensity V  its scale, in [0, 100] (default 1)\n"
+           "  --environment-rotation R   its turn about +Y, radians (default 0)\n"
            "  --lod-pixels V          levels of detail for perpixel and dot3 items: the largest\n"
            "                          geometric error drawn, in pixels (default 0: every item its\n"
            "                          full mesh)\n"
@@ -177,6 +181,27 @@ tangent::Status set_path(const std::string& flag, const std::string& s, std::str
     return tangent::Ok{};
 }
 
+// --environment studio|none|PATH, --environment-intensity V in [0, 100], --environment-rotation R.
+tangent::Status set_environment(const std::string& flag, const std::string& s, Options& o) {
+    if (flag == "--environment") {
+        if (s.empty()) {
+            return tangent::Error{"--environment: wants studio, none or an image's path"};
+        }
+        o.environment = s;
+        return tangent::Ok{};
+    }
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    const bool intensity = flag == "--environment-intensity";
+    if (s.empty() || *end != '\0' || !std::isfinite(v) || (intensity && (v < 0.0 || v > 100.0)) ||
+        std::abs(v) > 1e6) {
+        return tangent::Error{flag + ": '" + s + "' is not " +
+                              (intensity ? "a number in [0, 100]" : "an angle in radians")};
+    }
+    (intensity ? o.environment_intensity : o.environment_rotation) = float(v);
+    return tangent::Ok{};
+}
+
 // A flag with a value; an error naming the flag when the value is bad or the flag unknown.
 tangent::Status set_value(const std::string& flag, const std::string& s, Options& o) {
     if (flag == "--frames") {
@@ -216,6 +241,9 @@ tangent::Status set_value(const std::string& flag, const std::string& s, Options
         o.mask = tangent::merge_masks(o.mask, *m);
     } else if (flag == "--ambient") {
         return set_ambient(s, o);
+    } else if (flag == "--environment" || flag == "--environment-intensity" ||
+               flag == "--environment-rotation") {
+        return set_environment(flag, s, o);
     } else if (flag == "--lod-pixels") {
         char* end = nullptr;
         const double v = std::strtod(s.c_str(), &end);
@@ -241,7 +269,8 @@ bool takes_value(const std::string& flag) {
     for (const char* f :
          {"--frames", "--size", "--scene", "--technique", "--disable-ext", "--max-gl-version",
           "--max-texture-units", "--screenshot", "--report", "--materials", "--select", "--profile",
-          "--emulate", "--ambient", "--lod-pixels"}) {
+          "--emulate", "--ambient", "--lod-pixels", "--environment", "--environment-intensity",
+          "--environment-rotation"}) {
         if (flag == f) {
             return true;
         }

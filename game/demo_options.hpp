@@ -25,7 +25,12 @@ struct Options {
     bool specular = true;     // --no-specular
     glm::vec3 ambient{0.0f};  // --ambient V or R,G,B: the scene ambient (FrameDesc::ambient)
     double lod_pixels = 0.0;  // --lod-pixels V (RendererDesc::lod_pixels; 0: full meshes only)
-    bool animate = false;     // --animate: play the glTF's first animation (looped)
+    // --environment studio|none|PATH (FrameDesc::environment; default none), its intensity and
+    // rotation about +Y in radians (--environment-intensity, --environment-rotation).
+    std::string environment = "none";
+    float environment_intensity = 1.0f;
+    float environment_rotation = 0.0f;
+    bool animate = false;                 // --animate: play the glTF's first animation (looped)
     bool compress_textures = false;       // --compress-textures (RendererDesc::compress_textures)
     bool dot3_fused_specular = true;      // --dot3-alpha-specular: false (RendererDesc's field)
     bool release_uploaded_images = true;  // --keep-decoded-maps: false (RendererDesc's field)

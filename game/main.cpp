@@ -13,6 +13,7 @@
 #include <tangent/platform.hpp>
 #include <tangent/process_memory.hpp>
 #include <tangent/report.hpp>
+#include <tangent/texture_io.hpp>
 #include <tangent/workarounds.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -138,8 +139,10 @@ struct Surface {
 class Demo {
   public:
     Demo(const demo::Options& opt, bool headless, Surface& surface, tangent::Renderer& renderer,
-         demo::Content& content, tangent::MaterialLibrary& library, tangent::Panel* panel)
-        : opt_(opt),
+         demo::Content& content, tangent::MaterialLibrary& library, tangent::Panel* panel,
+         tangent::EnvironmentHandle environment)
+        : environment_(environment),
+          opt_(opt),
           headless_(headless),
           surface_(surface),
           renderer_(renderer),
@@ -191,6 +194,7 @@ class Demo {
     void measure_accuracy(const tangent::FrameDesc& frame);
     void print_log();
 
+    tangent::EnvironmentHandle environment_;  // --environment (none: invalid)
     const demo::Options& opt_;
     bool headless_;
     Surface& surface_;
@@ -264,6 +268,9 @@ void Demo::step(int f, bool last_frame) {
     frame.diffuse = ui_.diffuse;
     frame.specular = ui_.specular;
     frame.ambient = ui_.ambient;
+    frame.environment = environment_;
+    frame.environment_intensity = opt_.environment_intensity;
+    frame.environment_rotation = opt_.environment_rotation;
     if (compare_pending_ && panel_) {
         // Draws the view in every tier into the back buffer, then the frame below draws over it.
         panel_->set_tier_comparison(tangent::compare_tiers(renderer_, frame));
@@ -442,6 +449,10 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
     r.gl_errors = gl_errors_;
     r.accuracy = accuracy_;
     r.accuracy_error = accuracy_error_;
+    if (const auto env = renderer_.environment(environment_)) {
+        r.environment = tangent::ReportEnvironment{env->name, env->sh_ms, env->prefilter_ms,
+                                                   int(env->reflection.levels.size())};
+    }
     for (const tangent::Workaround& w : tangent::known_workarounds()) {
         r.workarounds.push_back(
             {std::string(w.name), std::string(w.reason), !disabled(opt_, w.name)});
@@ -475,7 +486,8 @@ int write_outputs(const demo::Options& opt, const Demo& demo,
     return rc;
 }
 
-int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
+int run(const demo::Options& opt, const tangent::GltfScene* gltf,
+        std::shared_ptr<const tangent::EnvironmentCube> environment) {
     const bool headless = opt.headless || !tangent::display_available();
     auto surface = Surface::open(opt, headless);
     if (!surface) {
@@ -520,7 +532,12 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf) {
         }
         panel = std::move(p).value();
     }
-    Demo demo(opt, headless, *surface, **renderer, content, library, panel.get());
+    tangent::EnvironmentHandle env;
+    if (environment) {  // prepared before the first frame, so that every frame is lit by it
+        env = (*renderer)->add_environment(std::move(environment), opt.environment);
+        (*renderer)->wait_for_environment(env);
+    }
+    Demo demo(opt, headless, *surface, **renderer, content, library, panel.get(), env);
     if (!demo.select(opt.select)) {
         std::cerr << "tangent-demo: --select: no material named '" << opt.select << "'\n";
         return 2;
@@ -564,6 +581,18 @@ int main(int argc, char** argv) {
         return 2;
     }
     opt.disabled_workarounds = std::move(workarounds).value();
+    std::shared_ptr<const tangent::EnvironmentCube> environment;
+    if (opt.environment == "studio") {
+        environment =
+            std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(128));
+    } else if (opt.environment != "none") {
+        auto cube = tangent::load_environment(opt.environment);
+        if (!cube) {
+            std::cerr << "tangent-demo: --environment: " << cube.error() << "\n";
+            return 1;
+        }
+        environment = std::make_shared<const tangent::EnvironmentCube>(std::move(cube).value());
+    }
     if (!opt.scene.empty() && !opt.crowd) {
         auto gltf = tangent::load_gltf(opt.scene);
         if (!gltf) {
@@ -571,8 +600,8 @@ int main(int argc, char** argv) {
             return 1;
         }
         loaded_rss_bytes = tangent::process_status_bytes("VmRSS");
-        return run(opt, &gltf.value());
+        return run(opt, &gltf.value(), std::move(environment));
     }
     loaded_rss_bytes = tangent::process_status_bytes("VmRSS");
-    return run(opt, nullptr);
+    return run(opt, nullptr, std::move(environment));
 }

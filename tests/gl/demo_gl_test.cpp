@@ -1,6 +1,7 @@
 #include "scratch.hpp"
 #include "subprocess.hpp"
 
+#include <tangent/environment.hpp>
 #include <tangent/image.hpp>
 #include <tangent/three_spheres.hpp>
 
@@ -299,6 +300,50 @@ TEST(DemoGLTest, TechniqueAndMaskFlagsReachTheReport) {
     }
     EXPECT_TRUE(j["capabilities"]["supported"]["features"]["texture_env_dot3"].get<bool>());
     EXPECT_FALSE(j["capabilities"]["active"]["features"]["texture_env_dot3"].get<bool>());
+}
+
+// --environment studio lights the showcase asset (its metal panels most), and the report says what
+// preparing it cost; a file that cannot be an environment exits 1 naming it.
+TEST(DemoGLTest, TheStudioEnvironmentLightsAGltfSceneAndReachesTheReport) {
+    const std::string scene = std::string(TANGENT_SOURCE_DIR) + "/assets/scenes/panels/asset.gltf";
+    const fs::path json = scratch("environment.json"), lit = scratch("lit.png"),
+                   unlit = scratch("unlit.png");
+    const std::string demo =
+        testutil::bin("tangent-demo") + " --headless --frames 2 --size 160x90 --scene " + scene;
+    const auto r = testutil::run(kClean, demo + " --environment studio --report " + json.string() +
+                                             " --screenshot " + lit.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    ASSERT_EQ(testutil::run(kClean, demo + " --screenshot " + unlit.string()).exit_code, 0);
+    std::ifstream in(json);
+    const auto j = nlohmann::json::parse(in);
+    ASSERT_TRUE(j.contains("environment")) << j.dump();
+    EXPECT_EQ(j["environment"]["source"], "studio");
+    EXPECT_EQ(j["environment"]["levels"], tangent::kEnvironmentLevels);
+    EXPECT_GT(j["environment"]["prefilter_ms"].get<double>(), 0.0);
+    EXPECT_GT(j["stats"]["environment_items"].get<int>(), 0);
+    auto mean = [](const fs::path& p) {
+        const auto img = tangent::load_image8(p.string());
+        EXPECT_TRUE(img);
+        double sum = 0.0;  // RGB over the pixels the asset covers (not the clear colour)
+        int n = 0;
+        for (int y = 0; y < img->height; ++y) {
+            for (int x = 0; x < img->width; ++x) {
+                const std::uint8_t* p = img->at(x, y);
+                if (p[0] == 20 && p[1] == 20 && p[2] == 26) {
+                    continue;
+                }
+                sum += p[0] + p[1] + p[2];
+                ++n;
+            }
+        }
+        return n ? sum / n : 0.0;
+    };
+    EXPECT_GT(mean(lit), 1.2 * mean(unlit));
+    const auto bad = testutil::run(kClean, demo + " --environment /nonexistent/sky.hdr", true);
+    EXPECT_EQ(bad.exit_code, 1);
+    EXPECT_NE(bad.output.find("--environment: /nonexistent/sky.hdr: cannot read"),
+              std::string::npos)
+        << bad.output;
 }
 
 TEST(DemoGLTest, BadFlagsAndVariablesExitWithCode2) {

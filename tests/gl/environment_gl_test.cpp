@@ -77,7 +77,7 @@ TEST(EnvironmentGLTest, TheStudioLightsAMetalThatAPointLightLeavesBlack) {
         std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(64));
     const tangent::EnvironmentHandle env = r->add_environment(studio, "studio");
     r->wait_for_environment(env);
-    const tangent::PreparedEnvironment* prepared = r->environment(env);
+    const auto prepared = r->environment(env);
     ASSERT_NE(prepared, nullptr);
     EXPECT_EQ(prepared->name, "studio");
     f.desc.environment = env;
@@ -88,7 +88,7 @@ TEST(EnvironmentGLTest, TheStudioLightsAMetalThatAPointLightLeavesBlack) {
     testutil::save_if_asked("TANGENT_TEST_SHOTS", "environment_metal", with);
 
     tangent::FrameReferenceDesc rd;
-    rd.environment = prepared;
+    rd.environment = prepared.get();
     auto ref = tangent::render_frame_reference(
         f.desc, [&](tangent::MeshHandle h) { return r->mesh(h); },
         [&](tangent::MaterialHandle h) { return r->material(h); }, rd);
@@ -120,7 +120,8 @@ TEST(EnvironmentGLTest, ADiffuseSphereTakesTheIrradianceAndTurnsWithTheEnvironme
     r->wait_for_environment(env);
     f.desc.environment = env;
     tangent::FrameReferenceDesc rd;
-    rd.environment = r->environment(env);
+    const auto prepared = r->environment(env);
+    rd.environment = prepared.get();
     std::vector<tangent::Image8> turned;
     for (float turn : {0.0f, 2.0f}) {
         f.desc.environment_rotation = turn;

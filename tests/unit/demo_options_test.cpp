@@ -124,6 +124,12 @@ TEST(DemoOptionsTest, BadFlagsNameTheFlag) {
         {"--lod-pixels", "inf"},
         {"--lod-pixels", "half"},
         {"--lod-pixels", ""},
+        {"--environment", ""},
+        {"--environment-intensity", "-1"},
+        {"--environment-intensity", "nan"},
+        {"--environment-intensity", "101"},
+        {"--environment-rotation", "left"},
+        {"--environment-rotation", "inf"},
     };
     for (const auto& args : bad) {
         auto o = parse(args);
@@ -131,6 +137,17 @@ TEST(DemoOptionsTest, BadFlagsNameTheFlag) {
         const std::string flag = args[0].substr(0, args[0].find('='));
         EXPECT_NE(o.error().find(flag), std::string::npos) << o.error();
     }
+}
+
+TEST(DemoOptionsTest, EnvironmentDefaultsToNoneAndParses) {
+    EXPECT_EQ(parse({})->environment, "none");
+    EXPECT_EQ(parse({})->environment_intensity, 1.0f);
+    const auto o = parse({"--environment", "studio", "--environment-intensity=0.5",
+                          "--environment-rotation", "-1.5"});
+    ASSERT_TRUE(o) << o.error();
+    EXPECT_EQ(o->environment, "studio");
+    EXPECT_EQ(o->environment_intensity, 0.5f);
+    EXPECT_EQ(o->environment_rotation, -1.5f);
 }
 
 TEST(DemoOptionsTest, LodPixelsDefaultOffAndParse) {

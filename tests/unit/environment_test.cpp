@@ -2,12 +2,18 @@
 // level rule, SH irradiance against the integral it stands for, the prefiltered chain against the
 // lobe integrals, and the sources' bad input.
 #include <tangent/environment.hpp>
+#include <tangent/texture_io.hpp>
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
 
 namespace {
 
@@ -218,4 +224,63 @@ TEST(EnvironmentTest, PreparingAnEnvironmentFromAnImage) {
         "environment from a 1024x512 image: cube 128^2, SH, 6 prefiltered levels: %.0f ms\n", ms);
     EXPECT_EQ(pre.levels.back().size, tangent::kMinLevelSize);
     EXPECT_GT(sh.coefficients[0].r, 0.0f);
+}
+
+namespace {
+
+// Writes a w x h float RGB image (any format OpenImageIO writes from the extension).
+void write_float_image(const std::string& path, int w, int h,
+                       const std::function<glm::vec3(int, int)>& texel) {
+    std::vector<float> px;
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const glm::vec3 c = texel(x, y);
+            px.insert(px.end(), {c.r, c.g, c.b});
+        }
+    }
+    auto out = OIIO::ImageOutput::create(path);
+    ASSERT_TRUE(out);
+    ASSERT_TRUE(out->open(path, OIIO::ImageSpec(w, h, 3, OIIO::TypeDesc::FLOAT)));
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, px.data()));
+    out->close();
+}
+
+}  // namespace
+
+// A Radiance .hdr sky written by OpenImageIO, read back as linear radiance; then each bad file.
+TEST(EnvironmentFileTest, AnHdrSkyLoadsAndBadFilesSayWhatIsWrong) {
+    namespace fs = std::filesystem;
+    const fs::path d = fs::temp_directory_path() / ("tangent-env-" + std::to_string(getpid()));
+    fs::create_directories(d);
+    const std::string sky = (d / "sky.hdr").string();
+    write_float_image(sky, 64, 32, [](int, int y) {
+        return glm::vec3(y < 16 ? 3.0f : 0.25f);  // a bright upper half over a dark lower one
+    });
+    auto cube = tangent::load_environment(sky, 16);
+    ASSERT_TRUE(cube) << cube.error();
+    EXPECT_NEAR(tangent::sample_cube(*cube, {0, 1, 0}).r, 3.0f, 0.05f);
+    EXPECT_NEAR(tangent::sample_cube(*cube, {0, -1, 0}).r, 0.25f, 0.01f);
+
+    const std::string nan = (d / "nan.exr").string();
+    write_float_image(nan, 8, 4, [](int x, int) { return glm::vec3(x == 3 ? NAN : 1.0f); });
+    const std::string negative = (d / "negative.exr").string();
+    write_float_image(negative, 8, 4, [](int x, int) { return glm::vec3(x == 2 ? -1.0f : 1.0f); });
+    const std::string square = (d / "square.hdr").string();
+    write_float_image(square, 8, 8, [](int, int) { return glm::vec3(1.0f); });
+    const std::string text = (d / "notes.hdr").string();
+    std::ofstream(text) << "not an image\n";
+    const std::pair<std::string, std::string> bad[] = {
+        {(d / "missing.hdr").string(), "cannot read the environment image"},
+        {text, "cannot read the environment image"},
+        {square, "is 8x8; an equirectangular one is twice as wide as tall"},
+        {nan, "texel (3, 0) is NaN or infinite"},
+        {negative, "texel (2, 0) is negative"},
+    };
+    for (const auto& [path, says] : bad) {
+        auto r = tangent::load_environment(path, 8);
+        ASSERT_FALSE(r) << path;
+        EXPECT_EQ(r.error().rfind(path + ": ", 0), 0u) << r.error();
+        EXPECT_NE(r.error().find(says), std::string::npos) << r.error();
+    }
+    fs::remove_all(d);
 }

@@ -2,6 +2,7 @@
 // What the tier drew against the CPU reference of the same frame (tangent/frame_reference.hpp),
 // per material and overall: the panel's Accuracy tab and the demo's --accuracy report. CPU data
 // only (Tangent::io): the host reads the frame back (read_framebuffer) and hands it over.
+#include <tangent/environment.hpp>
 #include <tangent/frame.hpp>
 #include <tangent/frame_prep.hpp>
 #include <tangent/image.hpp>
@@ -24,6 +25,8 @@ struct FrameSnapshot {
     std::vector<std::vector<std::uint32_t>> item_lights;
     std::vector<std::pair<MeshHandle, std::shared_ptr<const PreparedMesh>>> meshes;
     std::vector<std::pair<MaterialHandle, MaterialDesc>> materials;
+    // The frame's environment as prepared (Renderer::environment; snapshot_frame sets it).
+    std::shared_ptr<const PreparedEnvironment> environment;
 
     static std::shared_ptr<FrameSnapshot> take(
         const FrameDesc& frame, const std::function<const PreparedMesh*(MeshHandle)>& meshes,

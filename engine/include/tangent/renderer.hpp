@@ -149,7 +149,7 @@ class Renderer {
                                       std::string name);
     Status remove_environment(EnvironmentHandle h);
     // The prepared environment, nullptr while it is being prepared or for a stale handle.
-    const PreparedEnvironment* environment(EnvironmentHandle h) const;
+    std::shared_ptr<const PreparedEnvironment> environment(EnvironmentHandle h) const;
     // Blocks until `h` is prepared (a headless run that wants its first frame lit).
     void wait_for_environment(EnvironmentHandle h);
 

@@ -47,6 +47,14 @@ struct ReportMaterialFile {
     std::string error;
 };
 
+// The frame's environment (FrameDesc::environment): what it came from and what preparing it cost.
+struct ReportEnvironment {
+    std::string source;  // "studio" or the image's path
+    double sh_ms = 0.0;
+    double prefilter_ms = 0.0;
+    int levels = 0;  // of the prefiltered chain
+};
+
 struct ReportWorkaround {
     std::string name;
     std::string reason;
@@ -104,7 +112,9 @@ struct RunReport {
     std::optional<std::string> scene_path;
     std::optional<SceneStats> scene;
     std::vector<std::string> gl_errors;
-    std::vector<ReportWorkaround> workarounds;  // tangent/workarounds.hpp, with their state
+    std::vector<ReportWorkaround> workarounds;
+    std::optional<ReportEnvironment> environment;  // "environment" in the JSON, where one was drawn
+                                                   // // tangent/workarounds.hpp, with their state
     // The last frame against its CPU reference (tangent/accuracy.hpp), when asked for.
     std::optional<FrameAccuracy> accuracy;
     std::optional<std::string> accuracy_error;

@@ -14,7 +14,8 @@ namespace {
 // The chain as one mipmapped cube map: level k is mip k, (size >> k) wide. A level the chain holds
 // larger (kept at kMinLevelSize) is box-averaged down to its mip's size: the widest lobes are the
 // smoothest, and their 4^2 and 2^2 texels hold them where GL samples between texel centres.
-GLuint upload_chain(const PrefilteredEnvironment& pre) {
+// `float_textures`: GL 3.0 or GL_ARB_texture_float (RGB16F); without, 8 bits, clamped at 1.
+GLuint upload_chain(const PrefilteredEnvironment& pre, bool float_textures) {
     GLuint id = 0;
     glGenTextures(1, &id);
     glBindTexture(GL_TEXTURE_CUBE_MAP, id);
@@ -26,9 +27,9 @@ GLuint upload_chain(const PrefilteredEnvironment& pre) {
             level = downsample_cube(level);
         }
         for (int f = 0; f < 6; ++f) {
-            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), GLint(k), GL_RGB16F,
-                         level.size, level.size, 0, GL_RGB, GL_FLOAT,
-                         level.faces[std::size_t(f)].data());
+            glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), GLint(k),
+                         float_textures ? GL_RGB16F : GL_RGB8, level.size, level.size, 0, GL_RGB,
+                         GL_FLOAT, level.faces[std::size_t(f)].data());
         }
     }
     glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_BASE_LEVEL, 0);
@@ -90,13 +91,13 @@ Status Renderer::remove_environment(EnvironmentHandle h) {
     return Ok{};
 }
 
-const PreparedEnvironment* Renderer::environment(EnvironmentHandle h) const {
+std::shared_ptr<const PreparedEnvironment> Renderer::environment(EnvironmentHandle h) const {
     EnvironmentEntry* e = impl_->environment_entry(h);
     if (e && !e->ready && e->pending.valid() &&
         e->pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
         e->ready = e->pending.get();
     }
-    return e ? e->ready.get() : nullptr;
+    return e ? e->ready : nullptr;
 }
 
 void Renderer::wait_for_environment(EnvironmentHandle h) {
@@ -126,7 +127,14 @@ void Renderer::Impl::resolve_environment(const FrameDesc& f) {
     }
     EnvironmentEntry& shown = environments[*shown_environment];
     if (!shown.texture) {
-        shown.texture = upload_chain(shown.ready->reflection);
+        const bool floats =
+            active.gl_version >= GlVersion{3, 0} || active.extensions.has("GL_ARB_texture_float");
+        if (!floats) {
+            ctx.note("environment: no float textures (GL " + active.version_string +
+                     " without GL_ARB_texture_float): its reflections are held in 8 bits, "
+                     "clipped at 1");
+        }
+        shown.texture = upload_chain(shown.ready->reflection, floats);
     }
     FrameEnvironment& fe = frame_environment;
     fe.texture = shown.texture;

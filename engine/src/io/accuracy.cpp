@@ -163,6 +163,7 @@ Result<AccuracyReference> render_accuracy_reference(const FrameSnapshot& s, int 
     rd.diffuse = f.diffuse;
     rd.specular = f.specular;
     rd.hit_items = &hits;
+    rd.environment = s.environment.get();
     const auto t0 = std::chrono::steady_clock::now();
     auto ref = render_frame_reference(
         f, [&](MeshHandle h) { return s.mesh(h); }, [&](MaterialHandle h) { return s.material(h); },

@@ -45,6 +45,7 @@ nlohmann::json stats_value(const FrameStats& stats) {
             {"pairs_recomputed", stats.pairs_recomputed},
             {"pairs_reused", stats.pairs_reused},
             {"draw_calls", stats.draw_calls},
+            {"environment_items", stats.environment_items},
             {"triangles", stats.triangles},
             {"lod_items", stats.lod_items},
             {"bytes_uploaded", stats.bytes_uploaded},
@@ -72,6 +73,12 @@ std::string dump(const nlohmann::json& j) {
 void put_optional(nlohmann::json& r, const RunReport& in) {
     if (in.panel_ms) {
         r["panel_ms"] = timing_value(*in.panel_ms);
+    }
+    if (in.environment) {
+        r["environment"] = {{"source", in.environment->source},
+                            {"sh_ms", in.environment->sh_ms},
+                            {"prefilter_ms", in.environment->prefilter_ms},
+                            {"levels", in.environment->levels}};
     }
     if (in.camera) {
         const glm::dvec3 e = in.camera->eye;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace tangent {
 
@@ -29,6 +30,40 @@ Result<HeightField> load_height_map(const std::string& path) {
         return Error{path + ": height map contains NaN or infinite values"};
     }
     return h;
+}
+
+Result<EnvironmentCube> load_environment(const std::string& path, int size) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) {
+        return Error{path + ": cannot read the environment image: " + OIIO::geterror()};
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 8192 ||
+        spec.width != 2 * spec.height) {
+        return Error{path + ": the environment image is " + std::to_string(spec.width) + "x" +
+                     std::to_string(spec.height) +
+                     "; an equirectangular one is twice as wide as tall (at most 16384x8192)"};
+    }
+    const int channels = std::min(spec.nchannels, 3);
+    std::vector<float> texels(std::size_t(spec.width) * std::size_t(spec.height) *
+                              std::size_t(channels));
+    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, texels.data())) {
+        return Error{path + ": cannot decode the environment image: " + in->geterror()};
+    }
+    // 8- and 16-bit images hold sRGB-encoded colour; float formats (.hdr, .exr) linear radiance.
+    const bool encoded = spec.format.basetype != OIIO::TypeDesc::FLOAT &&
+                         spec.format.basetype != OIIO::TypeDesc::HALF;
+    auto linear = [&](float c) {
+        return !encoded ? c : c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+    };
+    ImageRgbF img{spec.width, spec.height, {}};
+    img.texels.resize(std::size_t(spec.width) * std::size_t(spec.height));
+    for (std::size_t i = 0; i < img.texels.size(); ++i) {
+        const float* t = &texels[i * std::size_t(channels)];
+        img.texels[i] = channels >= 3 ? glm::vec3(linear(t[0]), linear(t[1]), linear(t[2]))
+                                      : glm::vec3(linear(t[0]));
+    }
+    return cube_from_equirect(img, size, path);
 }
 
 Status save_cubemap_strip(const CubeMap& cube, const std::string& path) {

@@ -267,9 +267,11 @@ bool uses_tier(const Renderer& r, const FrameDesc& frame, Tier t) {
 }  // namespace
 
 std::shared_ptr<FrameSnapshot> snapshot_frame(const Renderer& r, const FrameDesc& frame) {
-    return FrameSnapshot::take(
+    auto s = FrameSnapshot::take(
         frame, [&](MeshHandle h) { return r.mesh(h); },
         [&](MaterialHandle h) { return r.material(h); });
+    s->environment = r.environment(frame.environment);
+    return s;
 }
 
 std::vector<TierPoint> compare_tiers(Renderer& r, const FrameDesc& frame, int width) {
