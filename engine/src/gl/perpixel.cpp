@@ -159,6 +159,15 @@ uniform float u_alpha_cutoff;
 // coordinate set it reads, *_UV the set through the transform where the map has one
 // (variant_defines).
 uniform vec3 u_xf[10];
+vec2 xf(int k, vec2 uv) {
+    vec3 p = vec3(uv, 1.0);
+    return vec2(dot(u_xf[2 * k], p), dot(u_xf[2 * k + 1], p));
+}
+// tangent::shininess_from_roughness
+float shininess_of(float r) {
+    float r4 = r * r * r * r;
+    return r4 <= 2.0 / 10002.0 ? 10000.0 : clamp(2.0 / r4 - 2.0, 1.0, 10000.0);
+}
 #ifdef ENVIRONMENT
 uniform vec3 u_sh[9];          // tangent::ShIrradiance times the frame's intensity
 uniform samplerCube u_env;     // the prefiltered chain: mip k for m = 4096 / 4^k
@@ -172,16 +181,29 @@ vec3 sh_irradiance(vec3 d) {
              u_sh[7] * (1.092548 * d.x * d.z) + u_sh[8] * (0.546274 * (d.x * d.x - d.y * d.y));
     return max(e, vec3(0.0));
 }
+// tangent::environment_term: kd E(n) + F(ks, n.v) R(r, m), times ao (the diffuse part where the
+// diffuse pass is drawn, the reflection where the specular pass is).
+vec3 environment_light(vec3 n, vec3 vn, vec3 albedo, vec3 ks, float shininess) {
+    float eao = 1.0;
+#ifdef OCCLUSION_TEX
+    eao = 1.0 + u_occlusion_strength * (texture2D(u_occlusion_tex, OCCLUSION_UV).r - 1.0);
 #endif
-vec2 xf(int k, vec2 uv) {
-    vec3 p = vec3(uv, 1.0);
-    return vec2(dot(u_xf[2 * k], p), dot(u_xf[2 * k + 1], p));
+    vec3 ne = normalize(u_env_frame * n);
+    vec3 ve = normalize(u_env_frame * vn);
+    vec3 col = vec3(0.0);
+#ifdef DIFFUSE
+    col += albedo * sh_irradiance(ne);
+#endif
+#ifdef SPECULAR
+    float c = clamp(dot(ne, ve), 0.0, 1.0);
+    vec3 fr = ks + (vec3(1.0) - ks) * pow(1.0 - c, 5.0);
+    float level = clamp(log2(4096.0 / max(shininess, 1e-3)) * 0.5, 0.0, u_env_last);
+    vec3 r = 2.0 * dot(ne, ve) * ne - ve;
+    col += fr * u_env_intensity * ENV_LOD(r, level).rgb;
+#endif
+    return eao * col;
 }
-// tangent::shininess_from_roughness
-float shininess_of(float r) {
-    float r4 = r * r * r * r;
-    return r4 <= 2.0 / 10002.0 ? 10000.0 : clamp(2.0 / r4 - 2.0, 1.0, 10000.0);
-}
+#endif
 void main() {
     vec3 ng = normalize(v_n);
     vec3 n = ng;
@@ -250,25 +272,7 @@ void main() {
     col += u_ambient * albedo * ao;
 #endif
 #ifdef ENVIRONMENT
-    {
-        // tangent::environment_term: kd E(n) + F(ks, n.v) R(r, m), times ao and the intensity.
-        float eao = 1.0;
-#ifdef OCCLUSION_TEX
-        eao = 1.0 + u_occlusion_strength * (texture2D(u_occlusion_tex, OCCLUSION_UV).r - 1.0);
-#endif
-        vec3 ne = normalize(u_env_frame * n);
-        vec3 ve = normalize(u_env_frame * vn);
-        float c = clamp(dot(ne, ve), 0.0, 1.0);
-        vec3 fr = ks + (vec3(1.0) - ks) * pow(1.0 - c, 5.0);
-        float level = clamp(log2(4096.0 / max(shininess, 1e-3)) * 0.5, 0.0, u_env_last);
-        vec3 r = 2.0 * dot(ne, ve) * ne - ve;
-#ifdef DIFFUSE
-        col += eao * albedo * sh_irradiance(ne);
-#endif
-#ifdef SPECULAR
-        col += eao * fr * u_env_intensity * ENV_LOD(r, level).rgb;
-#endif
-    }
+    col += environment_light(n, vn, albedo, ks, shininess);
 #endif
 #ifdef EMISSIVE
     vec3 e = u_emissive;
