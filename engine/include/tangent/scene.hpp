@@ -166,7 +166,9 @@ class Scene {
     SceneStats stats_;
 };
 
-// A camera looking at `bounds` from +Z (a little above), far enough to see all of it.
+// A camera looking at `bounds` from +Z (a little above), far enough to see all of it; never edge-on:
+// bounds flat along Y or X (their thinnest side under a quarter of their widest, a floor or a wall
+// facing X) are seen from 45 degrees above (a floor) or from the +X side (a wall), towards +Z.
 CameraDesc frame_bounds(const Aabb& bounds, double aspect);
 
 // World-space bounds of `local` bounds under `world`.

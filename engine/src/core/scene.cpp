@@ -46,8 +46,20 @@ CameraDesc frame_bounds(const Aabb& bounds, double aspect) {
     const glm::dvec3 centre = bounds.valid ? (bounds.min + bounds.max) * 0.5 : glm::dvec3(0.0);
     const double radius =
         bounds.valid ? std::max(1e-3, glm::length(bounds.max - bounds.min) * 0.5) : 1.0;
+    // From +Z a little above; a model flat along Y (a floor, a plane facing up) or X (a wall facing
+    // the side) would be a sliver from there.
+    glm::dvec3 from(0.0, 0.1, 1.0);
+    if (bounds.valid) {
+        const glm::dvec3 e = bounds.max - bounds.min;
+        const double widest = std::max({e.x, e.y, e.z});
+        if (e.y < 0.25 * widest && e.y <= e.x && e.y <= e.z) {
+            from = {0.0, 1.0, 1.0};
+        } else if (e.x < 0.25 * widest && e.x <= e.z) {
+            from = {1.0, 0.1, 1.0};
+        }
+    }
     CameraDesc cam;
-    cam.view = glm::lookAt(centre + glm::dvec3(0.0, radius * 0.3, radius * 3.0), centre,
+    cam.view = glm::lookAt(centre + glm::normalize(from) * radius * std::sqrt(9.09), centre,
                            glm::dvec3(0, 1, 0));
     cam.projection = glm::perspective(0.6, aspect, radius * 0.01, radius * 100.0);
     return cam;
