@@ -300,3 +300,17 @@ TEST(SceneTest, FrameBoundsNeverLooksEdgeOnAtAFlatModel) {
     const glm::dvec3 facing = eye_dir({{-2, -2, 0}, {2, 2, 0.01}, true});  // faces +Z already
     EXPECT_GE(facing.z, 0.99);
 }
+
+TEST(SceneTest, TheSceneNamesItsEnvironmentInEveryFrame) {
+    tangent::Scene scene;
+    scene.update();
+    EXPECT_FALSE(scene.frame(64, 64).environment.valid());
+    scene.set_environment({3, 7}, 0.5f, 1.25f);
+    const tangent::FrameDesc& f = scene.frame(64, 64);
+    EXPECT_EQ(f.environment.index, 3u);
+    EXPECT_EQ(f.environment.generation, 7u);
+    EXPECT_EQ(f.environment_intensity, 0.5f);
+    EXPECT_EQ(f.environment_rotation, 1.25f);
+    scene.set_environment({});
+    EXPECT_FALSE(scene.frame(64, 64).environment.valid());
+}

@@ -100,6 +100,15 @@ class Scene {
     Status set_camera(NodeHandle node, const SceneCamera& camera);  // becomes the active camera
     // A host camera (e.g. an orbit camera) used instead of the scene's; nullopt = the scene's.
     void set_camera_override(std::optional<CameraDesc> camera) { camera_override_ = camera; }
+    // The environment every frame() names (FrameDesc::environment, with its intensity and its
+    // rotation about +Y); a default handle: none.
+    void set_environment(EnvironmentHandle environment, float intensity = 1.0f,
+                         float rotation = 0.0f) {
+        environment_ = environment;
+        environment_intensity_ = intensity;
+        environment_rotation_ = rotation;
+    }
+    EnvironmentHandle environment() const { return environment_; }
 
     // Recomputes world transforms of dirty subtrees only.
     void update();
@@ -147,6 +156,9 @@ class Scene {
     std::size_t live_ = 0;
     std::uint32_t camera_node_ = UINT32_MAX;
     std::optional<CameraDesc> camera_override_;
+    EnvironmentHandle environment_;
+    float environment_intensity_ = 1.0f;
+    float environment_rotation_ = 0.0f;
     double update_ms_ = 0.0;
 
     // Frame storage.
@@ -166,9 +178,10 @@ class Scene {
     SceneStats stats_;
 };
 
-// A camera looking at `bounds` from +Z (a little above), far enough to see all of it; never edge-on:
-// bounds flat along Y or X (their thinnest side under a quarter of their widest, a floor or a wall
-// facing X) are seen from 45 degrees above (a floor) or from the +X side (a wall), towards +Z.
+// A camera looking at `bounds` from +Z (a little above), far enough to see all of it; never
+// edge-on: bounds flat along Y or X (their thinnest side under a quarter of their widest, a floor
+// or a wall facing X) are seen from 45 degrees above (a floor) or from the +X side (a wall),
+// towards +Z.
 CameraDesc frame_bounds(const Aabb& bounds, double aspect);
 
 // World-space bounds of `local` bounds under `world`.

@@ -396,6 +396,9 @@ const FrameDesc& Scene::frame(int width, int height) {
         build_frame(cam, width, height);
     }
     moved_.clear();
+    frame_.environment = environment_;
+    frame_.environment_intensity = environment_intensity_;
+    frame_.environment_rotation = environment_rotation_;
     stats_.cpu_ms =
         update_ms_ + std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     return frame_;
