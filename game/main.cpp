@@ -534,7 +534,12 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf,
     }
     tangent::EnvironmentHandle env;
     if (environment) {  // prepared before the first frame, so that every frame is lit by it
-        env = (*renderer)->add_environment(std::move(environment), opt.environment);
+        auto added = (*renderer)->add_environment(std::move(environment), opt.environment);
+        if (!added) {
+            std::cerr << "tangent-demo: --environment: " << added.error() << "\n";
+            return 1;
+        }
+        env = *added;
         (*renderer)->wait_for_environment(env);
     }
     Demo demo(opt, headless, *surface, **renderer, content, library, panel.get(), env);

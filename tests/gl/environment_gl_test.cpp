@@ -75,7 +75,7 @@ TEST(EnvironmentGLTest, TheStudioLightsAMetalThatAPointLightLeavesBlack) {
 
     const auto studio =
         std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(64));
-    const tangent::EnvironmentHandle env = r->add_environment(studio, "studio");
+    const tangent::EnvironmentHandle env = r->add_environment(studio, "studio").value();
     r->wait_for_environment(env);
     const auto prepared = r->environment(env);
     ASSERT_NE(prepared, nullptr);
@@ -100,7 +100,7 @@ TEST(EnvironmentGLTest, TheStudioLightsAMetalThatAPointLightLeavesBlack) {
         "the reference %.4f\n",
         mean_luminance(with), mean_luminance(without), rmse);
     EXPECT_GT(mean_luminance(with), 4.0 * mean_luminance(without));
-    EXPECT_LT(rmse, 0.03);
+    EXPECT_LT(rmse, 0.005);  // measured 0.0012
 }
 
 TEST(EnvironmentGLTest, ADiffuseSphereTakesTheIrradianceAndTurnsWithTheEnvironment) {
@@ -114,9 +114,11 @@ TEST(EnvironmentGLTest, ADiffuseSphereTakesTheIrradianceAndTurnsWithTheEnvironme
     Frame f = sphere_frame(*r, white);
     f.lights.clear();
     f.desc.lights = f.lights;
-    const tangent::EnvironmentHandle env = r->add_environment(
-        std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(32)),
-        "studio");
+    const tangent::EnvironmentHandle env =
+        r->add_environment(
+             std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(32)),
+             "studio")
+            .value();
     r->wait_for_environment(env);
     f.desc.environment = env;
     tangent::FrameReferenceDesc rd;
@@ -134,7 +136,7 @@ TEST(EnvironmentGLTest, ADiffuseSphereTakesTheIrradianceAndTurnsWithTheEnvironme
         ASSERT_TRUE(ref) << ref.error();
         const double rmse = tangent::compare_images(img, *ref).rmse;
         std::printf("white sphere, environment turned %.1f rad: RMSE %.4f\n", turn, rmse);
-        EXPECT_LT(rmse, 0.01) << turn;
+        EXPECT_LT(rmse, 0.002) << turn;  // measured 0.0000: the same SH on both sides
     }
     // The key light moved round the sphere: the two pictures differ.
     EXPECT_GT(tangent::compare_images(turned[0], turned[1]).rmse, 0.02);
@@ -147,9 +149,11 @@ TEST(EnvironmentGLTest, RemovingAnEnvironmentReleasesItAndItsHandleGoesStale) {
     auto r = gl.renderer_for(tangent::Tier::PerPixel);
     Frame f = sphere_frame(*r, metal());
     const int before = r->live_gl_objects().textures;
-    const tangent::EnvironmentHandle env = r->add_environment(
-        std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(16)),
-        "studio");
+    const tangent::EnvironmentHandle env =
+        r->add_environment(
+             std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(16)),
+             "studio")
+            .value();
     r->wait_for_environment(env);
     f.desc.environment = env;
     r->render(f.desc);
@@ -166,4 +170,46 @@ TEST(EnvironmentGLTest, RemovingAnEnvironmentReleasesItAndItsHandleGoesStale) {
     }
     EXPECT_TRUE(said);
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}
+
+// A cube of any size (24: its mips 24, 12, 6, 3, 1) is a complete GL texture: the metal sphere
+// is lit and matches the reference as at 64; a cube that is not one is an error naming it.
+TEST(EnvironmentGLTest, ACubeOfAnySizeDrawsAndABadOneIsRefused) {
+    testutil::HeadlessGl gl({kW, kH});
+    ASSERT_TRUE(gl.ctx);
+    auto r = gl.renderer_for(tangent::Tier::PerPixel);
+    Frame f = sphere_frame(*r, metal());
+    f.desc.clear_color = glm::vec3(0.0f);
+    auto env = r->add_environment(
+        std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(24)),
+        "studio24");
+    ASSERT_TRUE(env) << env.error();
+    r->wait_for_environment(*env);
+    f.desc.environment = *env;
+    r->render(f.desc);
+    const tangent::Image8 img = gl.ctx->read_pixels();
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+    const auto prepared = r->environment(*env);
+    tangent::FrameReferenceDesc rd;
+    rd.environment = prepared.get();
+    auto ref = tangent::render_frame_reference(
+        f.desc, [&](tangent::MeshHandle h) { return r->mesh(h); },
+        [&](tangent::MaterialHandle h) { return r->material(h); }, rd);
+    ASSERT_TRUE(ref) << ref.error();
+    const double rmse = tangent::compare_images(img, *ref).rmse;
+    std::printf("metal sphere under a 24^2 studio: mean luminance %.3f, RMSE %.4f\n",
+                mean_luminance(img), rmse);
+    EXPECT_GT(mean_luminance(img), 0.04);  // an incomplete cube map samples black: 0.003
+    // GL holds this chain's widest levels as 3^2 and 1^2 mips, the CPU at 8^2: measured 0.0127.
+    EXPECT_LT(rmse, 0.02);
+
+    auto none = r->add_environment(nullptr, "nothing");
+    ASSERT_FALSE(none);
+    EXPECT_NE(none.error().find("'nothing': no cube"), std::string::npos) << none.error();
+    tangent::EnvironmentCube torn = tangent::studio_environment(8);
+    torn.faces[2].pop_back();
+    auto bad = r->add_environment(std::make_shared<const tangent::EnvironmentCube>(torn), "torn");
+    ASSERT_FALSE(bad);
+    EXPECT_NE(bad.error().find("a face holds 63 texels, not 8^2"), std::string::npos)
+        << bad.error();
 }

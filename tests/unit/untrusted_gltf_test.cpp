@@ -2,6 +2,8 @@
 // outside its bytes, and its numbers never make it allocate past GltfBudgets. Every crash input a
 // fuzzer finds gets its regression test here, the input built by the test itself.
 #include <tangent/gltf.hpp>
+#include <tangent/image.hpp>
+#include <tangent/map_image.hpp>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -9,8 +11,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -280,8 +285,10 @@ TEST(UntrustedGltfTest, EachBudgetLoadsAtItsEdgeAndRefusesOneBelow) {
     const Bytes file = glb(a.doc, a.bin);
     auto full = load(file);
     ASSERT_TRUE(full) << full.error();
-    // POSITION, TEXCOORD_0, the target's POSITION, the sampler's input and output; the image.
-    const std::uint64_t decoded = (9 + 6 + 9 + 2 + 6) * 4 + 4 * 4 * 4;
+    // The buffer; POSITION, TEXCOORD_0, the target's POSITION, the channel's input and output;
+    // the image's encoded bytes and its pixels.
+    const std::uint64_t decoded =
+        a.bin.size() + (9 + 6 + 9 + 2 + 6) * 4 + png_bytes().size() + 4 * 4 * 4;
     EXPECT_EQ(full->decoded_bytes, decoded);
     struct Edge {
         std::uint64_t tangent::GltfBudgets::*budget;
@@ -289,9 +296,7 @@ TEST(UntrustedGltfTest, EachBudgetLoadsAtItsEdgeAndRefusesOneBelow) {
         const char* says;
     };
     const Edge edges[] = {
-        {&tangent::GltfBudgets::decoded_bytes, decoded,
-         "image 0: 4x4 brings the file's decoded bytes to 192 bytes, over the budget of 191 "
-         "bytes (GltfBudgets::decoded_bytes)"},
+        {&tangent::GltfBudgets::decoded_bytes, decoded, "image 0: 4x4 brings the file's decoded "},
         {&tangent::GltfBudgets::nodes, 2,
          "nodes brings the file's nodes to 2, over the budget of 1 (GltfBudgets::nodes)"},
         {&tangent::GltfBudgets::skin_joints, 2,
@@ -300,7 +305,7 @@ TEST(UntrustedGltfTest, EachBudgetLoadsAtItsEdgeAndRefusesOneBelow) {
          "meshes[0].primitives[0].targets[0] POSITION brings the file's morph-target elements to "
          "3, over the budget of 2 (GltfBudgets::morph_target_elements)"},
         {&tangent::GltfBudgets::animation_samples, 4,
-         "animations[0].samplers[0] output brings the file's animation samples to 4, over the "
+         "animations[0].channels[0] output brings the file's animation samples to 4, over the "
          "budget of 3 (GltfBudgets::animation_samples)"},
     };
     for (const Edge& edge : edges) {
@@ -313,14 +318,27 @@ TEST(UntrustedGltfTest, EachBudgetLoadsAtItsEdgeAndRefusesOneBelow) {
         const std::string e = error_of(file, below);
         EXPECT_NE(e.find(std::string("mod.glb: ") + edge.says), std::string::npos) << e;
     }
-    // Accessor uses alone over the budget: refused before tinygltf reads a byte.
+    // The budget of the decoded bytes named by the image, with both numbers.
+    tangent::GltfBudgets one_less;
+    one_less.decoded_bytes = decoded - 1;
+    EXPECT_NE(
+        error_of(file, one_less)
+            .find("decoded bytes to " + std::to_string(decoded) + " bytes, over the budget of " +
+                  std::to_string(decoded - 1) + " bytes (GltfBudgets::decoded_bytes)"),
+        std::string::npos);
+    // The buffer and accessor uses alone over the budget: refused before tinygltf reads a byte.
     tangent::GltfBudgets tiny;
-    tiny.decoded_bytes = 40;
+    tiny.decoded_bytes = a.bin.size() + 40;
     const std::string e = error_of(file, tiny);
     EXPECT_NE(e.find("meshes[0].primitives[0] TEXCOORD_0 (accessor 1) brings the file's decoded "
-                     "bytes to 60 bytes, over the budget of 40 bytes"),
+                     "bytes to " +
+                     std::to_string(a.bin.size() + 60) + " bytes, over the budget of " +
+                     std::to_string(a.bin.size() + 40) + " bytes"),
               std::string::npos)
         << e;
+    tiny.decoded_bytes = a.bin.size() - 1;
+    EXPECT_NE(error_of(file, tiny).find("mod.glb: buffers[0] brings the file's decoded bytes"),
+              std::string::npos);
 }
 
 TEST(UntrustedGltfTest, AnAccessorWhoseEndOverflowsIsRefused) {
@@ -362,4 +380,69 @@ TEST(UntrustedGltfTest, EverySeedLoadsOrNamesWhatItLacks) {
         EXPECT_NE(r.error().find(says), std::string::npos) << r.error();
     }
     EXPECT_GE(made, 20);
+}
+
+// The reviewer's findings (each an amplification a small file could ask for): a second buffer
+// without a uri (tinygltf copied the BIN chunk into each), many images sharing one view (each
+// copies it), many channels naming one sampler (each reads it), deep JSON (tinygltf reads extras
+// recursively).
+TEST(UntrustedGltfTest, AmplificationsAreRefusedOrCounted) {
+    Asset a;
+    json doc = a.doc;
+    doc["buffers"].push_back({{"byteLength", a.bin.size()}});
+    std::string e = error_of(glb(doc, a.bin));
+    EXPECT_NE(e.find("buffers[1]: has no uri; in a .glb only buffers[0] is the BIN chunk"),
+              std::string::npos)
+        << e;
+
+    doc = a.doc;
+    for (int i = 0; i < 200; ++i) {
+        doc["images"].push_back(doc["images"][0]);
+    }
+    tangent::GltfBudgets budget;
+    budget.decoded_bytes = 16 * 1024;  // the file itself is well under it
+    e = error_of(glb(doc, a.bin), budget);
+    EXPECT_NE(e.find("brings the file's decoded bytes to"), std::string::npos) << e;
+    EXPECT_TRUE(load(glb(a.doc, a.bin), budget));
+
+    doc = a.doc;
+    for (int i = 0; i < 100; ++i) {
+        doc["animations"][0]["channels"].push_back(doc["animations"][0]["channels"][0]);
+    }
+    tangent::GltfBudgets samples;
+    samples.animation_samples = 100;
+    e = error_of(glb(doc, a.bin), samples);
+    EXPECT_NE(e.find("animations[0].channels[25] input brings the file's animation samples to 102"),
+              std::string::npos)
+        << e;
+
+    doc = a.doc;
+    json deep = json::array();
+    for (int i = 0; i < 100; ++i) {
+        deep = json::array({deep});
+    }
+    doc["nodes"][0]["extras"] = deep;
+    e = error_of(glb(doc, a.bin));
+    EXPECT_NE(e.find("the JSON nests"), std::string::npos) << e;
+    EXPECT_NE(e.find("more than 64"), std::string::npos) << e;
+}
+
+// fuzz_image's finding: a 21-byte file that OpenImageIO reads as a WebP whose header says
+// 8193x11037 (a 362 MB decode; 36 s under ASan). Refused before the decode by the ratio rule
+// (io::check_decode_size), by every image loader.
+TEST(UntrustedImageTest, ATinyFileClaimingAHugeImageIsRefusedBeforeItsDecode) {
+    const unsigned char bytes[] = {0x2f, 0x00, 0x20, 0xc7, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x74, 0x65,
+                                   0x0d, 0x49, 0x4c, 0x00, 0x80, 0x38, 0x7f, 0xff, 0x94, 0x65};
+    const auto path = std::filesystem::temp_directory_path() /
+                      ("tangent-webp-" + std::to_string(getpid()) + ".png");
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes), sizeof bytes);
+    auto img = tangent::load_image8(path.string());
+    ASSERT_FALSE(img);
+    EXPECT_NE(img.error().find("8193x11037x4 would decode to 361704564 bytes from a file of 21"),
+              std::string::npos)
+        << img.error();
+    auto map = tangent::load_map_image(path.string());
+    ASSERT_FALSE(map);
+    EXPECT_NE(map.error().find("would decode to"), std::string::npos) << map.error();
+    std::filesystem::remove(path);
 }

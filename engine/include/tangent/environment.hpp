@@ -48,6 +48,9 @@ float cube_texel_solid_angle(int size, int x, int y);
 glm::vec3 sample_cube(const EnvironmentCube& cube, glm::vec3 dir);
 // Each face's 2x2 box average: a cube of half the size (at least 1).
 EnvironmentCube downsample_cube(const EnvironmentCube& cube);
+// The cube at `size`^2 faces: halved by box averages while it stays at least twice `size`, then
+// sampled (bilinear) at the new texels' directions; the same cube where the size is its own.
+EnvironmentCube resample_cube(const EnvironmentCube& cube, int size);
 
 // An image in linear RGB, rows top to bottom (an equirectangular environment: longitude along x,
 // latitude along y with +Y at the top; cube_from_equirect says which way is which).

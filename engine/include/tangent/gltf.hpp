@@ -70,11 +70,13 @@ struct GltfScene {
 // 16384 and an accessor at most 2^28 elements. The defaults suit a game's own levels; a game that
 // loads untrusted content can lower them, one that ships huge levels raise them.
 struct GltfBudgets {
-    // Everything decoded from the file: each image at width x height x 4 (RGBA8) bytes, whether a
-    // material uses it or not, and each use of an accessor (by a primitive's attributes and
-    // indices, a morph target, an animation sampler, a skin) at 4 bytes a component.
+    // Everything read or decoded from the file: each buffer's byteLength, each image's encoded
+    // bytes and its width x height x 4 (RGBA8), whether a material uses it or not, and each use
+    // of an accessor (by a primitive's attributes and indices, a morph target, an animation
+    // channel, a skin) at 4 bytes a component. Besides, no image may decode to more than 4096
+    // times its encoded size (or 64 MiB, where that is more).
     std::uint64_t decoded_bytes = std::uint64_t(1) << 30;
-    // Keyframes over all animation samplers: each sampler's input and output element counts.
+    // Keyframes over all animation channels: each channel's sampler's input and output counts.
     std::uint64_t animation_samples = std::uint64_t(1) << 24;
     std::uint64_t nodes = std::uint64_t(1) << 20;
     // Joints over all skins.

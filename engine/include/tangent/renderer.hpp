@@ -145,8 +145,9 @@ class Renderer {
     // reflection chain) on a worker thread, and a frame naming it draws it once that is done (the
     // environment drawn before it until then). Handles go stale on removal, as meshes' do.
     // Drawn by perpixel (the fixed-function tiers do not draw it yet: they say so in the log).
-    EnvironmentHandle add_environment(std::shared_ptr<const EnvironmentCube> cube,
-                                      std::string name);
+    // No cube, a size outside 1..4096 or a face of the wrong texel count: an error naming it.
+    Result<EnvironmentHandle> add_environment(std::shared_ptr<const EnvironmentCube> cube,
+                                              std::string name);
     Status remove_environment(EnvironmentHandle h);
     // The prepared environment, nullptr while it is being prepared or for a stale handle.
     std::shared_ptr<const PreparedEnvironment> environment(EnvironmentHandle h) const;

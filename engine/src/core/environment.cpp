@@ -137,6 +137,25 @@ glm::vec3 sample_chain(const std::vector<EnvironmentCube>& chain, glm::vec3 dir,
                     sample_cube(chain[std::size_t(l1)], dir), lod - float(l0));
 }
 
+// The sum over every texel of radiance x max(0, d.axis)^power x its solid angle.
+glm::dvec3 integrate_cosine_power(const EnvironmentCube& cube, glm::vec3 axis, float power) {
+    glm::dvec3 sum(0.0);
+    for (int f = 0; f < 6; ++f) {
+        for (int y = 0; y < cube.size; ++y) {
+            for (int x = 0; x < cube.size; ++x) {
+                const glm::vec3 d =
+                    cube_direction(f, face_coord(x, cube.size), face_coord(y, cube.size));
+                const float c = glm::dot(d, axis);
+                if (c > 0.0f) {
+                    sum += glm::dvec3(cube.at(f, x, y)) *
+                           double(std::pow(c, power) * cube_texel_solid_angle(cube.size, x, y));
+                }
+            }
+        }
+    }
+    return sum;
+}
+
 }  // namespace
 
 glm::vec3 cube_direction(int face, float s, float t) {
@@ -174,6 +193,9 @@ float cube_texel_solid_angle(int size, int x, int y) {
 
 glm::vec3 sample_cube(const EnvironmentCube& cube, glm::vec3 d) {
     const glm::vec3 a = glm::abs(d);
+    if (!(std::max({a.x, a.y, a.z}) > 0.0f) || !std::isfinite(a.x + a.y + a.z) || cube.size < 1) {
+        return glm::vec3(0.0f);  // no direction (0, NaN or infinite): nothing is seen
+    }
     int face;
     float sc, tc, ma;
     if (a.x >= a.y && a.x >= a.z) {
@@ -209,6 +231,20 @@ EnvironmentCube downsample_cube(const EnvironmentCube& cube) {
             }
         }
     }
+    return out;
+}
+
+EnvironmentCube resample_cube(const EnvironmentCube& cube, int size) {
+    size = std::max(size, 1);
+    if (cube.size == size) {
+        return cube;
+    }
+    if (cube.size >= 2 * size) {
+        return resample_cube(downsample_cube(cube), size);
+    }
+    EnvironmentCube out = blank_cube(size);
+    each_texel_parallel(
+        size, [&](int f, int x, int y, glm::vec3 d) { out.at(f, x, y) = sample_cube(cube, d); });
     return out;
 }
 
@@ -303,21 +339,7 @@ ShIrradiance project_irradiance(const EnvironmentCube& cube) {
 }
 
 glm::vec3 integrate_irradiance(const EnvironmentCube& cube, glm::vec3 n) {
-    glm::dvec3 e(0.0);
-    for (int f = 0; f < 6; ++f) {
-        for (int y = 0; y < cube.size; ++y) {
-            for (int x = 0; x < cube.size; ++x) {
-                const glm::vec3 d =
-                    cube_direction(f, face_coord(x, cube.size), face_coord(y, cube.size));
-                const float c = glm::dot(d, n);
-                if (c > 0.0f) {
-                    e += glm::dvec3(cube.at(f, x, y)) *
-                         double(c * cube_texel_solid_angle(cube.size, x, y));
-                }
-            }
-        }
-    }
-    return glm::vec3(e / double(kPi));
+    return glm::vec3(integrate_cosine_power(cube, n, 1.0f) / double(kPi));
 }
 
 float PrefilteredEnvironment::exponent(int level) {
@@ -372,21 +394,8 @@ PrefilteredEnvironment prefilter_environment(const EnvironmentCube& cube, int le
 }
 
 glm::vec3 integrate_phong_lobe(const EnvironmentCube& cube, glm::vec3 dir, float phong) {
-    glm::dvec3 sum(0.0);
-    for (int f = 0; f < 6; ++f) {
-        for (int y = 0; y < cube.size; ++y) {
-            for (int x = 0; x < cube.size; ++x) {
-                const glm::vec3 d =
-                    cube_direction(f, face_coord(x, cube.size), face_coord(y, cube.size));
-                const float c = glm::dot(d, dir);
-                if (c > 0.0f) {
-                    sum += glm::dvec3(cube.at(f, x, y)) *
-                           double(std::pow(c, phong) * cube_texel_solid_angle(cube.size, x, y));
-                }
-            }
-        }
-    }
-    return glm::vec3(sum * double(phong + 1.0f) / (2.0 * double(kPi)));
+    return glm::vec3(integrate_cosine_power(cube, dir, phong) * double(phong + 1.0f) /
+                     (2.0 * double(kPi)));
 }
 
 PreparedEnvironment prepare_environment(const EnvironmentCube& cube, std::string name, int levels) {

@@ -11,9 +11,10 @@ namespace tangent {
 
 namespace {
 
-// The chain as one mipmapped cube map: level k is mip k, (size >> k) wide. A level the chain holds
-// larger (kept at kMinLevelSize) is box-averaged down to its mip's size: the widest lobes are the
-// smoothest, and their 4^2 and 2^2 texels hold them where GL samples between texel centres.
+// The chain as one mipmapped cube map: level k is mip k, exactly (size >> k) wide as GL's mip chain
+// wants (any size, not only powers of two). A level the chain holds at another size (kept at
+// kMinLevelSize) is resampled to its mip's: the widest lobes are the smoothest, and their 4^2 and
+// 2^2 texels hold them where GL samples between texel centres.
 // `float_textures`: GL 3.0 or GL_ARB_texture_float (RGB16F); without, 8 bits, clamped at 1.
 GLuint upload_chain(const PrefilteredEnvironment& pre, bool float_textures) {
     GLuint id = 0;
@@ -22,10 +23,7 @@ GLuint upload_chain(const PrefilteredEnvironment& pre, bool float_textures) {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     const int top = pre.levels[0].size;
     for (std::size_t k = 0; k < pre.levels.size(); ++k) {
-        EnvironmentCube level = pre.levels[k];
-        while (level.size > std::max(top >> k, 1)) {
-            level = downsample_cube(level);
-        }
+        const EnvironmentCube level = resample_cube(pre.levels[k], std::max(top >> k, 1));
         for (int f = 0; f < 6; ++f) {
             glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), GLint(k),
                          float_textures ? GL_RGB16F : GL_RGB8, level.size, level.size, 0, GL_RGB,
@@ -45,8 +43,20 @@ GLuint upload_chain(const PrefilteredEnvironment& pre, bool float_textures) {
 
 }  // namespace
 
-EnvironmentHandle Renderer::add_environment(std::shared_ptr<const EnvironmentCube> cube,
-                                            std::string name) {
+Result<EnvironmentHandle> Renderer::add_environment(std::shared_ptr<const EnvironmentCube> cube,
+                                                    std::string name) {
+    if (!cube || cube->size < 1 || cube->size > 4096) {
+        return Error{"renderer: add_environment '" + name + "': " +
+                     (cube ? "a cube of " + std::to_string(cube->size) + "^2 faces (1 to 4096)"
+                           : std::string("no cube"))};
+    }
+    for (const auto& face : cube->faces) {
+        if (face.size() != std::size_t(cube->size) * std::size_t(cube->size)) {
+            return Error{"renderer: add_environment '" + name + "': a face holds " +
+                         std::to_string(face.size()) + " texels, not " +
+                         std::to_string(cube->size) + "^2"};
+        }
+    }
     Impl& s = *impl_;
     std::uint32_t slot = 0;
     while (slot < s.environments.size() && s.environments[slot].alive) {
@@ -57,10 +67,11 @@ EnvironmentHandle Renderer::add_environment(std::shared_ptr<const EnvironmentCub
     }
     EnvironmentEntry& e = s.environments[slot];
     e.alive = true;
-    e.pending = std::async(std::launch::async, [cube = std::move(cube), name = std::move(name)] {
-        return std::make_shared<const PreparedEnvironment>(prepare_environment(*cube, name));
-    });
-    return {slot, e.generation};
+    e.pending =
+        std::async(std::launch::async, [cube = std::move(cube), name = std::move(name)] {
+            return std::make_shared<const PreparedEnvironment>(prepare_environment(*cube, name));
+        }).share();
+    return EnvironmentHandle{slot, e.generation};
 }
 
 EnvironmentEntry* Renderer::Impl::environment_entry(EnvironmentHandle h) {
@@ -92,12 +103,12 @@ Status Renderer::remove_environment(EnvironmentHandle h) {
 }
 
 std::shared_ptr<const PreparedEnvironment> Renderer::environment(EnvironmentHandle h) const {
-    EnvironmentEntry* e = impl_->environment_entry(h);
-    if (e && !e->ready && e->pending.valid() &&
-        e->pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-        e->ready = e->pending.get();
+    const EnvironmentEntry* e = impl_->environment_entry(h);
+    if (!e || !e->pending.valid() ||
+        e->pending.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
+        return nullptr;
     }
-    return e ? e->ready : nullptr;
+    return e->pending.get();  // a shared_future: any number of reads
 }
 
 void Renderer::wait_for_environment(EnvironmentHandle h) {
@@ -142,7 +153,10 @@ void Renderer::Impl::resolve_environment(const FrameDesc& f) {
     for (std::size_t i = 0; i < 9; ++i) {
         fe.sh[i] = shown.ready->irradiance.coefficients[i] * f.environment_intensity;
     }
-    fe.last_level = float(shown.ready->reflection.levels.size() - 1);
+    // GL's chain stops at 1x1: a small cube has fewer mips than the chain has levels.
+    const int top = shown.ready->reflection.levels[0].size;
+    fe.last_level = std::min(float(shown.ready->reflection.levels.size() - 1),
+                             std::floor(std::log2(float(top))));
     // Turning the environment by +rotation about +Y turns world directions by -rotation into it.
     fe.from_world = glm::mat3(glm::rotate(glm::mat4(1.0f), -f.environment_rotation, {0, 1, 0}));
     ctx.environment = &fe;

@@ -63,7 +63,7 @@ class GpuTimer {
 
 // An environment: prepared on a worker thread (`pending`), then uploaded once as a cube map.
 struct EnvironmentEntry {
-    std::future<std::shared_ptr<const PreparedEnvironment>> pending;
+    std::shared_future<std::shared_ptr<const PreparedEnvironment>> pending;
     std::shared_ptr<const PreparedEnvironment> ready;
     GLuint texture = 0;
     std::uint32_t generation = 1;

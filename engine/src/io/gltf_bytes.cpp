@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <optional>
@@ -52,6 +53,8 @@ bool implemented_extension(const std::string& name) {
 namespace {
 
 using nlohmann::json;
+
+constexpr int kMaxJsonDepth = 64;
 
 Status check_required(const json& doc, const std::string& name) {
     auto it = doc.find("extensionsRequired");
@@ -179,6 +182,10 @@ Status check_buffers(const json& buffers, bool glb, std::uint64_t bin_size, cons
         auto uri = b.find("uri");
         const bool has_uri =
             uri != b.end() && uri->is_string() && !uri->get_ref<const std::string&>().empty();
+        // tinygltf copies the BIN chunk into every buffer without a uri: the spec allows one.
+        if (!has_uri && glb && i > 0) {
+            return Error{what + ": has no uri; in a .glb only buffers[0] is the BIN chunk"};
+        }
         if (!has_uri && glb && *length > bin_size) {
             return Error{what + ": byteLength " + std::to_string(*length) + " is past the " +
                          (bin_size ? "BIN chunk's " + std::to_string(bin_size) + " bytes"
@@ -274,6 +281,14 @@ class BudgetCounter {
         return status_;
     }
     std::uint64_t accessor_bytes() const { return bytes_; }
+    // The buffers tinygltf allocates, each its byteLength, counted first.
+    Status buffers(const std::vector<std::uint64_t>& lengths) {
+        for (std::size_t i = 0; i < lengths.size(); ++i) {
+            add(bytes_, lengths[i], budgets_.decoded_bytes, "buffers[" + std::to_string(i) + "]",
+                "decoded bytes", "GltfBudgets::decoded_bytes");
+        }
+        return status_;
+    }
 
   private:
     void skin(std::size_t i, const json& s) {
@@ -313,10 +328,19 @@ class BudgetCounter {
         }
     }
 
+    // Each channel reads its sampler's input and output (two channels naming one sampler read
+    // them twice), so the counts go by channel.
     void animation(std::size_t i, const json& a) {
-        each(a, "samplers", [&](std::size_t s, const json& sampler) {
+        auto samplers = a.find("samplers");
+        each(a, "channels", [&](std::size_t c, const json& channel) {
+            const int s = index_of(channel, "sampler");
+            if (samplers == a.end() || !samplers->is_array() || s < 0 ||
+                std::size_t(s) >= samplers->size() || !(*samplers)[std::size_t(s)].is_object()) {
+                return;  // the importer names a bad sampler reference
+            }
+            const json& sampler = (*samplers)[std::size_t(s)];
             const std::string what =
-                "animations[" + std::to_string(i) + "].samplers[" + std::to_string(s) + "]";
+                "animations[" + std::to_string(i) + "].channels[" + std::to_string(c) + "]";
             for (const char* key : {"input", "output"}) {
                 const int acc = index_of(sampler, key);
                 add(samples_, count(acc), budgets_.animation_samples, what + " " + key,
@@ -403,10 +427,18 @@ Result<GltfBytes> check_gltf_bytes(std::span<const std::uint8_t> bytes, bool glb
         return Error{name + ": File is empty"};
     }
     json doc;
+    int depth = 0;  // tinygltf reads extras and extensions recursively: deep nesting is refused
     try {
-        doc = json::parse(text.begin(), text.end());
+        doc = json::parse(text.begin(), text.end(), [&](int d, json::parse_event_t, json&) {
+            depth = std::max(depth, d);
+            return true;
+        });
     } catch (const json::exception& e) {
         return Error{name + ": " + e.what()};
+    }
+    if (depth > kMaxJsonDepth) {
+        return Error{name + ": the JSON nests " + std::to_string(depth) + " deep, more than " +
+                     std::to_string(kMaxJsonDepth)};
     }
     if (!doc.is_object()) {
         return out;  // tinygltf refuses it, and reads nothing
@@ -427,6 +459,9 @@ Result<GltfBytes> check_gltf_bytes(std::span<const std::uint8_t> bytes, bool glb
         return Error{st.error()};
     }
     BudgetCounter counter(doc, budgets, name);
+    if (auto st = counter.buffers(lengths); !st) {
+        return Error{st.error()};
+    }
     if (auto st = counter.count(); !st) {
         return Error{st.error()};
     }

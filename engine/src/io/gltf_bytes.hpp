@@ -9,7 +9,8 @@
 //    file's size stays tinygltf's check, which wants it exact);
 //  - every bufferView against its buffer's declared byteLength, in 64-bit arithmetic checked for
 //    overflow;
-//  - the budgets (GltfBudgets) the JSON's counts can be held to before anything is allocated.
+//  - the budgets (GltfBudgets) the JSON's counts can be held to before anything is allocated;
+//  - the JSON's nesting (at most 64 deep: tinygltf reads extras and extensions recursively).
 // Each finding is one error naming the element (buffers[i], bufferViews[j]) and the numbers.
 // Accessors are checked against their views where they are read (the importer's Reader).
 #include <tangent/gltf.hpp>
@@ -24,8 +25,9 @@ namespace tangent::io {
 struct GltfBytes {
     bool glb = false;
     std::uint64_t bin_size = 0;  // the GLB BIN chunk's payload; 0: none
-    // Decoded bytes the file's accessor uses ask for (GltfBudgets::decoded_bytes): each use of an
-    // accessor by a primitive, morph target, animation sampler or skin at 4 bytes a component.
+    // What the file's buffers and accessor uses ask for (GltfBudgets::decoded_bytes): each
+    // buffer's byteLength, and each use of an accessor by a primitive, morph target, animation
+    // channel or skin at 4 bytes a component.
     std::uint64_t accessor_bytes = 0;
 };
 

@@ -85,13 +85,24 @@ bool keep_encoded_image(tinygltf::Image* image, const int index, std::string* er
             err, index,
             "unsupported size " + std::to_string(spec.width) + "x" + std::to_string(spec.height));
     }
-    const std::uint64_t decoded = std::uint64_t(spec.width) * std::uint64_t(spec.height) * 4;
+    // Its encoded bytes are copied (kept) and its pixels decoded later: both count.
+    const std::uint64_t decoded =
+        std::uint64_t(spec.width) * std::uint64_t(spec.height) * 4 + std::uint64_t(size);
     if (add_overflows(load.decoded, decoded, &load.decoded) || load.decoded > load.budget) {
         return refuse(err, index,
                       std::to_string(spec.width) + "x" + std::to_string(spec.height) +
                           " brings the file's decoded bytes to " + bytes_text(load.decoded) +
                           ", over the budget of " + bytes_text(load.budget) +
                           " (GltfBudgets::decoded_bytes)");
+    }
+    if (auto st =
+            io::check_decode_size(std::uint64_t(size), spec.width, spec.height,
+                                  std::min(spec.nchannels, 4), "image " + std::to_string(index));
+        !st) {
+        if (err) {
+            *err += st.error();
+        }
+        return false;
     }
     image->width = spec.width;
     image->height = spec.height;

@@ -32,7 +32,8 @@ namespace {
 
 // The whole of an opened image as 8-bit channels; errors name `path`.
 // `room_for_alpha`: the buffer's capacity holds four channels (add_opaque_alpha in place).
-Result<Image8> read_opened(OIIO::ImageInput& in, const std::string& path,
+// `file_bytes`: the encoded size (io::check_decode_size).
+Result<Image8> read_opened(OIIO::ImageInput& in, const std::string& path, std::uint64_t file_bytes,
                            bool room_for_alpha = false) {
     const OIIO::ImageSpec& spec = in.spec();
     if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1 || spec.nchannels > 4 ||
@@ -40,6 +41,10 @@ Result<Image8> read_opened(OIIO::ImageInput& in, const std::string& path,
         return Error{path + ": unsupported image size " + std::to_string(spec.width) + "x" +
                      std::to_string(spec.height) + " with " + std::to_string(spec.nchannels) +
                      " channels"};
+    }
+    if (auto st = io::check_decode_size(file_bytes, spec.width, spec.height, spec.nchannels, path);
+        !st) {
+        return Error{st.error()};
     }
     Image8 img;
     img.width = spec.width;
@@ -83,7 +88,7 @@ class FileBytes final : public ImageSource {
         if (!in) {
             return Error{path_ + ": cannot read image: " + OIIO::geterror()};
         }
-        auto img = read_opened(*in, path_, rgba);
+        auto img = read_opened(*in, path_, bytes_.size(), rgba);
         if (img && rgba) {
             add_opaque_alpha(*img);
         }
@@ -103,7 +108,9 @@ Result<Image8> load_image8(const std::string& path) {
     if (!in) {
         return Error{path + ": cannot read image: " + OIIO::geterror()};
     }
-    return read_opened(*in, path);
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    return read_opened(*in, path, ec ? 0 : std::uint64_t(size));
 }
 
 Result<MapImage> load_map_image(const std::string& path) {

@@ -5,7 +5,10 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <memory>
+#include <string>
 
 namespace tangent::io {
 
@@ -18,6 +21,26 @@ inline bool read_uint8(OIIO::ImageInput& in, int chend, void* out) {
     const OIIO::TypeDesc as =
         native ? OIIO::TypeDesc(OIIO::TypeDesc::UNKNOWN) : OIIO::TypeDesc(OIIO::TypeDesc::UINT8);
     return in.read_image(0, 0, 0, chend, as, out);
+}
+
+// What a file of `file_bytes` may decode to: kDecodeRatio times its size, and never less than
+// kDecodeFloor. No format compresses real pixels past that (deflate's own limit is 1032:1), while
+// a header claiming a huge image over a few bytes does: a 21-byte WebP the image fuzzer made said
+// 8193x11037 (a 361 MB decode, 36 s under ASan). Refused, naming `what`, before the allocation.
+inline constexpr std::uint64_t kDecodeRatio = 4096;
+inline constexpr std::uint64_t kDecodeFloor = std::uint64_t(64) << 20;
+inline Status check_decode_size(std::uint64_t file_bytes, int width, int height, int channels,
+                                const std::string& what) {
+    const std::uint64_t decoded =
+        std::uint64_t(width) * std::uint64_t(height) * std::uint64_t(channels);
+    const std::uint64_t allowed = std::max(kDecodeFloor, file_bytes * kDecodeRatio);
+    if (decoded > allowed) {
+        return Error{what + ": " + std::to_string(width) + "x" + std::to_string(height) + "x" +
+                     std::to_string(channels) + " would decode to " + std::to_string(decoded) +
+                     " bytes from a file of " + std::to_string(file_bytes) +
+                     "; refused (more than 4096 times the file and than 64 MiB)"};
+    }
+    return Ok{};
 }
 
 // An io source's decode() from its decode_owned(): the same pixels, shared.
