@@ -30,7 +30,8 @@ add_executable(tangent-make-asset make_asset.cpp)
 target_link_libraries(tangent-make-asset PRIVATE Tangent::engine nlohmann_json::nlohmann_json tangent_warnings)
 
 add_executable(tangent-make-test-assets make_test_assets.cpp)
-target_link_libraries(tangent-make-test-assets PRIVATE Tangent::engine nlohmann_json::nlohmann_json tangent_warnings)
+target_link_libraries(tangent-make-test-assets PRIVATE Tangent::engine Tangent::dep_oiio nlohmann_json::nlohmann_json
+                                                       tangent_warnings)
 
 # The renderer alone (no io, ui or window): what it costs a host in memory (tools/bench-memory).
 add_executable(tangent-lean-host lean_host.cpp)

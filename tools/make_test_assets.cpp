@@ -11,6 +11,8 @@
 //   spot       a floor lit by a spot light (inner and outer cone)
 //   skin       a column skinned to two joints (JOINTS_0, WEIGHTS_0, inverse bind matrices), bending
 //   morph      a quad with two morph targets (one a sparse accessor), its weights animated
+//   environment  sky.hdr and sky.exr: an equirectangular procedural sky (a gradient over a floor,
+//              a sun), 64x32 float RGB through OpenImageIO
 //   tangent-make-test-assets OUT_DIR [--size N]
 // Exit 0, or 2 with a message on bad arguments.
 #include "paint.hpp"
@@ -18,6 +20,7 @@
 #include <tangent/image.hpp>
 #include <tangent/mesh.hpp>
 
+#include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -526,6 +529,45 @@ void morph(Doc& d, int) {
     d.camera({0.0f, 0.0f, 4.0f});
 }
 
+// The sky's radiance at direction d (+Y up): a gradient over a dim floor, and a small sun.
+glm::vec3 sky(glm::dvec3 d) {
+    const glm::dvec3 sun = glm::normalize(glm::dvec3(-0.4, 0.6, 0.7));
+    const double s = std::pow(std::max(0.0, glm::dot(d, sun)), 200.0) * 40.0;
+    const glm::dvec3 c =
+        d.y >= 0.0 ? glm::mix(glm::dvec3(0.9, 0.9, 1.0), glm::dvec3(0.3, 0.45, 0.9), std::sqrt(d.y))
+                   : glm::dvec3(0.25, 0.22, 0.2);
+    return glm::vec3(c + s);
+}
+
+// sky.hdr and sky.exr in `dir`: w x w/2, longitude along x as tangent::cube_from_equirect reads it.
+bool write_environment(const fs::path& dir, int w) {
+    const int h = w / 2;
+    std::vector<float> px;
+    for (int y = 0; y < h; ++y) {
+        const double theta = (y + 0.5) / h * kPi;
+        for (int x = 0; x < w; ++x) {
+            const double phi = ((x + 0.5) / w - 0.5) * 2.0 * kPi;
+            const glm::vec3 c = sky({std::sin(theta) * std::sin(phi), std::cos(theta),
+                                     -std::sin(theta) * std::cos(phi)});
+            px.insert(px.end(), {c.r, c.g, c.b});
+        }
+    }
+    for (const char* name : {"sky.hdr", "sky.exr"}) {
+        const std::string path = (dir / name).string();
+        auto out = OIIO::ImageOutput::create(path);
+        OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
+        spec.attribute("DateTime",
+                       "2000:01:01 00:00:00");  // else the time of writing: not the same bytes
+        if (!out || !out->open(path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, px.data()) ||
+            !out->close()) {
+            std::fprintf(stderr, "tangent-make-test-assets: cannot write %s\n", path.c_str());
+            return false;
+        }
+        std::printf("wrote %s\n", path.c_str());
+    }
+    return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -569,5 +611,7 @@ int main(int argc, char** argv) {
         }
         std::printf("wrote %s\n", (dir / (std::string(name) + ".gltf")).string().c_str());
     }
-    return 0;
+    std::error_code ec;
+    fs::create_directories(out / "environment", ec);
+    return write_environment(out / "environment", 64) ? 0 : 1;
 }
