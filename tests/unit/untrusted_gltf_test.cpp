@@ -4,6 +4,7 @@
 #include <tangent/gltf.hpp>
 #include <tangent/image.hpp>
 #include <tangent/map_image.hpp>
+#include <tangent/texture_io.hpp>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -438,11 +439,19 @@ TEST(UntrustedImageTest, ATinyFileClaimingAHugeImageIsRefusedBeforeItsDecode) {
     std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes), sizeof bytes);
     auto img = tangent::load_image8(path.string());
     ASSERT_FALSE(img);
-    EXPECT_NE(img.error().find("8193x11037x4 would decode to 361704564 bytes from a file of 21"),
-              std::string::npos)
+    EXPECT_NE(
+        img.error().find(
+            "8193x11037 at 4 bytes a texel would decode to 361704564 bytes from a file of 21"),
+        std::string::npos)
         << img.error();
     auto map = tangent::load_map_image(path.string());
     ASSERT_FALSE(map);
     EXPECT_NE(map.error().find("would decode to"), std::string::npos) << map.error();
+    // The second run's finding: the same header read by the height-map loader (its own reader).
+    auto height = tangent::load_height_map(path.string());
+    ASSERT_FALSE(height);
+    EXPECT_NE(height.error().find("8193x11037 at 4 bytes a texel would decode to"),
+              std::string::npos)
+        << height.error();
     std::filesystem::remove(path);
 }

@@ -29,15 +29,16 @@ inline bool read_uint8(OIIO::ImageInput& in, int chend, void* out) {
 // 8193x11037 (a 361 MB decode, 36 s under ASan). Refused, naming `what`, before the allocation.
 inline constexpr std::uint64_t kDecodeRatio = 4096;
 inline constexpr std::uint64_t kDecodeFloor = std::uint64_t(64) << 20;
-inline Status check_decode_size(std::uint64_t file_bytes, int width, int height, int channels,
-                                const std::string& what) {
+inline Status check_decode_size(std::uint64_t file_bytes, int width, int height,
+                                int bytes_per_texel, const std::string& what) {
     const std::uint64_t decoded =
-        std::uint64_t(width) * std::uint64_t(height) * std::uint64_t(channels);
+        std::uint64_t(width) * std::uint64_t(height) * std::uint64_t(bytes_per_texel);
     const std::uint64_t allowed = std::max(kDecodeFloor, file_bytes * kDecodeRatio);
     if (decoded > allowed) {
-        return Error{what + ": " + std::to_string(width) + "x" + std::to_string(height) + "x" +
-                     std::to_string(channels) + " would decode to " + std::to_string(decoded) +
-                     " bytes from a file of " + std::to_string(file_bytes) +
+        return Error{what + ": " + std::to_string(width) + "x" + std::to_string(height) + " at " +
+                     std::to_string(bytes_per_texel) + " bytes a texel would decode to " +
+                     std::to_string(decoded) + " bytes from a file of " +
+                     std::to_string(file_bytes) +
                      "; refused (more than 4096 times the file and than 64 MiB)"};
     }
     return Ok{};

@@ -1,12 +1,23 @@
 #include <tangent/texture_io.hpp>
 
+#include "image_read.hpp"
+
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <vector>
 
 namespace tangent {
+
+namespace {
+std::uint64_t file_size(const std::string& path) {
+    std::error_code ec;
+    const std::uintmax_t n = std::filesystem::file_size(path, ec);
+    return ec ? 0 : std::uint64_t(n);
+}
+}  // namespace
 
 Result<HeightField> load_height_map(const std::string& path) {
     auto in = OIIO::ImageInput::open(path);
@@ -18,6 +29,9 @@ Result<HeightField> load_height_map(const std::string& path) {
         spec.nchannels < 1) {
         return Error{path + ": unsupported height-map size " + std::to_string(spec.width) + "x" +
                      std::to_string(spec.height)};
+    }
+    if (auto st = io::check_decode_size(file_size(path), spec.width, spec.height, 4, path); !st) {
+        return Error{st.error()};
     }
     HeightField h;
     h.width = spec.width;
@@ -43,6 +57,9 @@ Result<EnvironmentCube> load_environment(const std::string& path, int size) {
         return Error{path + ": the environment image is " + std::to_string(spec.width) + "x" +
                      std::to_string(spec.height) +
                      "; an equirectangular one is twice as wide as tall (at most 16384x8192)"};
+    }
+    if (auto st = io::check_decode_size(file_size(path), spec.width, spec.height, 12, path); !st) {
+        return Error{st.error()};  // 12: three float channels a texel
     }
     const int channels = std::min(spec.nchannels, 3);
     std::vector<float> texels(std::size_t(spec.width) * std::size_t(spec.height) *
