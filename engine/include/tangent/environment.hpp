@@ -115,6 +115,9 @@ struct PreparedEnvironment {
     double prefilter_ms = 0.0;
 };
 inline constexpr int kEnvironmentLevels = 6;
+// World directions into the frame of an environment turned `rotation` radians about +Y
+// (FrameDesc::environment_rotation): the renderer's and the reference's one convention.
+glm::mat3 environment_from_world(float rotation);
 PreparedEnvironment prepare_environment(const EnvironmentCube& cube, std::string name,
                                         int levels = kEnvironmentLevels);
 

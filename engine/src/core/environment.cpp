@@ -1,5 +1,7 @@
 #include <tangent/environment.hpp>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -137,22 +139,30 @@ glm::vec3 sample_chain(const std::vector<EnvironmentCube>& chain, glm::vec3 dir,
                     sample_cube(chain[std::size_t(l1)], dir), lod - float(l0));
 }
 
-// The sum over every texel of radiance x max(0, d.axis)^power x its solid angle.
-glm::dvec3 integrate_cosine_power(const EnvironmentCube& cube, glm::vec3 axis, float power) {
-    glm::dvec3 sum(0.0);
+// Calls fn(radiance, direction, solid angle) for every texel of `cube`, face by face, row by row
+// (one thread: the sums over it come out the same every time).
+template <class F>
+void each_texel(const EnvironmentCube& cube, F&& fn) {
     for (int f = 0; f < 6; ++f) {
         for (int y = 0; y < cube.size; ++y) {
             for (int x = 0; x < cube.size; ++x) {
-                const glm::vec3 d =
-                    cube_direction(f, face_coord(x, cube.size), face_coord(y, cube.size));
-                const float c = glm::dot(d, axis);
-                if (c > 0.0f) {
-                    sum += glm::dvec3(cube.at(f, x, y)) *
-                           double(std::pow(c, power) * cube_texel_solid_angle(cube.size, x, y));
-                }
+                fn(cube.at(f, x, y),
+                   cube_direction(f, face_coord(x, cube.size), face_coord(y, cube.size)),
+                   cube_texel_solid_angle(cube.size, x, y));
             }
         }
     }
+}
+
+// The sum over every texel of radiance x max(0, d.axis)^power x its solid angle.
+glm::dvec3 integrate_cosine_power(const EnvironmentCube& cube, glm::vec3 axis, float power) {
+    glm::dvec3 sum(0.0);
+    each_texel(cube, [&](glm::vec3 radiance, glm::vec3 d, float solid_angle) {
+        const float c = glm::dot(d, axis);
+        if (c > 0.0f) {
+            sum += glm::dvec3(radiance) * double(std::pow(c, power) * solid_angle);
+        }
+    });
     return sum;
 }
 
@@ -288,13 +298,9 @@ EnvironmentCube studio_environment(int size) {
         out.size, [&](int f, int x, int y, glm::vec3 d) { out.at(f, x, y) = studio_radiance(d); });
     // The level rule: scaled so that the mean radiance over all directions is kStudioMeanRadiance.
     double sum = 0.0;
-    for (int f = 0; f < 6; ++f) {
-        for (int y = 0; y < out.size; ++y) {
-            for (int x = 0; x < out.size; ++x) {
-                sum += double(luminance(out.at(f, x, y))) * cube_texel_solid_angle(out.size, x, y);
-            }
-        }
-    }
+    each_texel(out, [&](glm::vec3 radiance, glm::vec3, float solid_angle) {
+        sum += double(luminance(radiance)) * solid_angle;
+    });
     const float scale = float(double(kStudioMeanRadiance) * 4.0 * double(kPi) / sum);
     for (auto& face : out.faces) {
         for (glm::vec3& c : face) {
@@ -315,20 +321,13 @@ glm::vec3 ShIrradiance::at(glm::vec3 n) const {
 
 ShIrradiance project_irradiance(const EnvironmentCube& cube) {
     std::array<glm::dvec3, 9> l{};
-    for (int f = 0; f < 6; ++f) {
-        for (int y = 0; y < cube.size; ++y) {
-            for (int x = 0; x < cube.size; ++x) {
-                const glm::vec3 d =
-                    cube_direction(f, face_coord(x, cube.size), face_coord(y, cube.size));
-                const auto basis = sh_basis(d);
-                const glm::dvec3 w =
-                    glm::dvec3(cube.at(f, x, y)) * double(cube_texel_solid_angle(cube.size, x, y));
-                for (std::size_t i = 0; i < 9; ++i) {
-                    l[i] += w * double(basis[i]);
-                }
-            }
+    each_texel(cube, [&](glm::vec3 radiance, glm::vec3 d, float solid_angle) {
+        const auto basis = sh_basis(d);
+        const glm::dvec3 w = glm::dvec3(radiance) * double(solid_angle);
+        for (std::size_t i = 0; i < 9; ++i) {
+            l[i] += w * double(basis[i]);
         }
-    }
+    });
     // The clamped cosine's convolution, per band, over pi: A_l / pi = 1, 2/3, 1/4.
     const double band[9] = {1.0, 2.0 / 3, 2.0 / 3, 2.0 / 3, 0.25, 0.25, 0.25, 0.25, 0.25};
     ShIrradiance sh;
@@ -396,6 +395,11 @@ PrefilteredEnvironment prefilter_environment(const EnvironmentCube& cube, int le
 glm::vec3 integrate_phong_lobe(const EnvironmentCube& cube, glm::vec3 dir, float phong) {
     return glm::vec3(integrate_cosine_power(cube, dir, phong) * double(phong + 1.0f) /
                      (2.0 * double(kPi)));
+}
+
+glm::mat3 environment_from_world(float rotation) {
+    // Turning the environment by +rotation turns world directions by -rotation into it.
+    return glm::mat3(glm::rotate(glm::mat4(1.0f), -rotation, glm::vec3(0.0f, 1.0f, 0.0f)));
 }
 
 PreparedEnvironment prepare_environment(const EnvironmentCube& cube, std::string name, int levels) {

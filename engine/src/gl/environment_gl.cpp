@@ -3,8 +3,6 @@
 // the tiers read.
 #include "renderer_impl.hpp"
 
-#include <glm/gtc/matrix_transform.hpp>
-
 #include <algorithm>
 
 namespace tangent {
@@ -104,17 +102,12 @@ Status Renderer::remove_environment(EnvironmentHandle h) {
 
 std::shared_ptr<const PreparedEnvironment> Renderer::environment(EnvironmentHandle h) const {
     const EnvironmentEntry* e = impl_->environment_entry(h);
-    if (!e || !e->pending.valid() ||
-        e->pending.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
-        return nullptr;
-    }
-    return e->pending.get();  // a shared_future: any number of reads
+    return e && e->ready() ? e->pending.get() : nullptr;  // a shared_future: any number of reads
 }
 
 void Renderer::wait_for_environment(EnvironmentHandle h) {
-    EnvironmentEntry* e = impl_->environment_entry(h);
-    if (e && !e->ready && e->pending.valid()) {
-        e->ready = e->pending.get();
+    if (const EnvironmentEntry* e = impl_->environment_entry(h); e && e->pending.valid()) {
+        e->pending.wait();
     }
 }
 
@@ -127,16 +120,13 @@ void Renderer::Impl::resolve_environment(const FrameDesc& f) {
         }
         return;
     }
-    if (!e->ready && e->pending.valid() &&
-        e->pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-        e->ready = e->pending.get();
-    }
-    if (e->ready) {
+    if (e->ready()) {
         shown_environment = f.environment.index;
-    } else if (!shown_environment || !environments[*shown_environment].ready) {
+    } else if (!shown_environment || !environments[*shown_environment].ready()) {
         return;  // nothing prepared yet: no term this frame
     }
     EnvironmentEntry& shown = environments[*shown_environment];
+    const PreparedEnvironment& prepared = *shown.ready();
     if (!shown.texture) {
         const bool floats =
             active.gl_version >= GlVersion{3, 0} || active.extensions.has("GL_ARB_texture_float");
@@ -145,20 +135,19 @@ void Renderer::Impl::resolve_environment(const FrameDesc& f) {
                      " without GL_ARB_texture_float): its reflections are held in 8 bits, "
                      "clipped at 1");
         }
-        shown.texture = upload_chain(shown.ready->reflection, floats);
+        shown.texture = upload_chain(prepared.reflection, floats);
     }
     FrameEnvironment& fe = frame_environment;
     fe.texture = shown.texture;
     fe.intensity = f.environment_intensity;
     for (std::size_t i = 0; i < 9; ++i) {
-        fe.sh[i] = shown.ready->irradiance.coefficients[i] * f.environment_intensity;
+        fe.sh[i] = prepared.irradiance.coefficients[i] * f.environment_intensity;
     }
     // GL's chain stops at 1x1: a small cube has fewer mips than the chain has levels.
-    const int top = shown.ready->reflection.levels[0].size;
-    fe.last_level = std::min(float(shown.ready->reflection.levels.size() - 1),
-                             std::floor(std::log2(float(top))));
-    // Turning the environment by +rotation about +Y turns world directions by -rotation into it.
-    fe.from_world = glm::mat3(glm::rotate(glm::mat4(1.0f), -f.environment_rotation, {0, 1, 0}));
+    const int top = prepared.reflection.levels[0].size;
+    fe.last_level =
+        std::min(float(prepared.reflection.levels.size() - 1), std::floor(std::log2(float(top))));
+    fe.from_world = environment_from_world(f.environment_rotation);
     ctx.environment = &fe;
 }
 

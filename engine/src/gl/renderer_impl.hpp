@@ -11,6 +11,7 @@
 #include <epoxy/gl.h>
 
 #include <array>
+#include <chrono>
 #include <future>
 #include <memory>
 #include <optional>
@@ -64,7 +65,13 @@ class GpuTimer {
 // An environment: prepared on a worker thread (`pending`), then uploaded once as a cube map.
 struct EnvironmentEntry {
     std::shared_future<std::shared_ptr<const PreparedEnvironment>> pending;
-    std::shared_ptr<const PreparedEnvironment> ready;
+    // The prepared environment once the worker is done, else null (never blocks).
+    const PreparedEnvironment* ready() const {
+        return pending.valid() &&
+                       pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready
+                   ? pending.get().get()
+                   : nullptr;
+    }
     GLuint texture = 0;
     std::uint32_t generation = 1;
     bool alive = false;

@@ -32,6 +32,11 @@ namespace {
 
 using io::EncodedImage;
 
+bool ends_with(const std::string& s, const char* e) {
+    const std::size_t n = std::strlen(e);
+    return s.size() >= n && s.compare(s.size() - n, n, e) == 0;
+}
+
 class Reader {
   public:
     Reader(const tinygltf::Model& m, const std::string& path) : m_(m), path_(path) {}
@@ -504,8 +509,7 @@ Result<std::vector<std::uint8_t>> read_file(const std::string& path) {
 }
 
 bool has_glb_extension(const std::string& path) {
-    return path.size() >= 4 &&
-           (path.substr(path.size() - 4) == ".glb" || path.substr(path.size() - 4) == ".GLB");
+    return ends_with(path, ".glb") || ends_with(path, ".GLB");
 }
 
 Result<GltfScene> load(std::span<const std::uint8_t> bytes, bool glb, const std::string& name,
@@ -1226,11 +1230,6 @@ int append_accessor(tinygltf::Model& m, const void* data, std::size_t bytes, int
 }  // namespace
 
 namespace {
-
-bool ends_with(const std::string& s, const char* e) {
-    const std::size_t n = std::strlen(e);
-    return s.size() >= n && s.compare(s.size() - n, n, e) == 0;
-}
 
 // An attribute of a primitive whose vertices were split: the split copies appended, as a new
 // accessor (POSITION with its new bounds).

@@ -108,9 +108,7 @@ Result<Image8> load_image8(const std::string& path) {
     if (!in) {
         return Error{path + ": cannot read image: " + OIIO::geterror()};
     }
-    std::error_code ec;
-    const std::uintmax_t size = std::filesystem::file_size(path, ec);
-    return read_opened(*in, path, ec ? 0 : std::uint64_t(size));
+    return read_opened(*in, path, io::file_bytes(path));
 }
 
 Result<MapImage> load_map_image(const std::string& path) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -42,6 +43,14 @@ inline Status check_decode_size(std::uint64_t file_bytes, int width, int height,
                      "; refused (more than 4096 times the file and than 64 MiB)"};
     }
     return Ok{};
+}
+
+// The size of the file at `path` for check_decode_size; 0 where it cannot be read (then only the
+// 64 MiB floor holds, and the open that follows says what is wrong).
+inline std::uint64_t file_bytes(const std::string& path) {
+    std::error_code ec;
+    const std::uintmax_t n = std::filesystem::file_size(path, ec);
+    return ec ? 0 : std::uint64_t(n);
 }
 
 // An io source's decode() from its decode_owned(): the same pixels, shared.

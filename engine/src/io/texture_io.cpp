@@ -6,18 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <vector>
 
 namespace tangent {
-
-namespace {
-std::uint64_t file_size(const std::string& path) {
-    std::error_code ec;
-    const std::uintmax_t n = std::filesystem::file_size(path, ec);
-    return ec ? 0 : std::uint64_t(n);
-}
-}  // namespace
 
 Result<HeightField> load_height_map(const std::string& path) {
     auto in = OIIO::ImageInput::open(path);
@@ -30,7 +21,8 @@ Result<HeightField> load_height_map(const std::string& path) {
         return Error{path + ": unsupported height-map size " + std::to_string(spec.width) + "x" +
                      std::to_string(spec.height)};
     }
-    if (auto st = io::check_decode_size(file_size(path), spec.width, spec.height, 4, path); !st) {
+    if (auto st = io::check_decode_size(io::file_bytes(path), spec.width, spec.height, 4, path);
+        !st) {
         return Error{st.error()};
     }
     HeightField h;
@@ -58,7 +50,8 @@ Result<EnvironmentCube> load_environment(const std::string& path, int size) {
                      std::to_string(spec.height) +
                      "; an equirectangular one is twice as wide as tall (at most 16384x8192)"};
     }
-    if (auto st = io::check_decode_size(file_size(path), spec.width, spec.height, 12, path); !st) {
+    if (auto st = io::check_decode_size(io::file_bytes(path), spec.width, spec.height, 12, path);
+        !st) {
         return Error{st.error()};  // 12: three float channels a texel
     }
     const int channels = std::min(spec.nchannels, 3);

@@ -7,7 +7,6 @@
 #include "reference_common.hpp"
 
 #include <embree3/rtcore.h>
-#include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -290,8 +289,7 @@ class EmbreeWorld {
 // ao intensity (kd E(n) + F(ks) R(r, m)), directions turned into the environment's frame.
 glm::dvec3 environment_at(const PreparedEnvironment& env, const FrameDesc& f, glm::dvec3 n,
                           glm::dvec3 v, const MaterialSample& ms, bool diffuse, bool specular) {
-    const glm::mat3 into(
-        glm::rotate(glm::mat4(1.0f), -f.environment_rotation, glm::vec3(0.0f, 1.0f, 0.0f)));
+    const glm::mat3 into = environment_from_world(f.environment_rotation);
     const glm::vec3 ne = glm::normalize(into * glm::vec3(n)),
                     ve = glm::normalize(into * glm::vec3(v));
     glm::dvec3 col(0.0);
