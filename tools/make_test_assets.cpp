@@ -349,6 +349,19 @@ void tile(Doc& d, int size) {
     d.camera({0.0f, 0.0f, 2.6f});
 }
 
+// The quaternions of turns by each of `angles` about `axis`, flat (x, y, z, w each): an
+// animation's rotation output.
+std::vector<float> rotations(std::initializer_list<double> angles, glm::dvec3 axis) {
+    std::vector<float> out;
+    for (double a : angles) {
+        const json q = rotation(a, axis);
+        for (int k = 0; k < 4; ++k) {
+            out.push_back(q[std::size_t(k)].get<float>());
+        }
+    }
+    return out;
+}
+
 // A parent cube turning (LINEAR), its child stepping sideways (STEP) and pulsing (CUBICSPLINE).
 void hierarchy(Doc& d, int) {
     const int mat = d.material({{"name", "cube"},
@@ -361,13 +374,7 @@ void hierarchy(Doc& d, int) {
         d.node({{"name", "child"}, {"mesh", cube}, {"translation", {1.0, 0, 0}}}, false);
     const int parent = d.node({{"name", "parent"}, {"mesh", cube}, {"children", {child}}});
     const std::vector<float> t2 = {0.0f, 2.0f}, t3 = {0.0f, 1.0f, 2.0f};
-    std::vector<float> rot;
-    for (double a : {0.0, kPi}) {
-        const json q = rotation(a, {0, 1, 0});
-        for (int k = 0; k < 4; ++k) {
-            rot.push_back(q[std::size_t(k)].get<float>());
-        }
-    }
+    const std::vector<float> rot = rotations({0.0, kPi}, {0, 1, 0});
     const std::vector<float> steps = {1.0f, 0.0f, 0.0f, 1.4f, 0.0f, 0.0f, 1.0f, 0.0f, 0.0f};
     // CUBICSPLINE: in-tangent, value, out-tangent per key.
     std::vector<float> pulse;
@@ -461,13 +468,7 @@ void skin(Doc& d, int) {
                          {"skeleton", root},
                          {"inverseBindMatrices", d.accessor(ibm, "MAT4", false, 0)}}};
     d.node({{"name", "column"}, {"mesh", mesh}, {"skin", 0}});
-    std::vector<float> rot;
-    for (double a : {0.0, 0.6, 0.0}) {
-        const json q = rotation(a, {0, 0, 1});
-        for (int k = 0; k < 4; ++k) {
-            rot.push_back(q[std::size_t(k)].get<float>());
-        }
-    }
+    const std::vector<float> rot = rotations({0.0, 0.6, 0.0}, {0, 0, 1});
     d.doc()["animations"] = {
         {{"name", "bend"},
          {"samplers",

@@ -5,7 +5,6 @@
 #include "headless_gl.hpp"
 
 #include <tangent/environment.hpp>
-#include <tangent/frame_reference.hpp>
 #include <tangent/mesh.hpp>
 #include <tangent/renderer.hpp>
 
@@ -61,6 +60,20 @@ double mean_luminance(const tangent::Image8& img) {
     return sum / (double(img.width) * img.height);
 }
 
+// The studio at `size`^2 faces added to `r` under `name` and prepared (a failed add fails the test
+// and gives an invalid handle).
+tangent::EnvironmentHandle prepared_studio(tangent::Renderer& r, int size,
+                                           const std::string& name = "studio") {
+    auto env = r.add_environment(
+        std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(size)), name);
+    EXPECT_TRUE(env) << env.error();
+    if (!env) {
+        return {};
+    }
+    r.wait_for_environment(*env);
+    return *env;
+}
+
 }  // namespace
 
 TEST(EnvironmentGLTest, TheStudioLightsAMetalThatAPointLightLeavesBlack) {
@@ -73,10 +86,7 @@ TEST(EnvironmentGLTest, TheStudioLightsAMetalThatAPointLightLeavesBlack) {
     EXPECT_EQ(dark.environment_items, 0u);
     const tangent::Image8 without = gl.ctx->read_pixels();
 
-    const auto studio =
-        std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(64));
-    const tangent::EnvironmentHandle env = r->add_environment(studio, "studio").value();
-    r->wait_for_environment(env);
+    const tangent::EnvironmentHandle env = prepared_studio(*r, 64);
     const auto prepared = r->environment(env);
     ASSERT_NE(prepared, nullptr);
     EXPECT_EQ(prepared->name, "studio");
@@ -87,14 +97,9 @@ TEST(EnvironmentGLTest, TheStudioLightsAMetalThatAPointLightLeavesBlack) {
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
     testutil::save_if_asked("TANGENT_TEST_SHOTS", "environment_metal", with);
 
-    tangent::FrameReferenceDesc rd;
-    rd.environment = prepared.get();
-    auto ref = tangent::render_frame_reference(
-        f.desc, [&](tangent::MeshHandle h) { return r->mesh(h); },
-        [&](tangent::MaterialHandle h) { return r->material(h); }, rd);
-    ASSERT_TRUE(ref) << ref.error();
-    testutil::save_if_asked("TANGENT_TEST_SHOTS", "environment_metal_reference", *ref);
-    const double rmse = tangent::compare_images(with, *ref).rmse;
+    const tangent::Image8 ref = testutil::reference_of(f.desc, *r);
+    testutil::save_if_asked("TANGENT_TEST_SHOTS", "environment_metal_reference", ref);
+    const double rmse = tangent::compare_images(with, ref).rmse;
     std::printf(
         "metal sphere under the studio: mean luminance %.3f (without %.3f), RMSE against "
         "the reference %.4f\n",
@@ -114,27 +119,14 @@ TEST(EnvironmentGLTest, ADiffuseSphereTakesTheIrradianceAndTurnsWithTheEnvironme
     Frame f = sphere_frame(*r, white);
     f.lights.clear();
     f.desc.lights = f.lights;
-    const tangent::EnvironmentHandle env =
-        r->add_environment(
-             std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(32)),
-             "studio")
-            .value();
-    r->wait_for_environment(env);
-    f.desc.environment = env;
-    tangent::FrameReferenceDesc rd;
-    const auto prepared = r->environment(env);
-    rd.environment = prepared.get();
+    f.desc.environment = prepared_studio(*r, 32);
     std::vector<tangent::Image8> turned;
     for (float turn : {0.0f, 2.0f}) {
         f.desc.environment_rotation = turn;
         r->render(f.desc);
         const tangent::Image8 img = gl.ctx->read_pixels();
         turned.push_back(img);
-        auto ref = tangent::render_frame_reference(
-            f.desc, [&](tangent::MeshHandle h) { return r->mesh(h); },
-            [&](tangent::MaterialHandle h) { return r->material(h); }, rd);
-        ASSERT_TRUE(ref) << ref.error();
-        const double rmse = tangent::compare_images(img, *ref).rmse;
+        const double rmse = tangent::compare_images(img, testutil::reference_of(f.desc, *r)).rmse;
         std::printf("white sphere, environment turned %.1f rad: RMSE %.4f\n", turn, rmse);
         EXPECT_LT(rmse, 0.002) << turn;  // measured 0.0000: the same SH on both sides
     }
@@ -149,12 +141,7 @@ TEST(EnvironmentGLTest, RemovingAnEnvironmentReleasesItAndItsHandleGoesStale) {
     auto r = gl.renderer_for(tangent::Tier::PerPixel);
     Frame f = sphere_frame(*r, metal());
     const int before = r->live_gl_objects().textures;
-    const tangent::EnvironmentHandle env =
-        r->add_environment(
-             std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(16)),
-             "studio")
-            .value();
-    r->wait_for_environment(env);
+    const tangent::EnvironmentHandle env = prepared_studio(*r, 16);
     f.desc.environment = env;
     r->render(f.desc);
     EXPECT_EQ(r->live_gl_objects().textures, before + 1);
@@ -180,23 +167,12 @@ TEST(EnvironmentGLTest, ACubeOfAnySizeDrawsAndABadOneIsRefused) {
     auto r = gl.renderer_for(tangent::Tier::PerPixel);
     Frame f = sphere_frame(*r, metal());
     f.desc.clear_color = glm::vec3(0.0f);
-    auto env = r->add_environment(
-        std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(24)),
-        "studio24");
-    ASSERT_TRUE(env) << env.error();
-    r->wait_for_environment(*env);
-    f.desc.environment = *env;
+    f.desc.environment = prepared_studio(*r, 24, "studio24");
+    ASSERT_TRUE(f.desc.environment.valid());
     r->render(f.desc);
     const tangent::Image8 img = gl.ctx->read_pixels();
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
-    const auto prepared = r->environment(*env);
-    tangent::FrameReferenceDesc rd;
-    rd.environment = prepared.get();
-    auto ref = tangent::render_frame_reference(
-        f.desc, [&](tangent::MeshHandle h) { return r->mesh(h); },
-        [&](tangent::MaterialHandle h) { return r->material(h); }, rd);
-    ASSERT_TRUE(ref) << ref.error();
-    const double rmse = tangent::compare_images(img, *ref).rmse;
+    const double rmse = tangent::compare_images(img, testutil::reference_of(f.desc, *r)).rmse;
     std::printf("metal sphere under a 24^2 studio: mean luminance %.3f, RMSE %.4f\n",
                 mean_luminance(img), rmse);
     EXPECT_GT(mean_luminance(img), 0.04);  // an incomplete cube map samples black: 0.003

@@ -49,9 +49,12 @@ struct HeadlessGl {
 // The CPU reference of frame `f` as renderer `r` holds its meshes and materials; a failure is a
 // test failure (and an empty image).
 inline tangent::Image8 reference_of(const tangent::FrameDesc& f, const tangent::Renderer& r) {
+    const auto environment = r.environment(f.environment);  // the frame's, as prepared
+    tangent::FrameReferenceDesc rd;
+    rd.environment = environment.get();
     auto ref = tangent::render_frame_reference(
         f, [&](tangent::MeshHandle h) { return r.mesh(h); },
-        [&](tangent::MaterialHandle h) { return r.material(h); });
+        [&](tangent::MaterialHandle h) { return r.material(h); }, rd);
     EXPECT_TRUE(ref) << (ref ? "" : ref.error());
     return ref ? std::move(ref).value() : tangent::Image8{};
 }
