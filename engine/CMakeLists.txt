@@ -48,6 +48,7 @@ tangent_library(tangent_core core
     src/core/map_image.cpp
     src/core/pbr.cpp
     src/core/environment.cpp
+    src/core/environment_vertices.cpp
     src/core/animation.cpp
     src/core/transform.cpp
     src/core/orbit_camera.cpp
@@ -65,6 +66,7 @@ tangent_library(tangent_gl gl
     src/gl/headless_context.cpp
     src/gl/renderer.cpp
     src/gl/environment_gl.cpp
+    src/gl/environment_passes.cpp
     src/gl/tier_context.cpp
     src/gl/gl_state.cpp
     src/gl/gouraud.cpp

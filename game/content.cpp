@@ -8,8 +8,9 @@
 
 namespace demo {
 
-void Content::load(tangent::Renderer& renderer, const Options& opt,
-                   const tangent::GltfScene* gltf) {
+void Content::load(tangent::Renderer& renderer, const Options& opt, const tangent::GltfScene* gltf,
+                   tangent::EnvironmentHandle environment) {
+    graph_.set_environment(environment, opt.environment_intensity, opt.environment_rotation);
     if (opt.crowd) {
         // Asked for levels from the start: the sphere carries its own, as a game's asset would
         // (otherwise they would be 50% more vertices for dot3's light vectors, unused).
@@ -31,7 +32,15 @@ void Content::load(tangent::Renderer& renderer, const Options& opt,
     for (const std::string& w : gltf->warnings) {
         std::cerr << "tangent-demo: " << w << "\n";
     }
-    instance_ = tangent::instantiate_gltf(*gltf, renderer, graph_);
+    // The default rig unless --orbit-light; its studio unless --environment named one (or none).
+    tangent::GltfInstanceOptions rig;
+    rig.default_lighting = !opt.orbit_light;
+    rig.default_environment = !opt.environment;
+    rig.environment_size = 128;
+    instance_ = tangent::instantiate_gltf(*gltf, renderer, graph_, rig);
+    graph_.set_environment(graph_.environment(), opt.environment_intensity,
+                           opt.environment_rotation);
+    renderer.wait_for_environment(graph_.environment());  // every frame lit by it, headless too
     gltf_ = gltf;
     const tangent::GltfInstance& instance = instance_;
     double radius = 1.0;
@@ -43,13 +52,18 @@ void Content::load(tangent::Renderer& renderer, const Options& opt,
     if (!instance.has_camera) {
         scene_camera_ = tangent::frame_bounds(instance.bounds, double(opt.width) / opt.height);
     }
-    if (!instance.has_light) {
+    if (!instance.has_light && opt.orbit_light) {
         std::cerr << "tangent-demo: " << opt.scene
-                  << " has no lights; adding an orbiting point light\n";
+                  << " has no lights; adding an orbiting point light (--orbit-light)\n";
         orbiting_ = graph_.create_node({}, "demo light");
         (void)graph_.set_light(orbiting_, {});
         orbit_radius_ = 2.0 * radius;
         orbit_height_ = radius;
+    } else if (!instance.has_light) {
+        std::cerr << "tangent-demo: " << opt.scene
+                  << " has no lights; lit by the default rig (a key light fixed to the view"
+                  << (rig.default_environment ? ", the studio environment" : "")
+                  << "; --orbit-light for the orbiting point light)\n";
     }
 }
 

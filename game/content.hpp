@@ -18,7 +18,9 @@ namespace demo {
 class Content {
   public:
     // The built-in scene when `gltf` is null. Warnings (a glTF without lights) go to stderr.
-    void load(tangent::Renderer& renderer, const Options& opt, const tangent::GltfScene* gltf);
+    // `environment`: --environment's (invalid: none, or the default rig's studio for a glTF).
+    void load(tangent::Renderer& renderer, const Options& opt, const tangent::GltfScene* gltf,
+              tangent::EnvironmentHandle environment);
 
     // The camera the scene starts with (an orbit camera takes over once the user drags or zooms).
     tangent::CameraDesc initial_camera(int width, int height);

@@ -38,9 +38,13 @@ const char* usage() {
            "  --no-specular           do not draw the specular passes\n"
            "  --ambient V|R,G,B       the scene ambient, each in [0, 1] (default 0: none)\n"
            "  --environment E         studio|none|PATH: what surrounds the scene (an\n"
-           "                          equirectangular .hdr/.exr/.png, 2:1); default none\n"
+           "                          equirectangular .hdr/.exr/.png, 2:1); default: studio for\n"
+           "                          a glTF scene, none for the built-in ones\n"
            "  --environment-intensity V  its scale, in [0, 100] (default 1)\n"
            "  --environment-rotation R   its turn about +Y, radians (default 0)\n"
+           "  --orbit-light           light a glTF without lights by a point light orbiting it,\n"
+           "                          not the default rig (the studio and a key light fixed to\n"
+           "                          the view)\n"
            "  --lod-pixels V          levels of detail for perpixel and dot3 items: the largest\n"
            "                          geometric error drawn, in pixels (default 0: every item its\n"
            "                          full mesh)\n"
@@ -87,6 +91,8 @@ bool set_switch(const std::string& flag, Options& o) {
         o.accuracy = true;
     } else if (flag == "--animate") {
         o.animate = true;
+    } else if (flag == "--orbit-light") {
+        o.orbit_light = true;
     } else if (flag == "--compress-textures") {
         o.compress_textures = true;
     } else if (flag == "--keep-decoded-maps") {

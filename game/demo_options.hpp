@@ -25,9 +25,13 @@ struct Options {
     bool specular = true;     // --no-specular
     glm::vec3 ambient{0.0f};  // --ambient V or R,G,B: the scene ambient (FrameDesc::ambient)
     double lod_pixels = 0.0;  // --lod-pixels V (RendererDesc::lod_pixels; 0: full meshes only)
-    // --environment studio|none|PATH (FrameDesc::environment; default none), its intensity and
-    // rotation about +Y in radians (--environment-intensity, --environment-rotation).
-    std::string environment = "none";
+    // --environment studio|none|PATH (Scene::set_environment), its intensity and rotation about +Y
+    // in radians (--environment-intensity, --environment-rotation). Unset: a glTF scene gets the
+    // default rig's studio (unless --orbit-light), the built-in scenes none.
+    std::optional<std::string> environment;
+    // --orbit-light: a glTF without lights gets the orbiting point light instead of the default
+    // rig (instantiate_gltf's default_lighting).
+    bool orbit_light = false;
     float environment_intensity = 1.0f;
     float environment_rotation = 0.0f;
     bool animate = false;                 // --animate: play the glTF's first animation (looped)

@@ -139,10 +139,8 @@ struct Surface {
 class Demo {
   public:
     Demo(const demo::Options& opt, bool headless, Surface& surface, tangent::Renderer& renderer,
-         demo::Content& content, tangent::MaterialLibrary& library, tangent::Panel* panel,
-         tangent::EnvironmentHandle environment)
-        : environment_(environment),
-          opt_(opt),
+         demo::Content& content, tangent::MaterialLibrary& library, tangent::Panel* panel)
+        : opt_(opt),
           headless_(headless),
           surface_(surface),
           renderer_(renderer),
@@ -194,7 +192,6 @@ class Demo {
     void measure_accuracy(const tangent::FrameDesc& frame);
     void print_log();
 
-    tangent::EnvironmentHandle environment_;  // --environment (none: invalid)
     const demo::Options& opt_;
     bool headless_;
     Surface& surface_;
@@ -268,9 +265,6 @@ void Demo::step(int f, bool last_frame) {
     frame.diffuse = ui_.diffuse;
     frame.specular = ui_.specular;
     frame.ambient = ui_.ambient;
-    frame.environment = environment_;
-    frame.environment_intensity = opt_.environment_intensity;
-    frame.environment_rotation = opt_.environment_rotation;
     if (compare_pending_ && panel_) {
         // Draws the view in every tier into the back buffer, then the frame below draws over it.
         panel_->set_tier_comparison(tangent::compare_tiers(renderer_, frame));
@@ -449,7 +443,7 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
     r.gl_errors = gl_errors_;
     r.accuracy = accuracy_;
     r.accuracy_error = accuracy_error_;
-    if (const auto env = renderer_.environment(environment_)) {
+    if (const auto env = renderer_.environment(content_.scene().environment())) {
         r.environment = tangent::ReportEnvironment{env->name, env->sh_ms, env->prefilter_ms,
                                                    int(env->reflection.levels.size())};
     }
@@ -511,8 +505,18 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf,
         std::cerr << "tangent-demo: " << renderer.error() << "\n";
         return 1;
     }
+    tangent::EnvironmentHandle env;
+    if (environment) {  // prepared before the first frame, so that every frame is lit by it
+        auto added = (*renderer)->add_environment(std::move(environment), *opt.environment);
+        if (!added) {
+            std::cerr << "tangent-demo: --environment: " << added.error() << "\n";
+            return 1;
+        }
+        env = *added;
+        (*renderer)->wait_for_environment(env);
+    }
     demo::Content content;
-    content.load(**renderer, opt, gltf);
+    content.load(**renderer, opt, gltf, env);
     // Material files: applied now when they exist, watched while the demo runs, saved from the
     // panel. A file that fails to load is reported and the scene's material stays.
     tangent::MaterialLibrary library;
@@ -532,17 +536,7 @@ int run(const demo::Options& opt, const tangent::GltfScene* gltf,
         }
         panel = std::move(p).value();
     }
-    tangent::EnvironmentHandle env;
-    if (environment) {  // prepared before the first frame, so that every frame is lit by it
-        auto added = (*renderer)->add_environment(std::move(environment), opt.environment);
-        if (!added) {
-            std::cerr << "tangent-demo: --environment: " << added.error() << "\n";
-            return 1;
-        }
-        env = *added;
-        (*renderer)->wait_for_environment(env);
-    }
-    Demo demo(opt, headless, *surface, **renderer, content, library, panel.get(), env);
+    Demo demo(opt, headless, *surface, **renderer, content, library, panel.get());
     if (!demo.select(opt.select)) {
         std::cerr << "tangent-demo: --select: no material named '" << opt.select << "'\n";
         return 2;
@@ -590,8 +584,8 @@ int main(int argc, char** argv) {
     if (opt.environment == "studio") {
         environment =
             std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(128));
-    } else if (opt.environment != "none") {
-        auto cube = tangent::load_environment(opt.environment);
+    } else if (opt.environment && *opt.environment != "none") {
+        auto cube = tangent::load_environment(*opt.environment);
         if (!cube) {
             std::cerr << "tangent-demo: --environment: " << cube.error() << "\n";
             return 1;

@@ -78,14 +78,16 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     auto made = testutil::run(kClean, testutil::bin("tangent-make-asset") + " " + dir.string() +
                                           " --size 256 --segments 16");
     ASSERT_EQ(made.exit_code, 0) << made.output;
-    const auto r = testutil::run(kClean, testutil::bin("tangent-demo") +
-                                             " --headless --frames 5 --size 160x90 --scene " +
-                                             (dir / "asset.gltf").string() +
-                                             " --technique perpixel --report " + json.string());
+    const auto r = testutil::run(
+        kClean, testutil::bin("tangent-demo") + " --headless --frames 5 --size 160x90 --scene " +
+                    (dir / "asset.gltf").string() +
+                    " --technique perpixel --environment none --report " + json.string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     std::ifstream in(json);
     const auto j = nlohmann::json::parse(in);
     const std::size_t texels = 256 * 256;
+    // Without an environment (--environment none: the default rig's key light alone), so that the
+    // occlusion map, which weights only the ambient and environment terms, is not read.
     // Nothing decoded is held after the frames; the five PNGs are (less than their pixels: base,
     // metal/rough, normal and emissive RGB, occlusion grey), each once.
     EXPECT_EQ(j["image_bytes"].get<std::size_t>(), 0u);
@@ -110,7 +112,8 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     const auto rc = testutil::run(
         kClean, testutil::bin("tangent-demo") + " --headless --frames 5 --size 160x90 --scene " +
                     (dir / "asset.gltf").string() +
-                    " --technique perpixel --compress-textures --report " + packed.string());
+                    " --technique perpixel --environment none --compress-textures --report " +
+                    packed.string());
     ASSERT_EQ(rc.exit_code, 0) << rc.output;
     std::ifstream pin(packed);
     const auto p = nlohmann::json::parse(pin);
@@ -126,11 +129,11 @@ TEST(DemoGLTest, AHeavyAssetReportsWhatHoldsItsMemory) {
     // map is read only with an ambient, and a map nothing reads is never decoded.
     for (const char* flags : {" --panel", " --keep-decoded-maps"}) {
         const fs::path other = scratch("asset-other.json");
-        const auto ro =
-            testutil::run(kClean, testutil::bin("tangent-demo") +
-                                      " --headless --frames 5 --size 640x360 --scene " +
-                                      (dir / "asset.gltf").string() +
-                                      " --technique perpixel --report " + other.string() + flags);
+        const auto ro = testutil::run(
+            kClean,
+            testutil::bin("tangent-demo") + " --headless --frames 5 --size 640x360 --scene " +
+                (dir / "asset.gltf").string() +
+                " --technique perpixel --environment none --report " + other.string() + flags);
         ASSERT_EQ(ro.exit_code, 0) << ro.output;
         std::ifstream oin(other);
         const auto o = nlohmann::json::parse(oin);
@@ -313,7 +316,9 @@ TEST(DemoGLTest, TheStudioEnvironmentLightsAGltfSceneAndReachesTheReport) {
     const auto r = testutil::run(kClean, demo + " --environment studio --report " + json.string() +
                                              " --screenshot " + lit.string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    ASSERT_EQ(testutil::run(kClean, demo + " --screenshot " + unlit.string()).exit_code, 0);
+    ASSERT_EQ(testutil::run(kClean, demo + " --environment none --screenshot " + unlit.string())
+                  .exit_code,
+              0);
     std::ifstream in(json);
     const auto j = nlohmann::json::parse(in);
     ASSERT_TRUE(j.contains("environment")) << j.dump();

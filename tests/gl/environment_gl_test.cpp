@@ -189,3 +189,114 @@ TEST(EnvironmentGLTest, ACubeOfAnySizeDrawsAndABadOneIsRefused) {
     EXPECT_NE(bad.error().find("a face holds 63 texels, not 8^2"), std::string::npos)
         << bad.error();
 }
+
+namespace {
+
+// The metal sphere under the studio in `tier`, and the same frame in perpixel: the fixed-function
+// tiers' environment passes (per-vertex Fresnel, the reflection through GL_REFLECTION_MAP texgen,
+// not bumped) against perpixel's per-pixel term.
+struct TierShot {
+    tangent::Image8 without, with, perpixel;
+    tangent::FrameStats first, again, moved, none;
+};
+
+TierShot metal_in(tangent::Tier tier, const tangent::MaterialDesc& material) {
+    testutil::HeadlessGl gl({kW, kH});
+    TierShot s;
+    if (!gl.ctx) {
+        ADD_FAILURE() << "no context";
+        return s;
+    }
+    for (const tangent::Tier t : {tangent::Tier::PerPixel, tier}) {
+        auto r = gl.renderer_for(t);
+        Frame f = sphere_frame(*r, material);
+        f.desc.clear_color = glm::vec3(0.0f);
+        s.none = r->render(f.desc);
+        s.without = gl.ctx->read_pixels();
+        f.desc.environment = prepared_studio(*r, 64);
+        s.first = r->render(f.desc);
+        (t == tier ? s.with : s.perpixel) = gl.ctx->read_pixels();
+        s.again = r->render(f.desc);
+        f.items[0].world = glm::translate(glm::dmat4(1.0), glm::dvec3(0.1, 0.0, 0.0));
+        f.desc.items = f.items;
+        s.moved = r->render(f.desc);
+        EXPECT_TRUE(tangent::drain_gl_errors().empty());
+    }
+    return s;
+}
+
+}  // namespace
+
+TEST(EnvironmentGLTest, Dot3AndGouraudDrawTheEnvironmentAsPassesMadeOnlyWhenSomethingMoved) {
+    for (const tangent::Tier tier : {tangent::Tier::Dot3, tangent::Tier::Gouraud}) {
+        const std::string name(tangent::tier_name(tier));
+        const TierShot s = metal_in(tier, metal());
+        testutil::save_if_asked("TANGENT_TEST_SHOTS", "environment_metal_" + name, s.with);
+        const double rmse = tangent::compare_images(s.with, s.perpixel).rmse;
+        std::printf(
+            "metal sphere under the studio, %s: mean luminance %.3f (without %.3f, "
+            "perpixel %.3f), RMSE against perpixel %.4f\n",
+            name.c_str(), mean_luminance(s.with), mean_luminance(s.without),
+            mean_luminance(s.perpixel), rmse);
+        EXPECT_GT(mean_luminance(s.with), 4.0 * mean_luminance(s.without)) << name;
+        EXPECT_LT(rmse, 0.06) << name;
+        // No environment: no pass, no vertex; the metal (kd 0) gets the reflection pass alone.
+        EXPECT_EQ(s.none.environment_passes, 0u) << name;
+        EXPECT_EQ(s.none.environment_vertices, 0u) << name;
+        EXPECT_EQ(s.first.environment_passes, 1u) << name;
+        EXPECT_EQ(s.first.environment_items, 1u) << name;
+        const std::size_t vertices = 49 * 25;
+        EXPECT_EQ(s.first.environment_vertices, vertices) << name;
+        EXPECT_EQ(s.again.environment_vertices, 0u) << name;  // nothing moved: kept
+        EXPECT_EQ(s.again.environment_passes, 1u) << name;
+        EXPECT_EQ(s.moved.environment_vertices, vertices) << name;
+    }
+}
+
+// A white Lambertian sphere: the environment's diffuse pass (the SH per vertex) in both tiers;
+// its specular pass off, no reflection pass.
+TEST(EnvironmentGLTest, TheFixedFunctionTiersTakeTheIrradiancePerVertex) {
+    tangent::MaterialDesc white;
+    white.name = "white";
+    white.diffuse = glm::vec3(1.0f);
+    white.specular = glm::vec3(0.0f);
+    for (const tangent::Tier tier : {tangent::Tier::Dot3, tangent::Tier::Gouraud}) {
+        const std::string name(tangent::tier_name(tier));
+        const TierShot s = metal_in(tier, white);
+        const double rmse = tangent::compare_images(s.with, s.perpixel).rmse;
+        std::printf(
+            "white sphere under the studio, %s: mean luminance %.3f (perpixel %.3f), "
+            "RMSE against perpixel %.4f\n",
+            name.c_str(), mean_luminance(s.with), mean_luminance(s.perpixel), rmse);
+        EXPECT_LT(rmse, 0.03) << name;
+        EXPECT_EQ(s.first.environment_passes, 1u) << name;  // diffuse only: ks is 0
+    }
+}
+
+// Without cube maps (GL 1.2 without GL_ARB_texture_cube_map: gouraud) the reflection is the
+// ambient specular term, said once; the metal is still lit.
+TEST(EnvironmentGLTest, WithoutCubeMapsTheReflectionIsTheAmbientSpecularTerm) {
+    testutil::HeadlessGl gl({kW, kH});
+    ASSERT_TRUE(gl.ctx);
+    tangent::CapabilityMask mask;
+    mask.max_gl_version = tangent::GlVersion{1, 2};
+    mask.disabled_extensions = {"GL_ARB_texture_cube_map"};
+    mask.technique = tangent::Tier::Gouraud;
+    auto r = gl.renderer(mask);
+    Frame f = sphere_frame(*r, metal());
+    f.desc.clear_color = glm::vec3(0.0f);
+    r->render(f.desc);
+    const double without = mean_luminance(gl.ctx->read_pixels());
+    f.desc.environment = prepared_studio(*r, 32);
+    const tangent::FrameStats s = r->render(f.desc);
+    const tangent::Image8 img = gl.ctx->read_pixels();
+    testutil::save_if_asked("TANGENT_TEST_SHOTS", "environment_metal_no_cube_maps", img);
+    EXPECT_EQ(s.environment_passes, 1u);
+    EXPECT_GT(mean_luminance(img), 4.0 * without);
+    bool said = false;
+    for (const std::string& line : r->take_log()) {
+        said |= line.find("reflections drawn as the ambient specular term") != std::string::npos;
+    }
+    EXPECT_TRUE(said);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}

@@ -2,6 +2,7 @@
 // and a whole glTF level. Removal bumps generations (stale handles are errors, never aliases), GL
 // objects go at once (live_gl_objects), and add/remove cycles and level streaming leave resident
 // memory flat (within 1%, measured after malloc_trim as in the soak test) with no GL error.
+#include <tangent/environment.hpp>
 #include <tangent/gltf.hpp>
 #include <tangent/material_library.hpp>
 #include <tangent/platform.hpp>
@@ -322,4 +323,84 @@ TEST(LifetimeGLTest, LevelChangesInOneRendererLeaveGlObjectsMemoryMaskAndForcedT
     // held is given back later, not yet explained); a shrink is no leak, so only growth is held.
     EXPECT_LT(memory.rss_growth(), 0.01);
     std::filesystem::remove_all(dir);
+}
+
+// instantiate_gltf's default rig: a file without lights gets a key light fixed to the view and
+// the studio environment; one with lights the environment alone; a scene that already names an
+// environment keeps it. remove_gltf takes away what the rig added, GL objects included.
+TEST(LifetimeGLTest, TheDefaultRigComesAndGoesWithItsLevel) {
+    Gl gl(64);
+    ASSERT_TRUE(gl.ctx);
+    auto rr = tangent::Renderer::create(gl.caps, {});
+    ASSERT_TRUE(rr);
+    tangent::Renderer& r = **rr;
+    auto lit =
+        tangent::load_gltf(std::string(TANGENT_SOURCE_DIR) + "/assets/scenes/panels/asset.gltf");
+    ASSERT_TRUE(lit) << lit.error();
+    tangent::GltfScene dark = *lit;
+    for (tangent::GltfNode& n : dark.nodes) {
+        n.light.reset();
+    }
+    const auto baseline = r.live_gl_objects();
+    tangent::Scene scene;
+    tangent::GltfInstanceOptions rig;
+    rig.default_lighting = true;
+    rig.environment_size = 16;
+    tangent::GltfInstance inst = tangent::instantiate_gltf(dark, r, scene, rig);
+    ASSERT_TRUE(scene.alive(inst.default_light));
+    const auto key = scene.light(inst.default_light);
+    ASSERT_TRUE(key);
+    EXPECT_EQ(key->kind, tangent::LightKind::Directional);
+    const float expected =
+        tangent::key_light_intensity(tangent::project_irradiance(tangent::studio_environment(16)));
+    EXPECT_EQ(key->intensity, expected);
+    EXPECT_GT(expected, 0.3f);
+    EXPECT_LT(expected, 1.0f);
+    ASSERT_TRUE(inst.default_environment.valid());
+    EXPECT_EQ(scene.environment(), inst.default_environment);
+    r.wait_for_environment(inst.default_environment);
+    // The key light keeps its place in the view as the camera moves.
+    for (const glm::dvec3 eye : {glm::dvec3(0, 0, 5), glm::dvec3(4, 2, -3)}) {
+        tangent::CameraDesc cam;
+        cam.view = glm::lookAt(eye, glm::dvec3(0.0), glm::dvec3(0, 1, 0));
+        cam.projection = glm::perspective(0.8, 1.0, 0.1, 100.0);
+        scene.set_camera_override(cam);
+        scene.update();
+        const tangent::FrameDesc& f = scene.frame(64, 64);
+        const glm::dmat4 want = glm::inverse(cam.view) * tangent::default_key_light_in_view();
+        const glm::dmat4 got = *scene.world(inst.default_light);
+        for (int c = 0; c < 4; ++c) {
+            EXPECT_LT(glm::length(got[c] - want[c]), 1e-9) << c;
+        }
+        ASSERT_EQ(f.lights.size(), 1u);
+        EXPECT_LT(glm::length(f.lights[0].direction - glm::dvec3(want[2])), 1e-9);
+        EXPECT_EQ(f.environment, inst.default_environment);
+        r.render(f);
+        EXPECT_GT(r.last_stats().environment_items, 0u);
+    }
+    ASSERT_TRUE(tangent::remove_gltf(inst, r, scene));
+    EXPECT_EQ(scene.node_count(), 0u);
+    EXPECT_FALSE(scene.environment().valid());
+    EXPECT_TRUE(same(r.live_gl_objects(), baseline));
+
+    // Lights of its own: no key light; the environment all the same.
+    inst = tangent::instantiate_gltf(*lit, r, scene, rig);
+    EXPECT_FALSE(scene.alive(inst.default_light));
+    EXPECT_TRUE(inst.default_environment.valid());
+    const tangent::EnvironmentHandle added = inst.default_environment;
+    ASSERT_TRUE(tangent::remove_gltf(inst, r, scene));
+    EXPECT_FALSE(r.has_environment(added));
+
+    // The host's environment stays the scene's, and is not removed with the level.
+    auto own = r.add_environment(
+        std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(8)), "own");
+    ASSERT_TRUE(own);
+    scene.set_environment(*own);
+    inst = tangent::instantiate_gltf(dark, r, scene, rig);
+    EXPECT_FALSE(inst.default_environment.valid());
+    EXPECT_TRUE(scene.alive(inst.default_light));
+    ASSERT_TRUE(tangent::remove_gltf(inst, r, scene));
+    EXPECT_EQ(scene.environment(), *own);
+    EXPECT_TRUE(r.has_environment(*own));
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
 }

@@ -139,8 +139,12 @@ TEST(DemoOptionsTest, BadFlagsNameTheFlag) {
     }
 }
 
-TEST(DemoOptionsTest, EnvironmentDefaultsToNoneAndParses) {
-    EXPECT_EQ(parse({})->environment, "none");
+// Unset: the default (a glTF's default rig, none for the built-in scenes); --orbit-light parses.
+TEST(DemoOptionsTest, EnvironmentDefaultsToUnsetAndParses) {
+    EXPECT_FALSE(parse({})->environment);
+    EXPECT_FALSE(parse({})->orbit_light);
+    EXPECT_TRUE(parse({"--orbit-light"})->orbit_light);
+    EXPECT_EQ(parse({"--environment", "none"})->environment, "none");
     EXPECT_EQ(parse({})->environment_intensity, 1.0f);
     const auto o = parse({"--environment", "studio", "--environment-intensity=0.5",
                           "--environment-rotation", "-1.5"});

@@ -314,3 +314,43 @@ TEST(SceneTest, TheSceneNamesItsEnvironmentInEveryFrame) {
     scene.set_environment({});
     EXPECT_FALSE(scene.frame(64, 64).environment.valid());
 }
+
+// A node attached to the view takes the camera's inverse view times its matrix in every frame():
+// a still camera keeps the frame as it was (nothing moved), a moved one moves the node and its
+// light with it; detached, it stays where it was; destroyed, it is forgotten.
+TEST(SceneTest, ANodeAttachedToTheViewFollowsTheCamera) {
+    tangent::Scene s;
+    const tangent::NodeHandle key = s.create_node({}, "key");
+    ASSERT_TRUE(s.set_light(key, {}));
+    const glm::dmat4 in_view = glm::translate(glm::dmat4(1.0), glm::dvec3(-1.0, 1.0, 2.0));
+    ASSERT_TRUE(s.attach_to_view(key, in_view));
+    tangent::CameraDesc cam;
+    cam.view = glm::lookAt(glm::dvec3(0, 0, 5), glm::dvec3(0.0), glm::dvec3(0, 1, 0));
+    cam.projection = glm::perspective(0.8, 1.0, 0.1, 100.0);
+    s.set_camera_override(cam);
+    s.update();
+    const std::uint64_t v0 = s.frame(64, 64).version;
+    auto position = [&] { return glm::dvec3((*s.world(key))[3]); };
+    const glm::dvec3 at = position();
+    EXPECT_LT(glm::length(at - glm::dvec3(-1.0, 1.0, 7.0)), 1e-12);
+    s.update();
+    EXPECT_EQ(s.frame(64, 64).version, v0);  // still: kept
+    EXPECT_EQ(s.stats().worlds_updated, 0u);
+    cam.view = glm::lookAt(glm::dvec3(5, 0, 0), glm::dvec3(0.0), glm::dvec3(0, 1, 0));
+    s.set_camera_override(cam);
+    s.update();
+    s.frame(64, 64);
+    const glm::dvec3 moved = position();
+    EXPECT_LT(glm::length(moved - glm::dvec3(7.0, 1.0, 1.0)), 1e-12);
+    ASSERT_TRUE(s.attach_to_view(key, std::nullopt));
+    cam.view = glm::lookAt(glm::dvec3(0, 5, 0.1), glm::dvec3(0.0), glm::dvec3(0, 1, 0));
+    s.set_camera_override(cam);
+    s.update();
+    s.frame(64, 64);
+    EXPECT_EQ(position(), moved);  // detached: where it was
+    ASSERT_TRUE(s.attach_to_view(key, in_view));
+    ASSERT_TRUE(s.destroy_node(key));
+    s.update();
+    s.frame(64, 64);  // forgets it
+    EXPECT_FALSE(s.attach_to_view(key, in_view));  // stale: an error
+}

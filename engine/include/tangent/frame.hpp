@@ -28,6 +28,7 @@ struct EnvironmentHandle {
     std::uint32_t index = UINT32_MAX;
     std::uint32_t generation = 0;
     bool valid() const { return index != UINT32_MAX; }
+    bool operator==(const EnvironmentHandle&) const = default;
 };
 
 // A spot light's cone (KHR_lights_punctual), radians, 0 <= inner <= outer <= pi/2: a point light
@@ -127,6 +128,10 @@ struct FrameStats {
     std::size_t pairs_reused = 0;          // ... kept from the previous frame
     int draw_calls = 0;                    // glDrawElements calls
     std::size_t environment_items = 0;     // items drawn with the environment term
+    // The fixed-function tiers' environment passes drawn, and the vertices whose environment
+    // colours were made again (an item's pose, the eye, the environment or its material changed).
+    std::size_t environment_passes = 0;
+    std::size_t environment_vertices = 0;
     std::size_t triangles = 0;  // ... and the triangles they drew, every pass and instance
     // Items drawn at a coarser level of detail than their full mesh (RendererDesc::lod_pixels).
     std::size_t lod_items = 0;

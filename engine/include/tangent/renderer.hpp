@@ -149,6 +149,7 @@ class Renderer {
     Result<EnvironmentHandle> add_environment(std::shared_ptr<const EnvironmentCube> cube,
                                               std::string name);
     Status remove_environment(EnvironmentHandle h);
+    bool has_environment(EnvironmentHandle h) const;  // false for a stale handle
     // The prepared environment, nullptr while it is being prepared or for a stale handle.
     std::shared_ptr<const PreparedEnvironment> environment(EnvironmentHandle h) const;
     // Blocks until `h` is prepared (a headless run that wants its first frame lit).

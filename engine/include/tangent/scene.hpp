@@ -98,6 +98,12 @@ class Scene {
     // update()): how a host places a light or an object in world space under any parent.
     Status set_world_position(NodeHandle node, const glm::dvec3& position);
     Status set_camera(NodeHandle node, const SceneCamera& camera);  // becomes the active camera
+    // Keeps `node` fixed to the view: each frame() first gives it the world inverse(view) x
+    // `in_view` (view space: +X right, +Y up, looking along -Z), whatever camera the frame uses,
+    // so that a light on it keeps its place on screen as the camera moves (a product viewer's key
+    // light: the default rig of instantiate_gltf). nullopt detaches it (it stays where it was);
+    // destroying the node detaches it too.
+    Status attach_to_view(NodeHandle node, std::optional<glm::dmat4> in_view);
     // A host camera (e.g. an orbit camera) used instead of the scene's; nullopt = the scene's.
     void set_camera_override(std::optional<CameraDesc> camera) { camera_override_ = camera; }
     // The environment every frame() names (FrameDesc::environment, with its intensity and its
@@ -147,6 +153,7 @@ class Scene {
     bool update_items();
     void build_frame(const CameraDesc& cam, int width, int height);
     void lights_reaching(const Aabb& bounds, std::vector<std::uint32_t>& out) const;
+    void follow_view(const CameraDesc& cam);
     LightDesc light_desc(std::uint32_t node) const;
 
     std::vector<Node> nodes_;
@@ -156,6 +163,13 @@ class Scene {
     std::size_t live_ = 0;
     std::uint32_t camera_node_ = UINT32_MAX;
     std::optional<CameraDesc> camera_override_;
+    struct ViewAttached {
+        NodeHandle node;
+        glm::dmat4 in_view{1.0};
+        std::optional<glm::dmat4> placed;  // the world it was last given
+        glm::dmat4 got{1.0};               // and the world update() made of it
+    };
+    std::vector<ViewAttached> view_attached_;  // attach_to_view
     EnvironmentHandle environment_;
     float environment_intensity_ = 1.0f;
     float environment_rotation_ = 0.0f;

@@ -1,6 +1,7 @@
 // Scene assembly: CPU data from io (a GltfScene) into the renderer (gl) and the scene graph (core).
 // It lives above both, in the umbrella library, so io never includes the renderer.
 #include <tangent/animation.hpp>
+#include <tangent/environment.hpp>
 #include <tangent/gltf.hpp>
 #include <tangent/material_library.hpp>
 #include <tangent/renderer.hpp>
@@ -8,7 +9,43 @@
 
 namespace tangent {
 
-GltfInstance instantiate_gltf(const GltfScene& g, Renderer& renderer, Scene& scene) {
+glm::dmat4 default_key_light_in_view() {
+    const glm::dvec3 z = glm::normalize(glm::dvec3(-0.6, 0.6, 1.0));
+    const glm::dvec3 x = glm::normalize(glm::cross(glm::dvec3(0.0, 1.0, 0.0), z));
+    const glm::dvec3 y = glm::cross(z, x);
+    return glm::dmat4(glm::dvec4(x, 0.0), glm::dvec4(y, 0.0), glm::dvec4(z, 0.0),
+                      glm::dvec4(0.0, 0.0, 0.0, 1.0));
+}
+
+namespace {
+
+// GltfInstanceOptions::default_lighting: the key light where the file brings none, the studio
+// environment where the scene names none.
+void add_default_rig(GltfInstance& inst, Renderer& renderer, Scene& scene,
+                     const GltfInstanceOptions& options) {
+    const bool environment = options.default_environment && !scene.environment().valid();
+    auto studio = std::make_shared<const EnvironmentCube>(
+        studio_environment(std::clamp(options.environment_size, 8, 1024)));
+    if (!inst.has_light) {
+        SceneLight key;
+        key.kind = LightKind::Directional;
+        key.intensity = key_light_intensity(project_irradiance(*studio));
+        inst.default_light = scene.create_node({}, "default key light");
+        (void)scene.set_light(inst.default_light, key);
+        (void)scene.attach_to_view(inst.default_light, default_key_light_in_view());
+    }
+    if (environment) {
+        if (auto added = renderer.add_environment(std::move(studio), "studio")) {
+            inst.default_environment = *added;
+            scene.set_environment(*added);
+        }
+    }
+}
+
+}  // namespace
+
+GltfInstance instantiate_gltf(const GltfScene& g, Renderer& renderer, Scene& scene,
+                              const GltfInstanceOptions& options) {
     GltfInstance inst;
     for (const MaterialDesc& m : g.materials) {
         inst.materials.push_back(renderer.add_material(m));
@@ -56,6 +93,9 @@ GltfInstance instantiate_gltf(const GltfScene& g, Renderer& renderer, Scene& sce
             ++made;
         }
     }
+    if (options.default_lighting) {
+        add_default_rig(inst, renderer, scene, options);
+    }
     scene.update();
     for (std::size_t i = 0; i < g.nodes.size(); ++i) {
         for (int pi : g.nodes[i].primitives) {
@@ -81,12 +121,23 @@ Status remove_gltf(GltfInstance& inst, Renderer& renderer, Scene& scene, Materia
             (void)scene.destroy_node(n);  // a subtree may already be gone with its parent
         }
     }
+    if (scene.alive(inst.default_light)) {
+        (void)scene.destroy_node(inst.default_light);
+    }
     Status first = Ok{};
     auto keep_first = [&](Status s) {
         if (!s && first) {
             first = std::move(s);
         }
     };
+    if (inst.default_environment.valid()) {
+        if (scene.environment() == inst.default_environment) {
+            scene.set_environment({});
+        }
+        if (renderer.has_environment(inst.default_environment)) {
+            keep_first(renderer.remove_environment(inst.default_environment));
+        }
+    }
     // Meshes first: a material is in use only while a live mesh draws it.
     for (const MeshHandle m : inst.meshes) {
         if (renderer.mesh(m)) {

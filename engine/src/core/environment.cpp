@@ -337,6 +337,22 @@ ShIrradiance project_irradiance(const EnvironmentCube& cube) {
     return sh;
 }
 
+float key_light_intensity(const ShIrradiance& irradiance) {
+    constexpr int kSteps = 32;
+    float brightest = 0.0f;
+    for (int f = 0; f < 6; ++f) {
+        for (int y = 0; y < kSteps; ++y) {
+            for (int x = 0; x < kSteps; ++x) {
+                const glm::vec3 d = cube_direction(f, (float(x) + 0.5f) / kSteps * 2.0f - 1.0f,
+                                                   (float(y) + 0.5f) / kSteps * 2.0f - 1.0f);
+                const glm::vec3 e = irradiance.at(glm::normalize(d));
+                brightest = std::max({brightest, e.r, e.g, e.b});
+            }
+        }
+    }
+    return std::max(0.0f, 1.0f - brightest);
+}
+
 glm::vec3 integrate_irradiance(const EnvironmentCube& cube, glm::vec3 n) {
     return glm::vec3(integrate_cosine_power(cube, n, 1.0f) / double(kPi));
 }

@@ -184,6 +184,49 @@ Status Scene::set_matrix(NodeHandle h, const glm::dmat4& local) {
     return Ok{};
 }
 
+Status Scene::attach_to_view(NodeHandle h, std::optional<glm::dmat4> in_view) {
+    if (!get(h)) {
+        return Error{"attach_to_view: stale or invalid node handle " + std::to_string(h.index)};
+    }
+    std::erase_if(view_attached_, [&](const ViewAttached& a) { return a.node == h; });
+    if (in_view) {
+        view_attached_.push_back({h, *in_view, std::nullopt});
+    }
+    return Ok{};
+}
+
+// The nodes attached to the view, moved to where `cam` puts them (only those whose world differs,
+// so a still camera moves nothing), and the world transforms brought up to date.
+void Scene::follow_view(const CameraDesc& cam) {
+    std::erase_if(view_attached_, [&](const ViewAttached& a) { return !alive(a.node); });
+    if (view_attached_.empty()) {
+        return;
+    }
+    const glm::dmat4 eye = glm::inverse(cam.view);
+    bool moved = false;
+    for (ViewAttached& a : view_attached_) {
+        const Node& n = nodes_[a.node.index];
+        const glm::dmat4 world = eye * a.in_view;
+        if (n.dirty || a.placed != world || n.world != a.got) {  // camera, host or parent moved
+            const glm::dmat4 parent =
+                n.parent != UINT32_MAX ? nodes_[n.parent].world : glm::dmat4(1.0);
+            (void)set_matrix(a.node, glm::inverse(parent) * world);
+            a.placed = world;
+            moved = true;
+        }
+    }
+    if (moved) {
+        const double earlier_ms = update_ms_;
+        const std::size_t earlier = stats_.worlds_updated;
+        update();
+        update_ms_ += earlier_ms;
+        stats_.worlds_updated += earlier;
+        for (ViewAttached& a : view_attached_) {
+            a.got = nodes_[a.node.index].world;
+        }
+    }
+}
+
 Result<glm::dmat4> Scene::local(NodeHandle h) const {
     const Node* n = get(h);
     if (!n) {
@@ -389,6 +432,7 @@ CameraDesc Scene::view_camera(int width, int height) const {
 const FrameDesc& Scene::frame(int width, int height) {
     const auto t0 = Clock::now();
     const CameraDesc cam = view_camera(width, height);
+    follow_view(cam);
     const bool same_view = frame_.version != 0 && width == frame_.width &&
                            height == frame_.height && cam.view == frame_.camera.view &&
                            cam.projection == frame_.camera.projection;

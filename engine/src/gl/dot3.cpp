@@ -16,6 +16,7 @@
 //    in the combiners' RGB and added with SRC_ALPHA, ONE, the self-shadow as the source alpha.
 // Self-shadowing: the vertex colour carries clamp(8 Lz / |L|, 0, 1), Lz being the tangent-space
 // (geometric-normal) component, so a bump never lights a surface that faces away from the light.
+#include "environment_passes.hpp"
 #include "tier_module.hpp"
 
 #include <tangent/pbr.hpp>
@@ -694,7 +695,7 @@ class Dot3Tier final : public TierModule {
         if (passes.wrote_alpha()) {
             ctx.alpha_scratch = true;  // N.L or (N.H)^m went through destination alpha
         }
-        return {n, {}};
+        return {n + environment_.draw(ctx, t), {}};
     }
 
     Renderer::GlObjects held() const override {
@@ -704,10 +705,13 @@ class Dot3Tier final : public TierModule {
         o.buffers = streams_.buffers();
         return o;
     }
-    std::size_t held_bytes() const override { return streams_.bytes(); }
+    std::size_t held_bytes() const override { return streams_.bytes() + environment_.held_bytes(); }
 
     // Streams of pairs not drawn lately go, and all of them when the mask took buffers away.
-    void end_frame(TierContext& ctx, int keep_frames) override { streams_.evict(ctx, keep_frames); }
+    void end_frame(TierContext& ctx, int keep_frames) override {
+        streams_.evict(ctx, keep_frames);
+        environment_.end_frame(ctx.frame, keep_frames);
+    }
     void forget_mesh(TierContext& ctx, std::uint64_t mesh_id) override {
         streams_.evict(ctx, std::numeric_limits<int>::max(), mesh_id);
     }
@@ -715,6 +719,7 @@ class Dot3Tier final : public TierModule {
 
     void release(TierContext& ctx) override {
         streams_.release(ctx);
+        environment_.release();
         for (GLuint* t : {&shared_.cube_map, &shared_.white, &shared_.flat_normal}) {
             ctx.delete_texture(*t);
         }
@@ -785,6 +790,7 @@ class Dot3Tier final : public TierModule {
 
     Dot3Shared shared_;
     PairStreams streams_;
+    EnvironmentPasses environment_;
 };
 
 }  // namespace

@@ -100,6 +100,10 @@ Status Renderer::remove_environment(EnvironmentHandle h) {
     return Ok{};
 }
 
+bool Renderer::has_environment(EnvironmentHandle h) const {
+    return impl_->environment_entry(h) != nullptr;
+}
+
 std::shared_ptr<const PreparedEnvironment> Renderer::environment(EnvironmentHandle h) const {
     const EnvironmentEntry* e = impl_->environment_entry(h);
     return e && e->ready() ? e->pending.get() : nullptr;  // a shared_future: any number of reads

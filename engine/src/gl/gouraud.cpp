@@ -1,5 +1,7 @@
-// The gouraud tier: GL 1.1 fixed-function per-vertex lighting. One pass; no normal map, no CPU
-// light vectors, no GL objects of its own.
+// The gouraud tier: GL 1.1 fixed-function per-vertex lighting. One pass (and the ambient and
+// environment passes where the frame has them); no normal map, no CPU light vectors, no GL
+// objects of its own.
+#include "environment_passes.hpp"
 #include "tier_module.hpp"
 
 #include <tangent/lighting.hpp>
@@ -73,26 +75,6 @@ void set_lights(TierContext& ctx, const TierItem& t, glm::vec3 kd_scale) {
     glPopMatrix();
 }
 
-// The mean RGB of `img` (white without one), worked out once and kept in `cache`.
-glm::vec3 mean_colour(std::optional<glm::vec3>& cache, const MapImage& map, TierContext& ctx) {
-    if (!map) {
-        return glm::vec3(1.0f);
-    }
-    if (!cache) {
-        const std::shared_ptr<const Image8> img = map.pixels();  // held through the release below
-        ctx.uploaded(map);
-        glm::dvec3 sum(0.0);
-        const std::size_t n = std::size_t(img->width) * std::size_t(img->height);
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::uint8_t* p = img->pixels.data() + i * std::size_t(img->channels);
-            const int c = img->channels;
-            sum += glm::dvec3(p[0], p[std::min(1, c - 1)], p[std::min(2, c - 1)]);
-        }
-        cache = glm::vec3(sum / (255.0 * double(std::max<std::size_t>(n, 1))));
-    }
-    return *cache;
-}
-
 // The mesh's COLOR_0 as the primary colour (on) or not (off); nothing without one.
 void vertex_colours(const MeshArrays& a, bool on) {
     if (!a.colors) {
@@ -150,7 +132,7 @@ void set_material(TierContext& ctx, const TierItem& t) {
     glMaterialfv(face, GL_EMISSION, glm::value_ptr(kBlack));
     glMaterialfv(face, GL_DIFFUSE, glm::value_ptr(glm::vec4(d.diffuse, d.alpha)));
     // A specular map cannot modulate per-vertex highlights: its mean colour does (README).
-    const glm::vec3 ks = d.specular * mean_colour(t.gl.mean_specular, d.specular_texture, ctx);
+    const glm::vec3 ks = d.specular * ctx.mean_specular(t.gl, d);
     glMaterialfv(face, GL_SPECULAR, glm::value_ptr(t.specular ? glm::vec4(ks, 1.0f) : kBlack));
     float shininess = float(sanitize_shininess(d.shininess));
     if (shininess > 128.0f) {
@@ -228,12 +210,20 @@ class GouraudTier final : public TierModule {
         glDisableClientState(GL_NORMAL_ARRAY);
         glDisable(GL_LIGHTING);
         glDisable(GL_NORMALIZE);
-        return {1 + ambient_pass(ctx, t), {}};
+        const int n = 1 + ambient_pass(ctx, t);
+        return {n + environment_.draw(ctx, t), {}};
     }
 
     Renderer::GlObjects held() const override { return {}; }
-    void release(TierContext&) override {}
+    std::size_t held_bytes() const override { return environment_.held_bytes(); }
+    void end_frame(TierContext& ctx, int keep_frames) override {
+        environment_.end_frame(ctx.frame, keep_frames);
+    }
+    void release(TierContext&) override { environment_.release(); }
     bool uses_normal_map() const override { return false; }
+
+  private:
+    EnvironmentPasses environment_;
 };
 
 }  // namespace

@@ -243,7 +243,7 @@ MaterialHandle Renderer::add_material(MaterialDesc material) {
 
 void Renderer::Impl::release_textures(MaterialEntry& m) {
     for (GLuint* t : {&m.gl.diffuse_tex, &m.gl.normal_tex, &m.gl.specular_tex, &m.gl.occlusion_tex,
-                      &m.gl.emissive_tex, &m.gl.ambient_tex}) {
+                      &m.gl.emissive_tex, &m.gl.ambient_tex, &m.gl.environment_tex}) {
         ctx.delete_texture(*t);
     }
 }
@@ -273,6 +273,7 @@ void Renderer::Impl::drop_changed_textures(MaterialEntry& e, const MaterialDesc&
     if (any || next.diffuse != was.diffuse || next.emissive != was.emissive ||
         next.occlusion_strength != was.occlusion_strength) {
         ctx.delete_texture(e.gl.ambient_tex);
+        ctx.delete_texture(e.gl.environment_tex);
         e.gl.mean_specular.reset();
     }
 }
@@ -765,10 +766,6 @@ void Renderer::Impl::draw_item(const FrameDesc& f, std::size_t i, const Prepared
     MaterialEntry& mat = *lookup(materials, f.items[i].material);
     const auto [diffuse, specular] = item_passes[i];
     const MeshArrays arrays = set_up_item(f, i, it, mat);
-    if (ctx.environment && mat.choice.tier != Tier::PerPixel) {
-        ctx.note("material '" + mat.desc.name + "': " + std::string(tier_name(mat.choice.tier)) +
-                 " does not draw the environment yet (perpixel does); drawn without it");
-    }
     const TierDrawn drawn =
         tier(mat.choice.tier)
             .draw(ctx, TierItem{it, arrays, mat.desc, mat.gl, f, eye, diffuse, specular});

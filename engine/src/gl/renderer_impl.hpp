@@ -84,6 +84,9 @@ struct Renderer::Impl {
     // The frame's environment into ctx.environment (null: none), uploading it when it is ready.
     void resolve_environment(const FrameDesc& f);
     EnvironmentEntry* environment_entry(EnvironmentHandle h);
+    const EnvironmentEntry* environment_entry(EnvironmentHandle h) const {
+        return const_cast<Impl*>(this)->environment_entry(h);
+    }
     void release_environments();
     Capabilities supported;
     Capabilities active;

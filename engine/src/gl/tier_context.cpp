@@ -439,6 +439,44 @@ GLuint TierContext::ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 
     return m.ambient_tex;
 }
 
+GLuint TierContext::environment_map(MaterialGl& m, const MaterialDesc& d) {
+    if (m.environment_tex) {
+        return m.environment_tex;
+    }
+    MaterialDesc kd_ao = d;
+    kd_ao.emissive = glm::vec3(0.0f);
+    kd_ao.emissive_texture = {};
+    const auto img =
+        timed_bake(*stats, [&] { return bake_ambient_emissive(kd_ao, glm::vec3(1.0f), false); });
+    uploaded(d.occlusion_texture);
+    uploaded(d.diffuse_texture, !m.diffuse_tex);
+    if (!img) {
+        return 0;  // kd is black
+    }
+    m.environment_tex = upload_color_texture(*img, ambient_emissive_mapping(d));
+    return m.environment_tex;
+}
+
+glm::vec3 TierContext::mean_specular(MaterialGl& m, const MaterialDesc& d) {
+    if (!d.specular_texture) {
+        return glm::vec3(1.0f);
+    }
+    if (!m.mean_specular) {
+        const std::shared_ptr<const Image8> img =
+            d.specular_texture.pixels();  // held through the release below
+        uploaded(d.specular_texture);
+        glm::dvec3 sum(0.0);
+        const std::size_t n = std::size_t(img->width) * std::size_t(img->height);
+        const int c = img->channels;
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::uint8_t* p = img->pixels.data() + i * std::size_t(c);
+            sum += glm::dvec3(p[0], p[std::min(1, c - 1)], p[std::min(2, c - 1)]);
+        }
+        m.mean_specular = glm::vec3(sum / (255.0 * double(std::max<std::size_t>(n, 1))));
+    }
+    return *m.mean_specular;
+}
+
 GLuint TierContext::diffuse_texture(MaterialGl& m, const MaterialDesc& d, bool baked_from) {
     if (!m.diffuse_tex && d.diffuse_texture) {
         m.diffuse_tex = upload_color_texture(*d.diffuse_texture, d.diffuse_uv);

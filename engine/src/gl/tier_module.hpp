@@ -33,7 +33,8 @@ struct MaterialGl {
     GLuint occlusion_tex = 0;  // MaterialDesc::occlusion_texture
     GLuint emissive_tex = 0;   // MaterialDesc::emissive_texture
     // The fixed-function tiers' bake (tangent/pbr.hpp), made on first use after a load or edit:
-    GLuint ambient_tex = 0;  // ka kd ao + emissive, for `ambient_of`
+    GLuint ambient_tex = 0;      // ka kd ao + emissive, for `ambient_of`
+    GLuint environment_tex = 0;  // kd ao, the environment's diffuse pass (environment_passes.hpp)
     glm::vec3 ambient_of{-1.0f};
     std::optional<glm::vec3> mean_specular;  // of specular_texture (gouraud's one ks)
     std::string last_note;  // the tier's per-material line last said (the dot3 exponent)
@@ -138,6 +139,13 @@ class TierContext {
     // The ambient-and-emissive pass's map for the frame's ambient, rebaked when it changes; 0
     // when the material has neither term. Read through ambient_emissive_mapping (tangent/pbr.hpp).
     GLuint ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 ambient);
+    // kd x ao baked (bake_ambient_emissive of the material without emissive, under a white
+    // ambient): the fixed-function tiers' environment diffuse pass for a material with an
+    // occlusion map. Read through ambient_emissive_mapping.
+    GLuint environment_map(MaterialGl& m, const MaterialDesc& d);
+    // The mean RGB of the material's specular map (white without one), worked out once and kept
+    // in m.mean_specular: the one ks of gouraud's highlights and of the environment's reflection.
+    glm::vec3 mean_specular(MaterialGl& m, const MaterialDesc& d);
 
     // Fixed function: the active unit `unit`'s texture matrix set to the mapping's transform
     // (identity for null), sent only when it differs from what the unit has; the matrix mode is

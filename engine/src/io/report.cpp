@@ -46,6 +46,8 @@ nlohmann::json stats_value(const FrameStats& stats) {
             {"pairs_reused", stats.pairs_reused},
             {"draw_calls", stats.draw_calls},
             {"environment_items", stats.environment_items},
+            {"environment_passes", stats.environment_passes},
+            {"environment_vertices", stats.environment_vertices},
             {"triangles", stats.triangles},
             {"lod_items", stats.lod_items},
             {"bytes_uploaded", stats.bytes_uploaded},

@@ -1,0 +1,259 @@
+#include "environment_passes.hpp"
+
+#include "core/environment_vertices.hpp"
+
+#include <tangent/lighting.hpp>
+#include <tangent/pbr.hpp>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+
+namespace tangent {
+
+namespace {
+
+std::uint64_t item_hash(std::uint64_t mesh_key, const glm::dmat4& model) {
+    std::uint64_t h = mesh_key * 0x9E3779B97F4A7C15ull;
+    for (int c = 0; c < 4; ++c) {
+        for (int r = 0; r < 4; ++r) {
+            h = (h ^ std::bit_cast<std::uint64_t>(model[c][r])) * 0x100000001B3ull;
+        }
+    }
+    return h;
+}
+
+// GL_RGB_SCALE for an intensity: the smallest of 1, 2 and 4 that brings it to 1 or under.
+float rgb_scale(float intensity) {
+    return intensity <= 1.0f ? 1.0f : intensity <= 2.0f ? 2.0f : 4.0f;
+}
+
+// The cube map's level for a Blinn-Phong exponent: as perpixel's shader picks it.
+float reflection_level(const FrameEnvironment& env, double shininess) {
+    const double m = std::max(sanitize_shininess(shininess), 1e-3);
+    return std::clamp(float(std::log2(4096.0 / m) * 0.5), 0.0f, env.last_level);
+}
+
+bool has_lod_clamp(const Capabilities& c) {
+    return c.gl_version >= GlVersion{1, 2} || c.extensions.has("GL_SGIS_texture_lod");
+}
+
+void colour_array(TierContext& ctx, const std::vector<glm::vec4>& c) {
+    ctx.bind_array_buffer(0);
+    glEnableClientState(GL_COLOR_ARRAY);
+    glColorPointer(4, GL_FLOAT, 0, c.data());
+}
+
+}  // namespace
+
+const EnvironmentPasses::Colours& EnvironmentPasses::colours(TierContext& ctx, const TierItem& t,
+                                                             const Key& key) {
+    Colours& c = items_[item_hash(key.mesh_key, key.model)];
+    c.last_frame = ctx.frame;
+    if (c.key == key && !c.diffuse.empty()) {
+        return c;
+    }
+    c.key = key;
+    const FrameEnvironment& env = *ctx.environment;
+    ShIrradiance sh;
+    sh.coefficients = env.sh;
+    const Mesh& mesh = *t.item.mesh;
+    const VertexEnvironmentInputs in{mesh,        t.item.frame, t.item.model,
+                                     t.eye_world, sh,           env.from_world};
+    std::vector<glm::vec4> seen;
+    environment_at_vertices(in, seen);
+    std::vector<glm::vec4> along_r;
+    if (key.ambient_specular) {
+        ambient_specular_at_vertices(in, along_r);
+    }
+    const std::size_t n = seen.size();
+    const bool coloured = mesh.colors.size() == n;
+    const float scale = rgb_scale(env.intensity);
+    c.diffuse.resize(n);
+    c.reflect.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const glm::vec4 vc = coloured ? mesh.colors[i] : glm::vec4(1.0f);
+        const float w = seen[i].a;
+        const glm::vec3 f = key.ks + (glm::vec3(1.0f) - key.ks) * w;
+        c.diffuse[i] = glm::vec4(key.kd * glm::vec3(seen[i]) * glm::vec3(vc), key.alpha * vc.a);
+        const glm::vec3 r =
+            key.ambient_specular ? f * glm::vec3(along_r[i]) : f * (env.intensity / scale);
+        c.reflect[i] = glm::vec4(r, key.alpha * vc.a);
+    }
+    ctx.stats->environment_vertices += n;
+    return c;
+}
+
+int EnvironmentPasses::draw(TierContext& ctx, const TierItem& t) {
+    if (!ctx.environment || (!t.diffuse && !t.specular)) {
+        return 0;
+    }
+    const MaterialDesc& d = t.desc;
+    const glm::vec3 ks = d.specular * ctx.mean_specular(t.gl, d);
+    const bool reflect = t.specular && std::max({ks.r, ks.g, ks.b}) >= kMinReflectionKs;
+    // A black kd (a metal) has no diffuse part to draw.
+    const bool diffuse = t.diffuse && (d.diffuse_texture ||
+                                       std::max({d.diffuse.r, d.diffuse.g, d.diffuse.b}) > 0.0f);
+    if (!diffuse && !reflect) {
+        return 0;
+    }
+    const bool cube = ctx.active->has(Feature::TextureCubeMap);
+    if (reflect && !cube) {
+        ctx.note("environment: no cube maps (" +
+                 ctx.active->why_missing[std::size_t(Feature::TextureCubeMap)] +
+                 "): reflections drawn as the ambient specular term F(ks) E(r), per vertex");
+    }
+    Key key;
+    key.mesh_key = t.item.mesh_key;
+    key.model = t.item.model;
+    key.eye = t.eye_world;
+    key.texture = ctx.environment->texture;
+    key.sh = ctx.environment->sh;
+    key.from_world = ctx.environment->from_world;
+    key.kd = d.occlusion_texture ? glm::vec3(1.0f) : d.diffuse;  // the bake holds kd itself
+    key.ks = ks;
+    key.alpha = d.alpha_mode == AlphaMode::Blend ? std::clamp(d.alpha, 0.0f, 1.0f) : 1.0f;
+    key.ambient_specular = !cube;
+    const Colours& c = colours(ctx, t, key);
+    ctx.active_texture(0);
+    ctx.client_active_texture(0);
+    ctx.state.blend(d.alpha_mode == AlphaMode::Blend ? GL_SRC_ALPHA : GL_ONE, GL_ONE);
+    ctx.state.depth(GL_EQUAL, false);
+    ctx.state.color_mask(true, false);
+    int n = 0;
+    if (diffuse) {
+        n += diffuse_pass(ctx, t, c);
+    }
+    if (reflect) {
+        n += reflection_pass(ctx, t, c, cube);
+    }
+    glDisableClientState(GL_COLOR_ARRAY);
+    glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
+    ctx.stats->environment_passes += std::size_t(n);
+    ++ctx.stats->environment_items;
+    return n;
+}
+
+int EnvironmentPasses::diffuse_pass(TierContext& ctx, const TierItem& t, const Colours& c) {
+    const MaterialDesc& d = t.desc;
+    const MeshArrays& a = t.arrays;
+    colour_array(ctx, c.diffuse);
+    // kd: the diffuse map, or with an occlusion map the kd x ao bake (1x1 for constants).
+    const GLuint map = d.occlusion_texture ? ctx.environment_map(t.gl, d)
+                       : a.uvs             ? ctx.diffuse_texture(t.gl, d)
+                                           : 0;
+    const TextureMapping mapping = d.occlusion_texture ? ambient_emissive_mapping(d) : d.diffuse_uv;
+    if (map) {
+        glEnable(GL_TEXTURE_2D);
+        glBindTexture(GL_TEXTURE_2D, map);
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+        if (a.uvs) {
+            ctx.bind_array_buffer(a.vertex_buffer);
+            glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+            glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(mapping.texcoord));
+            ctx.texture_matrix(0, &mapping);
+        }
+    }
+    const std::size_t colours = a.in_buffers() ? 0 : a.vertex_count * 4 * sizeof(float);
+    ctx.draw_triangles(a, a.client_bytes(false, map && a.uvs, false) + colours);
+    if (map) {
+        if (a.uvs) {
+            glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+        }
+        glDisable(GL_TEXTURE_2D);
+        ctx.reset_texture_matrices();
+    }
+    return 1;
+}
+
+int EnvironmentPasses::reflection_pass(TierContext& ctx, const TierItem& t, const Colours& c,
+                                       bool cube) {
+    const MeshArrays& a = t.arrays;
+    const FrameEnvironment& env = *ctx.environment;
+    colour_array(ctx, c.reflect);
+    if (!cube) {  // the ambient specular term: the colours alone
+        ctx.draw_triangles(a, a.client_bytes(false, false, false) +
+                                  (a.in_buffers() ? 0 : a.vertex_count * 4 * sizeof(float)));
+        return 1;
+    }
+    ctx.count(Feature::TextureCubeMap);
+    glEnable(GL_TEXTURE_CUBE_MAP);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, env.texture);
+    const bool lod = has_lod_clamp(*ctx.active);
+    if (lod) {
+        const float level = reflection_level(env, t.desc.shininess);
+        glTexParameterf(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_LOD, level);
+        glTexParameterf(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LOD, level);
+    } else {
+        ctx.note("environment: no texture LOD clamp (GL " + ctx.active->version_string +
+                 " without GL_SGIS_texture_lod): reflections at the level GL picks, not the "
+                 "material's");
+    }
+    for (GLenum coord : {GL_S, GL_T, GL_R}) {
+        glTexGeni(coord, GL_TEXTURE_GEN_MODE, GL_REFLECTION_MAP);
+    }
+    glEnable(GL_TEXTURE_GEN_S);
+    glEnable(GL_TEXTURE_GEN_T);
+    glEnable(GL_TEXTURE_GEN_R);
+    // Texgen's r is in eye space: back to world, then into the environment's frame.
+    const glm::mat3 eye_to_env =
+        env.from_world * glm::mat3(glm::transpose(glm::dmat3(t.frame.camera.view)));
+    glMatrixMode(GL_TEXTURE);
+    glLoadMatrixf(glm::value_ptr(glm::mat4(eye_to_env)));
+    glMatrixMode(GL_MODELVIEW);
+    ctx.bind_array_buffer(a.vertex_buffer);
+    glEnableClientState(GL_NORMAL_ARRAY);
+    glNormalPointer(GL_FLOAT, 0, a.normals);
+    glEnable(GL_NORMALIZE);
+    const float scale = rgb_scale(env.intensity);
+    const bool scaled = scale > 1.0f && ctx.active->has(Feature::TextureEnvCombine);
+    if (scaled) {
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
+        glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GL_MODULATE);
+        glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_RGB, GL_TEXTURE);
+        glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_RGB, GL_PRIMARY_COLOR);
+        glTexEnvf(GL_TEXTURE_ENV, GL_RGB_SCALE, scale);
+    } else {
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    }
+    const std::size_t client = a.in_buffers() ? 0 : a.vertex_count * 4 * sizeof(float);
+    ctx.draw_triangles(a, a.client_bytes(true, false, false) + client);
+    if (scaled) {
+        glTexEnvf(GL_TEXTURE_ENV, GL_RGB_SCALE, 1.0f);
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    }
+    glDisable(GL_NORMALIZE);
+    glDisableClientState(GL_NORMAL_ARRAY);
+    glMatrixMode(GL_TEXTURE);
+    glLoadIdentity();
+    glMatrixMode(GL_MODELVIEW);
+    glDisable(GL_TEXTURE_GEN_S);
+    glDisable(GL_TEXTURE_GEN_T);
+    glDisable(GL_TEXTURE_GEN_R);
+    if (lod) {
+        glTexParameterf(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_LOD, -1000.0f);
+        glTexParameterf(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LOD, 1000.0f);
+    }
+    glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
+    glDisable(GL_TEXTURE_CUBE_MAP);
+    return 1;
+}
+
+void EnvironmentPasses::end_frame(std::uint64_t frame, int keep_frames) {
+    std::erase_if(items_, [&](const auto& e) {
+        return frame - e.second.last_frame > std::uint64_t(std::max(keep_frames, 0));
+    });
+}
+
+std::size_t EnvironmentPasses::held_bytes() const {
+    std::size_t b = 0;
+    for (const auto& [h, c] : items_) {
+        b += (c.diffuse.capacity() + c.reflect.capacity()) * sizeof(glm::vec4);
+    }
+    return b;
+}
+
+}  // namespace tangent
