@@ -351,6 +351,6 @@ TEST(SceneTest, ANodeAttachedToTheViewFollowsTheCamera) {
     ASSERT_TRUE(s.attach_to_view(key, in_view));
     ASSERT_TRUE(s.destroy_node(key));
     s.update();
-    s.frame(64, 64);  // forgets it
+    s.frame(64, 64);                               // forgets it
     EXPECT_FALSE(s.attach_to_view(key, in_view));  // stale: an error
 }
