@@ -11,6 +11,9 @@
 //   spot       a floor lit by a spot light (inner and outer cone)
 //   skin       a column skinned to two joints (JOINTS_0, WEIGHTS_0, inverse bind matrices), bending
 //   morph      a quad with two morph targets (one a sparse accessor), its weights animated
+//   grid       the metal/rough spheres grid (as Khronos' MetalRoughSpheres): 5 x 5 spheres,
+//              metalness 0 to 1 by row (top to bottom), roughness 0 to 1 by column; no lights
+//   lambert    a white Lambertian sphere (base 1, metal 0, roughness 1); no lights
 //   environment  sky.hdr and sky.exr: an equirectangular procedural sky (a gradient over a floor,
 //              a sun), 64x32 float RGB through OpenImageIO
 //   tangent-make-test-assets OUT_DIR [--size N]
@@ -236,6 +239,36 @@ void spheres(Doc& d, int size) {
             {"translation", {0.9, 0, 0}}});
     d.point_light({2.0f, 2.0f, 3.0f}, 1.5);
     d.camera({0.0f, 0.0f, 4.0f});
+}
+
+// No lights: lit by what the host brings (instantiate_gltf's default rig).
+void grid(Doc& d, int) {
+    const Mesh sphere = tangent::make_uv_sphere(0.4f, 32, 16);
+    for (int row = 0; row < 5; ++row) {
+        for (int col = 0; col < 5; ++col) {
+            const double metal = row / 4.0, rough = col / 4.0;
+            const std::string name = "metal" + std::to_string(row) + "_rough" + std::to_string(col);
+            const int m = d.material({{"name", name},
+                                      {"pbrMetallicRoughness",
+                                       {{"baseColorFactor", {0.95, 0.93, 0.88, 1.0}},
+                                        {"metallicFactor", metal},
+                                        {"roughnessFactor", rough}}}});
+            d.node({{"name", name},
+                    {"mesh", d.mesh(sphere, m)},
+                    {"translation", {(col - 2) * 1.0, (2 - row) * 1.0, 0.0}}});
+        }
+    }
+    d.camera({0.0f, 0.0f, 7.5f});
+}
+
+void lambert(Doc& d, int) {
+    const int white = d.material({{"name", "white"},
+                                  {"pbrMetallicRoughness",
+                                   {{"baseColorFactor", {1.0, 1.0, 1.0, 1.0}},
+                                    {"metallicFactor", 0.0},
+                                    {"roughnessFactor", 1.0}}}});
+    d.node({{"name", "white"}, {"mesh", d.mesh(tangent::make_uv_sphere(1.0f, 48, 24), white)}});
+    d.camera({0.0f, 0.0f, 3.5f});
 }
 
 // A strip folded into a V along v = 0.5, its occlusion darkest at the fold.
@@ -598,9 +631,9 @@ int main(int argc, char** argv) {
         return 2;
     }
     const std::pair<const char*, void (*)(Doc&, int)> kinds[] = {
-        {"spheres", spheres}, {"crevice", crevice}, {"foliage", foliage},
-        {"pane", pane},       {"tile", tile},       {"hierarchy", hierarchy},
-        {"spot", spot},       {"skin", skin},       {"morph", morph}};
+        {"spheres", spheres}, {"crevice", crevice},     {"foliage", foliage}, {"pane", pane},
+        {"tile", tile},       {"hierarchy", hierarchy}, {"spot", spot},       {"skin", skin},
+        {"morph", morph},     {"grid", grid},           {"lambert", lambert}};
     for (const auto& [name, make] : kinds) {
         const fs::path dir = out / name;
         std::error_code ec;

@@ -1,5 +1,6 @@
 // The panel driven headlessly through ImGui's input (synthetic mouse and keyboard on an offscreen
 // context), checked by what the renderer then does: the frame plan, tiers, feature calls, files.
+#include <tangent/environment.hpp>
 #include <tangent/material_library.hpp>
 #include <tangent/panel.hpp>
 #include <tangent/platform.hpp>
@@ -69,6 +70,12 @@ struct Harness {
         frame = three_sphere_frame(scene, draw, kW, kH);
         frame.diffuse = state.diffuse;
         frame.specular = state.specular;
+        // As a host without a Scene does: the panel's environment into the frame.
+        if (state.environment.on) {
+            frame.environment = state.environment.handle;
+            frame.environment_intensity = state.environment.intensity;
+            frame.environment_rotation = state.environment.rotation;
+        }
         stats = renderer->render(frame);
         panel->feed(input);
         // As a host does: files polled in one place, the panel's edits applied before the next
@@ -368,6 +375,58 @@ TEST(PanelGLTest, ABadTexturePathIsReportedAndChangesNothing) {
     EXPECT_EQ(h.renderer->material(h.draw.materials[1])->normal_map, before);
 }
 
+// The Lights tab's environment: its box turns it on and off, a file that cannot be one is said
+// (in the tab and the log) and changes nothing, a good one is added and drawn.
+TEST(PanelGLTest, TheLightsTabTurnsTheEnvironmentAndLoadsAFile) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    auto studio = h.renderer->add_environment(
+        std::make_shared<const EnvironmentCube>(studio_environment(16)), "studio");
+    ASSERT_TRUE(studio);
+    h.renderer->wait_for_environment(*studio);
+    h.state.environment.handle = *studio;
+    h.state.environment.on = false;
+    h.step();
+    EXPECT_EQ(h.stats.environment_items, 0u);
+    ASSERT_TRUE(h.click("tab.lights"));
+    ASSERT_TRUE(h.click("env.on"));
+    EXPECT_TRUE(h.state.environment.on);
+    h.step();
+    EXPECT_GT(h.stats.environment_items, 0u);
+    ASSERT_TRUE(h.click("env.path"));
+    h.type("/nonexistent/sky.hdr");
+    EXPECT_NE(h.state.environment.error.find("/nonexistent/sky.hdr"), std::string::npos)
+        << h.state.environment.error;
+    EXPECT_EQ(h.state.environment.handle, *studio);
+    bool said = false;
+    for (const std::string& l : h.panel->take_log()) {
+        said |= l.find("/nonexistent/sky.hdr") != std::string::npos &&
+                l.find("(environment unchanged)") != std::string::npos;
+    }
+    EXPECT_TRUE(said);
+    ASSERT_TRUE(h.click("env.on"));  // off again: no term
+    EXPECT_FALSE(h.state.environment.on);
+    h.step();
+    EXPECT_EQ(h.stats.environment_items, 0u);
+
+    Harness g;
+    ASSERT_TRUE(g.panel);
+    const std::string sky =
+        std::string(TANGENT_SOURCE_DIR) + "/tests/fuzz/corpus/environment/made-sky.hdr";
+    ASSERT_TRUE(g.click("tab.lights"));
+    ASSERT_TRUE(g.click("env.path"));
+    g.type(sky);
+    ASSERT_TRUE(g.state.environment.handle.valid()) << g.state.environment.error;
+    EXPECT_TRUE(g.state.environment.on);
+    EXPECT_TRUE(g.state.environment.error.empty());
+    g.renderer->wait_for_environment(g.state.environment.handle);
+    EXPECT_EQ(g.renderer->environment(g.state.environment.handle)->name, sky);
+    g.step();
+    EXPECT_GT(g.stats.environment_items, 0u);
+    EXPECT_TRUE(h.errors.empty());
+    EXPECT_TRUE(g.errors.empty());
+}
+
 TEST(PanelGLTest, SaveWritesTheFileAndEditsOnDiskReloadWithinASecond) {
     const fs::path dir = scratch("reload");
     Harness h(dot3_mask());
@@ -582,6 +641,42 @@ TEST(PanelHostGLTest, GivenTheSceneThePanelReadsAndEditsItsLightsItself) {
     apply_panel_edits(none, *h.renderer, state, nullptr, &scene);
     EXPECT_NEAR(state.lights[0].position.x, 6.0, 1e-9);
     EXPECT_FALSE(state.lights_edited);  // consumed by the scene
+}
+
+// Given the scene, the environment as the Lights tab edits it lands in the scene, and the state
+// shows what the scene holds.
+TEST(PanelHostGLTest, GivenTheSceneThePanelReadsAndEditsItsEnvironment) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    auto studio = h.renderer->add_environment(
+        std::make_shared<const EnvironmentCube>(studio_environment(8)), "studio");
+    ASSERT_TRUE(studio);
+    Scene scene;
+    scene.set_environment(*studio, 0.5f, 1.0f);
+    PanelState state;
+    PanelEdits none;
+    none.state = state;
+    apply_panel_edits(none, *h.renderer, state, nullptr, &scene);
+    EXPECT_EQ(state.environment.handle, *studio);
+    EXPECT_TRUE(state.environment.on);
+    EXPECT_EQ(state.environment.intensity, 0.5f);
+    EXPECT_EQ(state.environment.rotation, 1.0f);
+    PanelEdits e;
+    e.state = state;
+    e.state.environment.intensity = 2.0f;
+    e.state.environment_edited = true;
+    apply_panel_edits(e, *h.renderer, state, nullptr, &scene);
+    EXPECT_EQ(scene.environment_intensity(), 2.0f);
+    e.state = state;
+    e.state.environment.on = false;
+    e.state.environment_edited = true;
+    apply_panel_edits(e, *h.renderer, state, nullptr, &scene);
+    EXPECT_FALSE(scene.environment().valid());
+    EXPECT_FALSE(state.environment.on);
+    none.state = state;
+    apply_panel_edits(none, *h.renderer, state, nullptr, &scene);  // stays off
+    EXPECT_FALSE(state.environment.on);
+    EXPECT_EQ(state.environment.handle, *studio);
 }
 
 // --- The Accuracy tab ------------------------------------------------------------------------

@@ -121,3 +121,127 @@ TEST(TestAssetsGLTest, TheAnimatedHierarchyMovesWithItsClock) {
     EXPECT_GT(rmse(a.reference, b.reference), 0.02);
     EXPECT_LT(rmse(b.image, b.reference), 0.005);  // measured 0.0032
 }
+
+namespace {
+
+// Asset `name` lit by instantiate_gltf's default rig (a key light fixed to the view, the studio
+// environment), in `tier`, with its CPU reference.
+struct Rigged {
+    Drawn drawn;
+    tangent::FrameDesc frame;
+};
+Rigged draw_rigged(const std::string& name, Tier tier) {
+    Rigged out;
+    testutil::HeadlessGl gl({kW, kH});
+    EXPECT_TRUE(gl.ctx);
+    auto g = tangent::load_gltf((assets() / name / (name + ".gltf")).string());
+    EXPECT_TRUE(g) << (g ? "" : g.error());
+    if (!gl.ctx || !g) {
+        return out;
+    }
+    auto r = gl.renderer_for(tier);
+    tangent::Scene scene;
+    tangent::GltfInstanceOptions rig;
+    rig.default_lighting = true;
+    const tangent::GltfInstance inst = tangent::instantiate_gltf(*g, *r, scene, rig);
+    EXPECT_TRUE(scene.alive(inst.default_light));
+    r->wait_for_environment(inst.default_environment);
+    scene.update();
+    out.frame = scene.frame(kW, kH);
+    r->render(out.frame);
+    out.drawn.image = gl.ctx->read_pixels();
+    out.drawn.reference = testutil::reference_of(out.frame, *r);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+    const std::string shot = name + "_rig_" + std::string(tangent::tier_name(tier));
+    testutil::save_if_asked("TANGENT_ASSET_SHOTS", shot, out.drawn.image);
+    testutil::save_if_asked("TANGENT_ASSET_SHOTS", shot + "_reference", out.drawn.reference);
+    return out;
+}
+
+double luminance(const std::uint8_t* p) {
+    return (0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]) / 255.0;
+}
+
+// The pixels inside the disc a sphere at `centre` of `radius` projects to (by its centre and
+// a point `radius` to the side of it in view space).
+std::vector<const std::uint8_t*> disc(const tangent::Image8& img, const tangent::FrameDesc& f,
+                                      glm::dvec3 centre, double radius) {
+    const glm::dvec4 c = f.camera.view * glm::dvec4(centre, 1.0);
+    auto pixel = [&](glm::dvec4 v) {
+        const glm::dvec4 p = f.camera.projection * v;
+        return glm::dvec2((p.x / p.w * 0.5 + 0.5) * img.width,
+                          (0.5 - p.y / p.w * 0.5) * img.height);
+    };
+    const glm::dvec2 at = pixel(c), side = pixel(c + glm::dvec4(radius, 0.0, 0.0, 0.0));
+    const double r = glm::length(side - at) * 0.9;  // inside the rim
+    std::vector<const std::uint8_t*> out;
+    for (int y = 0; y < img.height; ++y) {
+        for (int x = 0; x < img.width; ++x) {
+            if (glm::length(glm::dvec2(x + 0.5, y + 0.5) - at) < r) {
+                out.push_back(img.at(x, y));
+            }
+        }
+    }
+    return out;
+}
+
+double mean_luminance(const std::vector<const std::uint8_t*>& px) {
+    double sum = 0.0;
+    for (const std::uint8_t* p : px) {
+        sum += luminance(p);
+    }
+    return px.empty() ? 0.0 : sum / double(px.size());
+}
+
+}  // namespace
+
+// The default rig's level (DESIGN §14: fixed by key_light_intensity's rule and the studio's mean
+// radiance, not by these figures): a white Lambertian sphere is bright and clips almost nowhere,
+// in every tier.
+TEST(TestAssetsGLTest, UnderTheDefaultRigAWhiteLambertianSphereIsBrightAndDoesNotClip) {
+    for (Tier tier : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
+        const Rigged r = draw_rigged("lambert", tier);
+        const auto px = disc(r.drawn.image, r.frame, glm::dvec3(0.0), 1.0);
+        ASSERT_FALSE(px.empty());
+        std::size_t clipped = 0;
+        for (const std::uint8_t* p : px) {
+            clipped += std::max({p[0], p[1], p[2]}) >= 252 ? 1 : 0;
+        }
+        const double clip = double(clipped) / double(px.size());
+        const double err = rmse(r.drawn.image, r.drawn.reference);
+        std::printf(
+            "lambert sphere under the default rig, %s: mean %.3f (linear), %.2f%% of its "
+            "pixels clipped, RMSE %.4f against the reference\n",
+            std::string(tangent::tier_name(tier)).c_str(), mean_luminance(px), 100.0 * clip, err);
+        // Linear output (sRGB encoding is not drawn yet): measured 0.61 in each tier.
+        EXPECT_GT(mean_luminance(px), 0.5);
+        EXPECT_LT(mean_luminance(px), 0.7);
+        EXPECT_LT(clip, 0.01);  // measured 0
+    }
+}
+
+// The metal/rough spheres grid under the default rig: the fully metallic row is lit in every
+// tier (the environment's reflection), the fixed-function tiers stay near perpixel, perpixel near
+// the reference (the SH and the prefilter included).
+TEST(TestAssetsGLTest, UnderTheDefaultRigTheMetalSpheresAreLitInEveryTier) {
+    const Rigged pp = draw_rigged("grid", Tier::PerPixel);
+    const double pp_err = rmse(pp.drawn.image, pp.drawn.reference);
+    for (Tier tier : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
+        const Rigged r = tier == Tier::PerPixel ? pp : draw_rigged("grid", tier);
+        double metal = 0.0;
+        for (int col = 0; col < 5; ++col) {
+            metal += mean_luminance(
+                         disc(r.drawn.image, r.frame, glm::dvec3(col - 2.0, -2.0, 0.0), 0.4)) /
+                     5.0;
+        }
+        const double to_perpixel = rmse(r.drawn.image, pp.drawn.image);
+        const double err = rmse(r.drawn.image, r.drawn.reference);
+        std::printf(
+            "metal spheres grid under the default rig, %s: metal row mean luminance %.3f, "
+            "RMSE %.4f against perpixel, %.4f against the reference\n",
+            std::string(tangent::tier_name(tier)).c_str(), metal, to_perpixel, err);
+        EXPECT_GT(metal, 0.2);         // measured 0.34 in each tier
+        EXPECT_LT(to_perpixel, 0.06);  // measured 0.0047 (dot3), 0.0055 (gouraud)
+    }
+    EXPECT_LT(pp_err, 0.03);  // measured 0.0047
+}

@@ -85,8 +85,10 @@ struct ShIrradiance {
 };
 ShIrradiance project_irradiance(const EnvironmentCube& cube);
 // The default rig's key light (instantiate_gltf): a white directional light as bright as it can be
-// while no white Lambertian surface under it and `irradiance` passes 1 in any channel:
-// 1 - max over n of E(n) / pi (over 6 x 32^2 directions), at least 0.
+// while no white Lambertian surface under it and `irradiance` passes kRigHeadroom in any channel
+// (what is left above it is for a dielectric's 4% specular, so that white does not clip):
+// kRigHeadroom - max over n of E(n) / pi (over 6 x 32^2 directions), at least 0.
+inline constexpr float kRigHeadroom = 0.9f;
 float key_light_intensity(const ShIrradiance& irradiance);
 // The same E(n) / pi by summing every texel (the reference the SH is measured against).
 glm::vec3 integrate_irradiance(const EnvironmentCube& cube, glm::vec3 n);

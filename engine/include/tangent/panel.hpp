@@ -37,6 +37,20 @@ struct PanelLight {
     float intensity = 1.0f;
 };
 
+// The environment as the Lights tab shows it. Given a Scene, apply_panel_edits writes it into the
+// scene (Scene::set_environment) and reads it back, as it does the lights; without one the host
+// puts it in its FrameDesc (environment = on ? handle : none, with the intensity and rotation).
+struct PanelEnvironment {
+    EnvironmentHandle handle;  // what "on" names
+    bool on = true;
+    float intensity = 1.0f;
+    float rotation = 0.0f;  // radians about +Y
+    std::string error;      // the last file's failure, shown in the tab ("" after a success)
+    // The environment the panel's last file replaced, removed from the renderer once the file's
+    // own is prepared (frames draw the old one until then); only ones the panel loaded itself.
+    EnvironmentHandle loaded, retired;
+};
+
 // What the host and the panel share. The panel returns it edited in PanelEdits::state; the host
 // keeps it and reads it for its next FrameDesc.
 struct PanelState {
@@ -52,8 +66,10 @@ struct PanelState {
     double clock_end = 0.0;
     std::vector<PanelLight> lights;
     bool lights_edited = false;  // set by the panel when it changed `lights`
-    std::size_t selected = 0;    // index of the material being edited (Renderer::material_at)
-    bool quit = false;           // set when Escape is pressed in the window outside a text field
+    PanelEnvironment environment;
+    bool environment_edited = false;  // set by the panel when it changed `environment`
+    std::size_t selected = 0;         // index of the material being edited (Renderer::material_at)
+    bool quit = false;  // set when Escape is pressed in the window outside a text field
 };
 
 // What the panel's widgets changed in one frame, as a value for the host to apply.
@@ -72,6 +88,10 @@ struct PanelEdits {
     std::vector<TexturePath> texture_paths;  // MaterialLibrary::set_texture_path (for Save)
     std::vector<MaterialHandle> save;        // MaterialLibrary::save
     bool save_all = false;
+    // An environment file the Lights tab loaded (tangent/texture_io.hpp's load_environment), and
+    // its path: apply_panel_edits adds it to the renderer and turns it on.
+    std::shared_ptr<const EnvironmentCube> environment_file;
+    std::string environment_path;
     // "Compare tiers" was pressed: the host calls compare_tiers() before its next frame and hands
     // the points to Panel::set_tier_comparison.
     bool compare_tiers = false;

@@ -115,6 +115,8 @@ class Scene {
         environment_rotation_ = rotation;
     }
     EnvironmentHandle environment() const { return environment_; }
+    float environment_intensity() const { return environment_intensity_; }
+    float environment_rotation() const { return environment_rotation_; }
 
     // Recomputes world transforms of dirty subtrees only.
     void update();

@@ -350,7 +350,7 @@ float key_light_intensity(const ShIrradiance& irradiance) {
             }
         }
     }
-    return std::max(0.0f, 1.0f - brightest);
+    return std::max(0.0f, kRigHeadroom - brightest);
 }
 
 glm::vec3 integrate_irradiance(const EnvironmentCube& cube, glm::vec3 n) {

@@ -1,6 +1,7 @@
 // The live panel (tangent/panel.hpp): widgets only; drawing is in src/gl/imgui_gl.cpp.
 #include <tangent/frame_reference.hpp>
 #include <tangent/panel.hpp>
+#include <tangent/texture_io.hpp>
 #include <tangent/workarounds.hpp>
 
 #include "gl/imgui_gl.hpp"
@@ -137,6 +138,8 @@ struct Panel::Impl {
     bool gltf_inputs(MaterialDesc& m);
     bool alpha_inputs(MaterialDesc& m);
     void lights(PanelState& state);
+    void environment(const Renderer& r, PanelEdits& edits);
+    std::string environment_path;  // the Lights tab's file field
     void stats(const Renderer& r, const FrameStats& s, double frame_ms, PanelEdits& edits);
     void levels_of_detail(const Renderer& r, const FrameStats& s, PanelEdits& edits);
     void texture_compression(const Renderer& r, const FrameStats& s, PanelEdits& edits);
@@ -389,6 +392,7 @@ void Panel::Impl::contents(const Renderer& r, const FrameDesc& drawn, const Fram
         remember("tab.lights", false);
         if (li) {
             lights(edits.state);
+            environment(r, edits);
             ImGui::EndTabItem();
         }
         const bool sta = ImGui::BeginTabItem("Stats");
@@ -454,6 +458,7 @@ PanelEdits Panel::Impl::widgets(const Renderer& renderer, const PanelState& stat
     PanelEdits edits;
     edits.state = state;
     edits.state.lights_edited = false;
+    edits.state.environment_edited = false;
     history[history_next] = float(frame_ms);
     history_next = (history_next + 1) % history.size();
     const ImGuiIO& io = ImGui::GetIO();
@@ -533,6 +538,55 @@ void write_lights(const std::vector<PanelLight>& edited, Scene& scene) {
 
 }  // namespace
 
+namespace {
+
+// The Lights tab's environment: a loaded file added and turned on (the one it replaces removed
+// once the new one is prepared), then the state written into the scene and read back from it.
+void apply_environment(const PanelEdits& edits, Renderer& renderer, PanelState& state, Scene* scene,
+                       std::vector<std::string>& said) {
+    PanelEnvironment& env = state.environment;
+    if (edits.environment_file) {
+        auto added = renderer.add_environment(edits.environment_file, edits.environment_path);
+        if (!added) {
+            env.error = added.error();
+            said.push_back(added.error() + " (environment unchanged)");
+        } else {
+            if (env.loaded.valid() && !env.retired.valid()) {
+                env.retired = env.loaded;
+            }
+            env.loaded = env.handle = *added;
+            env.on = true;
+            state.environment_edited = true;
+            said.push_back("environment from " + edits.environment_path);
+        }
+    }
+    if (env.handle.valid() && !renderer.has_environment(env.handle)) {
+        env.handle = {};  // removed by the host (a level change)
+    }
+    if (env.retired.valid() && renderer.environment(env.handle)) {
+        (void)renderer.remove_environment(env.retired);
+        env.retired = {};
+    }
+    if (!scene) {
+        return;
+    }
+    if (state.environment_edited) {
+        scene->set_environment(env.on ? env.handle : EnvironmentHandle{}, env.intensity,
+                               env.rotation);
+    }
+    if (scene->environment().valid()) {
+        env.handle = scene->environment();
+        env.on = true;
+    } else if (state.environment_edited || !env.handle.valid()) {
+        env.on = false;
+    }
+    env.intensity = scene->environment_intensity();
+    env.rotation = scene->environment_rotation();
+    state.environment_edited = false;
+}
+
+}  // namespace
+
 std::vector<std::string> apply_panel_edits(const PanelEdits& edits, Renderer& renderer,
                                            PanelState& state, MaterialLibrary* files,
                                            Scene* scene) {
@@ -545,6 +599,7 @@ std::vector<std::string> apply_panel_edits(const PanelEdits& edits, Renderer& re
         state.lights = panel_lights(*scene);
         state.lights_edited = false;  // applied: the scene holds them now
     }
+    apply_environment(edits, renderer, state, scene, said);
     if (edits.mask) {
         renderer.set_mask(*edits.mask);
         said.push_back("mask: " + mask_text(*edits.mask) + " (every material re-picked)");
@@ -943,6 +998,48 @@ void Panel::Impl::lights(PanelState& state) {
         state.lights_edited |= edited;
         ImGui::PopID();
     }
+}
+
+// The environment: on/off, intensity, rotation, and a file (its error shown under the field, the
+// environment unchanged).
+void Panel::Impl::environment(const Renderer& r, PanelEdits& edits) {
+    PanelEnvironment& env = edits.state.environment;
+    ImGui::Separator();
+    const auto prepared = r.environment(env.handle);
+    ImGui::Text("Environment: %s", prepared             ? prepared->name.c_str()
+                                   : env.handle.valid() ? "(being prepared)"
+                                                        : "none");
+    bool edited = ImGui::Checkbox("Environment on", &env.on);
+    remember("env.on");
+    edited |= ImGui::SliderFloat("Env intensity", &env.intensity, 0.0f, 4.0f, "%.2f");
+    remember("env.intensity");
+    edited |= ImGui::SliderFloat("Env rotation", &env.rotation, -3.14159f, 3.14159f, "%.2f rad");
+    remember("env.rotation");
+    ImGui::SetNextItemWidth(200.0f);
+    const bool enter =
+        ImGui::InputText("##envpath", &environment_path, ImGuiInputTextFlags_EnterReturnsTrue);
+    remember("env.path");
+    ImGui::SameLine();
+    const bool load = ImGui::Button("Load##env");
+    remember("env.load");
+    if ((enter || load) && !environment_path.empty()) {
+        auto cube = load_environment(environment_path);
+        if (!cube) {
+            env.error = cube.error();
+            say(cube.error() + " (environment unchanged)");
+        } else {
+            env.error.clear();
+            edits.environment_file =
+                std::make_shared<const EnvironmentCube>(std::move(cube).value());
+            edits.environment_path = environment_path;
+        }
+    }
+    if (!env.error.empty()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.4f, 0.35f, 1.0f));
+        ImGui::TextWrapped("%s", env.error.c_str());
+        ImGui::PopStyleColor();
+    }
+    edits.state.environment_edited |= edited;
 }
 
 // RendererDesc::lod_pixels, live: the bound, and what it changed in the last frame.
