@@ -105,6 +105,9 @@ struct PairStream {
     const void* l = nullptr;
     const void* h = nullptr;
     const void* colors = nullptr;
+    // Double-sided materials: the back faces' self-shadow, of -Lz (their shading normal is -N).
+    const void* colors_back = nullptr;
+    bool two_sided = false;
     std::size_t bytes = 0;                                  // held in `buffer`
     std::optional<BakedSpot> spot;                          // the cone the colours were made for
     const std::vector<glm::vec4>* vertex_colors = nullptr;  // the COLOR_0 they were made with
@@ -112,27 +115,34 @@ struct PairStream {
 
 class PairStreams {
   public:
-    // `colors`: the mesh's COLOR_0 (null without), folded into the colours' RGB.
+    // `colors`: the mesh's COLOR_0 (null without), folded into the colours' RGB. `two_sided`:
+    // the back faces' colours too.
     const PairStream& get(TierContext& ctx, const PairVectors& p, std::uint64_t mesh_id,
                           std::size_t nv, const std::optional<BakedSpot>& spot,
-                          const std::vector<glm::vec4>* colors) {
+                          const std::vector<glm::vec4>* colors, bool two_sided) {
         PairStream& s = streams_[&p];
         s.last_frame = ctx.frame;
         s.mesh_id = mesh_id;
         if (s.version == p.version && s.spot == spot && s.vertex_colors == colors &&
-            (s.buffer != 0) == ctx.buffers) {
+            s.two_sided == two_sided && (s.buffer != 0) == ctx.buffers) {
             return s;
         }
         s.version = p.version;
         s.spot = spot;
         s.vertex_colors = colors;
+        s.two_sided = two_sided;
         std::vector<std::uint8_t>& shadow = ctx.buffers ? scratch_ : s.shadow;
-        self_shadow(p, nv, shadow, spot, colors);
+        shadow.clear();
+        self_shadow(p, nv, shadow, spot, colors, 1.0f);
+        if (two_sided) {
+            self_shadow(p, nv, shadow, spot, colors, -1.0f);
+        }
         if (!ctx.buffers) {
             free(ctx, s);
             s.l = p.l.data();
             s.h = p.has_h ? p.h.data() : nullptr;
             s.colors = s.shadow.data();
+            s.colors_back = two_sided ? s.shadow.data() + 4 * nv : nullptr;
             return s;
         }
         s.shadow = {};
@@ -162,13 +172,15 @@ class PairStreams {
 
   private:
     // RGBA = the self-shadow (x the spot's falloff); with COLOR_0, RGB x its colour (the diffuse
-    // passes read RGB, the specular colour pass alpha only).
+    // passes read RGB, the specular colour pass alpha only). Appended to `out`; `side` -1: the
+    // back faces', of -Lz.
     static void self_shadow(const PairVectors& p, std::size_t nv, std::vector<std::uint8_t>& out,
                             const std::optional<BakedSpot>& spot,
-                            const std::vector<glm::vec4>* colors) {
-        out.resize(4 * nv);
+                            const std::vector<glm::vec4>* colors, float side) {
+        const std::size_t first = out.size();
+        out.resize(first + 4 * nv);
         for (std::size_t v = 0; v < nv; ++v) {
-            const float x = p.l[3 * v], y = p.l[3 * v + 1], z = p.l[3 * v + 2];
+            const float x = p.l[3 * v], y = p.l[3 * v + 1], z = side * p.l[3 * v + 2];
             const float len = std::sqrt(x * x + y * y + z * z);
             float ss = len > 0.0f ? std::clamp(8.0f * z / len, 0.0f, 1.0f) : 0.0f;
             if (spot && v < spot->mesh->positions.size()) {
@@ -181,7 +193,7 @@ class PairStreams {
                             : 1.0;
                 ss *= float(a * a);
             }
-            std::uint8_t* o = out.data() + 4 * v;
+            std::uint8_t* o = out.data() + first + 4 * v;
             std::fill_n(o, 4, std::uint8_t(ss * 255.0f + 0.5f));
             if (colors && v < colors->size()) {
                 for (int c = 0; c < 3; ++c) {
@@ -212,6 +224,8 @@ class PairStreams {
         s.l = nullptr;  // offset 0
         s.h = hb ? reinterpret_cast<const void*>(lb) : nullptr;
         s.colors = reinterpret_cast<const void*>(lb + hb);
+        s.colors_back =
+            s.two_sided ? reinterpret_cast<const void*>(lb + hb + shadow.size() / 2) : nullptr;
         bytes_ += total - s.bytes;
         s.bytes = total;
         ctx.stats->bytes_uploaded += total;
@@ -505,7 +519,7 @@ class Dot3Passes {
     void shadow_colours(const PairStream& s) {
         ctx_.bind_array_buffer(s.buffer);
         glEnableClientState(GL_COLOR_ARRAY);
-        glColorPointer(4, GL_UNSIGNED_BYTE, 0, s.colors);
+        glColorPointer(4, GL_UNSIGNED_BYTE, 0, back_ ? s.colors_back : s.colors);
         colours_on_ = true;
     }
 
@@ -570,9 +584,14 @@ class Dot3Passes {
         ctx_.texture_matrix(u, map);
         glBindTexture(GL_TEXTURE_2D, tex);
     }
+    // The back faces (back_) read -L and -H: N.L of their shading normal -N, as perpixel flips it.
     void bind_cube(int u, const void* vectors) {
         set_unit(u, GL_TEXTURE_CUBE_MAP, true);
-        ctx_.texture_matrix(u, nullptr);
+        if (back_) {
+            ctx_.texture_matrix_scale(u, -1.0f);
+        } else {
+            ctx_.texture_matrix(u, nullptr);
+        }
         ctx_.bind_array_buffer(stream_buffer_);
         glTexCoordPointer(3, GL_FLOAT, 0, vectors);
         ctx_.count(Feature::TextureCubeMap);
@@ -605,6 +624,7 @@ class Dot3Passes {
 
   public:
     GLuint stream_buffer_ = 0;  // the pair stream the next passes read (set per pair)
+    bool back_ = false;         // drawing a double-sided item's back faces
 
   private:
     TierContext& ctx_;
@@ -637,8 +657,26 @@ class Dot3Tier final : public TierModule {
         return n;
     }
 
+    // A double-sided material's back faces are drawn apart, culled the other way, with the
+    // vectors negated (bind_cube) and their own self-shadow: lit as perpixel lights them.
     TierDrawn draw(TierContext& ctx, const TierItem& t) override {
         ensure_shared(ctx, !t.desc.normal_map);
+        int n = 0;
+        if (!t.desc.double_sided) {
+            n = draw_side(ctx, t, false);
+        } else {
+            glEnable(GL_CULL_FACE);
+            glCullFace(GL_BACK);
+            n = draw_side(ctx, t, false);
+            glCullFace(GL_FRONT);
+            n += draw_side(ctx, t, true);
+            glCullFace(GL_BACK);
+            glDisable(GL_CULL_FACE);
+        }
+        return {n + environment_.draw(ctx, t), {}};
+    }
+
+    int draw_side(TierContext& ctx, const TierItem& t, bool back) {
         const int units = ctx.active->max_texture_units;
         const Dot3Exponent ex = dot3_exponent(sanitize_shininess(t.desc.shininess), units,
                                               ctx.desc->max_specular_passes);
@@ -649,6 +687,7 @@ class Dot3Tier final : public TierModule {
                              t.gl.last_note);
         }
         Dot3Passes passes(ctx, t, shared_);
+        passes.back_ = back;
         const bool blend = t.desc.alpha_mode == AlphaMode::Blend;
         const bool one_specular_pass =
             ctx.desc->dot3_fused_specular &&
@@ -673,8 +712,8 @@ class Dot3Tier final : public TierModule {
                     glm::normalize(world_direction_to_baked(t.item.frame, -light.direction)),
                     spot_scale_offset(*light.spot), t.item.mesh};
             }
-            const PairStream& s =
-                streams_.get(ctx, *t.item.vectors[k], t.item.mesh_id, nv, spot, colours);
+            const PairStream& s = streams_.get(ctx, *t.item.vectors[k], t.item.mesh_id, nv, spot,
+                                               colours, t.desc.double_sided);
             passes.stream_buffer_ = s.buffer;
             const LightDesc& l = t.frame.lights[t.item.lights[k]];
             if (t.diffuse) {
@@ -695,7 +734,7 @@ class Dot3Tier final : public TierModule {
         if (passes.wrote_alpha()) {
             ctx.alpha_scratch = true;  // N.L or (N.H)^m went through destination alpha
         }
-        return {n + environment_.draw(ctx, t), {}};
+        return n;
     }
 
     Renderer::GlObjects held() const override {

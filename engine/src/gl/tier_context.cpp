@@ -280,6 +280,17 @@ void TierContext::texture_matrix(int unit, const TextureMapping* t) {
     matrix_set_[std::size_t(unit)] = set;
 }
 
+void TierContext::texture_matrix_scale(int unit, float s) {
+    if (std::size_t(unit) >= matrix_set_.size()) {
+        matrix_set_.resize(std::size_t(unit) + 1, false);
+    }
+    glMatrixMode(GL_TEXTURE);
+    glLoadIdentity();
+    glScalef(s, s, s);
+    glMatrixMode(GL_MODELVIEW);
+    matrix_set_[std::size_t(unit)] = s != 1.0f;
+}
+
 void TierContext::reset_texture_matrices() {
     // Without multitexture (GL 1.1) there is one unit, always the active one: no call to select it.
     const bool units = active->has(Feature::Multitexture);

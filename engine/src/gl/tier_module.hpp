@@ -153,6 +153,8 @@ class TierContext {
     // fixed-function item's draw ends with it, so the cube-map units and the host see identity).
     void texture_matrix(int unit, const TextureMapping* t);
     void reset_texture_matrices();
+    // Unit `unit`'s texture matrix scales (s, t, r) by `s` (dot3's back faces read -L).
+    void texture_matrix_scale(int unit, float s);
     bool mirrored_repeat = false;  // Feature::MirroredRepeat
     bool edge_clamp = true;        // Feature::TextureEdgeClamp
 
