@@ -1,8 +1,11 @@
 // Tier parity (issue 29): where perpixel is right, dot3 and gouraud draw the same thing within
 // what their approximations cost. A double-sided plane seen and lit from its back: perpixel flips
 // the shading normal; dot3 draws the back faces apart with the tangent-space vectors negated.
+// Maps on TEXCOORD_1 beside a base colour on TEXCOORD_0: the fixed-function tiers draw them with
+// their own set (a bake cannot move texels between sets).
 #include "headless_gl.hpp"
 
+#include <tangent/map_image.hpp>
 #include <tangent/mesh.hpp>
 #include <tangent/renderer.hpp>
 
@@ -83,4 +86,96 @@ TEST(TierParityGLTest, TheFixedFunctionTiersLightADoubleSidedBackFaceAsPerpixelD
     const Pair culled = back_of_a_plane(tangent::Tier::Dot3, false);
     EXPECT_LT(mean(culled.tier), 0.01);
     EXPECT_LT(mean(culled.perpixel), 0.01);
+}
+
+namespace {
+
+// A w x w image of `f(u, v)` (RGB or grey).
+std::shared_ptr<tangent::Image8> painted(int w, int channels, glm::vec3 (*f)(float, float)) {
+    auto img = std::make_shared<tangent::Image8>();
+    img->width = img->height = w;
+    img->channels = channels;
+    img->pixels.resize(std::size_t(w * w * channels));
+    for (int y = 0; y < w; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const glm::vec3 c = f((x + 0.5f) / float(w), (y + 0.5f) / float(w));
+            for (int k = 0; k < channels; ++k) {
+                img->pixels[std::size_t((y * w + x) * channels + k)] =
+                    std::uint8_t(std::clamp(c[k], 0.0f, 1.0f) * 255.0f + 0.5f);
+            }
+        }
+    }
+    return img;
+}
+
+// A plane facing the camera whose TEXCOORD_1 is TEXCOORD_0 turned a quarter and mirrored, a base
+// colour map on set 0 and `occlusion` and/or `emissive` maps on set 1, under an ambient.
+tangent::Image8 two_sets(tangent::Tier tier, bool occlusion, bool emissive) {
+    testutil::HeadlessGl gl({kW, kH});
+    if (!gl.ctx) {
+        ADD_FAILURE() << "no context";
+        return {};
+    }
+    auto r = gl.renderer_for(tier);
+    tangent::Mesh plane = tangent::make_plane(2.0f, 4);
+    for (const glm::vec2 uv : plane.uvs) {
+        plane.uvs1.emplace_back(uv.y, uv.x);
+    }
+    tangent::DrawItem item;
+    item.mesh = r->add_mesh(std::move(plane));
+    tangent::MaterialDesc m;
+    m.name = "two sets";
+    m.specular = glm::vec3(0.0f);
+    m.diffuse_texture =
+        painted(32, 3, [](float u, float) { return glm::vec3(0.4f + 0.5f * u, 0.6f, 0.5f); });
+    if (occlusion) {
+        m.occlusion_texture =
+            painted(32, 1, [](float u, float) { return glm::vec3(u < 0.5f ? 0.2f : 1.0f); });
+        m.occlusion_uv.texcoord = 1;
+    }
+    if (emissive) {
+        m.emissive = glm::vec3(1.0f, 0.8f, 0.3f);
+        m.emissive_texture = painted(
+            32, 3, [](float u, float v) { return glm::vec3(u > 0.6f && v < 0.4f ? 1.0f : 0.0f); });
+        m.emissive_uv.texcoord = 1;
+    }
+    item.material = r->add_material(m);
+    tangent::LightDesc light;
+    light.position = {0.0, 0.0, 3.0};
+    light.intensity = 0.3f;
+    tangent::FrameDesc f;
+    f.width = kW;
+    f.height = kH;
+    f.ambient = glm::vec3(0.6f);
+    f.camera.view = glm::lookAt(glm::dvec3(0, 0, 2.6), glm::dvec3(0.0), glm::dvec3(0, 1, 0));
+    f.camera.projection = glm::perspective(0.8, double(kW) / kH, 0.1, 20.0);
+    f.items = std::span(&item, 1);
+    f.lights = std::span(&light, 1);
+    r->render(f);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+    return gl.ctx->read_pixels();
+}
+
+}  // namespace
+
+// Before, both maps were baked into the base colour's TEXCOORD_0 space: the occlusion's dark half
+// and the emissive patch fell on the wrong side of the plane (RMSE 0.124, 0.224 and 0.331 against
+// perpixel, in both tiers); now 0.002.
+TEST(TierParityGLTest, MapsOnTexcoord1AreDrawnWithTheirOwnSetInEveryTier) {
+    for (const auto& [occlusion, emissive] :
+         {std::pair(true, false), std::pair(false, true), std::pair(true, true)}) {
+        const tangent::Image8 perpixel = two_sets(tangent::Tier::PerPixel, occlusion, emissive);
+        for (const tangent::Tier tier : {tangent::Tier::Dot3, tangent::Tier::Gouraud}) {
+            const std::string name(tangent::tier_name(tier));
+            const tangent::Image8 img = two_sets(tier, occlusion, emissive);
+            const double rmse = tangent::compare_images(img, perpixel).rmse;
+            std::printf("TEXCOORD_1 %s%s, %s: RMSE %.4f against perpixel\n",
+                        occlusion ? "occlusion" : "", emissive ? " emissive" : "", name.c_str(),
+                        rmse);
+            testutil::save_if_asked(
+                "TANGENT_TEST_SHOTS",
+                "parity_uv1_" + name + (occlusion ? "_ao" : "") + (emissive ? "_e" : ""), img);
+            EXPECT_LT(rmse, 0.03) << name << " " << occlusion << emissive;
+        }
+    }
 }

@@ -88,4 +88,22 @@ TextureMapping ambient_emissive_mapping(const MaterialDesc& m);
 // Whether the material has an ambient or emissive term under `ambient`.
 bool has_ambient_or_emissive(const MaterialDesc& m, glm::vec3 ambient);
 
+// The bake holds the maps of one texture-coordinate set, its lead's: the diffuse map's where there
+// is one, else the larger of occlusion and emissive. A map on the other set cannot be baked into
+// it (a bake cannot move texels between sets): the fixed-function tiers draw it apart with its own
+// set, the occlusion on a texture unit of its own (occlusion_factor_map), the emissive as a pass of
+// its own (and with the occlusion apart the emissive too, as ao weights ka kd alone).
+// bake_ambient_emissive and ambient_emissive_mapping leave such maps out.
+struct AmbientBakeSplit {
+    bool occlusion_apart = false;
+    bool emissive_apart = false;
+};
+AmbientBakeSplit ambient_bake_split(const MaterialDesc& m);
+// Whether bake_ambient_emissive has a term to bake under `ambient` (the emissive drawn apart is
+// not one).
+bool has_ambient_bake(const MaterialDesc& m, glm::vec3 ambient);
+// The occlusion map as a factor, grey: 1 + strength (R - 1) per texel (null without a map), for
+// a tier that multiplies by it on a texture unit.
+std::shared_ptr<const Image8> occlusion_factor_map(const MaterialDesc& m);
+
 }  // namespace tangent

@@ -300,22 +300,73 @@ glm::dvec4 sample_texture(const Image8& img, const TextureMapping& t, glm::dvec2
     return sample_at(img, t.apply(uv), t.wrap_s, t.wrap_t, t.nearest_mag);
 }
 
+namespace {
+
+// A map's texel count as known without decoding (the tiers ask every frame, and a released map
+// must not be decoded for it); a map never decoded is read for its size. -1 without a map.
+double known_area(const MapImage& map) {
+    if (!map) {
+        return -1.0;
+    }
+    return map.width() > 0 ? double(map.width()) * map.height() : double(map->width) * map->height;
+}
+
+}  // namespace
+
+AmbientBakeSplit ambient_bake_split(const MaterialDesc& m) {
+    const bool ao = bool(m.occlusion_texture), e = bool(m.emissive_texture);
+    int set = 0;
+    if (m.diffuse_texture) {
+        set = m.diffuse_uv.texcoord;
+    } else if (ao && e) {
+        set = known_area(m.emissive_texture) > known_area(m.occlusion_texture)
+                  ? m.emissive_uv.texcoord
+                  : m.occlusion_uv.texcoord;
+    } else if (ao || e) {
+        set = ao ? m.occlusion_uv.texcoord : m.emissive_uv.texcoord;
+    }
+    const bool ao_apart = ao && m.occlusion_uv.texcoord != set;
+    // ao weights ka kd alone: with it apart, the emissive goes apart too, out of its reach.
+    return {ao_apart, e && (ao_apart || m.emissive_uv.texcoord != set)};
+}
+
 TextureMapping ambient_emissive_mapping(const MaterialDesc& m) {
-    // lead_of's rule on the sizes the maps know without decoding (the tiers ask every frame, and a
-    // released map must not be decoded for it); a map never decoded is read for its size.
+    // lead_of's rule on the sizes the maps know without decoding, over the maps the bake holds.
+    const AmbientBakeSplit apart = ambient_bake_split(m);
     using Map = std::pair<const MapImage*, const TextureMapping*>;
     const Map maps[] = {{&m.diffuse_texture, &m.diffuse_uv},
-                        {&m.occlusion_texture, &m.occlusion_uv},
-                        {&m.emissive_texture, &m.emissive_uv}};
+                        {apart.occlusion_apart ? nullptr : &m.occlusion_texture, &m.occlusion_uv},
+                        {apart.emissive_apart ? nullptr : &m.emissive_texture, &m.emissive_uv}};
     const Map* lead = first_largest(std::begin(maps), std::end(maps), [](const Map& e) {
-        const MapImage& map = *e.first;
-        if (!map) {
-            return -1.0;
-        }
-        return map.width() > 0 ? double(map.width()) * map.height()
-                               : double(map->width) * map->height;
+        return e.first ? known_area(*e.first) : -1.0;
     });
     return lead == std::end(maps) ? TextureMapping{} : *lead->second;
+}
+
+bool has_ambient_bake(const MaterialDesc& m, glm::vec3 ambient) {
+    const bool ambient_on = glm::any(glm::greaterThan(ambient, glm::vec3(0.0f))) &&
+                            glm::any(glm::greaterThan(m.diffuse, glm::vec3(0.0f)));
+    const bool emissive_on = glm::any(glm::greaterThan(m.emissive, glm::vec3(0.0f)));
+    return ambient_on || (emissive_on && !ambient_bake_split(m).emissive_apart);
+}
+
+std::shared_ptr<const Image8> occlusion_factor_map(const MaterialDesc& m) {
+    const std::shared_ptr<const Image8> occ = m.occlusion_texture.pixels();
+    if (!occ) {
+        return nullptr;
+    }
+    Image8 out;
+    out.width = occ->width;
+    out.height = occ->height;
+    out.channels = 1;
+    out.pixels.resize(std::size_t(out.width) * std::size_t(out.height));
+    for (int y = 0; y < out.height; ++y) {
+        for (int x = 0; x < out.width; ++x) {
+            out.pixels[std::size_t(y) * std::size_t(out.width) + std::size_t(x)] =
+                unorm8(ao_of(m, occ->at(x, y)[0] / 255.0));
+        }
+    }
+    return std::make_shared<const Image8>(std::move(out));
 }
 
 namespace {
@@ -644,26 +695,30 @@ bool has_ambient_or_emissive(const MaterialDesc& m, glm::vec3 ambient) {
 
 std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::vec3 ambient,
                                                     bool own_emissive) {
-    if (!has_ambient_or_emissive(m, ambient)) {
+    if (!has_ambient_bake(m, ambient)) {
         return nullptr;
     }
-    const Source kd_src = diffuse_source(m), ao_src = occlusion_source(m);
+    const AmbientBakeSplit apart = ambient_bake_split(m);
+    const Source kd_src = diffuse_source(m),
+                 ao_src = apart.occlusion_apart ? Source{} : occlusion_source(m);
     // BLEND: the coverage rides along in alpha (the pass's blend weight).
     const bool alpha = m.alpha_mode == AlphaMode::Blend && kd_src && kd_src.img->channels == 4;
     // own_emissive: where it lines up the ambient map is written over the emissive's own decode,
     // texel by texel, each read before its write.
-    std::optional<Image8> e_own = own_emissive
+    std::optional<Image8> e_own = own_emissive && !apart.emissive_apart
                                       ? own_decode(m.emissive_texture.resident() != nullptr,
                                                    m.emissive_texture.source(), alpha)
                                       : std::nullopt;
-    const Source e_src = e_own ? Source{&*e_own, &m.emissive_uv} : emissive_source(m);
+    const Source e_src = e_own                  ? Source{&*e_own, &m.emissive_uv}
+                         : apart.emissive_apart ? Source{}
+                                                : emissive_source(m);
     const BakeSpace b(lead_of({kd_src, ao_src, e_src}));
     const bool over = e_own && b.direct(e_src) && e_own->channels == (alpha ? 4 : 3);
     Image8 out = over ? Image8{} : blank(b.w, b.h, alpha ? 4 : 3);
     Image8& dst = over ? *e_own : out;
     for (int y = 0; y < b.h; ++y) {
         for (int x = 0; x < b.w; ++x) {
-            glm::dvec3 kd(m.diffuse), e(m.emissive);
+            glm::dvec3 kd(m.diffuse), e(apart.emissive_apart ? glm::vec3(0.0f) : m.emissive);
             double ao = 1.0;
             if (kd_src) {
                 const glm::dvec4 t = texel_of(kd_src, x, y, b);

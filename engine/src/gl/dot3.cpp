@@ -334,6 +334,10 @@ class Dot3Passes {
     // laying depth and replacing; the lights' passes add to it. BLEND: added by the coverage (the
     // map's alpha x the material's, as the source alpha).
     int ambient_pass(GLuint map) {
+        // An occlusion map on another texture-coordinate set than the bake: x it on unit 1
+        // (uploaded first: an upload binds on the active unit).
+        const GLuint ao =
+            ambient_bake_split(t_.desc).occlusion_apart ? ctx_.ao_factor_map(t_.gl, t_.desc) : 0;
         begin_pass();
         const TextureMapping mapping = ambient_emissive_mapping(t_.desc);
         bind_2d(0, map, &mapping);
@@ -343,6 +347,10 @@ class Dot3Passes {
         if (blend_) {
             alpha(GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
             glColor4f(1.0f, 1.0f, 1.0f, weight_);
+        }
+        if (ao) {
+            bind_2d(1, ao, &t_.desc.occlusion_uv);
+            combine_rgb(ctx_, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE);
         }
         if (coloured) {
             ctx_.bind_array_buffer(a_.vertex_buffer);
@@ -356,6 +364,20 @@ class Dot3Passes {
             glDisableClientState(GL_COLOR_ARRAY);
             colour_bytes_ = 0;
         }
+        return 1;
+    }
+
+    // An emissive map on another texture-coordinate set than the ambient bake (pbr.hpp): its own
+    // pass, the map x the emissive colour, added (BLEND: by the material's alpha).
+    int emissive_pass(GLuint map) {
+        begin_pass();
+        bind_2d(0, map, &t_.desc.emissive_uv);
+        combine_rgb(ctx_, GL_MODULATE, GL_TEXTURE, GL_CONSTANT);
+        const glm::vec4 k(t_.desc.emissive, weight_);  // GL clamps it to [0, 1]
+        glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, &k.x);
+        alpha(GL_REPLACE, GL_CONSTANT, GL_CONSTANT);
+        colour_blend(blend_ ? GL_SRC_ALPHA : GL_ONE);
+        draw();
         return 1;
     }
 
@@ -700,6 +722,10 @@ class Dot3Tier final : public TierModule {
         }
         if (const GLuint ambient = ctx.ambient_map(t.gl, t.desc, t.frame.ambient)) {
             n += passes.ambient_pass(ambient);
+        }
+        if (ambient_bake_split(t.desc).emissive_apart &&
+            glm::any(glm::greaterThan(t.desc.emissive, glm::vec3(0.0f)))) {
+            n += passes.emissive_pass(ctx.emissive_map(t.gl, t.desc));
         }
         const std::size_t nv = t.arrays.vertex_count;
         const std::vector<glm::vec4>* colours =

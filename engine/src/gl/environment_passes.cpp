@@ -37,6 +37,12 @@ float reflection_level(const FrameEnvironment& env, double shininess) {
     return std::clamp(float(std::log2(4096.0 / m) * 0.5), 0.0f, env.last_level);
 }
 
+// Whether the environment's diffuse pass reads the kd x ao bake: an occlusion map on the bake's
+// own texture-coordinate set (pbr.hpp's ambient_bake_split).
+bool baked_kd_ao(const MaterialDesc& d) {
+    return d.occlusion_texture && !ambient_bake_split(d).occlusion_apart;
+}
+
 bool has_lod_clamp(const Capabilities& c) {
     return c.gl_version >= GlVersion{1, 2} || c.extensions.has("GL_SGIS_texture_lod");
 }
@@ -113,7 +119,7 @@ int EnvironmentPasses::draw(TierContext& ctx, const TierItem& t) {
     key.texture = ctx.environment->texture;
     key.sh = ctx.environment->sh;
     key.from_world = ctx.environment->from_world;
-    key.kd = d.occlusion_texture ? glm::vec3(1.0f) : d.diffuse;  // the bake holds kd itself
+    key.kd = baked_kd_ao(d) ? glm::vec3(1.0f) : d.diffuse;  // the bake holds kd itself
     key.ks = ks;
     key.alpha = d.alpha_mode == AlphaMode::Blend ? std::clamp(d.alpha, 0.0f, 1.0f) : 1.0f;
     key.ambient_specular = !cube;
@@ -141,11 +147,30 @@ int EnvironmentPasses::diffuse_pass(TierContext& ctx, const TierItem& t, const C
     const MaterialDesc& d = t.desc;
     const MeshArrays& a = t.arrays;
     colour_array(ctx, c.diffuse);
-    // kd: the diffuse map, or with an occlusion map the kd x ao bake (1x1 for constants).
-    const GLuint map = d.occlusion_texture ? ctx.environment_map(t.gl, d)
-                       : a.uvs             ? ctx.diffuse_texture(t.gl, d)
-                                           : 0;
-    const TextureMapping mapping = d.occlusion_texture ? ambient_emissive_mapping(d) : d.diffuse_uv;
+    // kd: the diffuse map, or with an occlusion map the kd x ao bake (1x1 for constants); an
+    // occlusion map on the other texture-coordinate set on unit 1 instead.
+    const bool baked = baked_kd_ao(d);
+    const GLuint map = baked   ? ctx.environment_map(t.gl, d)
+                       : a.uvs ? ctx.diffuse_texture(t.gl, d)
+                               : 0;
+    const TextureMapping mapping = baked ? ambient_emissive_mapping(d) : d.diffuse_uv;
+    const GLuint ao =
+        !baked && d.occlusion_texture && a.uvs && ctx.active->has(Feature::Multitexture)
+            ? ctx.ao_factor_map(t.gl, d)
+            : 0;
+    if (ao) {
+        ctx.active_texture(1);
+        ctx.client_active_texture(1);
+        glEnable(GL_TEXTURE_2D);
+        glBindTexture(GL_TEXTURE_2D, ao);
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+        ctx.bind_array_buffer(a.vertex_buffer);
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(d.occlusion_uv.texcoord));
+        ctx.texture_matrix(1, &d.occlusion_uv);
+        ctx.active_texture(0);
+        ctx.client_active_texture(0);
+    }
     if (map) {
         glEnable(GL_TEXTURE_2D);
         glBindTexture(GL_TEXTURE_2D, map);
@@ -158,7 +183,15 @@ int EnvironmentPasses::diffuse_pass(TierContext& ctx, const TierItem& t, const C
         }
     }
     const std::size_t colours = a.in_buffers() ? 0 : a.vertex_count * 4 * sizeof(float);
-    ctx.draw_triangles(a, a.client_bytes(false, map && a.uvs, false) + colours);
+    ctx.draw_triangles(a, a.client_bytes(false, map && a.uvs, false, ao != 0) + colours);
+    if (ao) {
+        ctx.active_texture(1);
+        ctx.client_active_texture(1);
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+        glDisable(GL_TEXTURE_2D);
+        ctx.active_texture(0);
+        ctx.client_active_texture(0);
+    }
     if (map) {
         if (a.uvs) {
             glDisableClientState(GL_TEXTURE_COORD_ARRAY);

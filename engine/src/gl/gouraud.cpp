@@ -88,6 +88,40 @@ void vertex_colours(const MeshArrays& a, bool on) {
     }
 }
 
+// An occlusion map on another texture-coordinate set than the ambient bake (pbr.hpp), on unit 1
+// with its own set (`on`), or off again. False where it is not apart or there is no unit 1 (GL
+// 1.1: the ambient term is then drawn without it, said once).
+bool occlusion_apart(TierContext& ctx, const TierItem& t, bool on) {
+    const MaterialDesc& d = t.desc;
+    if (!ambient_bake_split(d).occlusion_apart || !t.arrays.uvs) {
+        return false;
+    }
+    if (!ctx.active->has(Feature::Multitexture)) {
+        ctx.note("material '" + d.name +
+                 "': gouraud without multitexture draws its ambient term without the occlusion "
+                 "map on TEXCOORD_" +
+                 std::to_string(d.occlusion_uv.texcoord));
+        return false;
+    }
+    ctx.active_texture(1);
+    ctx.client_active_texture(1);
+    if (on) {
+        glEnable(GL_TEXTURE_2D);
+        glBindTexture(GL_TEXTURE_2D, ctx.ao_factor_map(t.gl, d));
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+        ctx.bind_array_buffer(t.arrays.vertex_buffer);
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoordPointer(2, GL_FLOAT, 0, t.arrays.texcoords(d.occlusion_uv.texcoord));
+        ctx.texture_matrix(1, &d.occlusion_uv);
+    } else {
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+        glDisable(GL_TEXTURE_2D);
+    }
+    ctx.active_texture(0);
+    ctx.client_active_texture(0);
+    return true;
+}
+
 // The ambient-and-emissive term as a second pass where the material has one: its baked map,
 // added where the lit pass drew.
 int ambient_pass(TierContext& ctx, const TierItem& t) {
@@ -113,12 +147,48 @@ int ambient_pass(TierContext& ctx, const TierItem& t) {
     }
     ctx.state.blend(blend ? GL_SRC_ALPHA : GL_ONE, GL_ONE);
     ctx.state.depth(GL_EQUAL, false);
-    ctx.draw_triangles(a, a.client_bytes(false, a.uvs != nullptr, false, false, true));
+    const bool ao_unit = occlusion_apart(ctx, t, true);
+    ctx.draw_triangles(a, a.client_bytes(false, a.uvs != nullptr, false, ao_unit, true));
+    if (ao_unit) {
+        occlusion_apart(ctx, t, false);
+    }
     vertex_colours(a, false);
     if (a.uvs) {
         glDisableClientState(GL_TEXTURE_COORD_ARRAY);
     }
     glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    glDisable(GL_TEXTURE_2D);
+    glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
+    ctx.reset_texture_matrices();
+    return 1;
+}
+
+// An emissive map on another texture-coordinate set than the ambient bake (pbr.hpp): its own
+// pass, the map x the emissive colour (BLEND: by the material's alpha), added.
+int emissive_pass(TierContext& ctx, const TierItem& t) {
+    const MaterialDesc& d = t.desc;
+    if (!ambient_bake_split(d).emissive_apart ||
+        !glm::any(glm::greaterThan(d.emissive, glm::vec3(0.0f)))) {
+        return 0;
+    }
+    const MeshArrays& a = t.arrays;
+    glEnable(GL_TEXTURE_2D);
+    glBindTexture(GL_TEXTURE_2D, ctx.emissive_map(t.gl, d));
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    const bool blend = d.alpha_mode == AlphaMode::Blend;
+    glColor4f(d.emissive.r, d.emissive.g, d.emissive.b, blend ? d.alpha : 1.0f);
+    if (a.uvs) {
+        ctx.bind_array_buffer(a.vertex_buffer);
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(d.emissive_uv.texcoord));
+        ctx.texture_matrix(0, &d.emissive_uv);
+    }
+    ctx.state.blend(blend ? GL_SRC_ALPHA : GL_ONE, GL_ONE);
+    ctx.state.depth(GL_EQUAL, false);
+    ctx.draw_triangles(a, a.client_bytes(false, false, false, a.uvs != nullptr));
+    if (a.uvs) {
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    }
     glDisable(GL_TEXTURE_2D);
     glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
     ctx.reset_texture_matrices();
@@ -210,7 +280,7 @@ class GouraudTier final : public TierModule {
         glDisableClientState(GL_NORMAL_ARRAY);
         glDisable(GL_LIGHTING);
         glDisable(GL_NORMALIZE);
-        const int n = 1 + ambient_pass(ctx, t);
+        const int n = 1 + ambient_pass(ctx, t) + emissive_pass(ctx, t);
         return {n + environment_.draw(ctx, t), {}};
     }
 

@@ -242,8 +242,9 @@ MaterialHandle Renderer::add_material(MaterialDesc material) {
 }
 
 void Renderer::Impl::release_textures(MaterialEntry& m) {
-    for (GLuint* t : {&m.gl.diffuse_tex, &m.gl.normal_tex, &m.gl.specular_tex, &m.gl.occlusion_tex,
-                      &m.gl.emissive_tex, &m.gl.ambient_tex, &m.gl.environment_tex}) {
+    for (GLuint* t :
+         {&m.gl.diffuse_tex, &m.gl.normal_tex, &m.gl.specular_tex, &m.gl.occlusion_tex,
+          &m.gl.emissive_tex, &m.gl.ambient_tex, &m.gl.environment_tex, &m.gl.ao_factor_tex}) {
         ctx.delete_texture(*t);
     }
 }
@@ -274,6 +275,7 @@ void Renderer::Impl::drop_changed_textures(MaterialEntry& e, const MaterialDesc&
         next.occlusion_strength != was.occlusion_strength) {
         ctx.delete_texture(e.gl.ambient_tex);
         ctx.delete_texture(e.gl.environment_tex);
+        ctx.delete_texture(e.gl.ao_factor_tex);
         e.gl.mean_specular.reset();
     }
 }

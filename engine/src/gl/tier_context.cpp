@@ -431,7 +431,7 @@ auto timed_bake(FrameStats& stats, F&& bake) {
 }  // namespace
 
 GLuint TierContext::ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 ambient) {
-    if (!has_ambient_or_emissive(d, ambient)) {
+    if (!has_ambient_bake(d, ambient)) {
         return 0;
     }
     if (m.ambient_tex && m.ambient_of == ambient) {
@@ -466,6 +466,17 @@ GLuint TierContext::environment_map(MaterialGl& m, const MaterialDesc& d) {
     }
     m.environment_tex = upload_color_texture(*img, ambient_emissive_mapping(d));
     return m.environment_tex;
+}
+
+GLuint TierContext::ao_factor_map(MaterialGl& m, const MaterialDesc& d) {
+    if (!m.ao_factor_tex && d.occlusion_texture) {
+        const auto img = occlusion_factor_map(d);
+        uploaded(d.occlusion_texture);
+        if (img) {
+            m.ao_factor_tex = upload_color_texture(*img, d.occlusion_uv);
+        }
+    }
+    return m.ao_factor_tex;
 }
 
 glm::vec3 TierContext::mean_specular(MaterialGl& m, const MaterialDesc& d) {

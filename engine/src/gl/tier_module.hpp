@@ -35,6 +35,7 @@ struct MaterialGl {
     // The fixed-function tiers' bake (tangent/pbr.hpp), made on first use after a load or edit:
     GLuint ambient_tex = 0;      // ka kd ao + emissive, for `ambient_of`
     GLuint environment_tex = 0;  // kd ao, the environment's diffuse pass (environment_passes.hpp)
+    GLuint ao_factor_tex = 0;    // occlusion_factor_map: an occlusion map drawn apart (pbr.hpp)
     glm::vec3 ambient_of{-1.0f};
     std::optional<glm::vec3> mean_specular;  // of specular_texture (gouraud's one ks)
     std::string last_note;  // the tier's per-material line last said (the dot3 exponent)
@@ -143,6 +144,14 @@ class TierContext {
     // ambient): the fixed-function tiers' environment diffuse pass for a material with an
     // occlusion map. Read through ambient_emissive_mapping.
     GLuint environment_map(MaterialGl& m, const MaterialDesc& d);
+    // The occlusion map as a factor (occlusion_factor_map), uploaded on first use; 0 without one.
+    // Read through d.occlusion_uv.
+    GLuint ao_factor_map(MaterialGl& m, const MaterialDesc& d);
+    // The emissive map, uploaded on first use (the slot perpixel reads too); 0 without one.
+    GLuint emissive_map(MaterialGl& m, const MaterialDesc& d) {
+        return d.emissive_texture ? color_texture(m.emissive_tex, d.emissive_texture, d.emissive_uv)
+                                  : 0;
+    }
     // The mean RGB of the material's specular map (white without one), worked out once and kept
     // in m.mean_specular: the one ks of gouraud's highlights and of the environment's reflection.
     glm::vec3 mean_specular(MaterialGl& m, const MaterialDesc& d);
