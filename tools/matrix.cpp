@@ -3,10 +3,10 @@
 // The fallback matrix on any scene, for a game's CI (DESIGN §9): one fresh tangent-demo process
 // per emulated driver row (our mask, Mesa's overrides, or a core-profile context), then
 // DIR/matrix.json (per row: tier and reason per material, passes, frame ms, RMSE against the best
-// row), DIR/<row>.png and a labelled DIR/contact_sheet.png. With --baseline it exits 1 when a
-// row's image moved more than the tolerance from the baseline's, or a material's tier changed,
-// and names those rows. Everything is written into a temporary directory renamed to DIR at the
-// end: a row that cannot run leaves no half-written DIR.
+// row, how the environment is drawn), DIR/<row>.png and a labelled DIR/contact_sheet.png. With
+// --baseline it exits 1 when a row's image moved more than the tolerance from the baseline's, or a
+// material's tier changed, and names those rows. Everything is written into a temporary directory
+// renamed to DIR at the end: a row that cannot run leaves no half-written DIR.
 #include <tangent/image.hpp>
 
 #include <OpenImageIO/imagebufalgo.h>
@@ -279,8 +279,18 @@ json row_record(const Row& row, const fs::path& dir) {
                              {"passes", m["passes"]}});
         rank += tier_rank(m["technique"]);
     }
+    // The environment as the row draws it: its items and passes, and how it reflects (the cube
+    // map, or the ambient specular term where the row has no cube maps; "none" without one).
+    const bool env = r.contains("environment");
+    const bool cube = r["capabilities"]["active"]["features"].value("texture_cube_map", false);
+    const json environment = {{"items", r["stats"].value("environment_items", 0)},
+                              {"passes", r["stats"].value("environment_passes", 0)},
+                              {"reflection", !env   ? "none"
+                                             : cube ? "cube map"
+                                                    : "ambient specular"}};
     return {{"name", row.name},
             {"env", row.env},
+            {"environment", environment},
             {"image", row.name + ".png"},
             {"profile", r["capabilities"]["supported"].value("profile", "compatibility")},
             {"materials", materials},

@@ -8,6 +8,7 @@
 #include <tangent/mesh.hpp>
 #include <tangent/renderer.hpp>
 
+#include <epoxy/gl.h>
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -105,7 +106,8 @@ TEST(EnvironmentGLTest, TheStudioLightsAMetalThatAPointLightLeavesBlack) {
         "the reference %.4f\n",
         mean_luminance(with), mean_luminance(without), rmse);
     EXPECT_GT(mean_luminance(with), 4.0 * mean_luminance(without));
-    EXPECT_LT(rmse, 0.005);  // measured 0.0012
+    EXPECT_LT(rmse,
+              0.005);  // measured 0.0015 (0.0012 before seamless filtering, which the CPU does not)
 }
 
 TEST(EnvironmentGLTest, ADiffuseSphereTakesTheIrradianceAndTurnsWithTheEnvironment) {
@@ -298,5 +300,61 @@ TEST(EnvironmentGLTest, WithoutCubeMapsTheReflectionIsTheAmbientSpecularTerm) {
         said |= line.find("reflections drawn as the ambient specular term") != std::string::npos;
     }
     EXPECT_TRUE(said);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+}
+
+// The environment's capabilities and their fallbacks: without GL_ARB_shader_texture_lod (GL 2.1)
+// perpixel reaches the level through textureCube's bias; without a texture LOD clamp (GL 1.1, no
+// GL_SGIS_texture_lod) dot3 reflects at the level GL picks, and says so; the seamless filtering a
+// frame switches on is off again after it, whether the renderer restores the host's state or not.
+TEST(EnvironmentGLTest, ItsCapabilitiesFallBackAndSayWhy) {
+    testutil::HeadlessGl gl({kW, kH});
+    ASSERT_TRUE(gl.ctx);
+    {
+        tangent::CapabilityMask mask;
+        mask.max_gl_version = tangent::GlVersion{2, 1};
+        mask.disabled_extensions = {"GL_ARB_shader_texture_lod"};
+        mask.technique = tangent::Tier::PerPixel;
+        auto r = gl.renderer(mask);
+        EXPECT_FALSE(r->active().has(tangent::Feature::ShaderTextureLod));
+        Frame f = sphere_frame(*r, metal());
+        f.desc.clear_color = glm::vec3(0.0f);
+        f.desc.environment = prepared_studio(*r, 64);
+        r->render(f.desc);
+        const tangent::Image8 img = gl.ctx->read_pixels();
+        const double rmse = tangent::compare_images(img, testutil::reference_of(f.desc, *r)).rmse;
+        std::printf("metal sphere, perpixel by textureCube's bias: RMSE %.4f\n", rmse);
+        EXPECT_LT(rmse, 0.015);  // measured 0.0081 (0.0535 with the bias alone, before env_gl_lod)
+        EXPECT_FALSE(glIsEnabled(GL_TEXTURE_CUBE_MAP_SEAMLESS));
+    }
+    {
+        tangent::CapabilityMask mask;
+        mask.max_gl_version = tangent::GlVersion{1, 1};
+        mask.disabled_extensions = {"GL_SGIS_texture_lod"};
+        mask.technique = tangent::Tier::Dot3;
+        auto r = gl.renderer(mask);
+        EXPECT_FALSE(r->active().has(tangent::Feature::TextureLod));
+        Frame f = sphere_frame(*r, metal());
+        f.desc.clear_color = glm::vec3(0.0f);
+        r->render(f.desc);
+        const double without = mean_luminance(gl.ctx->read_pixels());
+        f.desc.environment = prepared_studio(*r, 32);
+        r->render(f.desc);
+        EXPECT_GT(mean_luminance(gl.ctx->read_pixels()), 4.0 * without);
+        bool said = false;
+        for (const std::string& line : r->take_log()) {
+            said |= line.find("no texture LOD clamp") != std::string::npos;
+        }
+        EXPECT_TRUE(said);
+    }
+    tangent::RendererDesc d;
+    d.restore_host_state = false;
+    auto r = tangent::Renderer::create(gl.caps, d);
+    ASSERT_TRUE(r);
+    Frame f = sphere_frame(**r, metal());
+    f.desc.environment = prepared_studio(**r, 16);
+    (*r)->render(f.desc);
+    EXPECT_GT((*r)->last_stats().environment_items, 0u);
+    EXPECT_FALSE(glIsEnabled(GL_TEXTURE_CUBE_MAP_SEAMLESS));
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
 }

@@ -63,6 +63,37 @@ TEST(MatrixGLTest, RunsOnACrowd) {
     EXPECT_FALSE(matrix("--scene crowd:0 --out " + (d.root / "bad").string()).exit_code == 0);
 }
 
+// A glTF scene gets the default rig's studio in every row: drawn through the cube map where a row
+// has cube maps, as the ambient specular term where it has not (GL 1.1, gouraud); the built-in
+// scene has no environment.
+TEST(MatrixGLTest, EachRowSaysHowItDrawsTheEnvironment) {
+    Dirs d;
+    const std::string rows = d.write("rows.json", R"([
+  {"name": "full"},
+  {"name": "gl11", "max_gl_version": "1.1",
+   "disable_extensions": ["GL_ARB_multitexture", "GL_ARB_texture_cube_map",
+                          "GL_ARB_shader_objects"]}
+])");
+    const std::string out = (d.root / "env").string();
+    auto r = matrix("--scene " + std::string(TANGENT_SOURCE_DIR) +
+                    "/assets/scenes/panels/asset.gltf --rows " + rows + " --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(fs::path(out) / "matrix.json");
+    const auto j = nlohmann::json::parse(in);
+    ASSERT_EQ(j["rows"].size(), 2u);
+    EXPECT_EQ(j["rows"][0]["environment"]["reflection"], "cube map") << j["rows"][0].dump();
+    EXPECT_EQ(j["rows"][1]["environment"]["reflection"], "ambient specular") << j["rows"][1].dump();
+    EXPECT_EQ(j["rows"][1]["materials"][0]["technique"], "gouraud");
+    EXPECT_GT(j["rows"][1]["environment"]["passes"].get<int>(), 0);
+    EXPECT_GT(j["rows"][0]["environment"]["items"].get<int>(), 0);
+    const std::string plain = (d.root / "plain").string();
+    ASSERT_EQ(matrix("--rows " + rows + " --out " + plain).exit_code, 0);
+    std::ifstream pin(fs::path(plain) / "matrix.json");
+    const auto p = nlohmann::json::parse(pin);
+    EXPECT_EQ(p["rows"][0]["environment"]["reflection"], "none");
+    EXPECT_EQ(p["rows"][0]["environment"]["passes"], 0);
+}
+
 TEST(MatrixGLTest, WritesTheMatrixAndHoldsAGameToItsBaseline) {
     Dirs d;
     const std::string rows = d.write("rows.json", kRows);

@@ -203,3 +203,14 @@ TEST(CapabilitiesTest, RgtcCompressionIsCoreInThreeZeroOrTheArbExtension) {
                              "2.1", "3.0");
     EXPECT_EQ(tangent::feature_name(Feature::TextureCompressionRgtc), "texture_compression_rgtc");
 }
+
+// The environment's three: the texture LOD clamp (core in 1.2), textureCubeLod in GLSL 1.10
+// shaders (core in 3.0) and seamless cube-map filtering (core in 3.2), each also its extension.
+TEST(CapabilitiesTest, TheEnvironmentsFeaturesAreCoreOrTheirExtensions) {
+    expect_core_or_extension(Feature::TextureLod, "GL_SGIS_texture_lod", "1.1", "1.2");
+    expect_core_or_extension(Feature::ShaderTextureLod, "GL_ARB_shader_texture_lod", "2.1", "3.0");
+    expect_core_or_extension(Feature::SeamlessCubeMap, "GL_ARB_seamless_cube_map", "3.1", "3.2");
+    EXPECT_EQ(tangent::feature_name(Feature::TextureLod), "texture_lod");
+    EXPECT_EQ(tangent::feature_name(Feature::ShaderTextureLod), "shader_texture_lod");
+    EXPECT_EQ(tangent::feature_name(Feature::SeamlessCubeMap), "seamless_cube_map");
+}

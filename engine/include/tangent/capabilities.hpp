@@ -83,8 +83,17 @@ enum class Feature : std::uint8_t {
     // GL_ARB_texture_compression_rgtc, core in 3.0 (BC4-5): with compress_textures, perpixel's
     // normal maps go up as RGTC2, their x and y (z rebuilt in the shader), 1/4 of the RGBA copy.
     TextureCompressionRgtc,
+    // GL_SGIS_texture_lod, core in 1.2: GL_TEXTURE_MIN_LOD / MAX_LOD, the fixed-function tiers'
+    // environment reflection at the material's level (without: the level GL picks, said once).
+    TextureLod,
+    // GL_ARB_shader_texture_lod, core in 3.0: perpixel's GLSL 1.10 shaders read the environment's
+    // level with textureCubeLod (without: textureCube's bias on the level GL picks).
+    ShaderTextureLod,
+    // GL_ARB_seamless_cube_map, core in 3.2: the environment's cube map filtered across face edges
+    // while a frame draws it (without: each face clamped at its edges, seams at the blurry levels).
+    SeamlessCubeMap,
 };
-inline constexpr std::size_t kFeatureCount = 14;
+inline constexpr std::size_t kFeatureCount = 17;
 std::string_view feature_name(Feature f);  // "multitexture", ...
 // The extension names that provide a feature: all of them (the ARB trio for Glsl), or any one
 // where feature_any_extension() (edge clamp's EXT and SGIS names). The first is the canonical one.

@@ -73,6 +73,9 @@ const std::array<FeatureInfo, kFeatureCount>& feature_table() {
         {"mirrored_repeat", {"GL_ARB_texture_mirrored_repeat"}, {1, 4}},
         {"texture_compression_s3tc", {"GL_EXT_texture_compression_s3tc"}, {0, 0}},
         {"texture_compression_rgtc", {"GL_ARB_texture_compression_rgtc"}, {3, 0}},
+        {"texture_lod", {"GL_SGIS_texture_lod"}, {1, 2}},
+        {"shader_texture_lod", {"GL_ARB_shader_texture_lod"}, {3, 0}},
+        {"seamless_cube_map", {"GL_ARB_seamless_cube_map"}, {3, 2}},
     }};
     return table;
 }

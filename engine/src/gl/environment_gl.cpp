@@ -149,10 +149,15 @@ void Renderer::Impl::resolve_environment(const FrameDesc& f) {
     }
     // GL's chain stops at 1x1: a small cube has fewer mips than the chain has levels.
     const int top = prepared.reflection.levels[0].size;
+    fe.size = float(top);
     fe.last_level =
         std::min(float(prepared.reflection.levels.size() - 1), std::floor(std::log2(float(top))));
     fe.from_world = environment_from_world(f.environment_rotation);
     ctx.environment = &fe;
+    if (active.has(Feature::SeamlessCubeMap)) {
+        glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);  // off again at the frame's end
+        seamless_on = true;
+    }
 }
 
 void Renderer::Impl::release_environments() {

@@ -43,10 +43,6 @@ bool baked_kd_ao(const MaterialDesc& d) {
     return d.occlusion_texture && !ambient_bake_split(d).occlusion_apart;
 }
 
-bool has_lod_clamp(const Capabilities& c) {
-    return c.gl_version >= GlVersion{1, 2} || c.extensions.has("GL_SGIS_texture_lod");
-}
-
 void colour_array(TierContext& ctx, const std::vector<glm::vec4>& c) {
     ctx.bind_array_buffer(0);
     glEnableClientState(GL_COLOR_ARRAY);
@@ -215,15 +211,15 @@ int EnvironmentPasses::reflection_pass(TierContext& ctx, const TierItem& t, cons
     ctx.count(Feature::TextureCubeMap);
     glEnable(GL_TEXTURE_CUBE_MAP);
     glBindTexture(GL_TEXTURE_CUBE_MAP, env.texture);
-    const bool lod = has_lod_clamp(*ctx.active);
+    const bool lod = ctx.active->has(Feature::TextureLod);
     if (lod) {
         const float level = reflection_level(env, t.desc.shininess);
         glTexParameterf(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_LOD, level);
         glTexParameterf(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LOD, level);
     } else {
-        ctx.note("environment: no texture LOD clamp (GL " + ctx.active->version_string +
-                 " without GL_SGIS_texture_lod): reflections at the level GL picks, not the "
-                 "material's");
+        ctx.note("environment: no texture LOD clamp (" +
+                 ctx.active->why_missing[std::size_t(Feature::TextureLod)] +
+                 "): reflections at the level GL picks, not the material's");
     }
     for (GLenum coord : {GL_S, GL_T, GL_R}) {
         glTexGeni(coord, GL_TEXTURE_GEN_MODE, GL_REFLECTION_MAP);

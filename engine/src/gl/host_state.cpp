@@ -71,6 +71,10 @@ void HostState::save(const Capabilities& d, int units) {
             enables_.push_back({k.cap, glIsEnabled(k.cap) == GL_TRUE});
         }
     }
+    if (d.has(Feature::SeamlessCubeMap)) {  // the environment's frames switch it on
+        enables_.push_back(
+            {GL_TEXTURE_CUBE_MAP_SEAMLESS, glIsEnabled(GL_TEXTURE_CUBE_MAP_SEAMLESS) == GL_TRUE});
+    }
     if (compat_) {
         for (GLenum light = GL_LIGHT0; light < GL_LIGHT0 + 8; ++light) {
             enables_.push_back({light, glIsEnabled(light) == GL_TRUE});

@@ -174,6 +174,15 @@ uniform samplerCube u_env;     // the prefiltered chain: mip k for m = 4096 / 4^
 uniform float u_env_last;      // its last mip
 uniform float u_env_intensity;
 uniform mat3 u_env_frame;      // baked directions (and normals) into the environment's frame
+uniform float u_env_size;      // its level 0's faces, texels wide
+// The level GL picks for a cube map read along d (its derivatives over the major axis: the face
+// coordinates'), for textureCube's bias to land on the material's level without textureCubeLod.
+float env_gl_lod(vec3 d) {
+    vec3 a = abs(d);
+    float ma = max(a.x, max(a.y, a.z));
+    float rho = max(length(dFdx(d)), length(dFdy(d))) / max(ma, 1e-6) * u_env_size * 0.5;
+    return log2(max(rho, 1e-6));
+}
 vec3 sh_irradiance(vec3 d) {
     vec3 e = u_sh[0] * 0.282095 + u_sh[1] * (0.488603 * d.y) + u_sh[2] * (0.488603 * d.z) +
              u_sh[3] * (0.488603 * d.x) + u_sh[4] * (1.092548 * d.x * d.y) +
@@ -399,8 +408,8 @@ GlslApi glsl_api(bool core) {
 }
 
 // `shader_lod`: a GLSL 1.10 program may use textureCubeLod (GL_ARB_shader_texture_lod); without
-// it the environment's level goes through textureCube's bias, on top of the level the driver
-// picks (close where a pixel covers less than a texel of the chain's top level).
+// it the environment's level goes through textureCube's bias, less the level the driver picks
+// (env_gl_lod: estimated from the reflection vector's screen derivatives).
 std::string variant_defines(unsigned key, bool core, bool shader_lod) {
     std::string defines = core ? "#version 150\n" : "#version 110\n";
     if (key & kEnvironment) {
@@ -411,7 +420,7 @@ std::string variant_defines(unsigned key, bool core, bool shader_lod) {
                 "#extension GL_ARB_shader_texture_lod : require\n"
                 "#define ENV_LOD(d, l) textureCubeLod(u_env, d, l)\n";
         } else {
-            defines += "#define ENV_LOD(d, l) textureCube(u_env, d, l)\n";
+            defines += "#define ENV_LOD(d, l) textureCube(u_env, d, (l) - env_gl_lod(d))\n";
         }
     }
     const std::pair<unsigned, const char*> bits[] = {{kDiffuse, "DIFFUSE"},
@@ -480,6 +489,7 @@ enum Uniform : std::size_t {
     kEnvLast,
     kEnvIntensity,
     kEnvFrame,
+    kEnvSize,
     kUniformCount
 };
 static constexpr const char* kUniformNames[kUniformCount] = {"u_light",
@@ -508,7 +518,8 @@ static constexpr const char* kUniformNames[kUniformCount] = {"u_light",
                                                              "u_env",
                                                              "u_env_last",
                                                              "u_env_intensity",
-                                                             "u_env_frame"};
+                                                             "u_env_frame",
+                                                             "u_env_size"};
 struct Program {
     GLuint id = 0;
     std::array<GLint, kUniformCount> loc{};
@@ -921,6 +932,7 @@ class PerPixelTier final : public TierModule {
         gl_.uniform1f(p.loc[kEnvLast], env.last_level);
         gl_.uniform1f(p.loc[kEnvIntensity], env.intensity);
         glUniformMatrix3fv(p.loc[kEnvFrame], 1, GL_FALSE, glm::value_ptr(frame));
+        gl_.uniform1f(p.loc[kEnvSize], env.size);
     }
 
     // Each map on its unit (maps_of), as set_uniforms told the samplers; unit 0 active after.
@@ -1083,7 +1095,8 @@ class PerPixelTier final : public TierModule {
 
 std::unique_ptr<TierModule> make_perpixel_tier(const Capabilities& active) {
     return std::make_unique<PerPixelTier>(active.gl_version >= GlVersion{2, 0}, active.core_profile,
-                                          active.extensions.has("GL_ARB_shader_texture_lod"));
+                                          active.has(Feature::ShaderTextureLod) &&
+                                              active.extensions.has("GL_ARB_shader_texture_lod"));
 }
 
 }  // namespace tangent

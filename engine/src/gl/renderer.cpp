@@ -614,7 +614,10 @@ void Renderer::Impl::end_frame() {
     }
     if (desc.restore_host_state) {
         host.restore();
+    } else if (seamless_on) {
+        glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
     }
+    seamless_on = false;
     ctx.state.invalidate();  // the host owns the state between frames
 }
 

@@ -81,6 +81,7 @@ struct Renderer::Impl {
     std::vector<EnvironmentEntry> environments;
     std::optional<std::uint32_t> shown_environment;  // the slot the last lit frame drew
     FrameEnvironment frame_environment;
+    bool seamless_on = false;  // this frame switched GL_TEXTURE_CUBE_MAP_SEAMLESS on
     // The frame's environment into ctx.environment (null: none), uploading it when it is ready.
     void resolve_environment(const FrameDesc& f);
     EnvironmentEntry* environment_entry(EnvironmentHandle h);

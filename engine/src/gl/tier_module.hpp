@@ -49,6 +49,7 @@ struct FrameEnvironment {
     std::array<glm::vec3, 9> sh{};
     float intensity = 1.0f;
     float last_level = 0.0f;
+    float size = 1.0f;  // level 0's faces, texels wide
     glm::mat3 from_world{1.0f};
 };
 
