@@ -1,13 +1,20 @@
 // tangent-accuracy --out DIR [--size WxH] [--quick] [--scene PATH.gltf|glb]
+//                  [--environment studio|none|PATH]
 // What accuracy costs in time: renders the three-sphere scene under every tier and a sweep of the
 // knobs that trade accuracy for time, measures each against the analytic reference (OpenImageIO's
 // compare) and times it (median of frames closed with glFinish, the light orbiting so per-vertex
 // vectors are recomputed as in a real frame). Writes DIR/results.csv (DESIGN §9 columns),
-// DIR/details.csv, DIR/report.md, DIR/accuracy_vs_time.png and DIR/heat_<tier>.png.
+// DIR/details.csv, DIR/report.md, DIR/accuracy_vs_time.png and DIR/heat_<tier>.png. A --scene is
+// lit by its own lights (or the tool's moving one) and the environment (default: the studio),
+// measured against the CPU reference of the same frame, the environment's term included; its
+// perpixel row is also measured without the environment ("environment:off"), for its cost. The
+// three spheres keep the paper's point light alone.
+#include <tangent/environment.hpp>
 #include <tangent/frame_reference.hpp>
 #include <tangent/gltf.hpp>
 #include <tangent/mask.hpp>
 #include <tangent/platform.hpp>
+#include <tangent/texture_io.hpp>
 #include <tangent/texture_math.hpp>
 #include <tangent/three_spheres_draw.hpp>
 
@@ -43,6 +50,7 @@ struct Config {
     bool specular = true;
     bool compress = false;       // RendererDesc::compress_textures
     bool fused_specular = true;  // RendererDesc::dot3_fused_specular
+    bool environment = true;     // a --scene's environment (Args::environment)
 };
 
 struct Measured {
@@ -97,12 +105,14 @@ double memory_kib(const Config& c, const std::string& tier) {
 int usage_error(const std::string& m) {
     std::cerr
         << "tangent-accuracy: " << m
-        << "\nusage: tangent-accuracy --out DIR [--size WxH] [--quick] [--scene PATH.gltf|glb]\n";
+        << "\nusage: tangent-accuracy --out DIR [--size WxH] [--quick] [--scene PATH.gltf|glb]\n"
+           "                        [--environment studio|none|PATH]\n";
     return 2;
 }
 
 struct Args {
     std::string out, scene_path;
+    std::string environment = "studio";  // --environment: what lights a --scene besides its lights
     int width = 640, height = 360;
     bool quick = false;
 };
@@ -125,13 +135,20 @@ std::variant<Args, int> parse_args(int argc, char** argv) {
         const std::string arg = argv[i];
         if (arg == "--help") {
             std::cout << "usage: tangent-accuracy --out DIR [--size WxH] [--quick] [--scene "
-                         "PATH.gltf|glb]\n";
+                         "PATH.gltf|glb] [--environment studio|none|PATH]\n";
             return 0;
         } else if (arg == "--quick") {
             a.quick = true;
-        } else if ((arg == "--out" || arg == "--size" || arg == "--scene") && i + 1 < argc) {
+        } else if ((arg == "--out" || arg == "--size" || arg == "--scene" ||
+                    arg == "--environment") &&
+                   i + 1 < argc) {
             const std::string v = argv[++i];
-            if (arg == "--scene") {
+            if (arg == "--environment") {
+                if (v.empty()) {
+                    return usage_error("--environment: wants studio, none or an image's path");
+                }
+                a.environment = v;
+            } else if (arg == "--scene") {
                 a.scene_path = v;
             } else if (arg == "--out") {
                 a.out = v;
@@ -244,6 +261,11 @@ std::vector<Config> gltf_sweep() {
     for (const std::string t : {"perpixel", "dot3", "gouraud"}) {
         const Config c = baseline(t);
         out.push_back(c);
+        if (t == "perpixel") {
+            Config v = variant(c, "environment", "off");
+            v.environment = false;
+            out.push_back(v);
+        }
         if (t == "dot3") {
             for (int n : {16, 512}) {
                 Config v = variant(c, "cube_map", "cube=" + std::to_string(n));
@@ -267,6 +289,7 @@ struct Bench {
     int timing_frames = 24;
     int gl_errors = 0;
     std::map<std::pair<bool, bool>, tangent::Image8> references;
+    std::shared_ptr<const tangent::EnvironmentCube> environment;  // a --scene's (null: none)
 
     const tangent::Image8& reference(bool d, bool s) {
         auto key = std::make_pair(d, s);
@@ -364,6 +387,14 @@ tangent::Result<Measured> measure_gltf(Bench& b, const tangent::GltfScene& gltf,
     }
     tangent::Renderer& r = **created;
     tangent::Scene graph;
+    if (b.environment && c.environment) {
+        auto env = r.add_environment(b.environment, b.args.environment);
+        if (!env) {
+            return tangent::Error{env.error()};
+        }
+        r.wait_for_environment(*env);  // every timed frame lit by it
+        graph.set_environment(*env);
+    }
     const tangent::GltfInstance inst = tangent::instantiate_gltf(gltf, r, graph);
     const int w = b.args.width, h = b.args.height;
     if (!inst.has_camera) {
@@ -394,9 +425,12 @@ tangent::Result<Measured> measure_gltf(Bench& b, const tangent::GltfScene& gltf,
     m.passes = r.render(fd).passes;
     m.image = b.ctx->read_pixels();
     b.gl_errors += int(tangent::drain_gl_errors().size());
+    const auto prepared = r.environment(fd.environment);  // the frame's, as prepared
+    tangent::FrameReferenceDesc rd;
+    rd.environment = prepared.get();
     auto ref = tangent::render_frame_reference(
         fd, [&](tangent::MeshHandle mh) { return r.mesh(mh); },
-        [&](tangent::MaterialHandle mh) { return r.material(mh); });
+        [&](tangent::MaterialHandle mh) { return r.material(mh); }, rd);
     if (!ref) {
         return tangent::Error{ref.error()};
     }
@@ -671,6 +705,17 @@ int main(int argc, char** argv) {
     b.ctx = ctx->get();
     b.caps = tangent::probe_capabilities();
     tangent::enable_gl_debug_output(b.caps);
+    if (b.args.environment == "studio") {
+        b.environment =
+            std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(128));
+    } else if (b.args.environment != "none") {
+        auto cube = tangent::load_environment(b.args.environment);
+        if (!cube) {
+            std::cerr << "tangent-accuracy: --environment: " << cube.error() << "\n";
+            return 1;
+        }
+        b.environment = std::make_shared<const tangent::EnvironmentCube>(std::move(cube).value());
+    }
     std::vector<Measured> results;
     const auto t_start = std::chrono::steady_clock::now();
     if (!measure_all(b, results)) {
