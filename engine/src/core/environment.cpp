@@ -385,21 +385,25 @@ PrefilteredEnvironment prefilter_environment(const EnvironmentCube& cube, int le
             std::uint32_t(std::min(std::max(samples, 1) << std::min(2 * k, 10), 1024));
         EnvironmentCube level =
             blank_cube(std::min(cube.size, std::max(cube.size >> k, kMinLevelSize)));
+        // The lobe's sample set is the same around every texel's direction: its tangent-frame
+        // coordinates and source mip, worked out once per level (x, y, z, lod).
+        std::vector<glm::vec4> lobe(n_samples);
+        for (std::uint32_t i = 0; i < n_samples; ++i) {
+            const glm::vec2 h = hammersley(i, n_samples);
+            const float cos_t = std::pow(h.x, 1.0f / (phong + 1.0f));
+            const float sin_t = std::sqrt(std::max(0.0f, 1.0f - cos_t * cos_t));
+            const float phi = 2.0f * kPi * h.y;
+            const float pdf = (phong + 1.0f) / (2.0f * kPi) * std::pow(cos_t, phong);
+            lobe[i] =
+                glm::vec4(sin_t * std::cos(phi), sin_t * std::sin(phi), cos_t,
+                          0.5f * std::log2(1.0f / (float(n_samples) * pdf * texel_solid_angle)));
+        }
         each_texel_parallel(level.size, [&](int f, int x, int y, glm::vec3 r) {
             const glm::vec3 up = std::abs(r.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
             const glm::vec3 t = glm::normalize(glm::cross(up, r)), b = glm::cross(r, t);
             glm::vec3 sum(0.0f);
-            for (std::uint32_t i = 0; i < n_samples; ++i) {
-                const glm::vec2 h = hammersley(i, n_samples);
-                const float cos_t = std::pow(h.x, 1.0f / (phong + 1.0f));
-                const float sin_t = std::sqrt(std::max(0.0f, 1.0f - cos_t * cos_t));
-                const float phi = 2.0f * kPi * h.y;
-                const glm::vec3 d =
-                    t * (sin_t * std::cos(phi)) + b * (sin_t * std::sin(phi)) + r * cos_t;
-                const float pdf = (phong + 1.0f) / (2.0f * kPi) * std::pow(cos_t, phong);
-                const float lod =
-                    0.5f * std::log2(1.0f / (float(n_samples) * pdf * texel_solid_angle));
-                sum += sample_chain(chain, d, lod);
+            for (const glm::vec4& s : lobe) {
+                sum += sample_chain(chain, t * s.x + b * s.y + r * s.z, s.w);
             }
             level.at(f, x, y) = sum / float(n_samples);
         });
