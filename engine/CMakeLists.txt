@@ -49,6 +49,7 @@ tangent_library(tangent_core core
     src/core/pbr.cpp
     src/core/environment.cpp
     src/core/environment_vertices.cpp
+    src/core/subdivide.cpp
     src/core/animation.cpp
     src/core/transform.cpp
     src/core/orbit_camera.cpp

@@ -51,6 +51,7 @@ struct Config {
     bool compress = false;       // RendererDesc::compress_textures
     bool fused_specular = true;  // RendererDesc::dot3_fused_specular
     bool environment = true;     // a --scene's environment (Args::environment)
+    bool subdivide = true;       // RendererDesc::dot3_subdivide
 };
 
 struct Measured {
@@ -275,6 +276,9 @@ std::vector<Config> gltf_sweep() {
             Config v = variant(c, "texture_units", "units=2");
             v.units = 2;
             out.push_back(v);
+            Config whole = variant(c, "subdivision", "off");
+            whole.subdivide = false;
+            out.push_back(whole);
         }
     }
     return out;
@@ -306,6 +310,7 @@ struct Bench {
         rd.max_specular_passes = c.max_passes;
         rd.compress_textures = c.compress;
         rd.dot3_fused_specular = c.fused_specular;
+        rd.dot3_subdivide = c.subdivide;
         return tangent::Renderer::create(caps, rd);
     }
     // Renders `frame_at(f)` for the timing frames; the medians of frame and CPU-update ms.

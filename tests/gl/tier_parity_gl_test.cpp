@@ -179,3 +179,72 @@ TEST(TierParityGLTest, MapsOnTexcoord1AreDrawnWithTheirOwnSetInEveryTier) {
         }
     }
 }
+
+namespace {
+
+// A shiny board of two large triangles, a point light close over one corner's tile, in `tier`.
+struct Board {
+    tangent::Image8 image;
+    tangent::FrameStats stats, again;
+};
+Board board(tangent::Tier tier, bool subdivide) {
+    testutil::HeadlessGl gl({kW, kH});
+    Board out;
+    if (!gl.ctx) {
+        ADD_FAILURE() << "no context";
+        return out;
+    }
+    tangent::RendererDesc d;
+    d.mask.technique = tier;
+    d.dot3_subdivide = subdivide;
+    auto r = gl.renderer(d);
+    tangent::DrawItem item;
+    item.mesh = r->add_mesh(tangent::make_plane(4.0f, 1));
+    tangent::MaterialDesc m;
+    m.name = "gold tile";
+    m.diffuse = glm::vec3(0.15f, 0.12f, 0.05f);
+    m.specular = glm::vec3(0.9f, 0.7f, 0.3f);
+    m.shininess = 32.0f;
+    item.material = r->add_material(m);
+    tangent::LightDesc light;
+    light.position = {-1.2, 1.0, 0.6};
+    tangent::FrameDesc f;
+    f.width = kW;
+    f.height = kH;
+    f.clear_color = glm::vec3(0.0f);
+    f.camera.view = glm::lookAt(glm::dvec3(0.0, -1.5, 4.0), glm::dvec3(0.0), glm::dvec3(0, 1, 0));
+    f.camera.projection = glm::perspective(0.9, double(kW) / kH, 0.1, 20.0);
+    f.items = std::span(&item, 1);
+    f.lights = std::span(&light, 1);
+    out.stats = r->render(f);
+    out.image = gl.ctx->read_pixels();
+    out.again = r->render(f);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
+    return out;
+}
+
+}  // namespace
+
+// Per-vertex half vectors interpolated across a two-triangle board with the light near smear its
+// highlight over the whole board in dot3; drawn from a subdivided copy (the half vectors at a
+// triangle's corners within 0.2 rad) it sits where perpixel puts it.
+TEST(TierParityGLTest, Dot3DrawsABoardWithANearLightFromASubdividedCopy) {
+    const Board perpixel = board(tangent::Tier::PerPixel, true);
+    const Board smeared = board(tangent::Tier::Dot3, false);
+    const Board fine = board(tangent::Tier::Dot3, true);
+    testutil::save_if_asked("TANGENT_TEST_SHOTS", "parity_board_perpixel", perpixel.image);
+    testutil::save_if_asked("TANGENT_TEST_SHOTS", "parity_board_dot3_smeared", smeared.image);
+    testutil::save_if_asked("TANGENT_TEST_SHOTS", "parity_board_dot3", fine.image);
+    const double before = tangent::compare_images(smeared.image, perpixel.image).rmse;
+    const double after = tangent::compare_images(fine.image, perpixel.image).rmse;
+    std::printf(
+        "board under a near light, dot3 against perpixel: RMSE %.4f whole, %.4f from the "
+        "subdivided copy (%zu triangles)\n",
+        before, after, fine.stats.subdivided_triangles);
+    EXPECT_EQ(smeared.stats.subdivided_items, 0u);
+    EXPECT_EQ(perpixel.stats.subdivided_items, 0u);  // perpixel needs none
+    EXPECT_EQ(fine.stats.subdivided_items, 1u);
+    EXPECT_GT(fine.stats.subdivided_triangles, 2u);
+    EXPECT_EQ(fine.again.subdivided_triangles, fine.stats.subdivided_triangles);
+    EXPECT_LT(after, 0.5 * before);
+}

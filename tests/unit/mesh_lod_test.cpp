@@ -3,6 +3,7 @@
 #include <tangent/frame_prep.hpp>
 #include <tangent/mesh_lod.hpp>
 
+#include "core/subdivide.hpp"
 #include "core/surface_distance.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -365,4 +366,29 @@ TEST(MeshLodTest, AuthoredLevelsKeepTheFullMeshsAttributesAndSayWhatWasWrong) {
     const auto again = tangent::prepare_mesh(tangent::prepare_mesh_with_lods(bare, {level})->mesh);
     EXPECT_EQ(again->mesh.lods.size(), 1u);
     EXPECT_TRUE(again->warnings.empty());
+}
+
+// Midpoint subdivision: four triangles for one per level, each edge split once (a quad's shared
+// diagonal gives one midpoint), the attributes interpolated, the original vertices first.
+TEST(SubdivideTest, EachLevelSplitsEveryTriangleInFourSharingEdgeMidpoints) {
+    const tangent::Mesh quad = tangent::make_plane(2.0f, 1);
+    ASSERT_EQ(quad.triangle_count(), 2u);
+    const tangent::Mesh one = tangent::subdivide_mesh(quad, 1);
+    EXPECT_EQ(one.triangle_count(), 8u);
+    EXPECT_EQ(one.vertex_count(), 4u + 5u);  // 4 sides and the diagonal
+    for (std::size_t v = 0; v < quad.vertex_count(); ++v) {
+        EXPECT_EQ(one.positions[v], quad.positions[v]);
+    }
+    for (std::size_t v = 4; v < one.vertex_count(); ++v) {
+        EXPECT_NEAR(glm::length(one.normals[v]), 1.0f, 1e-6f);
+        EXPECT_NEAR(one.positions[v].x * 0.5f + 0.5f, one.uvs[v].x, 1e-6f);  // u = +X
+    }
+    EXPECT_EQ(tangent::subdivide_mesh(quad, 3).triangle_count(), 2u * 64u);
+    EXPECT_NEAR(tangent::longest_edge(quad), 2.0 * std::sqrt(2.0), 1e-6);
+    EXPECT_NEAR(tangent::longest_edge(one), std::sqrt(2.0), 1e-6);
+    // The bound: far lights and eyes need nothing; a near one halves the spread per level.
+    EXPECT_EQ(tangent::subdivision_levels(tangent::half_vector_spread(0.1, 100.0, 100.0), 2), 0);
+    EXPECT_EQ(tangent::subdivision_levels(0.35, 2), 1);
+    EXPECT_EQ(tangent::subdivision_levels(3.0, 2), tangent::kMaxSubdivisionLevels);
+    EXPECT_EQ(tangent::subdivision_levels(3.0, 60000), 0);  // over the triangle budget
 }

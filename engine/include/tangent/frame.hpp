@@ -135,6 +135,10 @@ struct FrameStats {
     std::size_t triangles = 0;  // ... and the triangles they drew, every pass and instance
     // Items drawn at a coarser level of detail than their full mesh (RendererDesc::lod_pixels).
     std::size_t lod_items = 0;
+    // dot3 items drawn from a subdivided copy of their mesh (RendererDesc::dot3_subdivide), and the
+    // triangles of those copies.
+    std::size_t subdivided_items = 0;
+    std::size_t subdivided_triangles = 0;
     // Vertex and index bytes handed to GL this frame: buffer uploads, and every client array a
     // draw read, in full (the driver copies them per draw).
     std::size_t bytes_uploaded = 0;

@@ -42,6 +42,12 @@ struct RendererDesc {
     // the self-shadow as source alpha: one specular pass, not an alpha pass and a colour pass.
     // False: always through destination alpha (the paper's way; for side-by-side measurement).
     bool dot3_fused_specular = true;
+    // dot3: an item with a specular pass whose triangles are large for its lights and eye (the
+    // half vectors at their corners differ by more than 0.2 rad, so a highlight would smear) is
+    // drawn from a midpoint-subdivided copy of its mesh, made once per level and kept with the
+    // mesh (FrameStats::subdivided_items). False: always the mesh itself (side-by-side
+    // measurement).
+    bool dot3_subdivide = true;
     bool gpu_timing = true;  // FrameStats::gpu_ms through timer queries where the driver has them
     // Put the host's GL state back after render() (the contract below). False: the state is left
     // as the last pass had it (a host that sets everything itself each frame saves ~100 glGet).

@@ -3,7 +3,11 @@
 // TierModule; nothing here branches on a tier.
 #include "renderer_impl.hpp"
 
+#include "core/subdivide.hpp"
+
+#include <tangent/mesh_lod.hpp>
 #include <tangent/pbr.hpp>
+#include <tangent/scene.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -216,12 +220,22 @@ Status Renderer::remove_mesh(MeshHandle h) {
         return Error{"remove_mesh: stale or invalid mesh handle " + std::to_string(h.index) +
                      " (generation " + std::to_string(h.generation) + ")"};
     }
-    impl_->preparer.forget_mesh(e->data->id);
-    impl_->mesh_buffers.forget(impl_->ctx, e->data->id);
-    for (const auto& t : impl_->tiers) {
-        t->forget_mesh(impl_->ctx, e->data->id);
+    std::vector<std::uint64_t> ids = {e->data->id};
+    for (const auto& copy : e->subdivided) {
+        if (copy) {
+            ids.push_back(copy->id);
+        }
+    }
+    for (const std::uint64_t id : ids) {
+        impl_->preparer.forget_mesh(id);
+        impl_->mesh_buffers.forget(impl_->ctx, id);
+        for (const auto& t : impl_->tiers) {
+            t->forget_mesh(impl_->ctx, id);
+        }
     }
     e->data.reset();
+    e->subdivided = {};
+    e->longest_edge = -1.0;
     e->alive = false;
     ++e->generation;
     impl_->free_meshes.push_back(h.index);
@@ -624,9 +638,10 @@ void Renderer::Impl::end_frame() {
 void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
     out.assign(f.items.size(), PlannedItem{});
     item_passes.assign(f.items.size(), {});
+    item_subdivision.assign(f.items.size(), 0);
     for (std::size_t i = 0; i < f.items.size(); ++i) {
         const DrawItem& item = f.items[i];
-        const MeshEntry* me = lookup(meshes, item.mesh);
+        MeshEntry* me = lookup(meshes, item.mesh);
         const MaterialEntry* mat = lookup(materials, item.material);
         if (!me || !mat) {
             out[i].needs.draw = false;
@@ -641,7 +656,54 @@ void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
         p.diffuse = f.diffuse && mat->desc.diffuse_enabled;
         p.specular = f.specular && material_needs(mat->desc).specular;
         out[i] = {me->data.get(), tier(mat->choice.tier).needs(p.diffuse, p.specular)};
+        if (desc.dot3_subdivide && mat->choice.tier == Tier::Dot3 && p.specular) {
+            if (const int levels = subdivision_for(f, i, *me); levels > 0) {
+                out[i].mesh = subdivided(*me, levels);
+                item_subdivision[i] = levels;
+                ++stats.subdivided_items;
+                stats.subdivided_triangles += out[i].mesh->mesh.triangle_count();
+            }
+        }
     }
+}
+
+namespace {
+
+// From `p` to the nearest point of `b` (0 inside).
+double distance_to(const Aabb& b, glm::dvec3 p) {
+    return glm::length(p - glm::clamp(p, b.min, b.max));
+}
+
+}  // namespace
+
+int Renderer::Impl::subdivision_for(const FrameDesc& f, std::size_t i, MeshEntry& e) const {
+    const PreparedMesh& m = *e.data;
+    if (!m.bounds.valid) {
+        return 0;
+    }
+    if (e.longest_edge < 0.0) {
+        e.longest_edge = longest_edge(m.mesh);
+    }
+    const DrawItem& item = f.items[i];
+    const double edge = e.longest_edge * max_axis_scale(item.world);
+    const Aabb box = transform_bounds(m.bounds, item.world);
+    const double eye = distance_to(box, glm::dvec3(glm::inverse(f.camera.view)[3]));
+    double spread = 0.0;
+    const std::size_t n = item.all_lights ? f.lights.size() : item.lights.size();
+    for (std::size_t k = 0; k < n; ++k) {
+        const LightDesc& l = f.lights[item.all_lights ? k : item.lights[k]];
+        const double light = l.kind == LightKind::Point ? distance_to(box, l.position) : 1e300;
+        spread = std::max(spread, half_vector_spread(edge, light, eye));
+    }
+    return subdivision_levels(spread, m.mesh.triangle_count());
+}
+
+const PreparedMesh* Renderer::Impl::subdivided(MeshEntry& e, int levels) {
+    auto& copy = e.subdivided[std::size_t(levels)];
+    if (!copy) {
+        copy = prepare_mesh(subdivide_mesh(e.data->mesh, levels), "subdivided");
+    }
+    return copy.get();
 }
 
 // The level of detail item i draws (tangent/mesh_lod.hpp): from its mesh's bounding sphere, where
@@ -652,7 +714,8 @@ int Renderer::Impl::choose_lod(const FrameDesc& f, std::size_t i, const Prepared
                                const MeshEntry& e, const MaterialEntry& mat, glm::dvec3 eye) const {
     const PreparedMesh& m = *e.data;
     // Levels are built once lod_pixels > 0 and kept when it goes back to 0 (select_lod: none).
-    if (e.lods.empty() || !m.bounds.valid || mat.choice.tier == Tier::Gouraud) {
+    if (e.lods.empty() || !m.bounds.valid || mat.choice.tier == Tier::Gouraud ||
+        item_subdivision[i] > 0) {
         return 0;
     }
     const glm::dvec3 centre = (m.bounds.min + m.bounds.max) * 0.5;
@@ -707,10 +770,12 @@ void Renderer::Impl::sort_items(const FrameDesc& f, const std::vector<PreparedIt
 
 MeshArrays Renderer::Impl::set_up_item(const FrameDesc& f, std::size_t i, const PreparedItem& it,
                                        const MaterialEntry& mat) {
-    const MeshArrays arrays = mesh_buffers
-                                  .arrays(ctx, *it.mesh, lookup(meshes, f.items[i].mesh)->lods,
-                                          it.mesh_key, it.mesh_id, ctx.buffers, frame)
-                                  .at_lod(item_lod[i]);
+    static const std::vector<MeshLod> kNoLods;  // a subdivided copy has none
+    const std::vector<MeshLod>& lods =
+        item_subdivision[i] > 0 ? kNoLods : lookup(meshes, f.items[i].mesh)->lods;
+    const MeshArrays arrays =
+        mesh_buffers.arrays(ctx, *it.mesh, lods, it.mesh_key, it.mesh_id, ctx.buffers, frame)
+            .at_lod(item_lod[i]);
     if (!active.core_profile) {
         glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.view * it.model)));
         glEnableClientState(GL_VERTEX_ARRAY);

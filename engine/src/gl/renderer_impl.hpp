@@ -24,7 +24,10 @@ namespace tangent {
 struct MeshEntry {
     std::shared_ptr<const PreparedMesh> data;
     std::vector<MeshLod> lods;  // built once lod_pixels > 0 (add_mesh, set_lod_pixels)
-    bool lods_built = false;    // a mesh may have no level worth keeping
+    // dot3's subdivided copies, by level (RendererDesc::dot3_subdivide), made on first use.
+    std::array<std::shared_ptr<const PreparedMesh>, 5> subdivided{};
+    double longest_edge = -1.0;  // of data's triangles, mesh units (-1: not measured yet)
+    bool lods_built = false;     // a mesh may have no level worth keeping
     std::uint32_t generation = 1;
     bool alive = false;
 };
@@ -112,7 +115,12 @@ struct Renderer::Impl {
     std::vector<std::uint32_t> order;       // the items in drawing order (sort_items)
     std::vector<double> blend_depth;        // by item: a BLEND item's view depth (sort_items)
     std::vector<int> item_lod;              // by item: the level of detail it draws (sort_items)
-    std::vector<TierItem> run_scratch;      // the run draw_run hands its tier
+    std::vector<int> item_subdivision;      // by item: dot3's subdivision level (plan)
+    // The subdivision level item i needs for this frame's lights and eye (dot3, specular), and
+    // the copy it then draws.
+    int subdivision_for(const FrameDesc& f, std::size_t i, MeshEntry& e) const;
+    const PreparedMesh* subdivided(MeshEntry& e, int levels);
+    std::vector<TierItem> run_scratch;  // the run draw_run hands its tier
     // The pixels whose destination alpha a tier used as scratch this frame (the screen rectangles
     // of those items); end_frame sets alpha back to 1 there only.
     Viewport alpha_rect{};

@@ -50,6 +50,8 @@ nlohmann::json stats_value(const FrameStats& stats) {
             {"environment_vertices", stats.environment_vertices},
             {"triangles", stats.triangles},
             {"lod_items", stats.lod_items},
+            {"subdivided_items", stats.subdivided_items},
+            {"subdivided_triangles", stats.subdivided_triangles},
             {"bytes_uploaded", stats.bytes_uploaded},
             {"buffer_bytes", stats.buffer_bytes},
             {"texture_bytes", stats.texture_bytes},
