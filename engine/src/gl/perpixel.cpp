@@ -197,15 +197,18 @@ vec3 environment_light(vec3 n, vec3 vn, vec3 albedo, vec3 ks, float shininess) {
 #ifdef OCCLUSION_TEX
     eao = 1.0 + u_occlusion_strength * (texture2D(u_occlusion_tex, OCCLUSION_UV).r - 1.0);
 #endif
-    vec3 ne = normalize(u_env_frame * n);
-    vec3 ve = normalize(u_env_frame * vn);
+    // u_env_frame is a rotation: unit n and vn stay unit.
+    vec3 ne = u_env_frame * n;
+    vec3 ve = u_env_frame * vn;
     vec3 col = vec3(0.0);
 #ifdef DIFFUSE
     col += albedo * sh_irradiance(ne);
 #endif
 #ifdef SPECULAR
     float c = clamp(dot(ne, ve), 0.0, 1.0);
-    vec3 fr = ks + (vec3(1.0) - ks) * pow(1.0 - c, 5.0);
+    float k = 1.0 - c;
+    float k2 = k * k;
+    vec3 fr = ks + (vec3(1.0) - ks) * (k2 * k2 * k);
     float level = clamp(log2(4096.0 / max(shininess, 1e-3)) * 0.5, 0.0, u_env_last);
     vec3 r = 2.0 * dot(ne, ve) * ne - ve;
     col += fr * u_env_intensity * ENV_LOD(r, level).rgb;
