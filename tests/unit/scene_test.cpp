@@ -278,8 +278,9 @@ TEST(SceneTest, MovedNodesUpdateTheKeptFrameAndTheVectorsMatchAFullPrepare) {
     EXPECT_EQ(rebuilt.items.size(), 399u);
 }
 
-// frame_bounds: a box is seen from +Z a little above, as before; a flat floor and a wall facing X
-// are never seen edge-on (a two-sided plane filled 4 rows of pixels from there).
+// frame_bounds: a box is seen in three-quarter view from +Z, turned towards +X and above; a flat
+// floor and a wall facing X are never seen edge-on (a two-sided plane filled 4 rows of pixels when
+// the camera looked from +Z a little above).
 TEST(SceneTest, FrameBoundsNeverLooksEdgeOnAtAFlatModel) {
     auto eye_dir = [](const tangent::Aabb& b) {
         const tangent::CameraDesc c = tangent::frame_bounds(b, 16.0 / 9.0);
@@ -288,17 +289,20 @@ TEST(SceneTest, FrameBoundsNeverLooksEdgeOnAtAFlatModel) {
     };
     const tangent::Aabb box{{-1, -1, -1}, {1, 1, 1}, true};
     const tangent::CameraDesc c = tangent::frame_bounds(box, 1.0);
-    const glm::dmat4 old = glm::lookAt(glm::dvec3(0.0, std::sqrt(3.0) * 0.3, std::sqrt(3.0) * 3.0),
-                                       glm::dvec3(0.0), glm::dvec3(0, 1, 0));
+    const glm::dvec3 at = glm::normalize(glm::dvec3(0.6, 0.45, 1.0)) * std::sqrt(3.0 * 9.09);
+    const glm::dmat4 want = glm::lookAt(at, glm::dvec3(0.0), glm::dvec3(0, 1, 0));
     for (int k = 0; k < 16; ++k) {
-        EXPECT_NEAR(c.view[k / 4][k % 4], old[k / 4][k % 4], 1e-9);
+        EXPECT_NEAR(c.view[k / 4][k % 4], want[k / 4][k % 4], 1e-9);
     }
+    const glm::dvec3 three_quarter = eye_dir(box);
+    EXPECT_GT(three_quarter.x, 0.4);  // turned: two faces of a box in view, and its top
+    EXPECT_GT(three_quarter.y, 0.3);
     const glm::dvec3 floor = eye_dir({{-2, 0, -2}, {2, 0.01, 2}, true});
     EXPECT_GE(floor.y, std::sin(glm::radians(30.0)));
     const glm::dvec3 wall = eye_dir({{0, -2, -2}, {0.01, 2, 2}, true});
     EXPECT_GE(wall.x, std::sin(glm::radians(30.0)));
     const glm::dvec3 facing = eye_dir({{-2, -2, 0}, {2, 2, 0.01}, true});  // faces +Z already
-    EXPECT_GE(facing.z, 0.99);
+    EXPECT_GE(facing.z, 0.8);
 }
 
 TEST(SceneTest, TheSceneNamesItsEnvironmentInEveryFrame) {

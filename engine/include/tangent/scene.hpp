@@ -194,10 +194,11 @@ class Scene {
     SceneStats stats_;
 };
 
-// A camera looking at `bounds` from +Z (a little above), far enough to see all of it; never
-// edge-on: bounds flat along Y or X (their thinnest side under a quarter of their widest, a floor
-// or a wall facing X) are seen from 45 degrees above (a floor) or from the +X side (a wall),
-// towards +Z.
+// A camera framing `bounds`, far enough to see all of it, from a three-quarter view above its
+// largest face (as product viewers open a model): from +Z turned 31 degrees towards +X and 21
+// above; never edge-on: bounds flat along Y or X (their thinnest side under a quarter of their
+// widest, a floor or a wall facing X) are seen from 45 degrees and more above (a floor) or from the
+// +X side turned towards +Z (a wall).
 CameraDesc frame_bounds(const Aabb& bounds, double aspect);
 
 // World-space bounds of `local` bounds under `world`.

@@ -46,16 +46,16 @@ CameraDesc frame_bounds(const Aabb& bounds, double aspect) {
     const glm::dvec3 centre = bounds.valid ? (bounds.min + bounds.max) * 0.5 : glm::dvec3(0.0);
     const double radius =
         bounds.valid ? std::max(1e-3, glm::length(bounds.max - bounds.min) * 0.5) : 1.0;
-    // From +Z a little above; a model flat along Y (a floor, a plane facing up) or X (a wall facing
-    // the side) would be a sliver from there.
-    glm::dvec3 from(0.0, 0.1, 1.0);
+    // Three-quarter, from +Z; a model flat along Y (a floor, a plane facing up) or X (a wall facing
+    // the side) would be a sliver from there, so it is seen from above or from +X.
+    glm::dvec3 from(0.6, 0.45, 1.0);
     if (bounds.valid) {
         const glm::dvec3 e = bounds.max - bounds.min;
         const double widest = std::max({e.x, e.y, e.z});
         if (e.y < 0.25 * widest && e.y <= e.x && e.y <= e.z) {
-            from = {0.0, 1.0, 1.0};
+            from = {0.6, 1.4, 1.0};
         } else if (e.x < 0.25 * widest && e.x <= e.z) {
-            from = {1.0, 0.1, 1.0};
+            from = {1.0, 0.45, 0.6};
         }
     }
     CameraDesc cam;
