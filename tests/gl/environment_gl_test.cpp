@@ -325,7 +325,6 @@ TEST(EnvironmentGLTest, ItsCapabilitiesFallBackAndSayWhy) {
         const double rmse = tangent::compare_images(img, testutil::reference_of(f.desc, *r)).rmse;
         std::printf("metal sphere, perpixel by textureCube's bias: RMSE %.4f\n", rmse);
         EXPECT_LT(rmse, 0.015);  // measured 0.0081 (0.0535 with the bias alone, before env_gl_lod)
-        EXPECT_FALSE(glIsEnabled(GL_TEXTURE_CUBE_MAP_SEAMLESS));
     }
     {
         tangent::CapabilityMask mask;

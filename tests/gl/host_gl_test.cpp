@@ -3,6 +3,7 @@
 #include "budgets.hpp"
 #include "headless_gl.hpp"
 
+#include <tangent/environment.hpp>
 #include <tangent/platform.hpp>
 #include <tangent/three_spheres_draw.hpp>
 
@@ -176,6 +177,11 @@ struct HostGl {
         glClearColor(0.25f, 0.5f, 0.75f, 0.5f);
         glPixelStorei(GL_UNPACK_ALIGNMENT, 2);
         if (!core) {
+            glActiveTexture(GL_TEXTURE0);  // texgen on unit 0, where the reflection pass sets it
+            glEnable(GL_TEXTURE_GEN_S);
+            glTexGeni(GL_S, GL_TEXTURE_GEN_MODE, GL_SPHERE_MAP);
+            glTexGeni(GL_T, GL_TEXTURE_GEN_MODE, GL_OBJECT_LINEAR);
+            glActiveTexture(GL_TEXTURE2);
             glEnable(GL_LIGHTING);
             glEnable(GL_TEXTURE_2D);  // on unit 2
             glMatrixMode(GL_PROJECTION);
@@ -237,6 +243,18 @@ struct HostGl {
                1 + 20 + 200);
         expect("unpack alignment", get(GL_UNPACK_ALIGNMENT), 2);
         if (!core) {
+            glActiveTexture(GL_TEXTURE0);
+            expect("texgen s on unit 0", glIsEnabled(GL_TEXTURE_GEN_S), GL_TRUE);
+            expect("texgen t on unit 0", glIsEnabled(GL_TEXTURE_GEN_T), GL_FALSE);
+            GLint mode = 0;
+            glGetTexGeniv(GL_S, GL_TEXTURE_GEN_MODE, &mode);
+            expect("texgen s mode", mode, GL_SPHERE_MAP);
+            glGetTexGeniv(GL_T, GL_TEXTURE_GEN_MODE, &mode);
+            expect("texgen t mode", mode, GL_OBJECT_LINEAR);
+            glGetTexGeniv(GL_R, GL_TEXTURE_GEN_MODE, &mode);
+            expect("texgen r mode", mode, GL_EYE_LINEAR);
+            glActiveTexture(GL_TEXTURE2);
+            expect("seamless cube maps", glIsEnabled(GL_TEXTURE_CUBE_MAP_SEAMLESS), GL_FALSE);
             expect("lighting", glIsEnabled(GL_LIGHTING), GL_TRUE);
             expect("texture 2d on unit 2", glIsEnabled(GL_TEXTURE_2D), GL_TRUE);
             expect("matrix mode", get(GL_MATRIX_MODE), GL_TEXTURE);
@@ -280,10 +298,18 @@ TEST(HostStateGLTest, RenderPutsBackTheHostsStateInEveryTierAndProfile) {
             m.technique = t;
             auto r = gl.renderer(m);
             const auto draw = tangent::add_three_spheres(*r, scene);
+            // With an environment: the reflection pass's texgen and cube-map state too.
+            auto env = r->add_environment(
+                std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(8)),
+                "studio");
+            ASSERT_TRUE(env);
+            r->wait_for_environment(*env);
             host.set();
             // The host's VBO is bound: client arrays must still be read from memory, and the
             // host's viewport must not limit a frame that names its own.
-            r->render(full_frame(tangent::three_sphere_frame(scene, draw, kW, kH)));
+            tangent::FrameDesc f = full_frame(tangent::three_sphere_frame(scene, draw, kW, kH));
+            f.environment = *env;
+            EXPECT_GT(r->render(f).environment_items, 0u);
             const std::string what =
                 std::string(tangent::tier_name(t)) + (gl.caps.core_profile ? " core" : " compat");
             for (const std::string& d : host.differences()) {

@@ -5,6 +5,7 @@
 // their own set (a bake cannot move texels between sets).
 #include "headless_gl.hpp"
 
+#include <tangent/environment.hpp>
 #include <tangent/map_image.hpp>
 #include <tangent/mesh.hpp>
 #include <tangent/renderer.hpp>
@@ -21,7 +22,7 @@ struct Pair {
     tangent::Image8 tier, perpixel;
     tangent::FrameStats stats;
 };
-Pair back_of_a_plane(tangent::Tier tier, bool double_sided) {
+Pair back_of_a_plane(tangent::Tier tier, bool double_sided, bool environment = false) {
     testutil::HeadlessGl gl({kW, kH});
     Pair out;
     if (!gl.ctx) {
@@ -50,6 +51,14 @@ Pair back_of_a_plane(tangent::Tier tier, bool double_sided) {
         f.camera.projection = glm::perspective(0.9, double(kW) / kH, 0.1, 20.0);
         f.items = std::span(&item, 1);
         f.lights = std::span(&light, 1);
+        if (environment) {
+            auto env = r->add_environment(
+                std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(32)),
+                "studio");
+            EXPECT_TRUE(env);
+            r->wait_for_environment(*env);
+            f.environment = *env;
+        }
         out.stats = r->render(f);
         (t == tier ? out.tier : out.perpixel) = gl.ctx->read_pixels();
         EXPECT_TRUE(tangent::drain_gl_errors().empty());
@@ -82,6 +91,16 @@ TEST(TierParityGLTest, TheFixedFunctionTiersLightADoubleSidedBackFaceAsPerpixelD
         EXPECT_GT(mean(p.tier), 0.8 * mean(p.perpixel)) << name;
         EXPECT_LT(rmse, 0.03) << name;
     }
+    // Under an environment too: the back faces' environment with their normals negated (with the
+    // front's, n.v < 0 made Fresnel 1, a full mirror: RMSE 0.090 in both tiers; now 0.003).
+    for (const tangent::Tier tier : {tangent::Tier::Dot3, tangent::Tier::Gouraud}) {
+        const Pair p = back_of_a_plane(tier, true, true);
+        const double rmse = tangent::compare_images(p.tier, p.perpixel).rmse;
+        std::printf("double-sided plane from its back under the studio: %s RMSE %.4f\n",
+                    std::string(tangent::tier_name(tier)).c_str(), rmse);
+        EXPECT_LT(rmse, 0.03) << tangent::tier_name(tier);
+        EXPECT_EQ(p.stats.environment_items, 1u);  // once, for both sides
+    }
     // Single-sided, the back is culled in both: nothing drawn.
     const Pair culled = back_of_a_plane(tangent::Tier::Dot3, false);
     EXPECT_LT(mean(culled.tier), 0.01);
@@ -110,7 +129,8 @@ std::shared_ptr<tangent::Image8> painted(int w, int channels, glm::vec3 (*f)(flo
 
 // A plane facing the camera whose TEXCOORD_1 is TEXCOORD_0 turned a quarter and mirrored, a base
 // colour map on set 0 and `occlusion` and/or `emissive` maps on set 1, under an ambient.
-tangent::Image8 two_sets(tangent::Tier tier, bool occlusion, bool emissive) {
+tangent::Image8 two_sets(tangent::Tier tier, bool occlusion, bool emissive,
+                         bool emissive_map = true) {
     testutil::HeadlessGl gl({kW, kH});
     if (!gl.ctx) {
         ADD_FAILURE() << "no context";
@@ -134,10 +154,13 @@ tangent::Image8 two_sets(tangent::Tier tier, bool occlusion, bool emissive) {
         m.occlusion_uv.texcoord = 1;
     }
     if (emissive) {
-        m.emissive = glm::vec3(1.0f, 0.8f, 0.3f);
-        m.emissive_texture = painted(
-            32, 3, [](float u, float v) { return glm::vec3(u > 0.6f && v < 0.4f ? 1.0f : 0.0f); });
-        m.emissive_uv.texcoord = 1;
+        m.emissive = emissive_map ? glm::vec3(1.0f, 0.8f, 0.3f) : glm::vec3(0.2f, 0.1f, 0.0f);
+        if (emissive_map) {
+            m.emissive_texture = painted(32, 3, [](float u, float v) {
+                return glm::vec3(u > 0.6f && v < 0.4f ? 1.0f : 0.0f);
+            });
+            m.emissive_uv.texcoord = 1;
+        }
     }
     item.material = r->add_material(m);
     tangent::LightDesc light;
@@ -177,6 +200,15 @@ TEST(TierParityGLTest, MapsOnTexcoord1AreDrawnWithTheirOwnSetInEveryTier) {
                 "parity_uv1_" + name + (occlusion ? "_ao" : "") + (emissive ? "_e" : ""), img);
             EXPECT_LT(rmse, 0.03) << name << " " << occlusion << emissive;
         }
+    }
+    // A constant emissive beside an occlusion map on the other set: not darkened by the ao.
+    const tangent::Image8 perpixel = two_sets(tangent::Tier::PerPixel, true, true, false);
+    for (const tangent::Tier tier : {tangent::Tier::Dot3, tangent::Tier::Gouraud}) {
+        const double rmse =
+            tangent::compare_images(two_sets(tier, true, true, false), perpixel).rmse;
+        std::printf("TEXCOORD_1 occlusion and a constant emissive, %s: RMSE %.4f\n",
+                    std::string(tangent::tier_name(tier)).c_str(), rmse);
+        EXPECT_LT(rmse, 0.03) << tangent::tier_name(tier);
     }
 }
 

@@ -84,7 +84,8 @@ glm::dvec4 sample_texture(const Image8& img, const TextureMapping& t, glm::dvec2
 // map after the bake anyway (the renderer with RendererDesc::release_uploaded_images).
 std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::vec3 ambient,
                                                     bool own_emissive = false);
-TextureMapping ambient_emissive_mapping(const MaterialDesc& m);
+// `with_emissive` false: the mapping of the same bake without the emissive (a kd ao bake).
+TextureMapping ambient_emissive_mapping(const MaterialDesc& m, bool with_emissive = true);
 // Whether the material has an ambient or emissive term under `ambient`.
 bool has_ambient_or_emissive(const MaterialDesc& m, glm::vec3 ambient);
 

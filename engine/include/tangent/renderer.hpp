@@ -194,7 +194,10 @@ class Renderer {
     // viewport, scissor box, clear colour, GL_UNPACK_ALIGNMENT and (compatibility) the matrix
     // mode, projection and modelview matrices, the texture matrix of every unit it may use (set
     // to identity while it draws; the fixed-function tiers load texture transforms there), the
-    // current colour and the shade model.
+    // texture coordinate generation enables of every such unit and unit 0's S, T and R modes (off
+    // while it draws; the environment's reflection pass uses GL_REFLECTION_MAP), seamless cube-map
+    // filtering (on while a frame draws an environment, where the driver has it), the current
+    // colour and the shade model.
     // It *leaves* (documented exceptions): the back buffer's alpha at 1 over the viewport (dot3
     // keeps N.L there between passes and clears it to 1 when done); the depth buffer as drawn;
     // the array pointers of vertex array 0 (a host using client arrays specifies them per draw);

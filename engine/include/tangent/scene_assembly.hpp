@@ -32,7 +32,8 @@ struct GltfInstance {
 struct GltfInstanceOptions {
     // The default rig, as product viewers light a model: where the file brings no lights, one key
     // light, white and directional, fixed to the view at the upper left (from in front, above and
-    // to the left; key_light_intensity of the studio's irradiance); and, where the scene names no
+    // to the left; key_light_intensity of the studio's irradiance, also where the scene lights with
+    // an environment of its own); and, where the scene names no
     // environment yet, the built-in studio environment (tangent/environment.hpp), prepared on a
     // worker thread. remove_gltf removes both.
     bool default_lighting = false;

@@ -24,6 +24,9 @@ namespace {
 void add_default_rig(GltfInstance& inst, Renderer& renderer, Scene& scene,
                      const GltfInstanceOptions& options) {
     const bool environment = options.default_environment && !scene.environment().valid();
+    if (inst.has_light && !environment) {
+        return;  // nothing to add
+    }
     auto studio = std::make_shared<const EnvironmentCube>(
         studio_environment(std::clamp(options.environment_size, 8, 1024)));
     if (!inst.has_light) {

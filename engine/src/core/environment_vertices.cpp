@@ -14,7 +14,7 @@ void each_vertex(const VertexEnvironmentInputs& in, std::vector<glm::vec4>& out,
     const Mesh& m = in.mesh;
     const std::size_t n = m.vertex_count();
     out.resize(n);
-    const glm::mat3 turn = in.from_world * glm::mat3(in.frame.rotation);
+    const glm::mat3 turn = in.side * (in.from_world * glm::mat3(in.frame.rotation));
     for (std::size_t i = 0; i < n; ++i) {
         const glm::vec3 normal = i < m.normals.size() ? m.normals[i] : glm::vec3(0, 0, 1);
         glm::vec3 nw = turn * normal;

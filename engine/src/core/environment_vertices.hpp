@@ -25,6 +25,7 @@ struct VertexEnvironmentInputs {
     glm::dvec3 eye;
     const ShIrradiance& irradiance;
     glm::mat3 from_world{1.0f};
+    float side = 1.0f;  // -1: the back faces of a double-sided item, their normals negated
 };
 void environment_at_vertices(const VertexEnvironmentInputs& in, std::vector<glm::vec4>& out);
 

@@ -326,17 +326,20 @@ AmbientBakeSplit ambient_bake_split(const MaterialDesc& m) {
         set = ao ? m.occlusion_uv.texcoord : m.emissive_uv.texcoord;
     }
     const bool ao_apart = ao && m.occlusion_uv.texcoord != set;
-    // ao weights ka kd alone: with it apart, the emissive goes apart too, out of its reach.
-    return {ao_apart, e && (ao_apart || m.emissive_uv.texcoord != set)};
+    // ao weights ka kd alone: with it apart, the emissive goes apart too (a constant one as well),
+    // out of its reach.
+    const bool emissive_on = glm::any(glm::greaterThan(m.emissive, glm::vec3(0.0f)));
+    return {ao_apart, (e && m.emissive_uv.texcoord != set) || (ao_apart && (e || emissive_on))};
 }
 
-TextureMapping ambient_emissive_mapping(const MaterialDesc& m) {
+TextureMapping ambient_emissive_mapping(const MaterialDesc& m, bool with_emissive) {
     // lead_of's rule on the sizes the maps know without decoding, over the maps the bake holds.
     const AmbientBakeSplit apart = ambient_bake_split(m);
     using Map = std::pair<const MapImage*, const TextureMapping*>;
-    const Map maps[] = {{&m.diffuse_texture, &m.diffuse_uv},
-                        {apart.occlusion_apart ? nullptr : &m.occlusion_texture, &m.occlusion_uv},
-                        {apart.emissive_apart ? nullptr : &m.emissive_texture, &m.emissive_uv}};
+    const Map maps[] = {
+        {&m.diffuse_texture, &m.diffuse_uv},
+        {apart.occlusion_apart ? nullptr : &m.occlusion_texture, &m.occlusion_uv},
+        {apart.emissive_apart || !with_emissive ? nullptr : &m.emissive_texture, &m.emissive_uv}};
     const Map* lead = first_largest(std::begin(maps), std::end(maps), [](const Map& e) {
         return e.first ? known_area(*e.first) : -1.0;
     });

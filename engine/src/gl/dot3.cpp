@@ -367,8 +367,9 @@ class Dot3Passes {
         return 1;
     }
 
-    // An emissive map on another texture-coordinate set than the ambient bake (pbr.hpp): its own
-    // pass, the map x the emissive colour, added (BLEND: by the material's alpha).
+    // The emissive apart from the ambient bake (pbr.hpp: a map on the other texture-coordinate
+    // set, or any emissive where the occlusion is apart): its own pass, the map (the white one
+    // without) x the emissive colour, added (BLEND: by the material's alpha).
     int emissive_pass(GLuint map) {
         begin_pass();
         bind_2d(0, map, &t_.desc.emissive_uv);
@@ -683,19 +684,17 @@ class Dot3Tier final : public TierModule {
     // vectors negated (bind_cube) and their own self-shadow: lit as perpixel lights them.
     TierDrawn draw(TierContext& ctx, const TierItem& t) override {
         ensure_shared(ctx, !t.desc.normal_map);
-        int n = 0;
         if (!t.desc.double_sided) {
-            n = draw_side(ctx, t, false);
-        } else {
-            glEnable(GL_CULL_FACE);
-            glCullFace(GL_BACK);
-            n = draw_side(ctx, t, false);
-            glCullFace(GL_FRONT);
-            n += draw_side(ctx, t, true);
-            glCullFace(GL_BACK);
-            glDisable(GL_CULL_FACE);
+            return {draw_side(ctx, t, false) + environment_.draw(ctx, t), {}};
         }
-        return {n + environment_.draw(ctx, t), {}};
+        glEnable(GL_CULL_FACE);
+        glCullFace(GL_BACK);
+        int n = draw_side(ctx, t, false) + environment_.draw(ctx, t, false);
+        glCullFace(GL_FRONT);
+        n += draw_side(ctx, t, true) + environment_.draw(ctx, t, true);
+        glCullFace(GL_BACK);
+        glDisable(GL_CULL_FACE);
+        return {n, {}};
     }
 
     int draw_side(TierContext& ctx, const TierItem& t, bool back) {
@@ -725,7 +724,8 @@ class Dot3Tier final : public TierModule {
         }
         if (ambient_bake_split(t.desc).emissive_apart &&
             glm::any(glm::greaterThan(t.desc.emissive, glm::vec3(0.0f)))) {
-            n += passes.emissive_pass(ctx.emissive_map(t.gl, t.desc));
+            const GLuint map = t.desc.emissive_texture ? ctx.emissive_map(t.gl, t.desc) : 0;
+            n += passes.emissive_pass(map ? map : shared_.white);
         }
         const std::size_t nv = t.arrays.vertex_count;
         const std::vector<glm::vec4>* colours =
@@ -779,6 +779,7 @@ class Dot3Tier final : public TierModule {
     }
     void forget_mesh(TierContext& ctx, std::uint64_t mesh_id) override {
         streams_.evict(ctx, std::numeric_limits<int>::max(), mesh_id);
+        environment_.forget_mesh(mesh_id);
     }
     void forget_vectors(TierContext& ctx) override { streams_.release(ctx); }
 

@@ -155,6 +155,7 @@ void Renderer::Impl::resolve_environment(const FrameDesc& f) {
     fe.from_world = environment_from_world(f.environment_rotation);
     ctx.environment = &fe;
     if (active.has(Feature::SeamlessCubeMap)) {
+        ctx.count(Feature::SeamlessCubeMap);
         glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);  // off again at the frame's end
         seamless_on = true;
     }

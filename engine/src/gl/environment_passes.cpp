@@ -16,8 +16,8 @@ namespace tangent {
 
 namespace {
 
-std::uint64_t item_hash(std::uint64_t mesh_key, const glm::dmat4& model) {
-    std::uint64_t h = mesh_key * 0x9E3779B97F4A7C15ull;
+std::uint64_t item_hash(std::uint64_t mesh_key, const glm::dmat4& model, bool back) {
+    std::uint64_t h = (mesh_key * 2 + (back ? 1 : 0)) * 0x9E3779B97F4A7C15ull;
     for (int c = 0; c < 4; ++c) {
         for (int r = 0; r < 4; ++r) {
             h = (h ^ std::bit_cast<std::uint64_t>(model[c][r])) * 0x100000001B3ull;
@@ -43,6 +43,49 @@ bool baked_kd_ao(const MaterialDesc& d) {
     return d.occlusion_texture && !ambient_bake_split(d).occlusion_apart;
 }
 
+// BLEND: the reflection weighted by the diffuse map's alpha too (the coverage), on unit 1: RGB
+// passed on, alpha x the map's (`on`), or off again. False where there is nothing to weigh by or
+// no unit and combiner to do it with.
+bool coverage_unit(TierContext& ctx, const TierItem& t, bool on) {
+    const MaterialDesc& d = t.desc;
+    const MeshArrays& a = t.arrays;
+    if (d.alpha_mode != AlphaMode::Blend || !d.diffuse_texture || !a.uvs ||
+        !ctx.active->has(Feature::Multitexture) || !ctx.active->has(Feature::TextureEnvCombine)) {
+        return false;
+    }
+    const GLuint map = on ? ctx.diffuse_texture(t.gl, d) : 0;  // before binding: an upload binds
+    ctx.active_texture(1);
+    ctx.client_active_texture(1);
+    if (on) {
+        glEnable(GL_TEXTURE_2D);
+        glBindTexture(GL_TEXTURE_2D, map);
+        ctx.count(Feature::TextureEnvCombine);
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
+        glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GL_REPLACE);
+        glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_RGB, GL_PREVIOUS);
+        glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_RGB, GL_SRC_COLOR);
+        glTexEnvf(GL_TEXTURE_ENV, GL_RGB_SCALE, 1.0f);
+        glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_ALPHA, GL_MODULATE);
+        glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_ALPHA, GL_PREVIOUS);
+        glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_ALPHA, GL_SRC_ALPHA);
+        glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_ALPHA, GL_TEXTURE);
+        glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_ALPHA, GL_SRC_ALPHA);
+        glTexEnvf(GL_TEXTURE_ENV, GL_ALPHA_SCALE, 1.0f);
+        ctx.bind_array_buffer(a.vertex_buffer);
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(d.diffuse_uv.texcoord));
+        ctx.texture_matrix(1, &d.diffuse_uv);
+    } else {
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+        glDisable(GL_TEXTURE_2D);
+        ctx.reset_texture_matrices();
+    }
+    ctx.active_texture(0);
+    ctx.client_active_texture(0);
+    return true;
+}
+
 void colour_array(TierContext& ctx, const std::vector<glm::vec4>& c) {
     ctx.bind_array_buffer(0);
     glEnableClientState(GL_COLOR_ARRAY);
@@ -53,7 +96,7 @@ void colour_array(TierContext& ctx, const std::vector<glm::vec4>& c) {
 
 const EnvironmentPasses::Colours& EnvironmentPasses::colours(TierContext& ctx, const TierItem& t,
                                                              const Key& key) {
-    Colours& c = items_[item_hash(key.mesh_key, key.model)];
+    Colours& c = items_[item_hash(key.mesh_key, key.model, key.back)];
     c.last_frame = ctx.frame;
     if (c.key == key && !c.diffuse.empty()) {
         return c;
@@ -63,8 +106,8 @@ const EnvironmentPasses::Colours& EnvironmentPasses::colours(TierContext& ctx, c
     ShIrradiance sh;
     sh.coefficients = env.sh;
     const Mesh& mesh = *t.item.mesh;
-    const VertexEnvironmentInputs in{mesh,        t.item.frame, t.item.model,
-                                     t.eye_world, sh,           env.from_world};
+    VertexEnvironmentInputs in{mesh, t.item.frame, t.item.model, t.eye_world, sh, env.from_world};
+    in.side = key.back ? -1.0f : 1.0f;
     std::vector<glm::vec4> seen;
     environment_at_vertices(in, seen);
     std::vector<glm::vec4> along_r;
@@ -73,7 +116,7 @@ const EnvironmentPasses::Colours& EnvironmentPasses::colours(TierContext& ctx, c
     }
     const std::size_t n = seen.size();
     const bool coloured = mesh.colors.size() == n;
-    const float scale = rgb_scale(env.intensity);
+    const float scale = key.scaled ? rgb_scale(env.intensity) : 1.0f;
     c.diffuse.resize(n);
     c.reflect.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -89,16 +132,15 @@ const EnvironmentPasses::Colours& EnvironmentPasses::colours(TierContext& ctx, c
     return c;
 }
 
-int EnvironmentPasses::draw(TierContext& ctx, const TierItem& t) {
+int EnvironmentPasses::draw(TierContext& ctx, const TierItem& t, bool back) {
     if (!ctx.environment || (!t.diffuse && !t.specular)) {
         return 0;
     }
     const MaterialDesc& d = t.desc;
     const glm::vec3 ks = d.specular * ctx.mean_specular(t.gl, d);
     const bool reflect = t.specular && std::max({ks.r, ks.g, ks.b}) >= kMinReflectionKs;
-    // A black kd (a metal) has no diffuse part to draw.
-    const bool diffuse = t.diffuse && (d.diffuse_texture ||
-                                       std::max({d.diffuse.r, d.diffuse.g, d.diffuse.b}) > 0.0f);
+    // A black kd (a metal: kd = diffuse x the map) has no diffuse part to draw.
+    const bool diffuse = t.diffuse && std::max({d.diffuse.r, d.diffuse.g, d.diffuse.b}) > 0.0f;
     if (!diffuse && !reflect) {
         return 0;
     }
@@ -119,6 +161,8 @@ int EnvironmentPasses::draw(TierContext& ctx, const TierItem& t) {
     key.ks = ks;
     key.alpha = d.alpha_mode == AlphaMode::Blend ? std::clamp(d.alpha, 0.0f, 1.0f) : 1.0f;
     key.ambient_specular = !cube;
+    key.back = back;
+    key.scaled = ctx.active->has(Feature::TextureEnvCombine);
     const Colours& c = colours(ctx, t, key);
     ctx.active_texture(0);
     ctx.client_active_texture(0);
@@ -135,7 +179,9 @@ int EnvironmentPasses::draw(TierContext& ctx, const TierItem& t) {
     glDisableClientState(GL_COLOR_ARRAY);
     glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
     ctx.stats->environment_passes += std::size_t(n);
-    ++ctx.stats->environment_items;
+    if (!back) {
+        ++ctx.stats->environment_items;  // a double-sided item once, for both sides
+    }
     return n;
 }
 
@@ -149,7 +195,7 @@ int EnvironmentPasses::diffuse_pass(TierContext& ctx, const TierItem& t, const C
     const GLuint map = baked   ? ctx.environment_map(t.gl, d)
                        : a.uvs ? ctx.diffuse_texture(t.gl, d)
                                : 0;
-    const TextureMapping mapping = baked ? ambient_emissive_mapping(d) : d.diffuse_uv;
+    const TextureMapping mapping = baked ? ambient_emissive_mapping(d, false) : d.diffuse_uv;
     const GLuint ao =
         !baked && d.occlusion_texture && a.uvs && ctx.active->has(Feature::Multitexture)
             ? ctx.ao_factor_map(t.gl, d)
@@ -187,6 +233,7 @@ int EnvironmentPasses::diffuse_pass(TierContext& ctx, const TierItem& t, const C
         glDisable(GL_TEXTURE_2D);
         ctx.active_texture(0);
         ctx.client_active_texture(0);
+        ctx.reset_texture_matrices();
     }
     if (map) {
         if (a.uvs) {
@@ -214,6 +261,7 @@ int EnvironmentPasses::reflection_pass(TierContext& ctx, const TierItem& t, cons
     const bool lod = ctx.active->has(Feature::TextureLod);
     if (lod) {
         const float level = reflection_level(env, t.desc.shininess);
+        ctx.count(Feature::TextureLod);
         glTexParameterf(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_LOD, level);
         glTexParameterf(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LOD, level);
     } else {
@@ -238,18 +286,29 @@ int EnvironmentPasses::reflection_pass(TierContext& ctx, const TierItem& t, cons
     glNormalPointer(GL_FLOAT, 0, a.normals);
     glEnable(GL_NORMALIZE);
     const float scale = rgb_scale(env.intensity);
-    const bool scaled = scale > 1.0f && ctx.active->has(Feature::TextureEnvCombine);
+    const bool scaled = scale > 1.0f && c.key.scaled;
     if (scaled) {
+        ctx.count(Feature::TextureEnvCombine);
         glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
         glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GL_MODULATE);
         glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_RGB, GL_TEXTURE);
+        glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_RGB, GL_SRC_COLOR);
         glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_RGB, GL_PRIMARY_COLOR);
+        glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_RGB, GL_SRC_COLOR);
         glTexEnvf(GL_TEXTURE_ENV, GL_RGB_SCALE, scale);
+        glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_ALPHA, GL_REPLACE);
+        glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_ALPHA, GL_PRIMARY_COLOR);
+        glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_ALPHA, GL_SRC_ALPHA);
+        glTexEnvf(GL_TEXTURE_ENV, GL_ALPHA_SCALE, 1.0f);
     } else {
         glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
     }
+    const bool coverage = coverage_unit(ctx, t, true);
     const std::size_t client = a.in_buffers() ? 0 : a.vertex_count * 4 * sizeof(float);
-    ctx.draw_triangles(a, a.client_bytes(true, false, false) + client);
+    ctx.draw_triangles(a, a.client_bytes(true, coverage, false) + client);
+    if (coverage) {
+        coverage_unit(ctx, t, false);
+    }
     if (scaled) {
         glTexEnvf(GL_TEXTURE_ENV, GL_RGB_SCALE, 1.0f);
         glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);

@@ -26,8 +26,14 @@ namespace tangent {
 class EnvironmentPasses {
   public:
     // The item's environment passes (0 where the frame has no environment or the item's passes
-    // are off), drawn at depth EQUAL over its own, adding; the number drawn.
-    int draw(TierContext& ctx, const TierItem& t);
+    // are off), drawn at depth EQUAL over its own, adding; the number drawn. `back`: a
+    // double-sided item's back faces (the caller culls the front ones), lit with the normals
+    // negated, as perpixel flips them.
+    int draw(TierContext& ctx, const TierItem& t, bool back = false);
+    // The colours of items that drew this mesh (a removed mesh).
+    void forget_mesh(std::uint64_t mesh_id) {
+        std::erase_if(items_, [&](const auto& e) { return e.second.key.mesh_key == mesh_id; });
+    }
     // Items not drawn for `keep_frames` frames lose their colours.
     void end_frame(std::uint64_t frame, int keep_frames);
     void release() { items_.clear(); }
@@ -44,6 +50,8 @@ class EnvironmentPasses {
         glm::vec3 kd{0.0f}, ks{0.0f};
         float alpha = 1.0f;
         bool ambient_specular = false;
+        bool back = false;
+        bool scaled = false;  // GL_RGB_SCALE applies (TextureEnvCombine)
         bool operator==(const Key&) const = default;
     };
     struct Colours {

@@ -163,8 +163,9 @@ int ambient_pass(TierContext& ctx, const TierItem& t) {
     return 1;
 }
 
-// An emissive map on another texture-coordinate set than the ambient bake (pbr.hpp): its own
-// pass, the map x the emissive colour (BLEND: by the material's alpha), added.
+// The emissive apart from the ambient bake (pbr.hpp: a map on the other texture-coordinate set,
+// or any emissive where the occlusion is apart): its own pass, the map (where there is one) x the
+// emissive colour (BLEND: by the material's alpha), added.
 int emissive_pass(TierContext& ctx, const TierItem& t) {
     const MaterialDesc& d = t.desc;
     if (!ambient_bake_split(d).emissive_apart ||
@@ -172,12 +173,15 @@ int emissive_pass(TierContext& ctx, const TierItem& t) {
         return 0;
     }
     const MeshArrays& a = t.arrays;
-    glEnable(GL_TEXTURE_2D);
-    glBindTexture(GL_TEXTURE_2D, ctx.emissive_map(t.gl, d));
-    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    const GLuint map = a.uvs ? ctx.emissive_map(t.gl, d) : 0;
+    if (map) {
+        glEnable(GL_TEXTURE_2D);
+        glBindTexture(GL_TEXTURE_2D, map);
+        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    }
     const bool blend = d.alpha_mode == AlphaMode::Blend;
     glColor4f(d.emissive.r, d.emissive.g, d.emissive.b, blend ? d.alpha : 1.0f);
-    if (a.uvs) {
+    if (map) {
         ctx.bind_array_buffer(a.vertex_buffer);
         glEnableClientState(GL_TEXTURE_COORD_ARRAY);
         glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(d.emissive_uv.texcoord));
@@ -185,11 +189,11 @@ int emissive_pass(TierContext& ctx, const TierItem& t) {
     }
     ctx.state.blend(blend ? GL_SRC_ALPHA : GL_ONE, GL_ONE);
     ctx.state.depth(GL_EQUAL, false);
-    ctx.draw_triangles(a, a.client_bytes(false, false, false, a.uvs != nullptr));
-    if (a.uvs) {
+    ctx.draw_triangles(a, a.client_bytes(false, false, false, map != 0));
+    if (map) {
         glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+        glDisable(GL_TEXTURE_2D);
     }
-    glDisable(GL_TEXTURE_2D);
     glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
     ctx.reset_texture_matrices();
     return 1;
@@ -281,13 +285,27 @@ class GouraudTier final : public TierModule {
         glDisable(GL_LIGHTING);
         glDisable(GL_NORMALIZE);
         const int n = 1 + ambient_pass(ctx, t) + emissive_pass(ctx, t);
-        return {n + environment_.draw(ctx, t), {}};
+        if (!t.desc.double_sided) {
+            return {n + environment_.draw(ctx, t), {}};
+        }
+        // The environment per side: the back faces' with the normals negated.
+        glEnable(GL_CULL_FACE);
+        glCullFace(GL_BACK);
+        int e = environment_.draw(ctx, t, false);
+        glCullFace(GL_FRONT);
+        e += environment_.draw(ctx, t, true);
+        glCullFace(GL_BACK);
+        glDisable(GL_CULL_FACE);
+        return {n + e, {}};
     }
 
     Renderer::GlObjects held() const override { return {}; }
     std::size_t held_bytes() const override { return environment_.held_bytes(); }
     void end_frame(TierContext& ctx, int keep_frames) override {
         environment_.end_frame(ctx.frame, keep_frames);
+    }
+    void forget_mesh(TierContext&, std::uint64_t mesh_id) override {
+        environment_.forget_mesh(mesh_id);
     }
     void release(TierContext&) override { environment_.release(); }
     bool uses_normal_map() const override { return false; }

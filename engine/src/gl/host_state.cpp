@@ -31,6 +31,10 @@ constexpr Known kClientArrays[] = {{GL_VERTEX_ARRAY, {1, 1}, false},
                                    {GL_SECONDARY_COLOR_ARRAY, {1, 4}, false},
                                    {GL_FOG_COORD_ARRAY, {1, 4}, false}};
 
+constexpr GLenum kTexgen[4] = {GL_TEXTURE_GEN_S, GL_TEXTURE_GEN_T, GL_TEXTURE_GEN_R,
+                               GL_TEXTURE_GEN_Q};
+constexpr GLenum kTexgenCoord[3] = {GL_S, GL_T, GL_R};
+
 GLint get_int(GLenum name) {
     GLint v = 0;
     glGetIntegerv(name, &v);
@@ -129,6 +133,14 @@ void HostState::save(const Capabilities& d, int units) {
             s.enabled_cube = cube_map_ && glIsEnabled(GL_TEXTURE_CUBE_MAP) == GL_TRUE;
             s.coord_array = glIsEnabled(GL_TEXTURE_COORD_ARRAY) == GL_TRUE;
             glGetFloatv(GL_TEXTURE_MATRIX, s.texture_matrix);
+            for (std::size_t c = 0; c < 4; ++c) {
+                s.texgen[c] = glIsEnabled(kTexgen[c]) == GL_TRUE;
+            }
+            if (u == 0) {
+                for (std::size_t c = 0; c < 3; ++c) {
+                    glGetTexGeniv(kTexgenCoord[c], GL_TEXTURE_GEN_MODE, &s.texgen_mode[c]);
+                }
+            }
             static constexpr float kIdentity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
             s.texture_identity = std::equal(s.texture_matrix, s.texture_matrix + 16, kIdentity);
         }
@@ -182,7 +194,8 @@ void HostState::neutral() const {
     }
     for (std::size_t u = 0; u < units_.size(); ++u) {
         const Unit& s = units_[u];
-        if (!s.enabled_2d && !s.enabled_cube && !s.coord_array && s.texture_identity) {
+        if (!s.enabled_2d && !s.enabled_cube && !s.coord_array && s.texture_identity &&
+            !s.any_texgen()) {
             continue;
         }
         if (multitexture_) {
@@ -197,6 +210,9 @@ void HostState::neutral() const {
         glDisable(GL_TEXTURE_2D);
         if (cube_map_) {
             glDisable(GL_TEXTURE_CUBE_MAP);
+        }
+        for (const GLenum gen : kTexgen) {
+            glDisable(gen);  // a tier that generates coordinates switches them on for its pass
         }
         glDisableClientState(GL_TEXTURE_COORD_ARRAY);
     }
@@ -235,6 +251,14 @@ void HostState::restore() const {
                 set_enabled(GL_TEXTURE_CUBE_MAP, s.enabled_cube);
             }
             set_client_array(GL_TEXTURE_COORD_ARRAY, s.coord_array);
+            for (std::size_t c = 0; c < 4; ++c) {
+                set_enabled(kTexgen[c], s.texgen[c]);
+            }
+            if (u == 0) {
+                for (std::size_t c = 0; c < 3; ++c) {
+                    glTexGeni(kTexgenCoord[c], GL_TEXTURE_GEN_MODE, s.texgen_mode[c]);
+                }
+            }
             if (!s.texture_identity) {
                 glMatrixMode(GL_TEXTURE);
                 glLoadMatrixf(s.texture_matrix);

@@ -38,6 +38,11 @@ class HostState {
         // transforms there and assume identity elsewhere.
         float texture_matrix[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
         bool texture_identity = true;
+        // Texture coordinate generation (compatibility): S, T, R, Q switched on, and unit 0's
+        // modes for S, T and R (the environment's reflection pass sets GL_REFLECTION_MAP there).
+        std::array<bool, 4> texgen{};
+        std::array<GLint, 3> texgen_mode{GL_EYE_LINEAR, GL_EYE_LINEAR, GL_EYE_LINEAR};
+        bool any_texgen() const { return texgen[0] || texgen[1] || texgen[2] || texgen[3]; }
     };
     bool compat_ = true;
     bool multitexture_ = false, cube_map_ = false, buffers_ = false, vertex_arrays_ = false;

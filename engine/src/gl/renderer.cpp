@@ -427,7 +427,11 @@ void Renderer::set_mask(const CapabilityMask& mask) {
 Renderer::GlObjects Renderer::live_gl_objects() const {
     GlObjects o;
     for (const MaterialEntry& m : impl_->materials) {
-        o.textures += (m.gl.diffuse_tex ? 1 : 0) + (m.gl.normal_tex ? 1 : 0);
+        for (const GLuint t :
+             {m.gl.diffuse_tex, m.gl.normal_tex, m.gl.specular_tex, m.gl.occlusion_tex,
+              m.gl.emissive_tex, m.gl.ambient_tex, m.gl.environment_tex, m.gl.ao_factor_tex}) {
+            o.textures += t ? 1 : 0;
+        }
     }
     for (const auto& t : impl_->tiers) {
         const GlObjects h = t->held();
@@ -669,9 +673,15 @@ void Renderer::Impl::plan(const FrameDesc& f, std::vector<PlannedItem>& out) {
 
 namespace {
 
-// From `p` to the nearest point of `b` (0 inside).
+// From `p` to the nearest point of `b`'s surface (inside it, to its nearest face: an eye or a light
+// in a room is as far from its walls as from that face, not 0).
 double distance_to(const Aabb& b, glm::dvec3 p) {
-    return glm::length(p - glm::clamp(p, b.min, b.max));
+    const glm::dvec3 q = glm::clamp(p, b.min, b.max);
+    if (q != p) {
+        return glm::length(p - q);
+    }
+    const glm::dvec3 lo = p - b.min, hi = b.max - p;
+    return std::min({lo.x, lo.y, lo.z, hi.x, hi.y, hi.z});
 }
 
 }  // namespace

@@ -464,7 +464,7 @@ GLuint TierContext::environment_map(MaterialGl& m, const MaterialDesc& d) {
     if (!img) {
         return 0;  // kd is black
     }
-    m.environment_tex = upload_color_texture(*img, ambient_emissive_mapping(d));
+    m.environment_tex = upload_color_texture(*img, ambient_emissive_mapping(d, false));
     return m.environment_tex;
 }
 

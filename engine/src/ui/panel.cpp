@@ -553,6 +553,9 @@ void apply_environment(const PanelEdits& edits, Renderer& renderer, PanelState& 
         } else {
             if (env.loaded.valid() && !env.retired.valid()) {
                 env.retired = env.loaded;
+            } else if (env.loaded.valid()) {
+                // Replaced before it was prepared: never shown (the retired one still is).
+                (void)renderer.remove_environment(env.loaded);
             }
             env.loaded = env.handle = *added;
             env.on = true;
