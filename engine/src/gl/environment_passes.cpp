@@ -59,18 +59,8 @@ bool coverage_unit(TierContext& ctx, const TierItem& t, bool on) {
     if (on) {
         glEnable(GL_TEXTURE_2D);
         glBindTexture(GL_TEXTURE_2D, map);
-        ctx.count(Feature::TextureEnvCombine);
-        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
-        glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GL_REPLACE);
-        glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_RGB, GL_PREVIOUS);
-        glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_RGB, GL_SRC_COLOR);
-        glTexEnvf(GL_TEXTURE_ENV, GL_RGB_SCALE, 1.0f);
-        glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_ALPHA, GL_MODULATE);
-        glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_ALPHA, GL_PREVIOUS);
-        glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_ALPHA, GL_SRC_ALPHA);
-        glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_ALPHA, GL_TEXTURE);
-        glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_ALPHA, GL_SRC_ALPHA);
-        glTexEnvf(GL_TEXTURE_ENV, GL_ALPHA_SCALE, 1.0f);
+        combine_rgb(ctx, GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
+        combine_alpha(ctx, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE);
         ctx.bind_array_buffer(a.vertex_buffer);
         glEnableClientState(GL_TEXTURE_COORD_ARRAY);
         glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(d.diffuse_uv.texcoord));
@@ -288,18 +278,9 @@ int EnvironmentPasses::reflection_pass(TierContext& ctx, const TierItem& t, cons
     const float scale = rgb_scale(env.intensity);
     const bool scaled = scale > 1.0f && c.key.scaled;
     if (scaled) {
-        ctx.count(Feature::TextureEnvCombine);
-        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
-        glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GL_MODULATE);
-        glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_RGB, GL_TEXTURE);
-        glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_RGB, GL_SRC_COLOR);
-        glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_RGB, GL_PRIMARY_COLOR);
-        glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_RGB, GL_SRC_COLOR);
+        combine_rgb(ctx, GL_MODULATE, GL_TEXTURE, GL_PRIMARY_COLOR);
         glTexEnvf(GL_TEXTURE_ENV, GL_RGB_SCALE, scale);
-        glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_ALPHA, GL_REPLACE);
-        glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_ALPHA, GL_PRIMARY_COLOR);
-        glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_ALPHA, GL_SRC_ALPHA);
-        glTexEnvf(GL_TEXTURE_ENV, GL_ALPHA_SCALE, 1.0f);
+        combine_alpha(ctx, GL_REPLACE, GL_PRIMARY_COLOR, GL_PRIMARY_COLOR);
     } else {
         glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
     }

@@ -519,4 +519,29 @@ GLuint TierContext::normal_texture(MaterialGl& m, const MaterialDesc& d, bool rg
     return m.normal_tex;
 }
 
+void combine_rgb(TierContext& ctx, GLenum mode, GLenum src0, GLenum src1, bool dot3,
+                 GLenum operand1) {
+    ctx.count(Feature::TextureEnvCombine);
+    if (dot3) {
+        ctx.count(Feature::TextureEnvDot3);
+    }
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GLint(mode));
+    glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_RGB, GLint(src0));
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_RGB, GL_SRC_COLOR);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_RGB, GLint(src1));
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_RGB, GLint(operand1));
+    glTexEnvi(GL_TEXTURE_ENV, GL_RGB_SCALE, 1);
+}
+
+void combine_alpha(TierContext& ctx, GLenum mode, GLenum src0, GLenum src1) {
+    ctx.count(Feature::TextureEnvCombine);
+    glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_ALPHA, GLint(mode));
+    glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_ALPHA, GLint(src0));
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_ALPHA, GL_SRC_ALPHA);
+    glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_ALPHA, GLint(src1));
+    glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_ALPHA, GL_SRC_ALPHA);
+    glTexEnvi(GL_TEXTURE_ENV, GL_ALPHA_SCALE, 1);
+}
+
 }  // namespace tangent

@@ -242,6 +242,13 @@ class TierModule {
     virtual std::string note(const TierContext&, const MaterialDesc&) const { return {}; }
 };
 
+// The active unit's GL_COMBINE set up in full (ARB_texture_env_combine, counted): RGB as `mode`
+// of src0 and src1 (operand1 on src1; `dot3`: a DOT3 mode, counted too) at scale 1, and alpha
+// likewise (combine_alpha). Shared by the fixed-function tiers.
+void combine_rgb(TierContext& ctx, GLenum mode, GLenum src0, GLenum src1, bool dot3 = false,
+                 GLenum operand1 = GL_SRC_COLOR);
+void combine_alpha(TierContext& ctx, GLenum mode, GLenum src0, GLenum src1);
+
 std::unique_ptr<TierModule> make_gouraud_tier();
 std::unique_ptr<TierModule> make_dot3_tier();
 std::unique_ptr<TierModule> make_perpixel_tier(const Capabilities& active);
