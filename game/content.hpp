@@ -36,6 +36,7 @@ class Content {
     // The glTF's first animation posed at `seconds` (looped); its length, 0 without one.
     void pose(double seconds);
     double animation_length() const;
+    const tangent::GltfScene* gltf() const { return gltf_; }  // null for the built-in scenes
 
     // The frame for a view; `camera` overrides the scene's (the orbit camera).
     const tangent::FrameDesc& frame(int width, int height,

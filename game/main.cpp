@@ -440,6 +440,10 @@ tangent::RunReport Demo::report(const tangent::Capabilities& supported) const {
         r.scene_path = opt_.scene;
         r.scene = content_.stats();
     }
+    if (const tangent::GltfScene* g = content_.gltf()) {
+        r.gltf_extensions =
+            tangent::RunReport::GltfExtensions{g->extensions_used, g->extensions_ignored};
+    }
     r.gl_errors = gl_errors_;
     r.accuracy = accuracy_;
     r.accuracy_error = accuracy_error_;

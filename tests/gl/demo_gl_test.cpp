@@ -2,6 +2,7 @@
 #include "subprocess.hpp"
 
 #include <tangent/environment.hpp>
+#include <tangent/gltf.hpp>
 #include <tangent/image.hpp>
 #include <tangent/three_spheres.hpp>
 
@@ -326,6 +327,13 @@ TEST(DemoGLTest, TheStudioEnvironmentLightsAGltfSceneAndReachesTheReport) {
     EXPECT_EQ(j["environment"]["levels"], tangent::kEnvironmentLevels);
     EXPECT_GT(j["environment"]["prefilter_ms"].get<double>(), 0.0);
     EXPECT_GT(j["stats"]["environment_items"].get<int>(), 0);
+    // Its extensions, accounted for: all of them supported.
+    const auto& ext = j["gltf"]["extensions"];
+    EXPECT_NE(std::find(ext["used"].begin(), ext["used"].end(), "KHR_lights_punctual"),
+              ext["used"].end())
+        << ext.dump();
+    EXPECT_TRUE(ext["ignored"].empty()) << ext.dump();
+    EXPECT_EQ(ext["supported"].size(), tangent::supported_gltf_extensions().size());
     auto mean = [](const fs::path& p) {
         const auto img = tangent::load_image8(p.string());
         EXPECT_TRUE(img);

@@ -118,6 +118,35 @@ TEST(GltfTest, MissingImageBecomesAFlatNormalMapWithAWarning) {
     fs::remove_all(d);
 }
 
+// Every extension is accounted for: one it uses and ignores is a warning naming it and what is
+// lost (an unknown one too), one it implements is not; both are listed in the scene.
+TEST(GltfTest, AnIgnoredExtensionIsOneWarningNamingItAndWhatIsLost) {
+    const auto d = fx::dir("ignored");
+    auto g = tangent::load_gltf(fx::write(d, "scene", {}, [](nlohmann::json& j) {
+                                    j["extensionsUsed"] = {"KHR_materials_clearcoat",
+                                                           "KHR_texture_transform", "EXT_made_up"};
+                                }).string());
+    ASSERT_TRUE(g) << g->warnings.size();
+    EXPECT_EQ(g->extensions_used,
+              (std::vector<std::string>{"KHR_materials_clearcoat", "KHR_texture_transform",
+                                        "EXT_made_up"}));
+    EXPECT_EQ(g->extensions_ignored,
+              (std::vector<std::string>{"KHR_materials_clearcoat", "EXT_made_up"}));
+    int said = 0;
+    for (const auto& w : g->warnings) {
+        said += w.find(
+                    "uses the extension KHR_materials_clearcoat, which Tangent ignores: lost "
+                    "is the clear coat layer") != std::string::npos;
+        said += w.find("uses the extension EXT_made_up") != std::string::npos;
+        EXPECT_EQ(w.find("KHR_texture_transform, which"), std::string::npos) << w;
+    }
+    EXPECT_EQ(said, 2);
+    const auto& supported = tangent::supported_gltf_extensions();
+    EXPECT_NE(std::find(supported.begin(), supported.end(), "KHR_texture_transform"),
+              supported.end());
+    fs::remove_all(d);
+}
+
 TEST(GltfTest, NoNormalsMeansFlatNormalsAndTangentsIgnored) {
     const auto d = fx::dir("nonormal");
     fx::Quad q;

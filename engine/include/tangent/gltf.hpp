@@ -55,6 +55,10 @@ struct GltfScene {
     // ("weights") channels are left out with a warning.
     std::vector<Animation> animations;
     std::vector<std::string> warnings;
+    // The file's extensionsUsed, and those of them Tangent ignores (each also a warning naming it
+    // and what is lost); supported_gltf_extensions() lists what it implements.
+    std::vector<std::string> extensions_used;
+    std::vector<std::string> extensions_ignored;
     // What the file counted against GltfBudgets::decoded_bytes (images and accessor uses).
     std::uint64_t decoded_bytes = 0;
 };
@@ -69,6 +73,11 @@ struct GltfScene {
 // that passed it and the budget, before the allocation. Beside these, an image side stays at most
 // 16384 and an accessor at most 2^28 elements. The defaults suit a game's own levels; a game that
 // loads untrusted content can lower them, one that ships huge levels raise them.
+// The glTF extensions the importer implements, in the order the README lists them. A file that
+// requires any other is refused naming it; one that uses any other loads with a warning naming it
+// and what is lost.
+const std::vector<std::string>& supported_gltf_extensions();
+
 struct GltfBudgets {
     // Everything read or decoded from the file: each buffer's byteLength, each image's encoded
     // bytes and its width x height x 4 (RGBA8), whether a material uses it or not, and each use

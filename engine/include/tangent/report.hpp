@@ -112,9 +112,14 @@ struct RunReport {
     std::optional<std::string> scene_path;
     std::optional<SceneStats> scene;
     std::vector<std::string> gl_errors;
-    std::vector<ReportWorkaround> workarounds;
+    std::vector<ReportWorkaround> workarounds;     // tangent/workarounds.hpp, with their state
     std::optional<ReportEnvironment> environment;  // "environment" in the JSON, where one was drawn
-                                                   // // tangent/workarounds.hpp, with their state
+    // A glTF scene's extensions (GltfScene::extensions_used, extensions_ignored): "gltf":
+    // {"extensions": {"used", "supported" (supported_gltf_extensions), "ignored"}}.
+    struct GltfExtensions {
+        std::vector<std::string> used, ignored;
+    };
+    std::optional<GltfExtensions> gltf_extensions;
     // The last frame against its CPU reference (tangent/accuracy.hpp), when asked for.
     std::optional<FrameAccuracy> accuracy;
     std::optional<std::string> accuracy_error;

@@ -1149,6 +1149,15 @@ Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool 
     if (!warn.empty()) {
         out.warnings.push_back(path + ": " + warn);
     }
+    for (const std::string& e : model.extensionsUsed) {
+        out.extensions_used.push_back(e);
+        if (!io::implemented_extension(e)) {
+            out.extensions_ignored.push_back(e);
+            out.warnings.push_back(path + ": uses the extension " + e +
+                                   ", which Tangent ignores: lost is " +
+                                   io::ignored_extension_loss(e));
+        }
+    }
     DecodedImages decoded;
     for (std::size_t i = 0; i < model.materials.size(); ++i) {
         out.materials.push_back(convert_material(model, i, path, out.warnings, decoded));

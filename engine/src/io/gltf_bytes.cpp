@@ -8,6 +8,20 @@
 #include <optional>
 #include <vector>
 
+namespace tangent {
+
+const std::vector<std::string>& supported_gltf_extensions() {
+    static const std::vector<std::string> kExtensions = {"KHR_lights_punctual",
+                                                         "KHR_materials_specular",
+                                                         "KHR_materials_pbrSpecularGlossiness",
+                                                         "KHR_materials_emissive_strength",
+                                                         "KHR_texture_transform",
+                                                         "MSFT_lod"};
+    return kExtensions;
+}
+
+}  // namespace tangent
+
 namespace tangent::io {
 
 bool add_overflows(std::uint64_t a, std::uint64_t b, std::uint64_t* sum) {
@@ -36,18 +50,36 @@ std::string bytes_text(std::uint64_t bytes) {
 }
 
 bool implemented_extension(const std::string& name) {
-    static const char* const kExtensions[] = {"KHR_lights_punctual",
-                                              "KHR_materials_specular",
-                                              "KHR_materials_pbrSpecularGlossiness",
-                                              "KHR_materials_emissive_strength",
-                                              "KHR_texture_transform",
-                                              "MSFT_lod"};
-    for (const char* e : kExtensions) {
-        if (name == e) {
-            return true;
+    const auto& all = supported_gltf_extensions();
+    return std::find(all.begin(), all.end(), name) != all.end();
+}
+
+std::string ignored_extension_loss(const std::string& name) {
+    static const std::pair<const char*, const char*> kLoss[] = {
+        {"KHR_materials_clearcoat", "the clear coat layer"},
+        {"KHR_materials_transmission", "transmission (drawn opaque)"},
+        {"KHR_materials_volume", "the volume's thickness and attenuation"},
+        {"KHR_materials_ior", "the index of refraction (1.5 assumed)"},
+        {"KHR_materials_sheen", "the sheen layer"},
+        {"KHR_materials_iridescence", "iridescence"},
+        {"KHR_materials_anisotropy", "anisotropy (drawn isotropic)"},
+        {"KHR_materials_dispersion", "dispersion"},
+        {"KHR_materials_unlit", "unlit shading (drawn lit)"},
+        {"KHR_materials_variants", "the variants (the default materials drawn)"},
+        {"KHR_texture_basisu", "its KTX2 textures (their fallbacks, where any, are read)"},
+        {"EXT_texture_webp", "its WebP textures (their fallbacks, where any, are read)"},
+        {"EXT_texture_avif", "its AVIF textures (their fallbacks, where any, are read)"},
+        {"EXT_mesh_gpu_instancing", "its instances (each mesh drawn once, at its node)"},
+        {"KHR_animation_pointer", "animations of anything but node transforms"},
+        {"KHR_xmp_json_ld", "its metadata"},
+        {"KHR_mesh_quantization", "nothing it needs (quantized attributes are read)"},
+    };
+    for (const auto& [ext, loss] : kLoss) {
+        if (name == ext) {
+            return loss;
         }
     }
-    return false;
+    return "whatever it adds";
 }
 
 namespace {

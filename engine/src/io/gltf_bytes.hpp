@@ -39,8 +39,11 @@ Result<GltfBytes> check_gltf_bytes(std::span<const std::uint8_t> bytes, bool glb
                                    const std::string& name, const GltfBudgets& budgets,
                                    bool required_extensions = true);
 
-// The glTF extensions the importer implements (KHR_texture_transform: mapping_of).
+// The glTF extensions the importer implements (KHR_texture_transform: mapping_of): the one list
+// (gltf.hpp's supported_gltf_extensions).
 bool implemented_extension(const std::string& name);
+// What is lost where a file uses an extension the importer ignores (its warning says it).
+std::string ignored_extension_loss(const std::string& name);
 
 // a + b and a * b, or nullopt-like false where they overflow 64 bits.
 bool add_overflows(std::uint64_t a, std::uint64_t b, std::uint64_t* sum);

@@ -1,3 +1,4 @@
+#include <tangent/gltf.hpp>
 #include <tangent/report.hpp>
 
 #include <nlohmann/json.hpp>
@@ -89,6 +90,11 @@ void put_optional(nlohmann::json& r, const RunReport& in) {
         r["camera"] = {{"orbited", in.camera->orbited},
                        {"eye", {e.x, e.y, e.z}},
                        {"distance", in.camera->distance}};
+    }
+    if (in.gltf_extensions) {
+        r["gltf"]["extensions"] = {{"used", in.gltf_extensions->used},
+                                   {"supported", supported_gltf_extensions()},
+                                   {"ignored", in.gltf_extensions->ignored}};
     }
     if (in.scene) {
         const SceneStats& ss = *in.scene;
