@@ -61,19 +61,7 @@ double mean_luminance(const tangent::Image8& img) {
     return sum / (double(img.width) * img.height);
 }
 
-// The studio at `size`^2 faces added to `r` under `name` and prepared (a failed add fails the test
-// and gives an invalid handle).
-tangent::EnvironmentHandle prepared_studio(tangent::Renderer& r, int size,
-                                           const std::string& name = "studio") {
-    auto env = r.add_environment(
-        std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(size)), name);
-    EXPECT_TRUE(env) << env.error();
-    if (!env) {
-        return {};
-    }
-    r.wait_for_environment(*env);
-    return *env;
-}
+using testutil::prepared_studio;
 
 }  // namespace
 

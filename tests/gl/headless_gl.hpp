@@ -1,6 +1,7 @@
 #pragma once
 // A headless GL context for a test: created (a failure is a test failure, never a skip), its
 // capabilities probed and KHR_debug errors routed to drain_gl_errors().
+#include <tangent/environment.hpp>
 #include <tangent/frame_reference.hpp>
 #include <tangent/image.hpp>
 #include <tangent/platform.hpp>
@@ -57,6 +58,20 @@ inline tangent::Image8 reference_of(const tangent::FrameDesc& f, const tangent::
         [&](tangent::MaterialHandle h) { return r.material(h); }, rd);
     EXPECT_TRUE(ref) << (ref ? "" : ref.error());
     return ref ? std::move(ref).value() : tangent::Image8{};
+}
+
+// The studio at `size`^2 faces added to `r` under `name` and prepared (a failed add fails the test
+// and gives an invalid handle).
+inline tangent::EnvironmentHandle prepared_studio(tangent::Renderer& r, int size,
+                                                  const std::string& name = "studio") {
+    auto env = r.add_environment(
+        std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(size)), name);
+    EXPECT_TRUE(env) << env.error();
+    if (!env) {
+        return {};
+    }
+    r.wait_for_environment(*env);
+    return *env;
 }
 
 // Writes `img` as DIR/`name`.png when the environment variable `env` names a folder DIR: a test's

@@ -299,16 +299,13 @@ TEST(HostStateGLTest, RenderPutsBackTheHostsStateInEveryTierAndProfile) {
             auto r = gl.renderer(m);
             const auto draw = tangent::add_three_spheres(*r, scene);
             // With an environment: the reflection pass's texgen and cube-map state too.
-            auto env = r->add_environment(
-                std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(8)),
-                "studio");
-            ASSERT_TRUE(env);
-            r->wait_for_environment(*env);
+            const tangent::EnvironmentHandle env = testutil::prepared_studio(*r, 8);
+            ASSERT_TRUE(env.valid());
             host.set();
             // The host's VBO is bound: client arrays must still be read from memory, and the
             // host's viewport must not limit a frame that names its own.
             tangent::FrameDesc f = full_frame(tangent::three_sphere_frame(scene, draw, kW, kH));
-            f.environment = *env;
+            f.environment = env;
             EXPECT_GT(r->render(f).environment_items, 0u);
             const std::string what =
                 std::string(tangent::tier_name(t)) + (gl.caps.core_profile ? " core" : " compat");

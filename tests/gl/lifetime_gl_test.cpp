@@ -392,15 +392,14 @@ TEST(LifetimeGLTest, TheDefaultRigComesAndGoesWithItsLevel) {
     EXPECT_FALSE(r.has_environment(added));
 
     // The host's environment stays the scene's, and is not removed with the level.
-    auto own = r.add_environment(
-        std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(8)), "own");
-    ASSERT_TRUE(own);
-    scene.set_environment(*own);
+    const tangent::EnvironmentHandle own = testutil::prepared_studio(r, 8, "own");
+    ASSERT_TRUE(own.valid());
+    scene.set_environment(own);
     inst = tangent::instantiate_gltf(dark, r, scene, rig);
     EXPECT_FALSE(inst.default_environment.valid());
     EXPECT_TRUE(scene.alive(inst.default_light));
     ASSERT_TRUE(tangent::remove_gltf(inst, r, scene));
-    EXPECT_EQ(scene.environment(), *own);
-    EXPECT_TRUE(r.has_environment(*own));
+    EXPECT_EQ(scene.environment(), own);
+    EXPECT_TRUE(r.has_environment(own));
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
 }

@@ -1,5 +1,7 @@
 // The panel driven headlessly through ImGui's input (synthetic mouse and keyboard on an offscreen
 // context), checked by what the renderer then does: the frame plan, tiers, feature calls, files.
+#include "headless_gl.hpp"
+
 #include <tangent/environment.hpp>
 #include <tangent/material_library.hpp>
 #include <tangent/panel.hpp>
@@ -380,11 +382,9 @@ TEST(PanelGLTest, ABadTexturePathIsReportedAndChangesNothing) {
 TEST(PanelGLTest, TheLightsTabTurnsTheEnvironmentAndLoadsAFile) {
     Harness h;
     ASSERT_TRUE(h.panel);
-    auto studio = h.renderer->add_environment(
-        std::make_shared<const EnvironmentCube>(studio_environment(16)), "studio");
-    ASSERT_TRUE(studio);
-    h.renderer->wait_for_environment(*studio);
-    h.state.environment.handle = *studio;
+    const EnvironmentHandle studio = testutil::prepared_studio(*h.renderer, 16);
+    ASSERT_TRUE(studio.valid());
+    h.state.environment.handle = studio;
     h.state.environment.on = false;
     h.step();
     EXPECT_EQ(h.stats.environment_items, 0u);
@@ -397,7 +397,7 @@ TEST(PanelGLTest, TheLightsTabTurnsTheEnvironmentAndLoadsAFile) {
     h.type("/nonexistent/sky.hdr");
     EXPECT_NE(h.state.environment.error.find("/nonexistent/sky.hdr"), std::string::npos)
         << h.state.environment.error;
-    EXPECT_EQ(h.state.environment.handle, *studio);
+    EXPECT_EQ(h.state.environment.handle, studio);
     bool said = false;
     for (const std::string& l : h.panel->take_log()) {
         said |= l.find("/nonexistent/sky.hdr") != std::string::npos &&
@@ -648,16 +648,15 @@ TEST(PanelHostGLTest, GivenTheSceneThePanelReadsAndEditsItsLightsItself) {
 TEST(PanelHostGLTest, GivenTheSceneThePanelReadsAndEditsItsEnvironment) {
     Harness h;
     ASSERT_TRUE(h.panel);
-    auto studio = h.renderer->add_environment(
-        std::make_shared<const EnvironmentCube>(studio_environment(8)), "studio");
-    ASSERT_TRUE(studio);
+    const EnvironmentHandle studio = testutil::prepared_studio(*h.renderer, 8);
+    ASSERT_TRUE(studio.valid());
     Scene scene;
-    scene.set_environment(*studio, 0.5f, 1.0f);
+    scene.set_environment(studio, 0.5f, 1.0f);
     PanelState state;
     PanelEdits none;
     none.state = state;
     apply_panel_edits(none, *h.renderer, state, nullptr, &scene);
-    EXPECT_EQ(state.environment.handle, *studio);
+    EXPECT_EQ(state.environment.handle, studio);
     EXPECT_TRUE(state.environment.on);
     EXPECT_EQ(state.environment.intensity, 0.5f);
     EXPECT_EQ(state.environment.rotation, 1.0f);
@@ -676,7 +675,7 @@ TEST(PanelHostGLTest, GivenTheSceneThePanelReadsAndEditsItsEnvironment) {
     none.state = state;
     apply_panel_edits(none, *h.renderer, state, nullptr, &scene);  // stays off
     EXPECT_FALSE(state.environment.on);
-    EXPECT_EQ(state.environment.handle, *studio);
+    EXPECT_EQ(state.environment.handle, studio);
 }
 
 // --- The Accuracy tab ------------------------------------------------------------------------

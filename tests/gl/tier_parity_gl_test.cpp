@@ -52,12 +52,7 @@ Pair back_of_a_plane(tangent::Tier tier, bool double_sided, bool environment = f
         f.items = std::span(&item, 1);
         f.lights = std::span(&light, 1);
         if (environment) {
-            auto env = r->add_environment(
-                std::make_shared<const tangent::EnvironmentCube>(tangent::studio_environment(32)),
-                "studio");
-            EXPECT_TRUE(env);
-            r->wait_for_environment(*env);
-            f.environment = *env;
+            f.environment = testutil::prepared_studio(*r, 32);
         }
         out.stats = r->render(f);
         (t == tier ? out.tier : out.perpixel) = gl.ctx->read_pixels();

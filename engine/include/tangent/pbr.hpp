@@ -101,8 +101,9 @@ struct AmbientBakeSplit {
 };
 AmbientBakeSplit ambient_bake_split(const MaterialDesc& m);
 // Whether bake_ambient_emissive has a term to bake under `ambient` (the emissive drawn apart is
-// not one).
+// not one), and whether the emissive is drawn apart, in a pass of its own.
 bool has_ambient_bake(const MaterialDesc& m, glm::vec3 ambient);
+bool has_emissive_pass(const MaterialDesc& m);
 // The occlusion map as a factor, grey: 1 + strength (R - 1) per texel (null without a map), for
 // a tier that multiplies by it on a texture unit.
 std::shared_ptr<const Image8> occlusion_factor_map(const MaterialDesc& m);

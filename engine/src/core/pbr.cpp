@@ -302,6 +302,15 @@ glm::dvec4 sample_texture(const Image8& img, const TextureMapping& t, glm::dvec2
 
 namespace {
 
+// The ambient term is there (a non-black ambient on a non-black kd); the emissive one is.
+bool lit_by_ambient(const MaterialDesc& m, glm::vec3 ambient) {
+    return glm::any(glm::greaterThan(ambient, glm::vec3(0.0f))) &&
+           glm::any(glm::greaterThan(m.diffuse, glm::vec3(0.0f)));
+}
+bool glows(const MaterialDesc& m) {
+    return glm::any(glm::greaterThan(m.emissive, glm::vec3(0.0f)));
+}
+
 // A map's texel count as known without decoding (the tiers ask every frame, and a released map
 // must not be decoded for it); a map never decoded is read for its size. -1 without a map.
 double known_area(const MapImage& map) {
@@ -328,8 +337,7 @@ AmbientBakeSplit ambient_bake_split(const MaterialDesc& m) {
     const bool ao_apart = ao && m.occlusion_uv.texcoord != set;
     // ao weights ka kd alone: with it apart, the emissive goes apart too (a constant one as well),
     // out of its reach.
-    const bool emissive_on = glm::any(glm::greaterThan(m.emissive, glm::vec3(0.0f)));
-    return {ao_apart, (e && m.emissive_uv.texcoord != set) || (ao_apart && (e || emissive_on))};
+    return {ao_apart, (e && m.emissive_uv.texcoord != set) || (ao_apart && (e || glows(m)))};
 }
 
 TextureMapping ambient_emissive_mapping(const MaterialDesc& m, bool with_emissive) {
@@ -347,10 +355,11 @@ TextureMapping ambient_emissive_mapping(const MaterialDesc& m, bool with_emissiv
 }
 
 bool has_ambient_bake(const MaterialDesc& m, glm::vec3 ambient) {
-    const bool ambient_on = glm::any(glm::greaterThan(ambient, glm::vec3(0.0f))) &&
-                            glm::any(glm::greaterThan(m.diffuse, glm::vec3(0.0f)));
-    const bool emissive_on = glm::any(glm::greaterThan(m.emissive, glm::vec3(0.0f)));
-    return ambient_on || (emissive_on && !ambient_bake_split(m).emissive_apart);
+    return lit_by_ambient(m, ambient) || (glows(m) && !ambient_bake_split(m).emissive_apart);
+}
+
+bool has_emissive_pass(const MaterialDesc& m) {
+    return glows(m) && ambient_bake_split(m).emissive_apart;
 }
 
 std::shared_ptr<const Image8> occlusion_factor_map(const MaterialDesc& m) {
@@ -691,9 +700,7 @@ MaterialSample sample_material(const MaterialDesc& m, const SurfaceUv& at) {
 }
 
 bool has_ambient_or_emissive(const MaterialDesc& m, glm::vec3 ambient) {
-    const bool ambient_on = glm::any(glm::greaterThan(ambient, glm::vec3(0.0f))) &&
-                            glm::any(glm::greaterThan(m.diffuse, glm::vec3(0.0f)));
-    return ambient_on || glm::any(glm::greaterThan(m.emissive, glm::vec3(0.0f)));
+    return lit_by_ambient(m, ambient) || glows(m);
 }
 
 std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::vec3 ambient,

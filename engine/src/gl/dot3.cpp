@@ -659,17 +659,11 @@ class Dot3Tier final : public TierModule {
     // vectors negated (bind_cube) and their own self-shadow: lit as perpixel lights them.
     TierDrawn draw(TierContext& ctx, const TierItem& t) override {
         ensure_shared(ctx, !t.desc.normal_map);
-        if (!t.desc.double_sided) {
-            return {draw_side(ctx, t, false) + environment_.draw(ctx, t), {}};
-        }
-        glEnable(GL_CULL_FACE);
-        glCullFace(GL_BACK);
-        int n = draw_side(ctx, t, false) + environment_.draw(ctx, t, false);
-        glCullFace(GL_FRONT);
-        n += draw_side(ctx, t, true) + environment_.draw(ctx, t, true);
-        glCullFace(GL_BACK);
-        glDisable(GL_CULL_FACE);
-        return {n, {}};
+        return {each_side(t.desc,
+                          [&](bool back) {
+                              return draw_side(ctx, t, back) + environment_.draw(ctx, t, back);
+                          }),
+                {}};
     }
 
     int draw_side(TierContext& ctx, const TierItem& t, bool back) {
@@ -697,8 +691,7 @@ class Dot3Tier final : public TierModule {
         if (const GLuint ambient = ctx.ambient_map(t.gl, t.desc, t.frame.ambient)) {
             n += passes.ambient_pass(ambient);
         }
-        if (ambient_bake_split(t.desc).emissive_apart &&
-            glm::any(glm::greaterThan(t.desc.emissive, glm::vec3(0.0f)))) {
+        if (has_emissive_pass(t.desc)) {
             const GLuint map = t.desc.emissive_texture ? ctx.emissive_map(t.gl, t.desc) : 0;
             n += passes.emissive_pass(map ? map : shared_.white);
         }

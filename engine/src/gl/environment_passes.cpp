@@ -53,24 +53,13 @@ bool coverage_unit(TierContext& ctx, const TierItem& t, bool on) {
         !ctx.active->has(Feature::Multitexture) || !ctx.active->has(Feature::TextureEnvCombine)) {
         return false;
     }
-    const GLuint map = on ? ctx.diffuse_texture(t.gl, d) : 0;  // before binding: an upload binds
-    ctx.active_texture(1);
-    ctx.client_active_texture(1);
-    if (on) {
-        glEnable(GL_TEXTURE_2D);
-        glBindTexture(GL_TEXTURE_2D, map);
-        combine_rgb(ctx, GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
-        combine_alpha(ctx, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE);
-        ctx.bind_array_buffer(a.vertex_buffer);
-        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-        glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(d.diffuse_uv.texcoord));
-        ctx.texture_matrix(1, &d.diffuse_uv);
-    } else {
-        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
-        glDisable(GL_TEXTURE_2D);
-        ctx.reset_texture_matrices();
+    if (!on) {
+        ctx.texture_unit_off(1, a);
+        return true;
     }
+    ctx.texture_unit_on(1, ctx.diffuse_texture(t.gl, d), a, d.diffuse_uv);
+    combine_rgb(ctx, GL_REPLACE, GL_PREVIOUS, GL_PREVIOUS);
+    combine_alpha(ctx, GL_MODULATE, GL_PREVIOUS, GL_TEXTURE);
     ctx.active_texture(0);
     ctx.client_active_texture(0);
     return true;
@@ -191,46 +180,20 @@ int EnvironmentPasses::diffuse_pass(TierContext& ctx, const TierItem& t, const C
             ? ctx.ao_factor_map(t.gl, d)
             : 0;
     if (ao) {
-        ctx.active_texture(1);
-        ctx.client_active_texture(1);
-        glEnable(GL_TEXTURE_2D);
-        glBindTexture(GL_TEXTURE_2D, ao);
-        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-        ctx.bind_array_buffer(a.vertex_buffer);
-        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-        glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(d.occlusion_uv.texcoord));
-        ctx.texture_matrix(1, &d.occlusion_uv);
+        ctx.texture_unit_on(1, ao, a, d.occlusion_uv);
         ctx.active_texture(0);
         ctx.client_active_texture(0);
     }
     if (map) {
-        glEnable(GL_TEXTURE_2D);
-        glBindTexture(GL_TEXTURE_2D, map);
-        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-        if (a.uvs) {
-            ctx.bind_array_buffer(a.vertex_buffer);
-            glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-            glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(mapping.texcoord));
-            ctx.texture_matrix(0, &mapping);
-        }
+        ctx.texture_unit_on(0, map, a, mapping);
     }
     const std::size_t colours = a.in_buffers() ? 0 : a.vertex_count * 4 * sizeof(float);
     ctx.draw_triangles(a, a.client_bytes(false, map && a.uvs, false, ao != 0) + colours);
     if (ao) {
-        ctx.active_texture(1);
-        ctx.client_active_texture(1);
-        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
-        glDisable(GL_TEXTURE_2D);
-        ctx.active_texture(0);
-        ctx.client_active_texture(0);
-        ctx.reset_texture_matrices();
+        ctx.texture_unit_off(1, a);
     }
     if (map) {
-        if (a.uvs) {
-            glDisableClientState(GL_TEXTURE_COORD_ARRAY);
-        }
-        glDisable(GL_TEXTURE_2D);
-        ctx.reset_texture_matrices();
+        ctx.texture_unit_off(0, a);
     }
     return 1;
 }

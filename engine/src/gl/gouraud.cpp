@@ -103,20 +103,12 @@ bool occlusion_apart(TierContext& ctx, const TierItem& t, bool on) {
                  std::to_string(d.occlusion_uv.texcoord));
         return false;
     }
-    ctx.active_texture(1);
-    ctx.client_active_texture(1);
-    if (on) {
-        glEnable(GL_TEXTURE_2D);
-        glBindTexture(GL_TEXTURE_2D, ctx.ao_factor_map(t.gl, d));
-        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-        ctx.bind_array_buffer(t.arrays.vertex_buffer);
-        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-        glTexCoordPointer(2, GL_FLOAT, 0, t.arrays.texcoords(d.occlusion_uv.texcoord));
-        ctx.texture_matrix(1, &d.occlusion_uv);
-    } else {
-        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
-        glDisable(GL_TEXTURE_2D);
+    if (!on) {
+        ctx.texture_unit_off(1, t.arrays);
+        return true;
     }
+    ctx.active_texture(1);  // the map's upload binds on unit 1, not on the ambient map's unit 0
+    ctx.texture_unit_on(1, ctx.ao_factor_map(t.gl, d), t.arrays, d.occlusion_uv);
     ctx.active_texture(0);
     ctx.client_active_texture(0);
     return true;
@@ -168,34 +160,23 @@ int ambient_pass(TierContext& ctx, const TierItem& t) {
 // emissive colour (BLEND: by the material's alpha), added.
 int emissive_pass(TierContext& ctx, const TierItem& t) {
     const MaterialDesc& d = t.desc;
-    if (!ambient_bake_split(d).emissive_apart ||
-        !glm::any(glm::greaterThan(d.emissive, glm::vec3(0.0f)))) {
+    if (!has_emissive_pass(d)) {
         return 0;
     }
     const MeshArrays& a = t.arrays;
     const GLuint map = a.uvs ? ctx.emissive_map(t.gl, d) : 0;
     if (map) {
-        glEnable(GL_TEXTURE_2D);
-        glBindTexture(GL_TEXTURE_2D, map);
-        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+        ctx.texture_unit_on(0, map, a, d.emissive_uv);
     }
     const bool blend = d.alpha_mode == AlphaMode::Blend;
     glColor4f(d.emissive.r, d.emissive.g, d.emissive.b, blend ? d.alpha : 1.0f);
-    if (map) {
-        ctx.bind_array_buffer(a.vertex_buffer);
-        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-        glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(d.emissive_uv.texcoord));
-        ctx.texture_matrix(0, &d.emissive_uv);
-    }
     ctx.state.blend(blend ? GL_SRC_ALPHA : GL_ONE, GL_ONE);
     ctx.state.depth(GL_EQUAL, false);
     ctx.draw_triangles(a, a.client_bytes(false, false, false, map != 0));
     if (map) {
-        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
-        glDisable(GL_TEXTURE_2D);
+        ctx.texture_unit_off(0, a);
     }
     glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
-    ctx.reset_texture_matrices();
     return 1;
 }
 
@@ -285,18 +266,9 @@ class GouraudTier final : public TierModule {
         glDisable(GL_LIGHTING);
         glDisable(GL_NORMALIZE);
         const int n = 1 + ambient_pass(ctx, t) + emissive_pass(ctx, t);
-        if (!t.desc.double_sided) {
-            return {n + environment_.draw(ctx, t), {}};
-        }
         // The environment per side: the back faces' with the normals negated.
-        glEnable(GL_CULL_FACE);
-        glCullFace(GL_BACK);
-        int e = environment_.draw(ctx, t, false);
-        glCullFace(GL_FRONT);
-        e += environment_.draw(ctx, t, true);
-        glCullFace(GL_BACK);
-        glDisable(GL_CULL_FACE);
-        return {n + e, {}};
+        return {n + each_side(t.desc, [&](bool back) { return environment_.draw(ctx, t, back); }),
+                {}};
     }
 
     Renderer::GlObjects held() const override { return {}; }

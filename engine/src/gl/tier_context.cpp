@@ -291,6 +291,41 @@ void TierContext::texture_matrix_scale(int unit, float s) {
     matrix_set_[std::size_t(unit)] = s != 1.0f;
 }
 
+void TierContext::texture_unit_on(int unit, GLuint tex, const MeshArrays& a,
+                                  const TextureMapping& map) {
+    if (active->has(Feature::Multitexture)) {
+        active_texture(unit);
+        client_active_texture(unit);
+    }
+    glEnable(GL_TEXTURE_2D);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    if (a.uvs) {
+        bind_array_buffer(a.vertex_buffer);
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glTexCoordPointer(2, GL_FLOAT, 0, a.texcoords(map.texcoord));
+        texture_matrix(unit, &map);
+    }
+}
+
+void TierContext::texture_unit_off(int unit, const MeshArrays& a) {
+    const bool units = active->has(Feature::Multitexture);
+    if (units) {
+        active_texture(unit);
+        client_active_texture(unit);
+    }
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    if (a.uvs) {
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    }
+    glDisable(GL_TEXTURE_2D);
+    reset_texture_matrices();
+    if (units) {
+        active_texture(0);
+        client_active_texture(0);
+    }
+}
+
 void TierContext::reset_texture_matrices() {
     // Without multitexture (GL 1.1) there is one unit, always the active one: no call to select it.
     const bool units = active->has(Feature::Multitexture);

@@ -165,6 +165,12 @@ class TierContext {
     void reset_texture_matrices();
     // Unit `unit`'s texture matrix scales (s, t, r) by `s` (dot3's back faces read -L).
     void texture_matrix_scale(int unit, float s);
+    // A pass's 2D texture on fixed-function unit `unit` (made first: an upload binds on the active
+    // unit), GL_MODULATE, read through `map` (its coordinate set of `a` and its transform; no
+    // coordinates where the mesh has none). Leaves `unit` active for the caller's combiner set-up.
+    void texture_unit_on(int unit, GLuint tex, const MeshArrays& a, const TextureMapping& map);
+    // The unit off again (target, coordinates, GL_MODULATE, identity matrices); unit 0 active.
+    void texture_unit_off(int unit, const MeshArrays& a);
     bool mirrored_repeat = false;  // Feature::MirroredRepeat
     bool edge_clamp = true;        // Feature::TextureEdgeClamp
 
@@ -248,6 +254,23 @@ class TierModule {
 void combine_rgb(TierContext& ctx, GLenum mode, GLenum src0, GLenum src1, bool dot3 = false,
                  GLenum operand1 = GL_SRC_COLOR);
 void combine_alpha(TierContext& ctx, GLenum mode, GLenum src0, GLenum src1);
+
+// Draws `side(back)` once, or for a double-sided material twice: the front faces (back culled),
+// then the back faces (front culled, back = true), culling off again after; the passes drawn.
+template <class Side>
+int each_side(const MaterialDesc& d, Side&& side) {
+    if (!d.double_sided) {
+        return side(false);
+    }
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    int n = side(false);
+    glCullFace(GL_FRONT);
+    n += side(true);
+    glCullFace(GL_BACK);
+    glDisable(GL_CULL_FACE);
+    return n;
+}
 
 std::unique_ptr<TierModule> make_gouraud_tier();
 std::unique_ptr<TierModule> make_dot3_tier();
