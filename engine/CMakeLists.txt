@@ -46,6 +46,7 @@ tangent_library(tangent_core core
     src/core/scene.cpp
     src/core/material.cpp
     src/core/map_image.cpp
+    src/core/color.cpp
     src/core/pbr.cpp
     src/core/environment.cpp
     src/core/environment_vertices.cpp

@@ -58,6 +58,7 @@ if(NOT TANGENT_SANITIZE)
         gl/test_assets_gl_test.cpp
         gl/environment_gl_test.cpp
         gl/tier_parity_gl_test.cpp
+        gl/colour_gl_test.cpp
     )
     target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main Tangent::dep_epoxy Tangent::dep_oiio Tangent::dep_imgui
                                                    nlohmann_json::nlohmann_json tangent_warnings)

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -213,6 +214,7 @@ TEST(DemoGLTest, HeadlessRunWritesReportAndScreenshot) {
     for (const char* key : {"passes", "vertices_updated", "pairs_recomputed", "pairs_reused"}) {
         EXPECT_TRUE(j["stats"].contains(key)) << key;
     }
+    EXPECT_EQ(j["stats"]["output"], "linear");  // the paper's scene keeps its look
 
     auto img = tangent::load_image8(png.string());
     ASSERT_TRUE(img) << img.error();
@@ -327,6 +329,9 @@ TEST(DemoGLTest, TheStudioEnvironmentLightsAGltfSceneAndReachesTheReport) {
     EXPECT_EQ(j["environment"]["levels"], tangent::kEnvironmentLevels);
     EXPECT_GT(j["environment"]["prefilter_ms"].get<double>(), 0.0);
     EXPECT_GT(j["stats"]["environment_items"].get<int>(), 0);
+    // Drawn as glTF means its colours: encoded to sRGB, by the (sRGB-capable) framebuffer.
+    EXPECT_EQ(j["stats"]["output"], "srgb");
+    EXPECT_TRUE(j["stats"]["srgb_framebuffer"].get<bool>());
     // Its extensions, accounted for: all of them supported.
     const auto& ext = j["gltf"]["extensions"];
     EXPECT_NE(std::find(ext["used"].begin(), ext["used"].end(), "KHR_lights_punctual"),
@@ -337,12 +342,13 @@ TEST(DemoGLTest, TheStudioEnvironmentLightsAGltfSceneAndReachesTheReport) {
     auto mean = [](const fs::path& p) {
         const auto img = tangent::load_image8(p.string());
         EXPECT_TRUE(img);
-        double sum = 0.0;  // RGB over the pixels the asset covers (not the clear colour)
-        int n = 0;
+        double sum = 0.0;  // RGB over the pixels the asset covers (not the clear colour, as the
+        int n = 0;         // corner has it: sRGB-encoded for a glTF scene)
+        const std::uint8_t* clear = img->at(0, 0);
         for (int y = 0; y < img->height; ++y) {
             for (int x = 0; x < img->width; ++x) {
                 const std::uint8_t* p = img->at(x, y);
-                if (p[0] == 20 && p[1] == 20 && p[2] == 26) {
+                if (std::equal(p, p + 3, clear)) {
                     continue;
                 }
                 sum += p[0] + p[1] + p[2];

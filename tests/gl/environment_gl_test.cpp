@@ -158,6 +158,7 @@ TEST(EnvironmentGLTest, ACubeOfAnySizeDrawsAndABadOneIsRefused) {
     Frame f = sphere_frame(*r, metal());
     f.desc.clear_color = glm::vec3(0.0f);
     f.desc.environment = prepared_studio(*r, 24, "studio24");
+    f.desc.environment_intensity = 2.0f;  // the studio's level before sRGB output (0.25)
     ASSERT_TRUE(f.desc.environment.valid());
     r->render(f.desc);
     const tangent::Image8 img = gl.ctx->read_pixels();

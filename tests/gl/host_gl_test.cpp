@@ -176,6 +176,7 @@ struct HostGl {
         glScissor(3, 4, 200, 100);
         glClearColor(0.25f, 0.5f, 0.75f, 0.5f);
         glPixelStorei(GL_UNPACK_ALIGNMENT, 2);
+        glEnable(GL_FRAMEBUFFER_SRGB);  // a linear frame switches it off while it draws
         if (!core) {
             glActiveTexture(GL_TEXTURE0);  // texgen on unit 0, where the reflection pass sets it
             glEnable(GL_TEXTURE_GEN_S);
@@ -242,6 +243,7 @@ struct HostGl {
         expect("clear colour x4", std::lround(clear[0] * 4 + clear[1] * 40 + clear[3] * 400),
                1 + 20 + 200);
         expect("unpack alignment", get(GL_UNPACK_ALIGNMENT), 2);
+        expect("framebuffer sRGB", glIsEnabled(GL_FRAMEBUFFER_SRGB), GL_TRUE);
         if (!core) {
             glActiveTexture(GL_TEXTURE0);
             expect("texgen s on unit 0", glIsEnabled(GL_TEXTURE_GEN_S), GL_TRUE);

@@ -112,7 +112,9 @@ std::unique_ptr<AssetFrame> asset_frame(tangent::Renderer& r, glm::vec3 ambient)
     return a;
 }
 
-Drawn draw(Tier tier, glm::vec3 ambient) {
+// With the scene's sRGB output (instantiate_gltf's), or `output`.
+Drawn draw(Tier tier, glm::vec3 ambient,
+           tangent::ColorEncoding output = tangent::ColorEncoding::Srgb) {
     testutil::HeadlessGl gl({kW, kH});
     EXPECT_TRUE(gl.ctx);
     Drawn d;
@@ -124,7 +126,8 @@ Drawn draw(Tier tier, glm::vec3 ambient) {
     if (!a) {
         return d;
     }
-    const tangent::FrameDesc& f = a->frame;
+    tangent::FrameDesc& f = a->frame;
+    f.output = output;
     d.first = r->render(f);
     d.second = r->render(f);
     d.image = gl.ctx->read_pixels();
@@ -156,10 +159,14 @@ TEST(PbrGLTest, EveryTierMatchesTheReferenceOfTheSameMaterialWithinItsBudget) {
 
 // The plaster cast is gone: the model keeps most of its base colour's saturation in every tier
 // (before, metallicFactor 1 made kd = 0 and a white lobe covered everything: saturation 0.000).
+// Measured in light (linear output): the sRGB encoding lowers every colour's saturation (0.236
+// for the reference here, each tier within 1% of it).
 TEST(PbrGLTest, TheAssetKeepsItsColourInEveryTier) {
     for (const Tier t : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
-        const Drawn d = draw(t, glm::vec3(0.2f));
+        const Drawn d = draw(t, glm::vec3(0.2f), tangent::ColorEncoding::Linear);
         const double s = mean_saturation(d.image), ref = mean_saturation(d.reference);
+        std::printf("%s: saturation %.3f, reference %.3f\n",
+                    std::string(tangent::tier_name(t)).c_str(), s, ref);
         EXPECT_GT(ref, 0.3);
         EXPECT_GT(s, 0.75 * ref) << tangent::tier_name(t) << " saturation " << s << " vs " << ref;
     }

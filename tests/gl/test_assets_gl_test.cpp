@@ -35,12 +35,14 @@ const fs::path& assets() {
 }
 
 struct Drawn {
-    tangent::Image8 image, reference;
+    tangent::Image8 image, reference;          // sRGB output, as instantiate_gltf sets it
+    tangent::Image8 linear, linear_reference;  // the same frame with linear output (also_linear)
     std::vector<std::string> warnings;
 };
 
-// Asset `name` in `tier` at animation time `t` (its first animation, when it has one).
-Drawn draw(const std::string& name, Tier tier, double t = 0.0) {
+// Asset `name` in `tier` at animation time `t` (its first animation, when it has one);
+// `also_linear`: drawn a second time with linear output.
+Drawn draw(const std::string& name, Tier tier, double t = 0.0, bool also_linear = false) {
     Drawn d;
     testutil::HeadlessGl gl({kW, kH});
     EXPECT_TRUE(gl.ctx);
@@ -62,6 +64,12 @@ Drawn draw(const std::string& name, Tier tier, double t = 0.0) {
     r->render(f);
     d.image = gl.ctx->read_pixels();
     d.reference = testutil::reference_of(f, *r);
+    if (also_linear) {
+        f.output = tangent::ColorEncoding::Linear;
+        r->render(f);
+        d.linear = gl.ctx->read_pixels();
+        d.linear_reference = testutil::reference_of(f, *r);
+    }
     EXPECT_TRUE(tangent::drain_gl_errors().empty());
     const std::string shot = name + "_" + std::string(tangent::tier_name(tier));
     testutil::save_if_asked("TANGENT_ASSET_SHOTS", shot, d.image);
@@ -74,9 +82,11 @@ double rmse(const tangent::Image8& a, const tangent::Image8& b) {
 }
 
 // Budgets per asset and tier: about 1.5x what was measured here (README, "glTF test assets"), in
-// the order perpixel, dot3, gouraud. What the fixed-function tiers approximate shows: the bands of
-// roughness of the spheres under one m per material, dot3's per-vertex spot, gouraud's per-vertex
-// lighting.
+// the order perpixel, dot3, gouraud, with linear output. What the fixed-function tiers approximate
+// shows: the bands of roughness of the spheres under one m per material, dot3's per-vertex spot,
+// gouraud's per-vertex lighting. The same frames encoded to sRGB (as glTF scenes are drawn) are
+// held to kSrgbBudgets: the encoding's slope near black (12.92) magnifies a dark pixel's
+// difference, at silhouettes and the edges of highlights.
 struct Budget {
     const char* asset;
     double perpixel, dot3, gouraud;
@@ -85,6 +95,12 @@ constexpr Budget kBudgets[] = {{"spheres", 0.004, 0.22, 0.19}, {"crevice", 0.002
                                {"foliage", 0.01, 0.09, 0.032}, {"pane", 0.002, 0.083, 0.063},
                                {"tile", 0.002, 0.105, 0.051},  {"hierarchy", 0.002, 0.034, 0.002},
                                {"spot", 0.002, 0.125, 0.108}};
+
+constexpr Budget kSrgbBudgets[] = {
+    {"spheres", 0.008, 0.23, 0.20},   {"crevice", 0.002, 0.003, 0.016},
+    {"foliage", 0.005, 0.045, 0.017}, {"pane", 0.002, 0.042, 0.033},
+    {"tile", 0.003, 0.047, 0.019},    {"hierarchy", 0.001, 0.017, 0.001},
+    {"spot", 0.0011, 0.083, 0.086}};
 
 double budget(const Budget& b, Tier t) {
     return t == Tier::PerPixel ? b.perpixel : t == Tier::Dot3 ? b.dot3 : b.gouraud;
@@ -96,12 +112,16 @@ TEST(TestAssetsGLTest, EveryAssetLoadsCleanlyAndDrawsNearItsReferenceInEveryTier
     for (const Budget& b : kBudgets) {
         for (Tier tier : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
             SCOPED_TRACE(std::string(b.asset) + " in " + std::string(tangent::tier_name(tier)));
-            const Drawn d = draw(b.asset, tier);
+            const Drawn d = draw(b.asset, tier, 0.0, true);
             EXPECT_TRUE(d.warnings.empty()) << d.warnings.front();
-            const double err = rmse(d.image, d.reference);
-            std::printf("test asset %s, %s: RMSE %.4f against the reference\n", b.asset,
-                        std::string(tangent::tier_name(tier)).c_str(), err);
+            const double err = rmse(d.linear, d.linear_reference);
+            const double srgb = rmse(d.image, d.reference);
+            std::printf(
+                "test asset %s, %s: RMSE %.4f against the reference (linear output), %.4f "
+                "(sRGB)\n",
+                b.asset, std::string(tangent::tier_name(tier)).c_str(), err, srgb);
             EXPECT_LT(err, budget(b, tier));
+            EXPECT_LT(srgb, budget(kSrgbBudgets[&b - kBudgets], tier));
             // Something is drawn: the reference is not the clear colour everywhere.
             tangent::Image8 clear = d.reference;
             for (std::size_t i = 0; i < clear.pixels.size(); i += 4) {
@@ -210,10 +230,10 @@ TEST(TestAssetsGLTest, UnderTheDefaultRigAWhiteLambertianSphereIsBrightAndDoesNo
         const double clip = double(clipped) / double(px.size());
         const double err = rmse(r.drawn.image, r.drawn.reference);
         std::printf(
-            "lambert sphere under the default rig, %s: mean %.3f (linear), %.2f%% of its "
+            "lambert sphere under the default rig, %s: mean %.3f (sRGB), %.2f%% of its "
             "pixels clipped, RMSE %.4f against the reference\n",
             std::string(tangent::tier_name(tier)).c_str(), mean_luminance(px), 100.0 * clip, err);
-        // Linear output (sRGB encoding is not drawn yet): measured 0.61 in each tier.
+        // sRGB output (instantiate_gltf's): measured 0.608 in each tier.
         EXPECT_GT(mean_luminance(px), 0.5);
         EXPECT_LT(mean_luminance(px), 0.7);
         EXPECT_LT(clip, 0.01);  // measured 0

@@ -5,6 +5,7 @@
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
+#include <tangent/color.hpp>
 #include <tangent/material.hpp>
 #include <tangent/pbr.hpp>
 
@@ -518,4 +519,69 @@ TEST(PbrTest, TheAmbientMapIsDrawnThroughTheLargestOfItsInputsMappings) {
     EXPECT_EQ(tangent::ambient_emissive_mapping(m), m.emissive_uv);
     m.diffuse_texture = grey(32, 32);
     EXPECT_EQ(tangent::ambient_emissive_mapping(m), m.diffuse_uv);
+}
+
+// Colour encodings (tangent/color.hpp): the sRGB transfer functions round-trip each byte, and an
+// sRGB material's colour maps are decoded where they are read (the reference) and its bakes are
+// sRGB again (the tiers upload them as sRGB textures).
+TEST(PbrTest, TheSrgbTransferRoundTripsEveryByte) {
+    EXPECT_NEAR(tangent::srgb_to_linear(188.0 / 255.0), 0.5029, 1e-4);
+    EXPECT_NEAR(tangent::linear_to_srgb(0.5), 0.7354, 1e-4);
+    EXPECT_DOUBLE_EQ(tangent::srgb_to_linear(0.0), 0.0);
+    EXPECT_DOUBLE_EQ(tangent::linear_to_srgb(1.0), 1.0);
+    for (int b = 0; b < 256; ++b) {
+        const double linear = tangent::srgb_to_linear(b / 255.0);
+        EXPECT_EQ(tangent::srgb_byte(linear), b);
+        EXPECT_NEAR(tangent::linear_to_srgb(linear) * 255.0, b, 1e-9);
+        EXPECT_FLOAT_EQ(tangent::srgb_decode_table()[std::size_t(b)], float(linear));
+    }
+    EXPECT_EQ(tangent::srgb_byte(-1.0), 0);
+    EXPECT_EQ(tangent::srgb_byte(2.0), 255);
+    EXPECT_EQ(tangent::srgb_byte(std::nan("")), 0);
+}
+
+TEST(PbrTest, AnSrgbMaterialIsLitWithDecodedColoursAndBakesSrgbMaps) {
+    tangent::MaterialDesc m;
+    m.color_encoding = tangent::ColorEncoding::Srgb;
+    tangent::PbrInputs p;
+    p.base_texture = image(2, 1, 3, {188, 188, 188, 188, 188, 188});
+    p.metal_rough_texture = image(2, 1, 3, {0, 255, 0, 0, 255, 255});  // dielectric, metal
+    p.base_color = glm::vec3(0.5f);                                    // linear, as glTF's factors
+    m.pbr.emplace(p);
+    EXPECT_GT(tangent::resolve_pbr(m), 0u);
+    ASSERT_TRUE(m.diffuse_texture && m.specular_texture);
+    // kd = 0.5 x 0.5029 = 0.2515 linear, stored as its sRGB byte (137); the metal's ks the same.
+    const int kd = tangent::srgb_byte(0.5 * tangent::srgb_to_linear(188.0 / 255.0));
+    EXPECT_EQ(kd, 137);
+    EXPECT_EQ(texel(*m.diffuse_texture, 0, 0).r, kd);
+    EXPECT_EQ(texel(*m.specular_texture, 1, 0).r, kd);
+    EXPECT_EQ(texel(*m.specular_texture, 0, 0).r, tangent::srgb_byte(0.04));  // 0.04: byte 56
+    EXPECT_EQ(texel(*m.specular_texture, 0, 0).a, 255);                       // roughness, linear
+    // The reference reads the decoded values back.
+    const tangent::MaterialSample s = tangent::sample_material(m, {{0.25, 0.5}, {}, true, false});
+    EXPECT_NEAR(s.kd.r, 0.2515, 2e-3);
+    EXPECT_NEAR(s.ks.r, 0.04, 2e-3);
+    // Linear, the same inputs bake the bytes' own values: 0.5 x 188 = 94.
+    tangent::MaterialDesc lin = m;
+    lin.color_encoding = tangent::ColorEncoding::Linear;
+    tangent::resolve_pbr(lin);
+    EXPECT_EQ(texel(*lin.diffuse_texture, 0, 0).r, 94);
+}
+
+TEST(PbrTest, AnSrgbMaterialsAmbientBakeIsDecodedAndEncodedAgain) {
+    tangent::MaterialDesc m;
+    m.color_encoding = tangent::ColorEncoding::Srgb;
+    m.diffuse = glm::vec3(1.0f);
+    m.diffuse_texture = image(1, 1, 3, {188, 188, 188});
+    m.emissive_texture = image(1, 1, 3, {0, 188, 0});
+    m.emissive = glm::vec3(1.0f);
+    const auto amb = tangent::bake_ambient_emissive(m, glm::vec3(0.5f));
+    ASSERT_TRUE(amb);
+    const double kd = tangent::srgb_to_linear(188.0 / 255.0);
+    // ka kd = 0.25; plus the decoded emissive in green; each encoded.
+    EXPECT_EQ(texel(*amb, 0, 0).r, tangent::srgb_byte(0.5 * kd));
+    EXPECT_EQ(texel(*amb, 0, 0).g, tangent::srgb_byte(0.5 * kd + kd));
+    const tangent::MaterialSample s = tangent::sample_material(m, {{0.5, 0.5}, {}, true, false});
+    EXPECT_NEAR(s.emissive.g, kd, 1e-9);
+    EXPECT_NEAR(s.kd.r, kd, 1e-9);
 }

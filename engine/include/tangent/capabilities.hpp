@@ -92,8 +92,17 @@ enum class Feature : std::uint8_t {
     // GL_ARB_seamless_cube_map, core in 3.2: the environment's cube map filtered across face edges
     // while a frame draws it (without: each face clamped at its edges, seams at the blurry levels).
     SeamlessCubeMap,
+    // GL_EXT_texture_sRGB, core in 2.1: an sRGB material's colour maps decoded by the texture
+    // unit, filtered in linear light (without: perpixel decodes in its shader, the fixed-function
+    // tiers light with the encoded bytes, said once).
+    TextureSrgb,
+    // GL_ARB_framebuffer_sRGB or GL_EXT_framebuffer_sRGB, core in 3.0: a frame with sRGB output
+    // (FrameDesc::output) on an sRGB-capable framebuffer is encoded by GL_FRAMEBUFFER_SRGB, its
+    // passes blended in linear light (without: perpixel encodes in its shader, the
+    // fixed-function tiers draw unencoded, said once).
+    FramebufferSrgb,
 };
-inline constexpr std::size_t kFeatureCount = 17;
+inline constexpr std::size_t kFeatureCount = 19;
 std::string_view feature_name(Feature f);  // "multitexture", ...
 // The extension names that provide a feature: all of them (the ARB trio for Glsl), or any one
 // where feature_any_extension() (edge clamp's EXT and SGIS names). The first is the canonical one.

@@ -73,7 +73,7 @@ Result<EnvironmentCube> cube_from_faces(const std::array<ImageRgbF, 6>& faces,
 // front and to the left, a fill to the right, a rim behind), procedural and deterministic. Its
 // level follows one documented rule, never tuned per asset: the mean radiance over all directions
 // is kStudioMeanRadiance.
-inline constexpr float kStudioMeanRadiance = 0.25f;
+inline constexpr float kStudioMeanRadiance = 0.125f;
 EnvironmentCube studio_environment(int size = 64);
 
 // Diffuse irradiance as 9 SH coefficients per channel (bands 0-2, already convolved with the
@@ -88,7 +88,7 @@ ShIrradiance project_irradiance(const EnvironmentCube& cube);
 // while no white Lambertian surface under it and `irradiance` passes kRigHeadroom in any channel
 // (what is left above it is for a dielectric's 4% specular, so that white does not clip):
 // kRigHeadroom - max over n of E(n) / pi (over 6 x 32^2 directions), at least 0.
-inline constexpr float kRigHeadroom = 0.9f;
+inline constexpr float kRigHeadroom = 0.55f;
 float key_light_intensity(const ShIrradiance& irradiance);
 // The same E(n) / pi by summing every texel (the reference the SH is measured against).
 glm::vec3 integrate_irradiance(const EnvironmentCube& cube, glm::vec3 n);

@@ -1,6 +1,7 @@
 #pragma once
 // What one frame draws: plain descriptions shared by the scene graph (which builds them) and the
 // renderer (which draws them). No GL here.
+#include <tangent/color.hpp>
 #include <tangent/debug.hpp>
 #include <tangent/light_vectors.hpp>
 
@@ -106,6 +107,12 @@ struct FrameDesc {
     float environment_intensity = 1.0f;
     float environment_rotation = 0.0f;
     FrameClear clear = FrameClear::ColorAndDepth;
+    // How the frame's pixels hold colour (DESIGN §14). Linear (the paper's look): the lit values
+    // themselves. Srgb (glTF scenes, Scene::set_output): encoded for display, by GL where the
+    // framebuffer is sRGB-capable (GL_FRAMEBUFFER_SRGB, blending in linear light), else by
+    // perpixel's shader; the fixed-function tiers without one draw unencoded and say so.
+    // clear_color is linear either way.
+    ColorEncoding output = ColorEncoding::Linear;
     // Where to draw (and clear: the clear is scissored to it); nullopt: the whole framebuffer.
     std::optional<Viewport> viewport;
     // What changed since an earlier frame, so the CPU work of unchanged items is skipped (a Scene
@@ -128,6 +135,10 @@ struct FrameStats {
     std::size_t pairs_reused = 0;          // ... kept from the previous frame
     int draw_calls = 0;                    // glDrawElements calls
     std::size_t environment_items = 0;     // items drawn with the environment term
+    // The frame's FrameDesc::output, and with Srgb whether GL encoded it (an sRGB-capable
+    // framebuffer) rather than perpixel's shader.
+    ColorEncoding output = ColorEncoding::Linear;
+    bool srgb_framebuffer = false;
     // The fixed-function tiers' environment passes drawn, and the vertices whose environment
     // colours were made again (an item's pose, the eye, the environment or its material changed).
     std::size_t environment_passes = 0;

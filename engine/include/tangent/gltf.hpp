@@ -12,8 +12,8 @@
 //    KHR_materials_pbrSpecularGlossiness -> specularFactor; else mix(0.04, baseColor, metallic);
 //  - m from roughness r (or 1 - glossiness): m = 2 / r^4 - 2 (the Blinn-Phong exponent whose lobe
 //    matches a GGX alpha = r^2), clamped to [1, 10000];
-//  - normalTexture with its scale; textures are treated as linear (the engine has no sRGB path;
-//    normal maps are linear in glTF anyway).
+//  - normalTexture with its scale, linear; the base colour and emissive textures sRGB
+//    (MaterialDesc::color_encoding), decoded by every tier and the reference.
 // Spec rules: no NORMAL -> flat normals, TANGENT ignored; no TANGENT -> generated (MikkTSpace
 // semantics); nodes with a negative determinant draw with reversed winding (the renderer).
 #include <tangent/animation.hpp>

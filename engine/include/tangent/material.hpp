@@ -1,5 +1,6 @@
 #pragma once
 // Materials: what a surface looks like, independent of the tier that draws it.
+#include <tangent/color.hpp>
 #include <tangent/image.hpp>
 #include <tangent/map_image.hpp>
 #include <tangent/tier.hpp>
@@ -101,6 +102,12 @@ struct MaterialDesc {
     float alpha = 1.0f;         // baseColorFactor.a: multiplies the diffuse texture's alpha
     float alpha_cutoff = 0.5f;  // MASK
     bool double_sided = false;
+    // How the colour maps' bytes encode colour: diffuse_texture, specular_texture's RGB and
+    // emissive_texture, and pbr's base_texture (glTF: sRGB). The normal, occlusion and
+    // metal/rough maps, alpha and every factor are linear. Every tier and the reference light
+    // with the decoded values; resolve_pbr's and the tiers' bakes of an sRGB material are sRGB
+    // too. Linear (the paper's materials): the bytes are the values.
+    ColorEncoding color_encoding = ColorEncoding::Linear;
     // How each texture is read. resolve_pbr's kd and ks maps take the mapping of the texture they
     // were baked in the space of (resolve_pbr).
     TextureMapping diffuse_uv, normal_uv, specular_uv, occlusion_uv, emissive_uv;

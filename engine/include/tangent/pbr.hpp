@@ -20,11 +20,12 @@ double shininess_from_roughness(double r);
 
 // Rebuilds m's diffuse, specular, shininess and textures from m.pbr (no-op without it): kd into
 // diffuse_texture (diffuse 1), ks into specular_texture's RGB and roughness into its alpha
-// (specular 1), per texel, in the texture space of the larger of the base and metal/rough textures
-// (the base of equals): the maps take its mapping (diffuse_uv, specular_uv) and the other texture
-// is read at the texel centres through its own (exact within one tile when the two transforms
-// differ; a texture on another texCoord is read as if it shared the lead's: load_gltf warns).
-// Constant inputs give constants, no texture. shininess, the one m of the fixed-function tiers, is
+// (specular 1), per texel (for an sRGB material the base texture decoded, kd and ks encoded), in
+// the texture space of the larger of the base and metal/rough textures (the base of equals): the
+// maps take its mapping (diffuse_uv, specular_uv) and the other texture is read at the texel
+// centres through its own (exact within one tile when the two transforms differ; a texture on
+// another texCoord is read as if it shared the lead's: load_gltf warns). Constant inputs give
+// constants, no texture. shininess, the one m of the fixed-function tiers, is
 // shininess_from_roughness of the mean roughness over the texels. Returns the bytes of kd and ks.
 // The kd and ks maps carry a source (MapImage) that bakes them again from the inputs (decoding the
 // released ones), so a renderer may release them once uploaded.
@@ -54,8 +55,8 @@ struct SurfaceUv {
     glm::dvec2 of(const TextureMapping& t) const;
 };
 
-// What a material is at one point (each texture through its mapping, level 0): the reference's
-// view.
+// What a material is at one point (each texture through its mapping, level 0; the colour maps
+// decoded per MaterialDesc::color_encoding): the reference's view, in linear light.
 struct MaterialSample {
     glm::dvec3 kd{0.0}, ks{0.0};
     double m = 0.0;   // the Blinn-Phong exponent
@@ -65,15 +66,19 @@ struct MaterialSample {
 MaterialSample sample_material(const MaterialDesc& m, const SurfaceUv& at);
 // Level 0 of `img` at texture-space coordinates `st` (already transformed), wrapped per axis as GL
 // wraps texel indices; bilinear, or the nearest texel. Channels 0..2 (a grey image repeats its
-// channel); `alpha` in 0..1.
-glm::dvec4 sample_at(const Image8& img, glm::dvec2 st, Wrap ws, Wrap wt, bool nearest);
+// channel); `alpha` in 0..1. Srgb: each texel's RGB decoded before filtering (as GL filters an
+// sRGB texture), alpha linear.
+glm::dvec4 sample_at(const Image8& img, glm::dvec2 st, Wrap ws, Wrap wt, bool nearest,
+                     ColorEncoding encoding = ColorEncoding::Linear);
 // sample_at with REPEAT, bilinear.
 glm::dvec4 sample_bilinear(const Image8& img, glm::dvec2 uv);
 // `img` read through mapping `t` at mesh coordinates `uv`: transform, wrap, magnification filter.
-glm::dvec4 sample_texture(const Image8& img, const TextureMapping& t, glm::dvec2 uv);
+glm::dvec4 sample_texture(const Image8& img, const TextureMapping& t, glm::dvec2 uv,
+                          ColorEncoding encoding = ColorEncoding::Linear);
 
 // The fixed-function tiers' baked map (they cannot sample five textures per pass): the
-// ambient-and-emissive pass's, ka kd ao + emissive, clamped to 8 bits (a BLEND material's coverage
+// ambient-and-emissive pass's, ka kd ao + emissive, clamped to 8 bits (sRGB-encoded for an sRGB
+// material, a colour map like its others) (a BLEND material's coverage
 // in alpha); null when both terms are black. In the texture space of the largest texture it reads
 // (1x1 for constants), the others read through their mappings as resolve_pbr reads them; the tiers
 // draw it through ambient_emissive_mapping. ao weights only this term, as in the reference: the

@@ -26,6 +26,11 @@ struct HeadlessDesc {
     // frame at 1280x720 here. Ask for 8 when the host draws with stencil itself (and render with
     // FrameClear::All where the frame's stencil is the renderer's to clear).
     int stencil_bits = 0;
+    // An sRGB-capable default framebuffer (EGL_KHR_gl_colorspace), so that a frame with sRGB
+    // output (FrameDesc::output) is encoded by GL, its passes blended in linear light; a frame with
+    // linear output is written as it is either way. Without the extension: a linear one (Mesa's
+    // are sRGB-capable either way).
+    bool srgb_capable = true;
 };
 
 // An offscreen desktop-GL context through EGL (Mesa's surfaceless platform, a pbuffer as the
@@ -62,6 +67,7 @@ struct WindowDesc {
     GlProfile profile = GlProfile::Compatibility;
     GlVersion core_version{3, 3};  // with GlProfile::Core (>= 3.2)
     int stencil_bits = 0;          // as HeadlessDesc::stencil_bits: 8 when the host draws with it
+    bool srgb_capable = true;      // as HeadlessDesc::srgb_capable (GLFW_SRGB_CAPABLE)
 };
 
 // A GLFW window with a compatibility- or core-profile context, current after create().

@@ -115,6 +115,10 @@ class Scene {
         environment_rotation_ = rotation;
     }
     EnvironmentHandle environment() const { return environment_; }
+    // How every frame() is encoded (FrameDesc::output): Linear by default (the paper's scene);
+    // instantiate_gltf makes it Srgb, as glTF means its colours.
+    void set_output(ColorEncoding output) { output_ = output; }
+    ColorEncoding output() const { return output_; }
     float environment_intensity() const { return environment_intensity_; }
     float environment_rotation() const { return environment_rotation_; }
 
@@ -175,6 +179,7 @@ class Scene {
     EnvironmentHandle environment_;
     float environment_intensity_ = 1.0f;
     float environment_rotation_ = 0.0f;
+    ColorEncoding output_ = ColorEncoding::Linear;
     double update_ms_ = 0.0;
 
     // Frame storage.

@@ -41,6 +41,9 @@ struct GltfInstanceOptions {
     // that lights with its own environment or none).
     bool default_environment = true;
     int environment_size = 64;  // the studio's faces, texels wide
+    // The scene's frames encoded to sRGB for display (Scene::set_output), as glTF means its
+    // colours and every glTF viewer shows them; false leaves the scene's output as it is.
+    bool srgb_output = true;
 };
 
 // Where the default rig's key light sits in view space (+X right, +Y up, the camera looking along

@@ -99,6 +99,9 @@ GltfInstance instantiate_gltf(const GltfScene& g, Renderer& renderer, Scene& sce
     if (options.default_lighting) {
         add_default_rig(inst, renderer, scene, options);
     }
+    if (options.srgb_output) {
+        scene.set_output(ColorEncoding::Srgb);
+    }
     scene.update();
     for (std::size_t i = 0; i < g.nodes.size(); ++i) {
         for (int pi : g.nodes[i].primitives) {

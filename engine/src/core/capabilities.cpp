@@ -76,6 +76,8 @@ const std::array<FeatureInfo, kFeatureCount>& feature_table() {
         {"texture_lod", {"GL_SGIS_texture_lod"}, {1, 2}},
         {"shader_texture_lod", {"GL_ARB_shader_texture_lod"}, {3, 0}},
         {"seamless_cube_map", {"GL_ARB_seamless_cube_map"}, {3, 2}},
+        {"texture_srgb", {"GL_EXT_texture_sRGB"}, {2, 1}},
+        {"framebuffer_srgb", {"GL_ARB_framebuffer_sRGB", "GL_EXT_framebuffer_sRGB"}, {3, 0}, true},
     }};
     return table;
 }

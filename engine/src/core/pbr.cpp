@@ -1,3 +1,4 @@
+#include <tangent/color.hpp>
 #include <tangent/lighting.hpp>
 #include <tangent/pbr.hpp>
 
@@ -19,12 +20,38 @@ std::uint8_t unorm8(double v) {
     return std::uint8_t(std::lround(std::clamp(std::isfinite(v) ? v : 0.0, 0.0, 1.0) * 255.0));
 }
 
-// A texture and how it is read.
+// A texture and how it is read; `srgb`: a colour map of an sRGB material, its RGB decoded when
+// read.
 struct Source {
     const Image8* img = nullptr;
     const TextureMapping* map = nullptr;
+    bool srgb = false;
     explicit operator bool() const { return img != nullptr; }
 };
+
+bool is_srgb(const MaterialDesc& m) {
+    return m.color_encoding == ColorEncoding::Srgb;
+}
+
+// A texel's RGB decoded from sRGB (alpha stays linear).
+glm::dvec4 decoded(glm::dvec4 t) {
+    return {srgb_to_linear(t.r), srgb_to_linear(t.g), srgb_to_linear(t.b), t.a};
+}
+
+// A linear 0..1 value as a byte of `srgb` or linear encoding, rounded; the sRGB one through a table
+// of 16384 steps (a fifth of a byte at the steepest, near black), for the bakes' inner loops.
+std::uint8_t encoded_byte(float v, bool srgb) {
+    static const std::array<std::uint8_t, 16384> table = [] {
+        std::array<std::uint8_t, 16384> t{};
+        for (std::size_t i = 0; i < t.size(); ++i) {
+            t[i] = srgb_byte(double(i) / double(t.size() - 1));
+        }
+        return t;
+    }();
+    const float c = std::clamp(v, 0.0f, 1.0f);
+    return srgb ? table[std::size_t(c * float(table.size() - 1) + 0.5f)]
+                : std::uint8_t(int(c * 255.0f + 0.5f));
+}
 
 // The lead of a bake: of the candidates `area` gives a texel count (>= 0; absent ones < 0), the
 // largest, the first of equals; `end` when none is there.
@@ -93,13 +120,16 @@ glm::dvec4 texel8(const Image8& img, int x, int y) {
 }
 
 // Texel (x, y) of the bake, read from `s`: directly when it lines up, else at its coordinates
-// through its wrap and filter.
+// through its wrap and filter (filtered in linear light where s.srgb, as GL filters an sRGB
+// texture); decoded where s.srgb.
 glm::dvec4 texel_of(const Source& s, int x, int y, const BakeSpace& b) {
     if (b.direct(s)) {
-        return texel8(*s.img, x, y);
+        const glm::dvec4 t = texel8(*s.img, x, y);
+        return s.srgb ? decoded(t) : t;
     }
     const TextureMapping& t = *s.map;
-    return sample_at(*s.img, b.at(x, y, t), t.wrap_s, t.wrap_t, t.nearest_mag);
+    return sample_at(*s.img, b.at(x, y, t), t.wrap_s, t.wrap_t, t.nearest_mag,
+                     s.srgb ? ColorEncoding::Srgb : ColorEncoding::Linear);
 }
 
 Image8 blank(int w, int h, int channels) {
@@ -111,8 +141,12 @@ Image8 blank(int w, int h, int channels) {
     return img;
 }
 
-void store(Image8& img, int x, int y, glm::dvec3 v) {
+void store(Image8& img, int x, int y, glm::dvec3 v, bool srgb = false) {
     std::uint8_t* p = img.at(x, y);
+    if (srgb) {
+        p[0] = srgb_byte(v.x), p[1] = srgb_byte(v.y), p[2] = srgb_byte(v.z);
+        return;
+    }
     p[0] = unorm8(v.x), p[1] = unorm8(v.y), p[2] = unorm8(v.z);
 }
 
@@ -125,26 +159,31 @@ std::uint8_t byte_of(float v) {
     return std::uint8_t(int(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f));
 }
 
-// One texel of the kd / ks bake from base colour (0..1) and metal, rough.
+// One texel of the kd / ks bake from base colour (0..1, linear) and metal, rough; kd and ks
+// stored sRGB-encoded where `srgb` (the roughness linear).
 void kd_ks_texel(const PbrInputs& p, const float* base, float metal, float rough, std::uint8_t* kd,
-                 std::uint8_t* ks) {
+                 std::uint8_t* ks, bool srgb) {
     for (int c = 0; c < 3; ++c) {
-        kd[c] = byte_of(base[c] * (1.0f - metal));
-        ks[c] = byte_of(p.specular ? (*p.specular)[c] : 0.04f + (base[c] - 0.04f) * metal);
+        kd[c] = encoded_byte(base[c] * (1.0f - metal), srgb);
+        ks[c] =
+            encoded_byte(p.specular ? (*p.specular)[c] : 0.04f + (base[c] - 0.04f) * metal, srgb);
     }
     ks[3] = byte_of(rough);
 }
 
 struct Luts {
     float base[3][256], metal[256], rough[256];
+    bool srgb = false;  // the base texture's bytes (and the bake's kd and ks) are sRGB
 };
 
-// The factors folded into each byte value of the inputs' textures.
-Luts luts_of(const PbrInputs& p) {
+// The factors folded into each byte value of the inputs' textures (the base colour's decoded).
+Luts luts_of(const PbrInputs& p, bool srgb) {
     Luts lut;
+    lut.srgb = srgb;
     for (int v = 0; v < 256; ++v) {
+        const float base = srgb ? srgb_decode_table()[std::size_t(v)] : float(v) / 255.0f;
         for (int c = 0; c < 3; ++c) {
-            lut.base[c][v] = float(v) / 255.0f * p.base_color[c];
+            lut.base[c][v] = base * p.base_color[c];
         }
         lut.metal[v] = std::clamp(float(v) / 255.0f * p.metallic, 0.0f, 1.0f);
         lut.rough[v] = std::clamp(float(v) / 255.0f * p.roughness, 0.0f, 1.0f);
@@ -166,7 +205,7 @@ std::uint64_t bake_direct_range(const PbrInputs& p, const Image8& bt, const Imag
     std::uint64_t rough_bytes = 0;
     for (std::size_t i = first; i < last; ++i, bp += bc, mp += mc, kp += kc, sp += 4) {
         const float base[3] = {lut.base[0][bp[0]], lut.base[1][bp[b1]], lut.base[2][bp[b2]]};
-        kd_ks_texel(p, base, lut.metal[mp[m_metal]], lut.rough[mp[m_rough]], kp, sp);
+        kd_ks_texel(p, base, lut.metal[mp[m_metal]], lut.rough[mp[m_rough]], kp, sp, lut.srgb);
         rough_bytes += sp[3];
     }
     return rough_bytes;
@@ -202,9 +241,10 @@ double bake_direct(const PbrInputs& p, const Image8& bt, const Image8& mt, Image
 // kd into kd_map, ks and roughness into ks_map, in the bake space `b`; returns the sum of the
 // roughness. Where a texture lines up with the bake its bytes are read through tables (both:
 // bake_direct); otherwise it is sampled at the texel centres (texel_of).
-double bake_kd_ks(const PbrInputs& p, const BakeSpace& b, Image8& kd_map, Image8& ks_map) {
-    const Luts lut = luts_of(p);
-    const Source bs{p.base_texture.get(), &p.base_uv};
+double bake_kd_ks(const PbrInputs& p, const BakeSpace& b, Image8& kd_map, Image8& ks_map,
+                  bool srgb) {
+    const Luts lut = luts_of(p, srgb);
+    const Source bs{p.base_texture.get(), &p.base_uv, srgb};
     const Source ms{p.metal_rough_texture.get(), &p.metal_rough_uv};
     const bool base_direct = b.direct(bs), mr_direct = b.direct(ms);
     if (base_direct && mr_direct) {
@@ -238,7 +278,7 @@ double bake_kd_ks(const PbrInputs& p, const BakeSpace& b, Image8& kd_map, Image8
                 metal = std::clamp(float(t.b) * p.metallic, 0.0f, 1.0f);
                 rough = std::clamp(float(t.g) * p.roughness, 0.0f, 1.0f);
             }
-            kd_ks_texel(p, base, metal, rough, kd_map.at(x, y), ks_map.at(x, y));
+            kd_ks_texel(p, base, metal, rough, kd_map.at(x, y), ks_map.at(x, y), srgb);
             rough_sum += rough;
         }
     }
@@ -246,13 +286,13 @@ double bake_kd_ks(const PbrInputs& p, const BakeSpace& b, Image8& kd_map, Image8
 }
 
 Source diffuse_source(const MaterialDesc& m) {
-    return {m.diffuse_texture.get(), &m.diffuse_uv};
+    return {m.diffuse_texture.get(), &m.diffuse_uv, is_srgb(m)};
 }
 Source occlusion_source(const MaterialDesc& m) {
     return {m.occlusion_texture.get(), &m.occlusion_uv};
 }
 Source emissive_source(const MaterialDesc& m) {
-    return {m.emissive_texture.get(), &m.emissive_uv};
+    return {m.emissive_texture.get(), &m.emissive_uv, is_srgb(m)};
 }
 
 // Wrapped texel index along one axis of n texels (GL's rules for each mode).
@@ -277,9 +317,12 @@ double shininess_from_roughness(double r) {
     return r4 <= 2.0 / 10002.0 ? 10000.0 : std::clamp(2.0 / r4 - 2.0, 1.0, 10000.0);
 }
 
-glm::dvec4 sample_at(const Image8& img, glm::dvec2 st, Wrap ws, Wrap wt, bool nearest) {
+glm::dvec4 sample_at(const Image8& img, glm::dvec2 st, Wrap ws, Wrap wt, bool nearest,
+                     ColorEncoding encoding) {
     auto texel = [&](long i, long j) {
-        return texel8(img, int(wrap_index(i, img.width, ws)), int(wrap_index(j, img.height, wt)));
+        const glm::dvec4 t =
+            texel8(img, int(wrap_index(i, img.width, ws)), int(wrap_index(j, img.height, wt)));
+        return encoding == ColorEncoding::Srgb ? decoded(t) : t;
     };
     if (nearest) {
         return texel(long(std::floor(st.x * img.width)), long(std::floor(st.y * img.height)));
@@ -296,8 +339,9 @@ glm::dvec4 sample_bilinear(const Image8& img, glm::dvec2 uv) {
     return sample_at(img, uv, Wrap::Repeat, Wrap::Repeat, false);
 }
 
-glm::dvec4 sample_texture(const Image8& img, const TextureMapping& t, glm::dvec2 uv) {
-    return sample_at(img, t.apply(uv), t.wrap_s, t.wrap_t, t.nearest_mag);
+glm::dvec4 sample_texture(const Image8& img, const TextureMapping& t, glm::dvec2 uv,
+                          ColorEncoding encoding) {
+    return sample_at(img, t.apply(uv), t.wrap_s, t.wrap_t, t.nearest_mag, encoding);
 }
 
 namespace {
@@ -445,8 +489,8 @@ bool kd_has_alpha(const PbrInputs& p, AlphaMode mode) {
 // texel: the texture read texel for texel, with the map's channels (kd's alpha, where it has one,
 // then stays as it is), and not one image for both. A 2048^2 pair is 25 MB the bake need not hold
 // twice.
-Baked bake_pbr(const PbrInputs& p, AlphaMode mode, Source lead, Image8* kd_over = nullptr,
-               Image8* ks_over = nullptr) {
+Baked bake_pbr(const PbrInputs& p, AlphaMode mode, bool srgb, Source lead,
+               Image8* kd_over = nullptr, Image8* ks_over = nullptr) {
     const BakeSpace b(lead);
     const int w = b.w, h = b.h;
     const bool alpha = kd_has_alpha(p, mode);
@@ -461,7 +505,7 @@ Baked bake_pbr(const PbrInputs& p, AlphaMode mode, Source lead, Image8* kd_over 
               ks_in_place ? Image8{} : blank(w, h, 4), b.lead, 0.0};
     Image8& kd = kd_in_place ? *kd_over : out.kd;
     Image8& ks = ks_in_place ? *ks_over : out.ks;
-    const double rough_sum = bake_kd_ks(p, b, kd, ks);
+    const double rough_sum = bake_kd_ks(p, b, kd, ks, srgb);
     if (alpha && !kd_in_place) {
         for (int y = 0; y < h; ++y) {
             for (int x = 0; x < w; ++x) {
@@ -524,7 +568,8 @@ std::array<std::shared_ptr<Image8>, 2> decode_own_inputs(PbrInputs& p) {
 // uploads kd and then ks bakes once.
 class PbrBake {
   public:
-    PbrBake(const PbrInputs& inputs, AlphaMode mode) : inputs_(inputs), mode_(mode) {
+    PbrBake(const PbrInputs& inputs, AlphaMode mode, bool srgb)
+        : inputs_(inputs), mode_(mode), srgb_(srgb) {
         for (auto [img, src] : textures_and_sources(inputs_)) {
             if (*src) {
                 *img = nullptr;
@@ -542,7 +587,7 @@ class PbrBake {
         if (!lead) {
             return Error{"the glTF textures it was baked from did not decode"};
         }
-        Baked b = bake_pbr(p, mode_, lead, base.get(), metal_rough.get());
+        Baked b = bake_pbr(p, mode_, srgb_, lead, base.get(), metal_rough.get());
         auto kd = std::make_shared<const Image8>(std::move(b.kd));
         auto ks_map = std::make_shared<const Image8>(std::move(b.ks));
         ready_[!ks] = ks ? kd : ks_map;
@@ -556,6 +601,7 @@ class PbrBake {
   private:
     PbrInputs inputs_;
     AlphaMode mode_;
+    bool srgb_;
     mutable std::mutex mutex_;
     mutable std::shared_ptr<const Image8> ready_[2];  // [0] kd, [1] ks: baked, not read yet
 };
@@ -576,7 +622,7 @@ class BakedMap final : public ImageSource {
 // Sum of the roughness over the bake's texels, as bake_kd_ks sums it, without baking: the
 // fixed-function tiers' one exponent, known before the maps are made.
 double roughness_sum(const PbrInputs& p, const BakeSpace& b) {
-    const Luts luts = luts_of(p);
+    const Luts luts = luts_of(p, false);  // the roughness alone, linear
     const float* lut = luts.rough;
     const Source bs{p.base_texture.get(), &p.base_uv};
     const Source ms{p.metal_rough_texture.get(), &p.metal_rough_uv};
@@ -607,7 +653,7 @@ double roughness_sum(const PbrInputs& p, const BakeSpace& b) {
 // Where resolve_pbr puts the bake: kd and ks given (eager), or from the pair's source alone, of the
 // bake's size.
 void set_baked_maps(MaterialDesc& m, const PbrInputs& p, const BakeSpace& b, Baked* baked) {
-    auto bake = std::make_shared<const PbrBake>(p, m.alpha_mode);
+    auto bake = std::make_shared<const PbrBake>(p, m.alpha_mode, is_srgb(m));
     auto kd_src = std::make_shared<const BakedMap>(bake, false);
     auto ks_src = std::make_shared<const BakedMap>(bake, true);
     m.diffuse_uv = m.specular_uv = b.lead;
@@ -655,7 +701,7 @@ std::size_t resolve_pbr(MaterialDesc& m, PbrBakeTime when) {
             float(shininess_from_roughness(roughness_sum(p, space) / (double(space.w) * space.h)));
         set_baked_maps(m, p, space, nullptr);
     } else {
-        Baked b = bake_pbr(p, m.alpha_mode, lead);
+        Baked b = bake_pbr(p, m.alpha_mode, is_srgb(m), lead);
         m.shininess = float(shininess_from_roughness(b.mean_roughness));
         set_baked_maps(m, p, space, &b);
     }
@@ -677,24 +723,26 @@ MaterialSample sample_material(const MaterialDesc& m, const SurfaceUv& at) {
     if (!at.has0) {
         return s;
     }
-    auto read = [&](const Image8& img, const TextureMapping& t) {
-        return sample_texture(img, t, at.of(t));
+    // The colour maps in the material's encoding, the occlusion linear.
+    const ColorEncoding colour = m.color_encoding;
+    auto read = [&](const Image8& img, const TextureMapping& t, ColorEncoding e) {
+        return sample_texture(img, t, at.of(t), e);
     };
     if (m.diffuse_texture) {
-        s.kd *= glm::dvec3(read(*m.diffuse_texture, m.diffuse_uv));
+        s.kd *= glm::dvec3(read(*m.diffuse_texture, m.diffuse_uv, colour));
     }
     if (m.specular_texture) {
-        const glm::dvec4 t = read(*m.specular_texture, m.specular_uv);
+        const glm::dvec4 t = read(*m.specular_texture, m.specular_uv, colour);
         s.ks *= glm::dvec3(t);
         if (m.roughness_in_specular_alpha) {
             s.m = shininess_from_roughness(t.a);
         }
     }
     if (m.occlusion_texture) {
-        s.ao = ao_of(m, read(*m.occlusion_texture, m.occlusion_uv).r);
+        s.ao = ao_of(m, read(*m.occlusion_texture, m.occlusion_uv, ColorEncoding::Linear).r);
     }
     if (m.emissive_texture) {
-        s.emissive *= glm::dvec3(read(*m.emissive_texture, m.emissive_uv));
+        s.emissive *= glm::dvec3(read(*m.emissive_texture, m.emissive_uv, colour));
     }
     return s;
 }
@@ -719,7 +767,7 @@ std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::
                                       ? own_decode(m.emissive_texture.resident() != nullptr,
                                                    m.emissive_texture.source(), alpha)
                                       : std::nullopt;
-    const Source e_src = e_own                  ? Source{&*e_own, &m.emissive_uv}
+    const Source e_src = e_own                  ? Source{&*e_own, &m.emissive_uv, is_srgb(m)}
                          : apart.emissive_apart ? Source{}
                                                 : emissive_source(m);
     const BakeSpace b(lead_of({kd_src, ao_src, e_src}));
@@ -743,7 +791,7 @@ std::shared_ptr<const Image8> bake_ambient_emissive(const MaterialDesc& m, glm::
             if (e_src) {
                 e *= glm::dvec3(texel_of(e_src, x, y, b));
             }
-            store(dst, x, y, glm::dvec3(ambient) * kd * ao + e);
+            store(dst, x, y, glm::dvec3(ambient) * kd * ao + e, is_srgb(m));
         }
     }
     return std::make_shared<const Image8>(std::move(dst));

@@ -443,6 +443,7 @@ const FrameDesc& Scene::frame(int width, int height) {
     frame_.environment = environment_;
     frame_.environment_intensity = environment_intensity_;
     frame_.environment_rotation = environment_rotation_;
+    frame_.output = output_;
     stats_.cpu_ms =
         update_ms_ + std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     return frame_;

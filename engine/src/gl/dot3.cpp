@@ -250,7 +250,7 @@ class Dot3Passes {
         albedo_map_ = kd_map ? &t.desc.diffuse_uv : nullptr;
         const bool spec_map = t.desc.specular_texture && have_uvs_;
         spec_ = spec_map ? ctx.color_texture(t.gl.specular_tex, t.desc.specular_texture,
-                                             t.desc.specular_uv)
+                                             t.desc.specular_uv, ctx.srgb_maps(t.desc))
                          : shared.white;
         spec_map_ = spec_map ? &t.desc.specular_uv : nullptr;
         blend_ = t.desc.alpha_mode == AlphaMode::Blend;
@@ -659,6 +659,7 @@ class Dot3Tier final : public TierModule {
     // vectors negated (bind_cube) and their own self-shadow: lit as perpixel lights them.
     TierDrawn draw(TierContext& ctx, const TierItem& t) override {
         ensure_shared(ctx, !t.desc.normal_map);
+        ctx.fixed_function_colour_notes(t.desc);
         return {each_side(t.desc,
                           [&](bool back) {
                               return draw_side(ctx, t, back) + environment_.draw(ctx, t, back);

@@ -202,6 +202,7 @@ void set_material(TierContext& ctx, const TierItem& t) {
 class GouraudTier final : public TierModule {
   public:
     TierDrawn draw(TierContext& ctx, const TierItem& t) override {
+        ctx.fixed_function_colour_notes(t.desc);
         glEnable(GL_LIGHTING);
         glEnable(GL_NORMALIZE);  // the modelview may scale
         glShadeModel(GL_SMOOTH);

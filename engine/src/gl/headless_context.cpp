@@ -107,7 +107,17 @@ Result<std::unique_ptr<HeadlessContext>> HeadlessContext::create(const HeadlessD
             "headless context: no EGL config with an RGBA8 pbuffer, depth 24 and desktop "
             "OpenGL"};
     }
-    const EGLint pbuffer_attribs[] = {EGL_WIDTH, desc.width, EGL_HEIGHT, desc.height, EGL_NONE};
+    const char* display_extensions = eglQueryString(s.display, EGL_EXTENSIONS);
+    const bool colorspace =
+        desc.srgb_capable && ExtensionSet::from_string(display_extensions ? display_extensions : "")
+                                 .has("EGL_KHR_gl_colorspace");
+    const EGLint pbuffer_attribs[] = {EGL_WIDTH,
+                                      desc.width,
+                                      EGL_HEIGHT,
+                                      desc.height,
+                                      colorspace ? EGL_GL_COLORSPACE_KHR : EGL_NONE,
+                                      EGL_GL_COLORSPACE_SRGB_KHR,
+                                      EGL_NONE};
     s.surface = eglCreatePbufferSurface(s.display, config, pbuffer_attribs);
     if (s.surface == EGL_NO_SURFACE) {
         return Error{egl_error("eglCreatePbufferSurface")};

@@ -75,6 +75,9 @@ void HostState::save(const Capabilities& d, int units) {
             enables_.push_back({k.cap, glIsEnabled(k.cap) == GL_TRUE});
         }
     }
+    if (d.has(Feature::FramebufferSrgb)) {  // FrameDesc::output sets it
+        enables_.push_back({GL_FRAMEBUFFER_SRGB, glIsEnabled(GL_FRAMEBUFFER_SRGB) == GL_TRUE});
+    }
     if (d.has(Feature::SeamlessCubeMap)) {  // the environment's frames switch it on
         enables_.push_back(
             {GL_TEXTURE_CUBE_MAP_SEAMLESS, glIsEnabled(GL_TEXTURE_CUBE_MAP_SEAMLESS) == GL_TRUE});

@@ -45,6 +45,9 @@ constexpr int kMapCount = 5;
 // The frame's environment (TierContext::environment): SH irradiance and the prefiltered
 // reflection chain, on the unit after the maps.
 constexpr unsigned kEnvironment = 1u << 31;
+// Colour encodings (tangent/color.hpp): the frame's sRGB output encoded by the shader (no
+// sRGB-capable framebuffer), and an sRGB material's colour maps decoded by it (no sRGB textures).
+constexpr std::uint64_t kSrgbOutput = 1ull << 32, kSrgbMaps = 1ull << 33;
 constexpr GLuint kModelAttribute = 8;
 
 // What the vertex shader hands the fragment shader; compiled into both.
@@ -163,6 +166,19 @@ vec2 xf(int k, vec2 uv) {
     vec3 p = vec3(uv, 1.0);
     return vec2(dot(u_xf[2 * k], p), dot(u_xf[2 * k + 1], p));
 }
+// tangent::srgb_to_linear and linear_to_srgb, per channel.
+vec3 srgb_decode(vec3 c) {
+    return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), c));
+}
+vec3 srgb_encode(vec3 c) {
+    c = clamp(c, 0.0, 1.0);
+    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+}
+#ifdef SRGB_MAPS
+#define COLOUR_MAP(c) srgb_decode(c)
+#else
+#define COLOUR_MAP(c) (c)
+#endif
 // tangent::shininess_from_roughness
 float shininess_of(float r) {
     float r4 = r * r * r * r;
@@ -246,7 +262,7 @@ void main() {
     vec3 albedo = u_diffuse;
 #ifdef DIFFUSE_TEX
     vec4 dt = texture2D(u_diffuse_tex, DIFFUSE_UV);
-    albedo *= dt.rgb;
+    albedo *= COLOUR_MAP(dt.rgb);
 #endif
 #ifdef VERTEX_COLOR
     albedo *= v_color.rgb;
@@ -267,7 +283,7 @@ void main() {
     float shininess = u_shininess;
 #ifdef SPECULAR_TEX
     vec4 st = texture2D(u_specular_tex, SPECULAR_UV);
-    ks *= st.rgb;
+    ks *= COLOUR_MAP(st.rgb);
 #ifdef ROUGHNESS_TEX
     shininess = shininess_of(st.a);
 #endif
@@ -289,7 +305,7 @@ void main() {
 #ifdef EMISSIVE
     vec3 e = u_emissive;
 #ifdef EMISSIVE_TEX
-    e *= texture2D(u_emissive_tex, EMISSIVE_UV).rgb;
+    e *= COLOUR_MAP(texture2D(u_emissive_tex, EMISSIVE_UV).rgb);
 #endif
     col += e;
 #endif
@@ -318,6 +334,9 @@ void main() {
         col += (vl > 0.0 && hl > 1e-6 && ndh > 0.0 ? s : 0.0) * ks * lc;
 #endif
     }
+#ifdef SRGB_OUTPUT
+    col = srgb_encode(col);
+#endif
 #ifdef ALPHA_BLEND
     FRAG_COLOR = vec4(col, clamp(coverage, 0.0, 1.0));
 #else
@@ -413,7 +432,7 @@ GlslApi glsl_api(bool core) {
 // `shader_lod`: a GLSL 1.10 program may use textureCubeLod (GL_ARB_shader_texture_lod); without
 // it the environment's level goes through textureCube's bias, less the level the driver picks
 // (env_gl_lod: estimated from the reflection vector's screen derivatives).
-std::string variant_defines(unsigned key, bool core, bool shader_lod) {
+std::string variant_defines(std::uint64_t key, bool core, bool shader_lod) {
     std::string defines = core ? "#version 150\n" : "#version 110\n";
     if (key & kEnvironment) {
         if (core) {
@@ -426,24 +445,26 @@ std::string variant_defines(unsigned key, bool core, bool shader_lod) {
             defines += "#define ENV_LOD(d, l) textureCube(u_env, d, (l) - env_gl_lod(d))\n";
         }
     }
-    const std::pair<unsigned, const char*> bits[] = {{kDiffuse, "DIFFUSE"},
-                                                     {kSpecular, "SPECULAR"},
-                                                     {kDiffuseTex, "DIFFUSE_TEX"},
-                                                     {kNormalMap, "NORMAL_MAP"},
-                                                     {kDoubleSided, "DOUBLE_SIDED"},
-                                                     {kInstanced, "INSTANCED"},
-                                                     {kSpecularTex, "SPECULAR_TEX"},
-                                                     {kRoughnessTex, "ROUGHNESS_TEX"},
-                                                     {kOcclusionTex, "OCCLUSION_TEX"},
-                                                     {kEmissiveTex, "EMISSIVE_TEX"},
-                                                     {kAmbient, "AMBIENT"},
-                                                     {kEmissive, "EMISSIVE"},
-                                                     {kAlphaMask, "ALPHA_MASK"},
-                                                     {kAlphaBlend, "ALPHA_BLEND"},
-                                                     {kVertexColor, "VERTEX_COLOR"},
-                                                     {kSpots, "SPOTS"},
-                                                     {kNormalRg, "NORMAL_RG"},
-                                                     {kEnvironment, "ENVIRONMENT"}};
+    const std::pair<std::uint64_t, const char*> bits[] = {{kDiffuse, "DIFFUSE"},
+                                                          {kSpecular, "SPECULAR"},
+                                                          {kDiffuseTex, "DIFFUSE_TEX"},
+                                                          {kNormalMap, "NORMAL_MAP"},
+                                                          {kDoubleSided, "DOUBLE_SIDED"},
+                                                          {kInstanced, "INSTANCED"},
+                                                          {kSpecularTex, "SPECULAR_TEX"},
+                                                          {kRoughnessTex, "ROUGHNESS_TEX"},
+                                                          {kOcclusionTex, "OCCLUSION_TEX"},
+                                                          {kEmissiveTex, "EMISSIVE_TEX"},
+                                                          {kAmbient, "AMBIENT"},
+                                                          {kEmissive, "EMISSIVE"},
+                                                          {kAlphaMask, "ALPHA_MASK"},
+                                                          {kAlphaBlend, "ALPHA_BLEND"},
+                                                          {kVertexColor, "VERTEX_COLOR"},
+                                                          {kSpots, "SPOTS"},
+                                                          {kNormalRg, "NORMAL_RG"},
+                                                          {kEnvironment, "ENVIRONMENT"},
+                                                          {kSrgbOutput, "SRGB_OUTPUT"},
+                                                          {kSrgbMaps, "SRGB_MAPS"}};
     for (const auto& [bit, name] : bits) {
         if (key & bit) {
             defines += std::string("#define ") + name + "\n";
@@ -687,25 +708,28 @@ class PerPixelTier final : public TierModule {
     }
 
     // The program of the item's variant (plus `extra` bits), bound; null when it did not build.
-    const Program* use_program(TierContext& ctx, const TierItem& t, const Maps& m, unsigned extra,
-                               std::string& error) {
+    const Program* use_program(TierContext& ctx, const TierItem& t, const Maps& m,
+                               std::uint64_t extra, std::string& error) {
         const unsigned lights = unsigned(std::min<std::size_t>(t.item.lights.size(), kMaxLights));
         bool spots = false;
         for (std::size_t k = 0; k < lights; ++k) {
             spots |= t.frame.lights[t.item.lights[k]].spot.has_value();
         }
         const bool rough = m.specular && t.desc.roughness_in_specular_alpha;
-        const unsigned key = (t.diffuse ? kDiffuse : 0u) | (t.specular ? kSpecular : 0u) |
-                             (m.diffuse ? kDiffuseTex : 0u) | (m.normal ? kNormalMap : 0u) |
-                             (t.desc.double_sided ? kDoubleSided : 0u) | lights << kLightShift |
-                             (m.specular ? kSpecularTex : 0u) | (rough ? kRoughnessTex : 0u) |
-                             (m.occlusion ? kOcclusionTex : 0u) | (m.emissive ? kEmissiveTex : 0u) |
-                             (m.ambient ? kAmbient : 0u) | (m.emissive_on ? kEmissive : 0u) |
-                             (t.desc.alpha_mode == AlphaMode::Mask ? kAlphaMask : 0u) |
-                             (t.desc.alpha_mode == AlphaMode::Blend ? kAlphaBlend : 0u) |
-                             (t.arrays.colors ? kVertexColor : 0u) | (spots ? kSpots : 0u) | m.uv1 |
-                             m.xf | (m.normal && ctx.compress_normals ? kNormalRg : 0u) |
-                             (m.environment ? kEnvironment : 0u) | extra;
+        const bool srgb_maps = t.desc.color_encoding == ColorEncoding::Srgb && !ctx.srgb_textures;
+        const std::uint64_t key =
+            (t.diffuse ? kDiffuse : 0u) | (t.specular ? kSpecular : 0u) |
+            (m.diffuse ? kDiffuseTex : 0u) | (m.normal ? kNormalMap : 0u) |
+            (t.desc.double_sided ? kDoubleSided : 0u) | lights << kLightShift |
+            (m.specular ? kSpecularTex : 0u) | (rough ? kRoughnessTex : 0u) |
+            (m.occlusion ? kOcclusionTex : 0u) | (m.emissive ? kEmissiveTex : 0u) |
+            (m.ambient ? kAmbient : 0u) | (m.emissive_on ? kEmissive : 0u) |
+            (t.desc.alpha_mode == AlphaMode::Mask ? kAlphaMask : 0u) |
+            (t.desc.alpha_mode == AlphaMode::Blend ? kAlphaBlend : 0u) |
+            (t.arrays.colors ? kVertexColor : 0u) | (spots ? kSpots : 0u) | m.uv1 | m.xf |
+            (m.normal && ctx.compress_normals ? kNormalRg : 0u) |
+            (m.environment ? kEnvironment : 0u) | (ctx.shader_encodes ? kSrgbOutput : 0u) |
+            (srgb_maps ? kSrgbMaps : 0u) | extra;
         const Program* prog = program(ctx, key, error);
         if (prog && current_ != prog->id) {  // items come sorted: runs of one program
             ctx.count(Feature::Glsl);
@@ -770,7 +794,7 @@ class PerPixelTier final : public TierModule {
         held.swap(scratch_);
     }
 
-    const Program* program(TierContext& ctx, unsigned key, std::string& error) {
+    const Program* program(TierContext& ctx, std::uint64_t key, std::string& error) {
         if (auto it = programs_.find(key); it != programs_.end()) {
             return &it->second;
         }
@@ -948,9 +972,9 @@ class PerPixelTier final : public TierModule {
         // pixels, and it goes up after.
         const GLuint kd = m.diffuse ? ctx.diffuse_texture(t.gl, d, false) : 0;
         auto specular = [&] {
-            return m.specular
-                       ? ctx.color_texture(t.gl.specular_tex, d.specular_texture, d.specular_uv)
-                       : 0;
+            return m.specular ? ctx.color_texture(t.gl.specular_tex, d.specular_texture,
+                                                  d.specular_uv, ctx.srgb_maps(d))
+                              : 0;
         };
         const GLuint ks_early = ctx.compress ? specular() : 0;
         const GLuint normal = m.normal ? ctx.normal_texture(t.gl, d, ctx.compress_normals) : 0;
@@ -961,9 +985,7 @@ class PerPixelTier final : public TierModule {
             {m.unit_occlusion, m.occlusion ? ctx.color_texture(t.gl.occlusion_tex,
                                                                d.occlusion_texture, d.occlusion_uv)
                                            : 0},
-            {m.unit_emissive,
-             m.emissive ? ctx.color_texture(t.gl.emissive_tex, d.emissive_texture, d.emissive_uv)
-                        : 0}};
+            {m.unit_emissive, m.emissive ? ctx.emissive_map(t.gl, d) : 0}};
         for (const auto& [unit, tex] : bound) {
             if (unit >= 0) {
                 ctx.active_texture(unit);
@@ -1088,10 +1110,10 @@ class PerPixelTier final : public TierModule {
     std::vector<Instances> instances_;  // by run index within the frame
     std::size_t run_index_ = 0;
     std::vector<float> scratch_;
-    GLuint vao_ = 0;                        // core profiles
-    GLuint current_ = 0;                    // the program bound now (0 between frames)
-    std::map<unsigned, Program> programs_;  // by variant key
-    std::set<unsigned> failed_;
+    GLuint vao_ = 0;                             // core profiles
+    GLuint current_ = 0;                         // the program bound now (0 between frames)
+    std::map<std::uint64_t, Program> programs_;  // by variant key
+    std::set<std::uint64_t> failed_;
 };
 
 }  // namespace

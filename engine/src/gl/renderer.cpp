@@ -266,16 +266,21 @@ void Renderer::Impl::release_textures(MaterialEntry& m) {
 // An edit keeps the uploads of what it did not change; the bakes go when anything they read did.
 void Renderer::Impl::drop_changed_textures(MaterialEntry& e, const MaterialDesc& next) {
     const MaterialDesc& was = e.desc;
-    // A texture goes with its image or its mapping (the sampler is the texture object's state).
+    // A texture goes with its image or its mapping (the sampler is the texture object's state); a
+    // colour map with its encoding too (the texture's format).
+    const bool encoding = next.color_encoding != was.color_encoding;
     const std::pair<bool, GLuint*> uploads[] = {
-        {next.diffuse_texture != was.diffuse_texture || next.diffuse_uv != was.diffuse_uv,
+        {encoding || next.diffuse_texture != was.diffuse_texture ||
+             next.diffuse_uv != was.diffuse_uv,
          &e.gl.diffuse_tex},
         {next.normal_map != was.normal_map || next.normal_uv != was.normal_uv, &e.gl.normal_tex},
-        {next.specular_texture != was.specular_texture || next.specular_uv != was.specular_uv,
+        {encoding || next.specular_texture != was.specular_texture ||
+             next.specular_uv != was.specular_uv,
          &e.gl.specular_tex},
         {next.occlusion_texture != was.occlusion_texture || next.occlusion_uv != was.occlusion_uv,
          &e.gl.occlusion_tex},
-        {next.emissive_texture != was.emissive_texture || next.emissive_uv != was.emissive_uv,
+        {encoding || next.emissive_texture != was.emissive_texture ||
+             next.emissive_uv != was.emissive_uv,
          &e.gl.emissive_tex}};
     bool any = false;
     for (const auto& [changed, tex] : uploads) {
@@ -326,8 +331,10 @@ Status Renderer::update_material(MaterialHandle h, MaterialDesc material) {
         return Error{"update_material: stale or invalid material handle " +
                      std::to_string(h.index)};
     }
-    if (material.pbr && material.pbr != material.resolved_from) {
-        resolve_pbr(material);  // an edit of the glTF inputs: kd and ks again, per texel
+    // An edit of the glTF inputs, or of their encoding: kd and ks again, per texel.
+    if (material.pbr && (material.pbr != material.resolved_from ||
+                         material.color_encoding != e->desc.color_encoding)) {
+        resolve_pbr(material);
     }
     for (const std::string& w : sanitize_material(material)) {
         impl_->ctx.note(w);
@@ -569,12 +576,19 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     ctx.edge_clamp = active.has(Feature::TextureEdgeClamp);
     ctx.instancing = active.has(Feature::Instancing) && desc.instance_runs.value_or(true);
     ctx.begin_buffers(desc.restore_host_state, supported.has(Feature::VertexBufferObject));
+    begin_output(f);
     const Viewport v = frame_viewport(f);
     glViewport(v.x, v.y, v.width, v.height);
     ctx.state.invalidate();
     ctx.state.reset();  // colour and depth writes on, so the clear reaches both
     if (f.clear != FrameClear::None) {
-        glClearColor(f.clear_color.x, f.clear_color.y, f.clear_color.z, 1.0f);
+        // Linear: GL encodes it where it encodes the frame; the shader's encoding is applied here.
+        glm::vec3 c = f.clear_color;
+        if (ctx.shader_encodes) {
+            c = glm::vec3(float(linear_to_srgb(c.x)), float(linear_to_srgb(c.y)),
+                          float(linear_to_srgb(c.z)));
+        }
+        glClearColor(c.x, c.y, c.z, 1.0f);
         const bool colour = f.clear == FrameClear::ColorAndDepth || f.clear == FrameClear::All;
         clear_frame(f, colour ? GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT : GL_DEPTH_BUFFER_BIT,
                     f.clear == FrameClear::All);
@@ -584,6 +598,49 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
         glMatrixMode(GL_PROJECTION);
         glLoadMatrixf(glm::value_ptr(glm::mat4(f.camera.projection)));
         glMatrixMode(GL_MODELVIEW);
+    }
+}
+
+namespace {
+
+// Whether the draw framebuffer's colour buffer is sRGB-capable (GL 3.0's attachment query; before
+// it EXT_framebuffer_sRGB's GL_FRAMEBUFFER_SRGB_CAPABLE_EXT).
+bool framebuffer_is_srgb(const Capabilities& c) {
+    if (c.gl_version < GlVersion{3, 0}) {
+        GLboolean capable = GL_FALSE;
+        glGetBooleanv(GL_FRAMEBUFFER_SRGB_CAPABLE_EXT, &capable);
+        return capable == GL_TRUE;
+    }
+    GLint fbo = 0, buffer = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &fbo);
+    glGetIntegerv(GL_DRAW_BUFFER, &buffer);
+    GLenum attachment = GLenum(buffer);
+    if (fbo == 0) {  // the default framebuffer names its buffers as left ones
+        attachment = buffer == GL_FRONT || buffer == GL_FRONT_LEFT ? GL_FRONT_LEFT : GL_BACK_LEFT;
+    } else if (attachment == GL_NONE) {
+        return false;
+    }
+    GLint encoding = GL_LINEAR;
+    glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, attachment,
+                                          GL_FRAMEBUFFER_ATTACHMENT_COLOR_ENCODING, &encoding);
+    return encoding == GL_SRGB;
+}
+
+}  // namespace
+
+void Renderer::Impl::begin_output(const FrameDesc& f) {
+    ctx.srgb_textures = active.has(Feature::TextureSrgb);
+    const bool srgb = f.output == ColorEncoding::Srgb;
+    const bool fb = active.has(Feature::FramebufferSrgb);
+    const bool encodes = srgb && fb && framebuffer_is_srgb(active);
+    ctx.shader_encodes = srgb && !encodes;
+    stats.output = f.output;
+    stats.srgb_framebuffer = encodes;
+    if (fb) {
+        // Linear output writes the lit values even where the host left the encoding on.
+        ctx.count(Feature::FramebufferSrgb);
+        encodes ? glEnable(GL_FRAMEBUFFER_SRGB) : glDisable(GL_FRAMEBUFFER_SRGB);
+        srgb_on = encodes;
     }
 }
 
@@ -632,10 +689,15 @@ void Renderer::Impl::end_frame() {
     }
     if (desc.restore_host_state) {
         host.restore();
-    } else if (seamless_on) {
-        glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+    } else {
+        if (seamless_on) {
+            glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+        }
+        if (srgb_on) {
+            glDisable(GL_FRAMEBUFFER_SRGB);
+        }
     }
-    seamless_on = false;
+    seamless_on = srgb_on = false;
     ctx.state.invalidate();  // the host owns the state between frames
 }
 

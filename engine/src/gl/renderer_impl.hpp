@@ -85,6 +85,10 @@ struct Renderer::Impl {
     std::optional<std::uint32_t> shown_environment;  // the slot the last lit frame drew
     FrameEnvironment frame_environment;
     bool seamless_on = false;  // this frame switched GL_TEXTURE_CUBE_MAP_SEAMLESS on
+    bool srgb_on = false;      // ... and GL_FRAMEBUFFER_SRGB (FrameDesc::output, an sRGB target)
+    // How the frame's output is encoded (FrameDesc::output): GL_FRAMEBUFFER_SRGB on where the draw
+    // framebuffer is sRGB-capable, else the shader's encoding (TierContext::shader_encodes).
+    void begin_output(const FrameDesc& f);
     // The frame's environment into ctx.environment (null: none), uploading it when it is ready.
     void resolve_environment(const FrameDesc& f);
     EnvironmentEntry* environment_entry(EnvironmentHandle h);

@@ -135,15 +135,23 @@ namespace {
 // (the first two channels: a normal map's x and y).
 enum class Packing : std::uint8_t { None, S3tc, Rgtc2 };
 
-GLenum internal_format(int channels, Packing p) {
+// `srgb`: the RGB decoded from sRGB when sampled (EXT_texture_sRGB), alpha linear.
+GLenum internal_format(int channels, Packing p, bool srgb) {
     switch (p) {
         case Packing::S3tc:
+            if (srgb) {
+                return channels == 4 ? GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT5_EXT
+                                     : GL_COMPRESSED_SRGB_S3TC_DXT1_EXT;
+            }
             return channels == 4 ? GL_COMPRESSED_RGBA_S3TC_DXT5_EXT
                                  : GL_COMPRESSED_RGB_S3TC_DXT1_EXT;
         case Packing::Rgtc2:
             return GL_COMPRESSED_RG_RGTC2;
         case Packing::None:
             break;
+    }
+    if (srgb) {
+        return channels == 4 ? GL_SRGB8_ALPHA8 : GL_SRGB8;
     }
     return channels == 4 ? GL_RGBA8 : GL_RGB8;
 }
@@ -173,8 +181,9 @@ constexpr int kBandRows = 64;
 // levels across (heaptrack: the driver's peak for two 2048^2 maps 89 MB with glTexImage2D, 56 MB
 // with storage). A compressed format is compressed by the driver from the 8-bit rows (S3TC and
 // RGTC allow it for bands of whole blocks; RGTC2 keeps R and G).
-void allocate_level(bool storage, int level, int w, int h, int channels, Packing packing) {
-    const GLenum internal = internal_format(channels, packing);
+void allocate_level(bool storage, int level, int w, int h, int channels, Packing packing,
+                    bool srgb = false) {
+    const GLenum internal = internal_format(channels, packing, srgb);
     if (!storage) {
         glTexImage2D(GL_TEXTURE_2D, level, GLint(internal), w, h, 0,
                      channels == 4 ? GL_RGBA : GL_RGB, GL_UNSIGNED_BYTE, nullptr);
@@ -196,8 +205,8 @@ void upload_rows(int level, int y, int w, int rows, int channels, const std::uin
 }
 
 // Uploads one level, kBandRows rows per call.
-void upload_level(bool storage, int level, const Image8& l, Packing packing) {
-    allocate_level(storage, level, l.width, l.height, l.channels, packing);
+void upload_level(bool storage, int level, const Image8& l, Packing packing, bool srgb) {
+    allocate_level(storage, level, l.width, l.height, l.channels, packing, srgb);
     for (int y = 0; y < l.height; y += kBandRows) {
         upload_rows(level, y, l.width, std::min(kBandRows, l.height - y), l.channels, l.at(0, y));
     }
@@ -340,7 +349,7 @@ void TierContext::reset_texture_matrices() {
 }
 
 GLuint TierContext::upload_color_texture(const Image8& grey_or_colour,
-                                         const TextureMapping& sampling) {
+                                         const TextureMapping& sampling, bool srgb) {
     Image8 rgb;  // a grey map (occlusion, kept as one channel) goes up as RGB
     const Image8& img = at_least_rgb(grey_or_colour, rgb);
     const GLuint t = new_texture();
@@ -353,13 +362,16 @@ GLuint TierContext::upload_color_texture(const Image8& grey_or_colour,
     if (packing == Packing::S3tc) {
         count(Feature::TextureCompressionS3tc);
     }
-    upload_level(texture_storage, 0, img, packing);
+    if (srgb) {
+        count(Feature::TextureSrgb);
+    }
+    upload_level(texture_storage, 0, img, packing, srgb);
     std::size_t bytes = level_bytes(img, packing);
     Image8 level;
     const Image8* above = &img;
     for (int i = 1; above->width > 1 || above->height > 1; ++i) {
         level = color_mip_next(*above);
-        upload_level(texture_storage, i, level, packing);
+        upload_level(texture_storage, i, level, packing, srgb);
         bytes += level_bytes(level, packing);
         above = &level;
     }
@@ -419,10 +431,10 @@ void TierContext::delete_texture(GLuint& t) {
     t = 0;
 }
 
-GLuint TierContext::color_texture(GLuint& slot, const MapImage& img,
-                                  const TextureMapping& sampling) {
+GLuint TierContext::color_texture(GLuint& slot, const MapImage& img, const TextureMapping& sampling,
+                                  bool srgb) {
     if (!slot && img) {
-        slot = upload_color_texture(*img, sampling);
+        slot = upload_color_texture(*img, sampling, srgb);
         uploaded(img);
     }
     return slot;
@@ -480,7 +492,7 @@ GLuint TierContext::ambient_map(MaterialGl& m, const MaterialDesc& d, glm::vec3 
     uploaded(d.occlusion_texture);
     uploaded(d.emissive_texture);
     uploaded(d.diffuse_texture, !m.diffuse_tex);
-    m.ambient_tex = upload_color_texture(*img, ambient_emissive_mapping(d));
+    m.ambient_tex = upload_color_texture(*img, ambient_emissive_mapping(d), srgb_maps(d));
     m.ambient_of = ambient;
     return m.ambient_tex;
 }
@@ -499,8 +511,21 @@ GLuint TierContext::environment_map(MaterialGl& m, const MaterialDesc& d) {
     if (!img) {
         return 0;  // kd is black
     }
-    m.environment_tex = upload_color_texture(*img, ambient_emissive_mapping(d, false));
+    m.environment_tex =
+        upload_color_texture(*img, ambient_emissive_mapping(d, false), srgb_maps(d));
     return m.environment_tex;
+}
+
+void TierContext::fixed_function_colour_notes(const MaterialDesc& d) {
+    if (shader_encodes) {
+        note(
+            "the framebuffer is not sRGB-capable: dot3 and gouraud draw linear light without the "
+            "sRGB encoding the frame asks for (darker mid-tones; perpixel encodes in its shader)");
+    }
+    if (d.color_encoding == ColorEncoding::Srgb && !srgb_textures) {
+        note(active->missing_reason(Feature::TextureSrgb) +
+             ": dot3 and gouraud light with the encoded bytes of sRGB colour maps");
+    }
 }
 
 GLuint TierContext::ao_factor_map(MaterialGl& m, const MaterialDesc& d) {
@@ -525,18 +550,20 @@ glm::vec3 TierContext::mean_specular(MaterialGl& m, const MaterialDesc& d) {
         glm::dvec3 sum(0.0);
         const std::size_t n = std::size_t(img->width) * std::size_t(img->height);
         const int c = img->channels;
+        const ColorEncoding e = d.color_encoding;  // the mean of the linear values
         for (std::size_t i = 0; i < n; ++i) {
             const std::uint8_t* p = img->pixels.data() + i * std::size_t(c);
-            sum += glm::dvec3(p[0], p[std::min(1, c - 1)], p[std::min(2, c - 1)]);
+            sum += glm::dvec3(linear_of(p[0], e), linear_of(p[std::min(1, c - 1)], e),
+                              linear_of(p[std::min(2, c - 1)], e));
         }
-        m.mean_specular = glm::vec3(sum / (255.0 * double(std::max<std::size_t>(n, 1))));
+        m.mean_specular = glm::vec3(sum / double(std::max<std::size_t>(n, 1)));
     }
     return *m.mean_specular;
 }
 
 GLuint TierContext::diffuse_texture(MaterialGl& m, const MaterialDesc& d, bool baked_from) {
     if (!m.diffuse_tex && d.diffuse_texture) {
-        m.diffuse_tex = upload_color_texture(*d.diffuse_texture, d.diffuse_uv);
+        m.diffuse_tex = upload_color_texture(*d.diffuse_texture, d.diffuse_uv, srgb_maps(d));
         uploaded(d.diffuse_texture, baked_from);
     }
     return m.diffuse_tex;

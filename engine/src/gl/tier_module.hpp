@@ -103,8 +103,10 @@ class TierContext {
     // The host's logger (RendererDesc::log): lines go there instead of the queue.
     std::function<void(std::string_view)> sink;
 
-    // Uploads with the mapping's sampler (wrap and filters) set on the texture object.
-    GLuint upload_color_texture(const Image8& img, const TextureMapping& sampling = {});
+    // Uploads with the mapping's sampler (wrap and filters) set on the texture object. `srgb`: an
+    // sRGB texture (its RGB decoded when sampled; srgb_maps).
+    GLuint upload_color_texture(const Image8& img, const TextureMapping& sampling = {},
+                                bool srgb = false);
     GLuint upload_normal_map(const Image8& img, const TextureMapping& sampling = {},
                              bool rg = false);
     // Deletes a texture made by the uploads above (or any, 0 ignored) and zeroes the name.
@@ -123,7 +125,23 @@ class TierContext {
     // of the other kind is made again).
     GLuint normal_texture(MaterialGl& m, const MaterialDesc& d, bool rg = false);
     // A colour texture kept in `slot`, uploaded on first use.
-    GLuint color_texture(GLuint& slot, const MapImage& img, const TextureMapping& sampling);
+    GLuint color_texture(GLuint& slot, const MapImage& img, const TextureMapping& sampling,
+                         bool srgb = false);
+    // Feature::TextureSrgb: an sRGB material's colour maps (MaterialDesc::color_encoding) and its
+    // bakes go up as sRGB textures, decoded by GL as they are sampled (filtered in linear light).
+    // Without it perpixel decodes them in its shader and the fixed-function tiers light with the
+    // bytes (said once).
+    bool srgb_textures = false;
+    bool srgb_maps(const MaterialDesc& d) const {
+        return srgb_textures && d.color_encoding == ColorEncoding::Srgb;
+    }
+    // The frame's output is sRGB (FrameDesc::output) and GL does not encode it (no sRGB-capable
+    // framebuffer, or no Feature::FramebufferSrgb): perpixel encodes in its shader, the
+    // fixed-function tiers cannot (their passes add up in the framebuffer) and draw unencoded.
+    bool shader_encodes = false;
+    // A fixed-function tier's lines, once each, for what of the colour encodings it cannot draw
+    // for `d` this frame (the two cases above).
+    void fixed_function_colour_notes(const MaterialDesc& d);
     // A map read for an upload (or a bake): released (RendererDesc::release_uploaded_images), so
     // that the CPU copy of what GL holds goes and a later read decodes it again from its source;
     // at once, or where the item may read it again (the diffuse map, which the fixed-function
@@ -150,8 +168,9 @@ class TierContext {
     GLuint ao_factor_map(MaterialGl& m, const MaterialDesc& d);
     // The emissive map, uploaded on first use (the slot perpixel reads too); 0 without one.
     GLuint emissive_map(MaterialGl& m, const MaterialDesc& d) {
-        return d.emissive_texture ? color_texture(m.emissive_tex, d.emissive_texture, d.emissive_uv)
-                                  : 0;
+        return d.emissive_texture
+                   ? color_texture(m.emissive_tex, d.emissive_texture, d.emissive_uv, srgb_maps(d))
+                   : 0;
     }
     // The mean RGB of the material's specular map (white without one), worked out once and kept
     // in m.mean_specular: the one ks of gouraud's highlights and of the environment's reflection.

@@ -62,6 +62,7 @@ Result<std::unique_ptr<Window>> Window::create(const WindowDesc& desc) {
     glfwWindowHint(GLFW_VISIBLE, desc.visible ? GLFW_TRUE : GLFW_FALSE);
     glfwWindowHint(GLFW_DEPTH_BITS, 24);
     glfwWindowHint(GLFW_STENCIL_BITS, desc.stencil_bits);
+    glfwWindowHint(GLFW_SRGB_CAPABLE, desc.srgb_capable ? GLFW_TRUE : GLFW_FALSE);
     glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, GLFW_TRUE);
     GLFWwindow* w = glfwCreateWindow(desc.width, desc.height, desc.title.c_str(), nullptr, nullptr);
     if (!w) {

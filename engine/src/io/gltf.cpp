@@ -775,6 +775,7 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
     };
     MaterialDesc d;
     d.name = gm.name.empty() ? "material " + std::to_string(i) : gm.name;
+    d.color_encoding = ColorEncoding::Srgb;  // base colour and emissive textures (glTF 2.0 3.9.2)
     const auto& pbr = gm.pbrMetallicRoughness;
     glm::dvec3 base(1.0);
     if (pbr.baseColorFactor.size() >= 3) {

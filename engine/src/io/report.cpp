@@ -49,6 +49,8 @@ nlohmann::json stats_value(const FrameStats& stats) {
             {"environment_items", stats.environment_items},
             {"environment_passes", stats.environment_passes},
             {"environment_vertices", stats.environment_vertices},
+            {"output", stats.output == ColorEncoding::Srgb ? "srgb" : "linear"},
+            {"srgb_framebuffer", stats.srgb_framebuffer},
             {"triangles", stats.triangles},
             {"lod_items", stats.lod_items},
             {"subdivided_items", stats.subdivided_items},

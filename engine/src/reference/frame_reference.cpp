@@ -423,6 +423,10 @@ Result<Image8> render_frame_reference(
                 through *= 1.0 - sh.coverage;
                 beyond = found.dist;
             }
+            if (f.output == ColorEncoding::Srgb) {  // blended in linear light, then encoded
+                col =
+                    glm::dvec3(linear_to_srgb(col.x), linear_to_srgb(col.y), linear_to_srgb(col.z));
+            }
             detail::store_rgb(img, x, y, col);
         }
     }
