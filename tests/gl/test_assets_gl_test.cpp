@@ -150,11 +150,15 @@ struct Rigged {
     Drawn drawn;
     tangent::FrameDesc frame;
 };
-Rigged draw_rigged(const std::string& name, Tier tier) {
+// `file`: another glTF than the generated asset `name`'s.
+Rigged draw_rigged(const std::string& name, Tier tier, std::string file = {}) {
     Rigged out;
     testutil::HeadlessGl gl({kW, kH});
     EXPECT_TRUE(gl.ctx);
-    auto g = tangent::load_gltf((assets() / name / (name + ".gltf")).string());
+    if (file.empty()) {
+        file = (assets() / name / (name + ".gltf")).string();
+    }
+    auto g = tangent::load_gltf(file);
     EXPECT_TRUE(g) << (g ? "" : g.error());
     if (!gl.ctx || !g) {
         return out;
@@ -164,7 +168,7 @@ Rigged draw_rigged(const std::string& name, Tier tier) {
     tangent::GltfInstanceOptions rig;
     rig.default_lighting = true;
     const tangent::GltfInstance inst = tangent::instantiate_gltf(*g, *r, scene, rig);
-    EXPECT_TRUE(scene.alive(inst.default_light));
+    EXPECT_TRUE(scene.alive(inst.default_light) || inst.has_light);
     r->wait_for_environment(inst.default_environment);
     scene.update();
     out.frame = scene.frame(kW, kH);
@@ -264,4 +268,37 @@ TEST(TestAssetsGLTest, UnderTheDefaultRigTheMetalSpheresAreLitInEveryTier) {
         EXPECT_LT(to_perpixel, 0.06);  // measured 0.0047 (dot3), 0.0055 (gouraud)
     }
     EXPECT_LT(pp_err, 0.03);  // measured 0.0047
+}
+
+// The goal's helmet-like asset: the showcase (`assets/scenes/panels`: metal/rough panels, metal
+// and dielectric, with its own lights) under the rig's studio is bright and nearly nothing of it
+// is black, in every tier (sRGB; before the environment its metal panels were black).
+TEST(TestAssetsGLTest, UnderTheDefaultRigTheShowcaseAssetIsBrightInEveryTier) {
+    const std::string file = std::string(TANGENT_SOURCE_DIR) + "/assets/scenes/panels/asset.gltf";
+    for (Tier tier : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
+        const Rigged r = draw_rigged("panels", tier, file);
+        const tangent::Image8& img = r.drawn.image;
+        ASSERT_GT(img.width, 0);
+        const std::uint8_t* clear = img.at(0, 0);
+        std::vector<const std::uint8_t*> px;
+        for (int y = 0; y < img.height; ++y) {
+            for (int x = 0; x < img.width; ++x) {
+                if (!std::equal(img.at(x, y), img.at(x, y) + 3, clear)) {
+                    px.push_back(img.at(x, y));
+                }
+            }
+        }
+        ASSERT_GT(px.size(), std::size_t(img.width * img.height / 10));
+        const double dark =
+            double(std::count_if(px.begin(), px.end(),
+                                 [](const std::uint8_t* p) { return luminance(p) < 0.05; })) /
+            double(px.size());
+        std::printf(
+            "showcase asset under the default rig, %s: mean luminance %.3f (sRGB), %.2f%% "
+            "of its pixels below 0.05, RMSE %.4f against the reference\n",
+            std::string(tangent::tier_name(tier)).c_str(), mean_luminance(px), 100.0 * dark,
+            rmse(img, r.drawn.reference));
+        EXPECT_GE(mean_luminance(px), 0.25);
+        EXPECT_LT(dark, 0.05);
+    }
 }
