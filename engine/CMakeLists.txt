@@ -88,12 +88,14 @@ tangent_library(tangent_io io
     src/io/gltf_images.cpp
     src/io/gltf_files.cpp
     src/io/gltf_lod.cpp
+    src/io/gltf_meshopt.cpp
     src/io/material_file.cpp
     src/io/material_library.cpp
     src/io/accuracy.cpp
 )
 target_link_libraries(tangent_io PUBLIC tangent_reference tangent_core
-    PRIVATE Tangent::dep_oiio TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+    PRIVATE Tangent::dep_oiio TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+            meshoptimizer::meshoptimizer)
 
 tangent_library(tangent_window window src/gl/window.cpp)
 target_link_libraries(tangent_window PUBLIC tangent_gl PRIVATE Tangent::dep_epoxy glfw)

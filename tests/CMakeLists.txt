@@ -59,6 +59,7 @@ if(NOT TANGENT_SANITIZE)
         gl/environment_gl_test.cpp
         gl/tier_parity_gl_test.cpp
         gl/colour_gl_test.cpp
+        gl/packed_gltf_gl_test.cpp
     )
     target_link_libraries(tangent-gl-tests PRIVATE Tangent::engine GTest::gtest_main Tangent::dep_epoxy Tangent::dep_oiio Tangent::dep_imgui
                                                    nlohmann_json::nlohmann_json tangent_warnings)

@@ -1040,3 +1040,82 @@ TEST(GltfTest, MsftLodNodesBecomeTheLevelsOfDetailOfTheNodeThatNamesThem) {
     }
     fs::remove_all(d);
 }
+
+// Sparse accessors (glTF 2.0 3.6.2.3): the values replace the elements at their indices, over the
+// accessor's buffer view or over zeros where it has none; a bad index or count is one error
+// naming the accessor.
+TEST(GltfTest, SparseAccessorsReplaceTheirElements) {
+    const auto d = fx::dir("sparse");
+    // Indices (unsigned short 2, 5; unsigned byte 0) and values (two VEC3s, one VEC2), in a
+    // second buffer.
+    std::vector<unsigned char> extra;
+    auto put = [&](const void* p, std::size_t n) {
+        const auto* b = static_cast<const unsigned char*>(p);
+        extra.insert(extra.end(), b, b + n);
+    };
+    const std::uint16_t at[2] = {2, 5};
+    const float moved[6] = {-1, -1, 0.5f, 1, -1, -0.5f};
+    const std::uint8_t uv_at[4] = {1, 0, 0, 0};
+    const float uv[2] = {0.25f, 0.75f};
+    put(at, 4);
+    put(moved, 24);
+    put(uv_at, 4);
+    put(uv, 8);
+    auto sparse = [&](int count, int index_type) {
+        return [=](nlohmann::json& j) {
+            j["buffers"].push_back(
+                {{"uri", "data:application/octet-stream;base64," + fx::base64(extra)},
+                 {"byteLength", extra.size()}});
+            auto& views = j["bufferViews"];
+            views.push_back({{"buffer", 1}, {"byteOffset", 0}, {"byteLength", 4}});
+            views.push_back({{"buffer", 1}, {"byteOffset", 4}, {"byteLength", 24}});
+            views.push_back({{"buffer", 1}, {"byteOffset", 28}, {"byteLength", 4}});
+            views.push_back({{"buffer", 1}, {"byteOffset", 32}, {"byteLength", 8}});
+            j["accessors"][0]["sparse"] = {
+                {"count", count},
+                {"indices", {{"bufferView", 4}, {"componentType", index_type}}},
+                {"values", {{"bufferView", 5}}}};
+            j["accessors"][0]["min"] = {-1, -1, -0.5};
+            j["accessors"][0]["max"] = {1, 1, 0.5};
+            // TEXCOORD_0 without a buffer view: zeros, one element set.
+            j["accessors"][2].erase("bufferView");
+            j["accessors"][2]["sparse"] = {
+                {"count", 1},
+                {"indices", {{"bufferView", 6}, {"componentType", 5121}}},
+                {"values", {{"bufferView", 7}}}};
+        };
+    };
+    auto g = tangent::load_gltf(fx::write(d, "sparse", {}, sparse(2, 5123)).string());
+    ASSERT_TRUE(g) << g.error();
+    const tangent::Mesh& mesh = g->primitives[0].mesh->mesh;
+    const fx::Quad q;
+    for (std::size_t i = 0; i < 6; ++i) {
+        const glm::vec3 want = i == 2   ? glm::vec3(-1, -1, 0.5f)
+                               : i == 5 ? glm::vec3(1, -1, -0.5f)
+                                        : glm::vec3(q.positions[3 * i], q.positions[3 * i + 1],
+                                                    q.positions[3 * i + 2]);
+        EXPECT_EQ(mesh.positions[i], want) << i;
+    }
+    for (std::size_t i = 0; i < 6; ++i) {
+        EXPECT_EQ(mesh.uvs[i], i == 1 ? glm::vec2(0.25f, 0.75f) : glm::vec2(0.0f)) << i;
+    }
+    expect_error(fx::write(d, "count", {}, sparse(7, 5123)),
+                 {"POSITION", "accessor 0", "sparse count 7 is not in 1..6"});
+    expect_error(fx::write(d, "type", {}, sparse(2, 5126)),
+                 {"accessor 0", "indices' component type 5126"});
+    expect_error(fx::write(d, "index", {},
+                           [&](nlohmann::json& j) {
+                               sparse(2, 5123)(j);
+                               // The indices read from the values: 0.5f as an unsigned int.
+                               j["accessors"][0]["sparse"]["indices"] = {
+                                   {"bufferView", 5}, {"byteOffset", 8}, {"componentType", 5125}};
+                           }),
+                 {"accessor 0", "sparse index 1056964608 (entry 0) is not below"});
+    expect_error(fx::write(d, "short", {},
+                           [&](nlohmann::json& j) {
+                               sparse(2, 5123)(j);
+                               j["bufferViews"][5]["byteLength"] = 12;  // one value of two
+                           }),
+                 {"accessor 0", "sparse values", "do not fit buffer view 5"});
+    fs::remove_all(d);
+}

@@ -14,9 +14,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -353,8 +355,8 @@ TEST(UntrustedGltfTest, AnAccessorWhoseEndOverflowsIsRefused) {
 }
 
 // The fuzz seeds (tools/make-fuzz-corpus and the hand-written ones), run through the importer here
-// too, so that the unit tests under ASan read each: the made packagings load; each pipeline
-// variant whose extension Tangent does not implement yet is refused naming it.
+// too, so that the unit tests under ASan read each: the made packagings and gltfpack's variants
+// (quantized, meshopt) load; the Draco ones, not implemented yet, are refused naming it.
 TEST(UntrustedGltfTest, EverySeedLoadsOrNamesWhatItLacks) {
     namespace fs = std::filesystem;
     const fs::path dir = fs::path(TANGENT_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / "gltf";
@@ -362,9 +364,7 @@ TEST(UntrustedGltfTest, EverySeedLoadsOrNamesWhatItLacks) {
     for (const auto& e : fs::directory_iterator(dir)) {
         const std::string file = e.path().filename().string();
         auto r = tangent::load_gltf(e.path().string());
-        const bool pipeline = file.find("-gltfpack") != std::string::npos ||
-                              file.find("-meshopt") != std::string::npos ||
-                              file.find("-draco") != std::string::npos;
+        const bool pipeline = file.find("-draco") != std::string::npos;
         made += file.rfind("made-", 0) == 0;
         if (file.rfind("made-", 0) != 0) {  // hand-written: some name files they leave out
             EXPECT_TRUE(r || r.error().rfind(e.path().string() + ": ", 0) == 0) << r.error();
@@ -375,10 +375,9 @@ TEST(UntrustedGltfTest, EverySeedLoadsOrNamesWhatItLacks) {
             continue;
         }
         ASSERT_FALSE(r) << file;
-        const char* says = file.find("-draco") != std::string::npos
-                               ? "requires the unsupported extension KHR_draco_mesh_compression"
-                               : "requires the unsupported extension KHR_mesh_quantization";
-        EXPECT_NE(r.error().find(says), std::string::npos) << r.error();
+        EXPECT_NE(r.error().find("requires the unsupported extension KHR_draco_mesh_compression"),
+                  std::string::npos)
+            << r.error();
     }
     EXPECT_GE(made, 20);
 }
@@ -454,4 +453,87 @@ TEST(UntrustedImageTest, ATinyFileClaimingAHugeImageIsRefusedBeforeItsDecode) {
               std::string::npos)
         << height.error();
     std::filesystem::remove(path);
+}
+
+namespace {
+
+// A .glb's JSON and BIN chunk (a well-formed one: the made seeds).
+std::pair<json, Bytes> split_glb(const Bytes& b) {
+    std::uint32_t json_len = 0, bin_len = 0;
+    std::memcpy(&json_len, &b[12], 4);
+    json doc = json::parse(b.begin() + 20, b.begin() + 20 + json_len);
+    const std::size_t bin_at = 20 + json_len;
+    std::memcpy(&bin_len, &b[bin_at], 4);
+    return {doc, Bytes(b.begin() + long(bin_at) + 8, b.begin() + long(bin_at + 8 + bin_len))};
+}
+
+Bytes read_bytes(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return Bytes(std::istreambuf_iterator<char>(in), {});
+}
+
+}  // namespace
+
+// EXT_meshopt_compression decoded before tinygltf: gltfpack -cc's file loads as its plain twin
+// does; each broken compressed view is one error naming it (no read outside its source buffer).
+TEST(UntrustedGltfTest, MeshoptViewsDecodeAndBrokenOnesNameTheView) {
+    const auto dir =
+        std::filesystem::path(TANGENT_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / "gltf";
+    auto plain = tangent::load_gltf((dir / "made-tile-gltfpack.glb").string());
+    const Bytes file = read_bytes(dir / "made-tile-meshopt.glb");
+    auto packed = load(file);
+    ASSERT_TRUE(plain) << plain.error();
+    ASSERT_TRUE(packed) << packed.error();
+    const auto& used = packed->extensions_used;
+    EXPECT_NE(std::find(used.begin(), used.end(), "EXT_meshopt_compression"), used.end());
+    // The same surface: as many vertices and triangles, and the same world-space bounds (each
+    // variant dequantizes in its node's transform; meshopt orders the vertices its own way).
+    ASSERT_EQ(packed->primitives.size(), plain->primitives.size());
+    auto world_bounds = [](const tangent::GltfScene& g) {
+        glm::dvec3 lo(1e30), hi(-1e30);
+        for (const tangent::GltfNode& n : g.nodes) {
+            for (int p : n.primitives) {
+                for (const glm::vec3& v : g.primitives[std::size_t(p)].mesh->mesh.positions) {
+                    const glm::dvec3 w(n.local * glm::dvec4(glm::dvec3(v), 1.0));
+                    lo = glm::min(lo, w), hi = glm::max(hi, w);
+                }
+            }
+        }
+        return std::make_pair(lo, hi);
+    };
+    const auto [alo, ahi] = world_bounds(*plain);
+    const auto [blo, bhi] = world_bounds(*packed);
+    EXPECT_LT(glm::length(alo - blo) + glm::length(ahi - bhi), 1e-3);
+    EXPECT_EQ(plain->primitives[0].mesh->mesh.positions.size(),
+              packed->primitives[0].mesh->mesh.positions.size());
+    EXPECT_EQ(plain->primitives[0].mesh->mesh.indices.size(),
+              packed->primitives[0].mesh->mesh.indices.size());
+    auto [doc, bin] = split_glb(file);
+    std::size_t k = 0;  // the first compressed view
+    while (!doc["bufferViews"][k].contains("extensions")) {
+        ++k;
+    }
+    const std::string view = "mod.glb: bufferViews[" + std::to_string(k) + "] (EXT_meshopt";
+    auto broken = [&, doc = doc](const char* key, const json& value) {
+        json d = doc;
+        d["bufferViews"][k]["extensions"]["EXT_meshopt_compression"][key] = value;
+        return error_of(glb(d, bin));
+    };
+    std::string e = broken("byteLength", 1 << 20);
+    EXPECT_NE(e.find(view), std::string::npos) << e;
+    EXPECT_NE(e.find("are outside its source buffer"), std::string::npos) << e;
+    e = broken("mode", "BOGUS");
+    EXPECT_NE(e.find("unknown mode 'BOGUS'"), std::string::npos) << e;
+    e = broken("count", 1 << 24);
+    EXPECT_NE(e.find("do not fit the view's byteLength"), std::string::npos) << e;
+    e = broken("filter", "OCTAHEDRAL_PLUS");
+    EXPECT_NE(e.find("filter 'OCTAHEDRAL_PLUS' does not apply"), std::string::npos) << e;
+    e = broken("buffer", 7);
+    EXPECT_NE(e.find("buffer 7 out of range"), std::string::npos) << e;
+    // The payload's header byte broken: meshoptimizer refuses it.
+    Bytes bad = bin;
+    const auto& ext = doc["bufferViews"][k]["extensions"]["EXT_meshopt_compression"];
+    bad[ext.value("byteOffset", std::size_t(0))] ^= 0xFF;
+    e = error_of(glb(doc, bad));
+    EXPECT_NE(e.find("payload does not decode"), std::string::npos) << e;
 }

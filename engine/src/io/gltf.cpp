@@ -6,6 +6,7 @@
 #include "gltf_files.hpp"
 #include "gltf_images.hpp"
 #include "gltf_lod.hpp"
+#include "gltf_meshopt.hpp"
 #include "image_read.hpp"
 
 #include <OpenImageIO/filesystem.h>
@@ -17,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -63,7 +65,7 @@ class Reader {
             return Error{where(what, index) + ": unsupported component type " +
                          std::to_string(acc.componentType)};
         }
-        auto bytes = span_of(acc, index, what, std::size_t(comps) * std::size_t(csize));
+        auto bytes = elements(acc, index, what, std::size_t(comps) * std::size_t(csize));
         if (!bytes) {
             return Error{bytes.error()};
         }
@@ -119,7 +121,7 @@ class Reader {
             return Error{where(what, index) + ": index component type " +
                          std::to_string(acc.componentType) + " is not unsigned byte/short/int"};
         }
-        auto bytes = span_of(acc, index, what, std::size_t(csize));
+        auto bytes = elements(acc, index, what, std::size_t(csize));
         if (!bytes) {
             return Error{bytes.error()};
         }
@@ -154,7 +156,7 @@ class Reader {
             return Error{where(what, index) + ": unknown type or component type"};
         }
         const std::size_t elem = std::size_t(comps) * std::size_t(csize);
-        auto bytes = span_of(acc, index, what, elem);
+        auto bytes = elements(acc, index, what, elem);
         if (!bytes) {
             return Error{bytes.error()};
         }
@@ -184,14 +186,105 @@ class Reader {
             return Error{path_ + ": " + what + ": accessor index " + std::to_string(index) +
                          " out of range (" + std::to_string(m_.accessors.size()) + " accessors)"};
         }
-        const tinygltf::Accessor& acc = m_.accessors[std::size_t(index)];
-        if (acc.sparse.isSparse) {
-            return Error{where(what, index) + ": sparse accessors are not supported"};
-        }
-        return &acc;
+        return &m_.accessors[std::size_t(index)];
     }
 
     using Bytes = std::pair<const unsigned char*, std::size_t>;
+
+    // The bytes of the accessor's elements (`elem` bytes each) and their stride: in its buffer
+    // view, or, for a sparse accessor or one without a view (zeros), a packed copy of the reader's
+    // own with the sparse values put in (glTF 2.0 3.6.2.3).
+    Result<Bytes> elements(const tinygltf::Accessor& acc, int index, const std::string& what,
+                           std::size_t elem) {
+        if (!acc.sparse.isSparse && acc.bufferView >= 0) {
+            return span_of(acc, index, what, elem);
+        }
+        if (acc.count > (1u << 28)) {
+            return Error{where(what, index) + ": " + std::to_string(acc.count) +
+                         " elements is more than 2^28"};
+        }
+        std::vector<unsigned char>& out = owned_.emplace_back(acc.count * elem, 0);
+        if (acc.bufferView >= 0) {
+            auto base = span_of(acc, index, what, elem);
+            if (!base) {
+                return Error{base.error()};
+            }
+            for (std::size_t i = 0; i < acc.count; ++i) {
+                std::memcpy(out.data() + i * elem, base->first + i * base->second, elem);
+            }
+        }
+        if (acc.sparse.isSparse) {
+            if (Status st = apply_sparse(acc, index, what, elem, out); !st) {
+                return Error{st.error()};
+            }
+        }
+        return Bytes{out.data(), elem};
+    }
+
+    // The sparse substitution into `out`: sparse.count indices (unsigned byte/short/int, each
+    // below count) and as many tightly packed values, each within its buffer view.
+    Status apply_sparse(const tinygltf::Accessor& acc, int index, const std::string& what,
+                        std::size_t elem, std::vector<unsigned char>& out) {
+        const auto& sp = acc.sparse;
+        const std::string w = where(what, index) + ": sparse ";
+        if (sp.count < 1 || std::size_t(sp.count) > acc.count) {
+            return Error{w + "count " + std::to_string(sp.count) + " is not in 1.." +
+                         std::to_string(acc.count)};
+        }
+        const int ct = sp.indices.componentType;
+        if (ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+            ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+            ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+            return Error{w + "indices' component type " + std::to_string(ct) +
+                         " is not unsigned byte/short/int"};
+        }
+        const std::size_t isize = std::size_t(tinygltf::GetComponentSizeInBytes(std::uint32_t(ct)));
+        const std::size_t n = std::size_t(sp.count);
+        auto idx = view_span(sp.indices.bufferView, std::size_t(sp.indices.byteOffset), n, isize,
+                             isize, w + "indices");
+        auto val = view_span(sp.values.bufferView, std::size_t(sp.values.byteOffset), n, elem, elem,
+                             w + "values");
+        if (!idx || !val) {
+            return Error{!idx ? idx.error() : val.error()};
+        }
+        for (std::size_t k = 0; k < n; ++k) {
+            std::uint32_t at = 0;
+            std::memcpy(&at, *idx + k * isize, isize);  // little-endian
+            if (at >= acc.count) {
+                return Error{w + "index " + std::to_string(at) + " (entry " + std::to_string(k) +
+                             ") is not below the accessor's count " + std::to_string(acc.count)};
+            }
+            std::memcpy(out.data() + std::size_t(at) * elem, *val + k * elem, elem);
+        }
+        return Ok{};
+    }
+
+    // `count` elements of `elem` bytes, `stride` apart, from `offset` into buffer view `view`,
+    // checked against the view and its buffer.
+    Result<const unsigned char*> view_span(int view, std::size_t offset, std::size_t count,
+                                           std::size_t elem, std::size_t stride,
+                                           const std::string& w) {
+        if (view < 0 || std::size_t(view) >= m_.bufferViews.size()) {
+            return Error{w + ": buffer view " + std::to_string(view) + " out of range"};
+        }
+        const tinygltf::BufferView& bv = m_.bufferViews[std::size_t(view)];
+        if (bv.buffer < 0 || std::size_t(bv.buffer) >= m_.buffers.size()) {
+            return Error{w + ": buffer " + std::to_string(bv.buffer) + " out of range"};
+        }
+        const tinygltf::Buffer& buf = m_.buffers[std::size_t(bv.buffer)];
+        std::uint64_t need = 0;
+        const bool overflows = io::mul_overflows(stride, count - 1, &need) ||
+                               io::add_overflows(need, elem, &need) ||
+                               io::add_overflows(need, offset, &need);
+        if (bv.byteOffset > buf.data.size() || bv.byteLength > buf.data.size() - bv.byteOffset ||
+            overflows || need > bv.byteLength) {
+            return Error{w + ": " + std::to_string(count) + " elements do not fit buffer view " +
+                         std::to_string(view) + " (" + std::to_string(bv.byteLength) +
+                         " bytes) in its buffer"};
+        }
+        return buf.data.data() + bv.byteOffset + offset;
+    }
+
     Result<Bytes> span_of(const tinygltf::Accessor& acc, int index, const std::string& what,
                           std::size_t elem) {
         if (acc.bufferView < 0 || std::size_t(acc.bufferView) >= m_.bufferViews.size()) {
@@ -233,6 +326,7 @@ class Reader {
 
     const tinygltf::Model& m_;
     const std::string& path_;
+    std::deque<std::vector<unsigned char>> owned_;  // sparse accessors' elements, packed
 };
 
 // POSITION (required), NORMAL, TEXCOORD_0, TEXCOORD_1 and COLOR_0 (where present, counts checked
@@ -516,7 +610,26 @@ Result<GltfScene> load(std::span<const std::uint8_t> bytes, bool glb, const std:
                        const std::string& base_dir, const GltfLoadOptions& options) {
     GltfFiles files = confine_to(base_dir, options.trusted_roots);
     tinygltf::TinyGLTF loader;
-    loader.SetFsCallbacks(confined_fs(files));
+    const tinygltf::FsCallbacks fs = confined_fs(files);
+    loader.SetFsCallbacks(fs);
+    // EXT_meshopt_compression decoded first: what tinygltf and the pre-pass see is the decoded
+    // file.
+    const io::BufferReader read = [&](const std::string& uri) -> Result<std::vector<std::uint8_t>> {
+        std::vector<unsigned char> out;
+        std::string err;
+        const std::string path = (std::filesystem::path(base_dir) / uri).string();
+        if (!fs.ReadWholeFile(&out, &err, path, fs.user_data)) {
+            return Error{"'" + uri + "' cannot be read (" + err + ")"};
+        }
+        return out;
+    };
+    auto decoded = io::decode_meshopt(bytes, glb, name, options.budgets, read);
+    if (!decoded) {
+        return Error{decoded.error()};
+    }
+    if (*decoded) {
+        bytes = **decoded;
+    }
     tinygltf::Model model;
     io::ImageLoad images;
     auto parsed = parse(loader, model, bytes, glb, name, base_dir, options.budgets, &images);

@@ -16,6 +16,8 @@ const std::vector<std::string>& supported_gltf_extensions() {
                                                          "KHR_materials_pbrSpecularGlossiness",
                                                          "KHR_materials_emissive_strength",
                                                          "KHR_texture_transform",
+                                                         "KHR_mesh_quantization",
+                                                         "EXT_meshopt_compression",
                                                          "MSFT_lod"};
     return kExtensions;
 }
