@@ -14,12 +14,16 @@
 //   grid       the metal/rough spheres grid (as Khronos' MetalRoughSpheres): 5 x 5 spheres,
 //              metalness 0 to 1 by row (top to bottom), roughness 0 to 1 by column; no lights
 //   lambert    a white Lambertian sphere (base 1, metal 0, roughness 1); no lights
+//   bottle     a sphere with a base colour texture and a metal/rough texture of bands
+//   bottle_sg  its KHR_materials_pbrSpecularGlossiness twin: diffuseTexture base (1 - metal),
+//              specularGlossinessTexture mix(0.04, base, metal) and 1 - roughness, per texel
 //   environment  sky.hdr and sky.exr: an equirectangular procedural sky (a gradient over a floor,
 //              a sun), 64x32 float RGB through OpenImageIO
 //   tangent-make-test-assets OUT_DIR [--size N]
 // Exit 0, or 2 with a message on bad arguments.
 #include "paint.hpp"
 
+#include <tangent/color.hpp>
 #include <tangent/image.hpp>
 #include <tangent/mesh.hpp>
 
@@ -239,6 +243,69 @@ void spheres(Doc& d, int size) {
             {"translation", {0.9, 0, 0}}});
     d.point_light({2.0f, 2.0f, 3.0f}, 1.5);
     d.camera({0.0f, 0.0f, 4.0f});
+}
+
+// The bottle's texel at (u, v): its base colour (sRGB bytes / 255), metalness and roughness.
+struct BottleTexel {
+    double base[3], metal, rough;
+};
+BottleTexel bottle_texel(double u, double v) {
+    const int band = int(u * 6.0), ring = int(v * 4.0);
+    const double hue[4][3] = {{0.9, 0.3, 0.2}, {0.3, 0.7, 0.3}, {0.95, 0.8, 0.4}, {0.3, 0.4, 0.9}};
+    return {{hue[ring][0], hue[ring][1], hue[ring][2]}, band % 2 ? 1.0 : 0.0, 0.25 + 0.1 * band};
+}
+
+void bottle_scene(Doc& d, int mat) {
+    const Mesh sphere = tangent::make_uv_sphere(0.9f, 48, 24);
+    d.node({{"name", "bottle"}, {"mesh", d.mesh(sphere, mat)}});
+    d.point_light({2.0f, 2.0f, 3.0f}, 1.5);
+    d.camera({0.0f, 0.0f, 3.2f});
+}
+
+void bottle(Doc& d, int size) {
+    const Image8 base = paint(size, 3, [](double u, double v, double* c) {
+        const BottleTexel t = bottle_texel(u, v);
+        std::copy_n(t.base, 3, c);
+    });
+    const Image8 mr = paint(size, 3, [](double u, double v, double* c) {
+        const BottleTexel t = bottle_texel(u, v);
+        c[0] = 0.0, c[1] = t.rough, c[2] = t.metal;
+    });
+    const int base_tex = d.texture(base, "base_color.png");
+    const int mr_tex = d.texture(mr, "metal_rough.png");
+    bottle_scene(d, d.material({{"name", "bottle"},
+                                {"pbrMetallicRoughness",
+                                 {{"baseColorTexture", {{"index", base_tex}}},
+                                  {"metallicRoughnessTexture", {{"index", mr_tex}}}}}}));
+}
+
+// Per texel as resolve_pbr maps the metal/rough twin, in linear light, stored sRGB as glTF has
+// both textures' colours.
+void bottle_sg(Doc& d, int size) {
+    auto linear_base = [](const BottleTexel& t, int k) {
+        return tangent::srgb_to_linear(t.base[k]);
+    };
+    const Image8 diffuse = paint(size, 3, [&](double u, double v, double* c) {
+        const BottleTexel t = bottle_texel(u, v);
+        for (int k = 0; k < 3; ++k) {
+            c[k] = tangent::linear_to_srgb(linear_base(t, k) * (1.0 - t.metal));
+        }
+    });
+    const Image8 sg = paint(size, 4, [&](double u, double v, double* c) {
+        const BottleTexel t = bottle_texel(u, v);
+        for (int k = 0; k < 3; ++k) {
+            c[k] = tangent::linear_to_srgb(0.04 + (linear_base(t, k) - 0.04) * t.metal);
+        }
+        c[3] = 1.0 - t.rough;
+    });
+    const int diffuse_tex = d.texture(diffuse, "diffuse.png");
+    const int sg_tex = d.texture(sg, "specular_glossiness.png");
+    d.uses("KHR_materials_pbrSpecularGlossiness");
+    bottle_scene(d, d.material({{"name", "bottle"},
+                                {"extensions",
+                                 {{"KHR_materials_pbrSpecularGlossiness",
+                                   {{"diffuseTexture", {{"index", diffuse_tex}}},
+                                    {"specularGlossinessTexture", {{"index", sg_tex}}}}}}}}));
 }
 
 // No lights: lit by what the host brings (instantiate_gltf's default rig).
@@ -631,9 +698,10 @@ int main(int argc, char** argv) {
         return 2;
     }
     const std::pair<const char*, void (*)(Doc&, int)> kinds[] = {
-        {"spheres", spheres}, {"crevice", crevice},     {"foliage", foliage}, {"pane", pane},
-        {"tile", tile},       {"hierarchy", hierarchy}, {"spot", spot},       {"skin", skin},
-        {"morph", morph},     {"grid", grid},           {"lambert", lambert}};
+        {"spheres", spheres},    {"crevice", crevice},     {"foliage", foliage}, {"pane", pane},
+        {"tile", tile},          {"hierarchy", hierarchy}, {"spot", spot},       {"skin", skin},
+        {"morph", morph},        {"grid", grid},           {"lambert", lambert}, {"bottle", bottle},
+        {"bottle_sg", bottle_sg}};
     for (const auto& [name, make] : kinds) {
         const fs::path dir = out / name;
         std::error_code ec;

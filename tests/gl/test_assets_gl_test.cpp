@@ -302,3 +302,23 @@ TEST(TestAssetsGLTest, UnderTheDefaultRigTheShowcaseAssetIsBrightInEveryTier) {
         EXPECT_LT(dark, 0.05);
     }
 }
+
+// KHR_materials_pbrSpecularGlossiness with its textures: the spec/gloss twin of a textured
+// metal/rough bottle (diffuse = base (1 - metal), specular = mix(0.04, base, metal), glossiness
+// 1 - roughness, per texel) draws as the bottle does in every tier (goal RMSE 0.03); before, its
+// diffuseTexture and specularGlossinessTexture were dropped and it drew plain white.
+TEST(TestAssetsGLTest, TheSpecGlossTwinDrawsAsItsMetalRoughTwinInEveryTier) {
+    for (Tier tier : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
+        const Drawn mr = draw("bottle", tier);
+        const Drawn sg = draw("bottle_sg", tier);
+        EXPECT_TRUE(sg.warnings.empty()) << sg.warnings.front();
+        const double err = rmse(sg.image, mr.image);
+        const double ref = rmse(sg.reference, mr.reference);
+        std::printf(
+            "spec/gloss bottle, %s: RMSE %.4f against its metal/rough twin (references: "
+            "%.4f)\n",
+            std::string(tangent::tier_name(tier)).c_str(), err, ref);
+        EXPECT_LT(err, 0.03);
+        EXPECT_LT(ref, 0.03);
+    }
+}

@@ -690,17 +690,70 @@ std::optional<glm::vec3> specular_extension(const tinygltf::Material& gm) {
     return glm::vec3(color * factor);
 }
 
+// A textureInfo inside an extension (KHR_materials_pbrSpecularGlossiness' diffuseTexture and
+// specularGlossinessTexture) as tinygltf's own: index, texCoord, its extensions; index -1 without.
+tinygltf::TextureInfo texture_info(const tinygltf::Value& ext, const char* key) {
+    tinygltf::TextureInfo info;
+    if (!ext.Has(key) || !ext.Get(key).IsObject()) {
+        return info;
+    }
+    const tinygltf::Value& v = ext.Get(key);
+    if (v.Has("index") && v.Get("index").IsInt()) {
+        info.index = v.Get("index").GetNumberAsInt();
+    }
+    if (v.Has("texCoord") && v.Get("texCoord").IsInt()) {
+        info.texCoord = v.Get("texCoord").GetNumberAsInt();
+    }
+    if (v.Has("extensions") && v.Get("extensions").IsObject()) {
+        const tinygltf::Value& e = v.Get("extensions");
+        for (const std::string& name : e.Keys()) {
+            info.extensions[name] = e.Get(name);
+        }
+    }
+    return info;
+}
+
+// The specularGlossinessTexture as the specular map: its RGB the specular colour (sRGB), its
+// alpha 1 - glossinessFactor x glossiness, the roughness perpixel and the reference read per
+// pixel (roughness_in_specular_alpha); null without pixels. `mean_roughness` out.
+std::shared_ptr<const Image8> roughness_from_glossiness(const Image8& sg, double gloss_factor,
+                                                        double& mean_roughness) {
+    auto out = std::make_shared<Image8>();
+    out->width = sg.width, out->height = sg.height, out->channels = 4;
+    out->pixels.resize(std::size_t(sg.width) * std::size_t(sg.height) * 4);
+    double sum = 0.0;
+    for (int y = 0; y < sg.height; ++y) {
+        for (int x = 0; x < sg.width; ++x) {
+            const std::uint8_t* p = sg.at(x, y);
+            std::uint8_t* q = out->at(x, y);
+            const int c = sg.channels;
+            q[0] = p[0], q[1] = p[std::min(1, c - 1)], q[2] = p[std::min(2, c - 1)];
+            const double gloss = (c == 4 ? p[3] / 255.0 : 1.0) * gloss_factor;
+            const double rough = std::clamp(1.0 - gloss, 0.0, 1.0);
+            q[3] = std::uint8_t(std::lround(rough * 255.0));
+            sum += rough;
+        }
+    }
+    mean_roughness = sum / std::max(1.0, double(sg.width) * sg.height);
+    return out;
+}
+
 // KHR_materials_pbrSpecularGlossiness, the paper's model already (diffuse, specular, glossiness);
-// false when the material does not have it.
+// false when the material does not have it. Its textures: apply_specular_glossiness_maps.
 bool apply_specular_glossiness(const tinygltf::Material& gm, MaterialDesc& d) {
     auto sg = gm.extensions.find("KHR_materials_pbrSpecularGlossiness");
     if (sg == gm.extensions.end()) {
         return false;
     }
     const tinygltf::Value& v = sg->second;
+    d.diffuse = glm::vec3(1.0f);  // the extension's defaults: diffuse and specular 1, glossiness 1
     if (v.Has("diffuseFactor") && v.Get("diffuseFactor").IsArray() &&
         v.Get("diffuseFactor").ArrayLen() >= 3) {
         d.diffuse = glm::vec3(vec3_of(v.Get("diffuseFactor")));
+        if (v.Get("diffuseFactor").ArrayLen() == 4) {
+            const double a = v.Get("diffuseFactor").Get(3).GetNumberAsDouble();
+            d.alpha = std::isfinite(a) ? float(std::clamp(a, 0.0, 1.0)) : 1.0f;
+        }
     }
     d.specular = glm::vec3(1.0f);
     if (v.Has("specularFactor") && v.Get("specularFactor").IsArray() &&
@@ -896,8 +949,24 @@ MaterialDesc convert_material(const tinygltf::Model& model, std::size_t i, const
     }
     set_alpha_mode(gm, path, what, d, warnings);
     if (apply_specular_glossiness(gm, d)) {
-        d.diffuse_texture = texture(pbr.baseColorTexture.index, "baseColorTexture");
-        d.diffuse_uv = mapping(pbr.baseColorTexture, "baseColorTexture");
+        const tinygltf::Value& sg = gm.extensions.at("KHR_materials_pbrSpecularGlossiness");
+        const tinygltf::TextureInfo diffuse = texture_info(sg, "diffuseTexture");
+        d.diffuse_texture = texture(diffuse.index, "diffuseTexture");
+        d.diffuse_uv = mapping(diffuse, "diffuseTexture");
+        const tinygltf::TextureInfo spec = texture_info(sg, "specularGlossinessTexture");
+        if (spec.index >= 0) {
+            const MapImage map = texture(spec.index, "specularGlossinessTexture");
+            const double gloss =
+                sg.Has("glossinessFactor") ? sg.Get("glossinessFactor").GetNumberAsDouble() : 1.0;
+            double mean_roughness = 1.0;
+            if (auto px = baked_from(map, "specularGlossinessTexture")) {
+                d.specular_texture = MapImage(roughness_from_glossiness(
+                    *px, std::isfinite(gloss) ? std::clamp(gloss, 0.0, 1.0) : 1.0, mean_roughness));
+                d.roughness_in_specular_alpha = true;
+                d.shininess = float(shininess_from_roughness(mean_roughness));
+            }
+            d.specular_uv = mapping(spec, "specularGlossinessTexture");
+        }
     } else {
         PbrInputs p;
         p.base_color = glm::vec3(base);

@@ -21,6 +21,9 @@ Status save_image(const Image8& image, const std::string& path) {
         return Error{path + ": refusing to write an empty or inconsistent image"};
     }
     OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::UINT8);
+    // An Image8's alpha is unassociated, as glTF's and PNG's are: written as it is (OIIO would
+    // otherwise divide the colour by it, taking the pixels for premultiplied ones).
+    spec.attribute("oiio:UnassociatedAlpha", 1);
     OIIO::ImageBuf buf(spec, const_cast<std::uint8_t*>(image.pixels.data()));
     if (!buf.write(path)) {
         return Error{path + ": cannot write image: " + buf.geterror()};
