@@ -13,6 +13,7 @@ namespace tinygltf {
 std::string base64_encode(unsigned char const* bytes, unsigned int len);
 }  // namespace tinygltf
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 
@@ -1118,4 +1119,21 @@ TEST(GltfTest, SparseAccessorsReplaceTheirElements) {
                            }),
                  {"accessor 0", "sparse values", "do not fit buffer view 5"});
     fs::remove_all(d);
+}
+
+// Skins and morph targets are not drawn yet (issue 30): a file that has them loads, drawn in the
+// bind pose and as its base mesh, and says so, one warning each.
+TEST(GltfTest, SkinsAndMorphTargetsAreSaidNotSilentlyDropped) {
+    const fs::path dir = fs::path(TANGENT_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / "gltf";
+    auto has = [](const tangent::GltfScene& g, const std::string& what) {
+        return std::any_of(g.warnings.begin(), g.warnings.end(),
+                           [&](const std::string& w) { return w.find(what) != std::string::npos; });
+    };
+    auto skin = tangent::load_gltf((dir / "made-skin.gltf").string());
+    ASSERT_TRUE(skin) << skin.error();
+    EXPECT_TRUE(has(*skin, "1 skin(s) not supported yet: skinned meshes are drawn in their bind"));
+    auto morph = tangent::load_gltf((dir / "made-morph.gltf").string());
+    ASSERT_TRUE(morph) << morph.error();
+    EXPECT_TRUE(has(*morph, "has morph targets, not supported yet: its base mesh is drawn"));
+    EXPECT_FALSE(has(*morph, "skin(s)"));
 }

@@ -530,6 +530,24 @@ TEST(UntrustedGltfTest, MeshoptViewsDecodeAndBrokenOnesNameTheView) {
     EXPECT_NE(e.find("filter 'OCTAHEDRAL_PLUS' does not apply"), std::string::npos) << e;
     e = broken("buffer", 7);
     EXPECT_NE(e.find("buffer 7 out of range"), std::string::npos) << e;
+    // The reviewer's: a zero stride (meshoptimizer divides by it), a mode of the wrong type, the
+    // BIN chunk as the decoded view's target, a budget the fallback buffers pass.
+    e = broken("byteStride", 0);
+    EXPECT_NE(e.find("byteStride 0 is not a multiple of 4"), std::string::npos) << e;
+    e = broken("mode", 5);
+    EXPECT_NE(e.find("unknown mode ''"), std::string::npos) << e;
+    e = broken("filter", json::array());
+    EXPECT_EQ(e, "(loaded)");  // not a string: no filter, as absent
+    {
+        json d = doc;
+        d["bufferViews"][k]["buffer"] = 0;
+        e = error_of(glb(d, bin));
+        EXPECT_NE(e.find("its target buffer 0 is not a fallback buffer"), std::string::npos) << e;
+        tangent::GltfBudgets small;
+        small.decoded_bytes = 1024;
+        e = error_of(glb(doc, bin), small);
+        EXPECT_NE(e.find("pass the decoded-bytes budget of 1 KiB"), std::string::npos) << e;
+    }
     // The payload's header byte broken: meshoptimizer refuses it.
     Bytes bad = bin;
     const auto& ext = doc["bufferViews"][k]["extensions"]["EXT_meshopt_compression"];

@@ -290,7 +290,7 @@ void Renderer::Impl::drop_changed_textures(MaterialEntry& e, const MaterialDesc&
         }
     }
     e.maps_released = e.maps_released && !any;
-    if (any || next.diffuse != was.diffuse || next.emissive != was.emissive ||
+    if (any || encoding || next.diffuse != was.diffuse || next.emissive != was.emissive ||
         next.occlusion_strength != was.occlusion_strength) {
         ctx.delete_texture(e.gl.ambient_tex);
         ctx.delete_texture(e.gl.environment_tex);
@@ -408,8 +408,14 @@ std::size_t Renderer::mesh_count() const {
 void Renderer::set_mask(const CapabilityMask& mask) {
     Impl& s = *impl_;
     const bool glsl_core = s.active.gl_version >= GlVersion{2, 0};
+    const bool srgb_textures = s.active.has(Feature::TextureSrgb);
     s.mask = mask;
     s.active = apply_mask(s.supported, mask);
+    if (srgb_textures != s.active.has(Feature::TextureSrgb)) {
+        for (MaterialEntry& m : s.materials) {  // colour maps go up again in the other format
+            s.release_textures(m);
+        }
+    }
     if (glsl_core != (s.active.gl_version >= GlVersion{2, 0})) {
         // The GLSL entry points (core or ARB) are chosen once per module: a new module for the
         // new version, its programs built again with the other names.
@@ -607,6 +613,9 @@ namespace {
 // it EXT_framebuffer_sRGB's GL_FRAMEBUFFER_SRGB_CAPABLE_EXT).
 bool framebuffer_is_srgb(const Capabilities& c) {
     if (c.gl_version < GlVersion{3, 0}) {
+        if (!c.extensions.has("GL_EXT_framebuffer_sRGB")) {
+            return false;  // ARB_framebuffer_sRGB has no GL query before 3.0
+        }
         GLboolean capable = GL_FALSE;
         glGetBooleanv(GL_FRAMEBUFFER_SRGB_CAPABLE_EXT, &capable);
         return capable == GL_TRUE;
@@ -637,10 +646,13 @@ void Renderer::Impl::begin_output(const FrameDesc& f) {
     stats.output = f.output;
     stats.srgb_framebuffer = encodes;
     if (fb) {
-        // Linear output writes the lit values even where the host left the encoding on.
         ctx.count(Feature::FramebufferSrgb);
         encodes ? glEnable(GL_FRAMEBUFFER_SRGB) : glDisable(GL_FRAMEBUFFER_SRGB);
         srgb_on = encodes;
+    } else if (supported.has(Feature::FramebufferSrgb)) {
+        // Masked away but there: off, so that a host's encoding does not encode the frame again
+        // (over the shader's, or a linear frame's values).
+        glDisable(GL_FRAMEBUFFER_SRGB);
     }
 }
 

@@ -357,8 +357,10 @@ GLuint TierContext::upload_color_texture(const Image8& grey_or_colour,
         count(Feature::TextureStorage);
     }
     // Compressed only where a level 0 has whole blocks to save (a 1x1 constant stays as it is).
+    // The sRGB S3TC formats are EXT_texture_sRGB's (not GL 2.1's): without it, uncompressed.
+    const bool s3tc_srgb = !srgb || active->extensions.has("GL_EXT_texture_sRGB");
     const Packing packing =
-        compress && img.width >= 4 && img.height >= 4 ? Packing::S3tc : Packing::None;
+        compress && s3tc_srgb && img.width >= 4 && img.height >= 4 ? Packing::S3tc : Packing::None;
     if (packing == Packing::S3tc) {
         count(Feature::TextureCompressionS3tc);
     }

@@ -618,6 +618,12 @@ Result<GltfScene> load(std::span<const std::uint8_t> bytes, bool glb, const std:
         std::vector<unsigned char> out;
         std::string err;
         const std::string path = (std::filesystem::path(base_dir) / uri).string();
+        std::error_code ec;
+        if (const auto size = std::filesystem::file_size(path, ec);
+            !ec && size > options.budgets.decoded_bytes) {
+            return Error{"'" + uri + "' is " + io::bytes_text(size) +
+                         ", past the decoded-bytes budget"};
+        }
         if (!fs.ReadWholeFile(&out, &err, path, fs.user_data)) {
             return Error{"'" + uri + "' cannot be read (" + err + ")"};
         }
@@ -1339,6 +1345,20 @@ Result<GltfScene> convert(const std::string& path, tinygltf::Model& model, bool 
             out.warnings.push_back(path + ": uses the extension " + e +
                                    ", which Tangent ignores: lost is " +
                                    io::ignored_extension_loss(e));
+        }
+    }
+    if (!model.skins.empty()) {  // issue 30's skinning is not built yet: said, not silent
+        out.warnings.push_back(path + ": " + std::to_string(model.skins.size()) +
+                               " skin(s) not supported yet: skinned meshes are drawn in their "
+                               "bind pose");
+    }
+    for (const tinygltf::Mesh& m : model.meshes) {
+        const bool targets = std::any_of(m.primitives.begin(), m.primitives.end(),
+                                         [](const auto& p) { return !p.targets.empty(); });
+        if (targets) {
+            out.warnings.push_back(path + ": mesh '" + m.name +
+                                   "' has morph targets, not supported yet: its base mesh is "
+                                   "drawn");
         }
     }
     DecodedImages decoded;

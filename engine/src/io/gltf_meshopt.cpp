@@ -31,9 +31,25 @@ void put_le32(std::vector<std::uint8_t>& out, std::uint32_t v) {
 }
 
 std::uint64_t number(const json& o, const char* key, std::uint64_t fallback = 0) {
+    if (!o.is_object()) {
+        return fallback;
+    }
     const auto it = o.find(key);
     return it != o.end() && it->is_number_unsigned() ? it->get<std::uint64_t>() : fallback;
 }
+
+// A string property, or `fallback` where it is absent or not a string.
+std::string text_of(const json& o, const char* key, const std::string& fallback = "") {
+    if (!o.is_object()) {
+        return fallback;
+    }
+    const auto it = o.find(key);
+    return it != o.end() && it->is_string() ? it->get<std::string>() : fallback;
+}
+
+// check_gltf_bytes' limit: a deeper document is left to it (which refuses it) before anything
+// here recurses through it.
+constexpr int kMaxDepth = 64;
 
 // The file split into its JSON and (a .glb's) BIN chunk; check_gltf_bytes has the container's
 // rules, this only finds the two.
@@ -55,8 +71,15 @@ Result<Parts> split(std::span<const std::uint8_t> b, bool glb, const std::string
             p.bin = b.subspan(end + 8, le32(&b[end]));
         }
     }
-    p.doc = json::parse(text.begin(), text.end(), nullptr, false);
-    if (p.doc.is_discarded() || !p.doc.is_object()) {
+    int depth = 0;
+    p.doc = json::parse(
+        text.begin(), text.end(),
+        [&](int d, json::parse_event_t, json&) {
+            depth = std::max(depth, d);
+            return depth <= kMaxDepth;
+        },
+        false);
+    if (depth > kMaxDepth || p.doc.is_discarded() || !p.doc.is_object()) {
         return Error{name + ": not a readable glTF file (its JSON does not parse)"};
     }
     return p;
@@ -65,11 +88,11 @@ Result<Parts> split(std::span<const std::uint8_t> b, bool glb, const std::string
 // One compressed view decoded into `dst` (its `count` x `stride` bytes).
 Status decode_view(const json& ext, std::span<const std::uint8_t> src, std::uint8_t* dst,
                    std::uint64_t count, std::uint64_t stride, const std::string& what) {
-    const std::string mode = ext.value("mode", "");
-    const std::string filter = ext.value("filter", "NONE");
+    const std::string mode = text_of(ext, "mode");
+    const std::string filter = text_of(ext, "filter", "NONE");
     int rc = -1;
     if (mode == "ATTRIBUTES") {
-        if (stride % 4 != 0 || stride > 256) {
+        if (stride == 0 || stride % 4 != 0 || stride > 256) {
             return Error{what + ": byteStride " + std::to_string(stride) +
                          " is not a multiple of 4 up to 256"};
         }
@@ -110,14 +133,14 @@ class Buffers {
     Buffers(const json& buffers, std::span<const std::uint8_t> bin, bool glb, const BufferReader& r)
         : buffers_(buffers), bin_(bin), glb_(glb), read_(r) {}
     Result<std::span<const std::uint8_t>> of(std::uint64_t index, const std::string& what) {
-        if (index >= buffers_.size()) {
+        if (!buffers_.is_array() || index >= buffers_.size()) {
             return Error{what + ": buffer " + std::to_string(index) + " out of range"};
         }
         if (auto it = held_.find(index); it != held_.end()) {
             return std::span<const std::uint8_t>(it->second);
         }
         const json& b = buffers_[index];
-        const std::string uri = b.is_object() ? b.value("uri", "") : "";
+        const std::string uri = text_of(b, "uri");
         if (uri.empty()) {
             if (glb_ && index == 0) {
                 return bin_;
@@ -148,12 +171,21 @@ class Buffers {
     std::map<std::uint64_t, std::vector<std::uint8_t>> held_;
 };
 
+// The fallback buffers being filled, and their bytes together (held to the decoded-bytes budget).
+struct Fallback {
+    std::map<std::uint64_t, std::vector<std::uint8_t>> buffers;
+    std::uint64_t total = 0;
+};
+
 // The compressed view `v` (bufferViews[i]) decoded into its fallback buffer's bytes.
-Status decode_into(json& v, std::size_t i, Buffers& buffers,
-                   std::map<std::uint64_t, std::vector<std::uint8_t>>& fallback,
-                   const json& doc_buffers, const GltfBudgets& budgets, const std::string& name) {
+Status decode_into(const json& v, std::size_t i, Buffers& buffers, Fallback& fallback,
+                   const json& doc_buffers, bool glb, const GltfBudgets& budgets,
+                   const std::string& name) {
     const std::string what = name + ": bufferViews[" + std::to_string(i) + "] (" + kExt + ")";
     const json& ext = v["extensions"][kExt];
+    if (!ext.is_object()) {
+        return Error{what + ": the extension is not an object"};
+    }
     const std::uint64_t count = number(ext, "count"), stride = number(ext, "byteStride");
     const std::uint64_t off = number(ext, "byteOffset"), len = number(ext, "byteLength");
     auto src = buffers.of(number(ext, "buffer", UINT64_MAX), what);
@@ -171,18 +203,27 @@ Status decode_into(json& v, std::size_t i, Buffers& buffers,
         return Error{what + ": " + std::to_string(count) + " x " + std::to_string(stride) +
                      " decoded bytes do not fit the view's byteLength (or the budget)"};
     }
-    if (target >= doc_buffers.size() || doc_buffers[target].contains("uri")) {
+    if (!doc_buffers.is_array() || target >= doc_buffers.size() ||
+        !doc_buffers[target].is_object() || doc_buffers[target].contains("uri") ||
+        (glb && target == 0)) {
         return Error{what + ": its target buffer " + std::to_string(target) +
                      " is not a fallback buffer without data"};
     }
-    std::vector<std::uint8_t>& dst = fallback[target];
     const std::uint64_t capacity = number(doc_buffers[target], "byteLength");
-    if (capacity > budgets.decoded_bytes || at > capacity || size > capacity - at) {
+    if (at > capacity || size > capacity - at) {
         return Error{what + ": decoded bytes " + std::to_string(at) + "+" + std::to_string(size) +
                      " are outside buffer " + std::to_string(target) + "'s byteLength " +
                      std::to_string(capacity)};
     }
-    dst.resize(std::size_t(capacity));
+    std::vector<std::uint8_t>& dst = fallback.buffers[target];
+    if (dst.empty()) {
+        if (capacity > budgets.decoded_bytes - std::min(budgets.decoded_bytes, fallback.total)) {
+            return Error{what + ": the fallback buffers' " + bytes_text(fallback.total + capacity) +
+                         " pass the decoded-bytes budget of " + bytes_text(budgets.decoded_bytes)};
+        }
+        fallback.total += capacity;
+        dst.resize(std::size_t(capacity));
+    }
     return decode_view(ext, src->subspan(off, len), dst.data() + at, count, stride, what);
 }
 
@@ -224,31 +265,37 @@ bool uses_meshopt(const json& doc) {
 
 }  // namespace
 
-Result<std::optional<std::vector<std::uint8_t>>> decode_meshopt(std::span<const std::uint8_t> bytes,
-                                                                bool glb, const std::string& name,
-                                                                const GltfBudgets& budgets,
-                                                                const BufferReader& read) {
+namespace {
+
+Result<std::optional<std::vector<std::uint8_t>>> decode(std::span<const std::uint8_t> bytes,
+                                                        bool glb, const std::string& name,
+                                                        const GltfBudgets& budgets,
+                                                        const BufferReader& read) {
     auto parts = split(bytes, glb, name);
     if (!parts || !uses_meshopt(parts->doc)) {
         return std::optional<std::vector<std::uint8_t>>{};  // the pre-pass says what is wrong
     }
     json& doc = parts->doc;
     json& views = doc["bufferViews"];
-    const json buffers_json = doc.value("buffers", json::array());
+    const json buffers_json = doc.contains("buffers") ? doc["buffers"] : json::array();
+    if (!views.is_array() || !buffers_json.is_array()) {
+        return std::optional<std::vector<std::uint8_t>>{};  // the pre-pass says what is wrong
+    }
     Buffers buffers(buffers_json, parts->bin, glb, read);
-    std::map<std::uint64_t, std::vector<std::uint8_t>> fallback;
-    for (std::size_t i = 0; views.is_array() && i < views.size(); ++i) {
+    Fallback fallback;
+    for (std::size_t i = 0; i < views.size(); ++i) {
         json& v = views[i];
         if (!v.is_object() || !v.contains("extensions") || !v["extensions"].is_object() ||
             !v["extensions"].contains(kExt)) {
             continue;
         }
-        if (Status st = decode_into(v, i, buffers, fallback, buffers_json, budgets, name); !st) {
+        if (Status st = decode_into(v, i, buffers, fallback, buffers_json, glb, budgets, name);
+            !st) {
             return Error{st.error()};
         }
         v["extensions"].erase(kExt);
     }
-    for (auto& [index, data] : fallback) {
+    for (auto& [index, data] : fallback.buffers) {
         json& b = doc["buffers"][index];
         b["uri"] = "data:application/octet-stream;base64," +
                    OIIO::Strutil::base64_encode(
@@ -262,6 +309,21 @@ Result<std::optional<std::vector<std::uint8_t>>> decode_meshopt(std::span<const 
         req.erase(std::remove(req.begin(), req.end(), json(kExt)), req.end());
     }
     return std::optional<std::vector<std::uint8_t>>(assemble(doc, parts->bin, glb));
+}
+
+}  // namespace
+
+Result<std::optional<std::vector<std::uint8_t>>> decode_meshopt(std::span<const std::uint8_t> bytes,
+                                                                bool glb, const std::string& name,
+                                                                const GltfBudgets& budgets,
+                                                                const BufferReader& read) {
+    try {  // nothing of a malformed file escapes as an exception
+        return decode(bytes, glb, name, budgets, read);
+    } catch (const std::bad_alloc&) {
+        return Error{name + ": " + kExt + ": the decoded buffers do not fit in memory"};
+    } catch (const std::exception& e) {
+        return Error{name + ": " + kExt + ": " + e.what()};
+    }
 }
 
 }  // namespace tangent::io

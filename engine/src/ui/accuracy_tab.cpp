@@ -44,6 +44,7 @@ void add_material(Hash& h, const Renderer& r, MaterialHandle m) {
     h.add(d->double_sided);
     h.add(d->diffuse_texture.id());
     h.add(d->normal_map.id());
+    h.add(d->color_encoding);
     h.add(r.material_tier(m)->tier);
 }
 
@@ -57,6 +58,7 @@ std::uint64_t frame_signature(const Renderer& r, const FrameDesc& f) {
     h.add(f.camera.projection);
     h.add(f.diffuse);
     h.add(f.specular);
+    h.add(f.output);
     for (const LightDesc& l : f.lights) {
         h.add(l.kind);
         h.add(l.position);
