@@ -2,8 +2,8 @@
 // through Debian's gltfpack (quantized: KHR_mesh_quantization with its dequantization in the node
 // transforms and KHR_texture_transform on the UVs; -noq; -cc: EXT_meshopt_compression, as .gltf
 // and .glb) draw as the original does, in every tier.
+#include "generated_assets.hpp"
 #include "headless_gl.hpp"
-#include "scratch.hpp"
 #include "subprocess.hpp"
 
 #include <tangent/gltf.hpp>
@@ -25,13 +25,7 @@ namespace {
 constexpr int kW = 160, kH = 120;
 
 const fs::path& assets() {
-    static const fs::path dir = [] {
-        const fs::path d = testutil::scratch_folder("tangent-packed-assets");
-        const auto r =
-            testutil::run("", testutil::bin("tangent-make-test-assets") + " " + d.string());
-        EXPECT_EQ(r.exit_code, 0) << r.output;
-        return d;
-    }();
+    static const fs::path dir = testutil::generated_assets("tangent-packed-assets");
     return dir;
 }
 

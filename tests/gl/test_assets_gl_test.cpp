@@ -2,8 +2,8 @@
 // MASK foliage, a BLEND pane, a transformed tile with TEXCOORD_1 and COLOR_0, an animated
 // hierarchy, a spot light), loaded as a game would and drawn in every tier against the CPU
 // reference of the same frame. GltfValidatorTest runs the Khronos validator on them.
+#include "generated_assets.hpp"
 #include "headless_gl.hpp"
-#include "scratch.hpp"
 #include "subprocess.hpp"
 
 #include <tangent/frame_reference.hpp>
@@ -24,13 +24,7 @@ namespace {
 constexpr int kW = 160, kH = 120;
 
 const fs::path& assets() {
-    static const fs::path dir = [] {
-        const fs::path d = testutil::scratch_folder("tangent-test-assets");
-        const auto r =
-            testutil::run("", testutil::bin("tangent-make-test-assets") + " " + d.string());
-        EXPECT_EQ(r.exit_code, 0) << r.output;
-        return d;
-    }();
+    static const fs::path dir = testutil::generated_assets("tangent-test-assets");
     return dir;
 }
 
