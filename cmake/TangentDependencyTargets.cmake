@@ -40,6 +40,10 @@ function(tangent_dependency_targets)
         elseif(component STREQUAL "oiio")
             _tangent_dependency(dep_oiio OpenImageIO/imageio.h ""
                                 LIBRARIES OpenImageIO OpenImageIO_Util)
+        elseif(component STREQUAL "draco")
+            # libtangent_draco.a: libdraco.a less its members that bundle tinygltf (made by
+            # cmake/Dependencies.cmake, installed beside Tangent's libraries).
+            _tangent_dependency(dep_draco draco/compression/decode.h "" LIBRARIES tangent_draco)
         elseif(component STREQUAL "imgui")
             # libimgui.a holds the GLFW and OpenGL backends: GLFW and libGL come after it, and
             # imgui.pc "Requires: stb" (its include directory and -lstb).

@@ -88,14 +88,16 @@ tangent_library(tangent_io io
     src/io/gltf_images.cpp
     src/io/gltf_files.cpp
     src/io/gltf_lod.cpp
+    src/io/gltf_json_pass.cpp
     src/io/gltf_meshopt.cpp
+    src/io/gltf_draco.cpp
     src/io/material_file.cpp
     src/io/material_library.cpp
     src/io/accuracy.cpp
 )
 target_link_libraries(tangent_io PUBLIC tangent_reference tangent_core
     PRIVATE Tangent::dep_oiio TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
-            meshoptimizer::meshoptimizer)
+            meshoptimizer::meshoptimizer Tangent::dep_draco)
 
 tangent_library(tangent_window window src/gl/window.cpp)
 target_link_libraries(tangent_window PUBLIC tangent_gl PRIVATE Tangent::dep_epoxy glfw)
@@ -138,6 +140,8 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/TangentConfig.cmake.in
     INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Tangent)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/TangentConfigVersion.cmake
     COMPATIBILITY SameMinorVersion)
+# io's Draco decoder (libdraco.a trimmed: cmake/Dependencies.cmake), found by TangentConfig.cmake.
+install(FILES ${Tangent_DEP_DRACO_tangent_draco_LIBRARY} DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/TangentConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/TangentConfigVersion.cmake
               ${PROJECT_SOURCE_DIR}/cmake/TangentDependencyTargets.cmake

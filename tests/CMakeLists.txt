@@ -136,6 +136,13 @@ if(TANGENT_BUILD_TOOLS AND NOT TANGENT_SANITIZE)
                          "TANGENT_MAKE_TEST_ASSETS=${TANGENT_BIN_DIR}/tangent-make-test-assets")
 endif()
 
+# libdraco.a bundles an older tinygltf; linked statically for KHR_draco_mesh_compression, none of
+# its tinygltf may end up in a binary in place of libtinygltf's (a double free, found so).
+add_test(NAME DracoLinkTest
+         COMMAND bash -c "for b in ${TANGENT_BIN_DIR}/tangent-demo ${TANGENT_BIN_DIR}/tangent-unit-tests; do \
+             if nm -C $b | grep -q ' T tinygltf::'; then echo \"$b defines tinygltf symbols\"; exit 1; fi; done")
+set_tests_properties(DracoLinkTest PROPERTIES LABELS unit)
+
 # No function in engine/, game/ or tools/ over 120 lines (DESIGN §3).
 add_test(NAME FunctionLengthTest COMMAND ${PROJECT_SOURCE_DIR}/tools/check-function-length 120)
 set_tests_properties(FunctionLengthTest PROPERTIES LABELS unit)

@@ -40,13 +40,25 @@ fs::path packed(const std::string& name, const std::string& flags, const std::st
     return to;
 }
 
+// draco_transcoder's Draco-compressed variant of asset `name`, beside the original.
+fs::path transcoded(const std::string& name, const std::string& out) {
+    const fs::path dir = assets() / name;
+    const fs::path to = dir / out;
+    const auto r = testutil::run(
+        "", "draco_transcoder -i " + (dir / (name + ".gltf")).string() + " -o " + to.string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return to;
+}
+
 struct Drawn {
     tangent::Image8 image;
     std::vector<std::string> warnings;
     std::vector<std::string> extensions;
+    tangent::CameraDesc camera;
 };
 
-Drawn draw(const fs::path& file, Tier tier) {
+// `camera`: the view to draw from instead of the file's (draco_transcoder drops cameras).
+Drawn draw(const fs::path& file, Tier tier, const tangent::CameraDesc* camera = nullptr) {
     Drawn d;
     testutil::HeadlessGl gl({kW, kH});
     auto g = tangent::load_gltf(file.string());
@@ -61,6 +73,10 @@ Drawn draw(const fs::path& file, Tier tier) {
     tangent::instantiate_gltf(*g, *r, scene);
     scene.update();
     tangent::FrameDesc f = scene.frame(kW, kH);
+    if (camera) {
+        f.camera = *camera;
+    }
+    d.camera = f.camera;
     f.ambient = glm::vec3(0.15f);
     r->render(f);
     d.image = gl.ctx->read_pixels();
@@ -74,24 +90,27 @@ bool uses(const Drawn& d, const std::string& ext) {
 
 }  // namespace
 
-// Goal: each variant within RMSE 0.005 of the original in every tier (measured up to 0.0015).
+// Goal: each variant within RMSE 0.005 of the original in every tier. Draco's variant is drawn from
+// the original's camera (draco_transcoder 1.5.5 drops the file's cameras).
 TEST(PackedGltfGLTest, GltfpacksVariantsDrawAsTheOriginalInEveryTier) {
     const struct {
-        const char* flags;
+        const char* flags;  // gltfpack's; "draco": draco_transcoder
         const char* out;
         const char* extension;  // one the variant must use
-    } variants[] = {{"", "quantized.gltf", "KHR_mesh_quantization"},
+    } variants[] = {{"draco", "draco.gltf", "KHR_draco_mesh_compression"},
+                    {"", "quantized.gltf", "KHR_mesh_quantization"},
                     {"-noq", "noq.gltf", ""},
                     {"-cc", "meshopt.gltf", "EXT_meshopt_compression"},
                     {"-cc", "meshopt.glb", "EXT_meshopt_compression"}};
     for (const char* name : {"tile", "spheres", "crevice", "foliage"}) {
         for (const auto& v : variants) {
-            const fs::path file = packed(name, v.flags, v.out);
+            const fs::path file = std::string(v.flags) == "draco" ? transcoded(name, v.out)
+                                                                  : packed(name, v.flags, v.out);
             for (const Tier tier : {Tier::PerPixel, Tier::Dot3, Tier::Gouraud}) {
                 SCOPED_TRACE(std::string(name) + " " + v.out + " in " +
                              std::string(tangent::tier_name(tier)));
                 const Drawn original = draw(assets() / name / (std::string(name) + ".gltf"), tier);
-                const Drawn variant = draw(file, tier);
+                const Drawn variant = draw(file, tier, &original.camera);
                 ASSERT_EQ(variant.image.width, kW);
                 EXPECT_TRUE(variant.warnings.empty()) << variant.warnings.front();
                 if (*v.extension) {

@@ -29,7 +29,7 @@ const Case kCases[] = {
     {"nan_position.gltf", Outcome::Error, "POSITION (accessor 0): vertex 1 is NaN or infinite"},
     {"inf_position.gltf", Outcome::Error, "POSITION (accessor 0): vertex 0 is NaN or infinite"},
     {"unknown_required_extension.gltf", Outcome::Error,
-     "requires the unsupported extension KHR_draco_mesh_compression"},
+     "requires the unsupported extension KHR_texture_basisu"},
     {"truncated.glb", Outcome::Error, "Invalid glTF binary"},
     {"not_a_glb.glb", Outcome::Error, "Invalid glTF binary"},
     {"empty.gltf", Outcome::Error, "File is empty"},

@@ -193,10 +193,10 @@ TEST(GltfTest, BadInputIsOneClearErrorNamingTheElement) {
     expect_error(fx::write(d, "inf", inf), {"vertex 0 is NaN or infinite"});
     expect_error(fx::write(d, "ext", {},
                            [](nlohmann::json& j) {
-                               j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
-                               j["extensionsUsed"].push_back("KHR_draco_mesh_compression");
+                               j["extensionsRequired"] = {"KHR_texture_basisu"};
+                               j["extensionsUsed"].push_back("KHR_texture_basisu");
                            }),
-                 {"requires the unsupported extension KHR_draco_mesh_compression"});
+                 {"requires the unsupported extension KHR_texture_basisu"});
     expect_error(fx::write(d, "badacc", {},
                            [](nlohmann::json& j) {
                                j["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = 42;

@@ -355,8 +355,8 @@ TEST(UntrustedGltfTest, AnAccessorWhoseEndOverflowsIsRefused) {
 }
 
 // The fuzz seeds (tools/make-fuzz-corpus and the hand-written ones), run through the importer here
-// too, so that the unit tests under ASan read each: the made packagings and gltfpack's variants
-// (quantized, meshopt) load; the Draco ones, not implemented yet, are refused naming it.
+// too, so that the unit tests under ASan read each: the made packagings and the pipeline tools'
+// variants (gltfpack's quantized and meshopt ones, draco_transcoder's) all load.
 TEST(UntrustedGltfTest, EverySeedLoadsOrNamesWhatItLacks) {
     namespace fs = std::filesystem;
     const fs::path dir = fs::path(TANGENT_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / "gltf";
@@ -364,20 +364,12 @@ TEST(UntrustedGltfTest, EverySeedLoadsOrNamesWhatItLacks) {
     for (const auto& e : fs::directory_iterator(dir)) {
         const std::string file = e.path().filename().string();
         auto r = tangent::load_gltf(e.path().string());
-        const bool pipeline = file.find("-draco") != std::string::npos;
         made += file.rfind("made-", 0) == 0;
         if (file.rfind("made-", 0) != 0) {  // hand-written: some name files they leave out
             EXPECT_TRUE(r || r.error().rfind(e.path().string() + ": ", 0) == 0) << r.error();
             continue;
         }
-        if (!pipeline) {
-            EXPECT_TRUE(r) << r.error();
-            continue;
-        }
-        ASSERT_FALSE(r) << file;
-        EXPECT_NE(r.error().find("requires the unsupported extension KHR_draco_mesh_compression"),
-                  std::string::npos)
-            << r.error();
+        EXPECT_TRUE(r) << r.error();
     }
     EXPECT_GE(made, 20);
 }
@@ -554,4 +546,54 @@ TEST(UntrustedGltfTest, MeshoptViewsDecodeAndBrokenOnesNameTheView) {
     bad[ext.value("byteOffset", std::size_t(0))] ^= 0xFF;
     e = error_of(glb(doc, bad));
     EXPECT_NE(e.find("payload does not decode"), std::string::npos) << e;
+}
+
+// KHR_draco_mesh_compression decoded in the same pre-pass: draco_transcoder's file loads as its
+// original does; a broken payload or an accessor that does not match the decoded mesh is one
+// error naming the mesh, primitive and attribute.
+TEST(UntrustedGltfTest, DracoPrimitivesDecodeAndBrokenOnesNameThePrimitive) {
+    const auto dir =
+        std::filesystem::path(TANGENT_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / "gltf";
+    auto plain = tangent::load_gltf((dir / "made-tile.glb").string());
+    const Bytes file = read_bytes(dir / "made-tile-draco.glb");
+    auto packed = load(file);
+    ASSERT_TRUE(plain) << plain.error();
+    ASSERT_TRUE(packed) << packed.error();
+    const tangent::Mesh& a = plain->primitives[0].mesh->mesh;
+    const tangent::Mesh& b = packed->primitives[0].mesh->mesh;
+    EXPECT_EQ(a.indices.size(), b.indices.size());
+    glm::vec3 alo(1e30f), ahi(-1e30f), blo(1e30f), bhi(-1e30f);
+    for (const glm::vec3& p : a.positions) {
+        alo = glm::min(alo, p), ahi = glm::max(ahi, p);
+    }
+    for (const glm::vec3& p : b.positions) {
+        blo = glm::min(blo, p), bhi = glm::max(bhi, p);
+    }
+    EXPECT_LT(glm::length(alo - blo) + glm::length(ahi - bhi), 1e-2f);  // Draco's quantization
+    auto [doc, bin] = split_glb(file);
+    const std::string where = "mod.glb: mesh 0 primitive 0 (KHR_draco_mesh_compression)";
+    // The payload broken (its "DRACO" magic): libdraco refuses it.
+    const auto& ext = doc["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"];
+    const auto& view = doc["bufferViews"][ext["bufferView"].get<std::size_t>()];
+    Bytes bad = bin;
+    bad[view.value("byteOffset", std::size_t(0))] ^= 0xFF;
+    std::string e = error_of(glb(doc, bad));
+    EXPECT_NE(e.find(where + ": the Draco data does not decode"), std::string::npos) << e;
+    // POSITION's accessor with another count than the decoded points.
+    json d = doc;
+    const auto pos = d["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<std::size_t>();
+    d["accessors"][pos]["count"] = 3;
+    e = error_of(glb(d, bin));
+    EXPECT_NE(e.find(where + " POSITION: the Draco attribute"), std::string::npos) << e;
+    EXPECT_NE(e.find("does not match its accessor (count 3"), std::string::npos) << e;
+    // An attribute id the mesh does not have, and a view out of range.
+    d = doc;
+    d["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"]
+     ["POSITION"] = 99;
+    e = error_of(glb(d, bin));
+    EXPECT_NE(e.find("the Draco attribute 99 is not in the decoded mesh"), std::string::npos) << e;
+    d = doc;
+    d["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"] = 999;
+    e = error_of(glb(d, bin));
+    EXPECT_NE(e.find(where + ": bufferView 999 out of range"), std::string::npos) << e;
 }

@@ -5,8 +5,8 @@
 #include "gltf_bytes.hpp"
 #include "gltf_files.hpp"
 #include "gltf_images.hpp"
+#include "gltf_json_pass.hpp"
 #include "gltf_lod.hpp"
-#include "gltf_meshopt.hpp"
 #include "image_read.hpp"
 
 #include <OpenImageIO/filesystem.h>
@@ -612,8 +612,8 @@ Result<GltfScene> load(std::span<const std::uint8_t> bytes, bool glb, const std:
     tinygltf::TinyGLTF loader;
     const tinygltf::FsCallbacks fs = confined_fs(files);
     loader.SetFsCallbacks(fs);
-    // EXT_meshopt_compression decoded first: what tinygltf and the pre-pass see is the decoded
-    // file.
+    // EXT_meshopt_compression and KHR_draco_mesh_compression decoded first: what tinygltf and the
+    // pre-pass see is the decoded file.
     const io::BufferReader read = [&](const std::string& uri) -> Result<std::vector<std::uint8_t>> {
         std::vector<unsigned char> out;
         std::string err;
@@ -629,7 +629,7 @@ Result<GltfScene> load(std::span<const std::uint8_t> bytes, bool glb, const std:
         }
         return out;
     };
-    auto decoded = io::decode_meshopt(bytes, glb, name, options.budgets, read);
+    auto decoded = io::decode_compressed(bytes, glb, name, options.budgets, read);
     if (!decoded) {
         return Error{decoded.error()};
     }

@@ -18,6 +18,7 @@ const std::vector<std::string>& supported_gltf_extensions() {
                                                          "KHR_texture_transform",
                                                          "KHR_mesh_quantization",
                                                          "EXT_meshopt_compression",
+                                                         "KHR_draco_mesh_compression",
                                                          "MSFT_lod"};
     return kExtensions;
 }
