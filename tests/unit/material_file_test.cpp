@@ -425,3 +425,42 @@ TEST(MaterialFileTest, AlphaKeysSetTheModeAndItsCoverage) {
         EXPECT_NE(b.error().find("bad.json:1:"), std::string::npos) << b.error();
     }
 }
+
+// "color_encoding": a material file says how its colour maps are encoded; an sRGB glTF material
+// edited to linear bakes kd again in the new encoding, and a save keeps it.
+TEST(MaterialFileTest, ColorEncodingSetsHowTheColourMapsAreRead) {
+    auto f = parse_material_file(R"({"color_encoding": "linear"})", "c.json");
+    ASSERT_TRUE(f) << f.error();
+    ASSERT_TRUE(f->color_encoding);
+    EXPECT_EQ(*f->color_encoding, tangent::ColorEncoding::Linear);
+    MaterialDesc gltf = base_material();
+    gltf.color_encoding = tangent::ColorEncoding::Srgb;
+    auto base = std::make_shared<Image8>();
+    base->width = 1, base->height = 1, base->channels = 3;
+    base->pixels = {188, 188, 188};
+    PbrInputs p;
+    p.base_texture = base;
+    p.base_color = glm::vec3(0.5f);
+    p.metallic = 0.0f;
+    gltf.pbr = p;
+    resolve_pbr(gltf);
+    EXPECT_EQ(gltf.diffuse_texture->at(0, 0)[0], 137);  // 0.5 x 0.503 linear, encoded again
+    std::vector<std::string> warnings;
+    const MaterialDesc m = apply_material_file(gltf, *f, ".", warnings);
+    EXPECT_TRUE(warnings.empty());
+    EXPECT_EQ(m.color_encoding, tangent::ColorEncoding::Linear);
+    EXPECT_EQ(m.diffuse_texture->at(0, 0)[0], 94);  // the byte as a value: 0.5 x 188
+    auto again = parse_material_file(material_file_json(*f), "again.json");
+    ASSERT_TRUE(again) << again.error();
+    EXPECT_EQ(again->color_encoding, tangent::ColorEncoding::Linear);
+    auto s = parse_material_file(R"({"color_encoding": "srgb"})", "s.json");
+    ASSERT_TRUE(s && s->color_encoding);
+    EXPECT_EQ(*s->color_encoding, tangent::ColorEncoding::Srgb);
+    for (const char* bad : {R"({"color_encoding": "gamma"})", R"({"color_encoding": 1})"}) {
+        auto b = parse_material_file(bad, "bad.json");
+        ASSERT_FALSE(b) << bad;
+        EXPECT_NE(b.error().find("bad.json:1:"), std::string::npos) << b.error();
+        EXPECT_NE(b.error().find("'color_encoding' must be one of linear, srgb"), std::string::npos)
+            << b.error();
+    }
+}

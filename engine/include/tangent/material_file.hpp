@@ -54,8 +54,10 @@ struct MaterialFile {
     std::optional<AlphaMode> alpha_mode;      // "opaque", "mask" or "blend"
     std::optional<float> alpha;               // [0, 1]: multiplies the diffuse texture's alpha
     std::optional<float> alpha_cutoff;        // [0, 1], MASK
-    bool has_technique = false;               // "technique" present
-    std::optional<Tier> technique;            // nullopt with has_technique: "auto"
+    // "linear" or "srgb": how the colour maps' bytes encode colour (MaterialDesc::color_encoding).
+    std::optional<ColorEncoding> color_encoding;
+    bool has_technique = false;     // "technique" present
+    std::optional<Tier> technique;  // nullopt with has_technique: "auto"
 };
 
 // `path` only names the input in errors ("scene/materials/brick.json:4:17: ...").

@@ -163,6 +163,22 @@ std::size_t first_token(std::string_view text) {
 
 namespace {
 
+// The position of `v` among `names` where it is a string that is one of them.
+std::optional<std::size_t> one_of(const nlohmann::json& v,
+                                  std::initializer_list<const char*> names) {
+    if (!v.is_string()) {
+        return std::nullopt;
+    }
+    std::size_t k = 0;
+    for (const char* n : names) {
+        if (v.get<std::string>() == n) {
+            return k;
+        }
+        ++k;
+    }
+    return std::nullopt;
+}
+
 // The keys whose value is a number in [0, 1], and where each goes; null for any other key.
 std::optional<float>* unit_key(MaterialFile& f, const std::string& key) {
     const std::pair<const char*, std::optional<float> MaterialFile::*> keys[] = {
@@ -236,14 +252,20 @@ Result<MaterialFile> parse_material_file(std::string_view text, std::string_view
                 return fail(key, "must be a number in [0, 1]");
             }
             *unit = v.get<float>();
-        } else if (key == "alpha_mode") {
-            const std::string mode = v.is_string() ? v.get<std::string>() : "";
-            if (mode != "opaque" && mode != "mask" && mode != "blend") {
-                return fail(key, "must be one of opaque, mask, blend");
+        } else if (key == "alpha_mode" || key == "color_encoding") {
+            // Each name's position is its enumerator's value.
+            const bool mode = key == "alpha_mode";
+            const auto k =
+                mode ? one_of(v, {"opaque", "mask", "blend"}) : one_of(v, {"linear", "srgb"});
+            if (!k) {
+                return fail(key, mode ? "must be one of opaque, mask, blend"
+                                      : "must be one of linear, srgb");
             }
-            f.alpha_mode = mode == "mask"    ? AlphaMode::Mask
-                           : mode == "blend" ? AlphaMode::Blend
-                                             : AlphaMode::Opaque;
+            if (mode) {
+                f.alpha_mode = AlphaMode(*k);
+            } else {
+                f.color_encoding = ColorEncoding(*k);
+            }
         } else if (key == "shininess" || key == "normal_scale") {
             if (!v.is_number() || !std::isfinite(v.get<double>()) ||
                 std::abs(v.get<double>()) > 1e30) {
@@ -286,7 +308,7 @@ Result<MaterialFile> parse_material_file(std::string_view text, std::string_view
                         "diffuse_texture, specular, shininess, normal_map, normal_scale, "
                         "double_sided, diffuse_pass, specular_pass, technique, emissive, "
                         "occlusion_strength, metallic, roughness, alpha_mode, alpha, "
-                        "alpha_cutoff)");
+                        "alpha_cutoff, color_encoding)");
         }
     }
     return f;
@@ -356,6 +378,9 @@ std::string material_file_json(const MaterialFile& f) {
     }
     put("alpha", f.alpha);
     put("alpha_cutoff", f.alpha_cutoff);
+    if (f.color_encoding) {
+        j["color_encoding"] = *f.color_encoding == ColorEncoding::Srgb ? "srgb" : "linear";
+    }
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
@@ -426,8 +451,11 @@ MaterialDesc apply_material_file(const MaterialDesc& base, const MaterialFile& f
     m.alpha = f.alpha.value_or(m.alpha);
     m.alpha_cutoff = f.alpha_cutoff.value_or(m.alpha_cutoff);
     // kd keeps the base texture's alpha only for MASK and BLEND: a new mode resolves again.
-    const bool new_mode = f.alpha_mode && *f.alpha_mode != m.alpha_mode;
+    // ... as does a new encoding (kd and ks are stored in it).
+    const bool new_mode = (f.alpha_mode && *f.alpha_mode != m.alpha_mode) ||
+                          (f.color_encoding && *f.color_encoding != m.color_encoding);
     m.alpha_mode = f.alpha_mode.value_or(m.alpha_mode);
+    m.color_encoding = f.color_encoding.value_or(m.color_encoding);
     apply_metal_rough(f, m, warnings, new_mode);
     auto texture = [&](const std::optional<std::string>& rel, bool normal, MapImage& slot) {
         if (!rel) {
@@ -581,6 +609,7 @@ Status MaterialWatcher::save(std::size_t index, const MaterialDesc& desc,
     f.alpha_mode = desc.alpha_mode;
     f.alpha = desc.alpha;
     f.alpha_cutoff = desc.alpha_cutoff;
+    f.color_encoding = desc.color_encoding;
     if (desc.pbr) {  // kd, ks and m are resolved from these: they are what is saved
         f.metallic = desc.pbr->metallic;
         f.roughness = desc.pbr->roughness;
