@@ -112,15 +112,16 @@ TEST(ColourGLTest, AnSrgbMapIsDecodedAndAnSrgbFrameEncodedByTheFramebufferInEver
 
 namespace {
 
-// The host's own framebuffer object, RGBA8 (linear) with depth, bound for drawing and reading.
+// The host's own framebuffer object, RGBA8 (linear; or `format`) with depth, bound for drawing
+// and reading.
 struct LinearTarget {
     GLuint fbo = 0, colour = 0, depth = 0;
-    LinearTarget() {
+    explicit LinearTarget(GLenum format = GL_RGBA8) {
         glGenFramebuffers(1, &fbo);
         glBindFramebuffer(GL_FRAMEBUFFER, fbo);
         glGenRenderbuffers(1, &colour);
         glBindRenderbuffer(GL_RENDERBUFFER, colour);
-        glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, kW, kH);
+        glRenderbufferStorage(GL_RENDERBUFFER, format, kW, kH);
         glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
         glGenRenderbuffers(1, &depth);
         glBindRenderbuffer(GL_RENDERBUFFER, depth);
@@ -182,4 +183,54 @@ TEST(ColourGLTest, WithoutSrgbTexturesPerpixelDecodesInItsShader) {
     EXPECT_NEAR(d3.centre, 224, 3);
     EXPECT_TRUE(said(d3, "GL_EXT_texture_sRGB")) << (d3.log.empty() ? "" : d3.log.front());
     EXPECT_TRUE(said(d3, "light with the encoded bytes of sRGB colour maps"));
+}
+
+// Framebuffers as the host binds them (issue 31, item 5): dot3 keeps N.L in destination alpha
+// between its passes, so in a framebuffer without alpha (the host's RGB8 object) its materials are
+// drawn by gouraud, the choice saying why; bound to one with alpha again, dot3 again. Each binding
+// is looked at once.
+TEST(ColourGLTest, ATargetWithoutAlphaMovesDot3sMaterialsToGouraudAndSaysWhy) {
+    testutil::HeadlessGl gl({kW, kH});
+    ASSERT_TRUE(gl.ctx);
+    tangent::CapabilityMask mask;
+    mask.technique = Tier::Dot3;  // the best the renderer may pick
+    auto r = gl.renderer(mask);
+    ASSERT_TRUE(r);
+    tangent::DrawItem item;
+    item.mesh = r->add_mesh(tangent::make_plane(2.0f, 4));
+    tangent::MaterialDesc m;
+    m.name = "bumped";
+    m.normal_map = tangent::flat_normal_map();
+    m.specular = glm::vec3(0.3f);
+    item.material = r->add_material(m);
+    tangent::LightDesc light;
+    light.kind = tangent::LightKind::Directional;
+    tangent::FrameDesc f;
+    f.width = kW;
+    f.height = kH;
+    f.camera.view = glm::lookAt(glm::dvec3(0, 0, 2), glm::dvec3(0.0), glm::dvec3(0, 1, 0));
+    f.camera.projection = glm::perspective(0.6, 1.0, 0.1, 10.0);
+    f.items = std::span(&item, 1);
+    f.lights = std::span(&light, 1);
+    r->render(f);
+    ASSERT_EQ(r->material_tier(item.material)->tier, Tier::Dot3);
+    (void)r->take_log();
+    {
+        const LinearTarget rgb(GL_RGB8);
+        r->render(f);
+        const tangent::TierChoice* c = r->material_tier(item.material);
+        EXPECT_EQ(c->tier, Tier::Gouraud);
+        EXPECT_NE(c->reason.find("no destination alpha in the framebuffer"), std::string::npos)
+            << c->reason;
+        EXPECT_GT(gl.ctx->read_pixels().at(kW / 2, kH / 2)[0], 100);  // drawn, lit
+        const auto log = r->take_log();
+        EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& l) {
+            return l.find("no destination alpha") != std::string::npos;
+        }));
+        r->render(f);  // the same binding: not chosen again
+        EXPECT_TRUE(r->take_log().empty());
+    }
+    r->render(f);  // the default framebuffer, with alpha
+    EXPECT_EQ(r->material_tier(item.material)->tier, Tier::Dot3);
+    EXPECT_TRUE(tangent::drain_gl_errors().empty());
 }

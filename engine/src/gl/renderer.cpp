@@ -582,6 +582,7 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     ctx.edge_clamp = active.has(Feature::TextureEdgeClamp);
     ctx.instancing = active.has(Feature::Instancing) && desc.instance_runs.value_or(true);
     ctx.begin_buffers(desc.restore_host_state, supported.has(Feature::VertexBufferObject));
+    follow_target();
     begin_output(f);
     const Viewport v = frame_viewport(f);
     glViewport(v.x, v.y, v.width, v.height);
@@ -637,11 +638,46 @@ bool framebuffer_is_srgb(const Capabilities& c) {
 
 }  // namespace
 
+void Renderer::Impl::follow_target() {
+    GLint binding = 0;
+    const bool objects = supported.gl_version >= GlVersion{3, 0} ||
+                         supported.extensions.has("GL_ARB_framebuffer_object") ||
+                         supported.extensions.has("GL_EXT_framebuffer_object");
+    if (objects) {
+        glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &binding);  // == GL_FRAMEBUFFER_BINDING_EXT
+    }
+    if (binding == target.binding) {
+        return;
+    }
+    target.binding = binding;
+    target.srgb = supported.has(Feature::FramebufferSrgb) && framebuffer_is_srgb(supported);
+    if (supported.core_profile) {
+        return;  // no fixed-function tiers, so no destination alpha to need
+    }
+    GLint alpha = 0;
+    glGetIntegerv(GL_ALPHA_BITS, &alpha);  // the bound draw framebuffer's (compatibility)
+    const bool had = supported.alpha_bits > 0;
+    supported.alpha_bits = active.alpha_bits = alpha;
+    if (had == (alpha > 0)) {
+        return;
+    }
+    for (MaterialEntry& m : materials) {
+        if (m.alive) {
+            choose(m);
+        }
+    }
+    release_unused();
+    preparer.clear();  // vectors of tiers that may no longer run
+    for (const auto& t : tiers) {
+        t->forget_vectors(ctx);
+    }
+}
+
 void Renderer::Impl::begin_output(const FrameDesc& f) {
     ctx.srgb_textures = active.has(Feature::TextureSrgb);
     const bool srgb = f.output == ColorEncoding::Srgb;
     const bool fb = active.has(Feature::FramebufferSrgb);
-    const bool encodes = srgb && fb && framebuffer_is_srgb(active);
+    const bool encodes = srgb && fb && target.srgb;
     ctx.shader_encodes = srgb && !encodes;
     stats.output = f.output;
     stats.srgb_framebuffer = encodes;
