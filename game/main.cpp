@@ -152,6 +152,9 @@ class Demo {
         ui_.diffuse = opt.diffuse;
         ui_.specular = opt.specular;
         ui_.ambient = opt.ambient;
+        // The scene carries them into every frame; the panel edits them there.
+        content.scene().set_passes(opt.diffuse, opt.specular);
+        content.scene().set_ambient(opt.ambient);
         ui_.clock_end = content.animation_length();
         ui_.playing = opt.animate && ui_.clock_end > 0.0;
         ui_.lights = tangent::panel_lights(content.scene());
@@ -262,9 +265,6 @@ void Demo::step(int f, bool last_frame) {
     }
     const int w = surface_.width(opt_), h = surface_.height(opt_);
     tangent::FrameDesc frame = content_.frame(w, h, view_camera(w, h));
-    frame.diffuse = ui_.diffuse;
-    frame.specular = ui_.specular;
-    frame.ambient = ui_.ambient;
     if (compare_pending_ && panel_) {
         // Draws the view in every tier into the back buffer, then the frame below draws over it.
         panel_->set_tier_comparison(tangent::compare_tiers(renderer_, frame));

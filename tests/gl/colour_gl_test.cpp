@@ -187,8 +187,7 @@ TEST(ColourGLTest, WithoutSrgbTexturesPerpixelDecodesInItsShader) {
 
 // Framebuffers as the host binds them (issue 31, item 5): dot3 keeps N.L in destination alpha
 // between its passes, so in a framebuffer without alpha (the host's RGB8 object) its materials are
-// drawn by gouraud, the choice saying why; bound to one with alpha again, dot3 again. Each binding
-// is looked at once.
+// drawn by gouraud, the choice saying why; bound to one with alpha again, dot3 again.
 TEST(ColourGLTest, ATargetWithoutAlphaMovesDot3sMaterialsToGouraudAndSaysWhy) {
     testutil::HeadlessGl gl({kW, kH});
     ASSERT_TRUE(gl.ctx);
@@ -227,7 +226,7 @@ TEST(ColourGLTest, ATargetWithoutAlphaMovesDot3sMaterialsToGouraudAndSaysWhy) {
         EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& l) {
             return l.find("no destination alpha") != std::string::npos;
         }));
-        r->render(f);  // the same binding: not chosen again
+        r->render(f);  // the same target: not chosen again
         EXPECT_TRUE(r->take_log().empty());
     }
     r->render(f);  // the default framebuffer, with alpha

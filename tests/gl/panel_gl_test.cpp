@@ -764,3 +764,29 @@ TEST(PanelAccuracyGLTest, CompareTiersPlotsEveryTierAndItsParetoFront) {
     EXPECT_EQ(h.panel->tier_comparison().size(), points.size());
     EXPECT_TRUE(h.errors.empty()) << h.errors.front();
 }
+
+// Given the scene, the Passes toggles and the ambient as the panel edits them land in the scene,
+// whose frames carry them (issue 31, item 6: before, a host had to copy them into its FrameDesc);
+// one the host sets on the scene shows in the panel's state.
+TEST(PanelHostGLTest, GivenTheSceneThePassesAndAmbientDriveItsFrames) {
+    Harness h;
+    ASSERT_TRUE(h.panel);
+    Scene scene;
+    scene.set_ambient(glm::vec3(0.1f));
+    PanelState state;
+    PanelEdits none;
+    none.state = state;
+    apply_panel_edits(none, *h.renderer, state, nullptr, &scene);
+    EXPECT_EQ(state.ambient, glm::vec3(0.1f));  // the scene's, shown
+    PanelEdits e;
+    e.state = state;
+    e.state.specular = false;
+    e.state.ambient = glm::vec3(0.3f);
+    apply_panel_edits(e, *h.renderer, state, nullptr, &scene);
+    scene.update();
+    const tangent::FrameDesc& f = scene.frame(64, 64);
+    EXPECT_TRUE(f.diffuse);
+    EXPECT_FALSE(f.specular);
+    EXPECT_EQ(f.ambient, glm::vec3(0.3f));
+    EXPECT_FALSE(state.specular);
+}

@@ -103,7 +103,8 @@ struct PanelEdits {
 // dropped).
 // With a `scene`, edited lights are written to its light nodes (colour, intensity, world
 // position) and `state.lights` is then read back from it, so the panel always shows the scene's
-// lights without the host copying them either way.
+// lights without the host copying them either way; so are the Passes toggles and the ambient
+// (Scene::set_passes, set_ambient), which Scene::frame puts into every frame.
 std::vector<std::string> apply_panel_edits(const PanelEdits& edits, Renderer& renderer,
                                            PanelState& state, MaterialLibrary* files,
                                            Scene* scene = nullptr);

@@ -196,18 +196,18 @@ class Renderer {
     // to identity while it draws; the fixed-function tiers load texture transforms there), the
     // texture coordinate generation enables of every such unit and unit 0's S, T and R modes (off
     // while it draws; the environment's reflection pass uses GL_REFLECTION_MAP), seamless cube-map
-    // filtering (on while a frame draws an environment, where the driver has it), GL_FRAMEBUFFER_SRGB
-    // (on while a frame with sRGB output draws into an sRGB-capable framebuffer, off otherwise),
-    // the current colour and the shade model.
-    // It *reads*, once per draw framebuffer binding: whether that framebuffer is sRGB-capable and
-    // its alpha bits; where destination alpha comes or goes every material's tier is chosen again
-    // (dot3 needs it: in a framebuffer without alpha its materials are drawn by gouraud, saying so).
-    // It *leaves* (documented exceptions): the back buffer's alpha at 1 over the viewport (dot3
-    // keeps N.L there between passes and clears it to 1 when done); the depth buffer as drawn;
-    // the array pointers of vertex array 0 (a host using client arrays specifies them per draw);
-    // texture environments of the units it used at GL_MODULATE; fixed-function light, material
-    // and light-model parameters as gouraud set them; texture parameters of its own textures.
-    // It never changes the bound framebuffer, the debug callback or any GLFW or ImGui state.
+    // filtering (on while a frame draws an environment, where the driver has it),
+    // GL_FRAMEBUFFER_SRGB (on while a frame with sRGB output draws into an sRGB-capable
+    // framebuffer, off otherwise), the current colour and the shade model. It *reads*, each frame,
+    // of the draw framebuffer: whether that framebuffer is sRGB-capable and its alpha bits; where
+    // destination alpha comes or goes every material's tier is chosen again (dot3 needs it: in a
+    // framebuffer without alpha its materials are drawn by gouraud, saying so). It *leaves*
+    // (documented exceptions): the back buffer's alpha at 1 over the viewport (dot3 keeps N.L there
+    // between passes and clears it to 1 when done); the depth buffer as drawn; the array pointers
+    // of vertex array 0 (a host using client arrays specifies them per draw); texture environments
+    // of the units it used at GL_MODULATE; fixed-function light, material and light-model
+    // parameters as gouraud set them; texture parameters of its own textures. It never changes the
+    // bound framebuffer, the debug callback or any GLFW or ImGui state.
     const FrameStats& render(const FrameDesc& frame);
     // GL objects the renderer holds now, for leak checks.
     struct GlObjects {

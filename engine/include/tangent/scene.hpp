@@ -119,6 +119,14 @@ class Scene {
     // instantiate_gltf makes it Srgb, as glTF means its colours.
     void set_output(ColorEncoding output) { output_ = output; }
     ColorEncoding output() const { return output_; }
+    // The global pass toggles and the ambient every frame() carries (FrameDesc::diffuse,
+    // specular, ambient); apply_panel_edits writes the panel's into them, so a host that draws
+    // scene.frame() gets the panel's Passes and ambient controls without copying them.
+    void set_passes(bool diffuse, bool specular) { diffuse_ = diffuse, specular_ = specular; }
+    bool diffuse_pass() const { return diffuse_; }
+    bool specular_pass() const { return specular_; }
+    void set_ambient(glm::vec3 ambient) { ambient_ = ambient; }
+    glm::vec3 ambient() const { return ambient_; }
     float environment_intensity() const { return environment_intensity_; }
     float environment_rotation() const { return environment_rotation_; }
 
@@ -180,6 +188,8 @@ class Scene {
     float environment_intensity_ = 1.0f;
     float environment_rotation_ = 0.0f;
     ColorEncoding output_ = ColorEncoding::Linear;
+    bool diffuse_ = true, specular_ = true;
+    glm::vec3 ambient_{0.0f};
     double update_ms_ = 0.0;
 
     // Frame storage.

@@ -444,6 +444,9 @@ const FrameDesc& Scene::frame(int width, int height) {
     frame_.environment_intensity = environment_intensity_;
     frame_.environment_rotation = environment_rotation_;
     frame_.output = output_;
+    frame_.diffuse = diffuse_;
+    frame_.specular = specular_;
+    frame_.ambient = ambient_;
     stats_.cpu_ms =
         update_ms_ + std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     return frame_;

@@ -630,6 +630,12 @@ bool framebuffer_is_srgb(const Capabilities& c) {
     } else if (attachment == GL_NONE) {
         return false;
     }
+    GLint type = GL_NONE;  // an attachment of nothing has no encoding to ask for (an error)
+    glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, attachment,
+                                          GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE, &type);
+    if (type == GL_NONE) {
+        return false;
+    }
     GLint encoding = GL_LINEAR;
     glGetFramebufferAttachmentParameteriv(GL_DRAW_FRAMEBUFFER, attachment,
                                           GL_FRAMEBUFFER_ATTACHMENT_COLOR_ENCODING, &encoding);
@@ -639,17 +645,8 @@ bool framebuffer_is_srgb(const Capabilities& c) {
 }  // namespace
 
 void Renderer::Impl::follow_target() {
-    GLint binding = 0;
-    const bool objects = supported.gl_version >= GlVersion{3, 0} ||
-                         supported.extensions.has("GL_ARB_framebuffer_object") ||
-                         supported.extensions.has("GL_EXT_framebuffer_object");
-    if (objects) {
-        glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &binding);  // == GL_FRAMEBUFFER_BINDING_EXT
-    }
-    if (binding == target.binding) {
-        return;
-    }
-    target.binding = binding;
+    // Every frame (a handful of glGets beside HostState's hundred): a host may re-attach its
+    // framebuffer object, reuse a deleted one's name or make another surface current.
     target.srgb = supported.has(Feature::FramebufferSrgb) && framebuffer_is_srgb(supported);
     if (supported.core_profile) {
         return;  // no fixed-function tiers, so no destination alpha to need
@@ -661,15 +658,12 @@ void Renderer::Impl::follow_target() {
     if (had == (alpha > 0)) {
         return;
     }
+    // Chosen again, each tier's objects and light vectors kept: a host that alternates targets
+    // (an RGB8 pass, then its window) switches tiers without releasing or recomputing anything.
     for (MaterialEntry& m : materials) {
         if (m.alive) {
             choose(m);
         }
-    }
-    release_unused();
-    preparer.clear();  // vectors of tiers that may no longer run
-    for (const auto& t : tiers) {
-        t->forget_vectors(ctx);
     }
 }
 

@@ -89,13 +89,11 @@ struct Renderer::Impl {
     // How the frame's output is encoded (FrameDesc::output): GL_FRAMEBUFFER_SRGB on where the draw
     // framebuffer is sRGB-capable, else the shader's encoding (TierContext::shader_encodes).
     void begin_output(const FrameDesc& f);
-    // What the renderer reads of the draw framebuffer, once per binding (a host that binds another
-    // framebuffer object, or the default one again, is looked at again): whether it is
-    // sRGB-capable, and its alpha bits, which dot3 needs (destination alpha holds N.L between its
-    // passes). Where they come or go, every material's tier is chosen again, and the choice says
+    // What the renderer reads of the draw framebuffer each frame: whether it is sRGB-capable, and
+    // its alpha bits, which dot3 needs (destination alpha holds N.L between its passes). Where
+    // destination alpha comes or goes, every material's tier is chosen again, and the choice says
     // why ("no destination alpha in the framebuffer").
     struct DrawTarget {
-        GLint binding = -1;
         bool srgb = false;
     };
     DrawTarget target;

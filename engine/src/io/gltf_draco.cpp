@@ -92,6 +92,9 @@ std::uint64_t add_view(Output& out, const std::vector<std::uint8_t>& data) {
 
 // The accessor `index` of doc, checked to be one this decode may fill.
 Result<json*> accessor(json& doc, const json& index, const std::string& what) {
+    if (!doc.contains("accessors")) {
+        return Error{what + ": the file has no accessors"};
+    }
     json& accessors = doc["accessors"];
     if (!index.is_number_unsigned() || !accessors.is_array() ||
         index.get<std::uint64_t>() >= accessors.size() ||
@@ -116,6 +119,10 @@ Status write_indices(const draco::Mesh& mesh, json& acc, Output& out, const std:
     for (draco::FaceIndex f(0); f < mesh.num_faces(); ++f) {
         for (int k = 0; k < 3; ++k) {
             const std::uint32_t v = mesh.face(f)[k].value();
+            if (v >= mesh.num_points()) {
+                return Error{what + " indices: index " + std::to_string(v) + " is beyond the " +
+                             std::to_string(mesh.num_points()) + " decoded points"};
+            }
             if (size < 4 && v >> (8 * size) != 0) {
                 return Error{what + " indices: index " + std::to_string(v) +
                              " does not fit componentType " + std::to_string(type)};
@@ -135,6 +142,16 @@ Status write_attribute(const draco::Mesh& mesh, int id, json& acc, Output& out,
     const draco::PointAttribute* a = mesh.GetAttributeByUniqueId(std::uint32_t(id));
     const std::uint64_t type = json_unsigned(acc, "componentType");
     const std::size_t n = components(json_string(acc, "type"));
+    // A normalized integer accessor takes only a Draco attribute of its own integers.
+    const bool normalized = acc.contains("normalized") && acc["normalized"].is_boolean() &&
+                            acc["normalized"].get<bool>();
+    if (a && normalized && a->data_type() == draco::DT_FLOAT32) {
+        return Error{what + ": the Draco attribute " + std::to_string(id) +
+                     " holds floats, its accessor normalized integers"};
+    }
+    if (a && a->size() == 0) {
+        return Error{what + ": the Draco attribute " + std::to_string(id) + " has no values"};
+    }
     if (!a || component_size(type) == 0 || n == 0 || n > 16 ||
         json_unsigned(acc, "count") != mesh.num_points()) {
         return Error{what + ": the Draco attribute " + std::to_string(id) +
@@ -146,7 +163,7 @@ Status write_attribute(const draco::Mesh& mesh, int id, json& acc, Output& out,
     std::vector<std::uint8_t> data;
     data.reserve(std::size_t(mesh.num_points()) * n * component_size(type));
     for (draco::PointIndex i(0); i < mesh.num_points(); ++i) {
-        if (!append_point(*a, i, n, type, data)) {
+        if (a->mapped_index(i).value() >= a->size() || !append_point(*a, i, n, type, data)) {
             return Error{what + ": the Draco attribute " + std::to_string(id) +
                          " cannot be read as its accessor's " + std::to_string(n) + " components"};
         }
@@ -159,12 +176,12 @@ Status write_attribute(const draco::Mesh& mesh, int id, json& acc, Output& out,
 // Primitive `where` (its extension object `ext`) decoded into `out`.
 Status decode_primitive(json& doc, json& prim, const json& ext, GltfBuffers& buffers, Output& out,
                         const GltfBudgets& budgets, const std::string& what) {
-    const json& views = doc["bufferViews"];
     const std::uint64_t view = json_unsigned(ext, "bufferView", UINT64_MAX);
-    if (!views.is_array() || view >= views.size() || !views[view].is_object()) {
+    if (!doc.contains("bufferViews") || !doc["bufferViews"].is_array() ||
+        view >= doc["bufferViews"].size() || !doc["bufferViews"][view].is_object()) {
         return Error{what + ": bufferView " + std::to_string(view) + " out of range"};
     }
-    const json& v = views[view];
+    const json& v = doc["bufferViews"][view];
     auto src = buffers.of(json_unsigned(v, "buffer", UINT64_MAX), what);
     if (!src) {
         return Error{src.error()};
@@ -182,9 +199,19 @@ Status decode_primitive(json& doc, json& prim, const json& ext, GltfBuffers& buf
                      decoded.status().error_msg_string() + ")"};
     }
     const std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
-    if (std::uint64_t(mesh->num_points()) * 64 > budgets.decoded_bytes) {
-        return Error{what + ": " + std::to_string(mesh->num_points()) +
-                     " decoded points pass the decoded-bytes budget"};
+    // At most 64 bytes a point and 12 a triangle are written; all primitives' output together is
+    // held to the budget.
+    const std::uint64_t bound = std::uint64_t(mesh->num_points()) * 64 +
+                                std::uint64_t(mesh->num_faces()) * 12 + out.bytes.size();
+    if (bound > budgets.decoded_bytes) {
+        return Error{what + ": " + std::to_string(mesh->num_points()) + " points and " +
+                     std::to_string(mesh->num_faces()) +
+                     " triangles pass the decoded-bytes budget of " +
+                     bytes_text(budgets.decoded_bytes)};
+    }
+    if (!prim.contains("indices") && mesh->num_faces() > 0) {
+        return Error{what + ": the primitive has no indices accessor for its " +
+                     std::to_string(mesh->num_faces()) + " decoded triangles"};
     }
     if (prim.contains("indices")) {
         auto acc = accessor(doc, prim["indices"], what + " indices");
@@ -219,14 +246,21 @@ Status decode_primitive(json& doc, json& prim, const json& ext, GltfBuffers& buf
 
 Status decode_draco_primitives(json& doc, GltfBuffers& buffers, const GltfBudgets& budgets,
                                const std::string& name) {
-    json& meshes = doc["meshes"];
-    if (!meshes.is_array()) {
-        return Ok{};
+    if (!doc.contains("meshes") || !doc["meshes"].is_array() || !doc.contains("buffers") ||
+        !doc["buffers"].is_array()) {
+        return Ok{};  // the pre-pass says what is wrong (no key is added to the file)
     }
+    json& meshes = doc["meshes"];
     Output out;
     out.buffer = doc["buffers"].size();
-    out.first_view = doc["bufferViews"].is_array() ? doc["bufferViews"].size() : 0;
+    if (!doc.contains("bufferViews") || !doc["bufferViews"].is_array()) {
+        doc["bufferViews"] = json::array();
+    }
+    out.first_view = doc["bufferViews"].size();
     for (std::size_t m = 0; m < meshes.size(); ++m) {
+        if (!meshes[m].is_object() || !meshes[m].contains("primitives")) {
+            continue;
+        }
         json& prims = meshes[m]["primitives"];
         for (std::size_t p = 0; prims.is_array() && p < prims.size(); ++p) {
             json& prim = prims[p];

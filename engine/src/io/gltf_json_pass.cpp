@@ -61,6 +61,9 @@ Result<Parts> split(std::span<const std::uint8_t> b, bool glb, const std::string
 // A .glb of `doc` and the BIN chunk `bin` (each chunk padded to 4 bytes), or `doc`'s text.
 std::vector<std::uint8_t> assemble(const json& doc, std::span<const std::uint8_t> bin, bool glb) {
     std::string text = doc.dump();
+    if (text.size() + bin.size() > std::size_t(UINT32_MAX) - 64) {
+        throw std::length_error("the decoded file passes 4 GiB");  // decode_compressed says it
+    }
     if (!glb) {
         return {text.begin(), text.end()};
     }

@@ -118,10 +118,10 @@ Status decode_into(const json& v, std::size_t i, GltfBuffers& buffers, Fallback&
 
 Status decode_meshopt_views(json& doc, GltfBuffers& buffers, const GltfBudgets& budgets,
                             const std::string& name) {
-    json& views = doc["bufferViews"];
-    if (!views.is_array()) {
-        return Ok{};  // the pre-pass says what is wrong
+    if (!doc.contains("bufferViews") || !doc["bufferViews"].is_array()) {
+        return Ok{};  // the pre-pass says what is wrong (no key is added to the file)
     }
+    json& views = doc["bufferViews"];
     const json& buffers_json = buffers.json_buffers();
     Fallback fallback;
     for (std::size_t i = 0; i < views.size(); ++i) {

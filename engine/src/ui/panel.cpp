@@ -590,10 +590,29 @@ void apply_environment(const PanelEdits& edits, Renderer& renderer, PanelState& 
 
 }  // namespace
 
+namespace {
+
+// The Passes toggles and the ambient into the scene where the panel changed them (since
+// `before`), and `state` then shows the scene's (a host may set them on the scene itself).
+void write_frame_controls(const PanelState& before, Scene& scene, PanelState& state) {
+    if (state.diffuse != before.diffuse || state.specular != before.specular) {
+        scene.set_passes(state.diffuse, state.specular);
+    }
+    if (state.ambient != before.ambient) {
+        scene.set_ambient(state.ambient);
+    }
+    state.diffuse = scene.diffuse_pass();
+    state.specular = scene.specular_pass();
+    state.ambient = scene.ambient();
+}
+
+}  // namespace
+
 std::vector<std::string> apply_panel_edits(const PanelEdits& edits, Renderer& renderer,
                                            PanelState& state, MaterialLibrary* files,
                                            Scene* scene) {
     std::vector<std::string> said;
+    const PanelState before = state;
     state = edits.state;
     if (scene) {
         if (edits.state.lights_edited) {
@@ -601,6 +620,7 @@ std::vector<std::string> apply_panel_edits(const PanelEdits& edits, Renderer& re
         }
         state.lights = panel_lights(*scene);
         state.lights_edited = false;  // applied: the scene holds them now
+        write_frame_controls(before, *scene, state);
     }
     apply_environment(edits, renderer, state, scene, said);
     if (edits.mask) {
