@@ -464,6 +464,21 @@ Bytes read_bytes(const std::filesystem::path& p) {
     return Bytes(std::istreambuf_iterator<char>(in), {});
 }
 
+// The bounds of a scene's vertices through their (root) nodes' transforms: what a pipeline tool
+// must keep, where it quantizes into the node transform or orders the vertices its own way.
+std::pair<glm::dvec3, glm::dvec3> world_bounds(const tangent::GltfScene& g) {
+    glm::dvec3 lo(1e30), hi(-1e30);
+    for (const tangent::GltfNode& n : g.nodes) {
+        for (int p : n.primitives) {
+            for (const glm::vec3& v : g.primitives[std::size_t(p)].mesh->mesh.positions) {
+                const glm::dvec3 w(n.local * glm::dvec4(glm::dvec3(v), 1.0));
+                lo = glm::min(lo, w), hi = glm::max(hi, w);
+            }
+        }
+    }
+    return {lo, hi};
+}
+
 }  // namespace
 
 // EXT_meshopt_compression decoded before tinygltf: gltfpack -cc's file loads as its plain twin
@@ -481,18 +496,6 @@ TEST(UntrustedGltfTest, MeshoptViewsDecodeAndBrokenOnesNameTheView) {
     // The same surface: as many vertices and triangles, and the same world-space bounds (each
     // variant dequantizes in its node's transform; meshopt orders the vertices its own way).
     ASSERT_EQ(packed->primitives.size(), plain->primitives.size());
-    auto world_bounds = [](const tangent::GltfScene& g) {
-        glm::dvec3 lo(1e30), hi(-1e30);
-        for (const tangent::GltfNode& n : g.nodes) {
-            for (int p : n.primitives) {
-                for (const glm::vec3& v : g.primitives[std::size_t(p)].mesh->mesh.positions) {
-                    const glm::dvec3 w(n.local * glm::dvec4(glm::dvec3(v), 1.0));
-                    lo = glm::min(lo, w), hi = glm::max(hi, w);
-                }
-            }
-        }
-        return std::make_pair(lo, hi);
-    };
     const auto [alo, ahi] = world_bounds(*plain);
     const auto [blo, bhi] = world_bounds(*packed);
     EXPECT_LT(glm::length(alo - blo) + glm::length(ahi - bhi), 1e-3);
@@ -562,14 +565,9 @@ TEST(UntrustedGltfTest, DracoPrimitivesDecodeAndBrokenOnesNameThePrimitive) {
     const tangent::Mesh& a = plain->primitives[0].mesh->mesh;
     const tangent::Mesh& b = packed->primitives[0].mesh->mesh;
     EXPECT_EQ(a.indices.size(), b.indices.size());
-    glm::vec3 alo(1e30f), ahi(-1e30f), blo(1e30f), bhi(-1e30f);
-    for (const glm::vec3& p : a.positions) {
-        alo = glm::min(alo, p), ahi = glm::max(ahi, p);
-    }
-    for (const glm::vec3& p : b.positions) {
-        blo = glm::min(blo, p), bhi = glm::max(bhi, p);
-    }
-    EXPECT_LT(glm::length(alo - blo) + glm::length(ahi - bhi), 1e-2f);  // Draco's quantization
+    const auto [alo, ahi] = world_bounds(*plain);
+    const auto [blo, bhi] = world_bounds(*packed);
+    EXPECT_LT(glm::length(alo - blo) + glm::length(ahi - bhi), 1e-2);  // Draco's quantization
     auto [doc, bin] = split_glb(file);
     const std::string where = "mod.glb: mesh 0 primitive 0 (KHR_draco_mesh_compression)";
     // The payload broken (its "DRACO" magic): libdraco refuses it.

@@ -582,7 +582,7 @@ void Renderer::Impl::begin_frame(const FrameDesc& f) {
     ctx.edge_clamp = active.has(Feature::TextureEdgeClamp);
     ctx.instancing = active.has(Feature::Instancing) && desc.instance_runs.value_or(true);
     ctx.begin_buffers(desc.restore_host_state, supported.has(Feature::VertexBufferObject));
-    follow_target();
+    follow_target_alpha();
     begin_output(f);
     const Viewport v = frame_viewport(f);
     glViewport(v.x, v.y, v.width, v.height);
@@ -644,10 +644,9 @@ bool framebuffer_is_srgb(const Capabilities& c) {
 
 }  // namespace
 
-void Renderer::Impl::follow_target() {
-    // Every frame (a handful of glGets beside HostState's hundred): a host may re-attach its
-    // framebuffer object, reuse a deleted one's name or make another surface current.
-    target.srgb = supported.has(Feature::FramebufferSrgb) && framebuffer_is_srgb(supported);
+void Renderer::Impl::follow_target_alpha() {
+    // Every frame (one glGet beside HostState's hundred): a host may re-attach its framebuffer
+    // object, reuse a deleted one's name or make another surface current.
     if (supported.core_profile) {
         return;  // no fixed-function tiers, so no destination alpha to need
     }
@@ -671,7 +670,8 @@ void Renderer::Impl::begin_output(const FrameDesc& f) {
     ctx.srgb_textures = active.has(Feature::TextureSrgb);
     const bool srgb = f.output == ColorEncoding::Srgb;
     const bool fb = active.has(Feature::FramebufferSrgb);
-    const bool encodes = srgb && fb && target.srgb;
+    // Read each frame that asks for sRGB, as the alpha bits are (a linear frame asks nothing).
+    const bool encodes = srgb && fb && framebuffer_is_srgb(supported);
     ctx.shader_encodes = srgb && !encodes;
     stats.output = f.output;
     stats.srgb_framebuffer = encodes;

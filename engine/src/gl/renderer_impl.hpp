@@ -89,15 +89,10 @@ struct Renderer::Impl {
     // How the frame's output is encoded (FrameDesc::output): GL_FRAMEBUFFER_SRGB on where the draw
     // framebuffer is sRGB-capable, else the shader's encoding (TierContext::shader_encodes).
     void begin_output(const FrameDesc& f);
-    // What the renderer reads of the draw framebuffer each frame: whether it is sRGB-capable, and
-    // its alpha bits, which dot3 needs (destination alpha holds N.L between its passes). Where
-    // destination alpha comes or goes, every material's tier is chosen again, and the choice says
-    // why ("no destination alpha in the framebuffer").
-    struct DrawTarget {
-        bool srgb = false;
-    };
-    DrawTarget target;
-    void follow_target();
+    // The draw framebuffer's alpha bits, read each frame: dot3 needs destination alpha (it holds
+    // N.L between its passes). Where it comes or goes, every material's tier is chosen again, and
+    // the choice says why ("no destination alpha in the framebuffer").
+    void follow_target_alpha();
     // The frame's environment into ctx.environment (null: none), uploading it when it is ready.
     void resolve_environment(const FrameDesc& f);
     EnvironmentEntry* environment_entry(EnvironmentHandle h);

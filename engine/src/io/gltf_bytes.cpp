@@ -89,8 +89,6 @@ namespace {
 
 using nlohmann::json;
 
-constexpr int kMaxJsonDepth = 64;
-
 Status check_required(const json& doc, const std::string& name) {
     auto it = doc.find("extensionsRequired");
     if (it == doc.end() || !it->is_array()) {
@@ -107,49 +105,6 @@ Status check_required(const json& doc, const std::string& name) {
 std::uint32_t le32(const std::uint8_t* p) {
     return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
            std::uint32_t(p[3]) << 24;
-}
-
-// The GLB container, with the conditions tinygltf 2.7 applies and the one it misses (a BIN
-// chunk's 8-byte header counts against the file's length). `json_text` and `bin_size` out.
-Status check_glb(std::span<const std::uint8_t> b, const std::string& name,
-                 std::span<const std::uint8_t>* json_text, std::uint64_t* bin_size) {
-    auto bad = [&](const std::string& what) {
-        return Error{name + ": Invalid glTF binary: " + what};
-    };
-    if (b.size() < 20) {
-        return bad(std::to_string(b.size()) + " bytes, too short for a GLB header");
-    }
-    if (std::memcmp(b.data(), "glTF", 4) != 0) {
-        return bad("no 'glTF' magic");
-    }
-    const std::uint64_t length = le32(&b[8]), chunk0 = le32(&b[12]);
-    const std::uint64_t json_end = 20 + chunk0;
-    if (length > b.size()) {
-        return bad("the header's length " + std::to_string(length) + " is past the file's " +
-                   std::to_string(b.size()) + " bytes");
-    }
-    if (chunk0 < 1 || json_end > length || le32(&b[16]) != 0x4E4F534Au) {
-        return bad("no JSON chunk within the header's length " + std::to_string(length));
-    }
-    *json_text = b.subspan(20, chunk0);
-    *bin_size = 0;
-    if (json_end == length) {
-        return Ok{};
-    }
-    if (json_end + 12 > length) {
-        return bad("the bytes after the JSON chunk are too few for a BIN chunk");
-    }
-    const std::uint64_t chunk1 = le32(&b[json_end]);
-    if (chunk1 < 4 || chunk1 % 4 != 0 || le32(&b[json_end + 4]) != 0x004E4942u) {
-        return bad("the second chunk is not a BIN chunk of a multiple of 4 bytes");
-    }
-    if (json_end + 8 + chunk1 > length) {
-        return bad("the BIN chunk's " + std::to_string(chunk1) + " bytes end at byte " +
-                   std::to_string(json_end + 8 + chunk1) + ", past the header's length " +
-                   std::to_string(length));
-    }
-    *bin_size = chunk1;
-    return Ok{};
 }
 
 // tinygltf's reading of an unsigned property: present and a non-negative integer, else nullopt
@@ -446,6 +401,47 @@ class BudgetCounter {
 };
 
 }  // namespace
+
+Status check_glb(std::span<const std::uint8_t> b, const std::string& name,
+                 std::span<const std::uint8_t>* json_text, std::uint64_t* bin_size) {
+    auto bad = [&](const std::string& what) {
+        return Error{name + ": Invalid glTF binary: " + what};
+    };
+    if (b.size() < 20) {
+        return bad(std::to_string(b.size()) + " bytes, too short for a GLB header");
+    }
+    if (std::memcmp(b.data(), "glTF", 4) != 0) {
+        return bad("no 'glTF' magic");
+    }
+    const std::uint64_t length = le32(&b[8]), chunk0 = le32(&b[12]);
+    const std::uint64_t json_end = 20 + chunk0;
+    if (length > b.size()) {
+        return bad("the header's length " + std::to_string(length) + " is past the file's " +
+                   std::to_string(b.size()) + " bytes");
+    }
+    if (chunk0 < 1 || json_end > length || le32(&b[16]) != 0x4E4F534Au) {
+        return bad("no JSON chunk within the header's length " + std::to_string(length));
+    }
+    *json_text = b.subspan(20, chunk0);
+    *bin_size = 0;
+    if (json_end == length) {
+        return Ok{};
+    }
+    if (json_end + 12 > length) {
+        return bad("the bytes after the JSON chunk are too few for a BIN chunk");
+    }
+    const std::uint64_t chunk1 = le32(&b[json_end]);
+    if (chunk1 < 4 || chunk1 % 4 != 0 || le32(&b[json_end + 4]) != 0x004E4942u) {
+        return bad("the second chunk is not a BIN chunk of a multiple of 4 bytes");
+    }
+    if (json_end + 8 + chunk1 > length) {
+        return bad("the BIN chunk's " + std::to_string(chunk1) + " bytes end at byte " +
+                   std::to_string(json_end + 8 + chunk1) + ", past the header's length " +
+                   std::to_string(length));
+    }
+    *bin_size = chunk1;
+    return Ok{};
+}
 
 Result<GltfBytes> check_gltf_bytes(std::span<const std::uint8_t> bytes, bool glb,
                                    const std::string& name, const GltfBudgets& budgets,

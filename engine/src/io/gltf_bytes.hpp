@@ -39,6 +39,15 @@ Result<GltfBytes> check_gltf_bytes(std::span<const std::uint8_t> bytes, bool glb
                                    const std::string& name, const GltfBudgets& budgets,
                                    bool required_extensions = true);
 
+// The deepest JSON nesting a file may have (tinygltf reads extras and extensions recursively).
+inline constexpr int kMaxJsonDepth = 64;
+
+// The GLB container, with the conditions tinygltf 2.7 applies and the one it misses (a BIN
+// chunk's 8-byte header counts against the file's length): its JSON chunk in `json_text`, its BIN
+// chunk's payload size in `bin_size` (0: none; the payload starts 8 bytes after the JSON chunk).
+Status check_glb(std::span<const std::uint8_t> b, const std::string& name,
+                 std::span<const std::uint8_t>* json_text, std::uint64_t* bin_size);
+
 // The glTF extensions the importer implements (KHR_texture_transform: mapping_of): the one list
 // (gltf.hpp's supported_gltf_extensions).
 bool implemented_extension(const std::string& name);

@@ -1,5 +1,7 @@
 #include "gltf_json_pass.hpp"
 
+#include "gltf_bytes.hpp"
+
 #include <OpenImageIO/strutil.h>
 #include <tiny_gltf.h>
 
@@ -9,23 +11,15 @@
 namespace tangent::io {
 namespace {
 
-std::uint32_t le32(const std::uint8_t* p) {
-    return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
-           std::uint32_t(p[3]) << 24;
-}
-
 void put_le32(std::vector<std::uint8_t>& out, std::uint32_t v) {
     for (int k = 0; k < 4; ++k) {
         out.push_back(std::uint8_t(v >> (8 * k)));
     }
 }
 
-// check_gltf_bytes' limit: a deeper document is left to it (which refuses it) before anything
-// here recurses through it.
-constexpr int kMaxDepth = 64;
-
-// The file split into its JSON and (a .glb's) BIN chunk; check_gltf_bytes has the container's
-// rules, this only finds the two.
+// The file split into its JSON and (a .glb's) BIN chunk, the container checked as
+// check_gltf_bytes checks it; a document deeper than kMaxJsonDepth is left to it (which refuses
+// it) before anything here recurses through it.
 struct Parts {
     json doc;
     std::span<const std::uint8_t> bin;
@@ -34,25 +28,21 @@ Result<Parts> split(std::span<const std::uint8_t> b, bool glb, const std::string
     std::span<const std::uint8_t> text = b;
     Parts p;
     if (glb) {
-        if (b.size() < 20 || le32(&b[12]) > b.size() - 20) {
-            return Error{name + ": Invalid glTF binary: no JSON chunk"};
+        std::uint64_t bin_size = 0;
+        if (Status st = check_glb(b, name, &text, &bin_size); !st) {
+            return Error{st.error()};
         }
-        text = b.subspan(20, le32(&b[12]));
-        const std::size_t end = 20 + text.size();
-        if (end + 8 <= b.size() && le32(&b[end + 4]) == 0x004E4942u &&
-            le32(&b[end]) <= b.size() - end - 8) {
-            p.bin = b.subspan(end + 8, le32(&b[end]));
-        }
+        p.bin = b.subspan(20 + text.size() + 8 * (bin_size > 0), std::size_t(bin_size));
     }
     int depth = 0;
     p.doc = json::parse(
         text.begin(), text.end(),
         [&](int d, json::parse_event_t, json&) {
             depth = std::max(depth, d);
-            return depth <= kMaxDepth;
+            return depth <= kMaxJsonDepth;
         },
         false);
-    if (depth > kMaxDepth || p.doc.is_discarded() || !p.doc.is_object()) {
+    if (depth > kMaxJsonDepth || p.doc.is_discarded() || !p.doc.is_object()) {
         return Error{name + ": not a readable glTF file (its JSON does not parse)"};
     }
     return p;

@@ -1,3 +1,4 @@
+#include <tangent/color.hpp>
 #include <tangent/texture_io.hpp>
 
 #include "image_read.hpp"
@@ -63,9 +64,7 @@ Result<EnvironmentCube> load_environment(const std::string& path, int size) {
     // 8- and 16-bit images hold sRGB-encoded colour; float formats (.hdr, .exr) linear radiance.
     const bool encoded = spec.format.basetype != OIIO::TypeDesc::FLOAT &&
                          spec.format.basetype != OIIO::TypeDesc::HALF;
-    auto linear = [&](float c) {
-        return !encoded ? c : c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-    };
+    auto linear = [&](float c) { return !encoded ? c : float(srgb_to_linear(c)); };
     ImageRgbF img{spec.width, spec.height, {}};
     img.texels.resize(std::size_t(spec.width) * std::size_t(spec.height));
     for (std::size_t i = 0; i < img.texels.size(); ++i) {
